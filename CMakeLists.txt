@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.20)
+project(sok3 VERSION 0.1 LANGUAGES C)
+
+# The default build compiles generated/ as checked in and needs only a C compiler.
+#   -DSOK3_TESTS=ON        Criterion tests (needs Criterion, and GiNaC/CLN/toml++ for the
+#                          generator tests: the 40-digit kernel checks and the regeneration diff)
+#   -DSOK3_REGENERATE=ON   build sok3gen and add the target `regenerate` (rewrites generated/)
+option(SOK3_TESTS "Build the Criterion tests" OFF)
+option(SOK3_REGENERATE "Build sok3gen and the regenerate target" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Reproducible floating point: no contraction into FMA, never -ffast-math.
+set(SOK3_C_FLAGS -Wall -Wextra -Wpedantic -Werror -ffp-contract=off)
+set(SOK3_GENERATED_FLAGS ${SOK3_C_FLAGS} -Wconversion -Wdouble-promotion)
+
+# ---- generated models (checked in) ----
+set(SOK3_SCENES paper_s4 free_body stabilized_s7 three_gains definite_k)
+set(SOK3_MODEL_SOURCES generated/parametric/sok3_parametric.c)
+set(SOK3_MODEL_INCLUDES ${CMAKE_SOURCE_DIR}/generated/parametric)
+foreach(s IN LISTS SOK3_SCENES)
+  list(APPEND SOK3_MODEL_SOURCES generated/${s}/sok3_${s}.c)
+  list(APPEND SOK3_MODEL_INCLUDES ${CMAKE_SOURCE_DIR}/generated/${s})
+endforeach()
+add_library(sok3_models OBJECT ${SOK3_MODEL_SOURCES})
+target_include_directories(sok3_models PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
+target_compile_options(sok3_models PRIVATE ${SOK3_GENERATED_FLAGS})
+set_target_properties(sok3_models PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The table of compiled-in scenes.
+set(SOK3_SCENE_INCLUDES "")
+set(SOK3_SCENE_ENTRIES "")
+foreach(s IN LISTS SOK3_SCENES)
+  string(APPEND SOK3_SCENE_INCLUDES "#include \"sok3_${s}.h\"\n")
+  string(APPEND SOK3_SCENE_ENTRIES "    &sok3_${s},\n")
+endforeach()
+configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
+
+# ---- libsok3 (runtime) ----
+add_library(sok3 STATIC runtime/model.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
+target_include_directories(sok3 PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
+target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(sok3 PUBLIC m)
+
+add_executable(sok3_cli runtime/cli.c)
+set_target_properties(sok3_cli PROPERTIES OUTPUT_NAME sok3)
+target_compile_options(sok3_cli PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(sok3_cli PRIVATE sok3)
+
+# ---- generator (GiNaC) ----
+if(SOK3_REGENERATE OR SOK3_TESTS)
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln tomlplusplus)
+  add_library(sok3gen_lib STATIC generator/scene.cpp generator/derive.cpp generator/certify.cpp generator/emit.cpp)
+  target_include_directories(sok3gen_lib PUBLIC ${CMAKE_SOURCE_DIR}/generator)
+  target_link_libraries(sok3gen_lib PUBLIC PkgConfig::GINAC)
+  target_compile_options(sok3gen_lib PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  add_executable(sok3gen generator/main.cpp)
+  target_link_libraries(sok3gen PRIVATE sok3gen_lib)
+  target_compile_options(sok3gen PRIVATE -Wall -Wextra -Wpedantic -Werror)
+  target_compile_definitions(sok3gen PRIVATE SOK3_TEMPLATE_DIR="${CMAKE_SOURCE_DIR}/templates")
+  set(regen_commands "")
+  foreach(s IN LISTS SOK3_SCENES)
+    list(APPEND regen_commands COMMAND sok3gen ${CMAKE_SOURCE_DIR}/scenes/${s}.toml -o ${CMAKE_SOURCE_DIR}/generated/${s})
+  endforeach()
+  add_custom_target(regenerate ${regen_commands}
+    COMMAND sok3gen --parametric -o ${CMAKE_SOURCE_DIR}/generated/parametric
+    DEPENDS sok3gen WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    COMMENT "Regenerating generated/ from scenes/ and templates/")
+endif()
+
+# ---- tests ----
+if(SOK3_TESTS)
+  enable_testing()
+  pkg_check_modules(CRITERION REQUIRED IMPORTED_TARGET criterion)
+  # Criterion exits 0 when nothing ran: fail on that, and on an unknown option.
+  set(SOK3_TEST_GUARD "Tested: 0 |unrecognized option|unknown option")
+  function(sok3_test name)
+    add_test(NAME ${name} COMMAND ${name} --verbose=0 -j1)
+    set_tests_properties(${name} PROPERTIES FAIL_REGULAR_EXPRESSION "${SOK3_TEST_GUARD}" TIMEOUT 600)
+  endfunction()
+
+  add_executable(test_scene_errors tests/test_scene_errors.c)
+  target_compile_options(test_scene_errors PRIVATE ${SOK3_C_FLAGS})
+  target_compile_definitions(test_scene_errors PRIVATE SOK3GEN_PATH="$<TARGET_FILE:sok3gen>")
+  target_link_libraries(test_scene_errors PRIVATE PkgConfig::CRITERION)
+  add_dependencies(test_scene_errors sok3gen)
+  sok3_test(test_scene_errors)
+endif()

@@ -1,0 +1,190 @@
+// sok3gen: symbolic certificates of a derivation. Each is an exact identity in the kernel
+// variables (and, for the parametric derivation, in I_i and eps_i); a failure is a generator
+// error (main.cpp refuses to write anything).
+#include "derive.hpp"
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+using namespace GiNaC;
+
+namespace sok3 {
+
+namespace {
+
+bool zero_matrix(const matrix &m)
+{
+    for (unsigned i = 0; i < m.rows(); ++i)
+        for (unsigned j = 0; j < m.cols(); ++j)
+            if (!is_zero_identity(m(i, j))) return false;
+    return true;
+}
+
+matrix gradient(const ex &f, const symbol v[3])
+{
+    return column(f.diff(v[0]), f.diff(v[1]), f.diff(v[2]));
+}
+
+ex dot(const matrix &a, const matrix &b) { return (a.transpose().mul(b))(0, 0); }
+
+}  // namespace
+
+std::vector<certificate> certify(const derivation &d)
+{
+    const model_symbols &s = model_symbols::get();
+    std::vector<certificate> out;
+    auto last = std::chrono::steady_clock::now();
+    auto add = [&](const char *name, const char *statement, const char *source, bool ok) {
+        out.push_back({name, statement, source, ok});
+        auto now = std::chrono::steady_clock::now();
+        if (getenv("SOK3_CERT_TIMES")) fprintf(stderr, "%s %.3f\n", name, std::chrono::duration<double>(now - last).count());
+        last = now;
+    };
+    const matrix pi = column(s.pi[0], s.pi[1], s.pi[2]);
+    const matrix x = column(s.x[0], s.x[1], s.x[2]);
+    const matrix one = ex_to<matrix>(unit_matrix(3));
+    const ex det = d.cayley_det;
+
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) ok = ok && zero_matrix(d.basis[i].transpose().mul(d.kmat).add(d.kmat.mul(d.basis[i])));
+    add("basis_in_so_k", "E_i^T Kmat + Kmat E_i = 0 for i = 1, 2, 3", "(10), MATH 1", ok);
+
+    ok = true;
+    for (unsigned i = 0; i < 3; ++i)
+        for (unsigned j = 0; j < 3; ++j) {
+            matrix br = d.basis[i].mul(d.basis[j]).sub(d.basis[j].mul(d.basis[i]));
+            for (unsigned k = 0; k < 3; ++k) br = br.sub(d.basis[k].mul_scalar(d.structure[k][i][j]));
+            ok = ok && zero_matrix(br);
+        }
+    add("brackets_expand_in_basis", "[E_i, E_j] = C^k_ij E_k for all i, j", "MATH 1, bracket", ok);
+
+    ok = true;
+    for (unsigned k = 0; k < 3; ++k)
+        for (unsigned i = 0; i < 3; ++i)
+            for (unsigned j = 0; j < 3; ++j) {
+                int eps = (i == j || j == k || i == k) ? 0 : ((j + 3 - i) % 3 == 1 ? 1 : -1);
+                ok = ok && is_zero_identity(d.structure[k][i][j] - eps * d.kmat(k, k));
+            }
+    add("structure_constants_are_eps_ijk_k_k", "C^k_ij = eps_ijk k_k", "(14), MATH 1", ok);
+
+    ok = true;
+    for (unsigned i = 0; i < 3; ++i)
+        for (unsigned j = 0; j < 3; ++j)
+            for (unsigned k = 0; k < 3; ++k)
+                for (unsigned m = 0; m < 3; ++m) {
+                    ex acc = 0;
+                    for (unsigned l = 0; l < 3; ++l)
+                        acc += d.structure[l][i][j] * d.structure[m][l][k] + d.structure[l][j][k] * d.structure[m][l][i] +
+                               d.structure[l][k][i] * d.structure[m][l][j];
+                    ok = ok && is_zero_identity(acc);
+                }
+    add("jacobi_identity", "C^l_ij C^m_lk + C^l_jk C^m_li + C^l_ki C^m_lj = 0", "MATH 1", ok);
+
+    {
+        matrix g(3, 3);
+        const ex dk = d.kmat.determinant();
+        const matrix kinv = d.kmat.inverse();
+        ok = zero_matrix(d.killing.sub(kinv.mul_scalar(dk)));
+    }
+    add("killing_metric_is_det_k_kinv", "g = -1/2 Tr(ad ad) = det(Kmat) Kmat^-1 = diag(k2 k3, k1 k3, k1 k2)",
+        "MATH 1, Killing", ok);
+
+    {
+        // K is a Casimir: grad K . ad*_y pi = 0 for every y (here y = x, free symbols).
+        const matrix gk = gradient(d.casimir, s.pi);
+        matrix adstar(3, 1);
+        for (unsigned b = 0; b < 3; ++b) {
+            ex acc = 0;
+            for (unsigned a = 0; a < 3; ++a)
+                for (unsigned c = 0; c < 3; ++c) acc += d.structure[c][a][b] * x(a, 0) * pi(c, 0);
+            adstar(b, 0) = acc;
+        }
+        add("casimir_is_a_casimir", "grad K . ad*_y pi = 0 for all y, pi", "(7), MATH 1 (12)", is_zero_identity(dot(gk, adstar)));
+        matrix cross = d.kmat.mul(pi);
+        add("coadjoint_is_kpi_cross_y", "ad*_y pi = (Kmat pi) x y", "MATH 1 (13)",
+            zero_matrix(adstar.sub(hat(cross(0, 0), cross(1, 0), cross(2, 0)).mul(x))));
+    }
+
+    add("rhs_is_forced_euler", "ad*_{S^-1 pi} pi = (a_i pi_j pi_k + N_i)_i with N of (4)", "(2), (4), MATH 1 (5)",
+        zero_matrix(d.rhs.sub(d.euler_rhs)));
+    add("energy_is_conserved", "dH/dt = grad H . rhs = 0", "(8), MATH 0",
+        is_zero_identity(dot(gradient(d.energy, s.pi), d.rhs)));
+    add("casimir_is_conserved", "dK/dt = grad K . rhs = 0", "(7), MATH 0",
+        is_zero_identity(dot(gradient(d.casimir, s.pi), d.rhs)));
+
+    {
+        const matrix y = hat(s.x[0], s.x[1], s.x[2]).mul(d.kmat);
+        const ex quad = (x.transpose().mul(d.killing).mul(x))(0, 0);
+        const ex dplus = one.add(y.mul_scalar(numeric(1, 2))).determinant();
+        add("cayley_det_is_one_plus_quarter_xgx", "det(1 - X^K/2) = det(1 + X^K/2) = 1 + x^T g x / 4",
+            "MATH 1, Cayley pole", is_zero_identity(det - 1 - quad / 4) && is_zero_identity(dplus - det));
+    }
+    add("cayley_is_in_so_k_group", "cay(X^K)^T Kmat cay(X^K) = Kmat (as num^T Kmat num = det^2 Kmat)", "(21), MATH 1",
+        zero_matrix(d.cayley_num.transpose().mul(d.kmat).mul(d.cayley_num).sub(d.kmat.mul_scalar(det * det))));
+    add("c_is_inverse_of_cayley", "C(X) cay(X^K) = 1, i.e. C(X) = cay(-X^K)", "MATH 1a",
+        zero_matrix(d.cminus_num.mul(d.cayley_num).sub(one.mul_scalar(det * det))));
+    add("c_is_in_so_k_group", "C(X)^T Kmat C(X) = Kmat", "MATH 1a (K conserved)",
+        zero_matrix(d.cminus_num.transpose().mul(d.kmat).mul(d.cminus_num).sub(d.kmat.mul_scalar(det * det))));
+    add("fixed_point", "C(X)^T x = x", "(30), MATH 1a (H conserved)",
+        zero_matrix(d.cminus_num.transpose().mul(x).sub(x.mul_scalar(det))));
+    {
+        // C(X) pi - pi = (Kmat pb) x x with pb = (pi + C(X) pi)/2, for every x: at a root of F,
+        // x = dt S^-1 pb and the step is the implicit midpoint rule.
+        const matrix cpi = d.cminus_num.mul(pi).mul_scalar(pow(det, -1));  // C(X) pi
+        const matrix kpb = d.kmat.mul(pi.add(cpi)).mul_scalar(numeric(1, 2));
+        add("cayley_step_is_midpoint_form", "C(X) pi - pi = (Kmat pb) x x, pb = (pi + C(X) pi)/2", "MATH 1a, equivalence",
+            zero_matrix(cpi.sub(pi).sub(hat(kpb(0, 0), kpb(1, 0), kpb(2, 0)).mul(x))));
+    }
+
+    // F and DF are written over the symbol D = det(x): dF/dx_j = dF/dx_j|_D + dF/dD ddet/dx_j.
+    // Times D^2 the difference is a polynomial, which must expand to zero at D = det; this
+    // polynomial proof is much faster than rational normalisation in six parameters.
+    auto jacobian_matches = [&](const matrix &f, const matrix &df) {
+        const symbol &dsym = s.det;
+        for (unsigned i = 0; i < 3; ++i)
+            for (unsigned j = 0; j < 3; ++j) {
+                const ex total = f(i, 0).diff(s.x[j]) + f(i, 0).diff(dsym) * det.diff(s.x[j]);
+                const ex poly = expand(expand((df(i, j) - total) * dsym * dsym).subs(dsym == det));
+                if (!poly.is_zero() && !is_zero_identity(poly)) return false;  // parameters in denominators
+            }
+        return true;
+    };
+    add("ls_jacobian_is_derivative", "DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi)) equals dF/dx", "MATH 1a",
+        jacobian_matches(d.ls_f, d.ls_df));
+    add("mk_residual_is_sinv_ls_residual", "F_MK = S^-1 F_LS", "(50), MATH 1b", zero_matrix(d.mk_f.sub(d.sinv.mul(d.ls_f))));
+    add("mk_jacobian_is_derivative", "S^-1 DF_LS equals dF_MK/dx", "MATH 1b", jacobian_matches(d.mk_f, d.mk_df));
+    {
+        const matrix kpi = d.kmat.mul(pi);
+        const matrix closed = one.sub(d.sinv.mul(hat(kpi(0, 0), kpi(1, 0), kpi(2, 0))).mul_scalar(s.dt / 2));
+        add("mk_jacobian0_is_corrected_52", "dF_MK/dx at x = 0 equals 1 - dt/2 S^-1 hat(Kmat pi) (the sign of (52) flipped)",
+            "(52), MATH 1", zero_matrix(d.mk_df0.sub(closed)));
+    }
+    {
+        // s = q/(1 - q4), q_dot = 1/2 q (x) (omega, 0) (scalar last), then q expressed through s:
+        // q = 2 s/(1 + |s|^2), q4 = (|s|^2 - 1)/(|s|^2 + 1).
+        symbol q[4] = {symbol("q1"), symbol("q2"), symbol("q3"), symbol("q4")};
+        const ex w[3] = {s.omega[0], s.omega[1], s.omega[2]};
+        // (u, u4) (x) (w, 0) = (u4 w + u x w, -u . w)
+        ex qdot[4];
+        qdot[0] = (q[3] * w[0] + q[1] * w[2] - q[2] * w[1]) / 2;
+        qdot[1] = (q[3] * w[1] + q[2] * w[0] - q[0] * w[2]) / 2;
+        qdot[2] = (q[3] * w[2] + q[0] * w[1] - q[1] * w[0]) / 2;
+        qdot[3] = -(q[0] * w[0] + q[1] * w[1] + q[2] * w[2]) / 2;
+        const ex ss = s.s[0] * s.s[0] + s.s[1] * s.s[1] + s.s[2] * s.s[2];
+        exmap of_s{{q[3], (ss - 1) / (ss + 1)}};
+        for (int i = 0; i < 3; ++i) of_s[q[i]] = 2 * s.s[i] / (ss + 1);
+        ok = true;
+        for (int i = 0; i < 3; ++i) {
+            const ex si = q[i] / (1 - q[3]);
+            ex rate = 0;
+            for (int k = 0; k < 4; ++k) rate += si.diff(q[k]) * qdot[k];
+            ok = ok && is_zero_identity(rate.subs(of_s) - d.mrp_rate(i, 0));
+        }
+        add("mrp_rate_from_quaternion_kinematics",
+            "d/dt q/(1 - q4) under q_dot = 1/2 q (x) (omega, 0) equals -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega",
+            "(57), (58) negated, MATH 1c", ok);
+    }
+    return out;
+}
+
+}  // namespace sok3

@@ -1,0 +1,78 @@
+// sok3gen: kernels (what each emitted C function computes) and their emission as straight-line
+// C through templates/, with common-subexpression elimination.
+#pragma once
+
+#include "derive.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sok3 {
+
+// A kernel argument: an input array of symbols (const R name[n]) or a scalar (R name).
+struct kernel_input {
+    std::string name;
+    std::vector<GiNaC::ex> symbols;
+    bool scalar = false;
+};
+
+// An output array R name[n], filled with exprs (row-major for matrices).
+struct kernel_output {
+    std::string name;
+    std::string doc;
+    std::vector<GiNaC::ex> exprs;
+};
+
+struct kernel {
+    std::string name;  // C suffix: sok3_<scene>_<name>
+    std::string doc;   // what it computes and where from
+    std::vector<kernel_input> inputs;
+    std::vector<kernel_output> outputs;
+    bool uses_det = false;  // computes the named intermediate det = det(1 - X^K/2) and returns it
+};
+
+// The kernels a scene needs for its methods (dynamics and attitude names of scene.hpp); the
+// core (rhs, energy, casimir, omega) always.
+std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::string> &dynamics,
+                                const std::vector<std::string> &attitude);
+
+struct real_type {
+    std::string name;    // "double", "long_double", "float128"
+    std::string c_type;  // double, long double, sok3_float128
+    std::string suffix;  // appended to function names: "", "_l", "_q"
+    std::string model;   // descriptor type: sok3_model, sok3_model_l, sok3_model_q
+};
+const real_type &real_type_named(const std::string &name);
+
+struct op_count {
+    long tree = 0;  // + - * / in the expressions as trees (no sharing)
+    long cse = 0;   // after common-subexpression elimination (as emitted)
+};
+
+// Everything the emitter writes for one model (a scene or the parametric model).
+struct emission {
+    std::string header, source, audit;
+    std::map<std::string, op_count> ops;  // per kernel (double version)
+};
+
+struct model_info {
+    std::string name, description;
+    bool parametric = false;
+    std::string command;     // the generator command, for the banner
+    std::string input_hash;  // hex hash of the inputs (scene text, templates, generator version)
+    std::vector<std::string> dynamics, attitude, precision;
+    // Scene values (specialised only), exact:
+    GiNaC::ex pi0[3], attitude0[4], dt, t_end;
+};
+
+// templates: the contents of templates/*.in by file name.
+emission emit_model(const derivation &d, const derivation &symbolic, const std::vector<certificate> &certs,
+                    const model_info &info, const std::map<std::string, std::string> &templates);
+
+// A number printed as a C literal with 40 significant digits and the type's suffix.
+std::string c_literal(const GiNaC::numeric &v, const real_type &t);
+
+extern const char *const generator_version;
+
+}  // namespace sok3

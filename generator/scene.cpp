@@ -1,0 +1,599 @@
+// sok3gen: reading and validating a scene file (ARCHITECTURE.md, "The scene file").
+//
+// Checks run in a fixed order so that a scene with several problems always gets the
+// same message: read, TOML syntax, unknown keys (in document order), then name, body,
+// control, initial, run; within a section the keys in the order they are documented.
+
+#include "scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+namespace sok3 {
+
+const std::vector<std::string> dynamics_names = {"lewis_simo", "munthe_kaas"};
+const std::vector<std::string> attitude_names = {
+    "mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper", "rk4"};
+const std::vector<std::string> precision_names = {"double", "long_double", "float128"};
+
+namespace {
+
+using GiNaC::ex;
+using GiNaC::numeric;
+
+// Working precision for every comparison of values that are not rational.
+constexpr long k_digits = 50;
+
+// Two values that are not both rational count as equal when they differ by less than
+// 1e-45 times max(1, |a|, |b|) (so absolutely for the O(1) values of a scene). GiNaC
+// cannot always prove two closed forms equal (2 cos^2(3/10) against 1 + cos(3/5)), and
+// at 50 digits each evaluation is off by about 1e-50 of its size: 1e-45 leaves five
+// guard digits for the cancellation in a - b, while distinct closed forms built from a
+// scene's few small inputs do not come that close. It decides I_i = I_j (refused: the
+// order is strict), I_i + I_j = I_k (allowed) and eps_i = 1 (refused).
+const char *const k_equal_tolerance = "1e-45";
+
+struct digits_guard {
+    long saved;
+    explicit digits_guard(long d) : saved(GiNaC::Digits) { GiNaC::Digits = d; }
+    ~digits_guard() { GiNaC::Digits = saved; }
+    digits_guard(const digits_guard &) = delete;
+    digits_guard &operator=(const digits_guard &) = delete;
+};
+
+std::string print(const ex &e)
+{
+    std::ostringstream os;
+    os << e;
+    return os.str();
+}
+
+// A user's text inside a one-line message: quoted, with quotes, backslashes and control
+// characters escaped so the message stays on one line.
+std::string quote(const std::string &s)
+{
+    std::string q = "\"";
+    for (unsigned char c : s) {
+        switch (c) {
+        case '"': q += "\\\""; break;
+        case '\\': q += "\\\\"; break;
+        case '\n': q += "\\n"; break;
+        case '\t': q += "\\t"; break;
+        case '\r': q += "\\r"; break;
+        default:
+            if (c < 0x20 || c == 0x7f) {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\x%02x", c);
+                q += buf;
+            } else {
+                q += static_cast<char>(c);
+            }
+        }
+    }
+    return q + "\"";
+}
+
+// ---------------------------------------------------------------------------------------
+// Exact expressions
+
+bool is_allowed_identifier(const std::string &id)
+{
+    static const char *const allowed[] = {"sin",  "cos", "tan", "asin", "acos",
+                                          "atan", "sqrt", "exp", "log", "Pi"};
+    for (const char *a : allowed)
+        if (id == a) return true;
+    return false;
+}
+
+bool is_ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// Decimal exponents beyond this are refused rather than expanded into huge integers.
+constexpr long k_max_decimal_exponent = 100000;
+
+struct malformed {};
+struct out_of_range {};
+
+// GiNaC would read "0.7" as a float; every number literal with a point or an exponent
+// is replaced by its exact rational in parentheses. Identifiers other than the allowed
+// functions and Pi (GiNaC also knows I, Euler, Catalan, zeta, ...) and any character
+// outside the expression alphabet make the text malformed.
+std::string rewrite_decimals(const std::string &text)
+{
+    std::string out;
+    std::size_t i = 0, n = text.size();
+    while (i < n) {
+        char c = text[i];
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+            out += c;
+            ++i;
+        } else if (is_ident_start(c)) {
+            std::size_t j = i;
+            while (j < n && is_ident_char(text[j])) ++j;
+            std::string id = text.substr(i, j - i);
+            if (!is_allowed_identifier(id)) throw malformed{};
+            out += id;
+            i = j;
+        } else if (is_digit(c) || (c == '.' && i + 1 < n && is_digit(text[i + 1]))) {
+            std::string whole, frac;
+            bool exact_integer = true;
+            while (i < n && is_digit(text[i])) whole += text[i++];
+            if (i < n && text[i] == '.') {
+                exact_integer = false;
+                ++i;
+                while (i < n && is_digit(text[i])) frac += text[i++];
+            }
+            long exponent = 0;
+            if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+                std::size_t j = i + 1;
+                bool negative = false;
+                if (j < n && (text[j] == '+' || text[j] == '-')) negative = text[j++] == '-';
+                if (j < n && is_digit(text[j])) {
+                    exact_integer = false;
+                    bool too_big = false;
+                    while (j < n && is_digit(text[j])) {
+                        if (!too_big) {
+                            exponent = exponent * 10 + (text[j] - '0');
+                            too_big = exponent > k_max_decimal_exponent;
+                        }
+                        ++j;
+                    }
+                    if (too_big) throw out_of_range{};
+                    if (negative) exponent = -exponent;
+                    i = j;
+                }
+            }
+            if (exact_integer) {
+                out += whole;
+            } else {
+                std::string digits = whole + frac;
+                std::size_t nz = digits.find_first_not_of('0');
+                digits = nz == std::string::npos ? "0" : digits.substr(nz);
+                exponent -= static_cast<long>(frac.size());
+                ex value = numeric(digits.c_str()) * GiNaC::pow(numeric(10), numeric(exponent));
+                out += "(" + print(value) + ")";
+            }
+        } else if (c != '\0' && std::strchr("+-*/^()", c) != nullptr) {
+            out += c;
+            ++i;
+        } else {
+            throw malformed{};
+        }
+    }
+    return out;
+}
+
+// GiNaC's messages start with the function that threw ("power::eval(): division by
+// zero"); the scene author wants only the reason.
+std::string reason(const std::string &what)
+{
+    std::size_t p = what.find("(): ");
+    if (p != std::string::npos) {
+        bool name = p > 0;
+        for (std::size_t i = 0; i < p && name; ++i)
+            name = is_ident_char(what[i]) || what[i] == ':';
+        if (name) return what.substr(p + 4);
+    }
+    return what;
+}
+
+// The 50-digit value of an exact expression already known to be numeric.
+numeric evaluate(const ex &e)
+{
+    digits_guard guard(k_digits);
+    ex v = e.evalf();
+    if (!GiNaC::is_a<numeric>(v)) throw malformed{};
+    return GiNaC::ex_to<numeric>(v);
+}
+
+// sign(a - b), exactly for rationals and at 50 digits otherwise.
+int compare(const ex &a, const ex &b)
+{
+    ex d = a - b;
+    if (GiNaC::is_a<numeric>(d) && GiNaC::ex_to<numeric>(d).is_rational())
+        return GiNaC::ex_to<numeric>(d).csgn();
+    digits_guard guard(k_digits);
+    numeric dv = GiNaC::ex_to<numeric>(d.evalf()).real();
+    numeric av = GiNaC::abs(GiNaC::ex_to<numeric>(a.evalf()));
+    numeric bv = GiNaC::abs(GiNaC::ex_to<numeric>(b.evalf()));
+    numeric scale = std::max({numeric(1), av, bv},
+                             [](const numeric &x, const numeric &y) { return x < y; });
+    if (GiNaC::abs(dv) < numeric(k_equal_tolerance) * scale) return 0;
+    return dv.csgn();
+}
+
+}  // namespace
+
+ex parse_exact(const std::string &text, const std::string &where)
+{
+    auto fail_malformed = [&]() -> scene_error {
+        return scene_error(where + ": malformed number or expression " + quote(text));
+    };
+    auto fail_evaluate = [&](const std::string &why) -> scene_error {
+        return scene_error(where + ": cannot evaluate " + quote(text) + ": " + why);
+    };
+
+    std::string rewritten;
+    try {
+        rewritten = rewrite_decimals(text);
+    } catch (const malformed &) {
+        throw fail_malformed();
+    } catch (const out_of_range &) {
+        throw fail_evaluate("decimal exponent out of range");
+    }
+
+    ex value;
+    try {
+        // strict: an unknown symbol throws instead of becoming a free symbol. GiNaC's
+        // default function table is used as is: rewrite_decimals() has already refused
+        // every identifier but the allowed functions and Pi. (A table of our own reader
+        // functions is not safe: GiNaC 1.8 tells its serial numbers from reader pointers
+        // by the low address bit, so an unaligned function would be taken for a serial.)
+        GiNaC::parser reader(GiNaC::symtab(), true);
+        value = reader(rewritten);
+    } catch (const std::invalid_argument &) {
+        // GiNaC::parse_error, unknown symbols, "2^3^2" (GiNaC has no chained powers)
+        throw fail_malformed();
+    } catch (const std::exception &e) {
+        // evaluation while building the expression: 1/0, log(0), tan(Pi/2)
+        throw fail_evaluate(reason(e.what()));
+    }
+
+    numeric v;
+    try {
+        v = evaluate(value);
+    } catch (const malformed &) {
+        throw fail_malformed();
+    } catch (const std::exception &e) {
+        throw fail_evaluate(reason(e.what()));
+    }
+    if (!v.is_real()) throw scene_error(where + ": must be a real number, got " + quote(text));
+    // The generated kernels are double first: a value beyond the double range is inf there.
+    if (GiNaC::abs(v) > numeric(DBL_MAX))
+        throw scene_error(where + ": must be finite, got " + (v.csgn() < 0 ? "-inf" : "inf"));
+    return value;
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// TOML
+
+const char *type_name(const toml::node &n)
+{
+    switch (n.type()) {
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::date: return "date";
+    case toml::node_type::time: return "time";
+    case toml::node_type::date_time: return "date-time";
+    case toml::node_type::array: return "array";
+    case toml::node_type::table: return "table";
+    default: return "nothing";
+    }
+}
+
+// The shortest decimal that reads back as the same double.
+std::string shortest_decimal(double d)
+{
+    char buf[64];
+    for (int p = 1; p <= 17; ++p) {
+        std::snprintf(buf, sizeof buf, "%.*g", p, d);
+        if (std::strtod(buf, nullptr) == d) break;
+    }
+    return buf;
+}
+
+struct reader {
+    const std::string &file;
+
+    std::string where(const std::string &key) const { return file + ": " + key; }
+
+    [[noreturn]] void fail(const std::string &key, const std::string &what) const
+    {
+        throw scene_error(where(key) + ": " + what);
+    }
+
+    // A section table, or nullptr when absent.
+    const toml::table *section(const toml::table &root, const char *name) const
+    {
+        const toml::node *n = root.get(name);
+        if (n == nullptr) return nullptr;
+        if (!n->is_table()) fail(name, std::string("expected a table, got ") + type_name(*n));
+        return n->as_table();
+    }
+
+    const toml::node *required(const toml::table *t, const std::string &section,
+                               const char *key) const
+    {
+        const toml::node *n = t ? t->get(key) : nullptr;
+        if (n == nullptr) fail(section + "." + key, "missing required key");
+        return n;
+    }
+
+    ex value(const toml::node &n, const std::string &key) const
+    {
+        if (const auto *s = n.as_string()) return parse_exact(s->get(), where(key));
+        if (const auto *i = n.as_integer()) return parse_exact(std::to_string(i->get()), where(key));
+        if (const auto *f = n.as_floating_point()) {
+            double d = f->get();
+            if (std::isnan(d)) fail(key, "must be finite, got nan");
+            if (std::isinf(d)) fail(key, d < 0 ? "must be finite, got -inf" : "must be finite, got inf");
+            return parse_exact(shortest_decimal(d), where(key));
+        }
+        fail(key, std::string("expected a number or a string, got ") + type_name(n));
+    }
+
+    void values(const toml::node &n, const std::string &key, ex *out, std::size_t count) const
+    {
+        const toml::array *a = n.as_array();
+        if (a == nullptr)
+            fail(key, "expected an array of " + std::to_string(count) + " values, got " +
+                          type_name(n));
+        if (a->size() != count)
+            fail(key, "expected an array of " + std::to_string(count) + " values, got " +
+                          std::to_string(a->size()));
+        for (std::size_t i = 0; i < count; ++i)
+            out[i] = value(*a->get(i), key + "[" + std::to_string(i) + "]");
+    }
+
+    std::vector<std::string> methods(const toml::table *run, const char *name,
+                                     const std::vector<std::string> &known,
+                                     std::vector<std::string> fallback) const
+    {
+        const std::string key = std::string("run.") + name;
+        const toml::node *n = run ? run->get(name) : nullptr;
+        if (n == nullptr) return fallback;
+        const toml::array *a = n->as_array();
+        if (a == nullptr) fail(key, "expected an array of strings");
+        for (const toml::node &m : *a)
+            if (!m.is_string()) fail(key, "expected an array of strings");
+        std::vector<std::string> got;
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            const std::string &m = a->get(i)->as_string()->get();
+            const std::string item = key + "[" + std::to_string(i) + "]";
+            if (std::find(known.begin(), known.end(), m) == known.end()) {
+                std::string list;
+                for (const std::string &k : known) list += (list.empty() ? "" : ", ") + k;
+                fail(item, "unknown method " + quote(m) + ", expected one of: " + list);
+            }
+            if (std::find(got.begin(), got.end(), m) != got.end())
+                fail(item, "duplicate method " + quote(m));
+            got.push_back(m);
+        }
+        return got;
+    }
+};
+
+bool is_c_identifier(const std::string &s)
+{
+    if (s.empty()) return false;
+    auto ascii_alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+    if (!ascii_alpha(s[0]) && s[0] != '_') return false;
+    for (char c : s)
+        if (!ascii_alpha(c) && !is_digit(c) && c != '_') return false;
+    return true;
+}
+
+std::string read_file(const std::string &path)
+{
+    errno = 0;
+    std::FILE *f = std::fopen(path.c_str(), "rb");
+    if (f == nullptr) throw scene_error(path + ": cannot read scene file: " + std::strerror(errno));
+    std::string text;
+    char buf[8192];
+    std::size_t got;
+    while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
+    if (std::ferror(f)) {
+        int e = errno;
+        std::fclose(f);
+        throw scene_error(path + ": cannot read scene file: " + std::strerror(e));
+    }
+    std::fclose(f);
+    return text;
+}
+
+// toml++ names the key in most redefinition errors ("cannot redefine existing integer
+// 'a'") but not for a dotted key-value pair; then the key is read from the source line.
+std::string syntax_error(const std::string &path, const std::string &text,
+                         const toml::parse_error &err)
+{
+    const toml::source_position at = err.source().begin;
+    std::string msg = path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                      ": " + std::string(err.description());
+    if (msg.find("as dotted key-value pair") == std::string::npos ||
+        msg.find('\'') != std::string::npos)
+        return msg;
+    std::istringstream lines(text);
+    std::string line;
+    for (toml::source_index l = 0; l < at.line && std::getline(lines, line);) ++l;
+    if (at.column < 1 || at.column > line.size()) return msg;
+    std::string key;
+    char in_quote = 0;
+    for (std::size_t i = at.column - 1; i < line.size(); ++i) {
+        char c = line[i];
+        if (in_quote == 0 && c == '=') break;
+        if (in_quote == 0 && (c == '"' || c == '\''))
+            in_quote = c;
+        else if (c == in_quote)
+            in_quote = 0;
+        key += c;
+    }
+    std::size_t b = key.find_first_not_of(" \t"), e = key.find_last_not_of(" \t");
+    if (b == std::string::npos) return msg;
+    return msg + " (key " + quote(key.substr(b, e - b + 1)) + ")";
+}
+
+// The first key, in document order, that the scene format does not have.
+void reject_unknown_keys(const std::string &path, const toml::table &root)
+{
+    static const std::map<std::string, std::vector<std::string>> allowed = {
+        {"name", {}},
+        {"description", {}},
+        {"body", {"inertia"}},
+        {"control", {"gains"}},
+        {"initial", {"pi", "attitude"}},
+        {"run", {"dt", "t_end", "dynamics", "attitude", "precision"}},
+    };
+    struct unknown {
+        toml::source_position at;
+        std::string key;
+    };
+    std::vector<unknown> found;
+    for (auto &&[k, v] : root) {
+        auto it = allowed.find(std::string(k.str()));
+        if (it == allowed.end()) {
+            found.push_back({k.source().begin, std::string(k.str())});
+            continue;
+        }
+        if (it->second.empty() || !v.is_table()) continue;
+        for (auto &&[k2, v2] : *v.as_table()) {
+            (void)v2;
+            const auto &sub = it->second;
+            if (std::find(sub.begin(), sub.end(), std::string(k2.str())) == sub.end())
+                found.push_back({k2.source().begin, it->first + "." + std::string(k2.str())});
+        }
+    }
+    if (found.empty()) return;
+    auto first = std::min_element(found.begin(), found.end(), [](const unknown &a, const unknown &b) {
+        return a.at.line != b.at.line ? a.at.line < b.at.line : a.at.column < b.at.column;
+    });
+    throw scene_error(path + ": " + first->key + ": unknown key");
+}
+
+}  // namespace
+
+scene load_scene(const std::string &path)
+{
+    scene s;
+    s.path = path;
+    s.text = read_file(path);
+
+    toml::table root;
+    try {
+        root = toml::parse(std::string_view(s.text), std::string_view(path));
+    } catch (const toml::parse_error &err) {
+        throw scene_error(syntax_error(path, s.text, err));
+    }
+
+    reject_unknown_keys(path, root);
+    const reader r{path};
+
+    // name, description
+    {
+        const toml::node *n = root.get("name");
+        if (n == nullptr) r.fail("name", "missing required key");
+        if (!n->is_string()) r.fail("name", "expected a string");
+        s.name = n->as_string()->get();
+        if (!is_c_identifier(s.name)) r.fail("name", quote(s.name) + " is not a C identifier");
+        if (s.name == "parametric")
+            r.fail("name", quote(s.name) + " is reserved for the parametric model");
+        const toml::node *d = root.get("description");
+        if (d != nullptr) {
+            if (!d->is_string()) r.fail("description", "expected a string");
+            s.description = d->as_string()->get();
+        }
+    }
+
+    // body
+    {
+        const toml::table *body = r.section(root, "body");
+        r.values(*r.required(body, "body", "inertia"), "body.inertia", s.inertia, 3);
+        const ex *I = s.inertia;
+        for (int i = 0; i < 3; ++i)
+            if (compare(I[i], 0) <= 0) {
+                std::string k = "I" + std::to_string(i + 1);
+                r.fail("body.inertia", "require " + k + " > 0, got " + k + " = " + print(I[i]));
+            }
+        for (int i = 0; i < 2; ++i)
+            if (compare(I[i], I[i + 1]) <= 0)
+                r.fail("body.inertia", "require I1 > I2 > I3, got I" + std::to_string(i + 1) +
+                                           " = " + print(I[i]) + ", I" + std::to_string(i + 2) +
+                                           " = " + print(I[i + 1]));
+        static const int forms[3][3] = {{1, 2, 0}, {2, 0, 1}, {0, 1, 2}};
+        for (const auto &f : forms)
+            if (compare(I[f[0]] + I[f[1]], I[f[2]]) < 0) {
+                auto k = [](int i) { return "I" + std::to_string(i + 1); };
+                r.fail("body.inertia", "triangle inequality " + k(f[0]) + " + " + k(f[1]) +
+                                           " >= " + k(f[2]) + " violated: " + print(I[f[0]]) +
+                                           " + " + print(I[f[1]]) + " < " + print(I[f[2]]));
+            }
+    }
+
+    // control
+    {
+        const toml::table *control = r.section(root, "control");
+        r.values(*r.required(control, "control", "gains"), "control.gains", s.gains, 3);
+        for (int i = 0; i < 3; ++i)
+            if (compare(s.gains[i], 1) == 0) {
+                std::string k = std::to_string(i + 1);
+                r.fail("control.gains", "eps" + k + " = " + print(s.gains[i]) + " makes I" + k +
+                                            " (1 - eps" + k + ") = 0, so H (eq. 8) is undefined");
+            }
+    }
+
+    // initial
+    {
+        const toml::table *initial = r.section(root, "initial");
+        r.values(*r.required(initial, "initial", "pi"), "initial.pi", s.pi0, 3);
+        const toml::node *q = initial ? initial->get("attitude") : nullptr;
+        if (q == nullptr) {
+            s.attitude0[0] = s.attitude0[1] = s.attitude0[2] = 0;
+            s.attitude0[3] = 1;
+        } else {
+            r.values(*q, "initial.attitude", s.attitude0, 4);
+            ex sum = 0;
+            for (const ex &c : s.attitude0) sum += c * c;
+            sum = sum.expand();
+            double norm;
+            {
+                digits_guard guard(k_digits);
+                numeric v = evaluate(sum).real();
+                norm = GiNaC::sqrt(GiNaC::abs(v)).to_double();
+            }
+            // A quaternion typed with ~16 digits is accepted and made exactly unit below.
+            if (!(std::fabs(norm - 1) <= 1e-12)) {
+                char buf[64];
+                std::snprintf(buf, sizeof buf, "%.17g", norm);
+                r.fail("initial.attitude", std::string("require a unit quaternion, got norm ") + buf);
+            }
+            if (!sum.is_equal(1)) {
+                ex scale = GiNaC::sqrt(sum);
+                for (ex &c : s.attitude0) c = c / scale;
+            }
+        }
+    }
+
+    // run
+    {
+        const toml::table *run = r.section(root, "run");
+        s.dt = r.value(*r.required(run, "run", "dt"), "run.dt");
+        if (compare(s.dt, 0) <= 0) r.fail("run.dt", "require dt > 0, got " + print(s.dt));
+        s.t_end = r.value(*r.required(run, "run", "t_end"), "run.t_end");
+        if (compare(s.t_end, 0) <= 0)
+            r.fail("run.t_end", "require t_end > 0, got " + print(s.t_end));
+        s.dynamics = r.methods(run, "dynamics", dynamics_names, {"lewis_simo"});
+        s.attitude = r.methods(run, "attitude", attitude_names, {});
+        std::vector<std::string> p = r.methods(run, "precision", precision_names, {"double"});
+        s.precision = {"double"};
+        for (const std::string &m : p)
+            if (m != "double") s.precision.push_back(m);
+    }
+    return s;
+}
+
+}  // namespace sok3

@@ -1,0 +1,50 @@
+// sok3gen: the scene file (scenes/*.toml), parsed and validated into exact values.
+//
+// A scene is one scenario: body, gains, initial state, run settings and the methods
+// whose kernels the generator must emit (ARCHITECTURE.md, "The scene file").
+// Every value is exact: TOML integers and strings are parsed exactly (GiNaC), a TOML
+// float is read as the shortest decimal that round-trips (0.7 means 7/10).
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sok3 {
+
+// A bad scene: what() is the whole one-line message "FILE: KEY: REASON".
+struct scene_error : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// Method names a scene may ask for (run.dynamics, run.attitude, run.precision).
+extern const std::vector<std::string> dynamics_names;   // lewis_simo, munthe_kaas
+extern const std::vector<std::string> attitude_names;   // mrp_heun, akw_cayley, akw_exp, buss,
+                                                        // hairer, buss_paper, hairer_paper, rk4
+extern const std::vector<std::string> precision_names;  // double, long_double, float128
+
+struct scene {
+    std::string path;         // as given on the command line (used in messages only)
+    std::string text;         // the file's bytes (hashed into the banner)
+    std::string name;         // a C identifier
+    std::string description;  // may be empty
+    GiNaC::ex inertia[3];     // I1 > I2 > I3 > 0, I_i + I_j >= I_k
+    GiNaC::ex gains[3];       // eps_i of eq. (4); eps_i != 1
+    GiNaC::ex pi0[3];         // initial body angular momentum
+    GiNaC::ex attitude0[4];   // unit quaternion, scalar last (exactly normalised)
+    GiNaC::ex dt;             // > 0
+    GiNaC::ex t_end;          // > 0
+    std::vector<std::string> dynamics;   // default {"lewis_simo"}; no duplicates
+    std::vector<std::string> attitude;   // default {}; no duplicates
+    std::vector<std::string> precision;  // always contains "double" first
+};
+
+// Parse and validate; throws scene_error on any problem.
+scene load_scene(const std::string &path);
+
+// Parse one exact value (string or TOML number rendered as text). `where` is "FILE: KEY".
+GiNaC::ex parse_exact(const std::string &text, const std::string &where);
+
+}  // namespace sok3

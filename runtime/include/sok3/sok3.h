@@ -1,0 +1,34 @@
+/* sok3: public interface of libsok3. */
+#ifndef SOK3_SOK3_H
+#define SOK3_SOK3_H
+
+#include <stddef.h>
+
+#include "sok3/model.h"
+#include "sok3/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The compiled-in scenes (double descriptors), in the order of CMakeLists.txt's SOK3_SCENES. */
+extern const sok3_model *const sok3_scenes[];
+extern const size_t sok3_nscenes;
+
+/* The compiled-in scene called name, or NULL. */
+const sok3_model *sok3_scene_find(const char *name);
+
+/* Bind the parametric model to a body and gains.
+ * In:  inertia (I1 > I2 > I3 > 0, I_i + I_j >= I_k), gains (eps_i != 1), par with npar slots
+ *      (at least sok3_parametric.npar).
+ * Out: *m, a copy of sok3_parametric with par, inertia, gains, kdiag, sdiag and gdiag set; the
+ *      scene fields (pi0, attitude0, dt, t_end) are zero for the caller to set.
+ * Errors: SOK3_EINVAL (NULL, npar too small), SOK3_ENONFINITE (non-finite input), SOK3_EDOMAIN
+ *      (the body or gains are outside the model's domain). On error *m and par are unchanged. */
+int sok3_model_bind(sok3_model *m, const double inertia[3], const double gains[3], double *par, size_t npar);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SOK3_SOK3_H */

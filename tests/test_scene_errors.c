@@ -1,0 +1,761 @@
+/* The generator's scene errors, as exact text.
+ *
+ * Each test writes a scene into a fresh temporary directory, runs
+ *     SOK3GEN_PATH <dir>/scene.toml -o <dir>/out
+ * and checks that the generator exits with status 2, prints exactly one line on stderr
+ * ("<dir>/scene.toml: KEY: REASON") and leaves <dir>/out absent or empty.
+ * SOK3GEN_PATH is a string literal given at compile time.
+ */
+#define _XOPEN_SOURCE 700
+
+#include <criterion/criterion.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <spawn.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#ifndef SOK3GEN_PATH
+#error "compile with -DSOK3GEN_PATH='\"/path/to/sok3gen\"'"
+#endif
+
+extern char **environ;
+
+TestSuite(scene_errors, .timeout = 60);
+
+/* ------------------------------------------------------------------------------------ */
+/* Helpers                                                                              */
+
+enum { PATH_MAX_LEN = 4096 };
+
+struct workdir {
+    char dir[PATH_MAX_LEN];
+    char scene[PATH_MAX_LEN];
+    char out[PATH_MAX_LEN];
+    char err[PATH_MAX_LEN];
+};
+
+static void join(char *dst, const char *dir, const char *name)
+{
+    int n = snprintf(dst, PATH_MAX_LEN, "%s/%s", dir, name);
+    cr_assert(n > 0 && n < PATH_MAX_LEN, "path too long: %s/%s", dir, name);
+}
+
+static void workdir_make(struct workdir *w)
+{
+    const char *tmp = getenv("TMPDIR");
+    if (tmp == NULL || *tmp == '\0') tmp = "/tmp";
+    int n = snprintf(w->dir, sizeof w->dir, "%s/sok3_scene_XXXXXX", tmp);
+    cr_assert(n > 0 && (size_t)n < sizeof w->dir);
+    cr_assert_not_null(mkdtemp(w->dir), "mkdtemp(%s): %s", w->dir, strerror(errno));
+    join(w->scene, w->dir, "scene.toml");
+    join(w->out, w->dir, "out");
+    join(w->err, w->dir, "stderr.txt");
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+static void workdir_remove(const struct workdir *w)
+{
+    nftw(w->dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
+    size_t len = strlen(text);
+    cr_assert_eq(fwrite(text, 1, len, f), len);
+    cr_assert_eq(fclose(f), 0);
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
+    size_t cap = 256, len = 0;
+    char *buf = malloc(cap);
+    cr_assert_not_null(buf);
+    for (;;) {
+        if (len + 1 == cap) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            cr_assert_not_null(buf);
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, f);
+        if (got == 0) break;
+        len += got;
+    }
+    buf[len] = '\0';
+    fclose(f);
+    return buf;
+}
+
+/* Runs the generator on `scene`, stderr into w->err; returns the wait status. */
+static int run_generator(const struct workdir *w, const char *scene)
+{
+    posix_spawn_file_actions_t fa;
+    cr_assert_eq(posix_spawn_file_actions_init(&fa), 0);
+    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0), 0);
+    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0), 0);
+    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 2, w->err, O_WRONLY | O_CREAT | O_TRUNC,
+                                                  0600),
+                 0);
+    char *argv[] = {(char *)SOK3GEN_PATH, (char *)scene, (char *)"-o", (char *)w->out, NULL};
+    pid_t pid;
+    int rc = posix_spawn(&pid, SOK3GEN_PATH, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    cr_assert_eq(rc, 0, "posix_spawn(%s): %s", SOK3GEN_PATH, strerror(rc));
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
+    return status;
+}
+
+/* Number of entries in a directory, not counting . and .. */
+static int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    cr_assert_not_null(d, "opendir(%s): %s", dir, strerror(errno));
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) ++n;
+    closedir(d);
+    return n;
+}
+
+static bool absent_or_empty(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) return errno == ENOENT;
+    if (S_ISDIR(st.st_mode)) return count_entries(path) == 0;
+    if (S_ISREG(st.st_mode)) return st.st_size == 0;
+    return false;
+}
+
+/* Runs the generator on `scene` (already in place) and checks the one-line message
+   `scene` + `tail`. */
+static void expect_message_at(struct workdir *w, const char *scene, const char *tail)
+{
+    int status = run_generator(w, scene);
+    char *err = read_text(w->err);
+    size_t len = strlen(scene) + strlen(tail) + 2;
+    char *expected = malloc(len);
+    cr_assert_not_null(expected);
+    snprintf(expected, len, "%s%s\n", scene, tail);
+
+    cr_expect(WIFEXITED(status), "generator did not exit normally (status %d)", status);
+    if (WIFEXITED(status))
+        cr_expect_eq(WEXITSTATUS(status), 2, "exit status %d, expected 2; stderr: %s",
+                     WEXITSTATUS(status), err);
+    cr_expect_str_eq(err, expected);
+    cr_expect(absent_or_empty(w->out), "%s was written", w->out);
+
+    free(expected);
+    free(err);
+}
+
+/* Writes `toml` as <dir>/scene.toml and expects "<dir>/scene.toml" + `tail`. */
+static void expect_error(const char *toml, const char *tail)
+{
+    struct workdir w;
+    workdir_make(&w);
+    write_text(w.scene, toml);
+    expect_message_at(&w, w.scene, tail);
+    workdir_remove(&w);
+}
+
+static void expect_success(const char *toml)
+{
+    struct workdir w;
+    workdir_make(&w);
+    write_text(w.scene, toml);
+    int status = run_generator(&w, w.scene);
+    char *err = read_text(w.err);
+    cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+              "generator failed (status %d); stderr: %s", status, err);
+    struct stat st;
+    cr_expect(stat(w.out, &st) == 0 && S_ISDIR(st.st_mode), "%s is not a directory", w.out);
+    if (stat(w.out, &st) == 0 && S_ISDIR(st.st_mode))
+        cr_expect_gt(count_entries(w.out), 0, "%s is empty", w.out);
+    free(err);
+    workdir_remove(&w);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Scene pieces. A test replaces one piece to make exactly one thing wrong.             */
+
+#define NAME "name = \"t\"\n"
+#define BODY "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\n"
+#define CONTROL "[control]\ngains = [\"0\", \"0\", \"5\"]\n"
+#define INITIAL "[initial]\npi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]\n"
+#define RUN "[run]\ndt = \"1/8\"\nt_end = 30\n"
+
+#define WITH_INERTIA(v) NAME "[body]\ninertia = " v "\n" CONTROL INITIAL RUN
+#define WITH_GAINS(v) NAME BODY "[control]\ngains = " v "\n" INITIAL RUN
+#define WITH_PI(v) NAME BODY CONTROL "[initial]\npi = " v "\n" RUN
+#define WITH_ATTITUDE(v)                                                                     \
+    NAME BODY CONTROL "[initial]\npi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]\n"         \
+                      "attitude = " v "\n" RUN
+#define WITH_RUN(lines) NAME BODY CONTROL INITIAL "[run]\n" lines
+
+static const char paper_s4[] =
+    "name = \"paper_s4\"\n"
+    "description = \"Paper sections 4 and 6: torque on the minor axis\"\n"
+    "\n"
+    "[body]\n"
+    "inertia = [\"1\", \"7/10\", \"2/5\"]\n"
+    "\n"
+    "[control]\n"
+    "gains = [\"0\", \"0\", \"5\"]\n"
+    "\n"
+    "[initial]\n"
+    "pi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]\n"
+    "attitude = [0, 0, 0, 1]\n"
+    "\n"
+    "[run]\n"
+    "dt = \"1/8\"\n"
+    "t_end = 30\n"
+    "dynamics = [\"lewis_simo\", \"munthe_kaas\"]\n"
+    "attitude = [\"mrp_heun\", \"akw_cayley\", \"akw_exp\", \"buss\", \"hairer\", "
+    "\"buss_paper\", \"hairer_paper\", \"rk4\"]\n";
+
+/* ------------------------------------------------------------------------------------ */
+/* A good scene                                                                         */
+
+Test(scene_errors, accepts_paper_s4_and_writes_files)
+{
+    expect_success(paper_s4);
+}
+
+Test(scene_errors, accepts_a_quaternion_within_1e_12_of_unit_length)
+{
+    expect_success(WITH_ATTITUDE("[0.7071067811865476, 0, 0, 0.7071067811865476]"));
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Reading                                                                              */
+
+Test(scene_errors, rejects_a_missing_file)
+{
+    struct workdir w;
+    workdir_make(&w);
+    char missing[PATH_MAX_LEN], tail[256];
+    join(missing, w.dir, "missing.toml");
+    snprintf(tail, sizeof tail, ": cannot read scene file: %s", strerror(ENOENT));
+    expect_message_at(&w, missing, tail);
+    workdir_remove(&w);
+}
+
+Test(scene_errors, rejects_a_directory_as_scene_file)
+{
+    struct workdir w;
+    workdir_make(&w);
+    char sub[PATH_MAX_LEN], tail[256];
+    join(sub, w.dir, "scene.d");
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    snprintf(tail, sizeof tail, ": cannot read scene file: %s", strerror(EISDIR));
+    expect_message_at(&w, sub, tail);
+    workdir_remove(&w);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* TOML syntax                                                                          */
+
+Test(scene_errors, rejects_a_toml_syntax_error_with_line_and_column)
+{
+    expect_error(NAME "[body\n", ":2:6: Error while parsing table header: expected ']', saw '\\n'");
+}
+
+Test(scene_errors, rejects_an_unterminated_string)
+{
+    expect_error("name = \"t\n",
+                 ":1:10: Error while parsing string: unescaped control characters other than "
+                 "TAB (U+0009) are explicitly prohibited");
+}
+
+Test(scene_errors, rejects_a_duplicate_key)
+{
+    expect_error(NAME "name = \"u\"\n" BODY CONTROL INITIAL RUN,
+                 ":2:8: Error while parsing key-value pair: cannot redefine existing string "
+                 "'name'");
+}
+
+Test(scene_errors, rejects_a_duplicate_table)
+{
+    expect_error(NAME BODY CONTROL "[body]\n" INITIAL RUN,
+                 ":6:1: Error while parsing table header: cannot redefine existing table "
+                 "'body'");
+}
+
+Test(scene_errors, rejects_a_dotted_key_redefining_a_value_and_names_the_key)
+{
+    expect_error(NAME "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\ninertia.x = 1\n" CONTROL
+                     INITIAL RUN,
+                 ":4:1: Error while parsing key-value pair: cannot redefine existing array as "
+                 "dotted key-value pair (key \"inertia.x\")");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Unknown keys (before anything else, first in document order)                         */
+
+Test(scene_errors, rejects_an_unknown_top_level_key)
+{
+    expect_error(NAME "extra = 1\n" BODY CONTROL INITIAL RUN, ": extra: unknown key");
+}
+
+Test(scene_errors, rejects_an_unknown_top_level_table)
+{
+    expect_error(NAME BODY CONTROL INITIAL RUN "[extra]\nx = 1\n", ": extra: unknown key");
+}
+
+Test(scene_errors, rejects_an_unknown_key_in_a_section)
+{
+    expect_error(NAME "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\nmass = 3\n" CONTROL INITIAL
+                     RUN,
+                 ": body.mass: unknown key");
+}
+
+Test(scene_errors, rejects_an_unknown_subtable_in_a_section)
+{
+    expect_error(NAME BODY CONTROL INITIAL RUN "[run.extra]\nx = 1\n", ": run.extra: unknown key");
+}
+
+Test(scene_errors, reports_the_first_unknown_key_in_document_order)
+{
+    /* alphabetically body.aa would come first */
+    expect_error(NAME RUN "zz = 1\n" "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\naa = 1\n"
+                     CONTROL INITIAL,
+                 ": run.zz: unknown key");
+}
+
+Test(scene_errors, reports_an_unknown_key_before_a_missing_one)
+{
+    expect_error("[body]\nmass = 1\n", ": body.mass: unknown key");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Missing keys, in the order name, body, control, initial, run                         */
+
+Test(scene_errors, rejects_a_missing_name)
+{
+    expect_error(BODY CONTROL INITIAL RUN, ": name: missing required key");
+}
+
+Test(scene_errors, rejects_a_missing_body_section)
+{
+    expect_error(NAME CONTROL INITIAL RUN, ": body.inertia: missing required key");
+}
+
+Test(scene_errors, rejects_a_missing_inertia)
+{
+    expect_error(NAME "[body]\n" CONTROL INITIAL RUN, ": body.inertia: missing required key");
+}
+
+Test(scene_errors, rejects_missing_gains)
+{
+    expect_error(NAME BODY INITIAL RUN, ": control.gains: missing required key");
+}
+
+Test(scene_errors, rejects_a_missing_initial_momentum)
+{
+    expect_error(NAME BODY CONTROL "[initial]\nattitude = [0, 0, 0, 1]\n" RUN,
+                 ": initial.pi: missing required key");
+}
+
+Test(scene_errors, rejects_a_missing_dt)
+{
+    expect_error(WITH_RUN("t_end = 30\n"), ": run.dt: missing required key");
+}
+
+Test(scene_errors, rejects_a_missing_t_end)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\n"), ": run.t_end: missing required key");
+}
+
+Test(scene_errors, reports_missing_keys_in_section_order)
+{
+    expect_error("", ": name: missing required key");
+    expect_error(NAME RUN, ": body.inertia: missing required key");
+    expect_error(NAME BODY RUN, ": control.gains: missing required key");
+    expect_error(NAME BODY CONTROL "[run]\n", ": initial.pi: missing required key");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Shapes and types                                                                     */
+
+Test(scene_errors, rejects_a_section_that_is_not_a_table)
+{
+    expect_error(NAME "body = 1\n" CONTROL INITIAL RUN, ": body: expected a table, got integer");
+}
+
+Test(scene_errors, rejects_an_inertia_of_two_values)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"7/10\"]"),
+                 ": body.inertia: expected an array of 3 values, got 2");
+}
+
+Test(scene_errors, rejects_an_inertia_that_is_not_an_array)
+{
+    expect_error(WITH_INERTIA("\"1\""), ": body.inertia: expected an array of 3 values, got string");
+}
+
+Test(scene_errors, rejects_an_inertia_that_is_a_table)
+{
+    expect_error(WITH_INERTIA("{ I1 = 1 }"),
+                 ": body.inertia: expected an array of 3 values, got table");
+}
+
+Test(scene_errors, rejects_a_quaternion_of_three_values)
+{
+    expect_error(WITH_ATTITUDE("[0, 0, 1]"),
+                 ": initial.attitude: expected an array of 4 values, got 3");
+}
+
+Test(scene_errors, rejects_a_boolean_value)
+{
+    expect_error(WITH_INERTIA("[\"1\", true, \"2/5\"]"),
+                 ": body.inertia[1]: expected a number or a string, got boolean");
+}
+
+Test(scene_errors, rejects_a_table_value)
+{
+    expect_error(WITH_GAINS("[0, { x = 1 }, 5]"),
+                 ": control.gains[1]: expected a number or a string, got table");
+}
+
+Test(scene_errors, rejects_an_array_value)
+{
+    expect_error(WITH_PI("[[0], 1, 2]"), ": initial.pi[0]: expected a number or a string, got array");
+}
+
+Test(scene_errors, rejects_a_date_as_dt)
+{
+    expect_error(WITH_RUN("dt = 1979-05-27\nt_end = 30\n"),
+                 ": run.dt: expected a number or a string, got date");
+}
+
+Test(scene_errors, rejects_a_name_that_is_not_a_string)
+{
+    expect_error("name = 5\n" BODY CONTROL INITIAL RUN, ": name: expected a string");
+}
+
+Test(scene_errors, rejects_a_description_that_is_not_a_string)
+{
+    expect_error(NAME "description = [\"a\"]\n" BODY CONTROL INITIAL RUN,
+                 ": description: expected a string");
+}
+
+Test(scene_errors, rejects_a_method_list_that_is_not_an_array)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\ndynamics = \"lewis_simo\"\n"),
+                 ": run.dynamics: expected an array of strings");
+}
+
+Test(scene_errors, rejects_a_method_list_with_a_non_string)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nprecision = [\"double\", 128]\n"),
+                 ": run.precision: expected an array of strings");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Numbers and expressions                                                              */
+
+Test(scene_errors, rejects_a_malformed_expression)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"7/10\", \"7//10\"]"),
+                 ": body.inertia[2]: malformed number or expression \"7//10\"");
+}
+
+Test(scene_errors, rejects_an_expression_with_a_free_symbol)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"7/10\", \"2*x\"]"),
+                 ": body.inertia[2]: malformed number or expression \"2*x\"");
+}
+
+Test(scene_errors, rejects_constants_other_than_pi)
+{
+    expect_error(WITH_PI("[\"I\", 0, 1]"), ": initial.pi[0]: malformed number or expression \"I\"");
+    expect_error(WITH_PI("[\"Euler\", 0, 1]"),
+                 ": initial.pi[0]: malformed number or expression \"Euler\"");
+}
+
+Test(scene_errors, rejects_functions_outside_the_allowed_list)
+{
+    expect_error(WITH_PI("[\"zeta(2)\", 0, 1]"),
+                 ": initial.pi[0]: malformed number or expression \"zeta(2)\"");
+    expect_error(WITH_PI("[\"sqrt(2, 3)\", 0, 1]"),
+                 ": initial.pi[0]: malformed number or expression \"sqrt(2, 3)\"");
+}
+
+Test(scene_errors, rejects_an_empty_expression)
+{
+    expect_error(WITH_GAINS("[\"\", 0, 5]"), ": control.gains[0]: malformed number or expression \"\"");
+}
+
+Test(scene_errors, rejects_malformed_decimals)
+{
+    expect_error(WITH_GAINS("[\"0.5.1\", 0, 5]"),
+                 ": control.gains[0]: malformed number or expression \"0.5.1\"");
+    expect_error(WITH_GAINS("[\"1e\", 0, 5]"),
+                 ": control.gains[0]: malformed number or expression \"1e\"");
+    expect_error(WITH_GAINS("[\"2Pi\", 0, 5]"),
+                 ": control.gains[0]: malformed number or expression \"2Pi\"");
+}
+
+Test(scene_errors, rejects_an_unbalanced_parenthesis)
+{
+    expect_error(WITH_RUN("dt = \"(1/8\"\nt_end = 30\n"),
+                 ": run.dt: malformed number or expression \"(1/8\"");
+}
+
+Test(scene_errors, escapes_quotes_in_a_malformed_expression)
+{
+    expect_error(WITH_RUN("dt = 'a\"b'\nt_end = 30\n"),
+                 ": run.dt: malformed number or expression \"a\\\"b\"");
+}
+
+Test(scene_errors, rejects_a_division_by_zero)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"7/10\", \"1/0\"]"),
+                 ": body.inertia[2]: cannot evaluate \"1/0\": division by zero");
+}
+
+Test(scene_errors, rejects_a_logarithm_of_zero)
+{
+    expect_error(WITH_PI("[0, \"log(0)\", 1]"), ": initial.pi[1]: cannot evaluate \"log(0)\": log(0)");
+}
+
+Test(scene_errors, rejects_a_pole_of_tan)
+{
+    expect_error(WITH_PI("[0, 1, \"tan(Pi/2)\"]"),
+                 ": initial.pi[2]: cannot evaluate \"tan(Pi/2)\": simple pole");
+}
+
+Test(scene_errors, rejects_a_nan)
+{
+    expect_error(WITH_INERTIA("[nan, \"7/10\", \"2/5\"]"), ": body.inertia[0]: must be finite, got nan");
+}
+
+Test(scene_errors, rejects_an_infinity)
+{
+    expect_error(WITH_INERTIA("[inf, \"7/10\", \"2/5\"]"), ": body.inertia[0]: must be finite, got inf");
+    expect_error(WITH_INERTIA("[+inf, \"7/10\", \"2/5\"]"), ": body.inertia[0]: must be finite, got inf");
+}
+
+Test(scene_errors, rejects_a_negative_infinity)
+{
+    expect_error(WITH_GAINS("[-inf, 0, 5]"), ": control.gains[0]: must be finite, got -inf");
+}
+
+Test(scene_errors, rejects_an_expression_beyond_the_double_range)
+{
+    expect_error(WITH_PI("[\"10^400\", 0, 1]"), ": initial.pi[0]: must be finite, got inf");
+    expect_error(WITH_PI("[\"-exp(1000)\", 0, 1]"), ": initial.pi[0]: must be finite, got -inf");
+}
+
+Test(scene_errors, rejects_a_non_real_value)
+{
+    expect_error(WITH_PI("[\"sqrt(-1)\", 0, 1]"),
+                 ": initial.pi[0]: must be a real number, got \"sqrt(-1)\"");
+    expect_error(WITH_PI("[0, \"asin(2)\", 1]"),
+                 ": initial.pi[1]: must be a real number, got \"asin(2)\"");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* The body                                                                             */
+
+Test(scene_errors, rejects_a_non_positive_moment)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"7/10\", \"-2/5\"]"),
+                 ": body.inertia: require I3 > 0, got I3 = -2/5");
+    expect_error(WITH_INERTIA("[0, \"-1\", \"-2\"]"), ": body.inertia: require I1 > 0, got I1 = 0");
+}
+
+Test(scene_errors, rejects_equal_moments)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"1\", \"2/5\"]"),
+                 ": body.inertia: require I1 > I2 > I3, got I1 = 1, I2 = 1");
+}
+
+Test(scene_errors, rejects_non_decreasing_inertia)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"1/5\", \"2/5\"]"),
+                 ": body.inertia: require I1 > I2 > I3, got I2 = 1/5, I3 = 2/5");
+}
+
+Test(scene_errors, rejects_moments_equal_in_closed_forms_that_differ)
+{
+    /* 2 cos^2(3/10) = 1 + cos(3/5): equal to 50 digits though GiNaC keeps both forms */
+    expect_error(WITH_INERTIA("[\"2*cos(3/10)^2\", \"1+cos(3/5)\", \"1\"]"),
+                 ": body.inertia: require I1 > I2 > I3, got I1 = 2*cos(3/10)^2, I2 = 1+cos(3/5)");
+}
+
+Test(scene_errors, rejects_a_violated_triangle_inequality)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"2/5\", \"1/5\"]"),
+                 ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 2/5 + 1/5 < 1");
+}
+
+Test(scene_errors, reads_toml_floats_as_exact_decimals)
+{
+    /* 0.7 and 0.2 are 7/10 and 1/5, not their binary neighbours */
+    expect_error(WITH_INERTIA("[1, 0.7, 0.2]"),
+                 ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 7/10 + 1/5 < 1");
+    expect_error(WITH_INERTIA("[1, 0.7, 2.5e-1]"),
+                 ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 7/10 + 1/4 < 1");
+}
+
+Test(scene_errors, reads_decimal_strings_as_exact_rationals)
+{
+    expect_error(WITH_INERTIA("[\"1\", \"0.7\", \"0.2\"]"),
+                 ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 7/10 + 1/5 < 1");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Gains                                                                                */
+
+Test(scene_errors, rejects_a_gain_of_one)
+{
+    expect_error(WITH_GAINS("[0, 1, 5]"),
+                 ": control.gains: eps2 = 1 makes I2 (1 - eps2) = 0, so H (eq. 8) is undefined");
+}
+
+Test(scene_errors, rejects_a_gain_that_evaluates_to_one)
+{
+    expect_error(WITH_GAINS("[\"2/2\", 0, 5]"),
+                 ": control.gains: eps1 = 1 makes I1 (1 - eps1) = 0, so H (eq. 8) is undefined");
+    expect_error(WITH_GAINS("[0, 0, 1.0]"),
+                 ": control.gains: eps3 = 1 makes I3 (1 - eps3) = 0, so H (eq. 8) is undefined");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Name                                                                                 */
+
+Test(scene_errors, rejects_a_name_that_is_not_a_c_identifier)
+{
+    expect_error("name = \"paper-s4\"\n" BODY CONTROL INITIAL RUN,
+                 ": name: \"paper-s4\" is not a C identifier");
+    expect_error("name = \"4paper\"\n" BODY CONTROL INITIAL RUN,
+                 ": name: \"4paper\" is not a C identifier");
+    expect_error("name = \"\"\n" BODY CONTROL INITIAL RUN, ": name: \"\" is not a C identifier");
+}
+
+Test(scene_errors, rejects_the_reserved_name_parametric)
+{
+    expect_error("name = \"parametric\"\n" BODY CONTROL INITIAL RUN,
+                 ": name: \"parametric\" is reserved for the parametric model");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Initial attitude                                                                     */
+
+Test(scene_errors, rejects_a_quaternion_that_is_not_unit)
+{
+    expect_error(WITH_ATTITUDE("[0, 0, 0, 2]"),
+                 ": initial.attitude: require a unit quaternion, got norm 2");
+}
+
+Test(scene_errors, rejects_a_zero_quaternion)
+{
+    expect_error(WITH_ATTITUDE("[0, 0, 0, 0]"),
+                 ": initial.attitude: require a unit quaternion, got norm 0");
+}
+
+Test(scene_errors, rejects_a_quaternion_off_unit_by_more_than_1e_12)
+{
+    expect_error(WITH_ATTITUDE("[0, 0, 0, \"1 + 10^(-11)\"]"),
+                 ": initial.attitude: require a unit quaternion, got norm 1.00000000001");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Run                                                                                  */
+
+Test(scene_errors, rejects_a_negative_dt)
+{
+    expect_error(WITH_RUN("dt = \"-1/8\"\nt_end = 30\n"), ": run.dt: require dt > 0, got -1/8");
+    expect_error(WITH_RUN("dt = -0.125\nt_end = 30\n"), ": run.dt: require dt > 0, got -1/8");
+}
+
+Test(scene_errors, rejects_a_zero_t_end)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 0\n"), ": run.t_end: require t_end > 0, got 0");
+}
+
+Test(scene_errors, rejects_an_unknown_dynamics_method)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\ndynamics = [\"lewis\"]\n"),
+                 ": run.dynamics[0]: unknown method \"lewis\", expected one of: lewis_simo, "
+                 "munthe_kaas");
+}
+
+Test(scene_errors, rejects_an_unknown_attitude_method)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"akw_cayley\", \"akw\"]\n"),
+                 ": run.attitude[1]: unknown method \"akw\", expected one of: mrp_heun, "
+                 "akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper, rk4");
+}
+
+Test(scene_errors, rejects_an_unknown_precision)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nprecision = [\"double\", \"quad\"]\n"),
+                 ": run.precision[1]: unknown method \"quad\", expected one of: double, "
+                 "long_double, float128");
+}
+
+Test(scene_errors, rejects_a_duplicate_attitude_method)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"akw_cayley\", \"akw_cayley\"]\n"),
+                 ": run.attitude[1]: duplicate method \"akw_cayley\"");
+}
+
+Test(scene_errors, rejects_a_duplicate_dynamics_method)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\n"
+                          "dynamics = [\"munthe_kaas\", \"lewis_simo\", \"munthe_kaas\"]\n"),
+                 ": run.dynamics[2]: duplicate method \"munthe_kaas\"");
+}
+
+Test(scene_errors, rejects_a_duplicate_double_precision)
+{
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nprecision = [\"double\", \"double\"]\n"),
+                 ": run.precision[1]: duplicate method \"double\"");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Order of checks                                                                      */
+
+Test(scene_errors, reports_the_name_before_the_body)
+{
+    expect_error("name = \"a b\"\n[body]\ninertia = [1, 2, 3]\n" CONTROL INITIAL RUN,
+                 ": name: \"a b\" is not a C identifier");
+}
+
+Test(scene_errors, reports_a_malformed_value_before_a_relation_between_values)
+{
+    expect_error(WITH_INERTIA("[\"1/5\", \"1\", \"x\"]"),
+                 ": body.inertia[2]: malformed number or expression \"x\"");
+}
+
+Test(scene_errors, reports_the_body_before_the_run)
+{
+    expect_error(NAME "[body]\ninertia = [1, 2, 3]\n" CONTROL INITIAL "[run]\ndt = -1\nt_end = 0\n",
+                 ": body.inertia: require I1 > I2 > I3, got I1 = 1, I2 = 2");
+}
