@@ -94,4 +94,18 @@ if(SOK3_TESTS)
   target_link_libraries(test_scene_errors PRIVATE PkgConfig::CRITERION)
   add_dependencies(test_scene_errors sok3gen)
   sok3_test(test_scene_errors)
+
+  add_executable(test_kernels tests/test_kernels.cpp)
+  target_compile_options(test_kernels PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(test_kernels PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(test_kernels PRIVATE sok3gen_lib sok3 PkgConfig::CRITERION)
+  sok3_test(test_kernels)
+
+  add_executable(test_regenerate tests/test_regenerate.c)
+  target_compile_options(test_regenerate PRIVATE ${SOK3_C_FLAGS})
+  target_compile_definitions(test_regenerate PRIVATE SOK3GEN_PATH="$<TARGET_FILE:sok3gen>"
+    SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SOK3_C_COMPILER="${CMAKE_C_COMPILER}")
+  target_link_libraries(test_regenerate PRIVATE PkgConfig::CRITERION)
+  add_dependencies(test_regenerate sok3gen)
+  sok3_test(test_regenerate)
 endif()

@@ -643,7 +643,7 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
                          "\".\n * Command: " + info.command + "\n * Inputs hash (FNV-1a 64 of the scene file, the templates and the generator version): " + info.input_hash;
     std::map<std::string, std::string> v{{"BANNER", banner},
                                         {"NAME", info.name},
-                                        {"GUARD", "SOK3_GENERATED_" + info.name + "_H"},
+                                        {"GUARD", ""},
                                         {"NPAR", info.parametric ? std::to_string(hoist.slots().size()) : "0"},
                                         {"DECLARATIONS", declarations},
                                         {"DEFINITIONS", definitions},
@@ -651,6 +651,7 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
     std::string up = info.name;
     std::transform(up.begin(), up.end(), up.begin(), ::toupper);
     v["NAME_UPPER"] = up;
+    v["GUARD"] = "SOK3_GENERATED_" + up + "_H";
     out.header = fill(tmpl(templates, "model.h.in"), v);
     out.source = fill(tmpl(templates, "model.c.in"), v);
 

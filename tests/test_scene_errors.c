@@ -759,3 +759,31 @@ Test(scene_errors, reports_the_body_before_the_run)
     expect_error(NAME "[body]\ninertia = [1, 2, 3]\n" CONTROL INITIAL "[run]\ndt = -1\nt_end = 0\n",
                  ": body.inertia: require I1 > I2 > I3, got I1 = 1, I2 = 2");
 }
+
+/* ------------------------------------------------------------------------------------ */
+/* The output folder                                                                    */
+
+/* An output folder that cannot be created (its parent is a regular file; root ignores
+   permission bits, so a read-only folder would not fail here) gets one line naming the
+   folder and the reason, exit status 2, and nothing is written. */
+Test(scene_errors, rejects_an_output_folder_that_cannot_be_created)
+{
+    struct workdir w;
+    workdir_make(&w);
+    write_text(w.scene, paper_s4);
+    char blocker[PATH_MAX_LEN];
+    join(blocker, w.dir, "blocker");
+    write_text(blocker, "");
+    join(w.out, blocker, "out");
+    int status = run_generator(&w, w.scene);
+    char *err = read_text(w.err);
+    char expected[3 * PATH_MAX_LEN];
+    snprintf(expected, sizeof expected, "sok3gen: %s: output folder: cannot create: %s is not a folder\n", w.out,
+             blocker);
+    cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 2, "status %d; stderr: %s", status, err);
+    cr_expect_str_eq(err, expected);
+    struct stat st;
+    cr_expect(stat(blocker, &st) == 0 && st.st_size == 0, "the blocking file was written to");
+    free(err);
+    workdir_remove(&w);
+}
