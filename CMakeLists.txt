@@ -41,7 +41,7 @@ endforeach()
 configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
 
 # ---- libsok3 (runtime) ----
-add_library(sok3 STATIC runtime/model.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
+add_library(sok3 STATIC runtime/model.c runtime/steppers.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
 target_include_directories(sok3 PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)

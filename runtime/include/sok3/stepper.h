@@ -1,0 +1,87 @@
+/* sok3: the Lewis-Simo and Munthe-Kaas steppers on SO_K(3) (MATH.md 1a, 1b).
+ *
+ * A step maps pi_n to pi_{n+1} = C(X) pi_n, C(X) = cay(-X^K), where X = x^K solves the step's
+ * nonlinear equation by Newton's method:
+ *   Lewis-Simo (Algorithm 1):  F(X) = S x - dt/2 (pi_n + C(X) pi_n) = 0, full Newton with the
+ *                              generated analytic Jacobian;
+ *   Munthe-Kaas (Algorithm 2): F_MK(X) = S^-1 F(X) = 0, simplified Newton with DF_MK(0)
+ *                              (eq. (52), sign corrected), or full Newton on request.
+ * Both conserve K to round-off for any X; H as far as the equation is solved. Optionally the
+ * SO_K(3) configuration is propagated, A_{n+1} = A_n cay(X^K) (row-major 3x3; for indefinite K
+ * it grows exponentially and is not an attitude).
+ *
+ * Contract of every step function:
+ *   - no allocation, no printing, no exit;
+ *   - the Cayley determinant det(1 - X^K/2) is checked on every Newton iterate: it starts at 1
+ *     (X = 0); zero or negative means the iterate crossed the Cayley pole: SOK3_ESINGULAR;
+ *   - convergence: |dx|_inf <= tol * dt |S^-1 pi_n|_inf (relative to |pi|; NaN never passes);
+ *     no convergence within max_iter: SOK3_ENOCONV; a non-finite input, iterate or result
+ *     (including an overflowing A): SOK3_ENONFINITE; bad arguments or settings: SOK3_EINVAL;
+ *   - on any failure pi, a and the workspace counts other than `failures` are exactly as before
+ *     the call. */
+#ifndef SOK3_STEPPER_H
+#define SOK3_STEPPER_H
+
+#include "sok3/model.h"
+#include "sok3/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Newton settings and counts. */
+#define SOK3_WORKSPACE_STRUCT(R, TAG)                                                       \
+    struct TAG {                                                                            \
+        R tol;                  /* convergence tolerance, see above (default 1e-14) */      \
+        int max_iter;           /* iteration limit per step (default 50) */                 \
+        int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */  \
+        int predictor;          /* 1: explicit 2nd-order start (default), 0: dt S^-1 pi */ \
+        unsigned long steps;    /* successful steps */                                      \
+        unsigned long iterations; /* Newton iterations of the successful steps */           \
+        unsigned long failures; /* failed calls */                                          \
+        int last_iterations;    /* iterations of the last successful step */                \
+    }
+
+typedef SOK3_WORKSPACE_STRUCT(double, sok3_workspace) sok3_workspace;
+typedef SOK3_WORKSPACE_STRUCT(long double, sok3_workspace_l) sok3_workspace_l;
+#ifdef SOK3_HAVE_FLOAT128
+typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
+#endif
+
+/* Default settings, zero counts. */
+void sok3_workspace_init(sok3_workspace *w);
+void sok3_workspace_init_l(sok3_workspace_l *w);
+
+/* One step of size dt (dt may be negative: the step is symmetric).
+ * In/out: pi[3]; a[9] the configuration, or NULL not to propagate it.
+ * Needs the model's ls_residual (resp. mk_residual, mk_jacobian0 / mk_jacobian),
+ * coadjoint_cayley, rhs, and cayley when a != NULL. */
+int sok3_ls_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
+int sok3_mk_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
+int sok3_ls_step_l(const sok3_model_l *m, sok3_workspace_l *w, long double dt, long double pi[3], long double a[9]);
+int sok3_mk_step_l(const sok3_model_l *m, sok3_workspace_l *w, long double dt, long double pi[3], long double a[9]);
+#ifdef SOK3_HAVE_FLOAT128
+void sok3_workspace_init_q(sok3_workspace_q *w);
+int sok3_ls_step_q(const sok3_model_q *m, sok3_workspace_q *w, sok3_float128 dt, sok3_float128 pi[3], sok3_float128 a[9]);
+int sok3_mk_step_q(const sok3_model_q *m, sok3_workspace_q *w, sok3_float128 dt, sok3_float128 pi[3], sok3_float128 a[9]);
+#endif
+
+/* Stepper descriptors (GSL style), for drivers and tables. */
+typedef struct sok3_stepper {
+    const char *name; /* "lewis_simo", "munthe_kaas" */
+    int order;        /* 2 */
+    unsigned method;  /* SOK3_METHOD_* bit the model must have */
+    int (*step)(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
+} sok3_stepper;
+
+extern const sok3_stepper sok3_lewis_simo;
+extern const sok3_stepper sok3_munthe_kaas;
+
+/* The stepper called name, or NULL. */
+const sok3_stepper *sok3_stepper_find(const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SOK3_STEPPER_H */
