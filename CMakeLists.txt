@@ -41,7 +41,7 @@ endforeach()
 configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
 
 # ---- libsok3 (runtime) ----
-add_library(sok3 STATIC runtime/model.c runtime/steppers.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
+add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
 target_include_directories(sok3 PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)
@@ -94,6 +94,11 @@ if(SOK3_TESTS)
   target_link_libraries(test_scene_errors PRIVATE PkgConfig::CRITERION)
   add_dependencies(test_scene_errors sok3gen)
   sok3_test(test_scene_errors)
+
+  add_executable(test_identities tests/test_identities.c)
+  target_compile_options(test_identities PRIVATE ${SOK3_C_FLAGS})
+  target_link_libraries(test_identities PRIVATE sok3 PkgConfig::CRITERION m)
+  sok3_test(test_identities)
 
   add_executable(test_kernels tests/test_kernels.cpp)
   target_compile_options(test_kernels PRIVATE -Wall -Wextra -Werror)

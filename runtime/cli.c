@@ -2,18 +2,26 @@
  *
  *   sok3 list          the compiled-in scenes, one per line
  *   sok3 info SCENE    derived constants and the generation-time certificates of a scene
+ *   sok3 run SCENE [--method M] [--dt DT] [--t-end T] [--every N] [--newton-tol TOL] [--max-iter M]
+ *                      CSV t,pi1,pi2,pi3,H,K on stdout
  *
- * Exit status: 0 success, 2 usage error (one line on stderr).
+ * Exit status: 0 success, 2 usage error, 1 a failed run (one line on stderr).
  */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sok3/sok3.h"
+#include "sok3/stepper.h"
+#include "sok3/trajectory.h"
 
 static int usage(FILE *to)
 {
     fputs("usage: sok3 list\n"
           "       sok3 info SCENE\n"
+          "       sok3 run SCENE [options]   (sok3 run --help)\n"
           "  list   print the compiled-in scenes, one per line\n"
           "  info   print Kmat, S, the Killing metric g, the structure constants, H and K at\n"
           "         the initial momentum, and the certificates checked when the scene was generated\n",
@@ -54,6 +62,133 @@ static int info(const sok3_model *m)
     return 0;
 }
 
+static const char run_usage[] =
+    "usage: sok3 run SCENE [--method lewis_simo|munthe_kaas] [--dt DT] [--t-end T] [--every N]\n"
+    "                      [--newton-tol TOL] [--max-iter M]\n"
+    "Integrates the scene's dynamics with a fixed step and writes CSV on stdout: the header\n"
+    "t,pi1,pi2,pi3,H,K, then one row per output step from t = 0 (17 significant digits).\n"
+    "  SCENE         a compiled-in scene (sok3 list)\n"
+    "  --method      stepper (default: the scene's first dynamics method)\n"
+    "  --dt DT       step size, a decimal or a fraction such as 1/64 (default: the scene's)\n"
+    "  --t-end T     final time, a multiple of DT (default: the scene's)\n"
+    "  --every N     output every N steps (default 1)\n"
+    "  --newton-tol  Newton tolerance relative to dt |S^-1 pi| (default 1e-14)\n"
+    "  --max-iter M  Newton iteration limit per step (default 50)\n"
+    "Exit status: 0 success, 2 usage error, 1 a failed step (stderr says at which t and why).\n";
+
+/* A decimal or a fraction p/q, finite. */
+static int parse_real(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || errno) return 0;
+    if (*end == '/') {
+        const char *q = end + 1;
+        double d = strtod(q, &end);
+        if (end == q || errno || d == 0) return 0;
+        v /= d;
+    }
+    if (*end != '\0' || !isfinite(v)) return 0;
+    *out = v;
+    return 1;
+}
+
+static int parse_long(const char *s, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end || errno) return 0;
+    *out = v;
+    return 1;
+}
+
+static int run_error(const char *what, const char *value, const char *why)
+{
+    fprintf(stderr, "sok3 run: %s %s: %s\n", what, value, why);
+    return 2;
+}
+
+static int run(int argc, char **argv)
+{
+    const char *scene = NULL, *method = NULL;
+    double dt = NAN, t_end = NAN, tol = 1e-14;
+    long every = 1, max_iter = 50;
+    for (int i = 2; i < argc; ++i) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0) {
+            fputs(run_usage, stdout);
+            return 0;
+        }
+        if (a[0] == '-' && a[1] == '-') {
+            if (i + 1 >= argc) return run_error("option", a, "missing value");
+            const char *v = argv[++i];
+            if (strcmp(a, "--method") == 0) {
+                method = v;
+            } else if (strcmp(a, "--dt") == 0) {
+                if (!parse_real(v, &dt) || !(dt > 0)) return run_error("--dt", v, "expected a positive decimal or fraction");
+            } else if (strcmp(a, "--t-end") == 0) {
+                if (!parse_real(v, &t_end) || !(t_end >= 0))
+                    return run_error("--t-end", v, "expected a non-negative decimal or fraction");
+            } else if (strcmp(a, "--every") == 0) {
+                if (!parse_long(v, &every) || every < 1) return run_error("--every", v, "expected a positive integer");
+            } else if (strcmp(a, "--newton-tol") == 0) {
+                if (!parse_real(v, &tol) || !(tol > 0)) return run_error("--newton-tol", v, "expected a positive number");
+            } else if (strcmp(a, "--max-iter") == 0) {
+                if (!parse_long(v, &max_iter) || max_iter < 1 || max_iter > 100000)
+                    return run_error("--max-iter", v, "expected an integer in 1..100000");
+            } else {
+                return run_error("option", a, "unknown (see sok3 run --help)");
+            }
+        } else if (!scene) {
+            scene = a;
+        } else {
+            return run_error("argument", a, "more than one SCENE");
+        }
+    }
+    if (!scene) {
+        fputs(run_usage, stderr);
+        return 2;
+    }
+    const sok3_model *m = sok3_scene_find(scene);
+    if (!m) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
+    const sok3_stepper *st = NULL;
+    if (method) {
+        st = sok3_stepper_find(method);
+        if (!st) return run_error("--method", method, "unknown method (lewis_simo, munthe_kaas)");
+    } else {
+        st = (m->methods & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
+    }
+    if (!(m->methods & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
+    if (isnan(dt)) dt = m->dt;
+    if (isnan(t_end)) t_end = m->t_end;
+    const double steps = t_end / dt;
+    const double nearest = floor(steps + 0.5);
+    /* t_end must be a whole number of steps (up to the rounding of decimal inputs) */
+    if (!(fabs(steps - nearest) <= 1e-9 * (nearest > 1 ? nearest : 1)) || nearest > 1e12) {
+        char v[64];
+        snprintf(v, sizeof v, "%.17g", t_end);
+        return run_error("--t-end", v, "not a whole number of steps of size dt");
+    }
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.tol = tol;
+    w.max_iter = (int)max_iter;
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    sok3_csv_sink csv;
+    sok3_sink sink = sok3_csv_sink_make(&csv, stdout);
+    long done = 0;
+    int rc = sok3_trajectory(m, st, &w, dt, (long)nearest, every, pi, NULL, &sink, &done);
+    if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
+    if (rc) {
+        fprintf(stderr, "sok3 run: %s: step %ld failed at t = %.17g: %s\n", st->name, done + 1, (double)done * dt,
+                sok3_strerror(rc));
+        return 1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) return usage(stderr);
@@ -81,6 +216,7 @@ int main(int argc, char **argv)
         }
         return info(m);
     }
-    fprintf(stderr, "sok3: %s: unknown command (expected list or info)\n", cmd);
+    if (strcmp(cmd, "run") == 0) return run(argc, argv);
+    fprintf(stderr, "sok3: %s: unknown command (expected list, info or run)\n", cmd);
     return 2;
 }

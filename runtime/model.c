@@ -14,6 +14,7 @@ const char *sok3_strerror(int status)
     case SOK3_ESINGULAR: return "Cayley pole: det(1 - X^K/2) vanished or changed sign";
     case SOK3_ENOCONV: return "Newton iteration did not converge";
     case SOK3_ENONFINITE: return "non-finite value";
+    case SOK3_ESINK: return "the output sink refused a row";
     default: return "unknown status";
     }
 }

@@ -12,7 +12,8 @@ typedef enum sok3_status {
     SOK3_EDOMAIN = 2,    /* argument outside the model's domain (I not decreasing, eps_i = 1, ...) */
     SOK3_ESINGULAR = 3,  /* Cayley pole: det(1 - X^K/2) vanished or changed sign (recoverable: smaller dt) */
     SOK3_ENOCONV = 4,    /* Newton did not converge (recoverable: smaller dt) */
-    SOK3_ENONFINITE = 5  /* non-finite input or result */
+    SOK3_ENONFINITE = 5, /* non-finite input or result */
+    SOK3_ESINK = 6       /* an output sink refused a row (buffer full, write error) */
 } sok3_status;
 
 /* A short, constant description of a status code ("Cayley pole", ...). */

@@ -1,0 +1,57 @@
+/* sok3: the fixed-step trajectory driver and its output sinks. Steppers never print; the driver
+ * hands every N-th state to a sink. */
+#ifndef SOK3_TRAJECTORY_H
+#define SOK3_TRAJECTORY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "sok3/model.h"
+#include "sok3/stepper.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One output row: time, body momentum, H and K (eqs. (8), (7)). */
+typedef struct sok3_row {
+    double t;
+    double pi[3];
+    double energy;
+    double casimir;
+} sok3_row;
+
+/* A sink takes rows; write returns SOK3_OK or SOK3_ESINK. */
+typedef struct sok3_sink {
+    int (*write)(void *ctx, const sok3_row *row);
+    void *ctx;
+} sok3_sink;
+
+/* CSV on a stream: header "t,pi1,pi2,pi3,H,K", numbers with 17 significant digits. */
+typedef struct sok3_csv_sink {
+    FILE *stream;
+    int header_written;
+} sok3_csv_sink;
+sok3_sink sok3_csv_sink_make(sok3_csv_sink *s, FILE *stream);
+
+/* Rows into a caller's buffer; full buffer: SOK3_ESINK. */
+typedef struct sok3_memory_sink {
+    sok3_row *rows;
+    size_t capacity;
+    size_t count;
+} sok3_memory_sink;
+sok3_sink sok3_memory_sink_make(sok3_memory_sink *s, sok3_row *rows, size_t capacity);
+
+/* Integrate nsteps steps of size dt from pi (and a, or NULL), writing the state at t = 0 and
+ * after every `every` steps (and after the last step) to sink (or no output if sink is NULL).
+ * Time is n * dt, never accumulated. On return pi (and a) hold the last state reached and
+ * *done (if not NULL) the steps completed; on a failed step the code of the stepper is
+ * returned and the state is that at t = *done * dt. */
+int sok3_trajectory(const sok3_model *m, const sok3_stepper *stepper, sok3_workspace *w, double dt, long nsteps,
+                    long every, double pi[3], double a[9], const sok3_sink *sink, long *done);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SOK3_TRAJECTORY_H */
