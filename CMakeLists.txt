@@ -100,6 +100,11 @@ if(SOK3_TESTS)
   target_link_libraries(test_identities PRIVATE sok3 PkgConfig::CRITERION m)
   sok3_test(test_identities)
 
+  add_executable(test_steppers tests/test_steppers.c)
+  target_compile_options(test_steppers PRIVATE ${SOK3_C_FLAGS})
+  target_link_libraries(test_steppers PRIVATE sok3 PkgConfig::CRITERION m)
+  sok3_test(test_steppers)
+
   add_executable(test_kernels tests/test_kernels.cpp)
   target_compile_options(test_kernels PRIVATE -Wall -Wextra -Werror)
   target_compile_definitions(test_kernels PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

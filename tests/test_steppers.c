@@ -1,0 +1,428 @@
+/* The Lewis-Simo and Munthe-Kaas steppers (runtime/steppers_impl.h): conservation, the
+ * equivalences of MATH.md 1a-1b, symmetry, and the hard cases, each with the state restored on
+ * failure. Orders against the high-precision reference are in test_order.cpp. */
+#include <criterion/criterion.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "sok3/sok3.h"
+#include "sok3/stepper.h"
+#include "sok3/trajectory.h"
+
+static const sok3_model *scene(const char *name)
+{
+    const sok3_model *m = sok3_scene_find(name);
+    cr_assert_not_null(m, "scene %s not compiled in", name);
+    return m;
+}
+
+static double max_abs_diff(const double *a, const double *b, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; ++i) {
+        double d = fabs(a[i] - b[i]);
+        if (!(d <= m)) m = d;
+    }
+    return m;
+}
+
+static double norm_inf(const double *a, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; ++i)
+        if (!(fabs(a[i]) <= m)) m = fabs(a[i]);
+    return m;
+}
+
+static void cross(const double a[3], const double b[3], double c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+TestSuite(lewis_simo, .timeout = 120);
+TestSuite(munthe_kaas, .timeout = 120);
+TestSuite(hard_cases, .timeout = 60);
+TestSuite(trajectory, .timeout = 60);
+
+/* 10^6 steps of the paper's scene at dt = 1/8: H and K are conserved up to the random walk of
+ * round-off (about sqrt(10^6) * 1e-16 = 1e-13), far below the 1e-12 required. */
+Test(lewis_simo, conserves_energy_and_casimir_over_a_million_steps)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    const double h0 = m->energy(NULL, pi), k0 = m->casimir(NULL, pi);
+    double dh = 0, dk = 0;
+    for (long n = 0; n < 1000000; ++n) {
+        cr_assert_eq(sok3_ls_step(m, &w, 0.125, pi, NULL), SOK3_OK, "step %ld failed", n);
+        if (n % 1000 == 999) {
+            dh = fmax(dh, fabs(m->energy(NULL, pi) / h0 - 1));
+            dk = fmax(dk, fabs(m->casimir(NULL, pi) / k0 - 1));
+        }
+    }
+    cr_log_info("10^6 steps at dt = 1/8: max relative drift H %.3g, K %.3g; %.2f Newton iterations/step", dh, dk,
+                (double)w.iterations / (double)w.steps);
+    cr_expect_lt(dh, 1e-12, "H drift %.3g", dh);
+    cr_expect_lt(dk, 1e-12, "K drift %.3g", dk);
+    cr_expect_eq(w.steps, 1000000ul);
+}
+
+/* MATH 1a: the step is the implicit midpoint rule pi1 = pi0 + dt (Kmat pb) x (S^-1 pb). */
+Test(lewis_simo, equals_the_implicit_midpoint_rule)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        if (!(m->methods & SOK3_METHOD_LEWIS_SIMO)) continue;
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        const double dts[] = {0.125, 1.0 / 64, -0.1};
+        for (int k = 0; k < 3; ++k) {
+            double p0[3] = {m->pi0[0] + 0.1, m->pi0[1], m->pi0[2] - 0.2}, p1[3] = {p0[0], p0[1], p0[2]};
+            cr_assert_eq(sok3_ls_step(m, &w, dts[k], p1, NULL), SOK3_OK);
+            double pb[3], kpb[3], spb[3], c[3], r[3];
+            for (int i = 0; i < 3; ++i) {
+                pb[i] = (p0[i] + p1[i]) / 2;
+                kpb[i] = m->kdiag[i] * pb[i];
+                spb[i] = pb[i] / m->sdiag[i];
+            }
+            cross(kpb, spb, c);
+            for (int i = 0; i < 3; ++i) r[i] = p1[i] - p0[i] - dts[k] * c[i];
+            cr_expect_lt(norm_inf(r, 3), 1e-14 * norm_inf(p0, 3), "%s dt %g: midpoint residual %.3g", m->name, dts[k],
+                         norm_inf(r, 3));
+        }
+    }
+}
+
+/* The step is symmetric: dt then -dt returns to the start to round-off. */
+Test(lewis_simo, is_symmetric)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        if (!(m->methods & SOK3_METHOD_LEWIS_SIMO)) continue;
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        cr_assert_eq(sok3_ls_step(m, &w, 0.125, p, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step(m, &w, -0.125, p, NULL), SOK3_OK);
+        cr_expect_lt(max_abs_diff(p, m->pi0, 3), 1e-14, "%s: back to start within %.3g", m->name,
+                     max_abs_diff(p, m->pi0, 3));
+    }
+}
+
+/* One step against the Taylor expansion pi + dt f + dt^2/2 f' f: a second-order step is off by
+ * O(dt^3). The step for -dt (cay(+X^K) pi, MATH 1a: the wrong sign of the Ad* convention) also
+ * conserves H and K, but is off by O(dt): the detector must tell them apart. */
+static double taylor_defect(const sok3_model *m, double dt, const double p1[3])
+{
+    double f[3], g[3], e[3];
+    m->rhs(NULL, m->pi0, f);
+    /* f'(pi) f by a central difference of the (quadratic) rhs: exact up to round-off */
+    double a[3], b[3], h = 1e-4;
+    for (int i = 0; i < 3; ++i) {
+        a[i] = m->pi0[i] + h * f[i];
+        b[i] = m->pi0[i] - h * f[i];
+    }
+    double fa[3], fb[3];
+    m->rhs(NULL, a, fa);
+    m->rhs(NULL, b, fb);
+    for (int i = 0; i < 3; ++i) {
+        g[i] = (fa[i] - fb[i]) / (2 * h);
+        e[i] = p1[i] - (m->pi0[i] + dt * f[i] + dt * dt / 2 * g[i]);
+    }
+    return norm_inf(e, 3);
+}
+
+Test(lewis_simo, a_sign_error_in_the_step_is_detected)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double dt = 1.0 / 64, good[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, bad[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    cr_assert_eq(sok3_ls_step(m, &w, dt, good, NULL), SOK3_OK);
+    cr_assert_eq(sok3_ls_step(m, &w, -dt, bad, NULL), SOK3_OK); /* what a sign error computes */
+    const double dg = taylor_defect(m, dt, good), db = taylor_defect(m, dt, bad);
+    cr_log_info("Taylor defect at dt = 1/64: correct step %.3g, sign-error step %.3g", dg, db);
+    cr_expect_lt(dg, 10 * dt * dt * dt, "the correct step is not second order: defect %.3g", dg);
+    cr_expect_gt(db, 0.1 * dt, "the sign error was not detected: defect %.3g", db);
+    /* both conserve H and K: conservation alone cannot catch it */
+    cr_expect_lt(fabs(m->energy(NULL, bad) / m->energy(NULL, m->pi0) - 1), 1e-14);
+}
+
+/* MATH 1b: F_MK = S^-1 F, so Munthe-Kaas solved to convergence is the Lewis-Simo map. */
+Test(munthe_kaas, solved_to_convergence_equals_lewis_simo)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        if (!(m->methods & SOK3_METHOD_MUNTHE_KAAS) || !(m->methods & SOK3_METHOD_LEWIS_SIMO)) continue;
+        for (int full = 0; full < 2; ++full) {
+            sok3_workspace w;
+            sok3_workspace_init(&w);
+            w.full_newton = full;
+            double ls[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, mk[3] = {ls[0], ls[1], ls[2]};
+            for (int n = 0; n < 100; ++n) {
+                cr_assert_eq(sok3_ls_step(m, &w, m->dt, ls, NULL), SOK3_OK);
+                cr_assert_eq(sok3_mk_step(m, &w, m->dt, mk, NULL), SOK3_OK);
+            }
+            cr_expect_lt(max_abs_diff(ls, mk, 3), 1e-12, "%s (%s Newton): LS and MK differ by %.3g after 100 steps",
+                         m->name, full ? "full" : "simplified", max_abs_diff(ls, mk, 3));
+        }
+    }
+}
+
+/* Simplified Newton converges linearly, full Newton quadratically (MATH 1b): counts. */
+Test(munthe_kaas, simplified_newton_needs_more_iterations_than_full)
+{
+    const sok3_model *m = scene("paper_s4");
+    const double dts[] = {0.125, 1.0 / 512};
+    for (int k = 0; k < 2; ++k) {
+        sok3_workspace ws, wf;
+        sok3_workspace_init(&ws);
+        sok3_workspace_init(&wf);
+        wf.full_newton = 1;
+        double a[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, b[3] = {a[0], a[1], a[2]};
+        for (int n = 0; n < 200; ++n) {
+            cr_assert_eq(sok3_mk_step(m, &ws, dts[k], a, NULL), SOK3_OK);
+            cr_assert_eq(sok3_mk_step(m, &wf, dts[k], b, NULL), SOK3_OK);
+        }
+        const double is = (double)ws.iterations / 200, iff = (double)wf.iterations / 200;
+        cr_log_info("dt = %g: simplified %.2f, full %.2f iterations/step", dts[k], is, iff);
+        cr_expect_leq(iff, 5.0);
+        if (k == 0) cr_expect_gt(is, 2 * iff, "simplified %.2f vs full %.2f", is, iff);
+    }
+}
+
+/* The paper's printed sign of (52) makes simplified Newton diverge at dt = 1/8 (MATH 1): with
+ * the corrected DF(0) the step converges; with the printed one (emulated by the matrix of the
+ * backward step, -dt) it does not. */
+Test(munthe_kaas, the_printed_sign_of_52_diverges_at_dt_one_eighth)
+{
+    const sok3_model *m = scene("paper_s4");
+    const double dt = 0.125;
+    double x[3] = {0, 0, 0}, f[3], j[9], jp[9], kpi[3];
+    m->mk_jacobian0(NULL, m->pi0, dt, j);
+    /* printed (52): 1 + dt/2 S^-1 hat(Kmat pi): the transpose pattern of the corrected sign */
+    for (int i = 0; i < 3; ++i) kpi[i] = m->kdiag[i] * m->pi0[i];
+    const double hat[9] = {0, -kpi[2], kpi[1], kpi[2], 0, -kpi[0], -kpi[1], kpi[0], 0};
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            cr_expect_lt(fabs(j[3 * r + c] - ((r == c) - dt / 2 * hat[3 * r + c] / m->sdiag[r])), 1e-15);
+            jp[3 * r + c] = (r == c) + dt / 2 * hat[3 * r + c] / m->sdiag[r];
+        }
+    /* simplified Newton with the printed matrix, 60 iterations from the natural start */
+    for (int i = 0; i < 3; ++i) x[i] = dt * m->pi0[i] / m->sdiag[i];
+    double last = 0;
+    for (int it = 0; it < 60; ++it) {
+        m->mk_residual(NULL, x, m->pi0, dt, f);
+        /* solve jp d = f by Cramer's rule (3x3) */
+        const double det = jp[0] * (jp[4] * jp[8] - jp[5] * jp[7]) - jp[1] * (jp[3] * jp[8] - jp[5] * jp[6]) +
+                           jp[2] * (jp[3] * jp[7] - jp[4] * jp[6]);
+        double d[3];
+        for (int c = 0; c < 3; ++c) {
+            double mm[9];
+            memcpy(mm, jp, sizeof mm);
+            for (int r = 0; r < 3; ++r) mm[3 * r + c] = f[r];
+            d[c] = (mm[0] * (mm[4] * mm[8] - mm[5] * mm[7]) - mm[1] * (mm[3] * mm[8] - mm[5] * mm[6]) +
+                    mm[2] * (mm[3] * mm[7] - mm[4] * mm[6])) /
+                   det;
+        }
+        for (int i = 0; i < 3; ++i) x[i] -= d[i];
+        last = norm_inf(d, 3);
+        if (!(last < 1e3)) break;
+    }
+    cr_expect(!(last < 1e-10), "the printed sign of (52) converged (last update %.3g)", last);
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    cr_expect_eq(sok3_mk_step(m, &w, dt, p, NULL), SOK3_OK, "the corrected sign must converge");
+}
+
+/* ---- hard cases: every failure leaves the state exactly as it was ---- */
+
+static void expect_failure_unchanged(const sok3_model *m, int (*step)(const sok3_model *, sok3_workspace *, double, double *, double *),
+                                     sok3_workspace *w, double dt, const double pi_in[3], int with_a, int expected)
+{
+    double pi[3] = {pi_in[0], pi_in[1], pi_in[2]}, a[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double pi_copy[3], a_copy[9];
+    memcpy(pi_copy, pi, sizeof pi);
+    memcpy(a_copy, a, sizeof a);
+    const unsigned long steps = w->steps, iterations = w->iterations, failures = w->failures;
+    int rc = step(m, w, dt, pi, with_a ? a : NULL);
+    cr_expect_eq(rc, expected, "%s dt %g: got %d (%s), expected %d (%s)", m->name, dt, rc, sok3_strerror(rc), expected,
+                 sok3_strerror(expected));
+    cr_expect(memcmp(pi, pi_copy, sizeof pi) == 0, "pi changed on failure");
+    cr_expect(memcmp(a, a_copy, sizeof a) == 0, "A changed on failure");
+    cr_expect_eq(w->steps, steps);
+    cr_expect_eq(w->iterations, iterations);
+    cr_expect_eq(w->failures, failures + 1);
+}
+
+Test(hard_cases, a_step_onto_the_cayley_pole_is_singular)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    expect_failure_unchanged(m, sok3_ls_step, &w, 10.0, m->pi0, 1, SOK3_ESINGULAR);
+    expect_failure_unchanged(m, sok3_mk_step, &w, 10.0, m->pi0, 0, SOK3_ESINGULAR);
+}
+
+Test(hard_cases, newton_non_convergence_at_a_huge_step)
+{
+    const sok3_model *m = scene("definite_k"); /* no Cayley pole: Newton is the limit */
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.max_iter = 3;
+    expect_failure_unchanged(m, sok3_ls_step, &w, 5.0, m->pi0, 1, SOK3_ENOCONV);
+    expect_failure_unchanged(m, sok3_mk_step, &w, 5.0, m->pi0, 0, SOK3_ENOCONV);
+}
+
+Test(hard_cases, nan_and_inf_inputs_are_rejected)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    const double bad[][3] = {{NAN, 1, 1}, {0, INFINITY, 1}, {0, 1, -INFINITY}};
+    for (int k = 0; k < 3; ++k) {
+        expect_failure_unchanged(m, sok3_ls_step, &w, 0.125, bad[k], 0, SOK3_ENONFINITE);
+        expect_failure_unchanged(m, sok3_mk_step, &w, 0.125, bad[k], 0, SOK3_ENONFINITE);
+    }
+    expect_failure_unchanged(m, sok3_ls_step, &w, NAN, m->pi0, 0, SOK3_ENONFINITE);
+    expect_failure_unchanged(m, sok3_ls_step, &w, INFINITY, m->pi0, 0, SOK3_ENONFINITE);
+}
+
+Test(hard_cases, bad_arguments_are_rejected)
+{
+    const sok3_model *m = scene("stabilized_s7"); /* no Munthe-Kaas kernels */
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    expect_failure_unchanged(m, sok3_mk_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+    w.tol = 0;
+    expect_failure_unchanged(m, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+    sok3_workspace_init(&w);
+    w.max_iter = 0;
+    expect_failure_unchanged(m, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+    sok3_workspace_init(&w);
+    double pi[3] = {1, 1, 1};
+    cr_expect_eq(sok3_ls_step(NULL, &w, 0.1, pi, NULL), SOK3_EINVAL);
+    cr_expect_eq(sok3_ls_step(m, NULL, 0.1, pi, NULL), SOK3_EINVAL);
+    cr_expect_eq(sok3_ls_step(m, &w, 0.1, NULL, NULL), SOK3_EINVAL);
+    sok3_model unbound;
+    double par[64];
+    cr_assert_eq(sok3_model_bind(&unbound, m->inertia, m->gains, par, 64), SOK3_OK);
+    unbound.par = NULL; /* a parametric model without its parameter block */
+    expect_failure_unchanged(&unbound, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+}
+
+Test(hard_cases, zero_momentum_stays_zero)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double pi[3] = {0, 0, 0};
+        for (int n = 0; n < 10; ++n) cr_assert_eq(sok3_ls_step(m, &w, m->dt, pi, NULL), SOK3_OK);
+        cr_expect(pi[0] == 0 && pi[1] == 0 && pi[2] == 0, "%s: pi left 0", m->name);
+    }
+}
+
+/* An equilibrium on a principal axis: the other components stay exactly zero. */
+Test(hard_cases, momentum_on_a_principal_axis_stays_on_it_exactly)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        for (int axis = 0; axis < 3; ++axis) {
+            sok3_workspace w;
+            sok3_workspace_init(&w);
+            double pi[3] = {0, 0, 0};
+            pi[axis] = 2;
+            for (int n = 0; n < 100; ++n) cr_assert_eq(sok3_ls_step(m, &w, m->dt, pi, NULL), SOK3_OK);
+            for (int i = 0; i < 3; ++i)
+                if (i != axis) cr_expect(pi[i] == 0, "%s axis %d: component %d = %.3g", m->name, axis + 1, i + 1, pi[i]);
+            /* the magnitude to round-off: C(X) pi divides two roundings of the same polynomial */
+            cr_expect_lt(fabs(pi[axis] - 2), 1e-13, "%s axis %d: %.17g", m->name, axis + 1, pi[axis]);
+        }
+    }
+}
+
+/* Section 7 (MATH 1d): L = K - eb3 I1 H is conserved; on either side of the separatrix its sign
+ * decides the family of the orbit, and Lewis-Simo keeps it. */
+Test(hard_cases, near_the_separatrix_the_sign_of_l_is_kept)
+{
+    const sok3_model *m = scene("stabilized_s7");
+    const double eb3 = 1 - m->gains[2], i1 = m->inertia[0];
+    const double a2 = 1 / m->inertia[0] - 1 / m->inertia[2], a3 = 1 / m->inertia[1] - 1 / m->inertia[0];
+    const double alpha_s = atan(sqrt(eb3 * a3 / a2)); /* (78) corrected */
+    const double deltas[] = {-1e-6, 1e-6, -1e-9, 1e-9};
+    for (int k = 0; k < 4; ++k) {
+        const double al = alpha_s + deltas[k];
+        double pi[3] = {0, 2 * cos(al), 2 * sin(al)}; /* (72) with beta = pi/2 */
+        const double l0 = m->casimir(NULL, pi) - eb3 * i1 * m->energy(NULL, pi);
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        for (int n = 0; n < 10000; ++n) {
+            cr_assert_eq(sok3_ls_step(m, &w, 0.1, pi, NULL), SOK3_OK);
+            const double l = m->casimir(NULL, pi) - eb3 * i1 * m->energy(NULL, pi);
+            if ((l > 0) != (l0 > 0)) {
+                cr_expect_fail("delta %g: L changed sign at step %d (%.3g -> %.3g)", deltas[k], n, l0, l);
+                break;
+            }
+        }
+        cr_expect((l0 > 0) == (deltas[k] < 0), "delta %g: L0 = %.3g has the wrong sign", deltas[k], l0);
+    }
+}
+
+Test(hard_cases, configuration_overflow_is_detected_not_written)
+{
+    /* For indefinite K, |A| grows like e^{5.5 t} (MATH 1a): it overflows double near t = 128. */
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, a[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    long n = 0;
+    int rc = SOK3_OK;
+    for (; n < 100000 && rc == SOK3_OK; ++n) rc = sok3_ls_step(m, &w, 0.125, pi, a);
+    cr_expect_eq(rc, SOK3_ENONFINITE, "overflow not reported (rc %d after %ld steps)", rc, n);
+    for (int i = 0; i < 9; ++i) cr_expect(isfinite(a[i]), "A[%d] = %g written", i, a[i]);
+    cr_log_info("configuration overflow reported at t = %g", (double)(n - 1) * 0.125);
+    cr_expect_gt((double)n * 0.125, 50.0);
+}
+
+/* ---- the driver ---- */
+
+Test(trajectory, writes_every_nth_state_from_t_zero)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    sok3_row rows[32];
+    sok3_memory_sink ms;
+    sok3_sink sink = sok3_memory_sink_make(&ms, rows, 32);
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    long done = -1;
+    cr_assert_eq(sok3_trajectory(m, &sok3_lewis_simo, &w, 0.125, 24, 8, pi, NULL, &sink, &done), SOK3_OK);
+    cr_expect_eq(done, 24);
+    cr_expect_eq(ms.count, 4u);
+    const double t[] = {0, 1, 2, 3};
+    for (int i = 0; i < 4; ++i) cr_expect(rows[i].t == t[i], "row %d: t = %.17g", i, rows[i].t);
+    cr_expect(memcmp(rows[3].pi, pi, sizeof pi) == 0);
+    /* a full buffer is an error, not a silent truncation */
+    sok3_memory_sink small;
+    sok3_sink s2 = sok3_memory_sink_make(&small, rows, 2);
+    cr_expect_eq(sok3_trajectory(m, &sok3_lewis_simo, &w, 0.125, 24, 8, pi, NULL, &s2, &done), SOK3_ESINK);
+}
+
+Test(trajectory, reports_where_a_run_fails)
+{
+    const sok3_model *m = scene("definite_k");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.max_iter = 2;
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    long done = -1;
+    cr_expect_eq(sok3_trajectory(m, &sok3_lewis_simo, &w, 2.0, 10, 1, pi, NULL, NULL, &done), SOK3_ENOCONV);
+    cr_expect_eq(done, 0);
+    cr_expect(memcmp(pi, m->pi0, sizeof pi) == 0);
+}
