@@ -579,7 +579,12 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
             return std::string("NULL");
         };
         auto lit = [&](const ex &e) {
+            // Exact rationals print exactly; other values at 50 digits, beyond binary128.
+            if (is_a<numeric>(e) && ex_to<numeric>(e).is_rational()) return c_literal(ex_to<numeric>(e), t);
+            const long saved = Digits;
+            Digits = 50;
             ex val = evalf(e);
+            Digits = saved;
             if (!is_a<numeric>(val)) throw std::logic_error("descriptor value not numeric");
             numeric n = ex_to<numeric>(val);
             if (!n.is_rational()) n = numeric(cln::rational(cln::the<cln::cl_R>(n.to_cl_N())));

@@ -1,0 +1,1859 @@
+/* The generated kernels against the identities of MATH.md sections 0, 1, 1a, 1b, 1c.
+ *
+ * Every compiled-in scene (the sok3_scenes table), the parametric model bound to each scene's
+ * inertia and gains, and the long double / float128 descriptors are wrapped in a "view": the
+ * kernels are called in their own type R, and every reference quantity is computed in a wider
+ * type W (float128 when available, else long double) from the descriptor's fields. Inputs are
+ * seeded pseudo-random points (splitmix64, fixed seed): x in [-1,1]^3 with |det| >= 0.1 where
+ * det is the value the Cayley kernel returns (away from the Cayley pole of indefinite K),
+ * pi in [-2,2]^3, dt in [1/64, 1/4], MRP s in [-1,1]^3 and omega in [-4,4]^3, all on the grid
+ * 2^-40 so that x +- k h is exact for the finite-difference steps h = 2^-20, 2^-18, 2^-28.
+ *
+ * Tolerances are written as C u, u the unit round-off of the kernel's type R, times a natural
+ * round-off scale of the identity (stated with each test). Near the pole every rational kernel
+ * loses accuracy by the condition number of det, cond = (1 + sum |g_i| x_i^2 / 4) / |det|
+ * (<= 70 here), which multiplies the scales where 1/det enters.
+ *
+ * The worst error of each identity is printed once per test on stderr, as a relative error and
+ * in units of u ("[identities] ...").
+ */
+#include <criterion/criterion.h>
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "check.h"
+#include "sok3/sok3.h"
+#include "sok3_parametric.h"
+#include "sok3_stabilized_s7.h"
+
+/* ------------------------------------------------------------------------------------ */
+/* Types                                                                                */
+
+#ifdef SOK3_HAVE_FLOAT128
+typedef sok3_float128 W; /* the reference type */
+#else
+typedef long double W;
+#endif
+
+enum rtype { RT_D, RT_L, RT_Q, RT_N };
+static const char *const rtype_name[RT_N] = {"double", "long double", "float128"};
+
+/* unit round-off of each kernel type */
+static double rtype_u(int t)
+{
+    switch (t) {
+    case RT_D: return DBL_EPSILON / 2;
+    case RT_L: return (double)(LDBL_EPSILON / 2);
+    default: return ldexp(1.0, -113);
+    }
+}
+
+enum kern {
+    K_RHS, K_ENERGY, K_CASIMIR, K_OMEGA, K_CAYLEY, K_COADJ, K_LS, K_MKRES, K_MKJAC, K_MKJAC0,
+    K_OMEGADOT, K_MRP, K_N
+};
+static const char *const kern_name[K_N] = {
+    "rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual",
+    "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"};
+#define KB(k) (1u << (k))
+
+enum { NPTS = 1000, MAXSCENES = 16, MAXVIEWS = 4 * MAXSCENES + 8 };
+
+/* A descriptor of any real type, with its fields widened to W. */
+struct view {
+    char name[80];
+    int type;           /* enum rtype */
+    const void *m;      /* const sok3_model{,_l,_q} * */
+    int parametric;     /* descriptor's flag */
+    int extra;          /* a second binding only used for pair comparisons */
+    unsigned methods;
+    unsigned has;       /* KB(k) iff kernel k is non-NULL */
+    double u;           /* unit round-off of the kernel type */
+    /* Precision of the fields inertia/gains/sdiag: the specialised float128 descriptors print
+     * them from long double (see float128_descriptor_fields_match_its_kernels), so identities
+     * that use those fields can only hold to long double round-off there. 0 elsewhere. */
+    double field_u;
+    W inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];
+};
+
+static W wabs(W a) { return a < 0 ? -a : a; }
+static W wmax(W a, W b) { return (a != a || a > b) ? a : b; }
+static double tol_u(const struct view *v) { return v->u > v->field_u ? v->u : v->field_u; }
+
+/* max |v_i|, NaN if any v_i is NaN */
+static W maxabs(const W *v, int n)
+{
+    W m = 0;
+    for (int i = 0; i < n; ++i) {
+        W a = wabs(v[i]);
+        if (a != a) return a;
+        if (a > m) m = a;
+    }
+    return m;
+}
+
+static W maxdiff(const W *a, const W *b, int n)
+{
+    W m = 0;
+    for (int i = 0; i < n; ++i) {
+        W d = wabs(a[i] - b[i]);
+        if (d != d) return d;
+        if (d > m) m = d;
+    }
+    return m;
+}
+
+static W dot3(const W a[3], const W b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const W a[3], const W b[3], W c[3])
+{
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void hat3(const W a[3], W h[9])
+{
+    h[0] = 0, h[1] = -a[2], h[2] = a[1];
+    h[3] = a[2], h[4] = 0, h[5] = -a[0];
+    h[6] = -a[1], h[7] = a[0], h[8] = 0;
+}
+
+static void matvec3(const W a[9], const W x[3], W y[3])
+{
+    for (int i = 0; i < 3; ++i) y[i] = a[3 * i] * x[0] + a[3 * i + 1] * x[1] + a[3 * i + 2] * x[2];
+}
+
+static void matmul3(const W a[9], const W b[9], W c[9])
+{
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) c[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+}
+
+static W det3(const W a[9])
+{
+    return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) + a[2] * (a[3] * a[7] - a[4] * a[6]);
+}
+
+/* permanent of |a|: the round-off scale of det3 */
+static W perm3abs(const W a[9])
+{
+    W b[9];
+    for (int i = 0; i < 9; ++i) b[i] = wabs(a[i]);
+    return b[0] * (b[4] * b[8] + b[5] * b[7]) + b[1] * (b[3] * b[8] + b[5] * b[6]) + b[2] * (b[3] * b[7] + b[4] * b[6]);
+}
+
+static void inv3(const W a[9], W r[9])
+{
+    W d = det3(a);
+    r[0] = (a[4] * a[8] - a[5] * a[7]) / d;
+    r[1] = (a[2] * a[7] - a[1] * a[8]) / d;
+    r[2] = (a[1] * a[5] - a[2] * a[4]) / d;
+    r[3] = (a[5] * a[6] - a[3] * a[8]) / d;
+    r[4] = (a[0] * a[8] - a[2] * a[6]) / d;
+    r[5] = (a[2] * a[3] - a[0] * a[5]) / d;
+    r[6] = (a[3] * a[7] - a[4] * a[6]) / d;
+    r[7] = (a[1] * a[6] - a[0] * a[7]) / d;
+    r[8] = (a[0] * a[4] - a[1] * a[3]) / d;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Kernel calls in the view's own type                                                  */
+
+#define CONV(dst, src, n)                                 \
+    do {                                                  \
+        for (int c_ = 0; c_ < (n); ++c_) (dst)[c_] = (src)[c_]; \
+    } while (0)
+
+#ifdef SOK3_HAVE_FLOAT128
+#define DISPATCH(F)                                             \
+    switch (v->type) {                                          \
+    case RT_D: F(double, sok3_model) break;                     \
+    case RT_L: F(long double, sok3_model_l) break;              \
+    case RT_Q: F(sok3_float128, sok3_model_q) break;            \
+    default: cr_assert_fail("unknown view type %d", v->type);   \
+    }
+#else
+#define DISPATCH(F)                                             \
+    switch (v->type) {                                          \
+    case RT_D: F(double, sok3_model) break;                     \
+    case RT_L: F(long double, sok3_model_l) break;              \
+    default: cr_assert_fail("unknown view type %d", v->type);   \
+    }
+#endif
+
+#define KB_RHS(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->rhs(m_->par, p_, o_); CONV(out, o_, 3); }
+#define KB_ENERGY(R, MT) { const MT *m_ = v->m; R p_[3]; CONV(p_, pi, 3); r_ = m_->energy(m_->par, p_); }
+#define KB_CASIMIR(R, MT) { const MT *m_ = v->m; R p_[3]; CONV(p_, pi, 3); r_ = m_->casimir(m_->par, p_); }
+#define KB_OMEGA(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->omega(m_->par, p_, o_); CONV(out, o_, 3); }
+#define KB_OMEGADOT(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->omega_dot(m_->par, p_, o_); CONV(out, o_, 3); }
+#define KB_CAYLEY(R, MT) { const MT *m_ = v->m; R x_[3], a_[9]; CONV(x_, x, 3); r_ = m_->cayley(m_->par, x_, a_); CONV(a, a_, 9); }
+#define KB_COADJ(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], o_[3]; CONV(x_, x, 3); CONV(p_, pi, 3); \
+        r_ = m_->coadjoint_cayley(m_->par, x_, p_, o_); CONV(out, o_, 3); }
+#define KB_LS(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
+        r_ = m_->ls_residual(m_->par, x_, p_, (R)dt, f_, j_); CONV(f, f_, 3); CONV(jac, j_, 9); }
+#define KB_MKRES(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3]; CONV(x_, x, 3); CONV(p_, pi, 3); \
+        r_ = m_->mk_residual(m_->par, x_, p_, (R)dt, f_); CONV(f, f_, 3); }
+#define KB_MKJAC(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
+        r_ = m_->mk_jacobian(m_->par, x_, p_, (R)dt, j_); CONV(jac, j_, 9); }
+#define KB_MKJAC0(R, MT) { const MT *m_ = v->m; R p_[3], j_[9]; CONV(p_, pi, 3); \
+        m_->mk_jacobian0(m_->par, p_, (R)dt, j_); CONV(jac, j_, 9); }
+#define KB_MRP(R, MT) { const MT *m_ = v->m; R s_[3], w_[3], o_[3]; CONV(s_, s, 3); CONV(w_, w, 3); \
+        m_->mrp_rate(m_->par, s_, w_, o_); CONV(out, o_, 3); }
+
+static void k_rhs(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_RHS) }
+static W k_energy(const struct view *v, const W pi[3]) { W r_ = 0; DISPATCH(KB_ENERGY) return r_; }
+static W k_casimir(const struct view *v, const W pi[3]) { W r_ = 0; DISPATCH(KB_CASIMIR) return r_; }
+static void k_omega(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_OMEGA) }
+static void k_omega_dot(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_OMEGADOT) }
+static W k_cayley(const struct view *v, const W x[3], W a[9]) { W r_ = 0; DISPATCH(KB_CAYLEY) return r_; }
+static W k_coadj(const struct view *v, const W x[3], const W pi[3], W out[3]) { W r_ = 0; DISPATCH(KB_COADJ) return r_; }
+static W k_ls(const struct view *v, const W x[3], const W pi[3], W dt, W f[3], W jac[9])
+{
+    W r_ = 0;
+    DISPATCH(KB_LS)
+    return r_;
+}
+static W k_mkres(const struct view *v, const W x[3], const W pi[3], W dt, W f[3])
+{
+    W r_ = 0;
+    DISPATCH(KB_MKRES)
+    return r_;
+}
+static W k_mkjac(const struct view *v, const W x[3], const W pi[3], W dt, W jac[9])
+{
+    W r_ = 0;
+    DISPATCH(KB_MKJAC)
+    return r_;
+}
+static void k_mkjac0(const struct view *v, const W pi[3], W dt, W jac[9]) { DISPATCH(KB_MKJAC0) }
+static void k_mrp(const struct view *v, const W s[3], const W w[3], W out[3]) { DISPATCH(KB_MRP) }
+
+/* ------------------------------------------------------------------------------------ */
+/* Views                                                                                */
+
+#define HAS_BITS(MP)                                                                            \
+    (((MP)->rhs ? KB(K_RHS) : 0u) | ((MP)->energy ? KB(K_ENERGY) : 0u) |                        \
+     ((MP)->casimir ? KB(K_CASIMIR) : 0u) | ((MP)->omega ? KB(K_OMEGA) : 0u) |                  \
+     ((MP)->cayley ? KB(K_CAYLEY) : 0u) | ((MP)->coadjoint_cayley ? KB(K_COADJ) : 0u) |         \
+     ((MP)->ls_residual ? KB(K_LS) : 0u) | ((MP)->mk_residual ? KB(K_MKRES) : 0u) |             \
+     ((MP)->mk_jacobian ? KB(K_MKJAC) : 0u) | ((MP)->mk_jacobian0 ? KB(K_MKJAC0) : 0u) |        \
+     ((MP)->omega_dot ? KB(K_OMEGADOT) : 0u) | ((MP)->mrp_rate ? KB(K_MRP) : 0u))
+
+#define VIEW_FROM(VW, MP, TYPE)                                                    \
+    do {                                                                           \
+        (VW)->type = (TYPE);                                                       \
+        (VW)->m = (MP);                                                            \
+        (VW)->parametric = (MP)->parametric;                                       \
+        (VW)->methods = (MP)->methods;                                             \
+        (VW)->has = HAS_BITS(MP);                                                  \
+        (VW)->u = rtype_u(TYPE);                                                   \
+        for (int i_ = 0; i_ < 3; ++i_) {                                           \
+            (VW)->inertia[i_] = (MP)->inertia[i_];                                 \
+            (VW)->gains[i_] = (MP)->gains[i_];                                     \
+            (VW)->kdiag[i_] = (MP)->kdiag[i_];                                     \
+            (VW)->sdiag[i_] = (MP)->sdiag[i_];                                     \
+            (VW)->gdiag[i_] = (MP)->gdiag[i_];                                     \
+        }                                                                          \
+    } while (0)
+
+static struct view views[MAXVIEWS];
+static size_t nviews;
+/* indices into views[] */
+static size_t iv_scene[MAXSCENES], iv_par_d[MAXSCENES], iv_par_l[MAXSCENES], iv_par_q[MAXSCENES];
+static size_t iv_stab_d, iv_stab_l, iv_stab_l_par, iv_stab_q, iv_stab_q_par;
+
+static sok3_model bound_d[MAXSCENES];
+static double par_d[MAXSCENES][SOK3_PARAMETRIC_NPAR];
+static sok3_model_l bound_l[MAXSCENES + 1];
+static long double par_l[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];
+#ifdef SOK3_HAVE_FLOAT128
+static sok3_model_q bound_q[MAXSCENES + 1];
+static sok3_float128 par_q[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];
+#endif
+
+/* The long double / float128 parametric models have no runtime bind: do what sok3_model_bind
+ * does for double. */
+static void bind_l(sok3_model_l *b, long double *par, const long double inertia[3], const long double gains[3])
+{
+    *b = sok3_parametric_l;
+    sok3_parametric_l.bind(inertia, gains, par);
+    b->par = par;
+    for (int i = 0; i < 3; ++i) b->inertia[i] = inertia[i], b->gains[i] = gains[i];
+    b->diagonals(par, b->kdiag, b->sdiag, b->gdiag);
+}
+
+#ifdef SOK3_HAVE_FLOAT128
+static void bind_q(sok3_model_q *b, sok3_float128 *par, const sok3_float128 inertia[3], const sok3_float128 gains[3])
+{
+    *b = sok3_parametric_q;
+    sok3_parametric_q.bind(inertia, gains, par);
+    b->par = par;
+    for (int i = 0; i < 3; ++i) b->inertia[i] = inertia[i], b->gains[i] = gains[i];
+    b->diagonals(par, b->kdiag, b->sdiag, b->gdiag);
+}
+#endif
+
+static struct view *view_new(void)
+{
+    cr_assert(nviews < MAXVIEWS, "too many views");
+    struct view *v = &views[nviews++];
+    memset(v, 0, sizeof *v);
+    return v;
+}
+
+static size_t view_index(const struct view *v) { return (size_t)(v - views); }
+
+static void views_build(void)
+{
+    if (nviews) return;
+    cr_assert(sok3_nscenes > 0 && sok3_nscenes <= MAXSCENES, "sok3_nscenes = %zu", sok3_nscenes);
+    for (size_t i = 0; i < sok3_nscenes; ++i) {
+        const sok3_model *s = sok3_scenes[i];
+        cr_assert_not_null(s);
+        struct view *v = view_new();
+        VIEW_FROM(v, s, RT_D);
+        snprintf(v->name, sizeof v->name, "%s", s->name);
+        iv_scene[i] = view_index(v);
+        if (strcmp(s->name, "stabilized_s7") == 0) iv_stab_d = view_index(v);
+
+        int rc = sok3_model_bind(&bound_d[i], s->inertia, s->gains, par_d[i], SOK3_PARAMETRIC_NPAR);
+        cr_assert_eq(rc, SOK3_OK, "sok3_model_bind(%s): %s", s->name, sok3_strerror(rc));
+        v = view_new();
+        VIEW_FROM(v, &bound_d[i], RT_D);
+        snprintf(v->name, sizeof v->name, "parametric[%s]", s->name);
+        iv_par_d[i] = view_index(v);
+
+        long double il[3], gl[3];
+        CONV(il, s->inertia, 3);
+        CONV(gl, s->gains, 3);
+        bind_l(&bound_l[i], par_l[i], il, gl);
+        v = view_new();
+        VIEW_FROM(v, &bound_l[i], RT_L);
+        snprintf(v->name, sizeof v->name, "parametric_l[%s]", s->name);
+        iv_par_l[i] = view_index(v);
+
+#ifdef SOK3_HAVE_FLOAT128
+        sok3_float128 iq[3], gq[3];
+        CONV(iq, s->inertia, 3);
+        CONV(gq, s->gains, 3);
+        bind_q(&bound_q[i], par_q[i], iq, gq);
+        v = view_new();
+        VIEW_FROM(v, &bound_q[i], RT_Q);
+        snprintf(v->name, sizeof v->name, "parametric_q[%s]", s->name);
+        iv_par_q[i] = view_index(v);
+#endif
+    }
+    cr_assert(strcmp(views[iv_stab_d].name, "stabilized_s7") == 0, "stabilized_s7 is not compiled in");
+
+    struct view *v = view_new();
+    VIEW_FROM(v, &sok3_stabilized_s7_l, RT_L);
+    snprintf(v->name, sizeof v->name, "stabilized_s7_l");
+    iv_stab_l = view_index(v);
+    bind_l(&bound_l[MAXSCENES], par_l[MAXSCENES], sok3_stabilized_s7_l.inertia, sok3_stabilized_s7_l.gains);
+    v = view_new();
+    VIEW_FROM(v, &bound_l[MAXSCENES], RT_L);
+    snprintf(v->name, sizeof v->name, "parametric_l[stabilized_s7_l]");
+    v->extra = 1;
+    iv_stab_l_par = view_index(v);
+#ifdef SOK3_HAVE_FLOAT128
+    v = view_new();
+    VIEW_FROM(v, &sok3_stabilized_s7_q, RT_Q);
+    snprintf(v->name, sizeof v->name, "stabilized_s7_q");
+    iv_stab_q = view_index(v);
+    bind_q(&bound_q[MAXSCENES], par_q[MAXSCENES], sok3_stabilized_s7_q.inertia, sok3_stabilized_s7_q.gains);
+    v = view_new();
+    VIEW_FROM(v, &bound_q[MAXSCENES], RT_Q);
+    snprintf(v->name, sizeof v->name, "parametric_q[stabilized_s7_q]");
+    v->extra = 1;
+
+    iv_stab_q_par = view_index(v);
+#else
+    iv_stab_q = iv_stab_q_par = (size_t)-1;
+    iv_par_q[0] = 0;
+#endif
+}
+
+static int has(const struct view *v, int k) { return (v->has & KB(k)) != 0; }
+
+/* ------------------------------------------------------------------------------------ */
+/* Points                                                                               */
+
+static uint64_t splitmix64(uint64_t *state)
+{
+    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+/* uniform in [lo, hi], on the grid 2^-40 */
+static double uniform(uint64_t *state, double lo, double hi)
+{
+    double t = (double)(splitmix64(state) >> 11) * 0x1p-53;
+    return ldexp(nearbyint(ldexp(lo + (hi - lo) * t, 40)), -40);
+}
+
+enum { SEED = 0x243F6A88u };
+
+struct point {
+    W x[3], pi[3], dt, det;
+    W s[3], w[3];
+};
+
+static W pole_poly(const struct view *v, const W x[3])
+{
+    return 1 + (v->gdiag[0] * x[0] * x[0] + v->gdiag[1] * x[1] * x[1] + v->gdiag[2] * x[2] * x[2]) / 4;
+}
+
+/* the round-off scale of pole_poly */
+static W pole_abs(const struct view *v, const W x[3])
+{
+    return 1 + (wabs(v->gdiag[0]) * x[0] * x[0] + wabs(v->gdiag[1]) * x[1] * x[1] + wabs(v->gdiag[2]) * x[2] * x[2]) / 4;
+}
+
+static W cond_of(const struct view *v, const struct point *p) { return pole_abs(v, p->x) / wabs(p->det); }
+
+/* The next point; x is rejected while |det| < 0.1, det from v's Cayley kernel. */
+static void sample(const struct view *v, uint64_t *rng, struct point *p)
+{
+    int tries = 0;
+    for (;;) {
+        for (int i = 0; i < 3; ++i) p->x[i] = uniform(rng, -1, 1);
+        if (has(v, K_CAYLEY)) {
+            W a[9];
+            p->det = k_cayley(v, p->x, a);
+        } else {
+            p->det = pole_poly(v, p->x);
+        }
+        if (wabs(p->det) >= (W)0.1) break;
+        cr_assert(++tries < 1000, "%s: no x with |det| >= 0.1 in 1000 tries (det = %Lg)", v->name, (long double)p->det);
+    }
+    for (int i = 0; i < 3; ++i) p->pi[i] = uniform(rng, -2, 2);
+    p->dt = uniform(rng, 1.0 / 64, 1.0 / 4);
+    for (int i = 0; i < 3; ++i) p->s[i] = uniform(rng, -1, 1);
+    for (int i = 0; i < 3; ++i) p->w[i] = uniform(rng, -4, 4);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Checks: worst relative error per view, one expectation per view, one summary line    */
+
+struct check {
+    char what[96];
+    const struct view *v;
+    double tol;   /* pass iff err <= tol * scale */
+    double worst; /* max err / scale */
+    long n;
+    struct point at;
+};
+
+struct sumline {
+    char what[96];
+    int seen[RT_N];
+    double worst[RT_N], tol[RT_N];
+    char vname[RT_N][80];
+};
+static struct sumline summary[64];
+static int nsummary;
+
+static void ck_begin(struct check *c, const char *what, const struct view *v, double tol)
+{
+    memset(c, 0, sizeof *c);
+    snprintf(c->what, sizeof c->what, "%s", what);
+    c->v = v;
+    c->tol = tol;
+}
+
+static void ck(struct check *c, W err, W scale, const struct point *p)
+{
+    double rel;
+    if (err != err || scale != scale || !(scale > 0)) rel = INFINITY;
+    else rel = (double)(err / scale);
+    if (rel != rel) rel = INFINITY;
+    ++c->n;
+    if (rel > c->worst) {
+        c->worst = rel;
+        if (p) c->at = *p;
+    }
+}
+
+static void summary_add(const struct check *c)
+{
+    int k = 0;
+    while (k < nsummary && strcmp(summary[k].what, c->what) != 0) ++k;
+    if (k == nsummary) {
+        cr_assert(nsummary < 64);
+        memset(&summary[k], 0, sizeof summary[k]);
+        snprintf(summary[k].what, sizeof summary[k].what, "%s", c->what);
+        ++nsummary;
+    }
+    struct sumline *l = &summary[k];
+    int t = c->v->type;
+    if (!l->seen[t] || c->worst > l->worst[t]) {
+        l->worst[t] = c->worst;
+        snprintf(l->vname[t], sizeof l->vname[t], "%s", c->v->name);
+    }
+    if (!l->seen[t] || c->tol > l->tol[t]) l->tol[t] = c->tol;
+    l->seen[t] = 1;
+}
+
+static void ck_end(struct check *c)
+{
+    const struct point *p = &c->at;
+    cr_expect(c->n > 0, "%s [%s]: no points checked", c->what, c->v->name);
+    cr_expect(c->worst <= c->tol,
+              "%s [%s]: worst relative error %.3e exceeds the tolerance %.3e (= %.3g u) at x = (%.17Lg, %.17Lg, %.17Lg), "
+              "pi = (%.17Lg, %.17Lg, %.17Lg), dt = %.17Lg, det = %.6Lg, s = (%.17Lg, %.17Lg, %.17Lg), "
+              "omega = (%.17Lg, %.17Lg, %.17Lg)",
+              c->what, c->v->name, c->worst, c->tol, c->tol / c->v->u, (long double)p->x[0], (long double)p->x[1],
+              (long double)p->x[2], (long double)p->pi[0], (long double)p->pi[1], (long double)p->pi[2],
+              (long double)p->dt, (long double)p->det, (long double)p->s[0], (long double)p->s[1], (long double)p->s[2],
+              (long double)p->w[0], (long double)p->w[1], (long double)p->w[2]);
+    summary_add(c);
+}
+
+static void summary_print(void)
+{
+    for (int k = 0; k < nsummary; ++k)
+        for (int t = 0; t < RT_N; ++t)
+            if (summary[k].seen[t])
+                fprintf(stderr, "[identities] %-58s %-11s worst %.2e = %8.3g u   tol %.2e   (%s)\n", summary[k].what,
+                        rtype_name[t], summary[k].worst[t], summary[k].worst[t] / rtype_u(t), summary[k].tol[t],
+                        summary[k].vname[t]);
+    nsummary = 0;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Finite differences                                                                   */
+
+/* A residual of x for a fixed (pi, dt). */
+typedef void (*resid_fn)(const struct view *v, const W x[3], const struct point *p, W f[3]);
+
+static void resid_ls(const struct view *v, const W x[3], const struct point *p, W f[3])
+{
+    W j[9];
+    k_ls(v, x, p->pi, p->dt, f, j);
+}
+
+static void resid_mk(const struct view *v, const W x[3], const struct point *p, W f[3])
+{
+    k_mkres(v, x, p->pi, p->dt, f);
+}
+
+/* Step of the difference quotients: double uses the central difference with h = 2^-20 ~ 1e-6
+ * (|x| <= 1, so relative ~ absolute); long double and float128 use the fourth-order stencil
+ * (-f(2h) + 8 f(h) - 8 f(-h) + f(-2h)) / 12h with h = 2^-18 resp. 2^-28, near the optimum
+ * (u / h ~ (85 h)^4, 85 ~ |grad det| / |det| at worst). All x +- k h are exact. */
+static void fd_jacobian(const struct view *v, resid_fn fn, const struct point *p, const W x0[3], W jac[9])
+{
+    int fourth = v->type != RT_D;
+    W h = (W)ldexp(1.0, v->type == RT_D ? -20 : v->type == RT_L ? -18 : -28);
+    for (int j = 0; j < 3; ++j) {
+        W xs[3], f1[3], fm1[3], f2[3], fm2[3];
+        CONV(xs, x0, 3);
+        xs[j] = x0[j] + h;
+        fn(v, xs, p, f1);
+        xs[j] = x0[j] - h;
+        fn(v, xs, p, fm1);
+        if (fourth) {
+            xs[j] = x0[j] + 2 * h;
+            fn(v, xs, p, f2);
+            xs[j] = x0[j] - 2 * h;
+            fn(v, xs, p, fm2);
+        }
+        for (int i = 0; i < 3; ++i)
+            jac[3 * i + j] = fourth ? (-f2[i] + 8 * f1[i] - 8 * fm1[i] + fm2[i]) / (12 * h) : (f1[i] - fm1[i]) / (2 * h);
+    }
+}
+
+/* Tolerance of a difference quotient against an analytic Jacobian, relative to max(1, |DF|):
+ * double 1e-7 (truncation (85 h)^2 ~ 7e-9 plus cancellation u/h ~ 1e-10 at the worst points),
+ * long double 1e-12 and float128 1e-23 (the fourth-order bounds (85 h)^4 + u/h, ~1e-14 and
+ * ~1e-25, with margin). */
+static double fd_tol(const struct view *v)
+{
+    return v->type == RT_D ? 1e-7 : v->type == RT_L ? 1e-12 : 1e-23;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Reference formulas (in W, from the view's fields)                                    */
+
+static void kmat_times(const struct view *v, const W a[3], W b[3])
+{
+    for (int i = 0; i < 3; ++i) b[i] = v->kdiag[i] * a[i];
+}
+
+/* 1/2 sum |k_i| a_i^2, the round-off scale of K(a) */
+static W casimir_abs(const struct view *v, const W a[3])
+{
+    return (wabs(v->kdiag[0]) * a[0] * a[0] + wabs(v->kdiag[1]) * a[1] * a[1] + wabs(v->kdiag[2]) * a[2] * a[2]) / 2;
+}
+
+static W energy_abs(const struct view *v, const W a[3])
+{
+    return (a[0] * a[0] / wabs(v->sdiag[0]) + a[1] * a[1] / wabs(v->sdiag[1]) + a[2] * a[2] / wabs(v->sdiag[2])) / 2;
+}
+
+/* forced Euler (2)+(4), written out: pi_dot_i = (1 - eps_i) a_i pi_j pi_k, (i, j, k) cyclic,
+ * a = (1/I3 - 1/I2, 1/I1 - 1/I3, 1/I2 - 1/I1); scale[i] = |eb_i| (1/I_j + 1/I_k) |pi_j pi_k|. */
+static void forced_euler(const struct view *v, const W pi[3], W out[3], W scale[3])
+{
+    const W *I = v->inertia;
+    const W a[3] = {1 / I[2] - 1 / I[1], 1 / I[0] - 1 / I[2], 1 / I[1] - 1 / I[0]};
+    for (int i = 0; i < 3; ++i) {
+        int j = (i + 1) % 3, k = (i + 2) % 3;
+        W eb = 1 - v->gains[i];
+        out[i] = eb * a[i] * pi[j] * pi[k];
+        scale[i] = wabs(eb) * (1 / I[j] + 1 / I[k]) * wabs(pi[j] * pi[k]);
+    }
+}
+
+/* s_dot = -1/2 (1/2 (1 - s.s) w - s x w + s (s.w)) (MATH 1c); scale |w| (1 + s.s) */
+static void mrp_formula(const W s[3], const W w[3], W out[3])
+{
+    W sxw[3];
+    cross3(s, w, sxw);
+    W ss = dot3(s, s), sw = dot3(s, w);
+    for (int i = 0; i < 3; ++i) out[i] = -((1 - ss) * w[i] / 2 - sxw[i] + s[i] * sw) / 2;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 1, 2. cayley                                                                         */
+
+TestSuite(cayley, .timeout = 60);
+
+/* A^T Kmat A = Kmat. The entries of A are ratios N / det with |N| ~ |A| |det|; each carries
+ * round-off ~ cond u |A|, so the residual is bounded by ~ cond u |A|_F^2 max|k|: C = 32. */
+Test(cayley, maps_into_the_so_k_group)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_CAYLEY)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "cayley: A^T Kmat A = Kmat", v, 32 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], ka[9], r[9], kk = maxabs(v->kdiag, 3), fro = 0;
+            k_cayley(v, p.x, a);
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) ka[3 * i + j] = v->kdiag[i] * a[3 * i + j];
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    r[3 * i + j] = a[i] * ka[j] + a[3 + i] * ka[3 + j] + a[6 + i] * ka[6 + j] - (i == j ? v->kdiag[i] : 0);
+                }
+            for (int i = 0; i < 9; ++i) fro += a[i] * a[i];
+            ck(&c, maxabs(r, 9), cond_of(v, &p) * fro * kk, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a cayley kernel");
+    summary_print();
+}
+
+/* det(A) = 1. The six products of det3 have the size of the permanent of |A|, and each entry
+ * carries cond u relative round-off: |det A - 1| <= ~3 cond u perm|A|: C = 32. */
+Test(cayley, has_determinant_one)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_CAYLEY)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "cayley: det A = 1", v, 32 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9];
+            k_cayley(v, p.x, a);
+            ck(&c, wabs(det3(a) - 1), cond_of(v, &p) * perm3abs(a), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a cayley kernel");
+    summary_print();
+}
+
+/* Every kernel that involves the Cayley map returns det(1 - X^K/2) = 1 + x^T g x / 4. A sum of
+ * four terms: C = 8, relative to 1 + sum |g_i| x_i^2 / 4. */
+Test(cayley, kernels_return_the_pole_polynomial)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_CAYLEY)) continue;
+        ++nv;
+        struct check c[5];
+        const char *what[5] = {"cayley returns 1 + x^T g x / 4", "coadjoint_cayley returns 1 + x^T g x / 4",
+                               "ls_residual returns 1 + x^T g x / 4", "mk_residual returns 1 + x^T g x / 4",
+                               "mk_jacobian returns 1 + x^T g x / 4"};
+        const int kern[5] = {K_CAYLEY, K_COADJ, K_LS, K_MKRES, K_MKJAC};
+        for (int k = 0; k < 5; ++k) ck_begin(&c[k], what[k], v, 8 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], o[3], f[3], j[9], d[5] = {0, 0, 0, 0, 0};
+            d[0] = k_cayley(v, p.x, a);
+            if (has(v, K_COADJ)) d[1] = k_coadj(v, p.x, p.pi, o);
+            if (has(v, K_LS)) d[2] = k_ls(v, p.x, p.pi, p.dt, f, j);
+            if (has(v, K_MKRES)) d[3] = k_mkres(v, p.x, p.pi, p.dt, f);
+            if (has(v, K_MKJAC)) d[4] = k_mkjac(v, p.x, p.pi, p.dt, j);
+            W ref = pole_poly(v, p.x), sc = pole_abs(v, p.x);
+            for (int k = 0; k < 5; ++k)
+                if (has(v, kern[k])) ck(&c[k], wabs(d[k] - ref), sc, &p);
+        }
+        for (int k = 0; k < 5; ++k)
+            if (has(v, kern[k])) ck_end(&c[k]);
+    }
+    cr_expect(nv > 0, "no model has a cayley kernel");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 3. coadjoint_cayley                                                                  */
+
+TestSuite(coadjoint_cayley, .timeout = 60);
+
+/* out = cay(-X^K) pi = cay(X^K)^-1 pi: A out = pi with A from the cayley kernel. (The sign
+ * matters: cay(+X^K) pi is the step for -dt, MATH 1a.) The residual is ~ cond u (|A| |out| +
+ * |pi|) with the conditioning of A (|A^-1| = |Kmat^-1 A^T Kmat|) in |out|: C = 64. */
+Test(coadjoint_cayley, inverts_the_cayley_matrix)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_COADJ)) continue;
+        ++nv;
+        cr_expect(has(v, K_CAYLEY), "%s: coadjoint_cayley without cayley", v->name);
+        if (!has(v, K_CAYLEY)) continue;
+        struct check c;
+        ck_begin(&c, "coadjoint_cayley: cay(X^K) out = pi", v, 64 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], out[3], r[3];
+            k_cayley(v, p.x, a);
+            k_coadj(v, p.x, p.pi, out);
+            matvec3(a, out, r);
+            for (int i = 0; i < 3; ++i) r[i] -= p.pi[i];
+            ck(&c, maxabs(r, 3), cond_of(v, &p) * (maxabs(a, 9) * maxabs(out, 3) + maxabs(p.pi, 3)), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
+    summary_print();
+}
+
+/* K(out) = K(pi) (C(X) in SO_K(3)), K evaluated in W from kdiag: the error is that of out,
+ * ~ cond u, relative to 1/2 sum |k_i| (out_i^2 + pi_i^2): C = 32. */
+Test(coadjoint_cayley, conserves_the_casimir)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_COADJ)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "coadjoint_cayley: K(C(X) pi) = K(pi)", v, 32 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], ko[3], kp[3];
+            k_coadj(v, p.x, p.pi, out);
+            kmat_times(v, out, ko);
+            kmat_times(v, p.pi, kp);
+            W err = wabs(dot3(out, ko) - dot3(p.pi, kp)) / 2;
+            ck(&c, err, cond_of(v, &p) * (casimir_abs(v, out) + casimir_abs(v, p.pi)), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
+    summary_print();
+}
+
+/* C(X)^T x = x for every x ((X^K)^T x = -Kmat hat(x) x = 0), hence (C(X) pi - pi) . x = 0: the
+ * identity behind the energy conservation of the fixed point (30). Relative to
+ * cond sum |x_i| (|out_i| + |pi_i|): C = 32. */
+Test(coadjoint_cayley, satisfies_the_fixed_point_identity)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_COADJ)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "coadjoint_cayley: (C(X) pi - pi) . x = 0", v, 32 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], d[3], sc = 0;
+            k_coadj(v, p.x, p.pi, out);
+            for (int i = 0; i < 3; ++i) {
+                d[i] = out[i] - p.pi[i];
+                sc += wabs(p.x[i]) * (wabs(out[i]) + wabs(p.pi[i]));
+            }
+            ck(&c, wabs(dot3(d, p.x)), cond_of(v, &p) * sc, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 4. ls_residual                                                                       */
+
+TestSuite(ls_residual, .timeout = 60);
+
+/* F = S x - dt/2 (pi + C(X) pi), C(X) pi from coadjoint_cayley, S from sdiag. The kernel's
+ * own C(X) pi carries ~ cond u |A| |pi|: relative to cond (|S| |x| + dt (|pi| + |A| |pi|)),
+ * C = 32. */
+Test(ls_residual, equals_its_definition)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_LS)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "ls_residual: F = S x - dt/2 (pi + C(X) pi)", v, 32 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], cp[3], f[3], j[9], ref[3];
+            k_cayley(v, p.x, a);
+            k_coadj(v, p.x, p.pi, cp);
+            k_ls(v, p.x, p.pi, p.dt, f, j);
+            for (int i = 0; i < 3; ++i) ref[i] = v->sdiag[i] * p.x[i] - p.dt / 2 * (p.pi[i] + cp[i]);
+            W sc = maxabs(v->sdiag, 3) * maxabs(p.x, 3) + p.dt * maxabs(p.pi, 3) * (1 + maxabs(a, 9));
+            ck(&c, maxdiff(f, ref, 3), cond_of(v, &p) * sc, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an ls_residual kernel");
+    summary_print();
+}
+
+static void fd_test(int kern, resid_fn fn, const char *what)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, kern)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, what, v, fd_tol(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W f[3], jac[9], fd[9];
+            if (kern == K_LS) k_ls(v, p.x, p.pi, p.dt, f, jac);
+            else k_mkjac(v, p.x, p.pi, p.dt, jac);
+            fd_jacobian(v, fn, &p, p.x, fd);
+            ck(&c, maxdiff(jac, fd, 9), wmax(1, maxabs(jac, 9)), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a %s kernel", kern_name[kern]);
+    summary_print();
+}
+
+/* dfdx against difference quotients of f (tolerance: fd_tol). */
+Test(ls_residual, jacobian_matches_difference_quotients)
+{
+    fd_test(K_LS, resid_ls, "ls_residual: DF = difference quotients of F");
+}
+
+/* DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)) (MATH 1a), evaluated in W with C(X) pi
+ * from coadjoint_cayley. (1 + X^K/2)^-1 ~ adj / det adds a second factor cond: relative to
+ * cond^2 (|S| + dt |K| |pi| (1 + |A|) / |det|), C = 32. */
+Test(ls_residual, jacobian_matches_the_closed_form)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_LS)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "ls_residual: DF = S - dt/4 (1 + X^K/2)^-1 hat(K (pi + C pi))", v, 32 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], cp[3], f[3], jac[9], hx[9], mp[9], minv[9], sum[3], ks[3], hk[9], t[9], ref[9];
+            k_cayley(v, p.x, a);
+            k_coadj(v, p.x, p.pi, cp);
+            k_ls(v, p.x, p.pi, p.dt, f, jac);
+            hat3(p.x, hx);
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) mp[3 * i + j] = (i == j ? 1 : 0) + hx[3 * i + j] * v->kdiag[j] / 2;
+            inv3(mp, minv);
+            for (int i = 0; i < 3; ++i) sum[i] = p.pi[i] + cp[i];
+            kmat_times(v, sum, ks);
+            hat3(ks, hk);
+            matmul3(minv, hk, t);
+            for (int i = 0; i < 9; ++i) ref[i] = (i % 4 == 0 ? v->sdiag[i / 4] : 0) - p.dt / 4 * t[i];
+            W cd = cond_of(v, &p);
+            W sc = maxabs(v->sdiag, 3) + p.dt * maxabs(v->kdiag, 3) * maxabs(p.pi, 3) * (1 + maxabs(a, 9)) / wabs(p.det);
+            ck(&c, maxdiff(jac, ref, 9), cd * cd * sc, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an ls_residual kernel");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 5. Munthe-Kaas                                                                       */
+
+TestSuite(munthe_kaas, .timeout = 60);
+
+/* F_MK = S^-1 F_LS (MATH 1b): both carry the round-off of C(X) pi: relative to
+ * cond (|x| + dt max(1/|S_i|) |pi| (1 + |A|)), C = 32. */
+Test(munthe_kaas, residual_is_s_inverse_times_the_ls_residual)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MKRES)) continue;
+        ++nv;
+        cr_expect(has(v, K_LS), "%s: mk_residual without ls_residual", v->name);
+        if (!has(v, K_LS)) continue;
+        struct check c;
+        ck_begin(&c, "mk_residual = S^-1 ls_residual", v, 32 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W a[9], fl[3], jl[9], fm[3], ref[3], sinv = 0;
+            k_cayley(v, p.x, a);
+            k_ls(v, p.x, p.pi, p.dt, fl, jl);
+            k_mkres(v, p.x, p.pi, p.dt, fm);
+            for (int i = 0; i < 3; ++i) {
+                ref[i] = fl[i] / v->sdiag[i];
+                sinv = wmax(sinv, 1 / wabs(v->sdiag[i]));
+            }
+            W sc = maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + maxabs(a, 9));
+            ck(&c, maxdiff(fm, ref, 3), cond_of(v, &p) * sc, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an mk_residual kernel");
+    summary_print();
+}
+
+/* dF_MK/dx = S^-1 DF_LS, row by row: relative to cond^2 (1 + max_ij |DF_ij| / |S_i|) (each
+ * entry of DF is a sum of terms ~ 1/det^2), C = 32. */
+Test(munthe_kaas, jacobian_is_s_inverse_times_the_ls_jacobian)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MKJAC)) continue;
+        ++nv;
+        cr_expect(has(v, K_LS), "%s: mk_jacobian without ls_residual", v->name);
+        if (!has(v, K_LS)) continue;
+        struct check c;
+        ck_begin(&c, "mk_jacobian = S^-1 ls_residual's DF", v, 32 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W fl[3], jl[9], jm[9], ref[9];
+            k_ls(v, p.x, p.pi, p.dt, fl, jl);
+            k_mkjac(v, p.x, p.pi, p.dt, jm);
+            for (int i = 0; i < 9; ++i) ref[i] = jl[i] / v->sdiag[i / 3];
+            W cd = cond_of(v, &p);
+            ck(&c, maxdiff(jm, ref, 9), cd * cd * (1 + maxabs(ref, 9)), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an mk_jacobian kernel");
+    summary_print();
+}
+
+/* dF_MK/dx against difference quotients of F_MK (tolerance: fd_tol). */
+Test(munthe_kaas, jacobian_matches_difference_quotients)
+{
+    fd_test(K_MKJAC, resid_mk, "mk_jacobian: difference quotients of F_MK");
+}
+
+/* mk_jacobian0(pi, dt) = mk_jacobian(0, pi, dt): det = 1 there (exactly); relative to 1 + |J|,
+ * C = 16. */
+Test(munthe_kaas, jacobian0_is_the_jacobian_at_zero)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MKJAC0)) continue;
+        ++nv;
+        cr_expect(has(v, K_MKJAC), "%s: mk_jacobian0 without mk_jacobian", v->name);
+        if (!has(v, K_MKJAC)) continue;
+        struct check c;
+        struct check cd;
+        ck_begin(&c, "mk_jacobian0 = mk_jacobian at x = 0", v, 16 * v->u);
+        ck_begin(&cd, "mk_jacobian returns det = 1 at x = 0", v, 0); /* 1 + 0: exact */
+        uint64_t rng = SEED;
+        const W zero[3] = {0, 0, 0};
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W j0[9], j[9];
+            k_mkjac0(v, p.pi, p.dt, j0);
+            W d = k_mkjac(v, zero, p.pi, p.dt, j);
+            ck(&cd, wabs(d - 1), 1, &p);
+            ck(&c, maxdiff(j0, j, 9), 1 + maxabs(j, 9), &p);
+        }
+        ck_end(&c);
+        ck_end(&cd);
+    }
+    cr_expect(nv > 0, "no model has an mk_jacobian0 kernel");
+    summary_print();
+}
+
+/* DF_MK(0) = 1 - dt/2 S^-1 hat(Kmat pi), eq. (52) with the sign corrected (MATH 1). Products of
+ * three factors: relative to 1 + dt max|k_i pi_i / S_j|, C = 16. */
+static void eq52(const struct view *v, const struct point *p, W sign, W ref[9], W *scale)
+{
+    W kp[3], h[9];
+    kmat_times(v, p->pi, kp);
+    hat3(kp, h);
+    W m = 0;
+    for (int i = 0; i < 9; ++i) {
+        W t = p->dt / 2 * h[i] / v->sdiag[i / 3];
+        ref[i] = (i % 4 == 0 ? 1 : 0) + sign * t;
+        m = wmax(m, wabs(t));
+    }
+    *scale = m;
+}
+
+Test(munthe_kaas, jacobian0_is_the_corrected_eq52)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MKJAC0)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "mk_jacobian0 = 1 - dt/2 S^-1 hat(Kmat pi)", v, 16 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W j0[9], ref[9], t;
+            k_mkjac0(v, p.pi, p.dt, j0);
+            eq52(v, &p, -1, ref, &t);
+            ck(&c, maxdiff(j0, ref, 9), 1 + t, &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an mk_jacobian0 kernel");
+    summary_print();
+}
+
+/* Erratum (52): the printed 1 + dt/2 S^-1 hat(Kmat pi) is not the derivative of F_MK at 0.
+ * Against the central difference quotient of mk_residual at x = 0 (det = 1, benign), the
+ * kernel agrees (fd_tol) and the printed form is off by the whole dt S^-1 hat(Kmat pi) term:
+ * at every point where that term is not tiny (> 1e-6) the printed form misses by more than half
+ * of it, and such points are >= 99% of the sample. */
+Test(munthe_kaas, printed_eq52_sign_is_not_the_derivative)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MKJAC0) || !has(v, K_MKRES)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "mk_jacobian0 = difference quotients of F_MK at 0", v, fd_tol(v));
+        uint64_t rng = SEED;
+        int generic = 0, printed_wrong = 0;
+        const W zero[3] = {0, 0, 0};
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W j0[9], fd[9], printed[9], t;
+            k_mkjac0(v, p.pi, p.dt, j0);
+            fd_jacobian(v, resid_mk, &p, zero, fd);
+            ck(&c, maxdiff(j0, fd, 9), wmax(1, maxabs(j0, 9)), &p);
+            eq52(v, &p, +1, printed, &t);
+            if (t > (W)1e-6) {
+                ++generic;
+                if (maxdiff(printed, fd, 9) > t) ++printed_wrong; /* the miss is ~ 2 t */
+            }
+        }
+        ck_end(&c);
+        cr_expect(generic >= NPTS * 99 / 100, "%s: only %d of %d points have a non-tiny J term", v->name, generic, NPTS);
+        cr_expect_eq(printed_wrong, generic,
+                     "%s: the printed (52) matched the derivative at %d of %d generic points (the sign erratum "
+                     "should make it miss everywhere)",
+                     v->name, generic - printed_wrong, generic);
+    }
+    cr_expect(nv > 0, "no model has mk_jacobian0 and mk_residual kernels");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 6. rhs                                                                               */
+
+TestSuite(rhs, .timeout = 60);
+
+/* rhs = forced Euler (2)+(4) written out from inertia and gains (forced_euler). One product per
+ * component; the a_i carry the round-off of 1/I_j, 1/I_k: relative to forced_euler's scale,
+ * C = 8. */
+Test(rhs, is_the_forced_euler_equations)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_RHS)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "rhs = forced Euler (2)+(4)", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], ref[3], sc[3];
+            k_rhs(v, p.pi, out);
+            forced_euler(v, p.pi, ref, sc);
+            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - ref[i]), sc[i], &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an rhs kernel");
+    summary_print();
+}
+
+/* dH/dt = (S^-1 pi) . rhs = 0 and dK/dt = (Kmat pi) . rhs = 0. Each rhs_i is one rounded
+ * product, so the dot products vanish to ~ u sum |w_i rhs_i|, w = S^-1 pi resp. Kmat pi: C = 8. */
+Test(rhs, conserves_energy_and_casimir)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_RHS)) continue;
+        ++nv;
+        struct check ch, ck_;
+        ck_begin(&ch, "rhs: dH/dt = grad H . rhs = 0", v, 8 * tol_u(v));
+        ck_begin(&ck_, "rhs: dK/dt = grad K . rhs = 0", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], gh[3], gk[3], sh = 0, sk = 0;
+            k_rhs(v, p.pi, out);
+            for (int i = 0; i < 3; ++i) {
+                gh[i] = p.pi[i] / v->sdiag[i];
+                gk[i] = v->kdiag[i] * p.pi[i];
+                sh += wabs(gh[i] * out[i]);
+                sk += wabs(gk[i] * out[i]);
+            }
+            ck(&ch, wabs(dot3(gh, out)), sh, &p);
+            ck(&ck_, wabs(dot3(gk, out)), sk, &p);
+        }
+        ck_end(&ch);
+        ck_end(&ck_);
+    }
+    cr_expect(nv > 0, "no model has an rhs kernel");
+    summary_print();
+}
+
+/* Erratum (5): the printed Pi x S^-1 Pi is the right-hand side only for eps = 0. With gains,
+ * it differs from rhs by more than 1% (of |rhs|) at >= 90% of the points; for the free body it
+ * coincides with rhs to round-off (two products per component: C = 8). */
+Test(rhs, printed_eq5_holds_only_without_gains)
+{
+    views_build();
+    int nfree = 0, nforced = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_RHS)) continue;
+        int free_body = v->gains[0] == 0 && v->gains[1] == 0 && v->gains[2] == 0;
+        struct check c;
+        if (free_body) ck_begin(&c, "rhs = printed (5) Pi x S^-1 Pi when eps = 0", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        int differ = 0;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], w[3], printed[3], sc[3];
+            k_rhs(v, p.pi, out);
+            for (int i = 0; i < 3; ++i) w[i] = p.pi[i] / v->sdiag[i];
+            cross3(p.pi, w, printed);
+            if (free_body) {
+                for (int i = 0; i < 3; ++i) {
+                    int j = (i + 1) % 3, k = (i + 2) % 3;
+                    sc[i] = wabs(p.pi[j] * w[k]) + wabs(p.pi[k] * w[j]);
+                    ck(&c, wabs(out[i] - printed[i]), sc[i], &p);
+                }
+            } else if (maxdiff(out, printed, 3) > maxabs(out, 3) / 100) {
+                ++differ;
+            }
+        }
+        if (free_body) {
+            ++nfree;
+            ck_end(&c);
+        } else {
+            ++nforced;
+            cr_expect(differ >= NPTS * 9 / 10,
+                      "%s (eps = %Lg, %Lg, %Lg): the printed (5) agreed with rhs to 1%% at %d of %d points", v->name,
+                      (long double)v->gains[0], (long double)v->gains[1], (long double)v->gains[2], NPTS - differ, NPTS);
+            fprintf(stderr, "[identities] printed (5) differs from rhs by > 1%% at %4d of %d points   (%s)\n", differ,
+                    NPTS, v->name);
+        }
+    }
+    cr_expect(nfree > 0, "no model without gains (free_body) was checked");
+    cr_expect(nforced > 0, "no model with gains was checked");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 7. energy and casimir                                                                */
+
+TestSuite(integrals, .timeout = 60);
+
+/* H = 1/2 pi^T S^-1 pi from sdiag; a three-term sum: relative to 1/2 sum pi_i^2 / |S_i|, C = 8. */
+Test(integrals, energy_is_half_pi_s_inverse_pi)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_ENERGY)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "energy = 1/2 pi^T S^-1 pi", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W ref = 0;
+            for (int i = 0; i < 3; ++i) ref += p.pi[i] * p.pi[i] / v->sdiag[i];
+            ck(&c, wabs(k_energy(v, p.pi) - ref / 2), energy_abs(v, p.pi), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an energy kernel");
+    summary_print();
+}
+
+/* K = 1/2 pi^T Kmat pi from kdiag: relative to 1/2 sum |k_i| pi_i^2, C = 8. */
+Test(integrals, casimir_is_half_pi_kmat_pi)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_CASIMIR)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "casimir = 1/2 pi^T Kmat pi", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W ref = 0;
+            for (int i = 0; i < 3; ++i) ref += v->kdiag[i] * p.pi[i] * p.pi[i];
+            ck(&c, wabs(k_casimir(v, p.pi) - ref / 2), casimir_abs(v, p.pi), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has a casimir kernel");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 8. attitude kernels                                                                  */
+
+TestSuite(attitude, .timeout = 60);
+
+/* omega = pi / I: one rounded product (the kernel multiplies by a rounded 1/I): relative to
+ * |pi_i / I_i|, C = 8. */
+Test(attitude, omega_is_pi_over_inertia)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_OMEGA)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "omega = pi / I", v, 8 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3];
+            k_omega(v, p.pi, out);
+            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - p.pi[i] / v->inertia[i]), wabs(p.pi[i] / v->inertia[i]), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an omega kernel");
+    summary_print();
+}
+
+/* omega_dot = rhs / I, rhs from the rhs kernel: both are one product per component with a
+ * rounded coefficient (b_i resp. b_i / I_i), so they agree to a few u of |rhs_i / I_i|: C = 16. */
+Test(attitude, omega_dot_is_rhs_over_inertia)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_OMEGADOT)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "omega_dot = rhs / I", v, 16 * tol_u(v));
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], r[3];
+            k_omega_dot(v, p.pi, out);
+            k_rhs(v, p.pi, r);
+            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - r[i] / v->inertia[i]), wabs(r[i] / v->inertia[i]), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an omega_dot kernel");
+    summary_print();
+}
+
+/* mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega (MATH 1c): a few products and sums
+ * of size |omega| (1 + s.s): C = 16. */
+Test(attitude, mrp_rate_is_the_corrected_eq58)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MRP)) continue;
+        ++nv;
+        struct check c;
+        ck_begin(&c, "mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega", v, 16 * v->u);
+        uint64_t rng = SEED;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], ref[3];
+            k_mrp(v, p.s, p.w, out);
+            mrp_formula(p.s, p.w, ref);
+            ck(&c, maxdiff(out, ref, 3), maxabs(p.w, 3) * (1 + dot3(p.s, p.s)), &p);
+        }
+        ck_end(&c);
+    }
+    cr_expect(nv > 0, "no model has an mrp_rate kernel");
+    summary_print();
+}
+
+/* Quaternions, scalar last: (u, u4) (x) (v, v4) = (u4 v + v4 u + u x v, u4 v4 - u.v). */
+static void qmul(const W a[4], const W b[4], W c[4])
+{
+    W x[3];
+    cross3(a, b, x);
+    for (int i = 0; i < 3; ++i) c[i] = a[3] * b[i] + b[3] * a[i] + x[i];
+    c[3] = a[3] * b[3] - dot3(a, b);
+}
+
+/* exp of the pure quaternion (v, 0), v = tau w / 2: (sin|v| v/|v|, cos|v|), by the series in
+ * |v|^2 (|v| <= 2^-15 here: 8 terms are exact to W). */
+static void qexp_half(const W w[3], W tau, W e[4])
+{
+    W v[3] = {tau * w[0] / 2, tau * w[1] / 2, tau * w[2] / 2};
+    W t2 = dot3(v, v), c = 0, sc = 0, term_c = 1, term_s = 1;
+    for (int k = 0; k < 8; ++k) {
+        c += term_c;
+        sc += term_s;
+        term_c *= -t2 / ((2 * k + 1) * (2 * k + 2));
+        term_s *= -t2 / ((2 * k + 2) * (2 * k + 3));
+    }
+    for (int i = 0; i < 3; ++i) e[i] = v[i] * sc;
+    e[3] = c;
+}
+
+/* s(tau) = q_vec / (1 - q4) for q(tau) = q0 (x) exp(tau (w, 0)/2), the solution of
+ * q_dot = 1/2 q (x) (w, 0), q0 the quaternion of s. */
+static void mrp_along(const W s[3], const W w[3], W tau, W out[3])
+{
+    W n = dot3(s, s), q0[4], e[4], q[4];
+    for (int i = 0; i < 3; ++i) q0[i] = 2 * s[i] / (1 + n);
+    q0[3] = (n - 1) / (n + 1);
+    qexp_half(w, tau, e);
+    qmul(q0, e, q);
+    for (int i = 0; i < 3; ++i) out[i] = q[i] / (1 - q[3]);
+}
+
+/* mrp_rate against d/dtau s(tau) at 0 along the quaternion kinematics, by the fourth-order
+ * stencil with h = 2^-16 in W: truncation h^4 |s^(5)| / 30 ~ 2e-18 at |omega| <= 4, cancellation
+ * u_W / h (1e-29 in float128, 4e-15 if W is long double). Relative to |omega| (1 + s.s):
+ * max(64 u, 1e-15) with a float128 W, 1e-12 with a long double W (this check is about the
+ * formula, the round-off is checked by mrp_rate_is_the_corrected_eq58). The printed (58) (the opposite sign, MATH 1c) misses by ~ 2 |s_dot| at every point
+ * where s_dot is not tiny (> 1e-6), >= 99% of the sample. */
+Test(attitude, mrp_rate_is_the_rate_of_the_quaternion_kinematics)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_MRP)) continue;
+        ++nv;
+        struct check c;
+#ifdef SOK3_HAVE_FLOAT128
+        const double floor_tol = 1e-15;
+#else
+        const double floor_tol = 1e-12;
+#endif
+        ck_begin(&c, "mrp_rate = d/dt s along q_dot = 1/2 q (x) (omega, 0)", v,
+                 64 * v->u > floor_tol ? 64 * v->u : floor_tol);
+        uint64_t rng = SEED;
+        int generic = 0, printed_wrong = 0;
+        const W h = (W)ldexp(1.0, -16);
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            W out[3], s1[3], sm1[3], s2[3], sm2[3], fd[3], printed[3];
+            k_mrp(v, p.s, p.w, out);
+            mrp_along(p.s, p.w, h, s1);
+            mrp_along(p.s, p.w, -h, sm1);
+            mrp_along(p.s, p.w, 2 * h, s2);
+            mrp_along(p.s, p.w, -2 * h, sm2);
+            for (int i = 0; i < 3; ++i) {
+                fd[i] = (-s2[i] + 8 * s1[i] - 8 * sm1[i] + sm2[i]) / (12 * h);
+                printed[i] = -out[i];
+            }
+            ck(&c, maxdiff(out, fd, 3), maxabs(p.w, 3) * (1 + dot3(p.s, p.s)), &p);
+            if (maxabs(fd, 3) > (W)1e-6) {
+                ++generic;
+                if (maxdiff(printed, fd, 3) > maxabs(fd, 3)) ++printed_wrong;
+            }
+        }
+        ck_end(&c);
+        cr_expect(generic >= NPTS * 99 / 100, "%s: only %d of %d points have s_dot > 1e-6", v->name, generic, NPTS);
+        cr_expect_eq(printed_wrong, generic, "%s: the printed (58) matched the derivative at %d of %d points", v->name,
+                     generic - printed_wrong, generic);
+    }
+    cr_expect(nv > 0, "no model has an mrp_rate kernel");
+    summary_print();
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 9, 10. Two models of the same body, kernel by kernel                                 */
+
+/* Compare every kernel of a (which b must also have) at the same points (sampled with a's
+ * det). tol is relative to a natural scale per kernel:
+ *   rhs, omega, omega_dot, mrp_rate, cayley's det: max |output| (resp. 1 + sum |g_i| x_i^2/4);
+ *   energy, casimir: 1/2 sum pi_i^2 / |S_i|, 1/2 sum |k_i| pi_i^2;
+ *   cayley: cond |A|; coadjoint_cayley: cond |A| |pi|; ls/mk residuals: cond (|S| |x| + dt |pi|
+ *   (1 + |A|)) resp. the same over S; ls/mk Jacobians: cond^2 (|S| + |DF|); mk_jacobian0: 1 + |J|. */
+static void compare_models(const struct view *a, const struct view *b, double tol, const char *label)
+{
+    struct check c[K_N];
+    char what[K_N][96];
+    for (int k = 0; k < K_N; ++k) {
+        snprintf(what[k], sizeof what[k], "%s: %s", label, kern_name[k]);
+        ck_begin(&c[k], what[k], a, tol);
+        if (has(a, k))
+            cr_expect(has(b, k), "%s: %s has %s but %s does not", label, a->name, kern_name[k], b->name);
+    }
+    uint64_t rng = SEED;
+    W sinv = 0;
+    for (int i = 0; i < 3; ++i) sinv = wmax(sinv, 1 / wabs(a->sdiag[i]));
+    for (int n = 0; n < NPTS; ++n) {
+        struct point p;
+        sample(a, &rng, &p);
+        W cd = cond_of(a, &p), A[9], Ab[9], absA = 0;
+        if (has(a, K_CAYLEY) && has(b, K_CAYLEY)) {
+            W da = k_cayley(a, p.x, A), db = k_cayley(b, p.x, Ab);
+            absA = maxabs(A, 9);
+            ck(&c[K_CAYLEY], wmax(maxdiff(A, Ab, 9) / (cd * absA), wabs(da - db) / pole_abs(a, p.x)), 1, &p);
+        }
+        for (int k = 0; k < K_N; ++k) {
+            if (!has(a, k) || !has(b, k) || k == K_CAYLEY) continue;
+            W oa[9], ob[9], fa[3], fb[3], err = 0, sc = 1;
+            switch (k) {
+            case K_RHS:
+                k_rhs(a, p.pi, oa), k_rhs(b, p.pi, ob);
+                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
+                break;
+            case K_OMEGA:
+                k_omega(a, p.pi, oa), k_omega(b, p.pi, ob);
+                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
+                break;
+            case K_OMEGADOT:
+                k_omega_dot(a, p.pi, oa), k_omega_dot(b, p.pi, ob);
+                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
+                break;
+            case K_MRP:
+                k_mrp(a, p.s, p.w, oa), k_mrp(b, p.s, p.w, ob);
+                err = maxdiff(oa, ob, 3), sc = maxabs(p.w, 3) * (1 + dot3(p.s, p.s));
+                break;
+            case K_ENERGY:
+                err = wabs(k_energy(a, p.pi) - k_energy(b, p.pi)), sc = energy_abs(a, p.pi);
+                break;
+            case K_CASIMIR:
+                err = wabs(k_casimir(a, p.pi) - k_casimir(b, p.pi)), sc = casimir_abs(a, p.pi);
+                break;
+            case K_COADJ:
+                k_coadj(a, p.x, p.pi, oa), k_coadj(b, p.x, p.pi, ob);
+                err = maxdiff(oa, ob, 3), sc = cd * (1 + absA) * maxabs(p.pi, 3);
+                break;
+            case K_LS: {
+                k_ls(a, p.x, p.pi, p.dt, fa, oa), k_ls(b, p.x, p.pi, p.dt, fb, ob);
+                W sf = cd * (maxabs(a->sdiag, 3) * maxabs(p.x, 3) + p.dt * maxabs(p.pi, 3) * (1 + absA));
+                W sj = cd * cd * (maxabs(a->sdiag, 3) + maxabs(oa, 9));
+                err = wmax(maxdiff(fa, fb, 3) / sf, maxdiff(oa, ob, 9) / sj);
+                break;
+            }
+            case K_MKRES:
+                k_mkres(a, p.x, p.pi, p.dt, fa), k_mkres(b, p.x, p.pi, p.dt, fb);
+                err = maxdiff(fa, fb, 3), sc = cd * (maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + absA));
+                break;
+            case K_MKJAC:
+                k_mkjac(a, p.x, p.pi, p.dt, oa), k_mkjac(b, p.x, p.pi, p.dt, ob);
+                err = maxdiff(oa, ob, 9), sc = cd * cd * (1 + maxabs(oa, 9));
+                break;
+            case K_MKJAC0:
+                k_mkjac0(a, p.pi, p.dt, oa), k_mkjac0(b, p.pi, p.dt, ob);
+                err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9);
+                break;
+            default: break;
+            }
+            ck(&c[k], err, sc, &p);
+        }
+    }
+    int compared = 0;
+    for (int k = 0; k < K_N; ++k)
+        if (has(a, k) && has(b, k)) ck_end(&c[k]), ++compared;
+    cr_expect(compared >= 4, "%s: only %d kernels compared", label, compared);
+}
+
+static double pair_u(const struct view *a, const struct view *b)
+{
+    double u = tol_u(a);
+    return tol_u(b) > u ? tol_u(b) : u;
+}
+
+TestSuite(parametric, .timeout = 60);
+
+/* Every non-NULL kernel of each scene equals the parametric one bound to the scene's I and eps.
+ * The two are different straight-line programs for the same rational functions (the parametric
+ * one reads rounded parameter combinations from par[]), so they agree to a small multiple of
+ * round-off on the scales of compare_models: C = 128 (~ 1.4e-14 in double). */
+Test(parametric, matches_every_specialised_kernel)
+{
+    views_build();
+    for (size_t i = 0; i < sok3_nscenes; ++i) {
+        const struct view *s = &views[iv_scene[i]], *p = &views[iv_par_d[i]];
+        compare_models(s, p, 128 * pair_u(s, p), "parametric = specialised");
+    }
+    compare_models(&views[iv_stab_l], &views[iv_stab_l_par], 128 * pair_u(&views[iv_stab_l], &views[iv_stab_l_par]),
+                   "parametric = specialised");
+#ifdef SOK3_HAVE_FLOAT128
+    compare_models(&views[iv_stab_q], &views[iv_stab_q_par], 128 * pair_u(&views[iv_stab_q], &views[iv_stab_q_par]),
+                   "parametric = specialised");
+#endif
+    summary_print();
+}
+
+/* The bound descriptor carries the scene's I and eps exactly and its kdiag, sdiag, gdiag equal
+ * the scene's to a few round-offs (products of up to four rounded factors: rtol 8 u). */
+#define EXPECT_DIAGONALS(S, B, U, LABEL)                                                                  \
+    do {                                                                                                  \
+        for (int i_ = 0; i_ < 3; ++i_) {                                                                  \
+            char w_[128];                                                                                 \
+            cr_expect((S)->inertia[i_] == (B)->inertia[i_] && (S)->gains[i_] == (B)->gains[i_],           \
+                      "%s: inertia/gains %d not copied", (LABEL), i_);                                    \
+            snprintf(w_, sizeof w_, "%s kdiag[%d]", (LABEL), i_);                                         \
+            sok3_expect_close((double)(S)->kdiag[i_], (double)(B)->kdiag[i_], 8 * (U), 0, w_);            \
+            snprintf(w_, sizeof w_, "%s sdiag[%d]", (LABEL), i_);                                         \
+            sok3_expect_close((double)(S)->sdiag[i_], (double)(B)->sdiag[i_], 8 * (U), 0, w_);            \
+            snprintf(w_, sizeof w_, "%s gdiag[%d]", (LABEL), i_);                                         \
+            sok3_expect_close((double)(S)->gdiag[i_], (double)(B)->gdiag[i_], 8 * (U), 0, w_);            \
+            W rel_ = wabs(((W)(S)->kdiag[i_] - (W)(B)->kdiag[i_]) / (W)(S)->kdiag[i_]);                   \
+            rel_ = wmax(rel_, wabs(((W)(S)->sdiag[i_] - (W)(B)->sdiag[i_]) / (W)(S)->sdiag[i_]));         \
+            rel_ = wmax(rel_, wabs(((W)(S)->gdiag[i_] - (W)(B)->gdiag[i_]) / (W)(S)->gdiag[i_]));         \
+            cr_expect(rel_ <= 8 * (U), "%s: diagonal %d differs by %Lg relative (tolerance %g)", (LABEL), \
+                      i_, (long double)rel_, 8 * (U));                                                    \
+        }                                                                                                 \
+    } while (0)
+
+Test(parametric, bound_diagonals_match_the_scene)
+{
+    views_build();
+    for (size_t i = 0; i < sok3_nscenes; ++i) {
+        const sok3_model *s = sok3_scenes[i], *b = &bound_d[i];
+        cr_expect_eq(b->par, par_d[i], "%s: bound par", s->name);
+        cr_expect_eq(b->parametric, 1);
+        EXPECT_DIAGONALS(s, b, DBL_EPSILON / 2, s->name);
+    }
+    EXPECT_DIAGONALS(&sok3_stabilized_s7_l, &bound_l[MAXSCENES], (double)(LDBL_EPSILON / 2), "stabilized_s7_l");
+#ifdef SOK3_HAVE_FLOAT128
+    EXPECT_DIAGONALS(&sok3_stabilized_s7_q, &bound_q[MAXSCENES], 0x1p-113, "stabilized_s7_q");
+#endif
+}
+
+/* sok3_model_bind on bad input: the right code, and *m and par untouched. */
+static void expect_bind_error(int want, const double inertia[3], const double gains[3], size_t npar, int null_m,
+                              int null_par, const char *what)
+{
+    sok3_model m, m0;
+    double par[SOK3_PARAMETRIC_NPAR + 1], par0[SOK3_PARAMETRIC_NPAR + 1];
+    memset(&m, 0xA5, sizeof m);
+    memcpy(&m0, &m, sizeof m);
+    for (size_t i = 0; i < SOK3_PARAMETRIC_NPAR + 1; ++i) par[i] = -1234.5 - (double)i;
+    memcpy(par0, par, sizeof par);
+    int rc = sok3_model_bind(null_m ? NULL : &m, inertia, gains, null_par ? NULL : par, npar);
+    cr_expect_eq(rc, want, "%s: sok3_model_bind returned %d (%s), expected %d (%s)", what, rc, sok3_strerror(rc), want,
+                 sok3_strerror(want));
+    cr_expect(memcmp(&m, &m0, sizeof m) == 0, "%s: *m was modified on error", what);
+    cr_expect(memcmp(par, par0, sizeof par) == 0, "%s: par was modified on error", what);
+}
+
+static const double body[3] = {1, 0.7, 0.4};
+static const double gains0[3] = {0, 0, 5};
+enum { NP = SOK3_PARAMETRIC_NPAR };
+
+Test(parametric, bind_accepts_a_valid_body)
+{
+    sok3_model m;
+    double par[NP];
+    cr_assert_eq(sok3_parametric.npar, (size_t)NP, "SOK3_PARAMETRIC_NPAR %d != sok3_parametric.npar %zu", NP,
+                 sok3_parametric.npar);
+    int rc = sok3_model_bind(&m, body, gains0, par, NP);
+    cr_assert_eq(rc, SOK3_OK, "%s", sok3_strerror(rc));
+    cr_expect_eq(m.par, par);
+    cr_expect(m.dt == 0 && m.t_end == 0 && m.pi0[1] == 0 && m.attitude0[3] == 0, "scene fields not zero");
+    sok3_expect_close(m.sdiag[2], 0.4 * (1 - 5), 4 * DBL_EPSILON, 0, "bound sdiag[2]");
+}
+
+Test(parametric, bind_rejects_inertia_not_decreasing)
+{
+    const double i1[3] = {0.7, 1, 0.4}, i2[3] = {1, 0.4, 0.7}, i3[3] = {1, 1, 0.5}, i4[3] = {1, 0.7, 0};
+    const double i5[3] = {1, 0.7, -0.4}, i6[3] = {3, 1, 0.5}; /* i6: I2 + I3 < I1 */
+    expect_bind_error(SOK3_EDOMAIN, i1, gains0, NP, 0, 0, "I = (0.7, 1, 0.4)");
+    expect_bind_error(SOK3_EDOMAIN, i2, gains0, NP, 0, 0, "I = (1, 0.4, 0.7)");
+    expect_bind_error(SOK3_EDOMAIN, i3, gains0, NP, 0, 0, "I = (1, 1, 0.5)");
+    expect_bind_error(SOK3_EDOMAIN, i4, gains0, NP, 0, 0, "I = (1, 0.7, 0)");
+    expect_bind_error(SOK3_EDOMAIN, i5, gains0, NP, 0, 0, "I = (1, 0.7, -0.4)");
+    expect_bind_error(SOK3_EDOMAIN, i6, gains0, NP, 0, 0, "I = (3, 1, 0.5) (triangle inequality)");
+}
+
+Test(parametric, bind_rejects_a_unit_gain)
+{
+    for (int i = 0; i < 3; ++i) {
+        double g[3] = {0, 0, 0};
+        char what[64];
+        g[i] = 1;
+        snprintf(what, sizeof what, "eps_%d = 1", i + 1);
+        expect_bind_error(SOK3_EDOMAIN, body, g, NP, 0, 0, what);
+    }
+}
+
+Test(parametric, bind_rejects_non_finite_input)
+{
+    for (int i = 0; i < 3; ++i) {
+        double bi[3] = {1, 0.7, 0.4}, g[3] = {0, 0, 5}, bj[3] = {1, 0.7, 0.4}, gj[3] = {0, 0, 5};
+        char what[64];
+        bi[i] = NAN;
+        g[i] = NAN;
+        bj[i] = INFINITY;
+        gj[i] = -INFINITY;
+        snprintf(what, sizeof what, "I_%d = NaN", i + 1);
+        expect_bind_error(SOK3_ENONFINITE, bi, gains0, NP, 0, 0, what);
+        snprintf(what, sizeof what, "eps_%d = NaN", i + 1);
+        expect_bind_error(SOK3_ENONFINITE, body, g, NP, 0, 0, what);
+        snprintf(what, sizeof what, "I_%d = inf", i + 1);
+        expect_bind_error(SOK3_ENONFINITE, bj, gains0, NP, 0, 0, what);
+        snprintf(what, sizeof what, "eps_%d = -inf", i + 1);
+        expect_bind_error(SOK3_ENONFINITE, body, gj, NP, 0, 0, what);
+    }
+}
+
+Test(parametric, bind_rejects_a_small_parameter_block)
+{
+    expect_bind_error(SOK3_EINVAL, body, gains0, NP - 1, 0, 0, "npar = npar - 1");
+    expect_bind_error(SOK3_EINVAL, body, gains0, 0, 0, 0, "npar = 0");
+}
+
+Test(parametric, bind_rejects_null_pointers)
+{
+    expect_bind_error(SOK3_EINVAL, body, gains0, NP, 1, 0, "m = NULL");
+    expect_bind_error(SOK3_EINVAL, NULL, gains0, NP, 0, 0, "inertia = NULL");
+    expect_bind_error(SOK3_EINVAL, body, NULL, NP, 0, 0, "gains = NULL");
+    expect_bind_error(SOK3_EINVAL, body, gains0, NP, 0, 1, "par = NULL");
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 10. long double and float128                                                         */
+
+TestSuite(precision, .timeout = 60);
+
+/* The long double kernels equal the double ones at double inputs to the double round-off on the
+ * scales of compare_models: C = 64 (~ 7e-15). */
+Test(precision, long_double_matches_double)
+{
+    views_build();
+    compare_models(&views[iv_stab_d], &views[iv_stab_l], 64 * DBL_EPSILON / 2, "long double = double");
+    for (size_t i = 0; i < sok3_nscenes; ++i)
+        compare_models(&views[iv_par_d[i]], &views[iv_par_l[i]], 64 * DBL_EPSILON / 2, "long double = double");
+    summary_print();
+}
+
+#ifdef SOK3_HAVE_FLOAT128
+/* The float128 kernels equal the long double ones at double inputs to the long double
+ * round-off: C = 64 (~ 3.5e-18). */
+Test(precision, float128_matches_long_double)
+{
+    views_build();
+    compare_models(&views[iv_stab_l], &views[iv_stab_q], 64 * (double)(LDBL_EPSILON / 2), "float128 = long double");
+    for (size_t i = 0; i < sok3_nscenes; ++i)
+        compare_models(&views[iv_par_l[i]], &views[iv_par_q[i]], 64 * (double)(LDBL_EPSILON / 2),
+                       "float128 = long double");
+    summary_print();
+}
+#endif
+
+/* A specialised descriptor's fields agree with the numbers compiled into its kernels:
+ * S_i = 1 / (2 H(e_i)), k_i = 2 K(e_i), I_i = 1 / omega(e_i)_i, g = (k2 k3, k1 k3, k1 k2) and
+ * eps_i = 1 - S_i / I_i, to 8 u of the type; 8 u_ld for the float128 scenes, whose fields are
+ * printed from long double (the measured error is printed in units of u_float128). */
+Test(precision, descriptor_fields_match_their_kernels)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->parametric || v->extra) continue;
+        ++nv;
+        W worst = 0;
+        const char *worst_field = "";
+        for (int i = 0; i < 3; ++i) {
+            W e[3] = {0, 0, 0}, om[3];
+            e[i] = 1;
+            W s = 1 / (2 * k_energy(v, e)), k = 2 * k_casimir(v, e);
+            k_omega(v, e, om);
+            W inert = 1 / om[i];
+            W g = v->kdiag[(i + 1) % 3] * v->kdiag[(i + 2) % 3];
+            W eps = 1 - s / inert;
+            const W got[5] = {v->sdiag[i], v->kdiag[i], v->inertia[i], v->gdiag[i], v->gains[i]};
+            const W want[5] = {s, k, inert, g, eps};
+            const char *name[5] = {"sdiag", "kdiag", "inertia", "gdiag", "gains"};
+            for (int f = 0; f < 5; ++f) {
+                W rel = wabs(got[f] - want[f]) / wmax(wabs(want[f]), 1);
+                if (!(rel <= worst)) worst = rel, worst_field = name[f];
+            }
+        }
+        double tol = 8 * tol_u(v);
+        cr_expect(worst <= tol, "%s: field %s differs from its kernels by %Lg relative (tolerance %g)", v->name,
+                  worst_field, (long double)worst, tol);
+        fprintf(stderr, "[identities] descriptor fields vs kernels   %-11s worst %.2e = %8.3g u (%s: %s)   tol %.2e\n",
+                rtype_name[v->type], (double)worst, (double)worst / v->u, v->name, worst_field, tol);
+    }
+    cr_expect(nv > 0);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* 11. Only what the scene needs                                                        */
+
+TestSuite(descriptors, .timeout = 60);
+
+static unsigned expected_kernels(unsigned m)
+{
+    unsigned e = KB(K_RHS) | KB(K_ENERGY) | KB(K_CASIMIR) | KB(K_OMEGA);
+    if (m & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS)) e |= KB(K_CAYLEY) | KB(K_COADJ);
+    if (m & SOK3_METHOD_LEWIS_SIMO) e |= KB(K_LS);
+    if (m & SOK3_METHOD_MUNTHE_KAAS) e |= KB(K_MKRES) | KB(K_MKJAC) | KB(K_MKJAC0);
+    if (m & (SOK3_METHOD_MRP_HEUN | SOK3_METHOD_RK4)) e |= KB(K_MRP);
+    if (m & (SOK3_METHOD_BUSS | SOK3_METHOD_BUSS_PAPER)) e |= KB(K_OMEGADOT);
+    return e;
+}
+
+static void kernel_list(unsigned bits, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    for (int k = 0; k < K_N; ++k)
+        if (bits & KB(k)) {
+            size_t l = strlen(buf);
+            snprintf(buf + l, n - l, "%s%s", l ? " " : "", kern_name[k]);
+        }
+}
+
+Test(descriptors, have_exactly_the_kernels_their_methods_imply)
+{
+    views_build();
+    const unsigned known = SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS | SOK3_METHOD_MRP_HEUN |
+                           SOK3_METHOD_AKW_CAYLEY | SOK3_METHOD_AKW_EXP | SOK3_METHOD_BUSS | SOK3_METHOD_HAIRER |
+                           SOK3_METHOD_BUSS_PAPER | SOK3_METHOD_HAIRER_PAPER | SOK3_METHOD_RK4;
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra) continue;
+        ++nv;
+        unsigned want = expected_kernels(v->methods);
+        char got_s[256], want_s[256];
+        kernel_list(v->has, got_s, sizeof got_s);
+        kernel_list(want, want_s, sizeof want_s);
+        cr_expect_eq(v->has, want, "%s (methods 0x%x): has [%s], the methods imply [%s]", v->name, v->methods, got_s,
+                     want_s);
+        cr_expect_eq(v->methods & ~known, 0u, "%s: unknown method bits 0x%x", v->name, v->methods & ~known);
+        cr_expect(v->methods & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS), "%s: no dynamics method",
+                  v->name);
+    }
+    cr_expect(nv > 0);
+    /* the specialised ones carry no parameter block; the parametric ones have bind and diagonals */
+    for (size_t i = 0; i < sok3_nscenes; ++i) {
+        const sok3_model *s = sok3_scenes[i];
+        cr_expect(s->parametric == 0 && s->npar == 0 && s->par == NULL && s->bind == NULL && s->diagonals == NULL,
+                  "%s: a specialised descriptor with parametric fields", s->name);
+    }
+    cr_expect(sok3_parametric.parametric == 1 && sok3_parametric.npar == NP && sok3_parametric.par == NULL &&
+                  sok3_parametric.bind != NULL && sok3_parametric.diagonals != NULL,
+              "sok3_parametric's parametric fields");
+    cr_expect(sok3_parametric_l.npar == NP && sok3_parametric_l.bind != NULL && sok3_parametric_l.diagonals != NULL);
+    cr_expect(sok3_stabilized_s7_l.parametric == 0 && sok3_stabilized_s7_l.bind == NULL);
+}
+
+Test(descriptors, scene_find_returns_each_compiled_in_scene)
+{
+    for (size_t i = 0; i < sok3_nscenes; ++i) {
+        const sok3_model *s = sok3_scenes[i];
+        cr_expect_eq(sok3_scene_find(s->name), s, "sok3_scene_find(\"%s\")", s->name);
+        for (size_t j = 0; j < i; ++j)
+            cr_expect(strcmp(sok3_scenes[j]->name, s->name) != 0, "scene name %s appears twice", s->name);
+    }
+    cr_expect_null(sok3_scene_find("no_such_scene"));
+    cr_expect_null(sok3_scene_find("parametric"));
+    cr_expect_null(sok3_scene_find(NULL));
+}
