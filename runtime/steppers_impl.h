@@ -20,51 +20,33 @@ static SOK3_R SOK3_F(norm_inf_)(const SOK3_R *v, int n)
     return m;
 }
 
-/* Solve J d = f for 3x3 row-major J by Gaussian elimination with partial pivoting. Returns 0 if
- * J is singular or not finite. J and f are not modified. */
-static int SOK3_F(solve3_)(const SOK3_R jin[9], const SOK3_R fin[3], SOK3_R d[3])
+/* Solve J d = f for 3x3 row-major J by the adjugate: d = adj(J) f / det(J), straight-line with
+ * one division. The Newton matrices here are S + O(dt) (Lewis-Simo) or 1 + O(dt) (Munthe-Kaas),
+ * well conditioned for any step Newton can take, where this is as accurate as pivoted
+ * elimination and much faster. Returns 0 if J is singular or the result not finite. */
+static int SOK3_F(solve3_)(const SOK3_R j[9], const SOK3_R f[3], SOK3_R d[3])
 {
-    SOK3_R j[9], f[3];
-    for (int i = 0; i < 9; ++i) j[i] = jin[i];
-    for (int i = 0; i < 3; ++i) f[i] = fin[i];
-    for (int c = 0; c < 3; ++c) {
-        int p = c;
-        for (int r = c + 1; r < 3; ++r)
-            if (SOK3_F(abs_)(j[3 * r + c]) > SOK3_F(abs_)(j[3 * p + c])) p = r;
-        if (!(j[3 * p + c] != 0) || !FINITE(j[3 * p + c])) return 0;
-        if (p != c) {
-            for (int k = 0; k < 3; ++k) {
-                SOK3_R t = j[3 * c + k];
-                j[3 * c + k] = j[3 * p + k];
-                j[3 * p + k] = t;
-            }
-            SOK3_R t = f[c];
-            f[c] = f[p];
-            f[p] = t;
-        }
-        for (int r = c + 1; r < 3; ++r) {
-            SOK3_R l = j[3 * r + c] / j[3 * c + c];
-            for (int k = c; k < 3; ++k) j[3 * r + k] -= l * j[3 * c + k];
-            f[r] -= l * f[c];
-        }
-    }
-    for (int c = 2; c >= 0; --c) {
-        SOK3_R s = f[c];
-        for (int k = c + 1; k < 3; ++k) s -= j[3 * c + k] * d[k];
-        d[c] = s / j[3 * c + c];
-    }
+    const SOK3_R c00 = j[4] * j[8] - j[5] * j[7], c01 = j[5] * j[6] - j[3] * j[8], c02 = j[3] * j[7] - j[4] * j[6];
+    const SOK3_R det = j[0] * c00 + j[1] * c01 + j[2] * c02;
+    if (!(det != 0)) return 0;
+    const SOK3_R inv = 1 / det;
+    const SOK3_R c10 = j[2] * j[7] - j[1] * j[8], c11 = j[0] * j[8] - j[2] * j[6], c12 = j[1] * j[6] - j[0] * j[7];
+    const SOK3_R c20 = j[1] * j[5] - j[2] * j[4], c21 = j[2] * j[3] - j[0] * j[5], c22 = j[0] * j[4] - j[1] * j[3];
+    d[0] = (c00 * f[0] + c10 * f[1] + c20 * f[2]) * inv;
+    d[1] = (c01 * f[0] + c11 * f[1] + c21 * f[2]) * inv;
+    d[2] = (c02 * f[0] + c12 * f[1] + c22 * f[2]) * inv;
     return SOK3_F(finite3_)(d);
 }
 
-/* The start of the iteration. x = dt S^-1 (pi_n + pi_{n+1})/2 exactly at the solution; with
- * pi_{n+1} ~ pi_n + dt rhs(pi_n) the start dt S^-1 (pi_n + dt/2 rhs(pi_n)) is off by O(dt^3)
- * (second order), against O(dt^2) for the paper's dt S^-1 pi_n (its "B = 0" start of (32)). */
+/* The start of the iteration (sok3/stepper.h): `predictor` fixed-point sweeps of the midpoint
+ * equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb. No sweep is the paper's
+ * dt S^-1 pi_n (its "B = 0" start of (32)). */
 static void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], SOK3_R x[3])
 {
     SOK3_R mid[3] = {pi[0], pi[1], pi[2]};
-    if (w->predictor) {
+    for (int k = 0; k < w->predictor; ++k) {
         SOK3_R r[3];
-        m->rhs(m->par, pi, r);
+        m->rhs(m->par, mid, r);
         for (int i = 0; i < 3; ++i) mid[i] = pi[i] + dt / 2 * r[i];
     }
     for (int i = 0; i < 3; ++i) x[i] = dt * mid[i] / m->sdiag[i];
@@ -75,7 +57,7 @@ static int SOK3_F(check_args_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt,
     if (!m || !w || !pi) return SOK3_EINVAL;
     if (!m->rhs || !m->coadjoint_cayley || (a && !m->cayley)) return SOK3_EINVAL;
     if (m->parametric && !m->par) return SOK3_EINVAL;
-    if (!(w->tol > 0) || w->max_iter < 1) return SOK3_EINVAL;
+    if (!(w->tol > 0) || w->max_iter < 1 || w->predictor < 0 || w->predictor > 64) return SOK3_EINVAL;
     if (!FINITE(dt) || !SOK3_F(finite3_)(pi)) return SOK3_ENONFINITE;
     if (a)
         for (int i = 0; i < 9; ++i)

@@ -35,7 +35,7 @@ extern "C" {
         R tol;                  /* convergence tolerance, see above (default 1e-14) */      \
         int max_iter;           /* iteration limit per step (default 50) */                 \
         int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */  \
-        int predictor;          /* 1: explicit 2nd-order start (default), 0: dt S^-1 pi */ \
+        int predictor;          /* start sweeps, see below (default 1) */                  \
         unsigned long steps;    /* successful steps */                                      \
         unsigned long iterations; /* Newton iterations of the successful steps */           \
         unsigned long failures; /* failed calls */                                          \
@@ -47,6 +47,13 @@ typedef SOK3_WORKSPACE_STRUCT(long double, sok3_workspace_l) sok3_workspace_l;
 #ifdef SOK3_HAVE_FLOAT128
 typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
 #endif
+
+/* The start of the Newton iteration: x = dt S^-1 pb, pb = (pi_n + pi_{n+1})/2, where pb solves the
+ * midpoint equation pb = pi_n + dt/2 rhs(pb) (MATH 1a: the step is the implicit midpoint rule).
+ * `predictor` explicit fixed-point sweeps of that equation from pb = pi_n give the start:
+ * 0 is the paper's dt S^-1 pi_n (first order), 1 the explicit second-order guess
+ * dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one order in dt (bench_steppers shows the
+ * trade-off between sweeps and Newton iterations). */
 
 /* Default settings, zero counts. */
 void sok3_workspace_init(sok3_workspace *w);
