@@ -4,33 +4,41 @@
 
 #include "sok3/stepper.h"
 
+#include <float.h>
+
 #define SOK3_R double
+#define SOK3_EPS DBL_EPSILON
 #define SOK3_F(name) name
 #define SOK3_MODEL sok3_model
 #define SOK3_WS sok3_workspace
 #include "steppers_impl.h"
 #undef SOK3_R
+#undef SOK3_EPS
 #undef SOK3_F
 #undef SOK3_MODEL
 #undef SOK3_WS
 
 #define SOK3_R long double
+#define SOK3_EPS LDBL_EPSILON
 #define SOK3_F(name) name##_l
 #define SOK3_MODEL sok3_model_l
 #define SOK3_WS sok3_workspace_l
 #include "steppers_impl.h"
 #undef SOK3_R
+#undef SOK3_EPS
 #undef SOK3_F
 #undef SOK3_MODEL
 #undef SOK3_WS
 
 #ifdef SOK3_HAVE_FLOAT128
 #define SOK3_R sok3_float128
+#define SOK3_EPS 0x1p-112 /* binary128: 2^-112 */
 #define SOK3_F(name) name##_q
 #define SOK3_MODEL sok3_model_q
 #define SOK3_WS sok3_workspace_q
 #include "steppers_impl.h"
 #undef SOK3_R
+#undef SOK3_EPS
 #undef SOK3_F
 #undef SOK3_MODEL
 #undef SOK3_WS

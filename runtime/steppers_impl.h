@@ -114,9 +114,10 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
     SOK3_R x[3], f[3], jac[9], dx[3], scale[3];
     SOK3_F(predict_)(m, w, dt, pi, x);
     for (int i = 0; i < 3; ++i) scale[i] = dt * pi[i] / m->sdiag[i];
-    const SOK3_R xtol = w->tol * SOK3_F(norm_inf_)(scale, 3);
+    const SOK3_R xscale = SOK3_F(norm_inf_)(scale, 3), xtol = w->tol * xscale;
     if (kind == 1) m->mk_jacobian0(m->par, pi, dt, jac);
     rc = SOK3_ENOCONV;
+    SOK3_R n_prev = 0;
     int it;
     for (it = 1; it <= w->max_iter; ++it) {
         SOK3_R det;
@@ -140,10 +141,26 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
             break;
         }
         for (int i = 0; i < 3; ++i) x[i] -= dx[i];
-        if (SOK3_F(norm_inf_)(dx, 3) <= xtol) {
+        const SOK3_R n = SOK3_F(norm_inf_)(dx, 3);
+        if (n <= xtol) {
             rc = SOK3_OK;
             break;
         }
+        /* A posteriori estimate of what the iteration would still change, from the last two
+         * updates (theta = n / n_prev < 1/2: it contracts): Newton converges quadratically,
+         * next ~ theta^2 n; simplified Newton linearly, the rest ~ theta / (1 - theta) n. When
+         * 16 times that is below the unit round-off of x, x is converged to round-off and the
+         * confirming evaluation is saved (the estimate is held to round-off, not to tol, so that
+         * the accepted x is as accurate as with the confirming step: H stays conserved). */
+        if (it >= 2 && n < n_prev / 2) {
+            const SOK3_R theta = n / n_prev;
+            const SOK3_R next = kind == 1 ? theta / (1 - theta) * n : theta * theta * n;
+            if (16 * next <= SOK3_EPS / 2 * xscale) {
+                rc = SOK3_OK;
+                break;
+            }
+        }
+        n_prev = n;
     }
     if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, x, pi, a, it);
     if (rc) w->failures += 1;
