@@ -1,0 +1,249 @@
+/* Speed against error of the steppers on the paper's scene (paper_s4, T = 30): ns/step (median of
+ * repeats), Newton iterations per step and the error (53) against a high-precision reference, for
+ *   - Lewis-Simo and Munthe-Kaas with the specialised kernels,
+ *   - the same with the parametric kernels bound to the scene,
+ *   - a plain generic Lewis-Simo (3x3 matrices, LU solves, finite-difference Jacobian) as the
+ *     baseline a user would write without the generator.
+ * Usage: bench_steppers --reference FILE [--repeats N]
+ * FILE: CSV t,pi1,pi2,pi3,... of the reference on the grid t = k/8 (sok3ref --dt 1/8 --t-end 30).
+ * A benchmark, not a test: it prints measured figures and asserts nothing about time. */
+#define _POSIX_C_SOURCE 199309L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sok3/sok3.h"
+#include "sok3/stepper.h"
+#include "sok3_parametric.h"
+
+enum { NREF = 241 }; /* t = 0, 1/8, ..., 30 */
+static double ref[NREF][3];
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int read_reference(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char line[1024];
+    int n = 0;
+    if (!fgets(line, sizeof line, f)) n = -1; /* header */
+    while (n >= 0 && n < NREF && fgets(line, sizeof line, f)) {
+        double t;
+        if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &ref[n][0], &ref[n][1], &ref[n][2]) != 4 || fabs(t - n / 8.0) > 1e-12) {
+            n = -1;
+            break;
+        }
+        ++n;
+    }
+    fclose(f);
+    return n == NREF;
+}
+
+/* ---- the generic baseline: what one writes with 3x3 matrix routines ---- */
+
+typedef struct generic_body {
+    double k[3], s[3];
+} generic_body;
+
+/* Solve a x = b (3x3, partial pivoting). */
+static int lu_solve(const double ain[9], const double bin[3], double x[3])
+{
+    double a[9], b[3];
+    memcpy(a, ain, sizeof a);
+    memcpy(b, bin, sizeof b);
+    for (int c = 0; c < 3; ++c) {
+        int p = c;
+        for (int r = c + 1; r < 3; ++r)
+            if (fabs(a[3 * r + c]) > fabs(a[3 * p + c])) p = r;
+        if (a[3 * p + c] == 0) return 0;
+        for (int k = 0; k < 3; ++k) {
+            double t = a[3 * c + k];
+            a[3 * c + k] = a[3 * p + k];
+            a[3 * p + k] = t;
+        }
+        double t = b[c];
+        b[c] = b[p];
+        b[p] = t;
+        for (int r = c + 1; r < 3; ++r) {
+            double l = a[3 * r + c] / a[3 * c + c];
+            for (int k = c; k < 3; ++k) a[3 * r + k] -= l * a[3 * c + k];
+            b[r] -= l * b[c];
+        }
+    }
+    for (int c = 2; c >= 0; --c) {
+        double s = b[c];
+        for (int k = c + 1; k < 3; ++k) s -= a[3 * c + k] * x[k];
+        x[c] = s / a[3 * c + c];
+    }
+    return 1;
+}
+
+/* C(X) pi = (1 + Y/2)^-1 (1 - Y/2) pi with Y = hat(x) Kmat. */
+static int generic_c_pi(const generic_body *b, const double x[3], const double pi[3], double out[3])
+{
+    const double hat[9] = {0, -x[2], x[1], x[2], 0, -x[0], -x[1], x[0], 0};
+    double y[9], plus[9], rhs[3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) y[3 * i + j] = hat[3 * i + j] * b->k[j];
+    for (int i = 0; i < 9; ++i) plus[i] = (i % 4 == 0) + y[i] / 2;
+    for (int i = 0; i < 3; ++i) rhs[i] = pi[i] - (y[3 * i] * pi[0] + y[3 * i + 1] * pi[1] + y[3 * i + 2] * pi[2]) / 2;
+    return lu_solve(plus, rhs, out);
+}
+
+static int generic_f(const generic_body *b, const double x[3], const double pi[3], double dt, double f[3])
+{
+    double c[3];
+    if (!generic_c_pi(b, x, pi, c)) return 0;
+    for (int i = 0; i < 3; ++i) f[i] = b->s[i] * x[i] - dt / 2 * (pi[i] + c[i]);
+    return 1;
+}
+
+static int generic_ls_step(const generic_body *b, double dt, double pi[3], double tol, int max_iter, int *iters)
+{
+    double x[3], f[3], j[9], dx[3], scale = 0;
+    for (int i = 0; i < 3; ++i) {
+        x[i] = dt * pi[i] / b->s[i];
+        scale = fmax(scale, fabs(x[i]));
+    }
+    for (int it = 1; it <= max_iter; ++it) {
+        if (!generic_f(b, x, pi, dt, f)) return 0;
+        for (int c = 0; c < 3; ++c) { /* forward differences */
+            double xh[3] = {x[0], x[1], x[2]}, fh[3];
+            const double h = 1e-7 * fmax(fabs(x[c]), scale);
+            xh[c] += h;
+            if (!generic_f(b, xh, pi, dt, fh)) return 0;
+            for (int r = 0; r < 3; ++r) j[3 * r + c] = (fh[r] - f[r]) / h;
+        }
+        if (!lu_solve(j, f, dx)) return 0;
+        double n = 0;
+        for (int i = 0; i < 3; ++i) {
+            x[i] -= dx[i];
+            n = fmax(n, fabs(dx[i]));
+        }
+        if (n <= tol * scale) {
+            double c[3];
+            if (!generic_c_pi(b, x, pi, c)) return 0;
+            memcpy(pi, c, sizeof c);
+            *iters += it;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* ---- one measured run ---- */
+
+typedef struct result {
+    double ns_per_step, iterations_per_step, error;
+    int ok;
+} result;
+
+enum kind { LS_SPEC, MK_SPEC, LS_PAR, MK_PAR, LS_GENERIC };
+static const char *const kind_names[] = {"lewis_simo specialised", "munthe_kaas specialised", "lewis_simo parametric",
+                                         "munthe_kaas parametric", "lewis_simo generic (FD Jacobian)"};
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
+{
+    const long n = (long)(30 / dt + 0.5), every = (long)(0.125 / dt + 0.5);
+    double times[64];
+    result r = {0, 0, 0, 1};
+    generic_body gb;
+    for (int i = 0; i < 3; ++i) {
+        gb.k[i] = m->kdiag[i];
+        gb.s[i] = m->sdiag[i];
+    }
+    for (int rep = 0; rep < repeats; ++rep) {
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+        int generic_iters = 0;
+        const double t0 = now();
+        for (long s = 1; s <= n; ++s) {
+            int rc;
+            switch (k) {
+            case LS_SPEC:
+            case LS_PAR: rc = sok3_ls_step(m, &w, dt, pi, NULL); break;
+            case MK_SPEC:
+            case MK_PAR: rc = sok3_mk_step(m, &w, dt, pi, NULL); break;
+            default: rc = generic_ls_step(&gb, dt, pi, w.tol, w.max_iter, &generic_iters) ? SOK3_OK : SOK3_ENOCONV;
+            }
+            if (rc) {
+                r.ok = 0;
+                return r;
+            }
+            if (s % every == 0) { /* (53), on the reference grid; cheap next to a step */
+                const double *p = ref[s / every];
+                const double e = sqrt((pi[0] - p[0]) * (pi[0] - p[0]) + (pi[1] - p[1]) * (pi[1] - p[1]) +
+                                      (pi[2] - p[2]) * (pi[2] - p[2]));
+                if (e > err) err = e;
+            }
+        }
+        times[rep] = (now() - t0) / (double)n * 1e9;
+        r.error = err;
+        r.iterations_per_step = k == LS_GENERIC ? (double)generic_iters / (double)n : (double)w.iterations / (double)n;
+    }
+    qsort(times, (size_t)repeats, sizeof times[0], cmp);
+    r.ns_per_step = times[repeats / 2];
+    return r;
+}
+
+int main(int argc, char **argv)
+{
+    const char *reference = NULL;
+    int repeats = 7;
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) {
+            reference = argv[++i];
+        } else if (strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) {
+            repeats = atoi(argv[++i]);
+        } else {
+            fprintf(stderr, "usage: bench_steppers --reference FILE [--repeats N]\n");
+            return 2;
+        }
+    }
+    if (!reference || repeats < 1 || repeats > 64) {
+        fprintf(stderr, "usage: bench_steppers --reference FILE [--repeats N (1..64)]\n");
+        return 2;
+    }
+    if (!read_reference(reference)) {
+        fprintf(stderr, "bench_steppers: %s: expected %d rows t = k/8, k = 0..240, after a header\n", reference, NREF);
+        return 2;
+    }
+    const sok3_model *spec = sok3_scene_find("paper_s4");
+    sok3_model par;
+    double parblock[SOK3_PARAMETRIC_NPAR];
+    if (!spec || sok3_model_bind(&par, spec->inertia, spec->gains, parblock, SOK3_PARAMETRIC_NPAR) != SOK3_OK) {
+        fprintf(stderr, "bench_steppers: cannot set up paper_s4\n");
+        return 1;
+    }
+    memcpy(par.pi0, spec->pi0, sizeof par.pi0);
+    printf("paper_s4, T = 30, error (53) against the reference %s; median of %d repeats\n\n", reference, repeats);
+    printf("%-34s %8s %12s %10s %12s\n", "method", "dt", "ns/step", "iter/step", "error");
+    for (int e = 3; e <= 12; e += 3) {
+        const double dt = ldexp(1.0, -e);
+        for (int k = 0; k < 5; ++k) {
+            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec, dt, repeats);
+            if (!r.ok)
+                printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
+            else
+                printf("%-34s   2^-%-3d %12.1f %10.2f %12.3e\n", kind_names[k], e, r.ns_per_step, r.iterations_per_step,
+                       r.error);
+        }
+        printf("\n");
+    }
+    return 0;
+}
