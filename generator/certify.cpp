@@ -139,6 +139,15 @@ std::vector<certificate> certify(const derivation &d)
     // F and DF are written over the symbol D = det(x): dF/dx_j = dF/dx_j|_D + dF/dD ddet/dx_j.
     // Times D^2 the difference is a polynomial, which must expand to zero at D = det; this
     // polynomial proof is much faster than rational normalisation in six parameters.
+    {
+        // The kernels' forms against the definitions: C(X) pi = 2 w - pi and F of (31).
+        const matrix cpi = d.cminus_num.mul(pi).mul_scalar(pow(det, -1));
+        add("coadjoint_is_two_w_minus_pi", "C(X) pi = 2 (1 + X^K/2)^-1 pi - pi", "MATH 1a",
+            zero_matrix(ex_to<matrix>(d.full(d.coadjoint)).sub(cpi)));
+        const matrix f31 = d.smat.mul(x).sub(pi.add(cpi).mul_scalar(s.dt / 2));
+        add("ls_residual_is_31", "F(X) = S x - dt/2 (pi + C(X) pi)", "(31), MATH 1a",
+            zero_matrix(ex_to<matrix>(d.full(d.ls_f)).sub(f31)));
+    }
     auto jacobian_matches = [&](const matrix &f, const matrix &df) {
         const symbol &dsym = s.det;
         for (unsigned i = 0; i < 3; ++i)

@@ -96,13 +96,19 @@ void assemble(derivation &d)
     const matrix x = column(s.x[0], s.x[1], s.x[2]);
     const ex inv_det = pow(s.det, -1);
 
-    // Lewis-Simo, MATH 1a: F(X) = S x - dt/2 (pi + C(X) pi), C(X) pi = cminus_num pi / det.
-    const matrix c_pi = scaled(d.cminus_num.mul(pi), inv_det);
-    const matrix sum = pi.add(c_pi);
-    d.ls_f = d.smat.mul(x).sub(scaled(sum, s.dt / 2));
-    // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi))
-    const matrix v = d.kmat.mul(sum);
-    d.ls_df = d.smat.sub(scaled(d.plus_adj.mul(hat(v(0, 0), v(1, 0), v(2, 0))), s.dt / 4 * inv_det));
+    // C(X) = (1 + Y/2)^-1 (1 - Y/2) = 2 (1 + Y/2)^-1 - 1, so with w = (1 + Y/2)^-1 pi =
+    // plus_adj pi / det: C(X) pi = 2 w - pi and pi + C(X) pi = 2 w (certified against the
+    // definition). The kernels are written over w: fewer operations and roundings than
+    // cminus_num pi / det.
+    const matrix w = scaled(d.plus_adj.mul(pi), inv_det);
+    d.midpoint = w;
+    const matrix c_pi = scaled(w, 2).sub(pi);
+    d.coadjoint = c_pi;
+    // Lewis-Simo, MATH 1a: F(X) = S x - dt/2 (pi + C(X) pi) = S x - dt w.
+    d.ls_f = d.smat.mul(x).sub(scaled(w, s.dt));
+    // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)) = S - dt/2 (1 + X^K/2)^-1 hat(Kmat w)
+    const matrix v = d.kmat.mul(w);
+    d.ls_df = d.smat.sub(scaled(d.plus_adj.mul(hat(v(0, 0), v(1, 0), v(2, 0))), s.dt / 2 * inv_det));
 
     // Munthe-Kaas (46)-(50): sigma_1 = dt * mean-value discrete gradient (48) of h(P) = 1/2 P S^-1 P,
     // grad h(P) = S^-1 P, integrated in the placeholder momenta p0 (= P0) and p1 (= P1(sigma)).

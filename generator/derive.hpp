@@ -46,8 +46,10 @@ struct derivation {
     GiNaC::matrix cayley_num{3, 3};  // cay(X^K)  = cayley_num / cayley_det   (21)
     GiNaC::matrix cminus_num{3, 3};  // C(X) = cay(-X^K) = cminus_num / cayley_det   (MATH 1a)
     GiNaC::matrix plus_adj{3, 3};    // adj(1 + X^K/2): (1 + X^K/2)^-1 = plus_adj / cayley_det
+    GiNaC::matrix midpoint{3, 1};    // w = (1 + X^K/2)^-1 pi = (pi + C(X) pi)/2, over det
+    GiNaC::matrix coadjoint{3, 1};   // C(X) pi = 2 w - pi
     GiNaC::matrix ls_f{3, 1};        // F(X; pi, dt) = S x - dt/2 (pi + C(X) pi)        (31)
-    GiNaC::matrix ls_df{3, 3};       // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi))
+    GiNaC::matrix ls_df{3, 3};       // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi)), written over w
     GiNaC::matrix mk_f{3, 1};        // (50) with the mean-value discrete gradient (48)
     GiNaC::matrix mk_df{3, 3};       // dF_MK/dx
     GiNaC::matrix mk_df0{3, 3};      // DF_MK(0), (52) corrected

@@ -46,7 +46,7 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
     const kernel_input pi = vec_input("pi", s.pi), x = vec_input("x", s.x);
     const kernel_input dt{"dt", {s.dt}, true};
     const matrix inv_det_cayley = d.cayley_num.mul_scalar(pow(s.det, -1));
-    const matrix c_pi = d.cminus_num.mul(column(s.pi[0], s.pi[1], s.pi[2])).mul_scalar(pow(s.det, -1));
+    const matrix &c_pi = d.coadjoint;
     std::vector<kernel> k;
     k.push_back({"rhs", "Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH 1.",
                  {pi}, {{"dpi", "pi_dot", entries(d.rhs)}}, false});
@@ -60,8 +60,8 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
                      "update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley pole).",
                      {x}, {{"a", "cay(X^K)", entries(inv_det_cayley)}}, true});
         k.push_back({"coadjoint_cayley",
-                     "out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the momentum "
-                     "update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).",
+                     "out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed as "
+                     "2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).",
                      {x, pi}, {{"out", "C(X) pi", entries(c_pi)}}, true});
     }
     if (ls)

@@ -129,9 +129,10 @@ double sok3_definite_k_cayley(const double *par, const double x[3], double a[9])
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 93 as a tree, 61 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 79 as a tree, 47 after common-subexpression elimination.
  */
 double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -143,37 +144,37 @@ double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], co
     const double t4 = t1 + 5.0e-1 * t2 + 5.0e-1 * t3 + 1.0e+0;
     const double det = t4;
     /* C(X) pi */
-    const double t5 = 2.0e+0 * t1 + t2 - t3 - 2.0e+0;
-    const double t6 = pi[0] * t5;
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
+    const double t5 = x[1] * x[0];
+    const double t6 = 2.0e+0 * x[2] + t5;
+    const double t7 = pi[1] * t6;
+    const double t8 = t3 + 2.0e+0;
+    const double t9 = t8 * pi[0];
     const double t10 = x[2] * x[0];
     const double t11 = t10 - x[1];
     const double t12 = pi[2] * t11;
-    const double t13 = t6 - 2.0e+0 * t9 - 2.0e+0 * t12;
+    const double t13 = t7 + t9 + t12;
     const double t14 = 1.0e+0 / det;
     const double t15 = t13 * t14;
-    const double t16 = -(5.0e-1 * t15);
-    const double t17 = 2.0e+0 * x[2] - t7;
+    const double t16 = t15 - pi[0];
+    const double t17 = 2.0e+0 * x[2] - t5;
     const double t18 = pi[0] * t17;
-    const double t19 = 2.0e+0 * t1 - t2 + t3 - 2.0e+0;
-    const double t20 = pi[1] * t19;
-    const double t21 = x[2] * x[1];
-    const double t22 = t21 + x[0];
-    const double t23 = t22 * pi[2];
-    const double t24 = 2.0e+0 * t18 + t20 - 2.0e+0 * t23;
+    const double t19 = x[2] * x[1];
+    const double t20 = t19 + x[0];
+    const double t21 = t20 * pi[2];
+    const double t22 = t2 + 2.0e+0;
+    const double t23 = pi[1] * t22;
+    const double t24 = t18 - t21 - t23;
     const double t25 = t14 * t24;
-    const double t26 = -(5.0e-1 * t25);
-    const double t27 = 2.0e+0 * t1 - t2 - t3 + 2.0e+0;
-    const double t28 = pi[2] * t27;
+    const double t26 = -pi[1] - t25;
+    const double t27 = t1 + 1.0e+0;
+    const double t28 = t27 * pi[2];
     const double t29 = t10 + x[1];
     const double t30 = t29 * pi[0];
-    const double t31 = t21 - x[0];
+    const double t31 = t19 - x[0];
     const double t32 = pi[1] * t31;
-    const double t33 = t28 + 4.0e+0 * t30 + 4.0e+0 * t32;
+    const double t33 = t28 + t30 + t32;
     const double t34 = t14 * t33;
-    const double t35 = 5.0e-1 * t34;
+    const double t35 = -pi[2] + 2.0e+0 * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -184,7 +185,7 @@ double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], co
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 802 as a tree, 147 after common-subexpression elimination.
+ * Operations (+ - * /): 623 as a tree, 134 after common-subexpression elimination.
  */
 double sok3_definite_k_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -196,111 +197,102 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
     const double t4 = t1 + 5.0e-1 * t2 + 5.0e-1 * t3 + 1.0e+0;
     const double det = t4;
     /* F */
-    const double t5 = 2.0e+0 * t1 + t2 - t3 - 2.0e+0;
-    const double t6 = pi[0] * t5;
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
+    const double t5 = x[1] * x[0];
+    const double t6 = 2.0e+0 * x[2] + t5;
+    const double t7 = pi[1] * t6;
+    const double t8 = t3 + 2.0e+0;
+    const double t9 = t8 * pi[0];
     const double t10 = x[2] * x[0];
     const double t11 = t10 - x[1];
     const double t12 = pi[2] * t11;
-    const double t13 = t6 - 2.0e+0 * t9 - 2.0e+0 * t12;
+    const double t13 = t7 + t9 + t12;
     const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = 2.0e+0 * pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -2.5e-1 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t7;
-    const double t20 = pi[0] * t19;
-    const double t21 = 2.0e+0 * t1 - t2 + t3 - 2.0e+0;
-    const double t22 = pi[1] * t21;
-    const double t23 = x[2] * x[1];
-    const double t24 = t23 + x[0];
-    const double t25 = t24 * pi[2];
-    const double t26 = 2.0e+0 * t20 + t22 - 2.0e+0 * t25;
-    const double t27 = t14 * t26;
-    const double t28 = 2.0e+0 * pi[1] - t27;
-    const double t29 = t28 * dt;
-    const double t30 = -2.5e-1 * t29 + 7.0e-1 * x[1];
-    const double t31 = 2.0e+0 * t1 - t2 - t3 + 2.0e+0;
-    const double t32 = pi[2] * t31;
-    const double t33 = t10 + x[1];
-    const double t34 = t33 * pi[0];
-    const double t35 = t23 - x[0];
-    const double t36 = pi[1] * t35;
-    const double t37 = t32 + 4.0e+0 * t34 + 4.0e+0 * t36;
-    const double t38 = t14 * t37;
-    const double t39 = 2.0e+0 * pi[2] + t38;
-    const double t40 = dt * t39;
-    const double t41 = -2.5e-1 * t40 + 8.0e-1 * x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t15 = t13 * t14 * dt;
+    const double t16 = -5.0e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t5;
+    const double t18 = pi[0] * t17;
+    const double t19 = x[2] * x[1];
+    const double t20 = t19 + x[0];
+    const double t21 = t20 * pi[2];
+    const double t22 = t2 + 2.0e+0;
+    const double t23 = pi[1] * t22;
+    const double t24 = t18 - t21 - t23;
+    const double t25 = t14 * t24 * dt;
+    const double t26 = 5.0e-1 * t25 + 7.0e-1 * x[1];
+    const double t27 = t1 + 1.0e+0;
+    const double t28 = t27 * pi[2];
+    const double t29 = t10 + x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = t19 - x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t14 * t33 * dt;
+    const double t35 = -t34 + 8.0e-1 * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const double t42 = t8 * t39;
-    const double t43 = t28 * t11;
-    const double t44 = t42 - 2.0e+0 * t43;
-    const double t45 = t14 * t44 * dt;
-    const double t46 = -6.25e-2 * t45 + 1.0e+0;
-    const double t47 = t3 + 2.0e+0;
-    const double t48 = t47 * t39;
-    const double t49 = t16 * t11;
-    const double t50 = t48 - 2.0e+0 * t49;
-    const double t51 = t50 * t14 * dt;
-    const double t52 = 6.25e-2 * t51;
-    const double t53 = t47 * t28;
-    const double t54 = t8 * t16;
-    const double t55 = t53 - t54;
-    const double t56 = t55 * t14 * dt;
-    const double t57 = -(1.25e-1 * t56);
-    const double t58 = t24 * t28;
-    const double t59 = t2 + 2.0e+0;
-    const double t60 = t59 * t39;
-    const double t61 = 2.0e+0 * t58 - t60;
-    const double t62 = t14 * t61 * dt;
-    const double t63 = 6.25e-2 * t62;
-    const double t64 = t24 * t16;
-    const double t65 = t19 * t39;
-    const double t66 = 2.0e+0 * t64 + t65;
-    const double t67 = t14 * t66 * dt;
-    const double t68 = -6.25e-2 * t67 + 7.0e-1;
-    const double t69 = t16 * t59;
-    const double t70 = t28 * t19;
-    const double t71 = t69 + t70;
-    const double t72 = t14 * t71 * dt;
-    const double t73 = 1.25e-1 * t72;
-    const double t74 = t1 + 1.0e+0;
-    const double t75 = t74 * t28;
-    const double t76 = t35 * t39;
-    const double t77 = 2.0e+0 * t75 - t76;
-    const double t78 = t14 * dt * t77;
-    const double t79 = 1.25e-1 * t78;
-    const double t80 = t74 * t16;
-    const double t81 = t33 * t39;
-    const double t82 = 2.0e+0 * t80 - t81;
-    const double t83 = t14 * t82 * dt;
-    const double t84 = -(1.25e-1 * t83);
-    const double t85 = t33 * t28;
-    const double t86 = t16 * t35;
-    const double t87 = t85 - t86;
-    const double t88 = t14 * t87 * dt;
-    const double t89 = -2.5e-1 * t88 + 8.0e-1;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t73;
-    dfdx[6] = t79;
-    dfdx[7] = t84;
-    dfdx[8] = t89;
+    const double t36 = t14 * t11 * t24;
+    const double t37 = t6 * t14 * t33;
+    const double t38 = t36 + t37;
+    const double t39 = t14 * t38 * dt;
+    const double t40 = -2.5e-1 * t39 + 1.0e+0;
+    const double t41 = t8 * t14 * t33;
+    const double t42 = t13 * t14 * t11;
+    const double t43 = t41 - t42;
+    const double t44 = t14 * t43 * dt;
+    const double t45 = 2.5e-1 * t44;
+    const double t46 = t8 * t14 * t24;
+    const double t47 = t13 * t6 * t14;
+    const double t48 = t46 + t47;
+    const double t49 = t14 * t48 * dt;
+    const double t50 = 2.5e-1 * t49;
+    const double t51 = t20 * t14 * t24;
+    const double t52 = t14 * t22 * t33;
+    const double t53 = t51 + t52;
+    const double t54 = t53 * t14 * dt;
+    const double t55 = -(2.5e-1 * t54);
+    const double t56 = t14 * t17 * t33;
+    const double t57 = t20 * t13 * t14;
+    const double t58 = t56 + t57;
+    const double t59 = t14 * t58 * dt;
+    const double t60 = -2.5e-1 * t59 + 7.0e-1;
+    const double t61 = t14 * t17 * t24;
+    const double t62 = t13 * t14 * t22;
+    const double t63 = t61 - t62;
+    const double t64 = t14 * t63 * dt;
+    const double t65 = -(2.5e-1 * t64);
+    const double t66 = t27 * t14 * t24;
+    const double t67 = t14 * t31 * t33;
+    const double t68 = t66 + t67;
+    const double t69 = t14 * t68 * dt;
+    const double t70 = -(5.0e-1 * t69);
+    const double t71 = t27 * t13 * t14;
+    const double t72 = t29 * t14 * t33;
+    const double t73 = t71 - t72;
+    const double t74 = t14 * t73 * dt;
+    const double t75 = -(5.0e-1 * t74);
+    const double t76 = t29 * t14 * t24;
+    const double t77 = t13 * t14 * t31;
+    const double t78 = t76 + t77;
+    const double t79 = t78 * t14 * dt;
+    const double t80 = 5.0e-1 * t79 + 8.0e-1;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 106 as a tree, 74 after common-subexpression elimination.
+ * Operations (+ - * /): 80 as a tree, 52 after common-subexpression elimination.
  */
 double sok3_definite_k_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -312,52 +304,46 @@ double sok3_definite_k_mk_residual(const double *par, const double x[3], const d
     const double t4 = t1 + 5.0e-1 * t2 + 5.0e-1 * t3 + 1.0e+0;
     const double det = t4;
     /* F_MK */
-    const double t5 = 2.0e+0 * t1 + t2 - t3 - 2.0e+0;
-    const double t6 = pi[0] * t5;
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
+    const double t5 = x[1] * x[0];
+    const double t6 = 2.0e+0 * x[2] + t5;
+    const double t7 = pi[1] * t6;
+    const double t8 = t3 + 2.0e+0;
+    const double t9 = t8 * pi[0];
     const double t10 = x[2] * x[0];
     const double t11 = t10 - x[1];
     const double t12 = pi[2] * t11;
-    const double t13 = t6 - 2.0e+0 * t9 - 2.0e+0 * t12;
+    const double t13 = t7 + t9 + t12;
     const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = 2.0e+0 * pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -2.5e-1 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t7;
-    const double t20 = pi[0] * t19;
-    const double t21 = 2.0e+0 * t1 - t2 + t3 - 2.0e+0;
-    const double t22 = pi[1] * t21;
-    const double t23 = x[2] * x[1];
-    const double t24 = t23 + x[0];
-    const double t25 = t24 * pi[2];
-    const double t26 = 2.0e+0 * t20 + t22 - 2.0e+0 * t25;
-    const double t27 = t14 * t26;
-    const double t28 = 2.0e+0 * pi[1] - t27;
-    const double t29 = t28 * dt;
-    const double t30 = -3.571428571428571428571428571428571428571e-1 * t29 + x[1];
-    const double t31 = 2.0e+0 * t1 - t2 - t3 + 2.0e+0;
-    const double t32 = pi[2] * t31;
-    const double t33 = t10 + x[1];
-    const double t34 = t33 * pi[0];
-    const double t35 = t23 - x[0];
-    const double t36 = pi[1] * t35;
-    const double t37 = t32 + 4.0e+0 * t34 + 4.0e+0 * t36;
-    const double t38 = t14 * t37;
-    const double t39 = 2.0e+0 * pi[2] + t38;
-    const double t40 = dt * t39;
-    const double t41 = -3.125e-1 * t40 + x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t15 = t13 * t14 * dt;
+    const double t16 = -5.0e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t5;
+    const double t18 = pi[0] * t17;
+    const double t19 = x[2] * x[1];
+    const double t20 = t19 + x[0];
+    const double t21 = t20 * pi[2];
+    const double t22 = t2 + 2.0e+0;
+    const double t23 = pi[1] * t22;
+    const double t24 = t18 - t21 - t23;
+    const double t25 = t14 * t24 * dt;
+    const double t26 = 7.142857142857142857142857142857142857143e-1 * t25 + x[1];
+    const double t27 = t1 + 1.0e+0;
+    const double t28 = t27 * pi[2];
+    const double t29 = t10 + x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = t19 - x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t14 * t33 * dt;
+    const double t35 = -1.25e+0 * t34 + x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     return det;
 }
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 703 as a tree, 133 after common-subexpression elimination.
+ * Operations (+ - * /): 553 as a tree, 119 after common-subexpression elimination.
  */
 double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -370,93 +356,84 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
     const double det = t4;
     /* dF_MK/dx */
     const double t5 = 1.0e+0 / det;
-    const double t6 = x[1] * x[0];
-    const double t7 = 2.0e+0 * x[2] + t6;
-    const double t8 = 2.0e+0 * t1 - t2 - t3 + 2.0e+0;
-    const double t9 = pi[2] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = t10 + x[1];
-    const double t12 = t11 * pi[0];
-    const double t13 = x[2] * x[1];
-    const double t14 = t13 - x[0];
+    const double t6 = x[2] * x[0];
+    const double t7 = t6 - x[1];
+    const double t8 = x[1] * x[0];
+    const double t9 = 2.0e+0 * x[2] - t8;
+    const double t10 = pi[0] * t9;
+    const double t11 = x[2] * x[1];
+    const double t12 = t11 + x[0];
+    const double t13 = t12 * pi[2];
+    const double t14 = t2 + 2.0e+0;
     const double t15 = pi[1] * t14;
-    const double t16 = t9 + 4.0e+0 * t12 + 4.0e+0 * t15;
-    const double t17 = t5 * t16;
-    const double t18 = 2.0e+0 * pi[2] + t17;
-    const double t19 = t7 * t18;
-    const double t20 = 2.0e+0 * x[2] - t6;
-    const double t21 = pi[0] * t20;
-    const double t22 = 2.0e+0 * t1 - t2 + t3 - 2.0e+0;
-    const double t23 = pi[1] * t22;
-    const double t24 = t13 + x[0];
-    const double t25 = t24 * pi[2];
-    const double t26 = 2.0e+0 * t21 + t23 - 2.0e+0 * t25;
-    const double t27 = t5 * t26;
-    const double t28 = 2.0e+0 * pi[1] - t27;
-    const double t29 = t10 - x[1];
-    const double t30 = t28 * t29;
-    const double t31 = t19 - 2.0e+0 * t30;
-    const double t32 = t5 * t31 * dt;
-    const double t33 = -6.25e-2 * t32 + 1.0e+0;
-    const double t34 = t3 + 2.0e+0;
-    const double t35 = t34 * t18;
-    const double t36 = 2.0e+0 * t1 + t2 - t3 - 2.0e+0;
-    const double t37 = pi[0] * t36;
-    const double t38 = pi[1] * t7;
-    const double t39 = pi[2] * t29;
-    const double t40 = t37 - 2.0e+0 * t38 - 2.0e+0 * t39;
-    const double t41 = t40 * t5;
-    const double t42 = 2.0e+0 * pi[0] - t41;
-    const double t43 = t42 * t29;
-    const double t44 = t35 - 2.0e+0 * t43;
-    const double t45 = t44 * t5 * dt;
-    const double t46 = 6.25e-2 * t45;
-    const double t47 = t34 * t28;
-    const double t48 = t7 * t42;
-    const double t49 = t47 - t48;
-    const double t50 = t49 * t5 * dt;
-    const double t51 = -(1.25e-1 * t50);
-    const double t52 = t24 * t28;
-    const double t53 = t2 + 2.0e+0;
-    const double t54 = t53 * t18;
-    const double t55 = 2.0e+0 * t52 - t54;
-    const double t56 = t5 * t55 * dt;
-    const double t57 = 8.928571428571428571428571428571428571429e-2 * t56;
-    const double t58 = t24 * t42;
-    const double t59 = t20 * t18;
-    const double t60 = 2.0e+0 * t58 + t59;
-    const double t61 = t5 * t60 * dt;
-    const double t62 = -8.928571428571428571428571428571428571429e-2 * t61 + 1.0e+0;
-    const double t63 = t42 * t53;
-    const double t64 = t28 * t20;
-    const double t65 = t63 + t64;
-    const double t66 = t5 * t65 * dt;
-    const double t67 = 1.785714285714285714285714285714285714286e-1 * t66;
-    const double t68 = t1 + 1.0e+0;
-    const double t69 = t68 * t28;
-    const double t70 = t14 * t18;
-    const double t71 = 2.0e+0 * t69 - t70;
-    const double t72 = t5 * dt * t71;
-    const double t73 = 1.5625e-1 * t72;
-    const double t74 = t68 * t42;
-    const double t75 = t11 * t18;
-    const double t76 = 2.0e+0 * t74 - t75;
-    const double t77 = t5 * t76 * dt;
-    const double t78 = -(1.5625e-1 * t77);
-    const double t79 = t11 * t28;
-    const double t80 = t42 * t14;
-    const double t81 = t79 - t80;
-    const double t82 = t5 * t81 * dt;
-    const double t83 = -3.125e-1 * t82 + 1.0e+0;
-    dfdx[0] = t33;
-    dfdx[1] = t46;
-    dfdx[2] = t51;
-    dfdx[3] = t57;
-    dfdx[4] = t62;
-    dfdx[5] = t67;
-    dfdx[6] = t73;
-    dfdx[7] = t78;
-    dfdx[8] = t83;
+    const double t16 = t10 - t13 - t15;
+    const double t17 = t5 * t7 * t16;
+    const double t18 = 2.0e+0 * x[2] + t8;
+    const double t19 = t1 + 1.0e+0;
+    const double t20 = t19 * pi[2];
+    const double t21 = t6 + x[1];
+    const double t22 = t21 * pi[0];
+    const double t23 = t11 - x[0];
+    const double t24 = pi[1] * t23;
+    const double t25 = t20 + t22 + t24;
+    const double t26 = t18 * t5 * t25;
+    const double t27 = t17 + t26;
+    const double t28 = t5 * t27 * dt;
+    const double t29 = -2.5e-1 * t28 + 1.0e+0;
+    const double t30 = t3 + 2.0e+0;
+    const double t31 = t30 * t5 * t25;
+    const double t32 = pi[1] * t18;
+    const double t33 = t30 * pi[0];
+    const double t34 = pi[2] * t7;
+    const double t35 = t32 + t33 + t34;
+    const double t36 = t35 * t5 * t7;
+    const double t37 = t31 - t36;
+    const double t38 = t5 * t37 * dt;
+    const double t39 = 2.5e-1 * t38;
+    const double t40 = t30 * t5 * t16;
+    const double t41 = t35 * t18 * t5;
+    const double t42 = t40 + t41;
+    const double t43 = t5 * t42 * dt;
+    const double t44 = 2.5e-1 * t43;
+    const double t45 = t12 * t5 * t16;
+    const double t46 = t5 * t14 * t25;
+    const double t47 = t45 + t46;
+    const double t48 = t47 * t5 * dt;
+    const double t49 = -(3.571428571428571428571428571428571428571e-1 * t48);
+    const double t50 = t5 * t9 * t25;
+    const double t51 = t12 * t35 * t5;
+    const double t52 = t50 + t51;
+    const double t53 = t5 * t52 * dt;
+    const double t54 = -3.571428571428571428571428571428571428571e-1 * t53 + 1.0e+0;
+    const double t55 = t5 * t9 * t16;
+    const double t56 = t35 * t5 * t14;
+    const double t57 = t55 - t56;
+    const double t58 = t5 * t57 * dt;
+    const double t59 = -(3.571428571428571428571428571428571428571e-1 * t58);
+    const double t60 = t19 * t5 * t16;
+    const double t61 = t5 * t23 * t25;
+    const double t62 = t60 + t61;
+    const double t63 = t5 * t62 * dt;
+    const double t64 = -(6.25e-1 * t63);
+    const double t65 = t19 * t35 * t5;
+    const double t66 = t21 * t5 * t25;
+    const double t67 = t65 - t66;
+    const double t68 = t5 * t67 * dt;
+    const double t69 = -(6.25e-1 * t68);
+    const double t70 = t21 * t5 * t16;
+    const double t71 = t35 * t5 * t23;
+    const double t72 = t70 + t71;
+    const double t73 = t72 * t5 * dt;
+    const double t74 = 6.25e-1 * t73 + 1.0e+0;
+    dfdx[0] = t29;
+    dfdx[1] = t39;
+    dfdx[2] = t44;
+    dfdx[3] = t49;
+    dfdx[4] = t54;
+    dfdx[5] = t59;
+    dfdx[6] = t64;
+    dfdx[7] = t69;
+    dfdx[8] = t74;
     return det;
 }
 
@@ -510,6 +487,8 @@ const sok3_model sok3_definite_k = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"

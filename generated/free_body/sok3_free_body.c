@@ -132,9 +132,10 @@ double sok3_free_body_cayley(const double *par, const double x[3], double a[9])
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 91 as a tree, 62 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 80 as a tree, 54 after common-subexpression elimination.
  */
 double sok3_free_body_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -150,33 +151,33 @@ double sok3_free_body_coadjoint_cayley(const double *par, const double x[3], con
     const double t6 = x[1] * x[0];
     const double t7 = 2.0e+0 * x[2] + t6;
     const double t8 = pi[1] * t7;
-    const double t9 = t1 + t2 - t3 - 4.0e+0;
-    const double t10 = pi[0] * t9;
-    const double t11 = x[2] * x[0];
-    const double t12 = t11 - 2.0e+0 * x[1];
-    const double t13 = pi[2] * t12;
-    const double t14 = 2.0e+0 * t8 - t10 + 2.0e+0 * t13;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 - 2.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 + 4.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
     const double t15 = t5 * t14;
-    const double t16 = 2.5e-1 * t15;
+    const double t16 = 5.0e-1 * t15 - pi[0];
     const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = t1 - t2 + t3 - 4.0e+0;
+    const double t19 = t2 + 4.0e+0;
     const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = t21 + 2.0e+0 * x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = 2.0e+0 * t18 + t20 - 2.0e+0 * t23;
+    const double t24 = t18 - t20 - t23;
     const double t25 = t5 * t24;
-    const double t26 = -(2.5e-1 * t25);
+    const double t26 = -pi[1] - 5.0e-1 * t25;
     const double t27 = t21 - 2.0e+0 * x[0];
     const double t28 = pi[1] * t27;
-    const double t29 = t11 + 2.0e+0 * x[1];
-    const double t30 = pi[0] * t29;
-    const double t31 = t1 - t2 - t3 + 4.0e+0;
-    const double t32 = pi[2] * t31;
-    const double t33 = 2.0e+0 * t28 + 2.0e+0 * t30 + t32;
-    const double t34 = t33 * t5;
-    const double t35 = 2.5e-1 * t34;
+    const double t29 = t1 + 4.0e+0;
+    const double t30 = pi[2] * t29;
+    const double t31 = t9 + 2.0e+0 * x[1];
+    const double t32 = pi[0] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33;
+    const double t35 = -pi[2] + 5.0e-1 * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -187,7 +188,7 @@ double sok3_free_body_coadjoint_cayley(const double *par, const double x[3], con
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 784 as a tree, 140 after common-subexpression elimination.
+ * Operations (+ - * /): 631 as a tree, 139 after common-subexpression elimination.
  */
 double sok3_free_body_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -203,107 +204,98 @@ double sok3_free_body_ls_residual(const double *par, const double x[3], const do
     const double t6 = x[1] * x[0];
     const double t7 = 2.0e+0 * x[2] + t6;
     const double t8 = pi[1] * t7;
-    const double t9 = t1 + t2 - t3 - 4.0e+0;
-    const double t10 = pi[0] * t9;
-    const double t11 = x[2] * x[0];
-    const double t12 = t11 - 2.0e+0 * x[1];
-    const double t13 = pi[2] * t12;
-    const double t14 = 2.0e+0 * t8 - t10 + 2.0e+0 * t13;
-    const double t15 = t5 * t14;
-    const double t16 = 4.0e+0 * pi[0] + t15;
-    const double t17 = t16 * dt;
-    const double t18 = x[0] - 1.25e-1 * t17;
-    const double t19 = 2.0e+0 * x[2] - t6;
-    const double t20 = pi[0] * t19;
-    const double t21 = t1 - t2 + t3 - 4.0e+0;
-    const double t22 = pi[1] * t21;
-    const double t23 = x[2] * x[1];
-    const double t24 = t23 + 2.0e+0 * x[0];
-    const double t25 = pi[2] * t24;
-    const double t26 = 2.0e+0 * t20 + t22 - 2.0e+0 * t25;
-    const double t27 = t5 * t26;
-    const double t28 = 4.0e+0 * pi[1] - t27;
-    const double t29 = dt * t28;
-    const double t30 = -1.25e-1 * t29 + 7.0e-1 * x[1];
-    const double t31 = t23 - 2.0e+0 * x[0];
-    const double t32 = pi[1] * t31;
-    const double t33 = t11 + 2.0e+0 * x[1];
-    const double t34 = pi[0] * t33;
-    const double t35 = t1 - t2 - t3 + 4.0e+0;
-    const double t36 = pi[2] * t35;
-    const double t37 = 2.0e+0 * t32 + 2.0e+0 * t34 + t36;
-    const double t38 = t37 * t5;
-    const double t39 = 4.0e+0 * pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = -1.25e-1 * t40 + 4.0e-1 * x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 - 2.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 + 4.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
+    const double t15 = t5 * t14 * dt;
+    const double t16 = -2.5e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 + 4.0e+0;
+    const double t20 = pi[1] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = t21 + 2.0e+0 * x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = t18 - t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = 2.5e-1 * t25 + 7.0e-1 * x[1];
+    const double t27 = t21 - 2.0e+0 * x[0];
+    const double t28 = pi[1] * t27;
+    const double t29 = t1 + 4.0e+0;
+    const double t30 = pi[2] * t29;
+    const double t31 = t9 + 2.0e+0 * x[1];
+    const double t32 = pi[0] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33 * dt;
+    const double t35 = -2.5e-1 * t34 + 4.0e-1 * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const double t42 = t12 * t28;
-    const double t43 = t7 * t39;
-    const double t44 = t42 - t43;
-    const double t45 = t5 * t44 * dt;
-    const double t46 = 1.5625e-2 * t45 + 1.0e+0;
-    const double t47 = t3 + 4.0e+0;
-    const double t48 = t39 * t47;
-    const double t49 = t12 * t16;
-    const double t50 = t48 - t49;
-    const double t51 = t50 * t5 * dt;
-    const double t52 = 1.5625e-2 * t51;
-    const double t53 = t7 * t16;
-    const double t54 = t47 * t28;
-    const double t55 = t53 - t54;
-    const double t56 = t55 * t5 * dt;
-    const double t57 = 1.5625e-2 * t56;
-    const double t58 = t2 + 4.0e+0;
-    const double t59 = t39 * t58;
-    const double t60 = t24 * t28;
-    const double t61 = t59 - t60;
-    const double t62 = t5 * t61 * dt;
-    const double t63 = -(1.5625e-2 * t62);
-    const double t64 = t39 * t19;
-    const double t65 = t24 * t16;
-    const double t66 = t64 + t65;
-    const double t67 = t5 * t66 * dt;
-    const double t68 = -1.5625e-2 * t67 + 7.0e-1;
-    const double t69 = t19 * t28;
-    const double t70 = t58 * t16;
-    const double t71 = t69 + t70;
-    const double t72 = t71 * t5 * dt;
-    const double t73 = 1.5625e-2 * t72;
-    const double t74 = t1 + 4.0e+0;
-    const double t75 = t74 * t28;
-    const double t76 = t39 * t31;
-    const double t77 = t75 - t76;
-    const double t78 = t5 * t77 * dt;
-    const double t79 = 1.5625e-2 * t78;
-    const double t80 = t74 * t16;
-    const double t81 = t39 * t33;
-    const double t82 = t80 - t81;
-    const double t83 = t5 * t82 * dt;
-    const double t84 = -(1.5625e-2 * t83);
-    const double t85 = t31 * t16;
-    const double t86 = t33 * t28;
-    const double t87 = t85 - t86;
-    const double t88 = t5 * t87 * dt;
-    const double t89 = 1.5625e-2 * t88 + 4.0e-1;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t73;
-    dfdx[6] = t79;
-    dfdx[7] = t84;
-    dfdx[8] = t89;
+    const double t36 = t7 * t5 * t33;
+    const double t37 = t10 * t5 * t24;
+    const double t38 = t36 + t37;
+    const double t39 = t38 * t5 * dt;
+    const double t40 = -3.125e-2 * t39 + 1.0e+0;
+    const double t41 = t5 * t33 * t12;
+    const double t42 = t10 * t5 * t14;
+    const double t43 = t41 - t42;
+    const double t44 = t43 * t5 * dt;
+    const double t45 = 3.125e-2 * t44;
+    const double t46 = t5 * t24 * t12;
+    const double t47 = t7 * t5 * t14;
+    const double t48 = t46 + t47;
+    const double t49 = t48 * t5 * dt;
+    const double t50 = 3.125e-2 * t49;
+    const double t51 = t5 * t19 * t33;
+    const double t52 = t5 * t22 * t24;
+    const double t53 = t51 + t52;
+    const double t54 = t53 * t5 * dt;
+    const double t55 = -(3.125e-2 * t54);
+    const double t56 = t5 * t33 * t17;
+    const double t57 = t5 * t14 * t22;
+    const double t58 = t56 + t57;
+    const double t59 = t5 * t58 * dt;
+    const double t60 = -3.125e-2 * t59 + 7.0e-1;
+    const double t61 = t5 * t17 * t24;
+    const double t62 = t5 * t19 * t14;
+    const double t63 = t61 - t62;
+    const double t64 = t5 * t63 * dt;
+    const double t65 = -(3.125e-2 * t64);
+    const double t66 = t5 * t29 * t24;
+    const double t67 = t27 * t5 * t33;
+    const double t68 = t66 + t67;
+    const double t69 = t5 * t68 * dt;
+    const double t70 = -(3.125e-2 * t69);
+    const double t71 = t5 * t31 * t33;
+    const double t72 = t5 * t14 * t29;
+    const double t73 = t71 - t72;
+    const double t74 = t5 * t73 * dt;
+    const double t75 = 3.125e-2 * t74;
+    const double t76 = t5 * t31 * t24;
+    const double t77 = t27 * t5 * t14;
+    const double t78 = t76 + t77;
+    const double t79 = t5 * t78 * dt;
+    const double t80 = 3.125e-2 * t79 + 4.0e-1;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 104 as a tree, 75 after common-subexpression elimination.
+ * Operations (+ - * /): 81 as a tree, 57 after common-subexpression elimination.
  */
 double sok3_free_body_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -319,48 +311,42 @@ double sok3_free_body_mk_residual(const double *par, const double x[3], const do
     const double t6 = x[1] * x[0];
     const double t7 = 2.0e+0 * x[2] + t6;
     const double t8 = pi[1] * t7;
-    const double t9 = t1 + t2 - t3 - 4.0e+0;
-    const double t10 = pi[0] * t9;
-    const double t11 = x[2] * x[0];
-    const double t12 = t11 - 2.0e+0 * x[1];
-    const double t13 = pi[2] * t12;
-    const double t14 = 2.0e+0 * t8 - t10 + 2.0e+0 * t13;
-    const double t15 = t5 * t14;
-    const double t16 = 4.0e+0 * pi[0] + t15;
-    const double t17 = t16 * dt;
-    const double t18 = x[0] - 1.25e-1 * t17;
-    const double t19 = 2.0e+0 * x[2] - t6;
-    const double t20 = pi[0] * t19;
-    const double t21 = t1 - t2 + t3 - 4.0e+0;
-    const double t22 = pi[1] * t21;
-    const double t23 = x[2] * x[1];
-    const double t24 = t23 + 2.0e+0 * x[0];
-    const double t25 = pi[2] * t24;
-    const double t26 = 2.0e+0 * t20 + t22 - 2.0e+0 * t25;
-    const double t27 = t5 * t26;
-    const double t28 = 4.0e+0 * pi[1] - t27;
-    const double t29 = dt * t28;
-    const double t30 = -1.785714285714285714285714285714285714286e-1 * t29 + x[1];
-    const double t31 = t23 - 2.0e+0 * x[0];
-    const double t32 = pi[1] * t31;
-    const double t33 = t11 + 2.0e+0 * x[1];
-    const double t34 = pi[0] * t33;
-    const double t35 = t1 - t2 - t3 + 4.0e+0;
-    const double t36 = pi[2] * t35;
-    const double t37 = 2.0e+0 * t32 + 2.0e+0 * t34 + t36;
-    const double t38 = t37 * t5;
-    const double t39 = 4.0e+0 * pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = -3.125e-1 * t40 + x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 - 2.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 + 4.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
+    const double t15 = t5 * t14 * dt;
+    const double t16 = -2.5e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 + 4.0e+0;
+    const double t20 = pi[1] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = t21 + 2.0e+0 * x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = t18 - t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = 3.571428571428571428571428571428571428571e-1 * t25 + x[1];
+    const double t27 = t21 - 2.0e+0 * x[0];
+    const double t28 = pi[1] * t27;
+    const double t29 = t1 + 4.0e+0;
+    const double t30 = pi[2] * t29;
+    const double t31 = t9 + 2.0e+0 * x[1];
+    const double t32 = pi[0] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33 * dt;
+    const double t35 = -6.25e-1 * t34 + x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     return det;
 }
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 687 as a tree, 127 after common-subexpression elimination.
+ * Operations (+ - * /): 559 as a tree, 123 after common-subexpression elimination.
  */
 double sok3_free_body_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -372,94 +358,85 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
     const double t4 = 2.5e-1 * t1 + 2.5e-1 * t2 + 2.5e-1 * t3 + 1.0e+0;
     const double det = t4;
     /* dF_MK/dx */
-    const double t5 = 1.0e+0 / det;
-    const double t6 = x[2] * x[0];
-    const double t7 = t6 - 2.0e+0 * x[1];
-    const double t8 = x[1] * x[0];
-    const double t9 = 2.0e+0 * x[2] - t8;
-    const double t10 = pi[0] * t9;
-    const double t11 = t1 - t2 + t3 - 4.0e+0;
-    const double t12 = pi[1] * t11;
-    const double t13 = x[2] * x[1];
-    const double t14 = t13 + 2.0e+0 * x[0];
-    const double t15 = pi[2] * t14;
-    const double t16 = 2.0e+0 * t10 + t12 - 2.0e+0 * t15;
-    const double t17 = t5 * t16;
-    const double t18 = 4.0e+0 * pi[1] - t17;
-    const double t19 = t7 * t18;
-    const double t20 = 2.0e+0 * x[2] + t8;
-    const double t21 = t13 - 2.0e+0 * x[0];
+    const double t5 = x[1] * x[0];
+    const double t6 = 2.0e+0 * x[2] + t5;
+    const double t7 = 1.0e+0 / det;
+    const double t8 = x[2] * x[1];
+    const double t9 = t8 - 2.0e+0 * x[0];
+    const double t10 = pi[1] * t9;
+    const double t11 = t1 + 4.0e+0;
+    const double t12 = pi[2] * t11;
+    const double t13 = x[2] * x[0];
+    const double t14 = t13 + 2.0e+0 * x[1];
+    const double t15 = pi[0] * t14;
+    const double t16 = t10 + t12 + t15;
+    const double t17 = t6 * t7 * t16;
+    const double t18 = t13 - 2.0e+0 * x[1];
+    const double t19 = 2.0e+0 * x[2] - t5;
+    const double t20 = pi[0] * t19;
+    const double t21 = t2 + 4.0e+0;
     const double t22 = pi[1] * t21;
-    const double t23 = t6 + 2.0e+0 * x[1];
-    const double t24 = pi[0] * t23;
-    const double t25 = t1 - t2 - t3 + 4.0e+0;
-    const double t26 = pi[2] * t25;
-    const double t27 = 2.0e+0 * t22 + 2.0e+0 * t24 + t26;
-    const double t28 = t27 * t5;
-    const double t29 = 4.0e+0 * pi[2] + t28;
-    const double t30 = t20 * t29;
-    const double t31 = t19 - t30;
-    const double t32 = t5 * t31 * dt;
-    const double t33 = 1.5625e-2 * t32 + 1.0e+0;
-    const double t34 = t3 + 4.0e+0;
-    const double t35 = t29 * t34;
-    const double t36 = pi[1] * t20;
-    const double t37 = t1 + t2 - t3 - 4.0e+0;
-    const double t38 = pi[0] * t37;
-    const double t39 = pi[2] * t7;
-    const double t40 = 2.0e+0 * t36 - t38 + 2.0e+0 * t39;
-    const double t41 = t5 * t40;
-    const double t42 = 4.0e+0 * pi[0] + t41;
-    const double t43 = t7 * t42;
-    const double t44 = t35 - t43;
-    const double t45 = t44 * t5 * dt;
-    const double t46 = 1.5625e-2 * t45;
-    const double t47 = t20 * t42;
-    const double t48 = t34 * t18;
-    const double t49 = t47 - t48;
-    const double t50 = t49 * t5 * dt;
-    const double t51 = 1.5625e-2 * t50;
-    const double t52 = t2 + 4.0e+0;
-    const double t53 = t29 * t52;
-    const double t54 = t14 * t18;
-    const double t55 = t53 - t54;
-    const double t56 = t5 * t55 * dt;
-    const double t57 = -(2.232142857142857142857142857142857142857e-2 * t56);
-    const double t58 = t29 * t9;
-    const double t59 = t14 * t42;
-    const double t60 = t58 + t59;
-    const double t61 = t5 * t60 * dt;
-    const double t62 = -2.232142857142857142857142857142857142857e-2 * t61 + 1.0e+0;
-    const double t63 = t9 * t18;
-    const double t64 = t52 * t42;
-    const double t65 = t63 + t64;
-    const double t66 = t65 * t5 * dt;
-    const double t67 = 2.232142857142857142857142857142857142857e-2 * t66;
-    const double t68 = t1 + 4.0e+0;
-    const double t69 = t68 * t18;
-    const double t70 = t29 * t21;
-    const double t71 = t69 - t70;
-    const double t72 = t5 * t71 * dt;
-    const double t73 = 3.90625e-2 * t72;
-    const double t74 = t68 * t42;
-    const double t75 = t29 * t23;
-    const double t76 = t74 - t75;
-    const double t77 = t5 * t76 * dt;
-    const double t78 = -(3.90625e-2 * t77);
-    const double t79 = t21 * t42;
-    const double t80 = t23 * t18;
-    const double t81 = t79 - t80;
-    const double t82 = t5 * t81 * dt;
-    const double t83 = 3.90625e-2 * t82 + 1.0e+0;
-    dfdx[0] = t33;
-    dfdx[1] = t46;
-    dfdx[2] = t51;
-    dfdx[3] = t57;
-    dfdx[4] = t62;
-    dfdx[5] = t67;
-    dfdx[6] = t73;
-    dfdx[7] = t78;
-    dfdx[8] = t83;
+    const double t23 = t8 + 2.0e+0 * x[0];
+    const double t24 = pi[2] * t23;
+    const double t25 = t20 - t22 - t24;
+    const double t26 = t18 * t7 * t25;
+    const double t27 = t17 + t26;
+    const double t28 = t27 * t7 * dt;
+    const double t29 = -3.125e-2 * t28 + 1.0e+0;
+    const double t30 = t3 + 4.0e+0;
+    const double t31 = t7 * t16 * t30;
+    const double t32 = pi[1] * t6;
+    const double t33 = pi[2] * t18;
+    const double t34 = pi[0] * t30;
+    const double t35 = t32 + t33 + t34;
+    const double t36 = t18 * t7 * t35;
+    const double t37 = t31 - t36;
+    const double t38 = t37 * t7 * dt;
+    const double t39 = 3.125e-2 * t38;
+    const double t40 = t7 * t25 * t30;
+    const double t41 = t6 * t7 * t35;
+    const double t42 = t40 + t41;
+    const double t43 = t42 * t7 * dt;
+    const double t44 = 3.125e-2 * t43;
+    const double t45 = t7 * t21 * t16;
+    const double t46 = t7 * t23 * t25;
+    const double t47 = t45 + t46;
+    const double t48 = t47 * t7 * dt;
+    const double t49 = -(4.464285714285714285714285714285714285714e-2 * t48);
+    const double t50 = t7 * t16 * t19;
+    const double t51 = t7 * t35 * t23;
+    const double t52 = t50 + t51;
+    const double t53 = t7 * t52 * dt;
+    const double t54 = -4.464285714285714285714285714285714285714e-2 * t53 + 1.0e+0;
+    const double t55 = t7 * t19 * t25;
+    const double t56 = t7 * t21 * t35;
+    const double t57 = t55 - t56;
+    const double t58 = t7 * t57 * dt;
+    const double t59 = -(4.464285714285714285714285714285714285714e-2 * t58);
+    const double t60 = t7 * t11 * t25;
+    const double t61 = t9 * t7 * t16;
+    const double t62 = t60 + t61;
+    const double t63 = t7 * t62 * dt;
+    const double t64 = -(7.8125e-2 * t63);
+    const double t65 = t7 * t14 * t16;
+    const double t66 = t7 * t35 * t11;
+    const double t67 = t65 - t66;
+    const double t68 = t7 * t67 * dt;
+    const double t69 = 7.8125e-2 * t68;
+    const double t70 = t7 * t14 * t25;
+    const double t71 = t9 * t7 * t35;
+    const double t72 = t70 + t71;
+    const double t73 = t7 * t72 * dt;
+    const double t74 = 7.8125e-2 * t73 + 1.0e+0;
+    dfdx[0] = t29;
+    dfdx[1] = t39;
+    dfdx[2] = t44;
+    dfdx[3] = t49;
+    dfdx[4] = t54;
+    dfdx[5] = t59;
+    dfdx[6] = t64;
+    dfdx[7] = t69;
+    dfdx[8] = t74;
     return det;
 }
 
@@ -513,6 +490,8 @@ const sok3_model sok3_free_body = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"

@@ -131,9 +131,10 @@ double sok3_paper_s4_cayley(const double *par, const double x[3], double a[9])
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 93 as a tree, 58 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
  */
 double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -145,38 +146,40 @@ double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], cons
     const double t4 = 4.0e+0 * t1 - t2 - t3 + 1.0e+0;
     const double det = t4;
     /* C(X) pi */
-    const double t5 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t6 = t5 * pi[0];
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = 2.0e+0 * t10 + x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = t6 + 2.0e+0 * t9 + t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = -t15;
-    const double t17 = 2.0e+0 * x[2] - t7;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = 2.0e+0 * t9 + x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
+    const double t15 = t5 * t14;
+    const double t16 = -pi[0] - t15;
+    const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = x[2] * x[1];
-    const double t20 = 2.0e+0 * t19 - x[0];
-    const double t21 = pi[2] * t20;
-    const double t22 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t23 = pi[1] * t22;
-    const double t24 = 2.0e+0 * t18 - t21 - t23;
-    const double t25 = t14 * t24;
-    const double t26 = 2.0e+0 * t10 - x[1];
-    const double t27 = t26 * pi[0];
-    const double t28 = 2.0e+0 * t19 + x[0];
-    const double t29 = pi[1] * t28;
-    const double t30 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t31 = pi[2] * t30;
-    const double t32 = 4.0e+0 * t27 + 4.0e+0 * t29 + t31;
-    const double t33 = t14 * t32;
+    const double t19 = t2 - 1.0e+0;
+    const double t20 = pi[1] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = 2.0e+0 * t21 - x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
+    const double t25 = t5 * t24;
+    const double t26 = -pi[1] + t25;
+    const double t27 = 4.0e+0 * t1 + 1.0e+0;
+    const double t28 = pi[2] * t27;
+    const double t29 = 2.0e+0 * t9 - x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = 2.0e+0 * t21 + x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t34 = t5 * t33;
+    const double t35 = -pi[2] + 2.0e+0 * t34;
     out[0] = t16;
-    out[1] = t25;
-    out[2] = t33;
+    out[1] = t26;
+    out[2] = t35;
     return det;
 }
 
@@ -184,7 +187,7 @@ double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], cons
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 824 as a tree, 144 after common-subexpression elimination.
+ * Operations (+ - * /): 708 as a tree, 138 after common-subexpression elimination.
  */
 double sok3_paper_s4_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -196,110 +199,102 @@ double sok3_paper_s4_ls_residual(const double *par, const double x[3], const dou
     const double t4 = 4.0e+0 * t1 - t2 - t3 + 1.0e+0;
     const double det = t4;
     /* F */
-    const double t5 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t6 = t5 * pi[0];
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = 2.0e+0 * t10 + x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = t6 + 2.0e+0 * t9 + t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -5.0e-1 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t7;
-    const double t20 = pi[0] * t19;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = 2.0e+0 * t9 + x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
+    const double t15 = t5 * t14 * dt;
+    const double t16 = 5.0e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 - 1.0e+0;
+    const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = 2.0e+0 * t21 - x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t25 = pi[1] * t24;
-    const double t26 = 2.0e+0 * t20 - t23 - t25;
-    const double t27 = t14 * t26;
-    const double t28 = pi[1] + t27;
-    const double t29 = t28 * dt;
-    const double t30 = -5.0e-1 * t29 + 7.0e-1 * x[1];
-    const double t31 = 2.0e+0 * t10 - x[1];
-    const double t32 = t31 * pi[0];
-    const double t33 = 2.0e+0 * t21 + x[0];
-    const double t34 = pi[1] * t33;
-    const double t35 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t36 = pi[2] * t35;
-    const double t37 = 4.0e+0 * t32 + 4.0e+0 * t34 + t36;
-    const double t38 = t14 * t37;
-    const double t39 = pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = -1.6e+0 * x[2] - 5.0e-1 * t40;
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = -5.0e-1 * t25 + 7.0e-1 * x[1];
+    const double t27 = 4.0e+0 * t1 + 1.0e+0;
+    const double t28 = pi[2] * t27;
+    const double t29 = 2.0e+0 * t9 - x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = 2.0e+0 * t21 + x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t34 = t5 * dt * t33;
+    const double t35 = -t34 - 1.6e+0 * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const double t42 = t28 * t11;
-    const double t43 = t8 * t39;
-    const double t44 = 2.0e+0 * t42 + t43;
-    const double t45 = t14 * t44 * dt;
-    const double t46 = 2.5e-1 * t45 + 1.0e+0;
-    const double t47 = t3 - 1.0e+0;
-    const double t48 = t39 * t47;
-    const double t49 = t16 * t11;
-    const double t50 = t48 + 2.0e+0 * t49;
-    const double t51 = t14 * dt * t50;
-    const double t52 = -(2.5e-1 * t51);
-    const double t53 = t28 * t47;
-    const double t54 = t8 * t16;
-    const double t55 = t53 - t54;
-    const double t56 = t14 * t55 * dt;
-    const double t57 = -t56;
-    const double t58 = t2 - 1.0e+0;
-    const double t59 = t58 * t39;
-    const double t60 = t22 * t28;
-    const double t61 = t59 + 2.0e+0 * t60;
-    const double t62 = t61 * t14 * dt;
-    const double t63 = 2.5e-1 * t62;
-    const double t64 = t22 * t16;
-    const double t65 = t39 * t19;
-    const double t66 = 2.0e+0 * t64 - t65;
-    const double t67 = t66 * t14 * dt;
-    const double t68 = -2.5e-1 * t67 + 7.0e-1;
-    const double t69 = t28 * t19;
-    const double t70 = t58 * t16;
-    const double t71 = t69 + t70;
-    const double t72 = t14 * t71 * dt;
-    const double t73 = 4.0e+0 * t1 + 1.0e+0;
-    const double t74 = t28 * t73;
-    const double t75 = t39 * t33;
-    const double t76 = 2.0e+0 * t74 + t75;
-    const double t77 = t76 * t14 * dt;
-    const double t78 = -(5.0e-1 * t77);
-    const double t79 = t31 * t39;
-    const double t80 = t73 * t16;
-    const double t81 = t79 + 2.0e+0 * t80;
-    const double t82 = t14 * t81 * dt;
-    const double t83 = 5.0e-1 * t82;
-    const double t84 = t16 * t33;
-    const double t85 = t31 * t28;
-    const double t86 = t84 - t85;
-    const double t87 = t14 * t86 * dt;
-    const double t88 = -2.0e+0 * t87 - 1.6e+0;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t72;
-    dfdx[6] = t78;
-    dfdx[7] = t83;
-    dfdx[8] = t88;
+    const double t36 = t7 * t5 * t33;
+    const double t37 = t5 * t24 * t10;
+    const double t38 = t36 + t37;
+    const double t39 = t5 * t38 * dt;
+    const double t40 = 5.0e-1 * t39 + 1.0e+0;
+    const double t41 = t5 * t10 * t14;
+    const double t42 = t5 * t12 * t33;
+    const double t43 = t41 - t42;
+    const double t44 = t5 * t43 * dt;
+    const double t45 = 5.0e-1 * t44;
+    const double t46 = t7 * t5 * t14;
+    const double t47 = t5 * t24 * t12;
+    const double t48 = t46 + t47;
+    const double t49 = t48 * t5 * dt;
+    const double t50 = -t49;
+    const double t51 = t19 * t5 * t33;
+    const double t52 = t22 * t5 * t24;
+    const double t53 = t51 + t52;
+    const double t54 = t5 * t53 * dt;
+    const double t55 = 5.0e-1 * t54;
+    const double t56 = t5 * t17 * t33;
+    const double t57 = t22 * t5 * t14;
+    const double t58 = t56 + t57;
+    const double t59 = t5 * t58 * dt;
+    const double t60 = 5.0e-1 * t59 + 7.0e-1;
+    const double t61 = t19 * t5 * t14;
+    const double t62 = t5 * t24 * t17;
+    const double t63 = t61 - t62;
+    const double t64 = t5 * t63 * dt;
+    const double t65 = -t64;
+    const double t66 = t5 * t31 * t33;
+    const double t67 = t5 * t24 * t27;
+    const double t68 = t66 + t67;
+    const double t69 = t5 * t68 * dt;
+    const double t70 = -t69;
+    const double t71 = t5 * t27 * t14;
+    const double t72 = t29 * t5 * t33;
+    const double t73 = t71 - t72;
+    const double t74 = t5 * t73 * dt;
+    const double t75 = -t74;
+    const double t76 = t29 * t5 * t24;
+    const double t77 = t5 * t14 * t31;
+    const double t78 = t76 + t77;
+    const double t79 = t5 * t78 * dt;
+    const double t80 = 2.0e+0 * t79 - 1.6e+0;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 106 as a tree, 71 after common-subexpression elimination.
+ * Operations (+ - * /): 90 as a tree, 61 after common-subexpression elimination.
  */
 double sok3_paper_s4_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -311,52 +306,46 @@ double sok3_paper_s4_mk_residual(const double *par, const double x[3], const dou
     const double t4 = 4.0e+0 * t1 - t2 - t3 + 1.0e+0;
     const double det = t4;
     /* F_MK */
-    const double t5 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t6 = t5 * pi[0];
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = 2.0e+0 * t10 + x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = t6 + 2.0e+0 * t9 + t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -5.0e-1 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t7;
-    const double t20 = pi[0] * t19;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = 2.0e+0 * t9 + x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
+    const double t15 = t5 * t14 * dt;
+    const double t16 = 5.0e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 - 1.0e+0;
+    const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = 2.0e+0 * t21 - x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t25 = pi[1] * t24;
-    const double t26 = 2.0e+0 * t20 - t23 - t25;
-    const double t27 = t14 * t26;
-    const double t28 = pi[1] + t27;
-    const double t29 = t28 * dt;
-    const double t30 = -7.142857142857142857142857142857142857143e-1 * t29 + x[1];
-    const double t31 = 2.0e+0 * t10 - x[1];
-    const double t32 = t31 * pi[0];
-    const double t33 = 2.0e+0 * t21 + x[0];
-    const double t34 = pi[1] * t33;
-    const double t35 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t36 = pi[2] * t35;
-    const double t37 = 4.0e+0 * t32 + 4.0e+0 * t34 + t36;
-    const double t38 = t14 * t37;
-    const double t39 = pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = x[2] + 3.125e-1 * t40;
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = -7.142857142857142857142857142857142857143e-1 * t25 + x[1];
+    const double t27 = 4.0e+0 * t1 + 1.0e+0;
+    const double t28 = pi[2] * t27;
+    const double t29 = 2.0e+0 * t9 - x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = 2.0e+0 * t21 + x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t34 = t5 * dt * t33;
+    const double t35 = 6.25e-1 * t34 + x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     return det;
 }
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 724 as a tree, 130 after common-subexpression elimination.
+ * Operations (+ - * /): 627 as a tree, 125 after common-subexpression elimination.
  */
 double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -370,92 +359,83 @@ double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const dou
     /* dF_MK/dx */
     const double t5 = 1.0e+0 / det;
     const double t6 = x[1] * x[0];
-    const double t7 = 2.0e+0 * x[2] - t6;
-    const double t8 = pi[0] * t7;
-    const double t9 = x[2] * x[1];
-    const double t10 = 2.0e+0 * t9 - x[0];
-    const double t11 = pi[2] * t10;
-    const double t12 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t13 = pi[1] * t12;
-    const double t14 = 2.0e+0 * t8 - t11 - t13;
-    const double t15 = t5 * t14;
-    const double t16 = pi[1] + t15;
-    const double t17 = x[2] * x[0];
-    const double t18 = 2.0e+0 * t17 + x[1];
-    const double t19 = t16 * t18;
-    const double t20 = 2.0e+0 * x[2] + t6;
-    const double t21 = 2.0e+0 * t17 - x[1];
-    const double t22 = t21 * pi[0];
-    const double t23 = 2.0e+0 * t9 + x[0];
-    const double t24 = pi[1] * t23;
-    const double t25 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t26 = pi[2] * t25;
-    const double t27 = 4.0e+0 * t22 + 4.0e+0 * t24 + t26;
-    const double t28 = t5 * t27;
-    const double t29 = pi[2] + t28;
-    const double t30 = t20 * t29;
-    const double t31 = 2.0e+0 * t19 + t30;
-    const double t32 = t5 * t31 * dt;
-    const double t33 = 2.5e-1 * t32 + 1.0e+0;
-    const double t34 = t3 - 1.0e+0;
-    const double t35 = t29 * t34;
-    const double t36 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t37 = t36 * pi[0];
-    const double t38 = pi[1] * t20;
-    const double t39 = pi[2] * t18;
-    const double t40 = t37 + 2.0e+0 * t38 + t39;
-    const double t41 = t40 * t5;
-    const double t42 = pi[0] - t41;
-    const double t43 = t42 * t18;
-    const double t44 = t35 + 2.0e+0 * t43;
-    const double t45 = t5 * dt * t44;
-    const double t46 = -(2.5e-1 * t45);
-    const double t47 = t16 * t34;
-    const double t48 = t20 * t42;
-    const double t49 = t47 - t48;
-    const double t50 = t5 * t49 * dt;
-    const double t51 = -t50;
-    const double t52 = t2 - 1.0e+0;
-    const double t53 = t52 * t29;
-    const double t54 = t10 * t16;
-    const double t55 = t53 + 2.0e+0 * t54;
-    const double t56 = t55 * t5 * dt;
-    const double t57 = 3.571428571428571428571428571428571428571e-1 * t56;
-    const double t58 = t10 * t42;
-    const double t59 = t29 * t7;
-    const double t60 = 2.0e+0 * t58 - t59;
-    const double t61 = t60 * t5 * dt;
-    const double t62 = -3.571428571428571428571428571428571428571e-1 * t61 + 1.0e+0;
-    const double t63 = t16 * t7;
-    const double t64 = t52 * t42;
-    const double t65 = t63 + t64;
-    const double t66 = t5 * t65 * dt;
-    const double t67 = 1.428571428571428571428571428571428571429e+0 * t66;
-    const double t68 = 4.0e+0 * t1 + 1.0e+0;
-    const double t69 = t16 * t68;
-    const double t70 = t29 * t23;
-    const double t71 = 2.0e+0 * t69 + t70;
-    const double t72 = t71 * t5 * dt;
-    const double t73 = 3.125e-1 * t72;
-    const double t74 = t21 * t29;
-    const double t75 = t68 * t42;
-    const double t76 = t74 + 2.0e+0 * t75;
-    const double t77 = t5 * t76 * dt;
-    const double t78 = -(3.125e-1 * t77);
-    const double t79 = t42 * t23;
-    const double t80 = t21 * t16;
-    const double t81 = t79 - t80;
-    const double t82 = t5 * t81 * dt;
-    const double t83 = 1.25e+0 * t82 + 1.0e+0;
-    dfdx[0] = t33;
-    dfdx[1] = t46;
-    dfdx[2] = t51;
-    dfdx[3] = t57;
-    dfdx[4] = t62;
-    dfdx[5] = t67;
-    dfdx[6] = t73;
-    dfdx[7] = t78;
-    dfdx[8] = t83;
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = 4.0e+0 * t1 + 1.0e+0;
+    const double t9 = pi[2] * t8;
+    const double t10 = x[2] * x[0];
+    const double t11 = 2.0e+0 * t10 - x[1];
+    const double t12 = t11 * pi[0];
+    const double t13 = x[2] * x[1];
+    const double t14 = 2.0e+0 * t13 + x[0];
+    const double t15 = pi[1] * t14;
+    const double t16 = t9 + 2.0e+0 * t12 + 2.0e+0 * t15;
+    const double t17 = t7 * t5 * t16;
+    const double t18 = 2.0e+0 * x[2] - t6;
+    const double t19 = pi[0] * t18;
+    const double t20 = t2 - 1.0e+0;
+    const double t21 = pi[1] * t20;
+    const double t22 = 2.0e+0 * t13 - x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = 2.0e+0 * t19 - 2.0e+0 * t21 - t23;
+    const double t25 = 2.0e+0 * t10 + x[1];
+    const double t26 = t5 * t24 * t25;
+    const double t27 = t17 + t26;
+    const double t28 = t5 * t27 * dt;
+    const double t29 = 5.0e-1 * t28 + 1.0e+0;
+    const double t30 = pi[1] * t7;
+    const double t31 = pi[2] * t25;
+    const double t32 = t3 - 1.0e+0;
+    const double t33 = pi[0] * t32;
+    const double t34 = 2.0e+0 * t30 + t31 + 2.0e+0 * t33;
+    const double t35 = t5 * t25 * t34;
+    const double t36 = t5 * t32 * t16;
+    const double t37 = t35 - t36;
+    const double t38 = t5 * t37 * dt;
+    const double t39 = 5.0e-1 * t38;
+    const double t40 = t7 * t5 * t34;
+    const double t41 = t5 * t24 * t32;
+    const double t42 = t40 + t41;
+    const double t43 = t42 * t5 * dt;
+    const double t44 = -t43;
+    const double t45 = t20 * t5 * t16;
+    const double t46 = t22 * t5 * t24;
+    const double t47 = t45 + t46;
+    const double t48 = t5 * t47 * dt;
+    const double t49 = 7.142857142857142857142857142857142857143e-1 * t48;
+    const double t50 = t5 * t18 * t16;
+    const double t51 = t22 * t5 * t34;
+    const double t52 = t50 + t51;
+    const double t53 = t5 * t52 * dt;
+    const double t54 = 7.142857142857142857142857142857142857143e-1 * t53 + 1.0e+0;
+    const double t55 = t20 * t5 * t34;
+    const double t56 = t5 * t24 * t18;
+    const double t57 = t55 - t56;
+    const double t58 = t5 * t57 * dt;
+    const double t59 = -(1.428571428571428571428571428571428571429e+0 * t58);
+    const double t60 = t5 * t14 * t16;
+    const double t61 = t5 * t24 * t8;
+    const double t62 = t60 + t61;
+    const double t63 = t5 * t62 * dt;
+    const double t64 = 6.25e-1 * t63;
+    const double t65 = t5 * t8 * t34;
+    const double t66 = t11 * t5 * t16;
+    const double t67 = t65 - t66;
+    const double t68 = t5 * t67 * dt;
+    const double t69 = 6.25e-1 * t68;
+    const double t70 = t11 * t5 * t24;
+    const double t71 = t5 * t34 * t14;
+    const double t72 = t70 + t71;
+    const double t73 = t5 * t72 * dt;
+    const double t74 = -1.25e+0 * t73 + 1.0e+0;
+    dfdx[0] = t29;
+    dfdx[1] = t39;
+    dfdx[2] = t44;
+    dfdx[3] = t49;
+    dfdx[4] = t54;
+    dfdx[5] = t59;
+    dfdx[6] = t64;
+    dfdx[7] = t69;
+    dfdx[8] = t74;
     return det;
 }
 
@@ -569,6 +549,8 @@ const sok3_model sok3_paper_s4 = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"

@@ -131,9 +131,10 @@ double sok3_stabilized_s7_cayley(const double *par, const double x[3], double a[
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 93 as a tree, 58 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -145,38 +146,40 @@ double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3],
     const double t4 = 4.0e+0 * t1 - t2 - t3 + 1.0e+0;
     const double det = t4;
     /* C(X) pi */
-    const double t5 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t6 = t5 * pi[0];
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = 2.0e+0 * t10 + x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = t6 + 2.0e+0 * t9 + t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = -t15;
-    const double t17 = 2.0e+0 * x[2] - t7;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = 2.0e+0 * t9 + x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
+    const double t15 = t5 * t14;
+    const double t16 = -pi[0] - t15;
+    const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = x[2] * x[1];
-    const double t20 = 2.0e+0 * t19 - x[0];
-    const double t21 = pi[2] * t20;
-    const double t22 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t23 = pi[1] * t22;
-    const double t24 = 2.0e+0 * t18 - t21 - t23;
-    const double t25 = t14 * t24;
-    const double t26 = 2.0e+0 * t10 - x[1];
-    const double t27 = t26 * pi[0];
-    const double t28 = 2.0e+0 * t19 + x[0];
-    const double t29 = pi[1] * t28;
-    const double t30 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t31 = pi[2] * t30;
-    const double t32 = 4.0e+0 * t27 + 4.0e+0 * t29 + t31;
-    const double t33 = t14 * t32;
+    const double t19 = t2 - 1.0e+0;
+    const double t20 = pi[1] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = 2.0e+0 * t21 - x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
+    const double t25 = t5 * t24;
+    const double t26 = -pi[1] + t25;
+    const double t27 = 4.0e+0 * t1 + 1.0e+0;
+    const double t28 = pi[2] * t27;
+    const double t29 = 2.0e+0 * t9 - x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = 2.0e+0 * t21 + x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t34 = t5 * t33;
+    const double t35 = -pi[2] + 2.0e+0 * t34;
     out[0] = t16;
-    out[1] = t25;
-    out[2] = t33;
+    out[1] = t26;
+    out[2] = t35;
     return det;
 }
 
@@ -184,7 +187,7 @@ double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3],
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 824 as a tree, 144 after common-subexpression elimination.
+ * Operations (+ - * /): 708 as a tree, 138 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -196,103 +199,95 @@ double sok3_stabilized_s7_ls_residual(const double *par, const double x[3], cons
     const double t4 = 4.0e+0 * t1 - t2 - t3 + 1.0e+0;
     const double det = t4;
     /* F */
-    const double t5 = 4.0e+0 * t1 - t2 + t3 - 1.0e+0;
-    const double t6 = t5 * pi[0];
-    const double t7 = x[1] * x[0];
-    const double t8 = 2.0e+0 * x[2] + t7;
-    const double t9 = pi[1] * t8;
-    const double t10 = x[2] * x[0];
-    const double t11 = 2.0e+0 * t10 + x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = t6 + 2.0e+0 * t9 + t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -5.0e-1 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t7;
-    const double t20 = pi[0] * t19;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = 2.0e+0 * t9 + x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.0e+0;
+    const double t13 = pi[0] * t12;
+    const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
+    const double t15 = t5 * t14 * dt;
+    const double t16 = 5.0e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 - 1.0e+0;
+    const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = 2.0e+0 * t21 - x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = 4.0e+0 * t1 + t2 - t3 - 1.0e+0;
-    const double t25 = pi[1] * t24;
-    const double t26 = 2.0e+0 * t20 - t23 - t25;
-    const double t27 = t14 * t26;
-    const double t28 = pi[1] + t27;
-    const double t29 = t28 * dt;
-    const double t30 = -5.0e-1 * t29 + 7.0e-1 * x[1];
-    const double t31 = 2.0e+0 * t10 - x[1];
-    const double t32 = t31 * pi[0];
-    const double t33 = 2.0e+0 * t21 + x[0];
-    const double t34 = pi[1] * t33;
-    const double t35 = 4.0e+0 * t1 + t2 + t3 + 1.0e+0;
-    const double t36 = pi[2] * t35;
-    const double t37 = 4.0e+0 * t32 + 4.0e+0 * t34 + t36;
-    const double t38 = t14 * t37;
-    const double t39 = pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = -1.6e+0 * x[2] - 5.0e-1 * t40;
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = -5.0e-1 * t25 + 7.0e-1 * x[1];
+    const double t27 = 4.0e+0 * t1 + 1.0e+0;
+    const double t28 = pi[2] * t27;
+    const double t29 = 2.0e+0 * t9 - x[1];
+    const double t30 = t29 * pi[0];
+    const double t31 = 2.0e+0 * t21 + x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t34 = t5 * dt * t33;
+    const double t35 = -t34 - 1.6e+0 * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const double t42 = t28 * t11;
-    const double t43 = t8 * t39;
-    const double t44 = 2.0e+0 * t42 + t43;
-    const double t45 = t14 * t44 * dt;
-    const double t46 = 2.5e-1 * t45 + 1.0e+0;
-    const double t47 = t3 - 1.0e+0;
-    const double t48 = t39 * t47;
-    const double t49 = t16 * t11;
-    const double t50 = t48 + 2.0e+0 * t49;
-    const double t51 = t14 * dt * t50;
-    const double t52 = -(2.5e-1 * t51);
-    const double t53 = t28 * t47;
-    const double t54 = t8 * t16;
-    const double t55 = t53 - t54;
-    const double t56 = t14 * t55 * dt;
-    const double t57 = -t56;
-    const double t58 = t2 - 1.0e+0;
-    const double t59 = t58 * t39;
-    const double t60 = t22 * t28;
-    const double t61 = t59 + 2.0e+0 * t60;
-    const double t62 = t61 * t14 * dt;
-    const double t63 = 2.5e-1 * t62;
-    const double t64 = t22 * t16;
-    const double t65 = t39 * t19;
-    const double t66 = 2.0e+0 * t64 - t65;
-    const double t67 = t66 * t14 * dt;
-    const double t68 = -2.5e-1 * t67 + 7.0e-1;
-    const double t69 = t28 * t19;
-    const double t70 = t58 * t16;
-    const double t71 = t69 + t70;
-    const double t72 = t14 * t71 * dt;
-    const double t73 = 4.0e+0 * t1 + 1.0e+0;
-    const double t74 = t28 * t73;
-    const double t75 = t39 * t33;
-    const double t76 = 2.0e+0 * t74 + t75;
-    const double t77 = t76 * t14 * dt;
-    const double t78 = -(5.0e-1 * t77);
-    const double t79 = t31 * t39;
-    const double t80 = t73 * t16;
-    const double t81 = t79 + 2.0e+0 * t80;
-    const double t82 = t14 * t81 * dt;
-    const double t83 = 5.0e-1 * t82;
-    const double t84 = t16 * t33;
-    const double t85 = t31 * t28;
-    const double t86 = t84 - t85;
-    const double t87 = t14 * t86 * dt;
-    const double t88 = -2.0e+0 * t87 - 1.6e+0;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t72;
-    dfdx[6] = t78;
-    dfdx[7] = t83;
-    dfdx[8] = t88;
+    const double t36 = t7 * t5 * t33;
+    const double t37 = t5 * t24 * t10;
+    const double t38 = t36 + t37;
+    const double t39 = t5 * t38 * dt;
+    const double t40 = 5.0e-1 * t39 + 1.0e+0;
+    const double t41 = t5 * t10 * t14;
+    const double t42 = t5 * t12 * t33;
+    const double t43 = t41 - t42;
+    const double t44 = t5 * t43 * dt;
+    const double t45 = 5.0e-1 * t44;
+    const double t46 = t7 * t5 * t14;
+    const double t47 = t5 * t24 * t12;
+    const double t48 = t46 + t47;
+    const double t49 = t48 * t5 * dt;
+    const double t50 = -t49;
+    const double t51 = t19 * t5 * t33;
+    const double t52 = t22 * t5 * t24;
+    const double t53 = t51 + t52;
+    const double t54 = t5 * t53 * dt;
+    const double t55 = 5.0e-1 * t54;
+    const double t56 = t5 * t17 * t33;
+    const double t57 = t22 * t5 * t14;
+    const double t58 = t56 + t57;
+    const double t59 = t5 * t58 * dt;
+    const double t60 = 5.0e-1 * t59 + 7.0e-1;
+    const double t61 = t19 * t5 * t14;
+    const double t62 = t5 * t24 * t17;
+    const double t63 = t61 - t62;
+    const double t64 = t5 * t63 * dt;
+    const double t65 = -t64;
+    const double t66 = t5 * t31 * t33;
+    const double t67 = t5 * t24 * t27;
+    const double t68 = t66 + t67;
+    const double t69 = t5 * t68 * dt;
+    const double t70 = -t69;
+    const double t71 = t5 * t27 * t14;
+    const double t72 = t29 * t5 * t33;
+    const double t73 = t71 - t72;
+    const double t74 = t5 * t73 * dt;
+    const double t75 = -t74;
+    const double t76 = t29 * t5 * t24;
+    const double t77 = t5 * t14 * t31;
+    const double t78 = t76 + t77;
+    const double t79 = t5 * t78 * dt;
+    const double t80 = 2.0e+0 * t79 - 1.6e+0;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
@@ -420,9 +415,10 @@ long double sok3_stabilized_s7_cayley_l(const long double *par, const long doubl
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 93 as a tree, 58 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const long double x[3], const long double pi[3], long double out[3])
 {
@@ -434,38 +430,40 @@ long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const 
     const long double t4 = 4.0e+0L * t1 - t2 - t3 + 1.0e+0L;
     const long double det = t4;
     /* C(X) pi */
-    const long double t5 = 4.0e+0L * t1 - t2 + t3 - 1.0e+0L;
-    const long double t6 = t5 * pi[0];
-    const long double t7 = x[1] * x[0];
-    const long double t8 = 2.0e+0L * x[2] + t7;
-    const long double t9 = pi[1] * t8;
-    const long double t10 = x[2] * x[0];
-    const long double t11 = 2.0e+0L * t10 + x[1];
-    const long double t12 = pi[2] * t11;
-    const long double t13 = t6 + 2.0e+0L * t9 + t12;
-    const long double t14 = 1.0e+0L / det;
-    const long double t15 = t13 * t14;
-    const long double t16 = -t15;
-    const long double t17 = 2.0e+0L * x[2] - t7;
+    const long double t5 = 1.0e+0L / det;
+    const long double t6 = x[1] * x[0];
+    const long double t7 = 2.0e+0L * x[2] + t6;
+    const long double t8 = pi[1] * t7;
+    const long double t9 = x[2] * x[0];
+    const long double t10 = 2.0e+0L * t9 + x[1];
+    const long double t11 = pi[2] * t10;
+    const long double t12 = t3 - 1.0e+0L;
+    const long double t13 = pi[0] * t12;
+    const long double t14 = 2.0e+0L * t8 + t11 + 2.0e+0L * t13;
+    const long double t15 = t5 * t14;
+    const long double t16 = -pi[0] - t15;
+    const long double t17 = 2.0e+0L * x[2] - t6;
     const long double t18 = pi[0] * t17;
-    const long double t19 = x[2] * x[1];
-    const long double t20 = 2.0e+0L * t19 - x[0];
-    const long double t21 = pi[2] * t20;
-    const long double t22 = 4.0e+0L * t1 + t2 - t3 - 1.0e+0L;
-    const long double t23 = pi[1] * t22;
-    const long double t24 = 2.0e+0L * t18 - t21 - t23;
-    const long double t25 = t14 * t24;
-    const long double t26 = 2.0e+0L * t10 - x[1];
-    const long double t27 = t26 * pi[0];
-    const long double t28 = 2.0e+0L * t19 + x[0];
-    const long double t29 = pi[1] * t28;
-    const long double t30 = 4.0e+0L * t1 + t2 + t3 + 1.0e+0L;
-    const long double t31 = pi[2] * t30;
-    const long double t32 = 4.0e+0L * t27 + 4.0e+0L * t29 + t31;
-    const long double t33 = t14 * t32;
+    const long double t19 = t2 - 1.0e+0L;
+    const long double t20 = pi[1] * t19;
+    const long double t21 = x[2] * x[1];
+    const long double t22 = 2.0e+0L * t21 - x[0];
+    const long double t23 = pi[2] * t22;
+    const long double t24 = 2.0e+0L * t18 - 2.0e+0L * t20 - t23;
+    const long double t25 = t5 * t24;
+    const long double t26 = -pi[1] + t25;
+    const long double t27 = 4.0e+0L * t1 + 1.0e+0L;
+    const long double t28 = pi[2] * t27;
+    const long double t29 = 2.0e+0L * t9 - x[1];
+    const long double t30 = t29 * pi[0];
+    const long double t31 = 2.0e+0L * t21 + x[0];
+    const long double t32 = pi[1] * t31;
+    const long double t33 = t28 + 2.0e+0L * t30 + 2.0e+0L * t32;
+    const long double t34 = t5 * t33;
+    const long double t35 = -pi[2] + 2.0e+0L * t34;
     out[0] = t16;
-    out[1] = t25;
-    out[2] = t33;
+    out[1] = t26;
+    out[2] = t35;
     return det;
 }
 
@@ -473,7 +471,7 @@ long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const 
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 824 as a tree, 144 after common-subexpression elimination.
+ * Operations (+ - * /): 708 as a tree, 138 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_ls_residual_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double f[3], long double dfdx[9])
 {
@@ -485,103 +483,95 @@ long double sok3_stabilized_s7_ls_residual_l(const long double *par, const long 
     const long double t4 = 4.0e+0L * t1 - t2 - t3 + 1.0e+0L;
     const long double det = t4;
     /* F */
-    const long double t5 = 4.0e+0L * t1 - t2 + t3 - 1.0e+0L;
-    const long double t6 = t5 * pi[0];
-    const long double t7 = x[1] * x[0];
-    const long double t8 = 2.0e+0L * x[2] + t7;
-    const long double t9 = pi[1] * t8;
-    const long double t10 = x[2] * x[0];
-    const long double t11 = 2.0e+0L * t10 + x[1];
-    const long double t12 = pi[2] * t11;
-    const long double t13 = t6 + 2.0e+0L * t9 + t12;
-    const long double t14 = 1.0e+0L / det;
-    const long double t15 = t13 * t14;
-    const long double t16 = pi[0] - t15;
-    const long double t17 = t16 * dt;
-    const long double t18 = -5.0e-1L * t17 + x[0];
-    const long double t19 = 2.0e+0L * x[2] - t7;
-    const long double t20 = pi[0] * t19;
+    const long double t5 = 1.0e+0L / det;
+    const long double t6 = x[1] * x[0];
+    const long double t7 = 2.0e+0L * x[2] + t6;
+    const long double t8 = pi[1] * t7;
+    const long double t9 = x[2] * x[0];
+    const long double t10 = 2.0e+0L * t9 + x[1];
+    const long double t11 = pi[2] * t10;
+    const long double t12 = t3 - 1.0e+0L;
+    const long double t13 = pi[0] * t12;
+    const long double t14 = 2.0e+0L * t8 + t11 + 2.0e+0L * t13;
+    const long double t15 = t5 * t14 * dt;
+    const long double t16 = 5.0e-1L * t15 + x[0];
+    const long double t17 = 2.0e+0L * x[2] - t6;
+    const long double t18 = pi[0] * t17;
+    const long double t19 = t2 - 1.0e+0L;
+    const long double t20 = pi[1] * t19;
     const long double t21 = x[2] * x[1];
     const long double t22 = 2.0e+0L * t21 - x[0];
     const long double t23 = pi[2] * t22;
-    const long double t24 = 4.0e+0L * t1 + t2 - t3 - 1.0e+0L;
-    const long double t25 = pi[1] * t24;
-    const long double t26 = 2.0e+0L * t20 - t23 - t25;
-    const long double t27 = t14 * t26;
-    const long double t28 = pi[1] + t27;
-    const long double t29 = t28 * dt;
-    const long double t30 = -5.0e-1L * t29 + 7.0e-1L * x[1];
-    const long double t31 = 2.0e+0L * t10 - x[1];
-    const long double t32 = t31 * pi[0];
-    const long double t33 = 2.0e+0L * t21 + x[0];
-    const long double t34 = pi[1] * t33;
-    const long double t35 = 4.0e+0L * t1 + t2 + t3 + 1.0e+0L;
-    const long double t36 = pi[2] * t35;
-    const long double t37 = 4.0e+0L * t32 + 4.0e+0L * t34 + t36;
-    const long double t38 = t14 * t37;
-    const long double t39 = pi[2] + t38;
-    const long double t40 = t39 * dt;
-    const long double t41 = -1.6e+0L * x[2] - 5.0e-1L * t40;
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const long double t24 = 2.0e+0L * t18 - 2.0e+0L * t20 - t23;
+    const long double t25 = t5 * t24 * dt;
+    const long double t26 = -5.0e-1L * t25 + 7.0e-1L * x[1];
+    const long double t27 = 4.0e+0L * t1 + 1.0e+0L;
+    const long double t28 = pi[2] * t27;
+    const long double t29 = 2.0e+0L * t9 - x[1];
+    const long double t30 = t29 * pi[0];
+    const long double t31 = 2.0e+0L * t21 + x[0];
+    const long double t32 = pi[1] * t31;
+    const long double t33 = t28 + 2.0e+0L * t30 + 2.0e+0L * t32;
+    const long double t34 = t5 * dt * t33;
+    const long double t35 = -t34 - 1.6e+0L * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const long double t42 = t28 * t11;
-    const long double t43 = t8 * t39;
-    const long double t44 = 2.0e+0L * t42 + t43;
-    const long double t45 = t14 * t44 * dt;
-    const long double t46 = 2.5e-1L * t45 + 1.0e+0L;
-    const long double t47 = t3 - 1.0e+0L;
-    const long double t48 = t39 * t47;
-    const long double t49 = t16 * t11;
-    const long double t50 = t48 + 2.0e+0L * t49;
-    const long double t51 = t14 * dt * t50;
-    const long double t52 = -(2.5e-1L * t51);
-    const long double t53 = t28 * t47;
-    const long double t54 = t8 * t16;
-    const long double t55 = t53 - t54;
-    const long double t56 = t14 * t55 * dt;
-    const long double t57 = -t56;
-    const long double t58 = t2 - 1.0e+0L;
-    const long double t59 = t58 * t39;
-    const long double t60 = t22 * t28;
-    const long double t61 = t59 + 2.0e+0L * t60;
-    const long double t62 = t61 * t14 * dt;
-    const long double t63 = 2.5e-1L * t62;
-    const long double t64 = t22 * t16;
-    const long double t65 = t39 * t19;
-    const long double t66 = 2.0e+0L * t64 - t65;
-    const long double t67 = t66 * t14 * dt;
-    const long double t68 = -2.5e-1L * t67 + 7.0e-1L;
-    const long double t69 = t28 * t19;
-    const long double t70 = t58 * t16;
-    const long double t71 = t69 + t70;
-    const long double t72 = t14 * t71 * dt;
-    const long double t73 = 4.0e+0L * t1 + 1.0e+0L;
-    const long double t74 = t28 * t73;
-    const long double t75 = t39 * t33;
-    const long double t76 = 2.0e+0L * t74 + t75;
-    const long double t77 = t76 * t14 * dt;
-    const long double t78 = -(5.0e-1L * t77);
-    const long double t79 = t31 * t39;
-    const long double t80 = t73 * t16;
-    const long double t81 = t79 + 2.0e+0L * t80;
-    const long double t82 = t14 * t81 * dt;
-    const long double t83 = 5.0e-1L * t82;
-    const long double t84 = t16 * t33;
-    const long double t85 = t31 * t28;
-    const long double t86 = t84 - t85;
-    const long double t87 = t14 * t86 * dt;
-    const long double t88 = -2.0e+0L * t87 - 1.6e+0L;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t72;
-    dfdx[6] = t78;
-    dfdx[7] = t83;
-    dfdx[8] = t88;
+    const long double t36 = t7 * t5 * t33;
+    const long double t37 = t5 * t24 * t10;
+    const long double t38 = t36 + t37;
+    const long double t39 = t5 * t38 * dt;
+    const long double t40 = 5.0e-1L * t39 + 1.0e+0L;
+    const long double t41 = t5 * t10 * t14;
+    const long double t42 = t5 * t12 * t33;
+    const long double t43 = t41 - t42;
+    const long double t44 = t5 * t43 * dt;
+    const long double t45 = 5.0e-1L * t44;
+    const long double t46 = t7 * t5 * t14;
+    const long double t47 = t5 * t24 * t12;
+    const long double t48 = t46 + t47;
+    const long double t49 = t48 * t5 * dt;
+    const long double t50 = -t49;
+    const long double t51 = t19 * t5 * t33;
+    const long double t52 = t22 * t5 * t24;
+    const long double t53 = t51 + t52;
+    const long double t54 = t5 * t53 * dt;
+    const long double t55 = 5.0e-1L * t54;
+    const long double t56 = t5 * t17 * t33;
+    const long double t57 = t22 * t5 * t14;
+    const long double t58 = t56 + t57;
+    const long double t59 = t5 * t58 * dt;
+    const long double t60 = 5.0e-1L * t59 + 7.0e-1L;
+    const long double t61 = t19 * t5 * t14;
+    const long double t62 = t5 * t24 * t17;
+    const long double t63 = t61 - t62;
+    const long double t64 = t5 * t63 * dt;
+    const long double t65 = -t64;
+    const long double t66 = t5 * t31 * t33;
+    const long double t67 = t5 * t24 * t27;
+    const long double t68 = t66 + t67;
+    const long double t69 = t5 * t68 * dt;
+    const long double t70 = -t69;
+    const long double t71 = t5 * t27 * t14;
+    const long double t72 = t29 * t5 * t33;
+    const long double t73 = t71 - t72;
+    const long double t74 = t5 * t73 * dt;
+    const long double t75 = -t74;
+    const long double t76 = t29 * t5 * t24;
+    const long double t77 = t5 * t14 * t31;
+    const long double t78 = t76 + t77;
+    const long double t79 = t5 * t78 * dt;
+    const long double t80 = 2.0e+0L * t79 - 1.6e+0L;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
@@ -710,9 +700,10 @@ sok3_float128 sok3_stabilized_s7_cayley_q(const sok3_float128 *par, const sok3_f
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 93 as a tree, 58 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 out[3])
 {
@@ -724,38 +715,40 @@ sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, co
     const sok3_float128 t4 = __extension__ 4.0e+0Q * t1 - t2 - t3 + __extension__ 1.0e+0Q;
     const sok3_float128 det = t4;
     /* C(X) pi */
-    const sok3_float128 t5 = __extension__ 4.0e+0Q * t1 - t2 + t3 - __extension__ 1.0e+0Q;
-    const sok3_float128 t6 = t5 * pi[0];
-    const sok3_float128 t7 = x[1] * x[0];
-    const sok3_float128 t8 = __extension__ 2.0e+0Q * x[2] + t7;
-    const sok3_float128 t9 = pi[1] * t8;
-    const sok3_float128 t10 = x[2] * x[0];
-    const sok3_float128 t11 = __extension__ 2.0e+0Q * t10 + x[1];
-    const sok3_float128 t12 = pi[2] * t11;
-    const sok3_float128 t13 = t6 + __extension__ 2.0e+0Q * t9 + t12;
-    const sok3_float128 t14 = __extension__ 1.0e+0Q / det;
-    const sok3_float128 t15 = t13 * t14;
-    const sok3_float128 t16 = -t15;
-    const sok3_float128 t17 = __extension__ 2.0e+0Q * x[2] - t7;
+    const sok3_float128 t5 = __extension__ 1.0e+0Q / det;
+    const sok3_float128 t6 = x[1] * x[0];
+    const sok3_float128 t7 = __extension__ 2.0e+0Q * x[2] + t6;
+    const sok3_float128 t8 = pi[1] * t7;
+    const sok3_float128 t9 = x[2] * x[0];
+    const sok3_float128 t10 = __extension__ 2.0e+0Q * t9 + x[1];
+    const sok3_float128 t11 = pi[2] * t10;
+    const sok3_float128 t12 = t3 - __extension__ 1.0e+0Q;
+    const sok3_float128 t13 = pi[0] * t12;
+    const sok3_float128 t14 = __extension__ 2.0e+0Q * t8 + t11 + __extension__ 2.0e+0Q * t13;
+    const sok3_float128 t15 = t5 * t14;
+    const sok3_float128 t16 = -pi[0] - t15;
+    const sok3_float128 t17 = __extension__ 2.0e+0Q * x[2] - t6;
     const sok3_float128 t18 = pi[0] * t17;
-    const sok3_float128 t19 = x[2] * x[1];
-    const sok3_float128 t20 = __extension__ 2.0e+0Q * t19 - x[0];
-    const sok3_float128 t21 = pi[2] * t20;
-    const sok3_float128 t22 = __extension__ 4.0e+0Q * t1 + t2 - t3 - __extension__ 1.0e+0Q;
-    const sok3_float128 t23 = pi[1] * t22;
-    const sok3_float128 t24 = __extension__ 2.0e+0Q * t18 - t21 - t23;
-    const sok3_float128 t25 = t14 * t24;
-    const sok3_float128 t26 = __extension__ 2.0e+0Q * t10 - x[1];
-    const sok3_float128 t27 = t26 * pi[0];
-    const sok3_float128 t28 = __extension__ 2.0e+0Q * t19 + x[0];
-    const sok3_float128 t29 = pi[1] * t28;
-    const sok3_float128 t30 = __extension__ 4.0e+0Q * t1 + t2 + t3 + __extension__ 1.0e+0Q;
-    const sok3_float128 t31 = pi[2] * t30;
-    const sok3_float128 t32 = __extension__ 4.0e+0Q * t27 + __extension__ 4.0e+0Q * t29 + t31;
-    const sok3_float128 t33 = t14 * t32;
+    const sok3_float128 t19 = t2 - __extension__ 1.0e+0Q;
+    const sok3_float128 t20 = pi[1] * t19;
+    const sok3_float128 t21 = x[2] * x[1];
+    const sok3_float128 t22 = __extension__ 2.0e+0Q * t21 - x[0];
+    const sok3_float128 t23 = pi[2] * t22;
+    const sok3_float128 t24 = __extension__ 2.0e+0Q * t18 - __extension__ 2.0e+0Q * t20 - t23;
+    const sok3_float128 t25 = t5 * t24;
+    const sok3_float128 t26 = -pi[1] + t25;
+    const sok3_float128 t27 = __extension__ 4.0e+0Q * t1 + __extension__ 1.0e+0Q;
+    const sok3_float128 t28 = pi[2] * t27;
+    const sok3_float128 t29 = __extension__ 2.0e+0Q * t9 - x[1];
+    const sok3_float128 t30 = t29 * pi[0];
+    const sok3_float128 t31 = __extension__ 2.0e+0Q * t21 + x[0];
+    const sok3_float128 t32 = pi[1] * t31;
+    const sok3_float128 t33 = t28 + __extension__ 2.0e+0Q * t30 + __extension__ 2.0e+0Q * t32;
+    const sok3_float128 t34 = t5 * t33;
+    const sok3_float128 t35 = -pi[2] + __extension__ 2.0e+0Q * t34;
     out[0] = t16;
-    out[1] = t25;
-    out[2] = t33;
+    out[1] = t26;
+    out[2] = t35;
     return det;
 }
 
@@ -763,7 +756,7 @@ sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, co
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 824 as a tree, 144 after common-subexpression elimination.
+ * Operations (+ - * /): 708 as a tree, 138 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_ls_residual_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 f[3], sok3_float128 dfdx[9])
 {
@@ -775,103 +768,95 @@ sok3_float128 sok3_stabilized_s7_ls_residual_q(const sok3_float128 *par, const s
     const sok3_float128 t4 = __extension__ 4.0e+0Q * t1 - t2 - t3 + __extension__ 1.0e+0Q;
     const sok3_float128 det = t4;
     /* F */
-    const sok3_float128 t5 = __extension__ 4.0e+0Q * t1 - t2 + t3 - __extension__ 1.0e+0Q;
-    const sok3_float128 t6 = t5 * pi[0];
-    const sok3_float128 t7 = x[1] * x[0];
-    const sok3_float128 t8 = __extension__ 2.0e+0Q * x[2] + t7;
-    const sok3_float128 t9 = pi[1] * t8;
-    const sok3_float128 t10 = x[2] * x[0];
-    const sok3_float128 t11 = __extension__ 2.0e+0Q * t10 + x[1];
-    const sok3_float128 t12 = pi[2] * t11;
-    const sok3_float128 t13 = t6 + __extension__ 2.0e+0Q * t9 + t12;
-    const sok3_float128 t14 = __extension__ 1.0e+0Q / det;
-    const sok3_float128 t15 = t13 * t14;
-    const sok3_float128 t16 = pi[0] - t15;
-    const sok3_float128 t17 = t16 * dt;
-    const sok3_float128 t18 = -__extension__ 5.0e-1Q * t17 + x[0];
-    const sok3_float128 t19 = __extension__ 2.0e+0Q * x[2] - t7;
-    const sok3_float128 t20 = pi[0] * t19;
+    const sok3_float128 t5 = __extension__ 1.0e+0Q / det;
+    const sok3_float128 t6 = x[1] * x[0];
+    const sok3_float128 t7 = __extension__ 2.0e+0Q * x[2] + t6;
+    const sok3_float128 t8 = pi[1] * t7;
+    const sok3_float128 t9 = x[2] * x[0];
+    const sok3_float128 t10 = __extension__ 2.0e+0Q * t9 + x[1];
+    const sok3_float128 t11 = pi[2] * t10;
+    const sok3_float128 t12 = t3 - __extension__ 1.0e+0Q;
+    const sok3_float128 t13 = pi[0] * t12;
+    const sok3_float128 t14 = __extension__ 2.0e+0Q * t8 + t11 + __extension__ 2.0e+0Q * t13;
+    const sok3_float128 t15 = t5 * t14 * dt;
+    const sok3_float128 t16 = __extension__ 5.0e-1Q * t15 + x[0];
+    const sok3_float128 t17 = __extension__ 2.0e+0Q * x[2] - t6;
+    const sok3_float128 t18 = pi[0] * t17;
+    const sok3_float128 t19 = t2 - __extension__ 1.0e+0Q;
+    const sok3_float128 t20 = pi[1] * t19;
     const sok3_float128 t21 = x[2] * x[1];
     const sok3_float128 t22 = __extension__ 2.0e+0Q * t21 - x[0];
     const sok3_float128 t23 = pi[2] * t22;
-    const sok3_float128 t24 = __extension__ 4.0e+0Q * t1 + t2 - t3 - __extension__ 1.0e+0Q;
-    const sok3_float128 t25 = pi[1] * t24;
-    const sok3_float128 t26 = __extension__ 2.0e+0Q * t20 - t23 - t25;
-    const sok3_float128 t27 = t14 * t26;
-    const sok3_float128 t28 = pi[1] + t27;
-    const sok3_float128 t29 = t28 * dt;
-    const sok3_float128 t30 = -__extension__ 5.0e-1Q * t29 + __extension__ 7.0e-1Q * x[1];
-    const sok3_float128 t31 = __extension__ 2.0e+0Q * t10 - x[1];
-    const sok3_float128 t32 = t31 * pi[0];
-    const sok3_float128 t33 = __extension__ 2.0e+0Q * t21 + x[0];
-    const sok3_float128 t34 = pi[1] * t33;
-    const sok3_float128 t35 = __extension__ 4.0e+0Q * t1 + t2 + t3 + __extension__ 1.0e+0Q;
-    const sok3_float128 t36 = pi[2] * t35;
-    const sok3_float128 t37 = __extension__ 4.0e+0Q * t32 + __extension__ 4.0e+0Q * t34 + t36;
-    const sok3_float128 t38 = t14 * t37;
-    const sok3_float128 t39 = pi[2] + t38;
-    const sok3_float128 t40 = t39 * dt;
-    const sok3_float128 t41 = -__extension__ 1.6e+0Q * x[2] - __extension__ 5.0e-1Q * t40;
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const sok3_float128 t24 = __extension__ 2.0e+0Q * t18 - __extension__ 2.0e+0Q * t20 - t23;
+    const sok3_float128 t25 = t5 * t24 * dt;
+    const sok3_float128 t26 = -__extension__ 5.0e-1Q * t25 + __extension__ 7.0e-1Q * x[1];
+    const sok3_float128 t27 = __extension__ 4.0e+0Q * t1 + __extension__ 1.0e+0Q;
+    const sok3_float128 t28 = pi[2] * t27;
+    const sok3_float128 t29 = __extension__ 2.0e+0Q * t9 - x[1];
+    const sok3_float128 t30 = t29 * pi[0];
+    const sok3_float128 t31 = __extension__ 2.0e+0Q * t21 + x[0];
+    const sok3_float128 t32 = pi[1] * t31;
+    const sok3_float128 t33 = t28 + __extension__ 2.0e+0Q * t30 + __extension__ 2.0e+0Q * t32;
+    const sok3_float128 t34 = t5 * dt * t33;
+    const sok3_float128 t35 = -t34 - __extension__ 1.6e+0Q * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const sok3_float128 t42 = t28 * t11;
-    const sok3_float128 t43 = t8 * t39;
-    const sok3_float128 t44 = __extension__ 2.0e+0Q * t42 + t43;
-    const sok3_float128 t45 = t14 * t44 * dt;
-    const sok3_float128 t46 = __extension__ 2.5e-1Q * t45 + __extension__ 1.0e+0Q;
-    const sok3_float128 t47 = t3 - __extension__ 1.0e+0Q;
-    const sok3_float128 t48 = t39 * t47;
-    const sok3_float128 t49 = t16 * t11;
-    const sok3_float128 t50 = t48 + __extension__ 2.0e+0Q * t49;
-    const sok3_float128 t51 = t14 * dt * t50;
-    const sok3_float128 t52 = -(__extension__ 2.5e-1Q * t51);
-    const sok3_float128 t53 = t28 * t47;
-    const sok3_float128 t54 = t8 * t16;
-    const sok3_float128 t55 = t53 - t54;
-    const sok3_float128 t56 = t14 * t55 * dt;
-    const sok3_float128 t57 = -t56;
-    const sok3_float128 t58 = t2 - __extension__ 1.0e+0Q;
-    const sok3_float128 t59 = t58 * t39;
-    const sok3_float128 t60 = t22 * t28;
-    const sok3_float128 t61 = t59 + __extension__ 2.0e+0Q * t60;
-    const sok3_float128 t62 = t61 * t14 * dt;
-    const sok3_float128 t63 = __extension__ 2.5e-1Q * t62;
-    const sok3_float128 t64 = t22 * t16;
-    const sok3_float128 t65 = t39 * t19;
-    const sok3_float128 t66 = __extension__ 2.0e+0Q * t64 - t65;
-    const sok3_float128 t67 = t66 * t14 * dt;
-    const sok3_float128 t68 = -__extension__ 2.5e-1Q * t67 + __extension__ 7.0e-1Q;
-    const sok3_float128 t69 = t28 * t19;
-    const sok3_float128 t70 = t58 * t16;
-    const sok3_float128 t71 = t69 + t70;
-    const sok3_float128 t72 = t14 * t71 * dt;
-    const sok3_float128 t73 = __extension__ 4.0e+0Q * t1 + __extension__ 1.0e+0Q;
-    const sok3_float128 t74 = t28 * t73;
-    const sok3_float128 t75 = t39 * t33;
-    const sok3_float128 t76 = __extension__ 2.0e+0Q * t74 + t75;
-    const sok3_float128 t77 = t76 * t14 * dt;
-    const sok3_float128 t78 = -(__extension__ 5.0e-1Q * t77);
-    const sok3_float128 t79 = t31 * t39;
-    const sok3_float128 t80 = t73 * t16;
-    const sok3_float128 t81 = t79 + __extension__ 2.0e+0Q * t80;
-    const sok3_float128 t82 = t14 * t81 * dt;
-    const sok3_float128 t83 = __extension__ 5.0e-1Q * t82;
-    const sok3_float128 t84 = t16 * t33;
-    const sok3_float128 t85 = t31 * t28;
-    const sok3_float128 t86 = t84 - t85;
-    const sok3_float128 t87 = t14 * t86 * dt;
-    const sok3_float128 t88 = -__extension__ 2.0e+0Q * t87 - __extension__ 1.6e+0Q;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t72;
-    dfdx[6] = t78;
-    dfdx[7] = t83;
-    dfdx[8] = t88;
+    const sok3_float128 t36 = t7 * t5 * t33;
+    const sok3_float128 t37 = t5 * t24 * t10;
+    const sok3_float128 t38 = t36 + t37;
+    const sok3_float128 t39 = t5 * t38 * dt;
+    const sok3_float128 t40 = __extension__ 5.0e-1Q * t39 + __extension__ 1.0e+0Q;
+    const sok3_float128 t41 = t5 * t10 * t14;
+    const sok3_float128 t42 = t5 * t12 * t33;
+    const sok3_float128 t43 = t41 - t42;
+    const sok3_float128 t44 = t5 * t43 * dt;
+    const sok3_float128 t45 = __extension__ 5.0e-1Q * t44;
+    const sok3_float128 t46 = t7 * t5 * t14;
+    const sok3_float128 t47 = t5 * t24 * t12;
+    const sok3_float128 t48 = t46 + t47;
+    const sok3_float128 t49 = t48 * t5 * dt;
+    const sok3_float128 t50 = -t49;
+    const sok3_float128 t51 = t19 * t5 * t33;
+    const sok3_float128 t52 = t22 * t5 * t24;
+    const sok3_float128 t53 = t51 + t52;
+    const sok3_float128 t54 = t5 * t53 * dt;
+    const sok3_float128 t55 = __extension__ 5.0e-1Q * t54;
+    const sok3_float128 t56 = t5 * t17 * t33;
+    const sok3_float128 t57 = t22 * t5 * t14;
+    const sok3_float128 t58 = t56 + t57;
+    const sok3_float128 t59 = t5 * t58 * dt;
+    const sok3_float128 t60 = __extension__ 5.0e-1Q * t59 + __extension__ 7.0e-1Q;
+    const sok3_float128 t61 = t19 * t5 * t14;
+    const sok3_float128 t62 = t5 * t24 * t17;
+    const sok3_float128 t63 = t61 - t62;
+    const sok3_float128 t64 = t5 * t63 * dt;
+    const sok3_float128 t65 = -t64;
+    const sok3_float128 t66 = t5 * t31 * t33;
+    const sok3_float128 t67 = t5 * t24 * t27;
+    const sok3_float128 t68 = t66 + t67;
+    const sok3_float128 t69 = t5 * t68 * dt;
+    const sok3_float128 t70 = -t69;
+    const sok3_float128 t71 = t5 * t27 * t14;
+    const sok3_float128 t72 = t29 * t5 * t33;
+    const sok3_float128 t73 = t71 - t72;
+    const sok3_float128 t74 = t5 * t73 * dt;
+    const sok3_float128 t75 = -t74;
+    const sok3_float128 t76 = t29 * t5 * t24;
+    const sok3_float128 t77 = t5 * t14 * t31;
+    const sok3_float128 t78 = t76 + t77;
+    const sok3_float128 t79 = t5 * t78 * dt;
+    const sok3_float128 t80 = __extension__ 2.0e+0Q * t79 - __extension__ 1.6e+0Q;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
@@ -897,6 +882,8 @@ const sok3_model sok3_stabilized_s7 = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"
@@ -951,6 +938,8 @@ const sok3_model_l sok3_stabilized_s7_l = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"
@@ -1006,6 +995,8 @@ const sok3_model_q sok3_stabilized_s7_q = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"

@@ -132,9 +132,10 @@ double sok3_three_gains_cayley(const double *par, const double x[3], double a[9]
 }
 
 /*
- * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}: the
- * momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).
- * Operations (+ - * /): 97 as a tree, 65 after common-subexpression elimination.
+ * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
+ * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
+ * det(1 - X^K/2).
+ * Operations (+ - * /): 84 as a tree, 55 after common-subexpression elimination.
  */
 double sok3_three_gains_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -146,37 +147,37 @@ double sok3_three_gains_coadjoint_cayley(const double *par, const double x[3], c
     const double t4 = 6.25e-2 * t1 - 2.5e-1 * t2 - 6.25e-2 * t3 + 1.0e+0;
     const double det = t4;
     /* C(X) pi */
-    const double t5 = x[1] * x[0];
-    const double t6 = 2.0e+0 * x[2] + t5;
-    const double t7 = pi[1] * t6;
-    const double t8 = t1 - 4.0e+0 * t2 + t3 - 1.6e+1;
-    const double t9 = t8 * pi[0];
-    const double t10 = x[2] * x[0];
-    const double t11 = t10 + 8.0e+0 * x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = 2.0e+0 * t7 + t9 + 2.0e+0 * t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = -(6.25e-2 * t15);
-    const double t17 = 2.0e+0 * x[2] - t5;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 + 8.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.6e+1;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
+    const double t15 = t5 * t14;
+    const double t16 = -pi[0] - 1.25e-1 * t15;
+    const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = x[2] * x[1];
-    const double t20 = t19 - 2.0e+0 * x[0];
-    const double t21 = pi[2] * t20;
-    const double t22 = t1 + 4.0e+0 * t2 - t3 - 1.6e+1;
-    const double t23 = pi[1] * t22;
-    const double t24 = 8.0e+0 * t18 - 8.0e+0 * t21 - t23;
-    const double t25 = t14 * t24;
-    const double t26 = 6.25e-2 * t25;
-    const double t27 = t10 - 8.0e+0 * x[1];
+    const double t19 = t2 - 4.0e+0;
+    const double t20 = pi[1] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = t21 - 2.0e+0 * x[0];
+    const double t23 = pi[2] * t22;
+    const double t24 = t18 - t20 - t23;
+    const double t25 = t5 * t24;
+    const double t26 = -pi[1] + 5.0e-1 * t25;
+    const double t27 = t9 - 8.0e+0 * x[1];
     const double t28 = pi[0] * t27;
-    const double t29 = t19 + 2.0e+0 * x[0];
-    const double t30 = pi[1] * t29;
-    const double t31 = t1 + 4.0e+0 * t2 + t3 + 1.6e+1;
-    const double t32 = pi[2] * t31;
-    const double t33 = 2.0e+0 * t28 + 2.0e+0 * t30 + t32;
-    const double t34 = t14 * t33;
-    const double t35 = 6.25e-2 * t34;
+    const double t29 = t1 + 1.6e+1;
+    const double t30 = pi[2] * t29;
+    const double t31 = t21 + 2.0e+0 * x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33;
+    const double t35 = -pi[2] + 1.25e-1 * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -187,7 +188,7 @@ double sok3_three_gains_coadjoint_cayley(const double *par, const double x[3], c
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 840 as a tree, 150 after common-subexpression elimination.
+ * Operations (+ - * /): 663 as a tree, 138 after common-subexpression elimination.
  */
 double sok3_three_gains_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -199,111 +200,102 @@ double sok3_three_gains_ls_residual(const double *par, const double x[3], const 
     const double t4 = 6.25e-2 * t1 - 2.5e-1 * t2 - 6.25e-2 * t3 + 1.0e+0;
     const double det = t4;
     /* F */
-    const double t5 = x[1] * x[0];
-    const double t6 = 2.0e+0 * x[2] + t5;
-    const double t7 = pi[1] * t6;
-    const double t8 = t1 - 4.0e+0 * t2 + t3 - 1.6e+1;
-    const double t9 = t8 * pi[0];
-    const double t10 = x[2] * x[0];
-    const double t11 = t10 + 8.0e+0 * x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = 2.0e+0 * t7 + t9 + 2.0e+0 * t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = 1.6e+1 * pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -3.125e-2 * t17 + 5.0e-1 * x[0];
-    const double t19 = 2.0e+0 * x[2] - t5;
-    const double t20 = pi[0] * t19;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 + 8.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.6e+1;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
+    const double t15 = t5 * dt * t14;
+    const double t16 = 6.25e-2 * t15 + 5.0e-1 * x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 - 4.0e+0;
+    const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = t21 - 2.0e+0 * x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = t1 + 4.0e+0 * t2 - t3 - 1.6e+1;
-    const double t25 = pi[1] * t24;
-    const double t26 = 8.0e+0 * t20 - 8.0e+0 * t23 - t25;
-    const double t27 = t14 * t26;
-    const double t28 = 1.6e+1 * pi[1] + t27;
-    const double t29 = t28 * dt;
-    const double t30 = 1.4e+0 * x[1] - 3.125e-2 * t29;
-    const double t31 = t10 - 8.0e+0 * x[1];
-    const double t32 = pi[0] * t31;
-    const double t33 = t21 + 2.0e+0 * x[0];
-    const double t34 = pi[1] * t33;
-    const double t35 = t1 + 4.0e+0 * t2 + t3 + 1.6e+1;
-    const double t36 = pi[2] * t35;
-    const double t37 = 2.0e+0 * t32 + 2.0e+0 * t34 + t36;
-    const double t38 = t14 * t37;
-    const double t39 = 1.6e+1 * pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = -3.125e-2 * t40 - 2.0e-1 * x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t24 = t18 - t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = -2.5e-1 * t25 + 1.4e+0 * x[1];
+    const double t27 = t9 - 8.0e+0 * x[1];
+    const double t28 = pi[0] * t27;
+    const double t29 = t1 + 1.6e+1;
+    const double t30 = pi[2] * t29;
+    const double t31 = t21 + 2.0e+0 * x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33 * dt;
+    const double t35 = -6.25e-2 * t34 - 2.0e-1 * x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     /* DF */
-    const double t42 = t11 * t28;
-    const double t43 = t6 * t39;
-    const double t44 = t42 + 4.0e+0 * t43;
-    const double t45 = t14 * t44 * dt;
-    const double t46 = 2.44140625e-4 * t45 + 5.0e-1;
-    const double t47 = t3 - 1.6e+1;
-    const double t48 = t47 * t39;
-    const double t49 = t11 * t16;
-    const double t50 = t48 + t49;
-    const double t51 = t14 * t50 * dt;
-    const double t52 = -(9.765625e-4 * t51);
-    const double t53 = t6 * t16;
-    const double t54 = t28 * t47;
-    const double t55 = 4.0e+0 * t53 - t54;
-    const double t56 = t14 * t55 * dt;
-    const double t57 = 2.44140625e-4 * t56;
-    const double t58 = t2 - 4.0e+0;
-    const double t59 = t58 * t39;
-    const double t60 = t22 * t28;
-    const double t61 = 4.0e+0 * t59 + t60;
-    const double t62 = t61 * t14 * dt;
-    const double t63 = 9.765625e-4 * t62;
-    const double t64 = t39 * t19;
-    const double t65 = t22 * t16;
-    const double t66 = t64 - t65;
-    const double t67 = t14 * dt * t66;
-    const double t68 = 3.90625e-3 * t67 + 1.4e+0;
-    const double t69 = t58 * t16;
-    const double t70 = t28 * t19;
-    const double t71 = 4.0e+0 * t69 + t70;
-    const double t72 = t14 * t71 * dt;
-    const double t73 = 9.765625e-4 * t72;
-    const double t74 = t1 + 1.6e+1;
-    const double t75 = t28 * t74;
-    const double t76 = t33 * t39;
-    const double t77 = t75 + 4.0e+0 * t76;
-    const double t78 = t14 * t77 * dt;
-    const double t79 = -(2.44140625e-4 * t78);
-    const double t80 = t39 * t31;
-    const double t81 = t74 * t16;
-    const double t82 = t80 + t81;
-    const double t83 = t14 * t82 * dt;
-    const double t84 = 9.765625e-4 * t83;
-    const double t85 = t33 * t16;
-    const double t86 = t28 * t31;
-    const double t87 = 4.0e+0 * t85 - t86;
-    const double t88 = t14 * t87 * dt;
-    const double t89 = -2.44140625e-4 * t88 - 2.0e-1;
-    dfdx[0] = t46;
-    dfdx[1] = t52;
-    dfdx[2] = t57;
-    dfdx[3] = t63;
-    dfdx[4] = t68;
-    dfdx[5] = t73;
-    dfdx[6] = t79;
-    dfdx[7] = t84;
-    dfdx[8] = t89;
+    const double t36 = t7 * t5 * t33;
+    const double t37 = t10 * t5 * t24;
+    const double t38 = t36 + t37;
+    const double t39 = t5 * t38 * dt;
+    const double t40 = 1.953125e-3 * t39 + 5.0e-1;
+    const double t41 = t5 * t12 * t33;
+    const double t42 = t10 * t5 * t14;
+    const double t43 = t41 - t42;
+    const double t44 = t5 * t43 * dt;
+    const double t45 = -(1.953125e-3 * t44);
+    const double t46 = t7 * t5 * t14;
+    const double t47 = t5 * t12 * t24;
+    const double t48 = t46 + t47;
+    const double t49 = t5 * t48 * dt;
+    const double t50 = -(1.953125e-3 * t49);
+    const double t51 = t5 * t19 * t33;
+    const double t52 = t22 * t5 * t24;
+    const double t53 = t51 + t52;
+    const double t54 = t53 * t5 * dt;
+    const double t55 = 7.8125e-3 * t54;
+    const double t56 = t5 * t17 * t33;
+    const double t57 = t22 * t5 * t14;
+    const double t58 = t56 + t57;
+    const double t59 = t58 * t5 * dt;
+    const double t60 = 7.8125e-3 * t59 + 1.4e+0;
+    const double t61 = t5 * t17 * t24;
+    const double t62 = t5 * t19 * t14;
+    const double t63 = t61 - t62;
+    const double t64 = t63 * t5 * dt;
+    const double t65 = 7.8125e-3 * t64;
+    const double t66 = t5 * t31 * t33;
+    const double t67 = t5 * t29 * t24;
+    const double t68 = t66 + t67;
+    const double t69 = t5 * t68 * dt;
+    const double t70 = -(1.953125e-3 * t69);
+    const double t71 = t5 * t33 * t27;
+    const double t72 = t5 * t29 * t14;
+    const double t73 = t71 - t72;
+    const double t74 = t5 * t73 * dt;
+    const double t75 = 1.953125e-3 * t74;
+    const double t76 = t5 * t24 * t27;
+    const double t77 = t5 * t31 * t14;
+    const double t78 = t76 + t77;
+    const double t79 = t5 * t78 * dt;
+    const double t80 = 1.953125e-3 * t79 - 2.0e-1;
+    dfdx[0] = t40;
+    dfdx[1] = t45;
+    dfdx[2] = t50;
+    dfdx[3] = t55;
+    dfdx[4] = t60;
+    dfdx[5] = t65;
+    dfdx[6] = t70;
+    dfdx[7] = t75;
+    dfdx[8] = t80;
     return det;
 }
 
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 109 as a tree, 77 after common-subexpression elimination.
+ * Operations (+ - * /): 84 as a tree, 56 after common-subexpression elimination.
  */
 double sok3_three_gains_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -315,52 +307,46 @@ double sok3_three_gains_mk_residual(const double *par, const double x[3], const 
     const double t4 = 6.25e-2 * t1 - 2.5e-1 * t2 - 6.25e-2 * t3 + 1.0e+0;
     const double det = t4;
     /* F_MK */
-    const double t5 = x[1] * x[0];
-    const double t6 = 2.0e+0 * x[2] + t5;
-    const double t7 = pi[1] * t6;
-    const double t8 = t1 - 4.0e+0 * t2 + t3 - 1.6e+1;
-    const double t9 = t8 * pi[0];
-    const double t10 = x[2] * x[0];
-    const double t11 = t10 + 8.0e+0 * x[1];
-    const double t12 = pi[2] * t11;
-    const double t13 = 2.0e+0 * t7 + t9 + 2.0e+0 * t12;
-    const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14;
-    const double t16 = 1.6e+1 * pi[0] - t15;
-    const double t17 = t16 * dt;
-    const double t18 = -6.25e-2 * t17 + x[0];
-    const double t19 = 2.0e+0 * x[2] - t5;
-    const double t20 = pi[0] * t19;
+    const double t5 = 1.0e+0 / det;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = pi[1] * t7;
+    const double t9 = x[2] * x[0];
+    const double t10 = t9 + 8.0e+0 * x[1];
+    const double t11 = pi[2] * t10;
+    const double t12 = t3 - 1.6e+1;
+    const double t13 = pi[0] * t12;
+    const double t14 = t8 + t11 + t13;
+    const double t15 = t5 * dt * t14;
+    const double t16 = 1.25e-1 * t15 + x[0];
+    const double t17 = 2.0e+0 * x[2] - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t2 - 4.0e+0;
+    const double t20 = pi[1] * t19;
     const double t21 = x[2] * x[1];
     const double t22 = t21 - 2.0e+0 * x[0];
     const double t23 = pi[2] * t22;
-    const double t24 = t1 + 4.0e+0 * t2 - t3 - 1.6e+1;
-    const double t25 = pi[1] * t24;
-    const double t26 = 8.0e+0 * t20 - 8.0e+0 * t23 - t25;
-    const double t27 = t14 * t26;
-    const double t28 = 1.6e+1 * pi[1] + t27;
-    const double t29 = t28 * dt;
-    const double t30 = x[1] - 2.232142857142857142857142857142857142857e-2 * t29;
-    const double t31 = t10 - 8.0e+0 * x[1];
-    const double t32 = pi[0] * t31;
-    const double t33 = t21 + 2.0e+0 * x[0];
-    const double t34 = pi[1] * t33;
-    const double t35 = t1 + 4.0e+0 * t2 + t3 + 1.6e+1;
-    const double t36 = pi[2] * t35;
-    const double t37 = 2.0e+0 * t32 + 2.0e+0 * t34 + t36;
-    const double t38 = t14 * t37;
-    const double t39 = 1.6e+1 * pi[2] + t38;
-    const double t40 = t39 * dt;
-    const double t41 = 1.5625e-1 * t40 + x[2];
-    f[0] = t18;
-    f[1] = t30;
-    f[2] = t41;
+    const double t24 = t18 - t20 - t23;
+    const double t25 = t5 * t24 * dt;
+    const double t26 = -1.785714285714285714285714285714285714286e-1 * t25 + x[1];
+    const double t27 = t9 - 8.0e+0 * x[1];
+    const double t28 = pi[0] * t27;
+    const double t29 = t1 + 1.6e+1;
+    const double t30 = pi[2] * t29;
+    const double t31 = t21 + 2.0e+0 * x[0];
+    const double t32 = pi[1] * t31;
+    const double t33 = t28 + t30 + t32;
+    const double t34 = t5 * t33 * dt;
+    const double t35 = 3.125e-1 * t34 + x[2];
+    f[0] = t16;
+    f[1] = t26;
+    f[2] = t35;
     return det;
 }
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 735 as a tree, 135 after common-subexpression elimination.
+ * Operations (+ - * /): 582 as a tree, 122 after common-subexpression elimination.
  */
 double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -373,93 +359,84 @@ double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const 
     const double det = t4;
     /* dF_MK/dx */
     const double t5 = 1.0e+0 / det;
-    const double t6 = x[2] * x[0];
-    const double t7 = t6 + 8.0e+0 * x[1];
-    const double t8 = x[1] * x[0];
-    const double t9 = 2.0e+0 * x[2] - t8;
+    const double t6 = x[1] * x[0];
+    const double t7 = 2.0e+0 * x[2] + t6;
+    const double t8 = x[2] * x[0];
+    const double t9 = t8 - 8.0e+0 * x[1];
     const double t10 = pi[0] * t9;
-    const double t11 = x[2] * x[1];
-    const double t12 = t11 - 2.0e+0 * x[0];
-    const double t13 = pi[2] * t12;
-    const double t14 = t1 + 4.0e+0 * t2 - t3 - 1.6e+1;
+    const double t11 = t1 + 1.6e+1;
+    const double t12 = pi[2] * t11;
+    const double t13 = x[2] * x[1];
+    const double t14 = t13 + 2.0e+0 * x[0];
     const double t15 = pi[1] * t14;
-    const double t16 = 8.0e+0 * t10 - 8.0e+0 * t13 - t15;
-    const double t17 = t5 * t16;
-    const double t18 = 1.6e+1 * pi[1] + t17;
-    const double t19 = t7 * t18;
-    const double t20 = 2.0e+0 * x[2] + t8;
-    const double t21 = t6 - 8.0e+0 * x[1];
-    const double t22 = pi[0] * t21;
-    const double t23 = t11 + 2.0e+0 * x[0];
-    const double t24 = pi[1] * t23;
-    const double t25 = t1 + 4.0e+0 * t2 + t3 + 1.6e+1;
-    const double t26 = pi[2] * t25;
-    const double t27 = 2.0e+0 * t22 + 2.0e+0 * t24 + t26;
-    const double t28 = t5 * t27;
-    const double t29 = 1.6e+1 * pi[2] + t28;
-    const double t30 = t20 * t29;
-    const double t31 = t19 + 4.0e+0 * t30;
-    const double t32 = t5 * t31 * dt;
-    const double t33 = 4.8828125e-4 * t32 + 1.0e+0;
-    const double t34 = t3 - 1.6e+1;
-    const double t35 = t34 * t29;
-    const double t36 = pi[1] * t20;
-    const double t37 = t1 - 4.0e+0 * t2 + t3 - 1.6e+1;
-    const double t38 = t37 * pi[0];
-    const double t39 = pi[2] * t7;
-    const double t40 = 2.0e+0 * t36 + t38 + 2.0e+0 * t39;
-    const double t41 = t40 * t5;
-    const double t42 = 1.6e+1 * pi[0] - t41;
-    const double t43 = t7 * t42;
-    const double t44 = t35 + t43;
-    const double t45 = t5 * t44 * dt;
-    const double t46 = -(1.953125e-3 * t45);
-    const double t47 = t20 * t42;
-    const double t48 = t18 * t34;
-    const double t49 = 4.0e+0 * t47 - t48;
-    const double t50 = t5 * t49 * dt;
-    const double t51 = 4.8828125e-4 * t50;
-    const double t52 = t2 - 4.0e+0;
-    const double t53 = t52 * t29;
-    const double t54 = t12 * t18;
-    const double t55 = 4.0e+0 * t53 + t54;
-    const double t56 = t55 * t5 * dt;
-    const double t57 = 6.975446428571428571428571428571428571429e-4 * t56;
-    const double t58 = t29 * t9;
-    const double t59 = t12 * t42;
-    const double t60 = t58 - t59;
-    const double t61 = t5 * dt * t60;
-    const double t62 = 2.790178571428571428571428571428571428571e-3 * t61 + 1.0e+0;
-    const double t63 = t52 * t42;
-    const double t64 = t18 * t9;
-    const double t65 = 4.0e+0 * t63 + t64;
-    const double t66 = t5 * t65 * dt;
-    const double t67 = 6.975446428571428571428571428571428571429e-4 * t66;
-    const double t68 = t1 + 1.6e+1;
-    const double t69 = t18 * t68;
-    const double t70 = t23 * t29;
-    const double t71 = t69 + 4.0e+0 * t70;
-    const double t72 = t5 * t71 * dt;
-    const double t73 = 1.220703125e-3 * t72;
-    const double t74 = t29 * t21;
-    const double t75 = t68 * t42;
-    const double t76 = t74 + t75;
-    const double t77 = t5 * t76 * dt;
-    const double t78 = -(4.8828125e-3 * t77);
-    const double t79 = t23 * t42;
-    const double t80 = t18 * t21;
-    const double t81 = 4.0e+0 * t79 - t80;
-    const double t82 = t5 * t81 * dt;
-    const double t83 = 1.220703125e-3 * t82 + 1.0e+0;
-    dfdx[0] = t33;
-    dfdx[1] = t46;
-    dfdx[2] = t51;
-    dfdx[3] = t57;
-    dfdx[4] = t62;
-    dfdx[5] = t67;
-    dfdx[6] = t73;
-    dfdx[7] = t78;
-    dfdx[8] = t83;
+    const double t16 = t10 + t12 + t15;
+    const double t17 = t7 * t5 * t16;
+    const double t18 = t8 + 8.0e+0 * x[1];
+    const double t19 = 2.0e+0 * x[2] - t6;
+    const double t20 = pi[0] * t19;
+    const double t21 = t2 - 4.0e+0;
+    const double t22 = pi[1] * t21;
+    const double t23 = t13 - 2.0e+0 * x[0];
+    const double t24 = pi[2] * t23;
+    const double t25 = t20 - t22 - t24;
+    const double t26 = t18 * t5 * t25;
+    const double t27 = t17 + t26;
+    const double t28 = t5 * t27 * dt;
+    const double t29 = 3.90625e-3 * t28 + 1.0e+0;
+    const double t30 = t3 - 1.6e+1;
+    const double t31 = t5 * t30 * t16;
+    const double t32 = pi[1] * t7;
+    const double t33 = pi[2] * t18;
+    const double t34 = pi[0] * t30;
+    const double t35 = t32 + t33 + t34;
+    const double t36 = t18 * t5 * t35;
+    const double t37 = t31 - t36;
+    const double t38 = t5 * t37 * dt;
+    const double t39 = -(3.90625e-3 * t38);
+    const double t40 = t7 * t5 * t35;
+    const double t41 = t5 * t30 * t25;
+    const double t42 = t40 + t41;
+    const double t43 = t5 * t42 * dt;
+    const double t44 = -(3.90625e-3 * t43);
+    const double t45 = t5 * t21 * t16;
+    const double t46 = t23 * t5 * t25;
+    const double t47 = t45 + t46;
+    const double t48 = t47 * t5 * dt;
+    const double t49 = 5.580357142857142857142857142857142857143e-3 * t48;
+    const double t50 = t5 * t19 * t16;
+    const double t51 = t23 * t5 * t35;
+    const double t52 = t50 + t51;
+    const double t53 = t52 * t5 * dt;
+    const double t54 = 5.580357142857142857142857142857142857143e-3 * t53 + 1.0e+0;
+    const double t55 = t5 * t19 * t25;
+    const double t56 = t5 * t21 * t35;
+    const double t57 = t55 - t56;
+    const double t58 = t57 * t5 * dt;
+    const double t59 = 5.580357142857142857142857142857142857143e-3 * t58;
+    const double t60 = t5 * t14 * t16;
+    const double t61 = t5 * t11 * t25;
+    const double t62 = t60 + t61;
+    const double t63 = t5 * t62 * dt;
+    const double t64 = 9.765625e-3 * t63;
+    const double t65 = t5 * t16 * t9;
+    const double t66 = t5 * t11 * t35;
+    const double t67 = t65 - t66;
+    const double t68 = t5 * t67 * dt;
+    const double t69 = -(9.765625e-3 * t68);
+    const double t70 = t5 * t25 * t9;
+    const double t71 = t5 * t14 * t35;
+    const double t72 = t70 + t71;
+    const double t73 = t5 * t72 * dt;
+    const double t74 = -9.765625e-3 * t73 + 1.0e+0;
+    dfdx[0] = t29;
+    dfdx[1] = t39;
+    dfdx[2] = t44;
+    dfdx[3] = t49;
+    dfdx[4] = t54;
+    dfdx[5] = t59;
+    dfdx[6] = t64;
+    dfdx[7] = t69;
+    dfdx[8] = t74;
     return det;
 }
 
@@ -512,6 +489,8 @@ const sok3_model sok3_three_gains = {
         "c_is_in_so_k_group: pass\n"
         "fixed_point: pass\n"
         "cayley_step_is_midpoint_form: pass\n"
+        "coadjoint_is_two_w_minus_pi: pass\n"
+        "ls_residual_is_31: pass\n"
         "ls_jacobian_is_derivative: pass\n"
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"
