@@ -160,7 +160,7 @@ std::vector<certificate> certify(const derivation &d)
     };
     add("ls_jacobian_is_derivative", "DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi)) equals dF/dx", "MATH 1a",
         jacobian_matches(d.ls_f, d.ls_df));
-    add("mk_residual_is_sinv_ls_residual", "F_MK = S^-1 F_LS", "(50), MATH 1b", zero_matrix(d.mk_f.sub(d.sinv.mul(d.ls_f))));
+    add("mk_residual_is_sinv_ls_residual", "F_MK = S^-1 F_LS", "(50), MATH 1b", zero_matrix(ex_to<matrix>(d.full(d.mk_f.sub(d.sinv.mul(d.ls_f))))));
     add("mk_jacobian_is_derivative", "S^-1 DF_LS equals dF_MK/dx", "MATH 1b", jacobian_matches(d.mk_f, d.mk_df));
     {
         const matrix kpi = d.kmat.mul(pi);

@@ -102,7 +102,11 @@ void assemble(derivation &d)
     // cminus_num pi / det.
     const matrix w = scaled(d.plus_adj.mul(pi), inv_det);
     d.midpoint = w;
-    const matrix c_pi = scaled(w, 2).sub(pi);
+    // The update as pi + increment: (plus_adj - det 1) has no constant term, so the increment
+    // 2 (w - pi) = 2 (plus_adj - det 1) pi / det is O(x) and carries round-off relative to itself,
+    // not to |pi|; only the final addition rounds at the size of pi (long runs drift less).
+    const matrix incr = tidy(d.plus_adj.sub(ex_to<matrix>(unit_matrix(3)).mul_scalar(d.cayley_det)));
+    const matrix c_pi = pi.add(scaled(incr.mul(pi), 2 * inv_det));
     d.coadjoint = c_pi;
     // Lewis-Simo, MATH 1a: F(X) = S x - dt/2 (pi + C(X) pi) = S x - dt w.
     d.ls_f = d.smat.mul(x).sub(scaled(w, s.dt));

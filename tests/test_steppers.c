@@ -9,6 +9,7 @@
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
 #include "sok3/trajectory.h"
+#include "sok3_stabilized_s7.h"
 
 static const sok3_model *scene(const char *name)
 {
@@ -425,4 +426,62 @@ Test(trajectory, reports_where_a_run_fails)
     cr_expect_eq(sok3_trajectory(m, &sok3_lewis_simo, &w, 2.0, 10, 1, pi, NULL, NULL, &done), SOK3_ENOCONV);
     cr_expect_eq(done, 0);
     cr_expect(memcmp(pi, m->pi0, sizeof pi) == 0);
+}
+
+/* MATH 1a: A_{n+1} pi_{n+1} = A_n cay(X^K) cay(-X^K) pi_n = A_n pi_n: the spatial momentum is
+ * conserved, to round-off relative to |A| |pi| (A itself grows for indefinite K). */
+Test(lewis_simo, conserves_the_spatial_momentum_with_the_configuration)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_model *m = sok3_scenes[s];
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, a[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        double worst = 0;
+        for (int n = 0; n < 200; ++n) {
+            cr_assert_eq(sok3_ls_step(m, &w, m->dt, pi, a), SOK3_OK);
+            double ap[3], na = norm_inf(a, 9);
+            for (int i = 0; i < 3; ++i) ap[i] = a[3 * i] * pi[0] + a[3 * i + 1] * pi[1] + a[3 * i + 2] * pi[2];
+            const double e = max_abs_diff(ap, m->pi0, 3) / (na * norm_inf(pi, 3));
+            if (!(e <= worst)) worst = e;
+        }
+        cr_expect_lt(worst, 1e-13, "%s: A pi drifts by %.3g relative to |A||pi|", m->name, worst);
+    }
+}
+
+/* Every real type runs the same step (dt = 1/8, exact in each): long double and binary128 conserve H and K to their own
+ * round-off and agree with double to double round-off over a short run. */
+Test(lewis_simo, runs_in_long_double_and_binary128)
+{
+    const sok3_model *md = scene("stabilized_s7");
+    sok3_workspace wd;
+    sok3_workspace_l wl;
+    sok3_workspace_init(&wd);
+    sok3_workspace_init_l(&wl);
+    wl.tol = 1e-17L;
+    double pd[3] = {md->pi0[0], md->pi0[1], md->pi0[2]};
+    long double pl[3] = {sok3_stabilized_s7_l.pi0[0], sok3_stabilized_s7_l.pi0[1], sok3_stabilized_s7_l.pi0[2]};
+    const long double h0 = sok3_stabilized_s7_l.energy(NULL, pl);
+    for (int n = 0; n < 1000; ++n) {
+        cr_assert_eq(sok3_ls_step(md, &wd, 0.125, pd, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step_l(&sok3_stabilized_s7_l, &wl, 0.125L, pl, NULL), SOK3_OK);
+    }
+    const long double dh = sok3_stabilized_s7_l.energy(NULL, pl) / h0 - 1;
+    cr_expect_lt(fabsl(dh), 1e-17L, "long double H drift %.3Lg", dh);
+    for (int i = 0; i < 3; ++i)
+        cr_expect_lt(fabs(pd[i] - (double)pl[i]), 1e-12, "component %d: double %.17g, long double %.20Lg", i, pd[i], pl[i]);
+#ifdef SOK3_HAVE_FLOAT128
+    sok3_workspace_q wq;
+    sok3_workspace_init_q(&wq);
+    wq.tol = (sok3_float128)1e-30;
+    sok3_float128 pq[3] = {sok3_stabilized_s7_q.pi0[0], sok3_stabilized_s7_q.pi0[1], sok3_stabilized_s7_q.pi0[2]};
+    const sok3_float128 hq0 = sok3_stabilized_s7_q.energy(NULL, pq);
+    for (int n = 0; n < 1000; ++n) cr_assert_eq(sok3_ls_step_q(&sok3_stabilized_s7_q, &wq, (sok3_float128)0.125, pq, NULL), SOK3_OK);
+    sok3_float128 dq = sok3_stabilized_s7_q.energy(NULL, pq) / hq0 - 1;
+    if (dq < 0) dq = -dq;
+    cr_expect_lt((double)dq, 1e-31, "binary128 H drift %.3g", (double)dq);
+    for (int i = 0; i < 3; ++i)
+        cr_expect_lt(fabsl(pl[i] - (long double)pq[i]), 1e-15L, "component %d: long double %.20Lg, binary128 %.20Lg", i,
+                     pl[i], (long double)pq[i]);
+#endif
 }

@@ -132,7 +132,7 @@ double sok3_definite_k_cayley(const double *par, const double x[3], double a[9])
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 79 as a tree, 47 after common-subexpression elimination.
+ * Operations (+ - * /): 83 as a tree, 48 after common-subexpression elimination.
  */
 double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -147,34 +147,34 @@ double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], co
     const double t5 = x[1] * x[0];
     const double t6 = 2.0e+0 * x[2] + t5;
     const double t7 = pi[1] * t6;
-    const double t8 = t3 + 2.0e+0;
-    const double t9 = t8 * pi[0];
+    const double t8 = 2.0e+0 * t1 + t2;
+    const double t9 = pi[0] * t8;
     const double t10 = x[2] * x[0];
     const double t11 = t10 - x[1];
     const double t12 = pi[2] * t11;
-    const double t13 = t7 + t9 + t12;
+    const double t13 = t7 - t9 + t12;
     const double t14 = 1.0e+0 / det;
     const double t15 = t13 * t14;
-    const double t16 = t15 - pi[0];
+    const double t16 = t15 + pi[0];
     const double t17 = 2.0e+0 * x[2] - t5;
     const double t18 = pi[0] * t17;
     const double t19 = x[2] * x[1];
     const double t20 = t19 + x[0];
     const double t21 = t20 * pi[2];
-    const double t22 = t2 + 2.0e+0;
+    const double t22 = 2.0e+0 * t1 + t3;
     const double t23 = pi[1] * t22;
-    const double t24 = t18 - t21 - t23;
+    const double t24 = t18 - t21 + t23;
     const double t25 = t14 * t24;
-    const double t26 = -pi[1] - t25;
-    const double t27 = t1 + 1.0e+0;
-    const double t28 = t27 * pi[2];
+    const double t26 = pi[1] - t25;
+    const double t27 = t2 + t3;
+    const double t28 = pi[2] * t27;
     const double t29 = t10 + x[1];
     const double t30 = t29 * pi[0];
     const double t31 = t19 - x[0];
     const double t32 = pi[1] * t31;
-    const double t33 = t28 + t30 + t32;
-    const double t34 = t14 * t33;
-    const double t35 = -pi[2] + 2.0e+0 * t34;
+    const double t33 = t28 - 2.0e+0 * t30 - 2.0e+0 * t32;
+    const double t34 = t33 * t14;
+    const double t35 = pi[2] - t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -292,7 +292,7 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 80 as a tree, 52 after common-subexpression elimination.
+ * Operations (+ - * /): 89 as a tree, 62 after common-subexpression elimination.
  */
 double sok3_definite_k_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -307,37 +307,43 @@ double sok3_definite_k_mk_residual(const double *par, const double x[3], const d
     const double t5 = x[1] * x[0];
     const double t6 = 2.0e+0 * x[2] + t5;
     const double t7 = pi[1] * t6;
-    const double t8 = t3 + 2.0e+0;
-    const double t9 = t8 * pi[0];
+    const double t8 = 2.0e+0 * t1 + t2;
+    const double t9 = pi[0] * t8;
     const double t10 = x[2] * x[0];
     const double t11 = t10 - x[1];
     const double t12 = pi[2] * t11;
-    const double t13 = t7 + t9 + t12;
+    const double t13 = t7 - t9 + t12;
     const double t14 = 1.0e+0 / det;
-    const double t15 = t13 * t14 * dt;
-    const double t16 = -5.0e-1 * t15 + x[0];
-    const double t17 = 2.0e+0 * x[2] - t5;
-    const double t18 = pi[0] * t17;
-    const double t19 = x[2] * x[1];
-    const double t20 = t19 + x[0];
-    const double t21 = t20 * pi[2];
-    const double t22 = t2 + 2.0e+0;
-    const double t23 = pi[1] * t22;
-    const double t24 = t18 - t21 - t23;
-    const double t25 = t14 * t24 * dt;
-    const double t26 = 7.142857142857142857142857142857142857143e-1 * t25 + x[1];
-    const double t27 = t1 + 1.0e+0;
-    const double t28 = t27 * pi[2];
-    const double t29 = t10 + x[1];
-    const double t30 = t29 * pi[0];
-    const double t31 = t19 - x[0];
-    const double t32 = pi[1] * t31;
-    const double t33 = t28 + t30 + t32;
-    const double t34 = t14 * t33 * dt;
-    const double t35 = -1.25e+0 * t34 + x[2];
-    f[0] = t16;
-    f[1] = t26;
-    f[2] = t35;
+    const double t15 = t13 * t14;
+    const double t16 = t15 + 2.0e+0 * pi[0];
+    const double t17 = t16 * dt;
+    const double t18 = -5.0e-1 * t17 + x[0];
+    const double t19 = 2.0e+0 * x[2] - t5;
+    const double t20 = pi[0] * t19;
+    const double t21 = x[2] * x[1];
+    const double t22 = t21 + x[0];
+    const double t23 = t22 * pi[2];
+    const double t24 = 2.0e+0 * t1 + t3;
+    const double t25 = pi[1] * t24;
+    const double t26 = t20 - t23 + t25;
+    const double t27 = t14 * t26;
+    const double t28 = 2.0e+0 * pi[1] - t27;
+    const double t29 = t28 * dt;
+    const double t30 = x[1] - 7.142857142857142857142857142857142857143e-1 * t29;
+    const double t31 = t2 + t3;
+    const double t32 = pi[2] * t31;
+    const double t33 = t10 + x[1];
+    const double t34 = t33 * pi[0];
+    const double t35 = t21 - x[0];
+    const double t36 = pi[1] * t35;
+    const double t37 = t32 - 2.0e+0 * t34 - 2.0e+0 * t36;
+    const double t38 = t37 * t14;
+    const double t39 = 2.0e+0 * pi[2] - t38;
+    const double t40 = t39 * dt;
+    const double t41 = -6.25e-1 * t40 + x[2];
+    f[0] = t18;
+    f[1] = t30;
+    f[2] = t41;
     return det;
 }
 

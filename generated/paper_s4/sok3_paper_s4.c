@@ -134,7 +134,7 @@ double sok3_paper_s4_cayley(const double *par, const double x[3], double a[9])
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
+ * Operations (+ - * /): 89 as a tree, 56 after common-subexpression elimination.
  */
 double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -153,30 +153,30 @@ double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], cons
     const double t9 = x[2] * x[0];
     const double t10 = 2.0e+0 * t9 + x[1];
     const double t11 = pi[2] * t10;
-    const double t12 = t3 - 1.0e+0;
+    const double t12 = 4.0e+0 * t1 - t2;
     const double t13 = pi[0] * t12;
     const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
     const double t15 = t5 * t14;
-    const double t16 = -pi[0] - t15;
+    const double t16 = pi[0] - t15;
     const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = t2 - 1.0e+0;
-    const double t20 = pi[1] * t19;
+    const double t19 = 4.0e+0 * t1 - t3;
+    const double t20 = t19 * pi[1];
     const double t21 = x[2] * x[1];
     const double t22 = 2.0e+0 * t21 - x[0];
     const double t23 = pi[2] * t22;
     const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
-    const double t25 = t5 * t24;
-    const double t26 = -pi[1] + t25;
-    const double t27 = 4.0e+0 * t1 + 1.0e+0;
-    const double t28 = pi[2] * t27;
-    const double t29 = 2.0e+0 * t9 - x[1];
-    const double t30 = t29 * pi[0];
+    const double t25 = t24 * t5;
+    const double t26 = pi[1] + t25;
+    const double t27 = 2.0e+0 * t9 - x[1];
+    const double t28 = t27 * pi[0];
+    const double t29 = t2 + t3;
+    const double t30 = pi[2] * t29;
     const double t31 = 2.0e+0 * t21 + x[0];
     const double t32 = pi[1] * t31;
-    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t33 = 2.0e+0 * t28 + t30 + 2.0e+0 * t32;
     const double t34 = t5 * t33;
-    const double t35 = -pi[2] + 2.0e+0 * t34;
+    const double t35 = pi[2] + 2.0e+0 * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -294,7 +294,7 @@ double sok3_paper_s4_ls_residual(const double *par, const double x[3], const dou
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 90 as a tree, 61 after common-subexpression elimination.
+ * Operations (+ - * /): 99 as a tree, 68 after common-subexpression elimination.
  */
 double sok3_paper_s4_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -313,33 +313,39 @@ double sok3_paper_s4_mk_residual(const double *par, const double x[3], const dou
     const double t9 = x[2] * x[0];
     const double t10 = 2.0e+0 * t9 + x[1];
     const double t11 = pi[2] * t10;
-    const double t12 = t3 - 1.0e+0;
+    const double t12 = 4.0e+0 * t1 - t2;
     const double t13 = pi[0] * t12;
     const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
-    const double t15 = t5 * t14 * dt;
-    const double t16 = 5.0e-1 * t15 + x[0];
-    const double t17 = 2.0e+0 * x[2] - t6;
-    const double t18 = pi[0] * t17;
-    const double t19 = t2 - 1.0e+0;
-    const double t20 = pi[1] * t19;
-    const double t21 = x[2] * x[1];
-    const double t22 = 2.0e+0 * t21 - x[0];
-    const double t23 = pi[2] * t22;
-    const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
-    const double t25 = t5 * t24 * dt;
-    const double t26 = -7.142857142857142857142857142857142857143e-1 * t25 + x[1];
-    const double t27 = 4.0e+0 * t1 + 1.0e+0;
-    const double t28 = pi[2] * t27;
-    const double t29 = 2.0e+0 * t9 - x[1];
-    const double t30 = t29 * pi[0];
-    const double t31 = 2.0e+0 * t21 + x[0];
-    const double t32 = pi[1] * t31;
-    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
-    const double t34 = t5 * dt * t33;
-    const double t35 = 6.25e-1 * t34 + x[2];
-    f[0] = t16;
-    f[1] = t26;
-    f[2] = t35;
+    const double t15 = t5 * t14;
+    const double t16 = 2.0e+0 * pi[0] - t15;
+    const double t17 = t16 * dt;
+    const double t18 = -5.0e-1 * t17 + x[0];
+    const double t19 = 2.0e+0 * x[2] - t6;
+    const double t20 = pi[0] * t19;
+    const double t21 = 4.0e+0 * t1 - t3;
+    const double t22 = t21 * pi[1];
+    const double t23 = x[2] * x[1];
+    const double t24 = 2.0e+0 * t23 - x[0];
+    const double t25 = pi[2] * t24;
+    const double t26 = 2.0e+0 * t20 - 2.0e+0 * t22 - t25;
+    const double t27 = t26 * t5;
+    const double t28 = 2.0e+0 * pi[1] + t27;
+    const double t29 = t28 * dt;
+    const double t30 = -7.142857142857142857142857142857142857143e-1 * t29 + x[1];
+    const double t31 = 2.0e+0 * t9 - x[1];
+    const double t32 = t31 * pi[0];
+    const double t33 = t2 + t3;
+    const double t34 = pi[2] * t33;
+    const double t35 = 2.0e+0 * t23 + x[0];
+    const double t36 = pi[1] * t35;
+    const double t37 = 2.0e+0 * t32 + t34 + 2.0e+0 * t36;
+    const double t38 = t5 * t37;
+    const double t39 = pi[2] + t38;
+    const double t40 = t39 * dt;
+    const double t41 = 6.25e-1 * t40 + x[2];
+    f[0] = t18;
+    f[1] = t30;
+    f[2] = t41;
     return det;
 }
 

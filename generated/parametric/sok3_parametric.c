@@ -153,7 +153,7 @@ double sok3_parametric_cayley(const double *par, const double x[3], double a[9])
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 107 as a tree, 73 after common-subexpression elimination.
+ * Operations (+ - * /): 111 as a tree, 70 after common-subexpression elimination.
  */
 double sok3_parametric_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -168,21 +168,21 @@ double sok3_parametric_coadjoint_cayley(const double *par, const double x[3], co
     const double t7 = 2.5e-1 * t2 - 2.5e-1 * t4 + 2.5e-1 * t6 + 1.0e+0;
     const double det = t7;
     /* C(X) pi */
-    const double t8 = x[1] * par[16];
-    const double t9 = par[14] * x[2] * x[0];
-    const double t10 = 2.0e+0 * t8 + t9;
-    const double t11 = pi[2] * t10;
-    const double t12 = par[14] * x[1] * x[0];
-    const double t13 = par[15] * x[2];
-    const double t14 = t12 - 2.0e+0 * t13;
-    const double t15 = pi[1] * t14;
-    const double t16 = t2 + 4.0e+0;
-    const double t17 = pi[0] * t16;
-    const double t18 = t11 + t15 + t17;
-    const double t19 = 1.0e+0 / det;
-    const double t20 = t18 * t19;
-    const double t21 = -pi[0] + 5.0e-1 * t20;
-    const double t22 = t4 - 4.0e+0;
+    const double t8 = 1.0e+0 / det;
+    const double t9 = x[1] * par[16];
+    const double t10 = par[14] * x[2] * x[0];
+    const double t11 = 2.0e+0 * t9 + t10;
+    const double t12 = pi[2] * t11;
+    const double t13 = par[14] * x[1] * x[0];
+    const double t14 = par[15] * x[2];
+    const double t15 = t13 - 2.0e+0 * t14;
+    const double t16 = pi[1] * t15;
+    const double t17 = t4 - t6;
+    const double t18 = pi[0] * t17;
+    const double t19 = t12 + t16 + t18;
+    const double t20 = t8 * t19;
+    const double t21 = pi[0] + 5.0e-1 * t20;
+    const double t22 = t2 + t6;
     const double t23 = pi[1] * t22;
     const double t24 = par[12] * x[2] * x[1];
     const double t25 = par[16] * x[0];
@@ -193,10 +193,10 @@ double sok3_parametric_coadjoint_cayley(const double *par, const double x[3], co
     const double t30 = t28 + 2.0e+0 * t29;
     const double t31 = pi[0] * t30;
     const double t32 = t23 + t27 + t31;
-    const double t33 = t19 * t32;
-    const double t34 = -pi[1] - 5.0e-1 * t33;
-    const double t35 = t6 + 4.0e+0;
-    const double t36 = pi[2] * t35;
+    const double t33 = t8 * t32;
+    const double t34 = pi[1] - 5.0e-1 * t33;
+    const double t35 = t2 - t4;
+    const double t36 = t35 * pi[2];
     const double t37 = x[2] * x[1] * par[13];
     const double t38 = par[15] * x[0];
     const double t39 = t37 + 2.0e+0 * t38;
@@ -205,9 +205,9 @@ double sok3_parametric_coadjoint_cayley(const double *par, const double x[3], co
     const double t42 = x[2] * par[13] * x[0];
     const double t43 = 2.0e+0 * t41 + t42;
     const double t44 = pi[0] * t43;
-    const double t45 = t36 + t40 + t44;
-    const double t46 = t19 * t45;
-    const double t47 = -pi[2] + 5.0e-1 * t46;
+    const double t45 = t36 - t40 - t44;
+    const double t46 = t8 * t45;
+    const double t47 = pi[2] - 5.0e-1 * t46;
     out[0] = t21;
     out[1] = t34;
     out[2] = t47;
@@ -340,7 +340,7 @@ double sok3_parametric_ls_residual(const double *par, const double x[3], const d
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 124 as a tree, 92 after common-subexpression elimination.
+ * Operations (+ - * /): 130 as a tree, 92 after common-subexpression elimination.
  */
 double sok3_parametric_mk_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3])
 {
@@ -355,26 +355,26 @@ double sok3_parametric_mk_residual(const double *par, const double x[3], const d
     const double t7 = 2.5e-1 * t2 - 2.5e-1 * t4 + 2.5e-1 * t6 + 1.0e+0;
     const double det = t7;
     /* F_MK */
-    const double t8 = x[1] * par[16];
-    const double t9 = par[14] * x[2] * x[0];
-    const double t10 = 2.0e+0 * t8 + t9;
-    const double t11 = pi[2] * t10;
-    const double t12 = par[14] * x[1] * x[0];
-    const double t13 = par[15] * x[2];
-    const double t14 = t12 - 2.0e+0 * t13;
-    const double t15 = pi[1] * t14;
-    const double t16 = t2 + 4.0e+0;
-    const double t17 = pi[0] * t16;
-    const double t18 = t11 + t15 + t17;
-    const double t19 = 1.0e+0 / det;
-    const double t20 = t18 * t19;
-    const double t21 = 2.0e+0 * pi[0] - t20;
-    const double t22 = par[4] * t21;
-    const double t23 = par[4] * pi[0];
-    const double t24 = t22 - 2.0e+0 * t23;
+    const double t8 = par[4] * pi[0];
+    const double t9 = 1.0e+0 / det;
+    const double t10 = x[1] * par[16];
+    const double t11 = par[14] * x[2] * x[0];
+    const double t12 = 2.0e+0 * t10 + t11;
+    const double t13 = pi[2] * t12;
+    const double t14 = par[14] * x[1] * x[0];
+    const double t15 = par[15] * x[2];
+    const double t16 = t14 - 2.0e+0 * t15;
+    const double t17 = pi[1] * t16;
+    const double t18 = t4 - t6;
+    const double t19 = pi[0] * t18;
+    const double t20 = t13 + t17 + t19;
+    const double t21 = t9 * t20;
+    const double t22 = 2.0e+0 * pi[0] + t21;
+    const double t23 = par[4] * t22;
+    const double t24 = 2.0e+0 * t8 + t23;
     const double t25 = t24 * dt;
-    const double t26 = -2.5e-1 * t25 + x[0];
-    const double t27 = t4 - 4.0e+0;
+    const double t26 = 2.5e-1 * t25 + x[0];
+    const double t27 = t2 + t6;
     const double t28 = pi[1] * t27;
     const double t29 = par[12] * x[2] * x[1];
     const double t30 = par[16] * x[0];
@@ -385,15 +385,15 @@ double sok3_parametric_mk_residual(const double *par, const double x[3], const d
     const double t35 = t33 + 2.0e+0 * t34;
     const double t36 = pi[0] * t35;
     const double t37 = t28 + t32 + t36;
-    const double t38 = t19 * t37;
-    const double t39 = 2.0e+0 * pi[1] + t38;
-    const double t40 = t39 * par[5];
+    const double t38 = t9 * t37;
+    const double t39 = 2.0e+0 * pi[1] - t38;
+    const double t40 = par[5] * t39;
     const double t41 = pi[1] * par[5];
-    const double t42 = t40 - 2.0e+0 * t41;
+    const double t42 = t40 + 2.0e+0 * t41;
     const double t43 = t42 * dt;
-    const double t44 = 2.5e-1 * t43 + x[1];
-    const double t45 = t6 + 4.0e+0;
-    const double t46 = pi[2] * t45;
+    const double t44 = -2.5e-1 * t43 + x[1];
+    const double t45 = t2 - t4;
+    const double t46 = t45 * pi[2];
     const double t47 = x[2] * x[1] * par[13];
     const double t48 = par[15] * x[0];
     const double t49 = t47 + 2.0e+0 * t48;
@@ -402,14 +402,14 @@ double sok3_parametric_mk_residual(const double *par, const double x[3], const d
     const double t52 = x[2] * par[13] * x[0];
     const double t53 = 2.0e+0 * t51 + t52;
     const double t54 = pi[0] * t53;
-    const double t55 = t46 + t50 + t54;
-    const double t56 = t19 * t55;
+    const double t55 = t46 - t50 - t54;
+    const double t56 = t9 * t55;
     const double t57 = 2.0e+0 * pi[2] - t56;
-    const double t58 = par[3] * t57;
+    const double t58 = t57 * par[3];
     const double t59 = pi[2] * par[3];
-    const double t60 = t58 - 2.0e+0 * t59;
+    const double t60 = t58 + 2.0e+0 * t59;
     const double t61 = t60 * dt;
-    const double t62 = x[2] + 2.5e-1 * t61;
+    const double t62 = x[2] - 2.5e-1 * t61;
     f[0] = t26;
     f[1] = t44;
     f[2] = t62;
@@ -909,7 +909,7 @@ long double sok3_parametric_cayley_l(const long double *par, const long double x
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 107 as a tree, 73 after common-subexpression elimination.
+ * Operations (+ - * /): 111 as a tree, 70 after common-subexpression elimination.
  */
 long double sok3_parametric_coadjoint_cayley_l(const long double *par, const long double x[3], const long double pi[3], long double out[3])
 {
@@ -924,21 +924,21 @@ long double sok3_parametric_coadjoint_cayley_l(const long double *par, const lon
     const long double t7 = 2.5e-1L * t2 - 2.5e-1L * t4 + 2.5e-1L * t6 + 1.0e+0L;
     const long double det = t7;
     /* C(X) pi */
-    const long double t8 = x[1] * par[16];
-    const long double t9 = par[14] * x[2] * x[0];
-    const long double t10 = 2.0e+0L * t8 + t9;
-    const long double t11 = pi[2] * t10;
-    const long double t12 = par[14] * x[1] * x[0];
-    const long double t13 = par[15] * x[2];
-    const long double t14 = t12 - 2.0e+0L * t13;
-    const long double t15 = pi[1] * t14;
-    const long double t16 = t2 + 4.0e+0L;
-    const long double t17 = pi[0] * t16;
-    const long double t18 = t11 + t15 + t17;
-    const long double t19 = 1.0e+0L / det;
-    const long double t20 = t18 * t19;
-    const long double t21 = -pi[0] + 5.0e-1L * t20;
-    const long double t22 = t4 - 4.0e+0L;
+    const long double t8 = 1.0e+0L / det;
+    const long double t9 = x[1] * par[16];
+    const long double t10 = par[14] * x[2] * x[0];
+    const long double t11 = 2.0e+0L * t9 + t10;
+    const long double t12 = pi[2] * t11;
+    const long double t13 = par[14] * x[1] * x[0];
+    const long double t14 = par[15] * x[2];
+    const long double t15 = t13 - 2.0e+0L * t14;
+    const long double t16 = pi[1] * t15;
+    const long double t17 = t4 - t6;
+    const long double t18 = pi[0] * t17;
+    const long double t19 = t12 + t16 + t18;
+    const long double t20 = t8 * t19;
+    const long double t21 = pi[0] + 5.0e-1L * t20;
+    const long double t22 = t2 + t6;
     const long double t23 = pi[1] * t22;
     const long double t24 = par[12] * x[2] * x[1];
     const long double t25 = par[16] * x[0];
@@ -949,10 +949,10 @@ long double sok3_parametric_coadjoint_cayley_l(const long double *par, const lon
     const long double t30 = t28 + 2.0e+0L * t29;
     const long double t31 = pi[0] * t30;
     const long double t32 = t23 + t27 + t31;
-    const long double t33 = t19 * t32;
-    const long double t34 = -pi[1] - 5.0e-1L * t33;
-    const long double t35 = t6 + 4.0e+0L;
-    const long double t36 = pi[2] * t35;
+    const long double t33 = t8 * t32;
+    const long double t34 = pi[1] - 5.0e-1L * t33;
+    const long double t35 = t2 - t4;
+    const long double t36 = t35 * pi[2];
     const long double t37 = x[2] * x[1] * par[13];
     const long double t38 = par[15] * x[0];
     const long double t39 = t37 + 2.0e+0L * t38;
@@ -961,9 +961,9 @@ long double sok3_parametric_coadjoint_cayley_l(const long double *par, const lon
     const long double t42 = x[2] * par[13] * x[0];
     const long double t43 = 2.0e+0L * t41 + t42;
     const long double t44 = pi[0] * t43;
-    const long double t45 = t36 + t40 + t44;
-    const long double t46 = t19 * t45;
-    const long double t47 = -pi[2] + 5.0e-1L * t46;
+    const long double t45 = t36 - t40 - t44;
+    const long double t46 = t8 * t45;
+    const long double t47 = pi[2] - 5.0e-1L * t46;
     out[0] = t21;
     out[1] = t34;
     out[2] = t47;
@@ -1096,7 +1096,7 @@ long double sok3_parametric_ls_residual_l(const long double *par, const long dou
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 124 as a tree, 92 after common-subexpression elimination.
+ * Operations (+ - * /): 130 as a tree, 92 after common-subexpression elimination.
  */
 long double sok3_parametric_mk_residual_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double f[3])
 {
@@ -1111,26 +1111,26 @@ long double sok3_parametric_mk_residual_l(const long double *par, const long dou
     const long double t7 = 2.5e-1L * t2 - 2.5e-1L * t4 + 2.5e-1L * t6 + 1.0e+0L;
     const long double det = t7;
     /* F_MK */
-    const long double t8 = x[1] * par[16];
-    const long double t9 = par[14] * x[2] * x[0];
-    const long double t10 = 2.0e+0L * t8 + t9;
-    const long double t11 = pi[2] * t10;
-    const long double t12 = par[14] * x[1] * x[0];
-    const long double t13 = par[15] * x[2];
-    const long double t14 = t12 - 2.0e+0L * t13;
-    const long double t15 = pi[1] * t14;
-    const long double t16 = t2 + 4.0e+0L;
-    const long double t17 = pi[0] * t16;
-    const long double t18 = t11 + t15 + t17;
-    const long double t19 = 1.0e+0L / det;
-    const long double t20 = t18 * t19;
-    const long double t21 = 2.0e+0L * pi[0] - t20;
-    const long double t22 = par[4] * t21;
-    const long double t23 = par[4] * pi[0];
-    const long double t24 = t22 - 2.0e+0L * t23;
+    const long double t8 = par[4] * pi[0];
+    const long double t9 = 1.0e+0L / det;
+    const long double t10 = x[1] * par[16];
+    const long double t11 = par[14] * x[2] * x[0];
+    const long double t12 = 2.0e+0L * t10 + t11;
+    const long double t13 = pi[2] * t12;
+    const long double t14 = par[14] * x[1] * x[0];
+    const long double t15 = par[15] * x[2];
+    const long double t16 = t14 - 2.0e+0L * t15;
+    const long double t17 = pi[1] * t16;
+    const long double t18 = t4 - t6;
+    const long double t19 = pi[0] * t18;
+    const long double t20 = t13 + t17 + t19;
+    const long double t21 = t9 * t20;
+    const long double t22 = 2.0e+0L * pi[0] + t21;
+    const long double t23 = par[4] * t22;
+    const long double t24 = 2.0e+0L * t8 + t23;
     const long double t25 = t24 * dt;
-    const long double t26 = -2.5e-1L * t25 + x[0];
-    const long double t27 = t4 - 4.0e+0L;
+    const long double t26 = 2.5e-1L * t25 + x[0];
+    const long double t27 = t2 + t6;
     const long double t28 = pi[1] * t27;
     const long double t29 = par[12] * x[2] * x[1];
     const long double t30 = par[16] * x[0];
@@ -1141,15 +1141,15 @@ long double sok3_parametric_mk_residual_l(const long double *par, const long dou
     const long double t35 = t33 + 2.0e+0L * t34;
     const long double t36 = pi[0] * t35;
     const long double t37 = t28 + t32 + t36;
-    const long double t38 = t19 * t37;
-    const long double t39 = 2.0e+0L * pi[1] + t38;
-    const long double t40 = t39 * par[5];
+    const long double t38 = t9 * t37;
+    const long double t39 = 2.0e+0L * pi[1] - t38;
+    const long double t40 = par[5] * t39;
     const long double t41 = pi[1] * par[5];
-    const long double t42 = t40 - 2.0e+0L * t41;
+    const long double t42 = t40 + 2.0e+0L * t41;
     const long double t43 = t42 * dt;
-    const long double t44 = 2.5e-1L * t43 + x[1];
-    const long double t45 = t6 + 4.0e+0L;
-    const long double t46 = pi[2] * t45;
+    const long double t44 = -2.5e-1L * t43 + x[1];
+    const long double t45 = t2 - t4;
+    const long double t46 = t45 * pi[2];
     const long double t47 = x[2] * x[1] * par[13];
     const long double t48 = par[15] * x[0];
     const long double t49 = t47 + 2.0e+0L * t48;
@@ -1158,14 +1158,14 @@ long double sok3_parametric_mk_residual_l(const long double *par, const long dou
     const long double t52 = x[2] * par[13] * x[0];
     const long double t53 = 2.0e+0L * t51 + t52;
     const long double t54 = pi[0] * t53;
-    const long double t55 = t46 + t50 + t54;
-    const long double t56 = t19 * t55;
+    const long double t55 = t46 - t50 - t54;
+    const long double t56 = t9 * t55;
     const long double t57 = 2.0e+0L * pi[2] - t56;
-    const long double t58 = par[3] * t57;
+    const long double t58 = t57 * par[3];
     const long double t59 = pi[2] * par[3];
-    const long double t60 = t58 - 2.0e+0L * t59;
+    const long double t60 = t58 + 2.0e+0L * t59;
     const long double t61 = t60 * dt;
-    const long double t62 = x[2] + 2.5e-1L * t61;
+    const long double t62 = x[2] - 2.5e-1L * t61;
     f[0] = t26;
     f[1] = t44;
     f[2] = t62;
@@ -1666,7 +1666,7 @@ sok3_float128 sok3_parametric_cayley_q(const sok3_float128 *par, const sok3_floa
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 107 as a tree, 73 after common-subexpression elimination.
+ * Operations (+ - * /): 111 as a tree, 70 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_coadjoint_cayley_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 out[3])
 {
@@ -1681,21 +1681,21 @@ sok3_float128 sok3_parametric_coadjoint_cayley_q(const sok3_float128 *par, const
     const sok3_float128 t7 = __extension__ 2.5e-1Q * t2 - __extension__ 2.5e-1Q * t4 + __extension__ 2.5e-1Q * t6 + __extension__ 1.0e+0Q;
     const sok3_float128 det = t7;
     /* C(X) pi */
-    const sok3_float128 t8 = x[1] * par[16];
-    const sok3_float128 t9 = par[14] * x[2] * x[0];
-    const sok3_float128 t10 = __extension__ 2.0e+0Q * t8 + t9;
-    const sok3_float128 t11 = pi[2] * t10;
-    const sok3_float128 t12 = par[14] * x[1] * x[0];
-    const sok3_float128 t13 = par[15] * x[2];
-    const sok3_float128 t14 = t12 - __extension__ 2.0e+0Q * t13;
-    const sok3_float128 t15 = pi[1] * t14;
-    const sok3_float128 t16 = t2 + __extension__ 4.0e+0Q;
-    const sok3_float128 t17 = pi[0] * t16;
-    const sok3_float128 t18 = t11 + t15 + t17;
-    const sok3_float128 t19 = __extension__ 1.0e+0Q / det;
-    const sok3_float128 t20 = t18 * t19;
-    const sok3_float128 t21 = -pi[0] + __extension__ 5.0e-1Q * t20;
-    const sok3_float128 t22 = t4 - __extension__ 4.0e+0Q;
+    const sok3_float128 t8 = __extension__ 1.0e+0Q / det;
+    const sok3_float128 t9 = x[1] * par[16];
+    const sok3_float128 t10 = par[14] * x[2] * x[0];
+    const sok3_float128 t11 = __extension__ 2.0e+0Q * t9 + t10;
+    const sok3_float128 t12 = pi[2] * t11;
+    const sok3_float128 t13 = par[14] * x[1] * x[0];
+    const sok3_float128 t14 = par[15] * x[2];
+    const sok3_float128 t15 = t13 - __extension__ 2.0e+0Q * t14;
+    const sok3_float128 t16 = pi[1] * t15;
+    const sok3_float128 t17 = t4 - t6;
+    const sok3_float128 t18 = pi[0] * t17;
+    const sok3_float128 t19 = t12 + t16 + t18;
+    const sok3_float128 t20 = t8 * t19;
+    const sok3_float128 t21 = pi[0] + __extension__ 5.0e-1Q * t20;
+    const sok3_float128 t22 = t2 + t6;
     const sok3_float128 t23 = pi[1] * t22;
     const sok3_float128 t24 = par[12] * x[2] * x[1];
     const sok3_float128 t25 = par[16] * x[0];
@@ -1706,10 +1706,10 @@ sok3_float128 sok3_parametric_coadjoint_cayley_q(const sok3_float128 *par, const
     const sok3_float128 t30 = t28 + __extension__ 2.0e+0Q * t29;
     const sok3_float128 t31 = pi[0] * t30;
     const sok3_float128 t32 = t23 + t27 + t31;
-    const sok3_float128 t33 = t19 * t32;
-    const sok3_float128 t34 = -pi[1] - __extension__ 5.0e-1Q * t33;
-    const sok3_float128 t35 = t6 + __extension__ 4.0e+0Q;
-    const sok3_float128 t36 = pi[2] * t35;
+    const sok3_float128 t33 = t8 * t32;
+    const sok3_float128 t34 = pi[1] - __extension__ 5.0e-1Q * t33;
+    const sok3_float128 t35 = t2 - t4;
+    const sok3_float128 t36 = t35 * pi[2];
     const sok3_float128 t37 = x[2] * x[1] * par[13];
     const sok3_float128 t38 = par[15] * x[0];
     const sok3_float128 t39 = t37 + __extension__ 2.0e+0Q * t38;
@@ -1718,9 +1718,9 @@ sok3_float128 sok3_parametric_coadjoint_cayley_q(const sok3_float128 *par, const
     const sok3_float128 t42 = x[2] * par[13] * x[0];
     const sok3_float128 t43 = __extension__ 2.0e+0Q * t41 + t42;
     const sok3_float128 t44 = pi[0] * t43;
-    const sok3_float128 t45 = t36 + t40 + t44;
-    const sok3_float128 t46 = t19 * t45;
-    const sok3_float128 t47 = -pi[2] + __extension__ 5.0e-1Q * t46;
+    const sok3_float128 t45 = t36 - t40 - t44;
+    const sok3_float128 t46 = t8 * t45;
+    const sok3_float128 t47 = pi[2] - __extension__ 5.0e-1Q * t46;
     out[0] = t21;
     out[1] = t34;
     out[2] = t47;
@@ -1853,7 +1853,7 @@ sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3
 /*
  * Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2
  * S^-1 (pi + C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).
- * Operations (+ - * /): 124 as a tree, 92 after common-subexpression elimination.
+ * Operations (+ - * /): 130 as a tree, 92 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 f[3])
 {
@@ -1868,26 +1868,26 @@ sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3
     const sok3_float128 t7 = __extension__ 2.5e-1Q * t2 - __extension__ 2.5e-1Q * t4 + __extension__ 2.5e-1Q * t6 + __extension__ 1.0e+0Q;
     const sok3_float128 det = t7;
     /* F_MK */
-    const sok3_float128 t8 = x[1] * par[16];
-    const sok3_float128 t9 = par[14] * x[2] * x[0];
-    const sok3_float128 t10 = __extension__ 2.0e+0Q * t8 + t9;
-    const sok3_float128 t11 = pi[2] * t10;
-    const sok3_float128 t12 = par[14] * x[1] * x[0];
-    const sok3_float128 t13 = par[15] * x[2];
-    const sok3_float128 t14 = t12 - __extension__ 2.0e+0Q * t13;
-    const sok3_float128 t15 = pi[1] * t14;
-    const sok3_float128 t16 = t2 + __extension__ 4.0e+0Q;
-    const sok3_float128 t17 = pi[0] * t16;
-    const sok3_float128 t18 = t11 + t15 + t17;
-    const sok3_float128 t19 = __extension__ 1.0e+0Q / det;
-    const sok3_float128 t20 = t18 * t19;
-    const sok3_float128 t21 = __extension__ 2.0e+0Q * pi[0] - t20;
-    const sok3_float128 t22 = par[4] * t21;
-    const sok3_float128 t23 = par[4] * pi[0];
-    const sok3_float128 t24 = t22 - __extension__ 2.0e+0Q * t23;
+    const sok3_float128 t8 = par[4] * pi[0];
+    const sok3_float128 t9 = __extension__ 1.0e+0Q / det;
+    const sok3_float128 t10 = x[1] * par[16];
+    const sok3_float128 t11 = par[14] * x[2] * x[0];
+    const sok3_float128 t12 = __extension__ 2.0e+0Q * t10 + t11;
+    const sok3_float128 t13 = pi[2] * t12;
+    const sok3_float128 t14 = par[14] * x[1] * x[0];
+    const sok3_float128 t15 = par[15] * x[2];
+    const sok3_float128 t16 = t14 - __extension__ 2.0e+0Q * t15;
+    const sok3_float128 t17 = pi[1] * t16;
+    const sok3_float128 t18 = t4 - t6;
+    const sok3_float128 t19 = pi[0] * t18;
+    const sok3_float128 t20 = t13 + t17 + t19;
+    const sok3_float128 t21 = t9 * t20;
+    const sok3_float128 t22 = __extension__ 2.0e+0Q * pi[0] + t21;
+    const sok3_float128 t23 = par[4] * t22;
+    const sok3_float128 t24 = __extension__ 2.0e+0Q * t8 + t23;
     const sok3_float128 t25 = t24 * dt;
-    const sok3_float128 t26 = -__extension__ 2.5e-1Q * t25 + x[0];
-    const sok3_float128 t27 = t4 - __extension__ 4.0e+0Q;
+    const sok3_float128 t26 = __extension__ 2.5e-1Q * t25 + x[0];
+    const sok3_float128 t27 = t2 + t6;
     const sok3_float128 t28 = pi[1] * t27;
     const sok3_float128 t29 = par[12] * x[2] * x[1];
     const sok3_float128 t30 = par[16] * x[0];
@@ -1898,15 +1898,15 @@ sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3
     const sok3_float128 t35 = t33 + __extension__ 2.0e+0Q * t34;
     const sok3_float128 t36 = pi[0] * t35;
     const sok3_float128 t37 = t28 + t32 + t36;
-    const sok3_float128 t38 = t19 * t37;
-    const sok3_float128 t39 = __extension__ 2.0e+0Q * pi[1] + t38;
-    const sok3_float128 t40 = t39 * par[5];
+    const sok3_float128 t38 = t9 * t37;
+    const sok3_float128 t39 = __extension__ 2.0e+0Q * pi[1] - t38;
+    const sok3_float128 t40 = par[5] * t39;
     const sok3_float128 t41 = pi[1] * par[5];
-    const sok3_float128 t42 = t40 - __extension__ 2.0e+0Q * t41;
+    const sok3_float128 t42 = t40 + __extension__ 2.0e+0Q * t41;
     const sok3_float128 t43 = t42 * dt;
-    const sok3_float128 t44 = __extension__ 2.5e-1Q * t43 + x[1];
-    const sok3_float128 t45 = t6 + __extension__ 4.0e+0Q;
-    const sok3_float128 t46 = pi[2] * t45;
+    const sok3_float128 t44 = -__extension__ 2.5e-1Q * t43 + x[1];
+    const sok3_float128 t45 = t2 - t4;
+    const sok3_float128 t46 = t45 * pi[2];
     const sok3_float128 t47 = x[2] * x[1] * par[13];
     const sok3_float128 t48 = par[15] * x[0];
     const sok3_float128 t49 = t47 + __extension__ 2.0e+0Q * t48;
@@ -1915,14 +1915,14 @@ sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3
     const sok3_float128 t52 = x[2] * par[13] * x[0];
     const sok3_float128 t53 = __extension__ 2.0e+0Q * t51 + t52;
     const sok3_float128 t54 = pi[0] * t53;
-    const sok3_float128 t55 = t46 + t50 + t54;
-    const sok3_float128 t56 = t19 * t55;
+    const sok3_float128 t55 = t46 - t50 - t54;
+    const sok3_float128 t56 = t9 * t55;
     const sok3_float128 t57 = __extension__ 2.0e+0Q * pi[2] - t56;
-    const sok3_float128 t58 = par[3] * t57;
+    const sok3_float128 t58 = t57 * par[3];
     const sok3_float128 t59 = pi[2] * par[3];
-    const sok3_float128 t60 = t58 - __extension__ 2.0e+0Q * t59;
+    const sok3_float128 t60 = t58 + __extension__ 2.0e+0Q * t59;
     const sok3_float128 t61 = t60 * dt;
-    const sok3_float128 t62 = x[2] + __extension__ 2.5e-1Q * t61;
+    const sok3_float128 t62 = x[2] - __extension__ 2.5e-1Q * t61;
     f[0] = t26;
     f[1] = t44;
     f[2] = t62;

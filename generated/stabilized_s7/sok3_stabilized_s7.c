@@ -134,7 +134,7 @@ double sok3_stabilized_s7_cayley(const double *par, const double x[3], double a[
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
+ * Operations (+ - * /): 89 as a tree, 56 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3], const double pi[3], double out[3])
 {
@@ -153,30 +153,30 @@ double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3],
     const double t9 = x[2] * x[0];
     const double t10 = 2.0e+0 * t9 + x[1];
     const double t11 = pi[2] * t10;
-    const double t12 = t3 - 1.0e+0;
+    const double t12 = 4.0e+0 * t1 - t2;
     const double t13 = pi[0] * t12;
     const double t14 = 2.0e+0 * t8 + t11 + 2.0e+0 * t13;
     const double t15 = t5 * t14;
-    const double t16 = -pi[0] - t15;
+    const double t16 = pi[0] - t15;
     const double t17 = 2.0e+0 * x[2] - t6;
     const double t18 = pi[0] * t17;
-    const double t19 = t2 - 1.0e+0;
-    const double t20 = pi[1] * t19;
+    const double t19 = 4.0e+0 * t1 - t3;
+    const double t20 = t19 * pi[1];
     const double t21 = x[2] * x[1];
     const double t22 = 2.0e+0 * t21 - x[0];
     const double t23 = pi[2] * t22;
     const double t24 = 2.0e+0 * t18 - 2.0e+0 * t20 - t23;
-    const double t25 = t5 * t24;
-    const double t26 = -pi[1] + t25;
-    const double t27 = 4.0e+0 * t1 + 1.0e+0;
-    const double t28 = pi[2] * t27;
-    const double t29 = 2.0e+0 * t9 - x[1];
-    const double t30 = t29 * pi[0];
+    const double t25 = t24 * t5;
+    const double t26 = pi[1] + t25;
+    const double t27 = 2.0e+0 * t9 - x[1];
+    const double t28 = t27 * pi[0];
+    const double t29 = t2 + t3;
+    const double t30 = pi[2] * t29;
     const double t31 = 2.0e+0 * t21 + x[0];
     const double t32 = pi[1] * t31;
-    const double t33 = t28 + 2.0e+0 * t30 + 2.0e+0 * t32;
+    const double t33 = 2.0e+0 * t28 + t30 + 2.0e+0 * t32;
     const double t34 = t5 * t33;
-    const double t35 = -pi[2] + 2.0e+0 * t34;
+    const double t35 = pi[2] + 2.0e+0 * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -418,7 +418,7 @@ long double sok3_stabilized_s7_cayley_l(const long double *par, const long doubl
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
+ * Operations (+ - * /): 89 as a tree, 56 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const long double x[3], const long double pi[3], long double out[3])
 {
@@ -437,30 +437,30 @@ long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const 
     const long double t9 = x[2] * x[0];
     const long double t10 = 2.0e+0L * t9 + x[1];
     const long double t11 = pi[2] * t10;
-    const long double t12 = t3 - 1.0e+0L;
+    const long double t12 = 4.0e+0L * t1 - t2;
     const long double t13 = pi[0] * t12;
     const long double t14 = 2.0e+0L * t8 + t11 + 2.0e+0L * t13;
     const long double t15 = t5 * t14;
-    const long double t16 = -pi[0] - t15;
+    const long double t16 = pi[0] - t15;
     const long double t17 = 2.0e+0L * x[2] - t6;
     const long double t18 = pi[0] * t17;
-    const long double t19 = t2 - 1.0e+0L;
-    const long double t20 = pi[1] * t19;
+    const long double t19 = 4.0e+0L * t1 - t3;
+    const long double t20 = t19 * pi[1];
     const long double t21 = x[2] * x[1];
     const long double t22 = 2.0e+0L * t21 - x[0];
     const long double t23 = pi[2] * t22;
     const long double t24 = 2.0e+0L * t18 - 2.0e+0L * t20 - t23;
-    const long double t25 = t5 * t24;
-    const long double t26 = -pi[1] + t25;
-    const long double t27 = 4.0e+0L * t1 + 1.0e+0L;
-    const long double t28 = pi[2] * t27;
-    const long double t29 = 2.0e+0L * t9 - x[1];
-    const long double t30 = t29 * pi[0];
+    const long double t25 = t24 * t5;
+    const long double t26 = pi[1] + t25;
+    const long double t27 = 2.0e+0L * t9 - x[1];
+    const long double t28 = t27 * pi[0];
+    const long double t29 = t2 + t3;
+    const long double t30 = pi[2] * t29;
     const long double t31 = 2.0e+0L * t21 + x[0];
     const long double t32 = pi[1] * t31;
-    const long double t33 = t28 + 2.0e+0L * t30 + 2.0e+0L * t32;
+    const long double t33 = 2.0e+0L * t28 + t30 + 2.0e+0L * t32;
     const long double t34 = t5 * t33;
-    const long double t35 = -pi[2] + 2.0e+0L * t34;
+    const long double t35 = pi[2] + 2.0e+0L * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
@@ -703,7 +703,7 @@ sok3_float128 sok3_stabilized_s7_cayley_q(const sok3_float128 *par, const sok3_f
  * out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed
  * as 2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 87 as a tree, 58 after common-subexpression elimination.
+ * Operations (+ - * /): 89 as a tree, 56 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 out[3])
 {
@@ -722,30 +722,30 @@ sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, co
     const sok3_float128 t9 = x[2] * x[0];
     const sok3_float128 t10 = __extension__ 2.0e+0Q * t9 + x[1];
     const sok3_float128 t11 = pi[2] * t10;
-    const sok3_float128 t12 = t3 - __extension__ 1.0e+0Q;
+    const sok3_float128 t12 = __extension__ 4.0e+0Q * t1 - t2;
     const sok3_float128 t13 = pi[0] * t12;
     const sok3_float128 t14 = __extension__ 2.0e+0Q * t8 + t11 + __extension__ 2.0e+0Q * t13;
     const sok3_float128 t15 = t5 * t14;
-    const sok3_float128 t16 = -pi[0] - t15;
+    const sok3_float128 t16 = pi[0] - t15;
     const sok3_float128 t17 = __extension__ 2.0e+0Q * x[2] - t6;
     const sok3_float128 t18 = pi[0] * t17;
-    const sok3_float128 t19 = t2 - __extension__ 1.0e+0Q;
-    const sok3_float128 t20 = pi[1] * t19;
+    const sok3_float128 t19 = __extension__ 4.0e+0Q * t1 - t3;
+    const sok3_float128 t20 = t19 * pi[1];
     const sok3_float128 t21 = x[2] * x[1];
     const sok3_float128 t22 = __extension__ 2.0e+0Q * t21 - x[0];
     const sok3_float128 t23 = pi[2] * t22;
     const sok3_float128 t24 = __extension__ 2.0e+0Q * t18 - __extension__ 2.0e+0Q * t20 - t23;
-    const sok3_float128 t25 = t5 * t24;
-    const sok3_float128 t26 = -pi[1] + t25;
-    const sok3_float128 t27 = __extension__ 4.0e+0Q * t1 + __extension__ 1.0e+0Q;
-    const sok3_float128 t28 = pi[2] * t27;
-    const sok3_float128 t29 = __extension__ 2.0e+0Q * t9 - x[1];
-    const sok3_float128 t30 = t29 * pi[0];
+    const sok3_float128 t25 = t24 * t5;
+    const sok3_float128 t26 = pi[1] + t25;
+    const sok3_float128 t27 = __extension__ 2.0e+0Q * t9 - x[1];
+    const sok3_float128 t28 = t27 * pi[0];
+    const sok3_float128 t29 = t2 + t3;
+    const sok3_float128 t30 = pi[2] * t29;
     const sok3_float128 t31 = __extension__ 2.0e+0Q * t21 + x[0];
     const sok3_float128 t32 = pi[1] * t31;
-    const sok3_float128 t33 = t28 + __extension__ 2.0e+0Q * t30 + __extension__ 2.0e+0Q * t32;
+    const sok3_float128 t33 = __extension__ 2.0e+0Q * t28 + t30 + __extension__ 2.0e+0Q * t32;
     const sok3_float128 t34 = t5 * t33;
-    const sok3_float128 t35 = -pi[2] + __extension__ 2.0e+0Q * t34;
+    const sok3_float128 t35 = pi[2] + __extension__ 2.0e+0Q * t34;
     out[0] = t16;
     out[1] = t26;
     out[2] = t35;
