@@ -112,6 +112,15 @@ if(SOK3_TESTS)
   target_link_libraries(test_steppers PRIVATE sok3 PkgConfig::CRITERION m)
   sok3_test(test_steppers)
 
+
+
+  add_executable(test_reproducible tests/test_reproducible.c)
+  target_compile_options(test_reproducible PRIVATE ${SOK3_C_FLAGS})
+  target_compile_definitions(test_reproducible PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SOK3_BINARY_DIR="${CMAKE_BINARY_DIR}" SOK3_C_COMPILER="${CMAKE_C_COMPILER}")
+  target_link_libraries(test_reproducible PRIVATE PkgConfig::CRITERION)
+  sok3_test(test_reproducible)
+
   add_executable(test_order tests/test_order.cpp)
   target_compile_options(test_order PRIVATE -Wall -Wextra -Werror)
   target_compile_definitions(test_order PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
