@@ -41,7 +41,7 @@ endforeach()
 configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
 
 # ---- libsok3 (runtime) ----
-add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
+add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c runtime/attitude.c runtime/scene_file.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
 target_include_directories(sok3 PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)
@@ -112,7 +112,12 @@ if(SOK3_TESTS)
   target_link_libraries(test_steppers PRIVATE sok3 PkgConfig::CRITERION m)
   sok3_test(test_steppers)
 
-
+  add_executable(test_cli tests/test_cli.c)
+  target_compile_options(test_cli PRIVATE ${SOK3_C_FLAGS})
+  target_compile_definitions(test_cli PRIVATE SOK3_CLI_PATH="$<TARGET_FILE:sok3_cli>" SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(test_cli PRIVATE PkgConfig::CRITERION m)
+  add_dependencies(test_cli sok3_cli)
+  sok3_test(test_cli)
 
   add_executable(test_reproducible tests/test_reproducible.c)
   target_compile_options(test_reproducible PRIVATE ${SOK3_C_FLAGS})
@@ -146,16 +151,26 @@ if(SOK3_TESTS)
   target_compile_definitions(test_reference PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(test_reference PRIVATE sok3ref_lib PkgConfig::CRITERION)
   sok3_test(test_reference)
+
+  add_executable(test_attitude tests/test_attitude.cpp)
+  target_compile_options(test_attitude PRIVATE -Wall -Wextra -Werror)
+  target_compile_definitions(test_attitude PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(test_attitude PRIVATE sok3ref_lib sok3 PkgConfig::CRITERION)
+  sok3_test(test_attitude)
 endif()
 
 # ---- benchmarks (print measured figures; not tests) ----
 add_executable(bench_steppers bench/bench_steppers.c)
 target_compile_options(bench_steppers PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(bench_steppers PRIVATE sok3 m)
+add_executable(bench_attitude bench/bench_attitude.c)
+target_compile_options(bench_attitude PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(bench_attitude PRIVATE sok3 m)
 if(TARGET sok3ref)
   # `cmake --build build --target bench`: the 40-digit reference, then the figures.
   add_custom_target(bench
     COMMAND sok3ref ${CMAKE_SOURCE_DIR}/scenes/paper_s4.toml --dt 1/8 --t-end 30 > ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
     COMMAND bench_steppers --reference ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
-    DEPENDS sok3ref bench_steppers USES_TERMINAL)
+    COMMAND bench_attitude --reference ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
+    DEPENDS sok3ref bench_steppers bench_attitude USES_TERMINAL)
 endif()

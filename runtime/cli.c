@@ -5,6 +5,13 @@
  *   sok3 run SCENE [--method M] [--dt DT] [--t-end T] [--every N] [--newton-tol TOL] [--max-iter M]
  *                      CSV t,pi1,pi2,pi3,H,K on stdout
  *
+ * SCENE is a compiled-in scene, or else a scene file (scenes/NAME.toml format, read by
+ * sok3_scene_file_read). A file whose name is a compiled-in scene with exactly the same inertia
+ * and gains (as doubles) runs on that scene's specialised kernels, provided they include the
+ * chosen method; any other file runs on the parametric model bound to its inertia and gains
+ * (every method is available there). Either way the file's initial momentum, attitude, dt and
+ * t_end are used.
+ *
  * Exit status: 0 success, 2 usage error, 1 a failed run (one line on stderr).
  */
 #include <errno.h>
@@ -13,9 +20,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sok3/scene_file.h"
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
 #include "sok3/trajectory.h"
+#include "sok3_parametric.h"
 
 static int usage(FILE *to)
 {
@@ -67,7 +76,9 @@ static const char run_usage[] =
     "                      [--newton-tol TOL] [--max-iter M]\n"
     "Integrates the scene's dynamics with a fixed step and writes CSV on stdout: the header\n"
     "t,pi1,pi2,pi3,H,K, then one row per output step from t = 0 (17 significant digits).\n"
-    "  SCENE         a compiled-in scene (sok3 list)\n"
+    "  SCENE         a compiled-in scene (sok3 list), or a scene file (scenes/*.toml format;\n"
+    "                its own kernels if it is a compiled-in scene's body and gains, the\n"
+    "                parametric model otherwise, where every method is available)\n"
     "  --method      stepper (default: the scene's first dynamics method)\n"
     "  --dt DT       step size, a decimal or a fraction such as 1/64 (default: the scene's)\n"
     "  --t-end T     final time, a multiple of DT (default: the scene's)\n"
@@ -102,6 +113,19 @@ static int parse_long(const char *s, long *out)
     if (end == s || *end || errno) return 0;
     *out = v;
     return 1;
+}
+
+/* Whether SCENE (not a compiled-in scene) is to be read as a scene file: it can be opened, or
+ * it looks like a path (then the reader says why it cannot be read). */
+static int is_scene_file(const char *scene)
+{
+    FILE *f = fopen(scene, "rb");
+    if (f) {
+        fclose(f);
+        return 1;
+    }
+    size_t n = strlen(scene);
+    return errno != ENOENT || strchr(scene, '/') != NULL || (n >= 5 && strcmp(scene + n - 5, ".toml") == 0);
 }
 
 static int run_error(const char *what, const char *value, const char *why)
@@ -151,16 +175,58 @@ static int run(int argc, char **argv)
         fputs(run_usage, stderr);
         return 2;
     }
+    /* A scene file runs on the bound parametric model or on a copy of the specialised one,
+     * with the file's initial state and run settings. */
     const sok3_model *m = sok3_scene_find(scene);
-    if (!m) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
+    sok3_scene_file file;
+    if (!m) {
+        if (!is_scene_file(scene)) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
+        char message[1024];
+        if (sok3_scene_file_read(scene, &file, message, sizeof message) != SOK3_OK) {
+            fprintf(stderr, "%s\n", message);
+            return 2;
+        }
+    }
     const sok3_stepper *st = NULL;
     if (method) {
         st = sok3_stepper_find(method);
         if (!st) return run_error("--method", method, "unknown method (lewis_simo, munthe_kaas)");
-    } else {
-        st = (m->methods & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
     }
-    if (!(m->methods & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
+    sok3_model local;
+    double par[SOK3_PARAMETRIC_NPAR];
+    unsigned available; /* the methods whose kernels the model has */
+    if (m) {
+        available = m->methods;
+        if (!st) st = (m->methods & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
+    } else {
+        if (!st) st = file.first_dynamics == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
+        const sok3_model *spec = sok3_scene_find(file.name);
+        int same = spec != NULL && (spec->methods & st->method);
+        for (int i = 0; same && i < 3; ++i)
+            same = spec->inertia[i] == file.inertia[i] && spec->gains[i] == file.gains[i];
+        if (same) {
+            local = *spec;
+            available = spec->methods;
+        } else {
+            int rc = sok3_model_bind(&local, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
+            if (rc != SOK3_OK) {
+                fprintf(stderr,
+                        "%s: body.inertia, control.gains: outside the parametric model once rounded to double: %s\n",
+                        scene, sok3_strerror(rc));
+                return 2;
+            }
+            local.methods = file.methods;
+            available = sok3_parametric.methods;
+        }
+        local.name = file.name;
+        local.description = file.description;
+        for (int i = 0; i < 3; ++i) local.pi0[i] = file.pi0[i];
+        for (int i = 0; i < 4; ++i) local.attitude0[i] = file.attitude0[i];
+        local.dt = file.dt;
+        local.t_end = file.t_end;
+        m = &local;
+    }
+    if (!(available & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
     if (isnan(dt)) dt = m->dt;
     if (isnan(t_end)) t_end = m->t_end;
     const double steps = t_end / dt;
