@@ -1,0 +1,165 @@
+/* sok3: the attitude of the body in physical SO(3), driven by Omega(t) = I^-1 Pi(t) of the
+ * dynamics (MATH.md 1c; the paper's section 5, Methods I-IV).
+ *
+ * Conventions: quaternions scalar last, q = (q1, q2, q3, q4); the product is
+ *   (u, u4) (x) (v, v4) = (u4 v + v4 u + u x v, u4 v4 - u.v),
+ * the kinematics q_dot = 1/2 q (x) (Omega, 0), i.e. A_dot = A hat(Omega) with A = R(q) of (55).
+ * The modified Rodrigues parameters are the paper's s = q/(1 - q4) (56): the identity is s = 0 for
+ * q = (0,0,0,-1), the singularity is at q4 = +1, and s and -s/|s|^2 (the MRP of -q, the "shadow
+ * set") are the same attitude. |s| <= 1 iff q4 <= 0.
+ *
+ * A step advances the attitude over [t_n, t_n + dt] given the momenta Pi_n and Pi_{n+1} of the
+ * dynamics step (for example sok3_ls_step with the same dt); a method takes what it needs from
+ * them through the model's kernels:
+ *   mrp_heun      Method I: Heun (explicit trapezoid) on s_dot = B(s) Omega (the model's mrp_rate,
+ *                 sign corrected), predictor with Omega_n, corrector with Omega_{n+1}; order 2
+ *   akw_cayley    Method II, (59) in the AKW convention cay(X) = (1 + X)(1 - X)^-1,
+ *                 X = dt/2 hat(Omega_{n+1/2}), Omega_{n+1/2} = (Omega_n + Omega_{n+1})/2: its
+ *                 quaternion is (dt/2 Omega_{n+1/2}, 1) / sqrt(1 + dt^2/4 |Omega_{n+1/2}|^2); order 2
+ *   akw_exp       Method II with (61): the quaternion of exp(dt hat(Omega_{n+1/2})); order 2
+ *   buss          Method III (Algorithm 3) with Omega_dot = I^-1 (Pi x I^-1 Pi + N), the model's
+ *                 omega_dot: X = dt (Omega_n + dt/2 Omega_dot_n + dt^2/12 Omega_dot_n x Omega_n),
+ *                 q_{n+1} = q_n (x) quat(exp(hat X)); order 2
+ *   buss_paper    the same with the paper's line 4, which omits the torque:
+ *                 Omega_dot = I^-1 (Pi x I^-1 Pi); order 1 when eps != 0 (the paper's Table 1)
+ *   hairer        Method IV: Hairer's symmetric projection onto S^3 around the trapezoidal rule
+ *                 for q_dot = 1/2 q (x) (Omega(t), 0) with Omega_n at t_n and Omega_{n+1} at
+ *                 t_{n+1}, solved by the simplified Newton method with the Jacobian (68); order 2
+ *   hairer_paper  the literal (67): f evaluated with Omega_n at both ends; order 1
+ *   rk4           classical RK4 on the MRP equation, Omega(t_n + dt/2) from the cubic Hermite
+ *                 interpolant of Pi (values and rhs at both ends); order 4 in the attitude
+ * The MRP methods (mrp_heun, rk4) integrate s and switch to the shadow set s -> -s/|s|^2 after any
+ * step that leaves |s| > 1; the others integrate q.
+ *
+ * The state holds both q and s; after every successful step of any method they describe the same
+ * attitude: s is the MRP of q or of -q, with |s| <= 1, and q is continuous in time (a shadow switch
+ * does not flip it). Set it with sok3_attitude_init.
+ *
+ * Contract of every step function (as the steppers'):
+ *   - no allocation, no printing, no exit;
+ *   - SOK3_EINVAL: a NULL argument, a model without a kernel the method needs (omega always;
+ *     mrp_rate for the MRP methods; omega_dot for buss; rhs for rk4), bad workspace settings, a
+ *     quaternion that is not a unit quaternion to within w->unit_tol (zero, NaN, Inf included), for
+ *     the MRP methods an s that is not finite, not in |s| <= 1 + unit_tol or not the attitude of q;
+ *   - SOK3_ENONFINITE: a non-finite dt, Pi_n or Pi_{n+1}, Omega (or Omega_dot) or result;
+ *   - SOK3_ENOCONV: hairer's Newton iteration did not converge within w->max_iter;
+ *   - on any failure the state and the workspace counts other than `failures` are exactly as
+ *     before the call. */
+#ifndef SOK3_ATTITUDE_H
+#define SOK3_ATTITUDE_H
+
+#include <stddef.h>
+
+#include "sok3/model.h"
+#include "sok3/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The attitude: q (scalar last, unit) and its MRP s (|s| <= 1). */
+typedef struct sok3_attitude_state {
+    double q[4];
+    double s[3];
+} sok3_attitude_state;
+
+/* Settings and counts. */
+typedef struct sok3_attitude_workspace {
+    double tol;      /* hairer: Newton tolerance on |dq|_inf and |dmu| (default 1e-15) */
+    int max_iter;    /* hairer: iteration limit per step (default 50) */
+    double unit_tol; /* accepted | |q|^2 - 1 | / 2 and, for the MRP methods, distance between q and
+                        the quaternion of s (default 1e-8) */
+    unsigned long steps;      /* successful steps */
+    unsigned long switches;   /* shadow-set switches (MRP methods) */
+    unsigned long iterations; /* Newton iterations of the successful steps (hairer) */
+    unsigned long failures;   /* failed calls */
+    int last_iterations;      /* Newton iterations of the last successful step */
+} sok3_attitude_workspace;
+
+/* Default settings, zero counts. */
+void sok3_attitude_workspace_init(sok3_attitude_workspace *w);
+
+/* The state of the attitude q0 (finite, nonzero; normalised here): st->q = q0 / |q0|, st->s its
+ * MRP in the shadow set |s| <= 1. Errors: SOK3_EINVAL (NULL, zero or non-finite q0); *st is then
+ * unchanged. */
+int sok3_attitude_init(sok3_attitude_state *st, const double q0[4]);
+
+/* One attitude step of size dt (any finite dt, negative included) from t_n to t_n + dt, given the
+ * momenta pi_n at t_n and pi_np1 at t_n + dt. In/out: *st. */
+typedef int (*sok3_attitude_step_fn)(const sok3_model *m, sok3_attitude_workspace *w, double dt,
+                                     const double pi_n[3], const double pi_np1[3], sok3_attitude_state *st);
+int sok3_mrp_heun_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                       const double pi_np1[3], sok3_attitude_state *st);
+int sok3_akw_cayley_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                         const double pi_np1[3], sok3_attitude_state *st);
+int sok3_akw_exp_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                      const double pi_np1[3], sok3_attitude_state *st);
+int sok3_buss_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                   const double pi_np1[3], sok3_attitude_state *st);
+int sok3_buss_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                         const double pi_np1[3], sok3_attitude_state *st);
+int sok3_hairer_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                     const double pi_np1[3], sok3_attitude_state *st);
+int sok3_hairer_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                           const double pi_np1[3], sok3_attitude_state *st);
+int sok3_rk4_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+                  const double pi_np1[3], sok3_attitude_state *st);
+
+/* Method descriptors (GSL style), for drivers and tables. */
+typedef struct sok3_attitude_method {
+    const char *name;           /* "mrp_heun", "akw_cayley", ... as in a scene's run.attitude */
+    int order;                  /* 2; 1 for buss_paper and hairer_paper; 4 for rk4 */
+    unsigned method;            /* the SOK3_METHOD_* bit of the scene's run.attitude */
+    int mrp;                    /* 1: integrates s (shadow switching), 0: integrates q */
+    sok3_attitude_step_fn step;
+} sok3_attitude_method;
+
+extern const sok3_attitude_method sok3_attitude_mrp_heun;
+extern const sok3_attitude_method sok3_attitude_akw_cayley;
+extern const sok3_attitude_method sok3_attitude_akw_exp;
+extern const sok3_attitude_method sok3_attitude_buss;
+extern const sok3_attitude_method sok3_attitude_buss_paper;
+extern const sok3_attitude_method sok3_attitude_hairer;
+extern const sok3_attitude_method sok3_attitude_hairer_paper;
+extern const sok3_attitude_method sok3_attitude_rk4;
+
+/* All of them, in the order above. */
+extern const sok3_attitude_method *const sok3_attitude_methods[];
+extern const size_t sok3_nattitude_methods;
+
+/* The method called name, or NULL. */
+const sok3_attitude_method *sok3_attitude_find(const char *name);
+
+/* am->step(m, w, dt, pi_n, pi_np1, st); SOK3_EINVAL (and nothing else happens) if am is NULL. */
+int sok3_attitude_step(const sok3_attitude_method *am, const sok3_model *m, sok3_attitude_workspace *w, double dt,
+                       const double pi_n[3], const double pi_np1[3], sok3_attitude_state *st);
+
+/* ---- quaternion and MRP algebra (no checks; outputs may alias inputs) ---- */
+
+/* out = p (x) q. */
+void sok3_quat_mul(const double p[4], const double q[4], double out[4]);
+/* r = R(q) of (55), row-major; a rotation matrix for unit q. */
+void sok3_quat_to_matrix(const double q[4], double r[9]);
+/* The attitude distance d(p, q) = min(|p - q|, |p + q|) (q and -q are the same attitude). */
+double sok3_quat_distance(const double p[4], const double q[4]);
+/* r = the quaternion of exp(hat(x)): (sin(|x|/2) x/|x|, cos(|x|/2)), by a Taylor series for small
+ * |x| and sin/cos otherwise. */
+void sok3_quat_from_rotvec(const double x[3], double r[4]);
+/* r = the quaternion of the AKW Cayley rotation (1 + hat(w))(1 - hat(w))^-1 (angle 2 atan |w|
+ * about w): (w, 1) / sqrt(1 + |w|^2). */
+void sok3_quat_from_cayley(const double w[3], double r[4]);
+/* q = the quaternion with MRP s = q/(1 - q4): (2 s, |s|^2 - 1) / (1 + |s|^2); q4 <= 0 iff |s| <= 1. */
+void sok3_quat_from_mrp(const double s[3], double q[4]);
+/* s = the MRP of unit q in the shadow set |s| <= 1: q/(1 - q4) if q4 <= 0, else the MRP of -q,
+ * -q/(1 + q4). Returns +1 if q = quat_from_mrp(s), -1 if q = -quat_from_mrp(s). */
+int sok3_mrp_from_quat(const double q[4], double s[3]);
+/* out = -s / |s|^2, the other MRP of the same attitude (s != 0). */
+void sok3_mrp_shadow(const double s[3], double out[3]);
+/* The rotation angle phi = 4 arccot |s| in [0, 2 pi] (the paper's section 5.1). */
+double sok3_mrp_angle(const double s[3]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SOK3_ATTITUDE_H */

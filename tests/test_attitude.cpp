@@ -1,0 +1,824 @@
+// The attitude methods (runtime/attitude.c, sok3/attitude.h; MATH.md 1c, the paper's section 5)
+// against the independent 40-digit Taylor reference (reference/taylor.hpp) on the paper's scene
+// paper_s4: norms, shadow switching, orders of convergence, the paper's Fig. 6 point B, the
+// closed forms of the individual steps, and every error condition with the state unchanged.
+//
+// The error is the paper's (69) with attitudes compared, not signs: the maximum over the steps of
+// d(q_n, q_ref(t_n)) = min(|q_n - q_ref|, |q_n + q_ref|).
+#include <criterion/criterion.h>
+
+#include <cln/real.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "elliptic.hpp"
+#include "scene.hpp"
+#include "taylor.hpp"
+
+extern "C" {
+#include "sok3/attitude.h"
+#include "sok3/sok3.h"
+#include "sok3/stepper.h"
+#include "sok3_parametric.h"
+}
+
+namespace {
+
+const sok3_model *paper()
+{
+    const sok3_model *m = sok3_scene_find("paper_s4");
+    cr_assert_not_null(m, "paper_s4 not compiled in");
+    return m;
+}
+
+sok3::scene paper_scene() { return sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/paper_s4.toml"); }
+
+// The reference on the grid t = k / 256, k = 0 .. 7680 ([0, 30]): it contains every step of every
+// dt = 2^-e, e <= 8, used below.
+constexpr int k_fine = 256;
+constexpr int k_steps = 30 * k_fine;
+
+struct reference_grid {
+    std::vector<std::array<double, 3>> pi;
+    std::vector<std::array<double, 4>> q;
+};
+
+const reference_grid &reference()
+{
+    static reference_grid g;
+    if (!g.pi.empty()) return g;
+    const sok3::scene sc = paper_scene();
+    std::vector<cln::cl_RA> times;
+    for (int k = 0; k <= k_steps; ++k) times.push_back(cln::cl_RA(k) / k_fine);
+    const std::vector<sok3ref::state> st = sok3ref::integrate(sc.inertia, sc.gains, sc.pi0, sc.attitude0, times, 40);
+    for (const sok3ref::state &s : st) {
+        g.pi.push_back({cln::double_approx(s.pi[0]), cln::double_approx(s.pi[1]), cln::double_approx(s.pi[2])});
+        g.q.push_back({cln::double_approx(s.q[0]), cln::double_approx(s.q[1]), cln::double_approx(s.q[2]),
+                       cln::double_approx(s.q[3])});
+    }
+    return g;
+}
+
+double norm4(const double q[4]) { return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]); }
+
+double max_abs_diff(const double *a, const double *b, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; ++i)
+        if (!(std::fabs(a[i] - b[i]) <= m)) m = std::fabs(a[i] - b[i]);
+    return m;
+}
+
+enum class momentum { lewis_simo, exact };
+
+// Error (69) of method `am` at step dt on [0, 30] from the scene's attitude (the identity). The
+// momenta Pi_n, Pi_{n+1} driving the attitude come either from sok3_ls_step at the same dt (the
+// paper's setting: the total error includes the dynamics' second-order error) or from the
+// reference (exact to double: the error is the attitude method's alone).
+double error69(const sok3_attitude_method *am, int e, momentum src)
+{
+    const sok3_model *m = paper();
+    const reference_grid &ref = reference();
+    const double dt = std::ldexp(1.0, -e);
+    const long every = k_fine >> e, n = 30L << e;
+    sok3_workspace ws;
+    sok3_workspace_init(&ws);
+    sok3_attitude_workspace w;
+    sok3_attitude_workspace_init(&w);
+    sok3_attitude_state st;
+    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+    for (long s = 1; s <= n; ++s) {
+        double next[3];
+        if (src == momentum::lewis_simo) {
+            std::memcpy(next, pi, sizeof next);
+            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
+        } else {
+            std::memcpy(next, ref.pi[static_cast<size_t>(s * every)].data(), sizeof next);
+        }
+        const int rc = sok3_attitude_step(am, m, &w, dt, pi, next, &st);
+        cr_assert_eq(rc, SOK3_OK, "%s: step %ld at dt 2^-%d: %s", am->name, s, e, sok3_strerror(rc));
+        std::memcpy(pi, next, sizeof pi);
+        err = std::fmax(err, sok3_quat_distance(st.q, ref.q[static_cast<size_t>(s * every)].data()));
+    }
+    return err;
+}
+
+// Observed orders log2(e(dt) / e(dt/2)) for dt = 2^-lo .. 2^-hi, each within tol of `order`.
+void expect_order(const char *name, momentum src, int lo, int hi, double order, double tol)
+{
+    const sok3_attitude_method *am = sok3_attitude_find(name);
+    cr_assert_not_null(am, "%s", name);
+    std::vector<double> errs;
+    for (int e = lo; e <= hi; ++e) errs.push_back(error69(am, e, src));
+    for (size_t i = 0; i + 1 < errs.size(); ++i) {
+        const double p = std::log2(errs[i] / errs[i + 1]);
+        std::fprintf(stderr, "  %-13s %-10s dt 2^-%zu: error (69) %.4e, observed order %.4f\n", name,
+                     src == momentum::exact ? "exact Pi" : "LS Pi", lo + i, errs[i], p);
+        cr_expect(std::fabs(p - order) <= tol, "%s (%s Pi): observed order %.4f between dt = 2^-%zu and 2^-%zu", name,
+                  src == momentum::exact ? "exact" : "Lewis-Simo", p, lo + i, lo + i + 1);
+    }
+    std::fprintf(stderr, "  %-13s %-10s dt 2^-%d: error (69) %.4e\n", name, src == momentum::exact ? "exact Pi" : "LS Pi",
+                 hi, errs.back());
+}
+
+const char *const second_order[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer"};
+const char *const paper_variants[] = {"buss_paper", "hairer_paper"};
+
+void hat(const double x[3], double h[9])
+{
+    const double v[9] = {0, -x[2], x[1], x[2], 0, -x[0], -x[1], x[0], 0};
+    std::memcpy(h, v, sizeof v);
+}
+
+void matmul(const double a[9], const double b[9], double c[9])
+{
+    double t[9];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) t[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+    std::memcpy(c, t, sizeof t);
+}
+
+// A small deterministic generator (xorshift64*), uniform in [-1, 1).
+struct rng {
+    unsigned long long s;
+    double next()
+    {
+        s ^= s >> 12;
+        s ^= s << 25;
+        s ^= s >> 27;
+        return static_cast<double>((s * 2685821657736338717ULL) >> 11) * 0x1p-52 - 1;
+    }
+};
+
+}  // namespace
+
+TestSuite(attitude_norms, .timeout = 120);
+TestSuite(attitude_order, .timeout = 600);
+TestSuite(attitude_shadow, .timeout = 300);
+TestSuite(attitude_fig6, .timeout = 300);
+TestSuite(attitude_steps, .timeout = 60);
+TestSuite(attitude_errors, .timeout = 60);
+
+// ---- norms ----
+
+// 10^4 steps at dt = 1/8 driven by Lewis-Simo: the quaternion methods keep |q| = 1 to round-off
+// (they multiply by unit quaternions, or project onto S^3), the MRP methods keep |s| <= 1 at
+// every step (and their q, computed from s, is unit to round-off too).
+Test(attitude_norms, quaternion_methods_hold_the_unit_norm_and_mrp_stays_in_the_unit_ball_over_ten_thousand_steps)
+{
+    const sok3_model *m = paper();
+    const double dt = 0.125;
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const sok3_attitude_method *am = sok3_attitude_methods[k];
+        sok3_workspace ws;
+        sok3_workspace_init(&ws);
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state st;
+        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, dn = 0, smax = 0;
+        for (int s = 0; s < 10000; ++s) {
+            double next[3] = {pi[0], pi[1], pi[2]};
+            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
+            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK, "%s step %d", am->name, s);
+            std::memcpy(pi, next, sizeof pi);
+            dn = std::fmax(dn, std::fabs(norm4(st.q) - 1));
+            smax = std::fmax(smax, std::sqrt(st.s[0] * st.s[0] + st.s[1] * st.s[1] + st.s[2] * st.s[2]));
+        }
+        std::fprintf(stderr, "  %-13s max ||q| - 1| = %.2e, max |s| = %.15f, switches %lu, Newton iterations/step %.2f\n",
+                     am->name, dn, smax, w.switches, static_cast<double>(w.iterations) / 1e4);
+        cr_expect(dn < 1e-13, "%s: max ||q| - 1| = %.3g over 10^4 steps", am->name, dn);
+        cr_expect(smax <= 1, "%s: max |s| = %.17g", am->name, smax);
+        if (am->mrp) cr_expect(w.switches > 0, "%s: no shadow switch in 10^4 steps", am->name);
+    }
+}
+
+// ---- orders ----
+//
+// With Pi from Lewis-Simo the total error is the attitude method's plus the propagated error of
+// the dynamics, which is itself second order; so the attitude method's own order is measured
+// with the exact momentum (the reference's Pi_n and Pi_{n+1}, rounded to double) and the
+// end-to-end order with Lewis-Simo at the same dt.
+
+Test(attitude_order, the_corrected_methods_are_second_order_with_the_exact_momentum)
+{
+    for (const char *name : second_order) expect_order(name, momentum::exact, 4, 8, 2, 0.1);
+}
+
+Test(attitude_order, the_corrected_methods_are_second_order_driven_by_lewis_simo)
+{
+    for (const char *name : second_order) expect_order(name, momentum::lewis_simo, 4, 8, 2, 0.1);
+}
+
+// The paper's own Table 1 shows first order for Buss and Hairer: its Buss leaves the torque out
+// of Omega_dot (line 4), its Hairer evaluates f at t_n at both ends of the trapezoid (67).
+// Driven by Lewis-Simo the error is C1 dt + C2 dt^2 with the dynamics' C2 large: the observed
+// order comes down to 1 from above (1.29 and 1.41 between 2^-4 and 2^-5), so the end-to-end
+// check starts at 2^-6.
+Test(attitude_order, the_paper_variants_of_buss_and_hairer_are_first_order)
+{
+    for (const char *name : paper_variants) {
+        expect_order(name, momentum::exact, 4, 8, 1, 0.2);
+        expect_order(name, momentum::lewis_simo, 6, 8, 1, 0.2);
+    }
+}
+
+// RK4 with Omega at the midpoint from the Hermite interpolant of the exact Pi is fourth order in
+// the attitude; driven by Lewis-Simo its error is that of the dynamics, second order.
+Test(attitude_order, rk4_is_fourth_order_with_the_exact_momentum_and_second_order_driven_by_lewis_simo)
+{
+    expect_order("rk4", momentum::exact, 4, 8, 4, 0.1);
+    expect_order("rk4", momentum::lewis_simo, 4, 8, 2, 0.1);
+}
+
+// ---- shadow switching ----
+
+// A switch s -> -s/|s|^2 changes s by O(1) but not the attitude: R(q) (55) is continuous across
+// it (it moves by one step's rotation, as on any other step), q itself is continuous, and the
+// switched s is the shadow of the unswitched one (same R to round-off). Driven by the exact
+// momentum, so that the error printed is the method's.
+Test(attitude_shadow, switching_keeps_the_rotation_matrix_continuous)
+{
+    const sok3_model *m = paper();
+    const reference_grid &ref = reference();
+    const int e = 6;
+    const double dt = std::ldexp(1.0, -e);
+    for (const char *name : {"mrp_heun", "rk4"}) {
+        const sok3_attitude_method *am = sok3_attitude_find(name);
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state st;
+        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, worst_ratio = 0, err = 0;
+        unsigned long seen = 0;
+        for (long s = 1; s <= (30L << e); ++s) {
+            double next[3], r0[9], r1[9], q0s[4], q1s[4];
+            std::memcpy(next, ref.pi[static_cast<size_t>(s << (8 - e))].data(), sizeof next);
+            const sok3_attitude_state before = st;
+            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK);
+            err = std::fmax(err, sok3_quat_distance(st.q, ref.q[static_cast<size_t>(s << (8 - e))].data()));
+            sok3_quat_from_mrp(before.s, q0s);
+            sok3_quat_from_mrp(st.s, q1s);
+            sok3_quat_to_matrix(q0s, r0);
+            sok3_quat_to_matrix(q1s, r1);
+            // One step turns the body by an angle of about dt |Omega|, and R(q_{n+1}) - R(q_n) =
+            // R(q_n) (R(r) - 1) has entries at most |R(r) - 1|_2 = 2 sin(angle/2) <= angle:
+            // the bound is three times dt |Omega_n|.
+            double om[3];
+            m->omega(nullptr, pi, om);
+            const double bound = 3 * dt * std::sqrt(om[0] * om[0] + om[1] * om[1] + om[2] * om[2]);
+            const double dr = max_abs_diff(r0, r1, 9);
+            if (w.switches > seen) {
+                seen = w.switches;
+                const double ds = max_abs_diff(before.s, st.s, 3), dq = max_abs_diff(before.q, st.q, 4);
+                double unswitched[3], ru[9], qu[4];
+                sok3_mrp_shadow(st.s, unswitched);
+                sok3_quat_from_mrp(unswitched, qu);
+                sok3_quat_to_matrix(qu, ru);
+                const double n2 = unswitched[0] * unswitched[0] + unswitched[1] * unswitched[1] +
+                                  unswitched[2] * unswitched[2];
+                if (seen <= 3)
+                    std::fprintf(stderr,
+                                 "  %-8s switch %lu at t = %.5f: |ds| = %.3f, |dR| = %.2e (bound %.2e), |dq| = %.2e, "
+                                 "|s_unswitched| = %.6f\n",
+                                 name, seen, static_cast<double>(s) * dt, ds, dr, bound, dq, std::sqrt(n2));
+                cr_expect(ds > 0.5, "%s: s did not jump at switch %lu (|ds| = %.3g)", name, seen, ds);
+                cr_expect(n2 > 1, "%s: the unswitched s has |s| = %.17g <= 1", name, std::sqrt(n2));
+                cr_expect(max_abs_diff(ru, r1, 9) < 1e-14, "%s: R(shadow s) != R(s) at switch %lu", name, seen);
+                cr_expect(dq < 0.5 * bound, "%s: q jumped by %.3g at switch %lu", name, dq, seen);
+            }
+            worst_ratio = std::fmax(worst_ratio, dr / bound);
+            std::memcpy(pi, next, sizeof pi);
+        }
+        std::fprintf(stderr, "  %-8s %lu switches on [0, 30] at dt = 2^-%d, max |dR| / bound = %.3f, error (69) %.2e\n",
+                     name, w.switches, e, worst_ratio, err);
+        cr_expect(w.switches >= 2, "%s: only %lu switches", name, w.switches);
+        cr_expect(worst_ratio <= 1, "%s: R(q) jumped (max |dR| / bound = %.3g)", name, worst_ratio);
+        cr_expect(err < (am->order == 4 ? 1e-6 : 4e-3), "%s: error %.3g", name, err); /* about 3x below */
+    }
+}
+
+// The algebra behind it, on seeded random s with |s| > 1: the shadow is an involution onto |s| < 1,
+// has the same R, and is the MRP of -q.
+Test(attitude_shadow, the_shadow_set_is_the_same_attitude)
+{
+    rng g{0x9e3779b97f4a7c15ULL};
+    for (int k = 0; k < 1000; ++k) {
+        double s[3] = {3 * g.next(), 3 * g.next(), 3 * g.next()}, t[3], u[3], q[4], p[4], rq[9], rp[9], back[3];
+        const double n2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
+        if (n2 <= 1) continue;
+        sok3_mrp_shadow(s, t);
+        sok3_mrp_shadow(t, u);
+        sok3_quat_from_mrp(s, q);
+        sok3_quat_from_mrp(t, p);
+        sok3_quat_to_matrix(q, rq);
+        sok3_quat_to_matrix(p, rp);
+        cr_expect(t[0] * t[0] + t[1] * t[1] + t[2] * t[2] < 1);
+        cr_expect(max_abs_diff(s, u, 3) < 1e-14 * n2);
+        cr_expect(max_abs_diff(rq, rp, 9) < 1e-14);
+        for (int i = 0; i < 4; ++i) cr_expect(std::fabs(p[i] + q[i]) < 1e-15, "quat_from_mrp(shadow) != -quat_from_mrp");
+        // s = q/(1 - q4) (56) and the shadow choice
+        cr_expect(q[3] > 0 && p[3] < 0);
+        for (int i = 0; i < 3; ++i) cr_expect(std::fabs(s[i] - q[i] / (1 - q[3])) < 1e-13 * n2);
+        cr_expect_eq(sok3_mrp_from_quat(q, back), -1);
+        cr_expect(max_abs_diff(back, t, 3) < 1e-15);
+        cr_expect_eq(sok3_mrp_from_quat(p, back), 1);
+        cr_expect(max_abs_diff(back, t, 3) < 1e-15);
+    }
+}
+
+// ---- Fig. 6 ----
+
+// Over one period of Pi (from the Jacobi-elliptic closed form, T = 2.47977502730782539...) from
+// the identity, the attitude mapped to the shadow set |s| <= 1 is the paper's point B,
+// s = (0, -0.085, -0.337), phi = 4 arccot |s| = 4.944 (to the printed digits): the reference, and
+// every corrected method driven by Lewis-Simo with dt = T / 2048.
+Test(attitude_fig6, one_period_from_the_identity_reaches_the_papers_point_b)
+{
+    const sok3::scene sc = paper_scene();
+    const cln::cl_F period = sok3ref::elliptic_period(sc.inertia, sc.gains, sc.pi0[1], sc.pi0[2], 40);
+    const double T = cln::double_approx(period);
+    std::fprintf(stderr, "  period T = %.17f\n", T);
+    cr_expect(std::fabs(T - 2.47977502730782539) < 1e-15, "T = %.17g", T);
+    const sok3ref::state x = sok3ref::integrate(sc.inertia, sc.gains, sc.pi0, sc.attitude0, {cln::rational(period)}, 40)[0];
+    const double qr[4] = {cln::double_approx(x.q[0]), cln::double_approx(x.q[1]), cln::double_approx(x.q[2]),
+                          cln::double_approx(x.q[3])};
+    auto check = [](const char *who, const double q[4]) {
+        double s[3];
+        sok3_mrp_from_quat(q, s);
+        const double phi = sok3_mrp_angle(s);
+        std::fprintf(stderr, "  %-13s s = (%.5f, %.5f, %.5f), phi = %.5f\n", who, s[0], s[1], s[2], phi);
+        cr_expect(std::fabs(s[0]) < 5e-4 && std::fabs(s[1] + 0.085) < 5e-4 && std::fabs(s[2] + 0.337) < 5e-4,
+                  "%s: s = (%.5f, %.5f, %.5f)", who, s[0], s[1], s[2]);
+        cr_expect(std::fabs(phi - 4.944) < 5e-4, "%s: phi = %.5f", who, phi);
+    };
+    check("reference", qr);
+    const sok3_model *m = paper();
+    const int n = 2048;
+    const double dt = T / n;
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const sok3_attitude_method *am = sok3_attitude_methods[k];
+        if (am->order == 1) continue;
+        sok3_workspace ws;
+        sok3_workspace_init(&ws);
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state st;
+        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        for (int s = 0; s < n; ++s) {
+            double next[3] = {pi[0], pi[1], pi[2]};
+            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
+            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK);
+            std::memcpy(pi, next, sizeof pi);
+        }
+        // Pi has come back (to the Lewis-Simo error at this dt).
+        cr_expect(max_abs_diff(pi, m->pi0, 3) < 1e-4, "%s: Pi(T) - Pi0 = %.3g", am->name, max_abs_diff(pi, m->pi0, 3));
+        cr_expect(sok3_quat_distance(st.q, qr) < 1e-4, "%s: d(q(T), q_ref(T)) = %.3g", am->name,
+                  sok3_quat_distance(st.q, qr));
+        check(am->name, st.q);
+        // The state's own s is that same point.
+        double s[3];
+        sok3_mrp_from_quat(st.q, s);
+        cr_expect(max_abs_diff(s, st.s, 3) < 1e-12, "%s: state s is not the shadow-set MRP of q", am->name);
+    }
+}
+
+// ---- single steps against closed forms ----
+
+// akw_cayley's quaternion is that of the AKW Cayley matrix (1 + W)(1 - W)^-1, W = dt/2 hat(Omega_{n+1/2}):
+// R(q_{n+1}) = R(q_n) (1 + W)(1 - W)^-1; akw_exp's that of exp(dt hat(Omega_{n+1/2})) (Rodrigues),
+// on both sides of the Taylor branch of quat_from_rotvec.
+Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
+{
+    const sok3_model *m = paper();
+    rng g{12345};
+    for (int k = 0; k < 400; ++k) {
+        const double scale = k < 200 ? 0.3 : 3; /* Taylor branch and trigonometric branch */
+        double pi0[3], pi1[3], q[4];
+        for (int i = 0; i < 3; ++i) {
+            pi0[i] = 2 * g.next();
+            pi1[i] = pi0[i] + 0.1 * g.next();
+        }
+        for (double &v : q) v = g.next();
+        const double nq = norm4(q);
+        for (double &v : q) v /= nq;
+        const double dt = scale * (0.5 + 0.5 * g.next());
+        double om0[3], om1[3], om[3];
+        m->omega(nullptr, pi0, om0);
+        m->omega(nullptr, pi1, om1);
+        for (int i = 0; i < 3; ++i) om[i] = (om0[i] + om1[i]) / 2;
+        double rq[9];
+        sok3_quat_to_matrix(q, rq);
+        // Cayley: (1 + W)(1 - W)^-1 with the inverse by the adjugate.
+        {
+            double w3[3] = {dt / 2 * om[0], dt / 2 * om[1], dt / 2 * om[2]}, h[9], p[9], mm[9], inv[9], c[9], want[9];
+            hat(w3, h);
+            for (int i = 0; i < 9; ++i) {
+                p[i] = (i % 4 == 0) + h[i];
+                mm[i] = (i % 4 == 0) - h[i];
+            }
+            const double det = mm[0] * (mm[4] * mm[8] - mm[5] * mm[7]) - mm[1] * (mm[3] * mm[8] - mm[5] * mm[6]) +
+                               mm[2] * (mm[3] * mm[7] - mm[4] * mm[6]);
+            inv[0] = (mm[4] * mm[8] - mm[5] * mm[7]) / det;
+            inv[1] = (mm[2] * mm[7] - mm[1] * mm[8]) / det;
+            inv[2] = (mm[1] * mm[5] - mm[2] * mm[4]) / det;
+            inv[3] = (mm[5] * mm[6] - mm[3] * mm[8]) / det;
+            inv[4] = (mm[0] * mm[8] - mm[2] * mm[6]) / det;
+            inv[5] = (mm[2] * mm[3] - mm[0] * mm[5]) / det;
+            inv[6] = (mm[3] * mm[7] - mm[4] * mm[6]) / det;
+            inv[7] = (mm[1] * mm[6] - mm[0] * mm[7]) / det;
+            inv[8] = (mm[0] * mm[4] - mm[1] * mm[3]) / det;
+            matmul(p, inv, c);
+            matmul(rq, c, want);
+            sok3_attitude_workspace w;
+            sok3_attitude_workspace_init(&w);
+            sok3_attitude_state st;
+            cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
+            cr_assert_eq(sok3_akw_cayley_step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            double got[9];
+            sok3_quat_to_matrix(st.q, got);
+            cr_expect(max_abs_diff(got, want, 9) < 1e-14, "akw_cayley: |R - R_n cay| = %.3g (dt %g)",
+                      max_abs_diff(got, want, 9), dt);
+            // the angle is 2 atan |W|
+            double r[4];
+            sok3_quat_from_cayley(w3, r);
+            const double nw = std::sqrt(w3[0] * w3[0] + w3[1] * w3[1] + w3[2] * w3[2]);
+            cr_expect(std::fabs(2 * std::atan2(std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]), r[3]) -
+                                2 * std::atan(nw)) < 1e-14);
+        }
+        // Exponential: Rodrigues in long double.
+        {
+            const long double x[3] = {(long double)dt * om[0], (long double)dt * om[1], (long double)dt * om[2]};
+            const long double th = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+            const long double a = std::sin(th) / th, b = (1 - std::cos(th)) / (th * th);
+            const long double h[9] = {0, -x[2], x[1], x[2], 0, -x[0], -x[1], x[0], 0};
+            double e[9], want[9];
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) {
+                    long double h2 = 0;
+                    for (int l = 0; l < 3; ++l) h2 += h[3 * i + l] * h[3 * l + j];
+                    e[3 * i + j] = static_cast<double>((i == j) + a * h[3 * i + j] + b * h2);
+                }
+            matmul(rq, e, want);
+            sok3_attitude_workspace w;
+            sok3_attitude_workspace_init(&w);
+            sok3_attitude_state st;
+            cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
+            cr_assert_eq(sok3_akw_exp_step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            double got[9];
+            sok3_quat_to_matrix(st.q, got);
+            cr_expect(max_abs_diff(got, want, 9) < 2e-15 * (1 + static_cast<double>(th)),
+                      "akw_exp: |R - R_n exp| = %.3g (|X| = %g)", max_abs_diff(got, want, 9), static_cast<double>(th));
+        }
+    }
+    // quat_from_rotvec on both sides of its branch point h^2 = |x|^2/4 = 3/16 agrees with sin/cos.
+    for (double f : {0.999999, 1.0, 1.000001, 1e-3, 1e-9, 0.0}) {
+        const double h = std::sqrt(0.1875) * f, x[3] = {2 * h * 0.6, 0.0, 2 * h * 0.8};
+        double r[4];
+        sok3_quat_from_rotvec(x, r);
+        const double want[4] = {h == 0 ? 0 : std::sin(h) * 0.6, 0, h == 0 ? 0 : std::sin(h) * 0.8, std::cos(h)};
+        cr_expect(max_abs_diff(r, want, 4) <= 2.3e-16, "quat_from_rotvec at h = %.17g: off by %.3g", h,
+                  max_abs_diff(r, want, 4));
+    }
+}
+
+// Buss with the model's omega_dot is the paper's Buss when there is no torque (eps = 0), and
+// differs from it when there is (eps3 = 5).
+Test(attitude_steps, buss_paper_is_buss_without_the_torque)
+{
+    const sok3_model *spec = paper();
+    const double none[3] = {0, 0, 0};
+    std::vector<double> par(sok3_parametric.npar);
+    sok3_model free;
+    cr_assert_eq(sok3_model_bind(&free, spec->inertia, none, par.data(), par.size()), SOK3_OK);
+    const double pi0[3] = {0.3, -1.2, 0.7}, pi1[3] = {0.31, -1.19, 0.72}, q0[4] = {0.1, -0.2, 0.3, 0.9};
+    for (const sok3_model *m : {static_cast<const sok3_model *>(&free), spec}) {
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state a, b;
+        cr_assert_eq(sok3_attitude_init(&a, q0), SOK3_OK);
+        b = a;
+        cr_assert_eq(sok3_buss_step(m, &w, 0.1, pi0, pi1, &a), SOK3_OK);
+        cr_assert_eq(sok3_buss_paper_step(m, &w, 0.1, pi0, pi1, &b), SOK3_OK);
+        const double d = max_abs_diff(a.q, b.q, 4);
+        if (m == spec)
+            cr_expect(d > 1e-4, "with torque: buss and buss_paper agree (%.3g)", d);
+        else
+            cr_expect(d < 1e-15, "without torque: buss and buss_paper differ by %.3g", d);
+    }
+}
+
+// The Hairer step is the symmetric projection of the trapezoidal rule: its result is the
+// trapezoidal step (solved here as a 4x4 linear system with Q(q) of MATH 1c, independently of the
+// quaternion product) normalised, the exact solution of the projection equations for linear f.
+Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
+{
+    const sok3_model *m = paper();
+    rng g{777};
+    for (int k = 0; k < 200; ++k) {
+        double pi0[3], pi1[3], q[4];
+        for (int i = 0; i < 3; ++i) {
+            pi0[i] = 1.5 * g.next();
+            pi1[i] = pi0[i] + 0.3 * g.next();
+        }
+        for (double &v : q) v = g.next();
+        const double nq = norm4(q);
+        for (double &v : q) v /= nq;
+        const double dt = 0.075 * (1 + g.next()); /* dt |Omega| < 0.75: Newton contracts */
+        for (int paper_variant = 0; paper_variant < 2; ++paper_variant) {
+            double om0[3], om1[3];
+            m->omega(nullptr, pi0, om0);
+            m->omega(nullptr, paper_variant ? pi0 : pi1, om1);
+            // q_dot = 1/2 Q(q) Omega, Q = [[q4,-q3,q2],[q3,q4,-q1],[-q2,q1,q4],[-q1,-q2,-q3]], is
+            // linear in q: q_dot = M(Omega) q with M the 4x4 matrix below.
+            auto mat = [](const double o[3], double M[16]) {
+                const double v[16] = {0,     o[2],  -o[1], o[0],  -o[2], 0, o[0], o[1],
+                                      o[1], -o[0], 0,     o[2],  -o[0], -o[1], -o[2], 0};
+                for (int i = 0; i < 16; ++i) M[i] = v[i] / 2;
+            };
+            double M0[16], M1[16], A[16], rhs[4], y[4];
+            mat(om0, M0);
+            mat(om1, M1);
+            for (int i = 0; i < 4; ++i) {
+                rhs[i] = q[i];
+                for (int j = 0; j < 4; ++j) {
+                    rhs[i] += dt / 2 * M0[4 * i + j] * q[j];
+                    A[4 * i + j] = (i == j) - dt / 2 * M1[4 * i + j];
+                }
+            }
+            // check the matrix against the kinematics at one point: M(Omega) q = 1/2 Q(q) Omega
+            {
+                const double Q[12] = {q[3], -q[2], q[1], q[2], q[3], -q[0], -q[1], q[0], q[3], -q[0], -q[1], -q[2]};
+                for (int i = 0; i < 4; ++i) {
+                    double a = 0, b = 0;
+                    for (int j = 0; j < 4; ++j) a += M0[4 * i + j] * q[j];
+                    for (int j = 0; j < 3; ++j) b += Q[3 * i + j] * om0[j] / 2;
+                    cr_assert(std::fabs(a - b) < 1e-15);
+                }
+            }
+            // Gaussian elimination with partial pivoting.
+            for (int c = 0; c < 4; ++c) {
+                int p = c;
+                for (int r = c + 1; r < 4; ++r)
+                    if (std::fabs(A[4 * r + c]) > std::fabs(A[4 * p + c])) p = r;
+                for (int j = 0; j < 4; ++j) std::swap(A[4 * c + j], A[4 * p + j]);
+                std::swap(rhs[c], rhs[p]);
+                for (int r = c + 1; r < 4; ++r) {
+                    const double l = A[4 * r + c] / A[4 * c + c];
+                    for (int j = c; j < 4; ++j) A[4 * r + j] -= l * A[4 * c + j];
+                    rhs[r] -= l * rhs[c];
+                }
+            }
+            for (int c = 3; c >= 0; --c) {
+                double s = rhs[c];
+                for (int j = c + 1; j < 4; ++j) s -= A[4 * c + j] * y[j];
+                y[c] = s / A[4 * c + c];
+            }
+            const double ny = norm4(y);
+            for (double &v : y) v /= ny;
+            sok3_attitude_workspace w;
+            sok3_attitude_workspace_init(&w);
+            sok3_attitude_state st;
+            cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
+            cr_assert_eq((paper_variant ? sok3_hairer_paper_step : sok3_hairer_step)(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            cr_expect(max_abs_diff(st.q, y, 4) < 1e-14, "%s: off the projected trapezoid by %.3g (dt %g)",
+                      paper_variant ? "hairer_paper" : "hairer", max_abs_diff(st.q, y, 4), dt);
+            cr_expect(std::fabs(norm4(st.q) - 1) < 4e-16, "norm %.17g", norm4(st.q));
+            cr_expect(w.last_iterations >= 1 && w.last_iterations < w.max_iter);
+        }
+    }
+}
+
+// akw_cayley, akw_exp and hairer are symmetric: the step for -dt with the momenta swapped undoes
+// the step (to round-off); Heun, Buss and RK4 are not.
+Test(attitude_steps, the_symmetric_methods_are_reversible)
+{
+    const sok3_model *m = paper();
+    const double pi0[3] = {0.3, 1.7, 0.6}, pi1[3] = {0.45, 1.68, 0.55}, q0[4] = {0.5, -0.5, 0.5, -0.5}, dt = 0.125;
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const sok3_attitude_method *am = sok3_attitude_methods[k];
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state st;
+        cr_assert_eq(sok3_attitude_init(&st, q0), SOK3_OK);
+        const sok3_attitude_state start = st;
+        cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi0, pi1, &st), SOK3_OK);
+        cr_assert_eq(sok3_attitude_step(am, m, &w, -dt, pi1, pi0, &st), SOK3_OK);
+        const double d = sok3_quat_distance(st.q, start.q);
+        const bool symmetric = !std::strcmp(am->name, "akw_cayley") || !std::strcmp(am->name, "akw_exp") ||
+                               !std::strcmp(am->name, "hairer");
+        if (symmetric)
+            cr_expect(d < 1e-15, "%s: back and forth misses by %.3g", am->name, d);
+        else
+            cr_expect(d > 1e-9, "%s: unexpectedly reversible (%.3g)", am->name, d);
+    }
+}
+
+// The model's mrp_rate is the rate of s = q/(1 - q4) under q_dot = 1/2 q (x) (Omega, 0): by the
+// chain rule s_dot = q_dot/(1 - q4) + q q4_dot/(1 - q4)^2 (the sign is the negative of (58)).
+Test(attitude_steps, the_mrp_rate_kernel_is_the_quaternion_kinematics)
+{
+    const sok3_model *m = paper();
+    rng g{4242};
+    for (int k = 0; k < 500; ++k) {
+        double s[3], om[3], q[4], qd[4], sdot[3], want[3];
+        for (int i = 0; i < 3; ++i) {
+            s[i] = g.next() / 1.8;
+            om[i] = 3 * g.next();
+        }
+        sok3_quat_from_mrp(s, q);
+        const double w4[4] = {om[0], om[1], om[2], 0};
+        sok3_quat_mul(q, w4, qd);
+        for (double &v : qd) v /= 2;
+        for (int i = 0; i < 3; ++i) want[i] = qd[i] / (1 - q[3]) + q[i] * qd[3] / ((1 - q[3]) * (1 - q[3]));
+        m->mrp_rate(nullptr, s, om, sdot);
+        cr_expect(max_abs_diff(sdot, want, 3) < 1e-14, "mrp_rate off by %.3g", max_abs_diff(sdot, want, 3));
+    }
+}
+
+Test(attitude_steps, every_method_is_in_the_table_under_its_scene_name)
+{
+    const char *const names[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper", "rk4"};
+    const unsigned bits[] = {SOK3_METHOD_MRP_HEUN, SOK3_METHOD_AKW_CAYLEY,  SOK3_METHOD_AKW_EXP,      SOK3_METHOD_BUSS,
+                             SOK3_METHOD_HAIRER,   SOK3_METHOD_BUSS_PAPER, SOK3_METHOD_HAIRER_PAPER, SOK3_METHOD_RK4};
+    const int orders[] = {2, 2, 2, 2, 2, 1, 1, 4};
+    cr_assert_eq(sok3_nattitude_methods, 8u);
+    for (int i = 0; i < 8; ++i) {
+        const sok3_attitude_method *am = sok3_attitude_find(names[i]);
+        cr_assert_not_null(am, "%s", names[i]);
+        cr_expect_str_eq(am->name, names[i]);
+        cr_expect_eq(am->method, bits[i], "%s", names[i]);
+        cr_expect_eq(am->order, orders[i], "%s", names[i]);
+        cr_expect(paper()->methods & am->method, "paper_s4 lacks %s", names[i]);
+    }
+    cr_expect_null(sok3_attitude_find("akw"));
+    cr_expect_null(sok3_attitude_find(nullptr));
+}
+
+// ---- errors ----
+
+namespace {
+
+// Every method, the call's code, and the state and workspace counts (but failures) unchanged.
+void expect_failure(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double *pi0, const double *pi1,
+                    sok3_attitude_state *st, int want, const char *what, const char *only = nullptr)
+{
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const sok3_attitude_method *am = sok3_attitude_methods[k];
+        if (only && std::strcmp(only, am->name)) continue;
+        sok3_attitude_state before;
+        if (st) std::memcpy(&before, st, sizeof before);
+        sok3_attitude_workspace wbefore;
+        if (w) std::memcpy(&wbefore, w, sizeof wbefore);
+        const int rc = sok3_attitude_step(am, m, w, dt, pi0, pi1, st);
+        cr_expect_eq(rc, want, "%s, %s: got %d (%s), want %d", what, am->name, rc, sok3_strerror(rc), want);
+        if (st) cr_expect(std::memcmp(&before, st, sizeof before) == 0, "%s, %s: state changed", what, am->name);
+        if (w) {
+            cr_expect_eq(w->failures, wbefore.failures + 1, "%s, %s: failure not counted", what, am->name);
+            wbefore.failures = w->failures;
+            cr_expect(std::memcmp(&wbefore, w, sizeof wbefore) == 0, "%s, %s: workspace changed", what, am->name);
+        }
+    }
+}
+
+}  // namespace
+
+Test(attitude_errors, bad_quaternions_are_refused_with_the_state_unchanged)
+{
+    const sok3_model *m = paper();
+    const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.2, 1.9, 0.55};
+    sok3_attitude_workspace w;
+    sok3_attitude_workspace_init(&w);
+    sok3_attitude_state st;
+    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+    st.q[0] = st.q[1] = st.q[2] = st.q[3] = 0;
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "zero quaternion");
+    st.q[3] = std::nan("");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NaN quaternion");
+    st.q[3] = INFINITY;
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "infinite quaternion");
+    st.q[3] = 2;
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "quaternion of norm 2");
+    // init refuses zero and non-finite quaternions and normalises the others
+    const double zero[4] = {0, 0, 0, 0}, nanq[4] = {0, std::nan(""), 0, 1}, two[4] = {0, 0, 0, 2};
+    sok3_attitude_state t, before;
+    std::memset(&t, 0x5a, sizeof t);
+    before = t;
+    cr_expect_eq(sok3_attitude_init(&t, zero), SOK3_EINVAL);
+    cr_expect_eq(sok3_attitude_init(&t, nanq), SOK3_EINVAL);
+    cr_expect_eq(sok3_attitude_init(&t, nullptr), SOK3_EINVAL);
+    cr_expect_eq(sok3_attitude_init(nullptr, two), SOK3_EINVAL);
+    cr_expect(std::memcmp(&t, &before, sizeof t) == 0);
+    cr_expect_eq(sok3_attitude_init(&t, two), SOK3_OK);
+    cr_expect(t.q[3] == 1 && t.s[0] == 0 && t.s[1] == 0 && t.s[2] == 0);
+    // the MRP methods also refuse an s that is not the attitude of q, or outside |s| <= 1
+    cr_assert_eq(sok3_attitude_init(&st, two), SOK3_OK);
+    st.s[1] = 0.5;
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "mrp_heun");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "rk4");
+    cr_expect_eq(sok3_akw_exp_step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK, "the quaternion methods ignore s");
+    const double q2[4] = {0, 0, 0, -1};
+    cr_assert_eq(sok3_attitude_init(&st, q2), SOK3_OK);
+    st.s[2] = 1.5; /* the shadow of (0, 0, -1/1.5) is not q2 anyway; and |s| > 1 */
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "|s| > 1", "mrp_heun");
+    st.s[2] = std::nan("");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NaN s", "rk4");
+}
+
+Test(attitude_errors, non_finite_momenta_and_steps_are_refused_with_the_state_unchanged)
+{
+    const sok3_model *m = paper();
+    const double good[3] = {0.1, 1.9, 0.6}, nan3[3] = {0.1, std::nan(""), 0.6}, inf3[3] = {INFINITY, 1.9, 0.6},
+                 huge[3] = {1e300, 1e300, 1e300};
+    sok3_attitude_workspace w;
+    sok3_attitude_workspace_init(&w);
+    sok3_attitude_state st;
+    const double q0[4] = {0.5, 0.5, -0.5, -0.5};
+    cr_assert_eq(sok3_attitude_init(&st, q0), SOK3_OK);
+    expect_failure(m, &w, 0.125, nan3, good, &st, SOK3_ENONFINITE, "NaN pi_n");
+    expect_failure(m, &w, 0.125, good, nan3, &st, SOK3_ENONFINITE, "NaN pi_np1");
+    expect_failure(m, &w, 0.125, inf3, good, &st, SOK3_ENONFINITE, "infinite pi_n");
+    expect_failure(m, &w, 0.125, good, inf3, &st, SOK3_ENONFINITE, "infinite pi_np1");
+    expect_failure(m, &w, std::nan(""), good, good, &st, SOK3_ENONFINITE, "NaN dt");
+    expect_failure(m, &w, INFINITY, good, good, &st, SOK3_ENONFINITE, "infinite dt");
+    // finite input whose Omega, rates or result overflow
+    for (const char *name : {"mrp_heun", "akw_cayley", "akw_exp", "buss", "buss_paper", "rk4"})
+        expect_failure(m, &w, 1e300, huge, huge, &st, SOK3_ENONFINITE, "overflow", name);
+}
+
+Test(attitude_errors, null_arguments_missing_kernels_and_bad_settings_are_refused)
+{
+    const sok3_model *m = paper();
+    const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.2, 1.9, 0.55};
+    sok3_attitude_workspace w;
+    sok3_attitude_workspace_init(&w);
+    sok3_attitude_state st;
+    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+    expect_failure(nullptr, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NULL model");
+    expect_failure(m, nullptr, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NULL workspace");
+    expect_failure(m, &w, 0.125, nullptr, pi1, &st, SOK3_EINVAL, "NULL pi_n");
+    expect_failure(m, &w, 0.125, pi0, nullptr, &st, SOK3_EINVAL, "NULL pi_np1");
+    expect_failure(m, &w, 0.125, pi0, pi1, nullptr, SOK3_EINVAL, "NULL state");
+    cr_expect_eq(sok3_attitude_step(nullptr, m, &w, 0.125, pi0, pi1, &st), SOK3_EINVAL);
+
+    sok3_model c = *m;
+    c.omega = nullptr;
+    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no omega kernel");
+    c = *m;
+    c.mrp_rate = nullptr;
+    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no mrp_rate kernel", "mrp_heun");
+    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no mrp_rate kernel", "rk4");
+    c = *m;
+    c.omega_dot = nullptr;
+    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no omega_dot kernel", "buss");
+    cr_expect_eq(sok3_buss_paper_step(&c, &w, 0.125, pi0, pi1, &st), SOK3_OK, "buss_paper needs no omega_dot");
+    c = *m;
+    c.rhs = nullptr;
+    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no rhs kernel", "rk4");
+    // a scene generated without the MRP kernels still runs the quaternion methods
+    const sok3_model *fb = sok3_scene_find("free_body");
+    cr_assert_not_null(fb);
+    expect_failure(fb, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "free_body has no mrp_rate", "mrp_heun");
+    cr_expect_eq(sok3_akw_cayley_step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    cr_expect_eq(sok3_hairer_step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    // an unbound parametric model
+    expect_failure(&sok3_parametric, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unbound parametric model");
+
+    sok3_attitude_workspace bad = w;
+    bad.tol = 0;
+    expect_failure(m, &bad, 0.125, pi0, pi1, &st, SOK3_EINVAL, "tol = 0");
+    bad = w;
+    bad.tol = std::nan("");
+    expect_failure(m, &bad, 0.125, pi0, pi1, &st, SOK3_EINVAL, "tol = NaN");
+    bad = w;
+    bad.max_iter = 0;
+    expect_failure(m, &bad, 0.125, pi0, pi1, &st, SOK3_EINVAL, "max_iter = 0");
+    bad = w;
+    bad.unit_tol = 0;
+    expect_failure(m, &bad, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unit_tol = 0");
+}
+
+// Hairer's simplified Newton converges linearly; with one iteration allowed it cannot reach the
+// tolerance: SOK3_ENOCONV, the state unchanged, and the default limit is enough.
+Test(attitude_errors, hairer_reports_no_convergence_with_the_state_unchanged)
+{
+    const sok3_model *m = paper();
+    const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.3, 1.85, 0.5};
+    sok3_attitude_workspace w;
+    sok3_attitude_workspace_init(&w);
+    sok3_attitude_state st;
+    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+    w.max_iter = 1;
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_ENOCONV, "one Newton iteration", "hairer");
+    sok3_attitude_workspace_init(&w);
+    cr_expect_eq(sok3_hairer_step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    std::fprintf(stderr, "  hairer at dt = 1/8: %d Newton iterations\n", w.last_iterations);
+}
