@@ -119,7 +119,7 @@ std::string c_literal(const numeric &v, const real_type &t)
     std::string mant;
     long e = 0;
     if (cln::zerop(r)) {
-        mant = std::string(digits, '0');
+        mant = "00";
     } else {
         // e = floor(log10 r): start from the digit counts of numerator and denominator, then fix.
         const cln::cl_I num = cln::numerator(r), den = cln::denominator(r);
@@ -177,6 +177,15 @@ void split_coeff(const ex &e, numeric &c, ex &rest)
     rest = e;
 }
 
+// True when e contains no symbol: a number, possibly written with constants and functions.
+bool is_constant_valued(const ex &e)
+{
+    if (is_a<symbol>(e)) return false;
+    for (size_t i = 0; i < e.nops(); ++i)
+        if (!is_constant_valued(e.op(i))) return false;
+    return true;
+}
+
 // Common-subexpression elimination over GiNaC trees: every distinct non-leaf subexpression
 // becomes one named temporary, computed once, in dependency order.
 class cse_writer {
@@ -187,6 +196,17 @@ class cse_writer {
     std::string ref(const ex &e)
     {
         if (is_a<numeric>(e)) return literal(ex_to<numeric>(e));
+        if (is_constant_valued(e)) {
+            // An exact non-rational number (a scene value such as Pi^2 or cos(3/10) inside a
+            // coefficient): printed from its 50-digit value, beyond every kit type.
+            const long saved = Digits;
+            Digits = 50;
+            const ex v = evalf(e);
+            Digits = saved;
+            if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real())
+                throw std::logic_error("a kernel constant is not a real number");
+            return literal(numeric(cln::rational(cln::the<cln::cl_R>(ex_to<numeric>(v).to_cl_N()))));
+        }
         auto it = names_.find(e);
         if (it != names_.end()) return it->second;
         std::string code = build(e);
@@ -283,7 +303,7 @@ class cse_writer {
 // Operations of e as a tree, counted with the same rules as the writer.
 long tree_ops(const ex &e)
 {
-    if (is_a<numeric>(e) || is_a<symbol>(e)) return 0;
+    if (is_a<numeric>(e) || is_a<symbol>(e) || is_constant_valued(e)) return 0;
     long n = 0;
     if (is_a<add>(e)) {
         n += static_cast<long>(e.nops()) - 1;

@@ -124,6 +124,15 @@ std::string rewrite_decimals(const std::string &text)
             while (j < n && is_ident_char(text[j])) ++j;
             std::string id = text.substr(i, j - i);
             if (!is_allowed_identifier(id)) throw malformed{};
+            if (id != "Pi") {
+                // A function needs a non-empty argument list: GiNaC's parser crashes on "sin()".
+                std::size_t k = j;
+                while (k < n && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+                if (k >= n || text[k] != '(') throw malformed{};
+                ++k;
+                while (k < n && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+                if (k >= n || text[k] == ')') throw malformed{};
+            }
             out += id;
             i = j;
         } else if (is_digit(c) || (c == '.' && i + 1 < n && is_digit(text[i + 1]))) {

@@ -787,3 +787,19 @@ Test(scene_errors, rejects_an_output_folder_that_cannot_be_created)
     free(err);
     workdir_remove(&w);
 }
+
+/* A function without arguments is malformed (GiNaC's own parser would crash on it). */
+Test(scene_errors, rejects_a_function_without_arguments)
+{
+    expect_error(WITH_GAINS("[\"sin()\", 0, 5]"), ": control.gains[0]: malformed number or expression \"sin()\"");
+    expect_error(WITH_GAINS("[\"sqrt( )\", 0, 5]"), ": control.gains[0]: malformed number or expression \"sqrt( )\"");
+    expect_error(WITH_GAINS("[\"exp\", 0, 5]"), ": control.gains[0]: malformed number or expression \"exp\"");
+}
+
+/* Exact values that are not rational (Pi^2, 1/sqrt(2)) are valid: their kernels are generated
+   and print the constants from 50-digit values. */
+Test(scene_errors, accepts_irrational_inertia_and_gains)
+{
+    expect_success(WITH_GAINS("[\"0\", \"0\", \"Pi*Pi\"]"));
+    expect_success(WITH_INERTIA("[\"1\", \"1/sqrt(2)\", \"2/5\"]"));
+}
