@@ -154,6 +154,7 @@ int sok3_attitude_init(sok3_attitude_state *st, const double q0[4])
     sok3_attitude_state t;
     for (int i = 0; i < 4; ++i) t.q[i] = q0[i] / n;
     sok3_mrp_from_quat(t.q, t.s);
+    for (int i = 0; i < 3; ++i) t.s[i] += 0.0; /* -0 (the shadow of the identity) prints as 0 */
     *st = t;
     return SOK3_OK;
 }

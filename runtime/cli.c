@@ -23,6 +23,7 @@
 #include "sok3/scene_file.h"
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
+#include "sok3/attitude.h"
 #include "sok3/trajectory.h"
 #include "sok3_parametric.h"
 
@@ -73,7 +74,7 @@ static int info(const sok3_model *m)
 
 static const char run_usage[] =
     "usage: sok3 run SCENE [--method lewis_simo|munthe_kaas] [--dt DT] [--t-end T] [--every N]\n"
-    "                      [--newton-tol TOL] [--max-iter M]\n"
+    "                      [--newton-tol TOL] [--max-iter M] [--attitude A]\n"
     "Integrates the scene's dynamics with a fixed step and writes CSV on stdout: the header\n"
     "t,pi1,pi2,pi3,H,K, then one row per output step from t = 0 (17 significant digits).\n"
     "  SCENE         a compiled-in scene (sok3 list), or a scene file (scenes/*.toml format;\n"
@@ -85,6 +86,10 @@ static const char run_usage[] =
     "  --every N     output every N steps (default 1)\n"
     "  --newton-tol  Newton tolerance relative to dt |S^-1 pi| (default 1e-14)\n"
     "  --max-iter M  Newton iteration limit per step (default 50)\n"
+    "  --attitude A  also reconstruct the attitude from the scene's initial quaternion with\n"
+    "                mrp_heun, akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper or\n"
+    "                rk4: appends q1,q2,q3,q4 (scalar last), and s1,s2,s3 (MRP) for mrp_heun\n"
+    "                and rk4\n"
     "Exit status: 0 success, 2 usage error, 1 a failed step (stderr says at which t and why).\n";
 
 /* A decimal or a fraction p/q, finite. */
@@ -136,7 +141,7 @@ static int run_error(const char *what, const char *value, const char *why)
 
 static int run(int argc, char **argv)
 {
-    const char *scene = NULL, *method = NULL;
+    const char *scene = NULL, *method = NULL, *attitude = NULL;
     double dt = NAN, t_end = NAN, tol = 1e-14;
     long every = 1, max_iter = 50;
     for (int i = 2; i < argc; ++i) {
@@ -150,6 +155,8 @@ static int run(int argc, char **argv)
             const char *v = argv[++i];
             if (strcmp(a, "--method") == 0) {
                 method = v;
+            } else if (strcmp(a, "--attitude") == 0) {
+                attitude = v;
             } else if (strcmp(a, "--dt") == 0) {
                 if (!parse_real(v, &dt) || !(dt > 0)) return run_error("--dt", v, "expected a positive decimal or fraction");
             } else if (strcmp(a, "--t-end") == 0) {
@@ -192,6 +199,13 @@ static int run(int argc, char **argv)
         st = sok3_stepper_find(method);
         if (!st) return run_error("--method", method, "unknown method (lewis_simo, munthe_kaas)");
     }
+    const sok3_attitude_method *am = NULL;
+    if (attitude) {
+        am = sok3_attitude_find(attitude);
+        if (!am)
+            return run_error("--attitude", attitude,
+                             "unknown method (mrp_heun, akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper, rk4)");
+    }
     sok3_model local;
     double par[SOK3_PARAMETRIC_NPAR];
     unsigned available; /* the methods whose kernels the model has */
@@ -201,7 +215,7 @@ static int run(int argc, char **argv)
     } else {
         if (!st) st = file.first_dynamics == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
         const sok3_model *spec = sok3_scene_find(file.name);
-        int same = spec != NULL && (spec->methods & st->method);
+        int same = spec != NULL && (spec->methods & st->method) && (!am || (spec->methods & am->method));
         for (int i = 0; same && i < 3; ++i)
             same = spec->inertia[i] == file.inertia[i] && spec->gains[i] == file.gains[i];
         if (same) {
@@ -227,6 +241,8 @@ static int run(int argc, char **argv)
         m = &local;
     }
     if (!(available & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
+    if (am && !(available & am->method))
+        return run_error("--attitude", am->name, "the scene was not generated for this method");
     if (isnan(dt)) dt = m->dt;
     if (isnan(t_end)) t_end = m->t_end;
     const double steps = t_end / dt;
@@ -245,11 +261,24 @@ static int run(int argc, char **argv)
     sok3_csv_sink csv;
     sok3_sink sink = sok3_csv_sink_make(&csv, stdout);
     long done = 0;
-    int rc = sok3_trajectory(m, st, &w, dt, (long)nearest, every, pi, NULL, &sink, &done);
+    int rc;
+    if (am) {
+        sok3_attitude_workspace aw;
+        sok3_attitude_workspace_init(&aw);
+        sok3_attitude_state att;
+        rc = sok3_attitude_init(&att, m->attitude0);
+        if (rc) {
+            fprintf(stderr, "sok3 run: %s: initial attitude: %s\n", m->name, sok3_strerror(rc));
+            return 2;
+        }
+        rc = sok3_trajectory_attitude(m, st, &w, am, &aw, dt, (long)nearest, every, pi, &att, &sink, &done);
+    } else {
+        rc = sok3_trajectory(m, st, &w, dt, (long)nearest, every, pi, NULL, &sink, &done);
+    }
     if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
-        fprintf(stderr, "sok3 run: %s: step %ld failed at t = %.17g: %s\n", st->name, done + 1, (double)done * dt,
-                sok3_strerror(rc));
+        fprintf(stderr, "sok3 run: %s%s%s: step %ld failed at t = %.17g: %s\n", st->name, am ? " + " : "",
+                am ? am->name : "", done + 1, (double)done * dt, sok3_strerror(rc));
         return 1;
     }
     return 0;

@@ -606,3 +606,47 @@ Test(cli, a_missing_scene_file, .init = workdir_make, .fini = workdir_remove)
     cr_expect_str_empty(o.out);
     output_free(&o);
 }
+
+/* --attitude appends q1..q4 (and s1..s3 for the MRP methods): unit quaternions from the scene's
+   initial attitude. */
+static void expect_attitude_columns(const char *method, int mrp)
+{
+    struct output o = sok3("run", "paper_s4", "--attitude", method, "--every", "8", NULL);
+    cr_assert_eq(o.status, 0, "%s: stderr: %s", method, o.err);
+    const char *header = mrp ? "t,pi1,pi2,pi3,H,K,q1,q2,q3,q4,s1,s2,s3\n" : "t,pi1,pi2,pi3,H,K,q1,q2,q3,q4\n";
+    cr_assert(strncmp(o.out, header, strlen(header)) == 0, "%s: header %.60s", method, o.out);
+    int rows = 0;
+    for (const char *p = o.out + strlen(header); *p; ++rows) {
+        double v[13];
+        const int nf = mrp ? 13 : 10;
+        const char *q = p;
+        for (int k = 0; k < nf; ++k) {
+            char *end;
+            v[k] = strtod(q, &end);
+            cr_assert(end != q && *end == (k < nf - 1 ? ',' : '\n'), "%s: bad row %d", method, rows);
+            q = end + 1;
+        }
+        const double n = sqrt(v[6] * v[6] + v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
+        cr_expect_lt(fabs(n - 1), 1e-12, "%s: |q| = %.17g in row %d", method, n, rows);
+        if (mrp) cr_expect_leq(v[10] * v[10] + v[11] * v[11] + v[12] * v[12], 1 + 1e-12, "%s: |s| > 1", method);
+        if (rows == 0) cr_expect(v[6] == 0 && v[7] == 0 && v[8] == 0 && v[9] == 1, "%s: q(0) is not the scene's", method);
+        p = q;
+    }
+    cr_expect_eq(rows, 31, "%s: %d rows", method, rows);
+    output_free(&o);
+}
+
+Test(cli, run_with_an_attitude_method_appends_the_quaternion, .init = workdir_make, .fini = workdir_remove)
+{
+    const char *const quaternion_methods[] = {"akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper"};
+    for (int i = 0; i < 6; ++i) expect_attitude_columns(quaternion_methods[i], 0);
+    expect_attitude_columns("mrp_heun", 1);
+    expect_attitude_columns("rk4", 1);
+}
+
+Test(cli, attitude_errors_are_status_2, .init = workdir_make, .fini = workdir_remove)
+{
+    expect_usage_error(sok3("run", "paper_s4", "--attitude", "euler", NULL), "unknown attitude method");
+    expect_usage_error(sok3("run", "stabilized_s7", "--attitude", "buss", NULL), "attitude method the scene lacks");
+    expect_usage_error(sok3("run", "paper_s4", "--attitude", NULL), "missing attitude value");
+}

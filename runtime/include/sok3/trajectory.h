@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "sok3/attitude.h"
 #include "sok3/model.h"
 #include "sok3/stepper.h"
 
@@ -13,12 +14,17 @@
 extern "C" {
 #endif
 
-/* One output row: time, body momentum, H and K (eqs. (8), (7)). */
+/* One output row: time, body momentum, H and K (eqs. (8), (7)); with an attitude method also
+ * the attitude quaternion (scalar last) and, for the MRP methods, s. */
 typedef struct sok3_row {
     double t;
     double pi[3];
     double energy;
     double casimir;
+    int has_attitude; /* q is set */
+    int has_mrp;      /* s is set */
+    double q[4];
+    double s[3];
 } sok3_row;
 
 /* A sink takes rows; write returns SOK3_OK or SOK3_ESINK. */
@@ -27,7 +33,8 @@ typedef struct sok3_sink {
     void *ctx;
 } sok3_sink;
 
-/* CSV on a stream: header "t,pi1,pi2,pi3,H,K", numbers with 17 significant digits. */
+/* CSV on a stream: header "t,pi1,pi2,pi3,H,K" (then ",q1,q2,q3,q4" and ",s1,s2,s3" when the
+ * rows carry them), numbers with 17 significant digits. */
 typedef struct sok3_csv_sink {
     FILE *stream;
     int header_written;
@@ -49,6 +56,14 @@ sok3_sink sok3_memory_sink_make(sok3_memory_sink *s, sok3_row *rows, size_t capa
  * returned and the state is that at t = *done * dt. */
 int sok3_trajectory(const sok3_model *m, const sok3_stepper *stepper, sok3_workspace *w, double dt, long nsteps,
                     long every, double pi[3], double a[9], const sok3_sink *sink, long *done);
+
+/* The same with the body's attitude reconstructed along the way (sok3/attitude.h): after each
+ * dynamics step pi_n -> pi_{n+1}, the attitude method advances att with that pair. A failed
+ * attitude step undoes the dynamics step, so on failure pi and att are both those at
+ * t = *done * dt. */
+int sok3_trajectory_attitude(const sok3_model *m, const sok3_stepper *stepper, sok3_workspace *w,
+                             const sok3_attitude_method *am, sok3_attitude_workspace *aw, double dt, long nsteps,
+                             long every, double pi[3], sok3_attitude_state *att, const sok3_sink *sink, long *done);
 
 #ifdef __cplusplus
 }
