@@ -1,6 +1,8 @@
 // sok3gen: kernel definitions and emission (see emit.hpp).
 #include "emit.hpp"
 
+#include "digits.hpp"
+
 #include <cln/integer.h>
 #include <cln/integer_io.h>
 #include <cln/rational.h>
@@ -199,10 +201,8 @@ class cse_writer {
         if (is_constant_valued(e)) {
             // An exact non-rational number (a scene value such as Pi^2 or cos(3/10) inside a
             // coefficient): printed from its 50-digit value, beyond every kit type.
-            const long saved = Digits;
-            Digits = 50;
+            const digits_guard guard(50);
             const ex v = evalf(e);
-            Digits = saved;
             if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real())
                 throw std::logic_error("a kernel constant is not a real number");
             return literal(numeric(cln::rational(cln::the<cln::cl_R>(ex_to<numeric>(v).to_cl_N()))));
@@ -601,10 +601,8 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
         auto lit = [&](const ex &e) {
             // Exact rationals print exactly; other values at 50 digits, beyond binary128.
             if (is_a<numeric>(e) && ex_to<numeric>(e).is_rational()) return c_literal(ex_to<numeric>(e), t);
-            const long saved = Digits;
-            Digits = 50;
+            const digits_guard guard(50);
             ex val = evalf(e);
-            Digits = saved;
             if (!is_a<numeric>(val)) throw std::logic_error("descriptor value not numeric");
             numeric n = ex_to<numeric>(val);
             if (!n.is_rational()) n = numeric(cln::rational(cln::the<cln::cl_R>(n.to_cl_N())));

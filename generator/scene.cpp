@@ -4,6 +4,7 @@
 // same message: read, TOML syntax, unknown keys (in document order), then name, body,
 // control, initial, run; within a section the keys in the order they are documented.
 
+#include "digits.hpp"
 #include "scene.hpp"
 
 #include <toml++/toml.h>
@@ -44,13 +45,6 @@ constexpr long k_digits = 50;
 // order is strict), I_i + I_j = I_k (allowed) and eps_i = 1 (refused).
 const char *const k_equal_tolerance = "1e-45";
 
-struct digits_guard {
-    long saved;
-    explicit digits_guard(long d) : saved(GiNaC::Digits) { GiNaC::Digits = d; }
-    ~digits_guard() { GiNaC::Digits = saved; }
-    digits_guard(const digits_guard &) = delete;
-    digits_guard &operator=(const digits_guard &) = delete;
-};
 
 std::string print(const ex &e)
 {

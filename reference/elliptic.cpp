@@ -1,4 +1,5 @@
 // sok3ref: Jacobi elliptic functions and the closed-form Pi(t) (see elliptic.hpp).
+#include "digits.hpp"
 #include "elliptic.hpp"
 
 #include "taylor.hpp"
@@ -19,13 +20,7 @@ using cln::cl_F;
 using cln::cl_I;
 using cln::cl_RA;
 
-struct digits_guard {
-    long saved;
-    explicit digits_guard(long d) : saved(GiNaC::Digits) { GiNaC::Digits = d; }
-    ~digits_guard() { GiNaC::Digits = saved; }
-    digits_guard(const digits_guard &) = delete;
-    digits_guard &operator=(const digits_guard &) = delete;
-};
+using sok3::digits_guard;
 
 cl_F one_like(const cl_F &x) { return cln::cl_float(1, x); }
 

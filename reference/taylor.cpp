@@ -9,6 +9,7 @@
 // output time as soon as the last two terms |x_n| h^n there are below the tolerance, and
 // otherwise at the largest h that keeps the last two terms of the highest order below it (the
 // estimate of Jorba and Zou; the series converges geometrically inside its radius).
+#include "digits.hpp"
 #include "taylor.hpp"
 
 #include <cln/integer.h>
@@ -39,13 +40,7 @@ thread_local taylor_stats g_stats;
 // collapse of the step size).
 constexpr long k_max_steps = 1000000;
 
-struct digits_guard {
-    long saved;
-    explicit digits_guard(long d) : saved(GiNaC::Digits) { GiNaC::Digits = d; }
-    ~digits_guard() { GiNaC::Digits = saved; }
-    digits_guard(const digits_guard &) = delete;
-    digits_guard &operator=(const digits_guard &) = delete;
-};
+using sok3::digits_guard;
 
 void check_digits(long digits)
 {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "derive.hpp"
+#include "digits.hpp"
 #include "emit.hpp"
 #include "scene.hpp"
 
@@ -125,8 +126,7 @@ reference evaluate(const sok3::derivation &d, const std::vector<sok3::kernel> &k
     m[sym().det] = det;
     exmap mabs;
     for (const auto &kv : m) mabs[kv.first] = abs(ex_to<numeric>(kv.second));
-    const long saved = Digits;
-    Digits = 40;
+    const sok3::digits_guard guard(40);
     for (const sok3::kernel &k : ks) {
         std::vector<std::vector<numeric>> outs, mags;
         for (const sok3::kernel_output &o : k.outputs) {
@@ -145,7 +145,6 @@ reference evaluate(const sok3::derivation &d, const std::vector<sok3::kernel> &k
         r.outputs[k.name] = outs;
         r.magnitudes[k.name] = mags;
     }
-    Digits = saved;
     return r;
 }
 
