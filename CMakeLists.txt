@@ -42,12 +42,18 @@ configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
 
 # ---- libsok3 (runtime) ----
 add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c runtime/attitude.c runtime/scene_file.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
-target_include_directories(sok3 PUBLIC ${CMAKE_SOURCE_DIR}/runtime/include ${SOK3_MODEL_INCLUDES})
+# Installed: PREFIX/include (sok3/*.h) and PREFIX/include/sok3/generated/<scene> (sok3_<scene>.h).
+set(SOK3_INSTALL_INCLUDES include include/sok3/generated/parametric)
+foreach(s IN LISTS SOK3_SCENES)
+  list(APPEND SOK3_INSTALL_INCLUDES include/sok3/generated/${s})
+endforeach()
+target_include_directories(sok3 PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/runtime/include;${SOK3_MODEL_INCLUDES}>"
+  "$<INSTALL_INTERFACE:${SOK3_INSTALL_INCLUDES}>")
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)
 
 add_executable(sok3_cli runtime/cli.c)
-set_target_properties(sok3_cli PROPERTIES OUTPUT_NAME sok3)
+set_target_properties(sok3_cli PROPERTIES OUTPUT_NAME sok3 EXPORT_NAME cli)
 target_compile_options(sok3_cli PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3_cli PRIVATE sok3)
 
@@ -83,6 +89,36 @@ if(SOK3_REGENERATE OR SOK3_TESTS)
     DEPENDS sok3gen WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     COMMENT "Regenerating generated/ from scenes/ and templates/")
 endif()
+
+# ---- install: cmake --install build --prefix P (README "Use it from your project") ----
+# libsok3, its headers and the compiled-in scenes' headers, the sok3 command, sok3gen (when built)
+# and its templates, the CMake package sok3::sok3 (+ sok3::sok3gen, sok3_add_scene) and sok3.pc.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(SOK3_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sok3)
+set(SOK3_EXPORTED sok3 sok3_cli)
+if(TARGET sok3gen)
+  list(APPEND SOK3_EXPORTED sok3gen)
+endif()
+install(TARGETS ${SOK3_EXPORTED} EXPORT sok3Targets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY runtime/include/sok3 DESTINATION include FILES_MATCHING PATTERN "*.h")
+foreach(s IN LISTS SOK3_SCENES ITEMS parametric)
+  install(FILES generated/${s}/sok3_${s}.h DESTINATION include/sok3/generated/${s})
+endforeach()
+install(DIRECTORY templates/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sok3/templates)
+install(EXPORT sok3Targets NAMESPACE sok3:: DESTINATION ${SOK3_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/sok3ConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES cmake/sok3Config.cmake cmake/sok3Functions.cmake ${CMAKE_BINARY_DIR}/sok3ConfigVersion.cmake
+  DESTINATION ${SOK3_CMAKE_DIR})
+set(SOK3_PC_CFLAGS "-I\${includedir}")
+foreach(s IN LISTS SOK3_SCENES ITEMS parametric)
+  string(APPEND SOK3_PC_CFLAGS " -I\${includedir}/sok3/generated/${s}")
+endforeach()
+file(RELATIVE_PATH SOK3_PC_UP /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)  # relocatable: prefix from pcfiledir
+string(REGEX REPLACE "/$" "" SOK3_PC_UP "${SOK3_PC_UP}")
+configure_file(cmake/sok3.pc.in ${CMAKE_BINARY_DIR}/sok3.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/sok3.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # ---- tests ----
 if(SOK3_TESTS)
@@ -157,6 +193,12 @@ if(SOK3_TESTS)
   target_compile_definitions(test_attitude PRIVATE SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_link_libraries(test_attitude PRIVATE sok3ref_lib sok3 PkgConfig::CRITERION)
   sok3_test(test_attitude)
+
+  # Install into a temporary prefix; build and run examples/attitude_sim against it (the installed
+  # sok3gen regenerates its scene) and examples/embedded with plain cc (tests/test_install.sh).
+  add_test(NAME test_install COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_install.sh
+    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})
+  set_tests_properties(test_install PROPERTIES FAIL_REGULAR_EXPRESSION "${SOK3_TEST_GUARD}|FAIL:" TIMEOUT 120)
 endif()
 
 # ---- benchmarks (print measured figures; not tests) ----

@@ -35,9 +35,27 @@ const char *const usage =
     "DIR/sok3_<name>.h, DIR/sok3_<name>.c and DIR/<name>.audit.md.\n"
     "  -o DIR            output folder (created if missing)\n"
     "  --parametric      the parametric model: I and eps are run-time inputs\n"
-    "  --templates DIR   templates folder (default: " SOK3_TEMPLATE_DIR ")\n"
+    "  --templates DIR   templates folder (default: ../share/sok3/templates next to this\n"
+    "                    executable when installed, else " SOK3_TEMPLATE_DIR ")\n"
     "  --quiet           no summary line on stdout\n"
     "  --help, --version\n";
+
+// The default templates folder: an installed sok3gen (PREFIX/bin/sok3gen) uses
+// PREFIX/share/sok3/templates; otherwise (the build tree) the compile-time SOK3_TEMPLATE_DIR.
+std::string default_template_dir()
+{
+    char buf[4096];
+    const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n > 0) {
+        std::string exe(buf, static_cast<size_t>(n));
+        const size_t k = exe.rfind('/');
+        if (k != std::string::npos) {
+            const std::string dir = exe.substr(0, k) + "/../share/sok3/templates";
+            if (access((dir + "/model.h.in").c_str(), R_OK) == 0) return dir;
+        }
+    }
+    return SOK3_TEMPLATE_DIR;
+}
 
 struct usage_error : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -137,7 +155,7 @@ int run(int argc, char **argv)
     // Create the derivation's symbols before anything else: GiNaC orders terms by symbol serial
     // numbers, so a fixed creation order keeps the generated text identical between runs.
     const sok3::model_symbols &sym = sok3::model_symbols::get();
-    std::string scene_path, out_dir, template_dir = SOK3_TEMPLATE_DIR;
+    std::string scene_path, out_dir, template_dir = default_template_dir();
     bool parametric = false, quiet = false;
     std::string fault;
     for (int i = 1; i < argc; ++i) {

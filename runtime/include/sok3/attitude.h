@@ -76,7 +76,7 @@ typedef struct sok3_attitude_workspace {
     int last_iterations;      /* Newton iterations of the last successful step */
 } sok3_attitude_workspace;
 
-/* Default settings, zero counts. */
+/* *w = default settings (tol 1e-15, max_iter 50, unit_tol 1e-8), zero counts; w not NULL. */
 void sok3_attitude_workspace_init(sok3_attitude_workspace *w);
 
 /* The state of the attitude q0 (finite, nonzero; normalised here): st->q = q0 / |q0|, st->s its
@@ -127,7 +127,7 @@ extern const sok3_attitude_method sok3_attitude_rk4;
 extern const sok3_attitude_method *const sok3_attitude_methods[];
 extern const size_t sok3_nattitude_methods;
 
-/* The method called name, or NULL. */
+/* The method called name (as in a scene's run.attitude), or NULL (also for a NULL name). */
 const sok3_attitude_method *sok3_attitude_find(const char *name);
 
 /* am->step(m, w, dt, pi_n, pi_np1, st); SOK3_EINVAL (and nothing else happens) if am is NULL. */

@@ -15,7 +15,8 @@ extern "C" {
 extern const sok3_model *const sok3_scenes[];
 extern const size_t sok3_nscenes;
 
-/* The compiled-in scene called name, or NULL. */
+/* The compiled-in scene called name, or NULL (also for a NULL name). A scene generated into the
+ * application (sok3_add_scene) is not in this table: use its descriptor sok3_<name> directly. */
 const sok3_model *sok3_scene_find(const char *name);
 
 /* Bind the parametric model to a body and gains.

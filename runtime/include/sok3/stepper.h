@@ -55,7 +55,8 @@ typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
  * dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one order in dt (bench_steppers shows the
  * trade-off between sweeps and Newton iterations). */
 
-/* Default settings, zero counts. */
+/* *w = default settings (tol 1e-14, max_iter 50, full_newton 0, predictor 1), zero counts;
+ * w must not be NULL. A workspace may be reused across steps and trajectories; its counts add up. */
 void sok3_workspace_init(sok3_workspace *w);
 void sok3_workspace_init_l(sok3_workspace_l *w);
 
@@ -84,7 +85,7 @@ typedef struct sok3_stepper {
 extern const sok3_stepper sok3_lewis_simo;
 extern const sok3_stepper sok3_munthe_kaas;
 
-/* The stepper called name, or NULL. */
+/* The stepper called name ("lewis_simo", "munthe_kaas"), or NULL (also for a NULL name). */
 const sok3_stepper *sok3_stepper_find(const char *name);
 
 #ifdef __cplusplus

@@ -1,0 +1,66 @@
+# sok3_add_scene(<target> <scene.toml> [GENERATED_DIR <dir>])
+#
+# Compiles the kernels of a scene into <target> and links it to sok3::sok3.
+#   - The scene's name (the output files are sok3_<name>.{h,c}) is read from the file's top-level
+#     `name = "..."` at configure time; editing the file re-runs the configuration.
+#   - Without GENERATED_DIR: at build time `sok3gen <scene> -o <binary dir>/sok3_scenes/<name>`
+#     (needs sok3::sok3gen, i.e. an install built with SOK3_REGENERATE or SOK3_TESTS); the kernels
+#     are regenerated whenever the scene file or sok3gen changes.
+#   - With GENERATED_DIR <dir> (a folder sok3gen wrote before, for machines without GiNaC):
+#     <dir>/sok3_<name>.c is compiled as it is and sok3gen is not needed.
+# In both cases the folder of sok3_<name>.h is added to <target>'s include path (PRIVATE), so
+# the application writes #include "sok3_<name>.h" and uses the descriptor sok3_<name>.
+function(sok3_add_scene target scene)
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "" "GENERATED_DIR" "")
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "sok3_add_scene: unknown arguments: ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  if(NOT TARGET ${target})
+    message(FATAL_ERROR "sok3_add_scene: ${target} is not a target")
+  endif()
+  get_filename_component(scene "${scene}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+  if(NOT EXISTS "${scene}")
+    message(FATAL_ERROR "sok3_add_scene: ${scene}: no such scene file")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${scene}")
+
+  # The top-level name = "..." (before the first [table] header).
+  file(STRINGS "${scene}" lines)
+  set(name "")
+  foreach(line IN LISTS lines)
+    if(line MATCHES "^[ \t]*\\[")
+      break()
+    endif()
+    if(line MATCHES "^[ \t]*name[ \t]*=[ \t]*[\"']([A-Za-z_][A-Za-z0-9_]*)[\"']")
+      set(name "${CMAKE_MATCH_1}")
+      break()
+    endif()
+  endforeach()
+  if(name STREQUAL "")
+    message(FATAL_ERROR "sok3_add_scene: ${scene}: no top-level name = \"<C identifier>\" found "
+      "(it must come before the first [table] header)")
+  endif()
+
+  if(ARG_GENERATED_DIR)
+    get_filename_component(dir "${ARG_GENERATED_DIR}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    if(NOT EXISTS "${dir}/sok3_${name}.c" OR NOT EXISTS "${dir}/sok3_${name}.h")
+      message(FATAL_ERROR "sok3_add_scene: GENERATED_DIR ${dir} has no sok3_${name}.c and sok3_${name}.h "
+        "(the scene's name is \"${name}\")")
+    endif()
+  else()
+    if(NOT TARGET sok3::sok3gen)
+      message(FATAL_ERROR "sok3_add_scene: sok3::sok3gen is not installed (build sok3 with "
+        "-DSOK3_REGENERATE=ON, or pass GENERATED_DIR <folder written by sok3gen>)")
+    endif()
+    set(dir "${CMAKE_CURRENT_BINARY_DIR}/sok3_scenes/${name}")
+    add_custom_command(
+      OUTPUT "${dir}/sok3_${name}.h" "${dir}/sok3_${name}.c" "${dir}/${name}.audit.md"
+      COMMAND sok3::sok3gen "${scene}" -o "${dir}" --quiet
+      DEPENDS "${scene}" "$<TARGET_FILE:sok3::sok3gen>"
+      COMMENT "sok3gen: generating the kernels of the scene ${name}"
+      VERBATIM)
+  endif()
+  target_sources(${target} PRIVATE "${dir}/sok3_${name}.c" "${dir}/sok3_${name}.h")
+  target_include_directories(${target} PRIVATE "${dir}")
+  target_link_libraries(${target} PRIVATE sok3::sok3)
+endfunction()
