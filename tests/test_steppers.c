@@ -9,6 +9,7 @@
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
 #include "sok3/trajectory.h"
+#include "sok3_parametric.h"
 #include "sok3_stabilized_s7.h"
 
 static const sok3_model *scene(const char *name)
@@ -483,5 +484,49 @@ Test(lewis_simo, runs_in_long_double_and_binary128)
     for (int i = 0; i < 3; ++i)
         cr_expect_lt(fabsl(pl[i] - (long double)pq[i]), 1e-15L, "component %d: long double %.20Lg, binary128 %.20Lg", i,
                      pl[i], (long double)pq[i]);
+#endif
+}
+
+/* The parametric model in long double and binary128: bound by the runtime, its steps agree with
+ * the scene's specialised kernels of the same type. */
+Test(lewis_simo, parametric_long_double_and_binary128_match_the_specialised_steps)
+{
+    sok3_model_l ml;
+    long double parl[SOK3_PARAMETRIC_NPAR];
+    cr_assert_eq(sok3_model_bind_l(&ml, sok3_stabilized_s7_l.inertia, sok3_stabilized_s7_l.gains, parl,
+                                   SOK3_PARAMETRIC_NPAR),
+                 SOK3_OK);
+    long double zero[3] = {0, 0, 0};
+    cr_expect_eq(sok3_model_bind_l(&ml, zero, sok3_stabilized_s7_l.gains, parl, SOK3_PARAMETRIC_NPAR), SOK3_EDOMAIN);
+    sok3_workspace_l w1, w2;
+    sok3_workspace_init_l(&w1);
+    sok3_workspace_init_l(&w2);
+    long double a[3] = {sok3_stabilized_s7_l.pi0[0], sok3_stabilized_s7_l.pi0[1], sok3_stabilized_s7_l.pi0[2]};
+    long double b[3] = {a[0], a[1], a[2]};
+    for (int n = 0; n < 200; ++n) {
+        cr_assert_eq(sok3_ls_step_l(&sok3_stabilized_s7_l, &w1, 0.125L, a, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step_l(&ml, &w2, 0.125L, b, NULL), SOK3_OK);
+    }
+    for (int i = 0; i < 3; ++i) cr_expect_lt(fabsl(a[i] - b[i]), 1e-16L, "long double component %d", i);
+#ifdef SOK3_HAVE_FLOAT128
+    sok3_model_q mq;
+    sok3_float128 parq[SOK3_PARAMETRIC_NPAR];
+    cr_assert_eq(sok3_model_bind_q(&mq, sok3_stabilized_s7_q.inertia, sok3_stabilized_s7_q.gains, parq,
+                                   SOK3_PARAMETRIC_NPAR),
+                 SOK3_OK);
+    sok3_workspace_q q1, q2;
+    sok3_workspace_init_q(&q1);
+    sok3_workspace_init_q(&q2);
+    sok3_float128 c[3] = {sok3_stabilized_s7_q.pi0[0], sok3_stabilized_s7_q.pi0[1], sok3_stabilized_s7_q.pi0[2]};
+    sok3_float128 d[3] = {c[0], c[1], c[2]};
+    for (int n = 0; n < 200; ++n) {
+        cr_assert_eq(sok3_ls_step_q(&sok3_stabilized_s7_q, &q1, (sok3_float128)0.125, c, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step_q(&mq, &q2, (sok3_float128)0.125, d, NULL), SOK3_OK);
+    }
+    for (int i = 0; i < 3; ++i) {
+        sok3_float128 e = c[i] - d[i];
+        if (e < 0) e = -e;
+        cr_expect_lt((double)e, 1e-30, "binary128 component %d", i);
+    }
 #endif
 }

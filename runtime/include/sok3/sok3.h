@@ -27,6 +27,13 @@ const sok3_model *sok3_scene_find(const char *name);
  * Errors: SOK3_EINVAL (NULL, npar too small), SOK3_ENONFINITE (non-finite input), SOK3_EDOMAIN
  *      (the body or gains are outside the model's domain). On error *m and par are unchanged. */
 int sok3_model_bind(sok3_model *m, const double inertia[3], const double gains[3], double *par, size_t npar);
+/* The same for the long double and binary128 parametric models. */
+int sok3_model_bind_l(sok3_model_l *m, const long double inertia[3], const long double gains[3], long double *par,
+                      size_t npar);
+#ifdef SOK3_HAVE_FLOAT128
+int sok3_model_bind_q(sok3_model_q *m, const sok3_float128 inertia[3], const sok3_float128 gains[3],
+                      sok3_float128 *par, size_t npar);
+#endif
 
 #ifdef __cplusplus
 }
