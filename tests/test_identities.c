@@ -278,23 +278,16 @@ static sok3_float128 par_q[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];
 
 /* The long double / float128 parametric models have no runtime bind: do what sok3_model_bind
  * does for double. */
+/* The runtime's binding (sok3_model_bind_l / _q); the scenes' bodies are in its domain. */
 static void bind_l(sok3_model_l *b, long double *par, const long double inertia[3], const long double gains[3])
 {
-    *b = sok3_parametric_l;
-    sok3_parametric_l.bind(inertia, gains, par);
-    b->par = par;
-    for (int i = 0; i < 3; ++i) b->inertia[i] = inertia[i], b->gains[i] = gains[i];
-    b->diagonals(par, b->kdiag, b->sdiag, b->gdiag);
+    cr_assert_eq(sok3_model_bind_l(b, inertia, gains, par, sok3_parametric_l.npar), SOK3_OK);
 }
 
 #ifdef SOK3_HAVE_FLOAT128
 static void bind_q(sok3_model_q *b, sok3_float128 *par, const sok3_float128 inertia[3], const sok3_float128 gains[3])
 {
-    *b = sok3_parametric_q;
-    sok3_parametric_q.bind(inertia, gains, par);
-    b->par = par;
-    for (int i = 0; i < 3; ++i) b->inertia[i] = inertia[i], b->gains[i] = gains[i];
-    b->diagonals(par, b->kdiag, b->sdiag, b->gdiag);
+    cr_assert_eq(sok3_model_bind_q(b, inertia, gains, par, sok3_parametric_q.npar), SOK3_OK);
 }
 #endif
 
