@@ -41,7 +41,7 @@ endforeach()
 configure_file(runtime/scene_table.c.in ${CMAKE_BINARY_DIR}/scene_table.c @ONLY)
 
 # ---- libsok3 (runtime) ----
-add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c runtime/attitude.c runtime/scene_file.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
+add_library(sok3 STATIC runtime/model.c runtime/steppers.c runtime/trajectory.c runtime/attitude.c runtime/scene_file.c runtime/elliptic.c runtime/paper.c ${CMAKE_BINARY_DIR}/scene_table.c $<TARGET_OBJECTS:sok3_models>)
 # Installed: PREFIX/include (sok3/*.h) and PREFIX/include/sok3/generated/<scene> (sok3_<scene>.h).
 set(SOK3_INSTALL_INCLUDES include include/sok3/generated/parametric)
 foreach(s IN LISTS SOK3_SCENES)
@@ -154,6 +154,14 @@ if(SOK3_TESTS)
   target_link_libraries(test_cli PRIVATE PkgConfig::CRITERION m)
   add_dependencies(test_cli sok3_cli)
   sok3_test(test_cli)
+
+  add_executable(test_paper tests/test_paper.c)
+  target_compile_options(test_paper PRIVATE ${SOK3_C_FLAGS})
+  target_compile_definitions(test_paper PRIVATE SOK3_CLI_PATH="$<TARGET_FILE:sok3_cli>"
+    SOK3REF_PATH="$<TARGET_FILE:sok3ref>" SOK3_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(test_paper PRIVATE sok3 PkgConfig::CRITERION m)
+  add_dependencies(test_paper sok3_cli sok3ref)
+  sok3_test(test_paper)
 
   add_executable(test_reproducible tests/test_reproducible.c)
   target_compile_options(test_reproducible PRIVATE ${SOK3_C_FLAGS})

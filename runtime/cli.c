@@ -26,12 +26,14 @@
 #include "sok3/attitude.h"
 #include "sok3/trajectory.h"
 #include "sok3_parametric.h"
+#include "paper.h"
 
 static int usage(FILE *to)
 {
     fputs("usage: sok3 list\n"
           "       sok3 info SCENE\n"
           "       sok3 run SCENE [options]   (sok3 run --help)\n"
+          "       sok3 paper [--out DIR] [--quick]   (sok3 paper --help)\n"
           "  list   print the compiled-in scenes, one per line\n"
           "  info   print Kmat, S, the Killing metric g, the structure constants, H and K at\n"
           "         the initial momentum, and the certificates checked when the scene was generated\n",
@@ -312,6 +314,7 @@ int main(int argc, char **argv)
         return info(m);
     }
     if (strcmp(cmd, "run") == 0) return run(argc, argv);
+    if (strcmp(cmd, "paper") == 0) return sok3_paper_main(argc, argv);
     fprintf(stderr, "sok3: %s: unknown command (expected list, info or run)\n", cmd);
     return 2;
 }

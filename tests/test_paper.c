@@ -1,0 +1,382 @@
+/* sok3 paper, run as a program, and the Jacobi-elliptic reference (sok3/elliptic.h).
+ *
+ *   - `sok3 paper --quick --out TMP` (fork and exec): exit 0; every CSV with its header and rows,
+ *     every PNG non-empty with the PNG signature, REPORT.md mentioning every figure and Table 1,
+ *     no temporary directory left; the observed orders within bounds (LS and MK order 2 against
+ *     the exact solution, the attitude methods order 2, the paper's Buss and Hairer order 1);
+ *   - usage errors (status 2) and an unwritable DIR (status 1, nothing written);
+ *   - sok3_elliptic_pi against `sok3ref scenes/paper_s4.toml --dt 1/8 --t-end 30 --elliptic`
+ *     (40 digits): agreement to 1e-17 on t = k/8, k = 0..240.
+ * SOK3_CLI_PATH, SOK3REF_PATH and SOK3_SOURCE_DIR are string literals given at compile time.
+ */
+#define _XOPEN_SOURCE 700
+
+#include <criterion/criterion.h>
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sok3/elliptic.h"
+
+#ifndef SOK3_CLI_PATH
+#error "compile with -DSOK3_CLI_PATH='\"/path/to/sok3\"'"
+#endif
+#ifndef SOK3REF_PATH
+#error "compile with -DSOK3REF_PATH='\"/path/to/sok3ref\"'"
+#endif
+#ifndef SOK3_SOURCE_DIR
+#error "compile with -DSOK3_SOURCE_DIR='\"/path/to/source\"'"
+#endif
+
+TestSuite(paper, .timeout = 300);
+
+enum { PATH_LEN = 4096 };
+static char workdir[PATH_LEN];
+
+static void workdir_make(void)
+{
+    const char *tmp = getenv("TMPDIR");
+    if (tmp == NULL || *tmp == '\0') tmp = "/tmp";
+    snprintf(workdir, sizeof workdir, "%s/sok3_paper_XXXXXX", tmp);
+    cr_assert_not_null(mkdtemp(workdir), "mkdtemp(%s): %s", workdir, strerror(errno));
+}
+
+static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+    (void)st;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+static void workdir_remove(void)
+{
+    chmod(workdir, 0700);
+    nftw(workdir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+static char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    cr_assert_not_null(buf);
+    for (;;) {
+        if (len + 1 == cap) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            cr_assert_not_null(buf);
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, f);
+        if (got == 0) break;
+        len += got;
+    }
+    buf[len] = '\0';
+    fclose(f);
+    return buf;
+}
+
+/* Runs argv[0] with argv, stdout to out_path, stderr to err_path; returns the exit status. */
+static int run(char *const argv[], const char *out_path, const char *err_path)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    cr_assert_neq(pid, -1, "fork: %s", strerror(errno));
+    if (pid == 0) {
+        int in = open("/dev/null", O_RDONLY);
+        int out = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        int err = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        if (in < 0 || out < 0 || err < 0) _exit(126);
+        dup2(in, 0);
+        dup2(out, 1);
+        dup2(err, 2);
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int status;
+    cr_assert_eq(waitpid(pid, &status, 0), pid);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static void path_in(char *dst, const char *dir, const char *name)
+{
+    int n = snprintf(dst, PATH_LEN, "%s/%s", dir, name);
+    cr_assert(n > 0 && n < PATH_LEN, "path too long: %s/%s", dir, name);
+}
+
+static int count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return -1;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL)
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) ++n;
+    closedir(d);
+    return n;
+}
+
+/* A CSV: the header line must be `header`; returns the data lines (malloc'd copy, lines split). */
+typedef struct csv {
+    char *text;
+    char *lines[512];
+    int n;
+} csv;
+
+static void csv_read(csv *c, const char *dir, const char *name, const char *header)
+{
+    char p[PATH_LEN];
+    path_in(p, dir, name);
+    c->text = read_text(p);
+    c->n = 0;
+    char *save = NULL, *line = strtok_r(c->text, "\n", &save);
+    cr_assert_not_null(line, "%s is empty", name);
+    cr_assert_str_eq(line, header, "%s: header", name);
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL && c->n < 512) c->lines[c->n++] = line;
+}
+
+/* Field k (0-based) of a CSV line as a number (NAN for an empty field or "nan"). */
+static double field(const char *line, int k)
+{
+    const char *p = line;
+    for (int i = 0; i < k; ++i) {
+        p = strchr(p, ',');
+        cr_assert_not_null(p, "line %s has no field %d", line, k);
+        ++p;
+    }
+    if (*p == ',' || *p == '\0') return NAN;
+    return strtod(p, NULL);
+}
+
+static int field_is(const char *line, const char *name)
+{
+    size_t n = strlen(name);
+    return strncmp(line, name, n) == 0 && line[n] == ',';
+}
+
+Test(paper, quick_run_writes_everything)
+{
+    workdir_make();
+    char out[PATH_LEN], so[PATH_LEN], se[PATH_LEN];
+    path_in(out, workdir, "paper");
+    path_in(so, workdir, "stdout.txt");
+    path_in(se, workdir, "stderr.txt");
+    char *argv[] = {SOK3_CLI_PATH, "paper", "--quick", "--out", out, NULL};
+    int status = run(argv, so, se);
+    char *err = read_text(se);
+    cr_assert_eq(status, 0, "sok3 paper --quick: status %d, stderr:\n%s", status, err);
+    cr_assert(strstr(err, "ns/step") != NULL, "no progress lines with ns/step on stderr");
+    free(err);
+
+    /* exactly the expected files, no temporary directory left */
+    static const char *const files[] = {"fig1.csv", "fig1.png", "fig2.csv", "fig2.png", "fig3.csv",   "fig3.png",
+                                        "fig4.csv", "fig4.png", "fig5.csv", "fig5.png", "table1.csv", "REPORT.md"};
+    const int nfiles = (int)(sizeof files / sizeof files[0]);
+    cr_assert_eq(count_entries(out), nfiles, "unexpected number of entries in %s", out);
+    for (int i = 0; i < nfiles; ++i) {
+        char p[PATH_LEN];
+        path_in(p, out, files[i]);
+        struct stat sb;
+        cr_assert_eq(stat(p, &sb), 0, "%s missing", files[i]);
+        cr_assert_gt(sb.st_size, 0, "%s empty", files[i]);
+        if (strstr(files[i], ".png")) {
+            FILE *f = fopen(p, "rb");
+            unsigned char sig[8];
+            cr_assert_eq(fread(sig, 1, 8, f), 8);
+            fclose(f);
+            static const unsigned char png[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+            cr_assert_eq(memcmp(sig, png, 8), 0, "%s is not a PNG", files[i]);
+            cr_assert_gt(sb.st_size, 2000, "%s suspiciously small", files[i]);
+        }
+    }
+
+    /* Figs. 1-2: 2 methods x dt = 2^-3..2^-8 */
+    csv c;
+    csv_read(&c, out, "fig1.csv", "method,dt_exp,dt,steps,cpu_s,ns_per_step,newton_per_step");
+    cr_assert_eq(c.n, 12);
+    for (int i = 0; i < c.n; ++i) {
+        cr_assert(field_is(c.lines[i], i < 6 ? "lewis_simo" : "munthe_kaas"), "%s", c.lines[i]);
+        cr_assert_eq((int)field(c.lines[i], 1), 3 + i % 6);
+        cr_assert_gt(field(c.lines[i], 4), 0);
+        cr_assert_gt(field(c.lines[i], 5), 0);
+    }
+    free(c.text);
+    csv_read(&c, out, "fig2.csv", "method,dt_exp,dt,cpu_s,err_exact,order_exact,err_ls13,order_ls13");
+    cr_assert_eq(c.n, 12);
+    for (int i = 0; i < c.n; ++i) {
+        const double e = field(c.lines[i], 4), o = field(c.lines[i], 5);
+        cr_assert(e > 0 && e < 1, "%s", c.lines[i]);
+        if (i % 6 >= 2) cr_assert(o > 1.9 && o < 2.1, "order against the exact solution: %s", c.lines[i]);
+        if (i >= 6) { /* MK is the same map as LS (MATH.md 1b) */
+            const double ls = field(c.lines[i - 6], 4);
+            cr_assert(fabs(e - ls) <= 1e-6 * ls + 1e-13, "MK %g vs LS %g", e, ls);
+        }
+    }
+    free(c.text);
+
+    /* Figs. 3-4: 241 rows; LS and MK conserve H and K to round-off, RK4 does not */
+    for (int fig = 0; fig < 2; ++fig) {
+        csv_read(&c, out, fig ? "fig4.csv" : "fig3.csv",
+                 fig ? "t,H_rel_munthe_kaas,K_rel_munthe_kaas,H_rel_rk4,K_rel_rk4"
+                     : "t,H_rel_lewis_simo,K_rel_lewis_simo,H_rel_rk4,K_rel_rk4");
+        cr_assert_eq(c.n, 241);
+        double hmax = 0, kmax = 0, rk = 0;
+        for (int i = 0; i < c.n; ++i) {
+            cr_assert_float_eq(field(c.lines[i], 0), i / 8.0, 1e-12);
+            hmax = fmax(hmax, fabs(field(c.lines[i], 1)));
+            kmax = fmax(kmax, fabs(field(c.lines[i], 2)));
+            rk = fmax(rk, fabs(field(c.lines[i], 3)));
+        }
+        cr_assert_lt(hmax, 1e-12, "fig%d: H drift %g", 3 + fig, hmax);
+        cr_assert_lt(kmax, 1e-12, "fig%d: K drift %g", 3 + fig, kmax);
+        cr_assert_gt(rk, 1e-9, "fig%d: RK4 H drift %g implausibly small", 3 + fig, rk);
+        free(c.text);
+    }
+
+    /* Table 1: 8 methods x 3 step sizes; orders per dt / 8 */
+    csv_read(&c, out, "table1.csv",
+             "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e,"
+             "paper_row,paper_cpu_s,paper_err,paper_order");
+    cr_assert_eq(c.n, 24);
+    static const char *const second[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer"};
+    static const char *const first[] = {"buss_paper", "hairer_paper"};
+    int checked = 0;
+    for (int i = 0; i < c.n; ++i) {
+        const double o = field(c.lines[i], 6);
+        if (i % 3 == 0) continue;
+        for (size_t k = 0; k < 5; ++k)
+            if (field_is(c.lines[i], second[k])) {
+                cr_assert(o > 1.8 && o < 2.3, "order 2 expected: %s", c.lines[i]);
+                ++checked;
+            }
+        for (size_t k = 0; k < 2; ++k)
+            if (field_is(c.lines[i], first[k])) {
+                cr_assert(o > 0.8 && o < 1.3, "order 1 expected: %s", c.lines[i]);
+                ++checked;
+            }
+    }
+    cr_assert_eq(checked, 14);
+    free(c.text);
+    csv_read(&c, out, "fig5.csv",
+             "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e");
+    cr_assert_eq(c.n, 24);
+    free(c.text);
+
+    /* REPORT.md shows every figure and the table */
+    char p[PATH_LEN];
+    path_in(p, out, "REPORT.md");
+    char *rep = read_text(p);
+    static const char *const needles[] = {"![Fig. 1](fig1.png)", "![Fig. 2](fig2.png)", "![Fig. 3](fig3.png)",
+                                          "![Fig. 4](fig4.png)", "![Fig. 5](fig5.png)", "## Table 1",
+                                          "MATH.md",             "Where we differ",     "0.0617"};
+    for (size_t k = 0; k < sizeof needles / sizeof needles[0]; ++k)
+        cr_assert(strstr(rep, needles[k]) != NULL, "REPORT.md does not mention %s", needles[k]);
+    free(rep);
+    workdir_remove();
+}
+
+Test(paper, usage_errors)
+{
+    workdir_make();
+    char so[PATH_LEN], se[PATH_LEN];
+    path_in(so, workdir, "stdout.txt");
+    path_in(se, workdir, "stderr.txt");
+    char *a1[] = {SOK3_CLI_PATH, "paper", "--bogus", NULL};
+    cr_assert_eq(run(a1, so, se), 2);
+    char *a2[] = {SOK3_CLI_PATH, "paper", "--out", NULL};
+    cr_assert_eq(run(a2, so, se), 2);
+    char *a3[] = {SOK3_CLI_PATH, "paper", "--help", NULL};
+    cr_assert_eq(run(a3, so, se), 0);
+    char *text = read_text(so);
+    cr_assert(strstr(text, "usage: sok3 paper") != NULL);
+    free(text);
+    workdir_remove();
+}
+
+/* An output folder that cannot be created: its parent is a regular file (root ignores permission
+ * bits, so a read-only folder would not fail in CI). Exit status 1, a message, nothing written. */
+Test(paper, an_output_folder_that_cannot_be_created_is_an_error)
+{
+    workdir_make();
+    char blocker[PATH_LEN], out[PATH_LEN], so[PATH_LEN], se[PATH_LEN];
+    path_in(blocker, workdir, "blocker");
+    path_in(so, workdir, "stdout.txt");
+    path_in(se, workdir, "stderr.txt");
+    FILE *f = fopen(blocker, "w");
+    cr_assert_not_null(f);
+    fclose(f);
+    path_in(out, blocker, "paper");
+    char *a1[] = {SOK3_CLI_PATH, "paper", "--quick", "--out", out, NULL};
+    cr_assert_eq(run(a1, so, se), 1);
+    char *err = read_text(se);
+    cr_assert(strlen(err) > 0, "no message on stderr");
+    free(err);
+    struct stat st;
+    cr_assert(stat(blocker, &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0, "the blocking file was touched");
+    workdir_remove();
+}
+
+Test(paper, elliptic_matches_sok3ref)
+{
+    workdir_make();
+    char so[PATH_LEN], se[PATH_LEN];
+    path_in(so, workdir, "ref.csv");
+    path_in(se, workdir, "stderr.txt");
+    char *argv[] = {SOK3REF_PATH, SOK3_SOURCE_DIR "/scenes/paper_s4.toml", "--dt", "1/8", "--t-end", "30", "--elliptic", NULL};
+    cr_assert_eq(run(argv, so, se), 0);
+    const long double inertia[3] = {1, 7.0L / 10, 2.0L / 5}, gains[3] = {0, 0, 5},
+                      pi0[3] = {0, 2 * cosl(0.3L), 2 * sinl(0.3L)};
+    sok3_elliptic_orbit o;
+    cr_assert_eq(sok3_elliptic_orbit_init(&o, inertia, gains, pi0), 0);
+    FILE *f = fopen(so, "r");
+    cr_assert_not_null(f);
+    char line[1024];
+    cr_assert_not_null(fgets(line, sizeof line, f));
+    cr_assert_str_eq(line, "t,pi1,pi2,pi3\n");
+    int n = 0;
+    long double worst = 0;
+    while (fgets(line, sizeof line, f)) {
+        long double t, p[3], q[3];
+        cr_assert_eq(sscanf(line, "%Lf,%Lf,%Lf,%Lf", &t, &p[0], &p[1], &p[2]), 4, "%s", line);
+        cr_assert(fabsl(t - n / 8.0L) < 1e-15L);
+        sok3_elliptic_pi(&o, n / 8.0L, q);
+        for (int i = 0; i < 3; ++i) worst = fmaxl(worst, fabsl(p[i] - q[i]));
+        ++n;
+    }
+    fclose(f);
+    cr_assert_eq(n, 241);
+    cr_assert_lt((double)worst, 1e-17, "elliptic vs sok3ref: %Lg", worst);
+    /* the period: Pi returns to Pi0 */
+    long double q[3];
+    sok3_elliptic_pi(&o, o.period, q);
+    for (int i = 0; i < 3; ++i) cr_assert_lt((double)fabsl(q[i] - pi0[i]), 1e-16);
+    workdir_remove();
+}
+
+Test(paper, jacobi_identities)
+{
+    /* sn^2 + cn^2 = 1, dn^2 + m sn^2 = 1, also for m < 0 (imaginary-modulus transformation) and the
+     * limits m = 0 (sin, cos) */
+    static const long double ms[] = {0, 0.1L, 0.5L, 0.9L, 0.999L, -0.5L, -3};
+    for (size_t k = 0; k < sizeof ms / sizeof ms[0]; ++k)
+        for (long double u = -7; u < 7; u += 0.37L) {
+            long double s, c, d;
+            cr_assert_eq(sok3_jacobi_sncndn(u, ms[k], &s, &c, &d), 0);
+            cr_assert_lt((double)fabsl(s * s + c * c - 1), 1e-17);
+            cr_assert_lt((double)fabsl(d * d + ms[k] * s * s - 1), 1e-17);
+            if (ms[k] == 0) cr_assert_lt((double)fabsl(s - sinl(u)), 1e-18);
+        }
+    long double s, c, d;
+    cr_assert_neq(sok3_jacobi_sncndn(1, 1, &s, &c, &d), 0);
+}
