@@ -35,6 +35,7 @@
 #include "sok3/elliptic.h"
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
+#include "sok3_stabilized_s7.h"
 
 enum { EFINE = 12, NFINE = 30 << EFINE, PATHMAX = 4096, MAXREP = 16 };
 
@@ -116,7 +117,7 @@ static void join(char *dst, size_t n, const char *a, const char *b)
     if (snprintf(dst, n, "%s/%s", a, b) >= (int)n) dst[n - 1] = '\0';
 }
 
-static char written[16][64];
+static char written[32][64];
 static int nwritten;
 
 static FILE *open_out(const char *name)
@@ -128,7 +129,7 @@ static FILE *open_out(const char *name)
         fprintf(stderr, "sok3 paper: %s: %s\n", path, strerror(errno));
         return NULL;
     }
-    if (strcmp(name, "REPORT.md") != 0 && nwritten < 16 && strlen(name) < sizeof written[0]) strcpy(written[nwritten++], name);
+    if (strcmp(name, "REPORT.md") != 0 && nwritten < 32 && strlen(name) < sizeof written[0]) strcpy(written[nwritten++], name);
     return f;
 }
 
@@ -507,6 +508,407 @@ static int table1(int quick)
     return 1;
 }
 
+/* ---- Fig. 6: the MRP curve over one period of Pi (paper_s4, from the identity) ---- */
+
+#define PI_D 3.14159265358979323846
+enum { E6 = 16, N6 = 1 << E6, EVERY6 = 1 << 6 };
+static long double period6;  /* the period of Pi (elliptic solution), set by setup() */
+static double b_s[2][3], b_phi[2]; /* point B: rk4, mrp_heun */
+static unsigned long b_switches;
+static const double paper_b[3] = {0, -0.085, -0.337}, paper_phi = 4.944;
+
+static double mrp_angle(const double s[3])
+{
+    const double n = sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    return 4 * atan2(1.0, n); /* 4 arccot |s| */
+}
+
+static int fig6(void)
+{
+    const double dt = (double)(period6 / N6);
+    const sok3_attitude_method *am[2] = {&sok3_attitude_rk4, &sok3_attitude_mrp_heun};
+    FILE *f = open_out("fig6.csv");
+    if (!f) return 0;
+    fprintf(f, "t,s1,s2,s3,phi\n");
+    for (int k = 0; k < 2; ++k) {
+        sok3_workspace ws;
+        sok3_workspace_init(&ws);
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state st;
+        sok3_attitude_init(&st, model->attitude0);
+        double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+        unsigned long sw = 0;
+        if (!k) fprintf(f, "0,%.10f,%.10f,%.10f,%.10f\n", st.s[0], st.s[1], st.s[2], mrp_angle(st.s));
+        for (long s = 1; s <= N6; ++s) {
+            double next[3] = {pi[0], pi[1], pi[2]};
+            if (sok3_ls_step(model, &ws, dt, next, NULL) || am[k]->step(model, &w, dt, pi, next, &st)) {
+                fclose(f);
+                fprintf(stderr, "sok3 paper: fig6: %s failed at step %ld\n", am[k]->name, s);
+                return 0;
+            }
+            memcpy(pi, next, sizeof pi);
+            if (!k && s % EVERY6 == 0) {
+                if (w.switches != sw) fputc('\n', f), sw = w.switches; /* the jump A -> A' (shadow set) */
+                fprintf(f, "%.10f,%.10f,%.10f,%.10f,%.10f\n", s * dt, st.s[0], st.s[1], st.s[2], mrp_angle(st.s));
+            }
+        }
+        memcpy(b_s[k], st.s, sizeof st.s);
+        b_phi[k] = mrp_angle(st.s);
+        if (!k) b_switches = w.switches;
+    }
+    progress("fig6: point B is %.4f from the paper's, phi %.4f from 4.944", dist_d(b_s[0], paper_b),
+             fabs(b_phi[0] - paper_phi));
+    progress("fig6: period %.6Lf; point B s = (%.4f, %.4f, %.4f), phi = %.4f (rk4); (%.4f, %.4f, %.4f), %.4f (mrp_heun)",
+             period6, b_s[0][0], b_s[0][1], b_s[0][2], b_phi[0], b_s[1][0], b_s[1][1], b_s[1][2], b_phi[1]);
+    return close_out(f, "fig6.csv");
+}
+
+/* ---- Section 7: the stabilized body (stabilized_s7), closed forms and Figs. 7-9 ---- */
+
+static const sok3_model *model7;
+/* the exact constants of the scene (scenes/stabilized_s7.toml) */
+static const long double I7[3] = {1, 7.0L / 10, 2.0L / 5}, G7[3] = {0, 0, 5};
+static long double a7[3], eb7[3], alpha_s_l, tan_s_l;
+
+static long double l_of(const long double p[3])
+{
+    return I7[0] / 2 * (a7[1] * p[2] * p[2] - eb7[2] * a7[2] * p[1] * p[1]);
+}
+
+static double alpha_bisect, sep_dev, sep_plane_dev, lam2[2], stay[2];
+static double M_sep, lam_sep;
+
+/* The LS orbit (dt = 0.01, t <= 60) from (0, 2 cos al, 2 sin al): +1 if Pi3 changes sign first
+ * (orbit about Pi2), -1 if Pi2 does (about Pi3), 0 neither. */
+static int orbit_side(double al)
+{
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {0, 2 * cos(al), 2 * sin(al)};
+    for (int s = 0; s < 6000; ++s) {
+        if (sok3_ls_step(model7, &w, 0.01, pi, NULL)) return 0;
+        if (pi[2] < 0) return 1;
+        if (pi[1] < 0) return -1;
+    }
+    return 0;
+}
+
+static int sec7(void)
+{
+    model7 = sok3_scene_find("stabilized_s7");
+    const sok3_model *free_body = sok3_scene_find("free_body");
+    if (!model7 || !free_body) {
+        fprintf(stderr, "sok3 paper: the scenes stabilized_s7 and free_body must be compiled in\n");
+        return 0;
+    }
+    for (int i = 0; i < 3; ++i)
+        if ((double)I7[i] != model7->inertia[i] || (double)G7[i] != model7->gains[i] ||
+            (double)I7[i] != free_body->inertia[i] || free_body->gains[i] != 0) {
+            fprintf(stderr, "sok3 paper: stabilized_s7 / free_body are not the paper's section 7 body\n");
+            return 0;
+        }
+    a7[0] = 1 / I7[2] - 1 / I7[1];
+    a7[1] = 1 / I7[0] - 1 / I7[2];
+    a7[2] = 1 / I7[1] - 1 / I7[0];
+    for (int i = 0; i < 3; ++i) eb7[i] = 1 - G7[i];
+    tan_s_l = sqrtl(eb7[2] * a7[2] / a7[1]);
+    alpha_s_l = atanl(tan_s_l);
+    /* alpha_s from the numerical orbits: bisection on the side of the LS orbit */
+    double lo = 0.5, hi = 1.1;
+    if (orbit_side(lo) != 1 || orbit_side(hi) != -1) {
+        fprintf(stderr, "sok3 paper: sec7: the bisection bracket for alpha_s is wrong\n");
+        return 0;
+    }
+    while (hi - lo > 1e-13) {
+        const double mid = (lo + hi) / 2;
+        const int side = orbit_side(mid);
+        if (side == 0) break;
+        if (side > 0) lo = mid; else hi = mid;
+    }
+    alpha_bisect = (lo + hi) / 2;
+    /* the separatrix in closed form against LS at dt = 2^-10 on [0, 8] */
+    const double ca = (double)cosl(alpha_s_l), sa = (double)sinl(alpha_s_l);
+    M_sep = 2 * ca * sqrt((double)(-a7[0] / a7[1]));
+    lam_sep = (double)(-a7[1] * tan_s_l) * M_sep;
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {0, 2 * ca, 2 * sa};
+    sep_dev = sep_plane_dev = 0;
+    for (int s = 1; s <= 8 << 10; ++s) {
+        if (sok3_ls_step(model7, &w, ldexp(1.0, -10), pi, NULL)) return 0;
+        const double t = ldexp(s, -10), ch = 1 / cosh(lam_sep * t);
+        const double q[3] = {M_sep * tanh(lam_sep * t), 2 * ca * ch, 2 * sa * ch};
+        const double d = dist_d(pi, q);
+        if (d > sep_dev) sep_dev = d;
+        const double dp = fabs(pi[2] - (double)tan_s_l * pi[1]);
+        if (dp > sep_plane_dev) sep_plane_dev = dp;
+    }
+    /* stability of Pi2: lambda^2 of the Pi1-Pi3 block at (0, 2, 0) by central differences, and
+     * the largest distance from the Pi2 axis of the LS orbit from (0.01, 2, 0.01) on [0, 50] */
+    const sok3_model *ms[2] = {model7, free_body};
+    for (int k = 0; k < 2; ++k) {
+        double jac[3][3];
+        const double h = 1e-6;
+        for (int j = 0; j < 3; ++j) {
+            double p[3] = {0, 2, 0}, m[3] = {0, 2, 0}, fp[3], fm[3];
+            p[j] += h;
+            m[j] -= h;
+            ms[k]->rhs(ms[k]->par, p, fp);
+            ms[k]->rhs(ms[k]->par, m, fm);
+            for (int i = 0; i < 3; ++i) jac[i][j] = (fp[i] - fm[i]) / (2 * h);
+        }
+        lam2[k] = jac[0][2] * jac[2][0];
+        sok3_workspace_init(&w);
+        double p[3] = {0.01, 2, 0.01};
+        stay[k] = 0;
+        for (int s = 0; s < 500; ++s) {
+            if (sok3_ls_step(ms[k], &w, 0.1, p, NULL)) return 0;
+            const double d = hypot(p[0], p[2]);
+            if (d > stay[k]) stay[k] = d;
+        }
+    }
+    progress("sec7: alpha_s = %.17Lf (closed form), %.17f (bisection on LS orbits); separatrix: %.2e from LS at 2^-10 "
+             "on [0, 8], %.2e off its plane; lambda^2 at Pi2 = %.4f (stabilized), %.4f (free)",
+             alpha_s_l, alpha_bisect, sep_dev, sep_plane_dev, lam2[0], lam2[1]);
+    return 1;
+}
+
+/* Fig. 7: 4 meridians x n = 1..10, LS at dt = 0.1 on [0, 50] */
+enum { N7 = 500 };
+static double l7_drift, h7_drift, k7_drift;
+static double beta7[4];
+
+static int fig7(void)
+{
+    beta7[0] = 0;
+    beta7[1] = PI_D / 20;
+    beta7[2] = acos(sqrt((double)(a7[0] / (a7[0] + a7[2]))));
+    beta7[3] = PI_D / 2;
+    FILE *f = open_out("fig7.csv");
+    if (!f) return 0;
+    fprintf(f, "meridian,n,t,pi1,pi2,pi3\n");
+    l7_drift = h7_drift = k7_drift = 0;
+    const long double lscale = I7[0] / 2 * (fabsl(a7[1]) + fabsl(eb7[2] * a7[2])) * 4;
+    for (int m = 0; m < 4; ++m)
+        for (int n = 1; n <= 10; ++n) {
+            const double al = asin(n / 10.0), b = beta7[m]; /* sin alpha = n/10: see the report */
+            double pi[3] = {2 * sin(al) * cos(b), 2 * cos(al), 2 * sin(al) * sin(b)};
+            const long double p0[3] = {pi[0], pi[1], pi[2]};
+            const long double l0 = l_of(p0);
+            const double h0 = model7->energy(model7->par, pi), c0 = model7->casimir(model7->par, pi);
+            sok3_workspace w;
+            sok3_workspace_init(&w);
+            fprintf(f, "%d,%d,0,%.10f,%.10f,%.10f\n", m, n, pi[0], pi[1], pi[2]);
+            for (int s = 1; s <= N7; ++s) {
+                if (sok3_ls_step(model7, &w, 0.1, pi, NULL)) {
+                    fclose(f);
+                    fprintf(stderr, "sok3 paper: fig7: LS failed (meridian %d, n = %d)\n", m, n);
+                    return 0;
+                }
+                fprintf(f, "%d,%d,%.1f,%.10f,%.10f,%.10f\n", m, n, s * 0.1, pi[0], pi[1], pi[2]);
+                const long double p[3] = {pi[0], pi[1], pi[2]};
+                const double dl = (double)(fabsl(l_of(p) - l0) / lscale);
+                if (dl > l7_drift) l7_drift = dl;
+                const double dh = fabs(model7->energy(model7->par, pi) - h0) / fmax(fabs(h0), 1e-300);
+                const double dk = fabs(model7->casimir(model7->par, pi) - c0) / fmax(fabs(c0), 1e-300);
+                if (dh > h7_drift) h7_drift = dh;
+                if (dk > k7_drift) k7_drift = dk;
+            }
+            fputc('\n', f);
+        }
+    /* the separatrix (closed form, MATH.md 1d), meridian -1: its four branches */
+    const double ca = (double)cosl(alpha_s_l), sa = (double)sinl(alpha_s_l);
+    for (int br = 0; br < 4; ++br) {
+        const double s2 = br & 1 ? -1 : 1, s3 = br & 2 ? -1 : 1;
+        for (int k = -300; k <= 300; ++k) {
+            const double t = k * 0.05, ch = 1 / cosh(lam_sep * t);
+            fprintf(f, "-1,%d,%.2f,%.10f,%.10f,%.10f\n", br, t, M_sep * tanh(lam_sep * t), s2 * 2 * ca * ch,
+                    s3 * 2 * sa * ch);
+        }
+        fputc('\n', f);
+    }
+    progress("fig7: 40 orbits, LS dt = 0.1, t in [0, 50]: max L drift %.2e (relative to I1/2 (|a2| + |eb3 a3|) |Pi|^2), "
+             "max |dH/H| %.2e, max |dK/K| %.2e", l7_drift, h7_drift, k7_drift);
+    return close_out(f, "fig7.csv");
+}
+
+/* Figs. 8-9: alpha = alpha_s + delta, beta = pi/2, double / long double / binary128 */
+#ifdef SOK3_HAVE_FLOAT128
+enum { NPREC = 3 };
+#else
+enum { NPREC = 2 };
+#endif
+static const char *const prec_names[3] = {"double", "long_double", "float128"};
+static const int delta_eps[3] = {0, -10, -100};
+typedef struct run89 {
+    double l0, lmin, lmax, lend;
+    long l_changes, pi3_changes, pi2_changes;
+} run89;
+static run89 r89[3][3];
+static long n89;
+static double (*traj89)[3][3][3]; /* [step][prec][delta][component] */
+
+static int sgn_l(long double x) { return (x > 0) - (x < 0); }
+
+static void track(run89 *r, long double l, const double pi[3], int *ls, int *s2, int *s3)
+{
+    const double ld = (double)l;
+    if (ld < r->lmin) r->lmin = ld;
+    if (ld > r->lmax) r->lmax = ld;
+    r->lend = ld;
+    const int a = sgn_l(l), b = (pi[1] > 0) - (pi[1] < 0), c = (pi[2] > 0) - (pi[2] < 0);
+    if (a && *ls && a != *ls) ++r->l_changes;
+    if (b && *s2 && b != *s2) ++r->pi2_changes;
+    if (c && *s3 && c != *s3) ++r->pi3_changes;
+    if (a) *ls = a;
+    if (b) *s2 = b;
+    if (c) *s3 = c;
+}
+
+#ifdef SOK3_HAVE_FLOAT128
+static sok3_float128 sqrt_q(sok3_float128 x)
+{
+    sok3_float128 r = sqrtl((long double)x);
+    for (int i = 0; i < 2; ++i) r = (r + x / r) / 2;
+    return r;
+}
+#endif
+
+static int fig89(int quick)
+{
+    n89 = quick ? 1000 : 10000;
+    traj89 = malloc(sizeof *traj89 * (size_t)(n89 + 1));
+    if (!traj89) {
+        fprintf(stderr, "sok3 paper: out of memory\n");
+        return 0;
+    }
+    const double eps = ldexp(1.0, -52);
+    const double alpha_s_d = atan(sqrt((double)(eb7[2] * a7[2] / a7[1])));
+    for (int d = 0; d < 3; ++d) {
+        /* double, as the paper: alpha in double, Pi(0) by cos and sin in double, Pi1 = 0 exactly */
+        {
+            run89 *r = &r89[0][d];
+            const double al = alpha_s_d + delta_eps[d] * eps;
+            double pi[3] = {0, 2 * cos(al), 2 * sin(al)};
+            const long double p[3] = {pi[0], pi[1], pi[2]};
+            r->l0 = r->lmin = r->lmax = r->lend = (double)l_of(p);
+            r->l_changes = r->pi2_changes = r->pi3_changes = 0;
+            int ls = sgn_l(l_of(p)), s2 = 1, s3 = 1;
+            sok3_workspace w;
+            sok3_workspace_init(&w);
+            memcpy(traj89[0][0][d], pi, sizeof pi);
+            for (long s = 1; s <= n89; ++s) {
+                if (sok3_ls_step(&sok3_stabilized_s7, &w, 0.1, pi, NULL)) goto failed;
+                const long double q[3] = {pi[0], pi[1], pi[2]};
+                track(r, l_of(q), pi, &ls, &s2, &s3);
+                memcpy(traj89[s][0][d], pi, sizeof pi);
+            }
+        }
+        /* long double: cosl, sinl, atanl, sqrtl */
+        {
+            run89 *r = &r89[1][d];
+            const long double al = alpha_s_l + delta_eps[d] * (long double)eps;
+            long double pi[3] = {0, 2 * cosl(al), 2 * sinl(al)};
+            r->l0 = r->lmin = r->lmax = r->lend = (double)l_of(pi);
+            r->l_changes = r->pi2_changes = r->pi3_changes = 0;
+            int ls = sgn_l(l_of(pi)), s2 = 1, s3 = 1;
+            sok3_workspace_l w;
+            sok3_workspace_init_l(&w);
+            w.tol = 1e-18L;
+            for (int i = 0; i < 3; ++i) traj89[0][1][d][i] = (double)pi[i];
+            for (long s = 1; s <= n89; ++s) {
+                if (sok3_ls_step_l(&sok3_stabilized_s7_l, &w, 0.1L, pi, NULL)) goto failed;
+                const double pd[3] = {(double)pi[0], (double)pi[1], (double)pi[2]};
+                track(r, l_of(pi), pd, &ls, &s2, &s3);
+                memcpy(traj89[s][1][d], pd, sizeof pd);
+            }
+        }
+#ifdef SOK3_HAVE_FLOAT128
+        /* binary128: sin and cos of alpha_s are algebraic, t / sqrt(1 + t^2) and 1 / sqrt(1 + t^2) with
+         * t^2 = eb3 a3 / a2, computed in binary128 (square roots by Newton from long double); the
+         * shift by delta by the addition theorem (Taylor series of sin and cos of delta) */
+        {
+            run89 *r = &r89[2][d];
+            const sok3_float128 i1 = 1, i2 = (sok3_float128)7 / 10, i3 = (sok3_float128)2 / 5;
+            const sok3_float128 a1 = 1 / i3 - 1 / i2, a2 = 1 / i1 - 1 / i3, a3 = 1 / i2 - 1 / i1, eb3 = 1 - 5;
+            const sok3_float128 t2 = eb3 * a3 / a2, t = sqrt_q(t2), c0 = 1 / sqrt_q(1 + t2), s0 = t * c0;
+            const sok3_float128 de = (sok3_float128)delta_eps[d] * (sok3_float128)eps;
+            const sok3_float128 cd = 1 - de * de / 2 + de * de * de * de / 24, sd = de - de * de * de / 6;
+            sok3_float128 pi[3] = {0, 2 * (c0 * cd - s0 * sd), 2 * (s0 * cd + c0 * sd)};
+            (void)a1;
+#define L_Q(p) (i1 / 2 * (a2 * (p)[2] * (p)[2] - eb3 * a3 * (p)[1] * (p)[1]))
+            const sok3_float128 lq0 = L_Q(pi);
+            r->l0 = r->lmin = r->lmax = r->lend = (double)lq0;
+            r->l_changes = r->pi2_changes = r->pi3_changes = 0;
+            int ls = (lq0 > 0) - (lq0 < 0), s2 = 1, s3 = 1;
+            sok3_workspace_q w;
+            sok3_workspace_init_q(&w);
+            w.tol = (sok3_float128)1e-30L;
+            for (int i = 0; i < 3; ++i) traj89[0][2][d][i] = (double)pi[i];
+            for (long s = 1; s <= n89; ++s) {
+                if (sok3_ls_step_q(&sok3_stabilized_s7_q, &w, (sok3_float128)1 / 10, pi, NULL)) goto failed;
+                const double pd[3] = {(double)pi[0], (double)pi[1], (double)pi[2]};
+                const sok3_float128 lq = L_Q(pi);
+                /* track in long double from the binary128 value (its sign is exact) */
+                track(r, (long double)lq, pd, &ls, &s2, &s3);
+                memcpy(traj89[s][2][d], pd, sizeof pd);
+            }
+#undef L_Q
+        }
+#endif
+        for (int p = 0; p < NPREC; ++p)
+            progress("fig8-9: %-11s delta = %4d eps: L(0) = %+.3e, L in [%+.3e, %+.3e], %ld sign changes of L, "
+                     "%ld of Pi3, %ld of Pi2", prec_names[p], delta_eps[d], r89[p][d].l0, r89[p][d].lmin,
+                     r89[p][d].lmax, r89[p][d].l_changes, r89[p][d].pi3_changes, r89[p][d].pi2_changes);
+        continue;
+    failed:
+        fprintf(stderr, "sok3 paper: fig8-9: Lewis-Simo failed (delta = %d eps)\n", delta_eps[d]);
+        return 0;
+    }
+    /* fig8.csv: the orbits (every other step); fig9.csv: Pi3(t) (every step); table89.csv: L */
+    FILE *f = open_out("fig8.csv");
+    if (!f) return 0;
+    fputs("t", f);
+    for (int p = 0; p < NPREC; ++p)
+        for (int d = 0; d < 3; ++d)
+            fprintf(f, ",pi1_%s_%d,pi2_%s_%d,pi3_%s_%d", prec_names[p], -delta_eps[d], prec_names[p], -delta_eps[d],
+                    prec_names[p], -delta_eps[d]);
+    fputc('\n', f);
+    for (long s = 0; s <= n89; s += 2) {
+        fprintf(f, "%.1f", s * 0.1);
+        for (int p = 0; p < NPREC; ++p)
+            for (int d = 0; d < 3; ++d)
+                fprintf(f, ",%.6e,%.6e,%.6e", traj89[s][p][d][0], traj89[s][p][d][1], traj89[s][p][d][2]);
+        fputc('\n', f);
+    }
+    if (!close_out(f, "fig8.csv")) return 0;
+    f = open_out("fig9.csv");
+    if (!f) return 0;
+    fputs("t", f);
+    for (int p = 0; p < NPREC; ++p)
+        for (int d = 0; d < 3; ++d) fprintf(f, ",pi3_%s_%d", prec_names[p], -delta_eps[d]);
+    fputc('\n', f);
+    for (long s = 0; s <= n89; ++s) {
+        fprintf(f, "%.1f", s * 0.1);
+        for (int p = 0; p < NPREC; ++p)
+            for (int d = 0; d < 3; ++d) fprintf(f, ",%.6e", traj89[s][p][d][2]);
+        fputc('\n', f);
+    }
+    if (!close_out(f, "fig9.csv")) return 0;
+    f = open_out("table89.csv");
+    if (!f) return 0;
+    fputs("precision,delta_eps,L0,L_min,L_max,L_end,L_sign_changes,pi3_sign_changes,pi2_sign_changes,keeps_sign\n", f);
+    for (int p = 0; p < NPREC; ++p)
+        for (int d = 0; d < 3; ++d) {
+            const run89 *r = &r89[p][d];
+            const int keeps = r->l_changes == 0 && (r->l0 > 0 ? r->lmin > 0 : r->l0 < 0 ? r->lmax < 0 : 0);
+            fprintf(f, "%s,%d,%.6e,%.6e,%.6e,%.6e,%ld,%ld,%ld,%d\n", prec_names[p], delta_eps[d], r->l0, r->lmin,
+                    r->lmax, r->lend, r->l_changes, r->pi3_changes, r->pi2_changes, keeps);
+        }
+    return close_out(f, "table89.csv");
+}
+
 /* ---- plots ---- */
 
 static int plots(void)
@@ -577,6 +979,72 @@ static int plots(void)
                 k ? ", \\\n     " : "", name, name);
     }
     fputs("\n", f);
+    fprintf(f,
+            "# Fig. 6\n"
+            "unset logscale\nset format x '%%g'\nset format y '%%g'\nset key off\nset grid\n"
+            "set output 'fig6.png'\nset terminal pngcairo size 1200,600 enhanced font 'Sans,11'\n"
+            "set multiplot layout 1,2 title 'Fig. 6: MRP s(t) over one period of {/Symbol P} (paper\\_s4, from the identity; B = s(T))'\n"
+            "set size ratio -1\n"
+            "set title '(a.1) projection on the {/Symbol P}_1{/Symbol P}_2 plane'\nset xlabel 's_1'\nset ylabel 's_2'\n"
+            "plot 'fig6.csv' every ::1 using 2:3 with lines lw 2, '' every ::1 using 2:3 with points pt 7 ps 0.3, "
+            "'-' using 1:2:3 with labels offset 1,1 font ',12', '-' using 1:2 with points pt 7 ps 1.5\n"
+            "%.6f,%.6f,B\ne\n%.6f,%.6f\ne\n"
+            "set title '(a.2) projection on the {/Symbol P}_2{/Symbol P}_3 plane'\nset xlabel 's_2'\nset ylabel 's_3'\n"
+            "plot 'fig6.csv' every ::1 using 3:4 with lines lw 2, '' every ::1 using 3:4 with points pt 7 ps 0.3, "
+            "'-' using 1:2:3 with labels offset 1,1 font ',12', '-' using 1:2 with points pt 7 ps 1.5\n"
+            "%.6f,%.6f,B\ne\n%.6f,%.6f\ne\n"
+            "unset multiplot\nset size noratio\n",
+            b_s[0][0], b_s[0][1], b_s[0][0], b_s[0][1], b_s[0][1], b_s[0][2], b_s[0][1], b_s[0][2]);
+    fprintf(f,
+            "# Fig. 7\n"
+            "set terminal pngcairo size 1200,1100 enhanced font 'Sans,10'\nset output 'fig7.png'\n"
+            "set multiplot layout 2,2 title 'Fig. 7: Lewis-Simo orbits, dt = 0.1, t in [0, 50], (72) with sin(alpha) = n/10 (bullets); separatrix dashed'\n"
+            "set view 60, 120\nset view equal xyz\nset xlabel '{/Symbol P}_1'\nset ylabel '{/Symbol P}_2'\nset zlabel '{/Symbol P}_3'\n"
+            "set xrange [-2.2:2.2]\nset yrange [-2.2:2.2]\nset zrange [-2.2:2.2]\nset xyplane 0\n");
+    static const char *const mer[4] = {"(a) beta = 0", "(b) beta = pi/20", "(c) beta = arccos(sqrt(a_1/(a_1+a_3))) = %.4f",
+                                       "(d) beta = pi/2"};
+    for (int m = 0; m < 4; ++m) {
+        fputs("set title '", f);
+        fprintf(f, mer[m], beta7[2]);
+        fprintf(f, "' noenhanced\n"
+                   "splot 'fig7.csv' every ::1 using 4:5:(($1==%d)?$6:1/0) with lines lc rgb '#1f77b4', "
+                   "'' every ::1 using 4:5:(($1==%d && $3==0)?$6:1/0) with points pt 7 ps 0.8 lc rgb 'black', "
+                   "'' every ::1 using 4:5:(($1==-1)?$6:1/0) with lines dt 2 lw 2 lc rgb 'red'\n",
+                m, m);
+    }
+    fputs("unset multiplot\nunset view\nset xrange [*:*]\nset yrange [*:*]\nset zrange [*:*]\nset size noratio\n", f);
+    /* Figs. 8-9 */
+    fprintf(f,
+            "# Fig. 8\n"
+            "set terminal pngcairo size 1200,600 enhanced font 'Sans,10'\nset output 'fig8.png'\nset key outside bottom\n"
+            "set multiplot layout 1,2 title 'Fig. 8: orbits near the separatrices, alpha = alpha_s + delta, beta = pi/2, LS dt = 0.1, t in [0, %g]'\n"
+            "ts = %.17g\n"
+            "set xlabel '{/Symbol P}_2'\nset ylabel '{/Symbol P}_3'\n",
+            n89 * 0.1, (double)tan_s_l);
+    for (int zoom = 0; zoom < 2; ++zoom) {
+        if (zoom)
+            fputs("set title 'near the intersection of the separatrix planes'\nset xrange [-0.3:0.3]\nset yrange [-0.3:0.3]\n", f);
+        else
+            fputs("set title 'projection on the {/Symbol P}_2{/Symbol P}_3 plane'\nset xrange [-2.2:2.2]\nset yrange [-2.2:2.2]\n", f);
+        fputs("plot ts*x with lines dt 3 lc rgb 'black' title 'separatrix planes', -ts*x with lines dt 3 lc rgb 'black' notitle", f);
+        for (int p = 0; p < NPREC; ++p)
+            for (int d = 0; d < 3; ++d)
+                fprintf(f, ", 'fig8.csv' every ::1 using %d:%d with lines lw %d dt %d title '%s, delta = %d eps' noenhanced",
+                        2 + 3 * (3 * p + d) + 1, 2 + 3 * (3 * p + d) + 2, p ? 1 : 2, p + 1, prec_names[p], delta_eps[d]);
+        fputc('\n', f);
+    }
+    fputs("unset multiplot\nset xrange [*:*]\nset yrange [*:*]\n", f);
+    fprintf(f, "# Fig. 9\nset terminal pngcairo size 1000,900 enhanced font 'Sans,10'\nset output 'fig9.png'\nset key outside right\n"
+               "set multiplot layout 3,1 title 'Fig. 9: {/Symbol P}_3(t), initial values as in Fig. 8'\n"
+               "set xlabel 't'\nset ylabel '{/Symbol P}_3'\n");
+    for (int d = 0; d < 3; ++d) {
+        fprintf(f, "set title 'delta = %d eps'\nplot ", delta_eps[d]);
+        for (int p = 0; p < NPREC; ++p)
+            fprintf(f, "%s'fig9.csv' every ::1 using 1:%d with lines lw %d dt %d title '%s' noenhanced", p ? ", " : "",
+                    2 + 3 * p + d, NPREC - p, p + 1, prec_names[p]);
+        fputc('\n', f);
+    }
+    fputs("unset multiplot\n", f);
     if (fclose(f) != 0) {
         fprintf(stderr, "sok3 paper: %s: write failed\n", path);
         return 0;
@@ -587,8 +1055,9 @@ static int plots(void)
         fprintf(stderr, "sok3 paper: gnuplot failed on %s (status %d)\n", path, rc);
         return 0;
     }
-    static const char *const pngs[] = {"fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig5.png"};
-    for (size_t i = 0; i < 5; ++i) {
+    static const char *const pngs[] = {"fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig5.png",
+                                       "fig6.png", "fig7.png", "fig8.png", "fig9.png"};
+    for (size_t i = 0; i < sizeof pngs / sizeof pngs[0]; ++i) {
         struct stat sb;
         join(path, sizeof path, tmpdir, pngs[i]);
         if (stat(path, &sb) != 0 || sb.st_size == 0) {
@@ -792,6 +1261,76 @@ static int report(int quick)
             "as much as Heun (%.0f against %.0f ns/step), where the paper has it 5 times dearer.\n",
             o_bussp, o_hairp, o_buss, o_hair, o_akw, ratio[1][0], ratio[1][1], ratio[0][0], ratio[0][1],
             std_vs_exact, speed_lo, speed_hi, ns[0][1], buss_gain[0], buss_gain[1], ns[2][0], ns[1][0], ns[2][1], ns[1][1]);
+    /* Fig. 6 */
+    fprintf(f,
+            "\n## Fig. 6: the MRP curve over one period of Pi ([fig6.csv](fig6.csv))\n\n![Fig. 6](fig6.png)\n\n"
+            "Period of Pi from the elliptic solution (MATH.md 2): T = %.10Lf. Attitude from the identity by RK4 on "
+            "the corrected MRP kinematics (shadow-set switching, %lu switch(es)), driven by Lewis–Simo at dt = T/2^%d.\n\n"
+            "| | s1 | s2 | s3 | phi = 4 arccot\\|s\\| |\n|---|---|---|---|---|\n"
+            "| point B, ours (rk4) | %.4f | %.4f | %.4f | %.4f |\n| point B, ours (mrp_heun) | %.4f | %.4f | %.4f | %.4f |\n"
+            "| point B, paper | 0 | -0.085 | -0.337 | 4.944 |\n\n"
+            "**Where we differ and why.** We reproduce point B: %.1e from the paper's s and %.1e from its angle; the paper "
+            "gives three decimals. This needs the corrected kinematics (the negative of (58), MATH.md 1c) and the "
+            "paper's MRP s = q/(1 - q4) with the shadow set |s| <= 1: the jump of the curve is the switch A -> A'.\n\n",
+            period6, b_switches, E6, b_s[0][0], b_s[0][1], b_s[0][2], b_phi[0], b_s[1][0], b_s[1][1], b_s[1][2], b_phi[1],
+            dist_d(b_s[0], paper_b), fabs(b_phi[0] - paper_phi));
+    /* Section 7 */
+    fprintf(f,
+            "## Section 7: closed forms (scene `stabilized_s7`: the same body, eps = (0, 0, 5); MATH.md 1d)\n\n"
+            "a = (%.10Lf, %.10Lf, %.10Lf), eb = 1 - eps = (%.0Lf, %.0Lf, %.0Lf).\n\n"
+            "| quantity | closed form | numerical check |\n|---|---|---|\n"
+            "| alpha_s = arctan sqrt(eb3 a3 / a2) | %.17Lf | %.17f (bisection on the side of LS orbits, dt = 0.01) |\n"
+            "| separatrix planes Pi3 = ± sqrt(eb3 a3/a2) Pi2 | slope %.15Lf | LS orbit from alpha_s (dt = 2^-10, t <= 8) stays within %.2e of the plane |\n"
+            "| separatrix Pi(t) = (M tanh lam t, 2 cos a_s sech lam t, 2 sin a_s sech lam t) | M = %.10f, lam = %.10f | that LS orbit is within %.2e of it |\n"
+            "| L = K - eb3 I1 H = I1/2 (a2 Pi3^2 - eb3 a3 Pi2^2) conserved | – | max drift %.2e along the 40 Fig. 7 orbits (relative to I1/2 (\\|a2\\| + \\|eb3 a3\\|) \\|Pi\\|^2) |\n"
+            "| ±Pi2 a centre iff eb1 eb3 < 0 | eb1 eb3 = %.0Lf: centre; lambda^2 = eb1 eb3 a1 a3 Pi2^2 = %.6Lf | lambda^2 = %.6f by differences of rhs; orbit from (0.01, 2, 0.01) stays within %.3f of the axis (free body: lambda^2 = %.6f, leaves to %.3f) |\n\n"
+            "**Where we differ and why.** (78) as printed evaluates to cos(alpha_s) = %.6Lf (its radicand is cos^2 alpha_s; the arccos is missing), not the angle; "
+            "arctan sqrt(eb3 a3/a2) is, and the LS orbits agree with it to %.1e. (75) are hyperbolic, not parabolic, "
+            "cylinders; the text writes eps for eb3. The stabilization holds for eps3 = 5 (eb1 eb3 < 0), not for the quoted "
+            "'eps1 = eps2 = 1, eps3 < -1' (which makes S singular) — MATH.md 1d.\n\n",
+            a7[0], a7[1], a7[2], eb7[0], eb7[1], eb7[2], alpha_s_l, alpha_bisect, tan_s_l, sep_plane_dev, M_sep, lam_sep,
+            sep_dev, l7_drift, eb7[0] * eb7[2], eb7[0] * eb7[2] * a7[0] * a7[2] * 4, lam2[0], stay[0], lam2[1], stay[1],
+            1 / sqrtl(1 + tan_s_l * tan_s_l), fabs(alpha_bisect - (double)alpha_s_l));
+    /* Fig. 7 */
+    fprintf(f,
+            "## Fig. 7: orbits of the stabilized body ([fig7.csv](fig7.csv))\n\n![Fig. 7](fig7.png)\n\n"
+            "Lewis–Simo at dt = 0.1, t in [0, 50], Pi(0) by (72) on beta = 0, pi/20, arccos sqrt(a1/(a1+a3)) = %.6f, pi/2. "
+            "Max relative drift along the 40 orbits: L %.2e, H %.2e, K %.2e.\n\n"
+            "**Where we differ and why.** (72) as printed, alpha = arcsin(2n/10) for n = 1..10, is undefined for n >= 6 "
+            "(2n/10 > 1); we use sin alpha = n/10, n = 1..10, which contains the printed points (even n) and covers the "
+            "meridian up to the pole alpha = pi/2. The dashed separatrix is the closed form of MATH.md 1d through "
+            "alpha_s on beta = pi/2 (it joins the saddles (±M, 0, 0), M = %.4f); |Pi| is not conserved by the forced "
+            "motion, so the orbits leave the sphere |Pi| = 2 (only K and H are conserved).\n\n",
+            beta7[2], l7_drift, h7_drift, k7_drift, M_sep);
+    /* Figs. 8-9 */
+    fprintf(f,
+            "## Figs. 8–9: near the separatrix ([fig8.csv](fig8.csv), [fig9.csv](fig9.csv), [table89.csv](table89.csv))\n\n"
+            "![Fig. 8](fig8.png)\n\n![Fig. 9](fig9.png)\n\n"
+            "alpha = alpha_s + delta, beta = pi/2, Lewis–Simo at dt = 0.1 on [0, %g]. Double: alpha and Pi(0) in double "
+            "(as MATLAB); long double: atanl, sqrtl, cosl, sinl, Newton tolerance 1e-18; binary128: sin and cos of alpha_s "
+            "are algebraic (t/sqrt(1+t^2), 1/sqrt(1+t^2), t^2 = eb3 a3/a2) and computed in binary128 (square roots by "
+            "Newton from long double), delta added by the addition theorem, Newton tolerance 1e-30. Pi1(0) = 0 exactly "
+            "(not 2 sin alpha cos(pi/2) rounded). L is evaluated in long double (double runs) or the run's precision.\n\n"
+            "| precision | delta | L(0) | min L | max L | sign changes of L | of Pi3 | of Pi2 |\n|---|---|---|---|---|---|---|---|\n",
+            n89 * 0.1);
+    for (int p = 0; p < NPREC; ++p)
+        for (int d = 0; d < 3; ++d) {
+            const run89 *r = &r89[p][d];
+            fprintf(f, "| %s | %d eps | %+.3e | %+.3e | %+.3e | %ld | %ld | %ld |\n", prec_names[p], delta_eps[d], r->l0,
+                    r->lmin, r->lmax, r->l_changes, r->pi3_changes, r->pi2_changes);
+        }
+    const run89 *d10 = &r89[0][1], *l10 = &r89[1][1];
+    fprintf(f,
+            "\n**Where we differ and why.** L > 0 means an orbit about ±Pi2 (Pi3 changes sign), L < 0 about ±Pi3. "
+            "For delta = -10 eps the exact L(0) is %+.3e; in double the rounding of Pi(0) and the round-off of %ld steps "
+            "move L over [%+.3e, %+.3e] (a spread of %.1e, %.0f%% of L(0))%s, while in long double it stays in "
+            "[%+.3e, %+.3e] and%s keeps its sign. LS conserves L exactly up to round-off (MATH.md 1d), so the step size "
+            "plays no part: the paper's 'qualitatively wrong' delta = -10 eps run is a round-off effect of double "
+            "precision at the separatrix, where L is a few hundred ulps of its terms. delta = 0 is the separatrix itself: "
+            "its L is round-off in every precision and its sign is meaningless.\n",
+            l10->l0, n89, d10->lmin, d10->lmax, d10->lmax - d10->lmin, 100 * (d10->lmax - d10->lmin) / fabs(l10->l0),
+            d10->l_changes ? "; it changes sign" : "; in this run it does not change sign, but the margin is small",
+            l10->lmin, l10->lmax, l10->l_changes ? " does not" : "");
     return close_out(f, "REPORT.md");
 }
 
@@ -826,6 +1365,7 @@ static int setup(void)
         fprintf(stderr, "sok3 paper: out of memory\n");
         return 0;
     }
+    period6 = orbit.period;
     progress("the exact solution (Jacobi elliptic, m = %.6Lf, period %.6Lf) on t = k 2^-12", orbit.m, orbit.period);
     for (long k = 0; k <= NFINE; ++k) {
         sok3_elliptic_pi(&orbit, (long double)k / (1L << EFINE), exact[k]);
@@ -931,11 +1471,12 @@ int sok3_paper_main(int argc, char **argv)
     }
     progress("writing into %s (via %s)%s", outdir, tmpdir, quick ? ", quick" : "");
     const double t0 = cpu_now();
-    int ok = setup() && fig12(quick ? 8 : 12) && fig34() && table1(quick) && plots() && report(quick) && finish();
+    int ok = setup() && fig12(quick ? 8 : 12) && fig34() && table1(quick) && fig6() && sec7() && fig7() && fig89(quick) && plots() && report(quick) && finish();
     free(exact);
     free(ls13);
     free(pi_fine);
     free(pi_exact);
+    free(traj89);
     if (!ok) {
         remove_tmpdir();
         fprintf(stderr, "sok3 paper: failed; %s is as it was\n", outdir);

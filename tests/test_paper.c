@@ -27,6 +27,7 @@
 #include <unistd.h>
 
 #include "sok3/elliptic.h"
+#include "sok3/sok3.h"
 
 #ifndef SOK3_CLI_PATH
 #error "compile with -DSOK3_CLI_PATH='\"/path/to/sok3\"'"
@@ -130,7 +131,7 @@ static int count_entries(const char *dir)
 /* A CSV: the header line must be `header`; returns the data lines (malloc'd copy, lines split). */
 typedef struct csv {
     char *text;
-    char *lines[512];
+    char *lines[4096];
     int n;
 } csv;
 
@@ -143,7 +144,7 @@ static void csv_read(csv *c, const char *dir, const char *name, const char *head
     char *save = NULL, *line = strtok_r(c->text, "\n", &save);
     cr_assert_not_null(line, "%s is empty", name);
     cr_assert_str_eq(line, header, "%s: header", name);
-    while ((line = strtok_r(NULL, "\n", &save)) != NULL && c->n < 512) c->lines[c->n++] = line;
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL && c->n < 4096) c->lines[c->n++] = line;
 }
 
 /* Field k (0-based) of a CSV line as a number (NAN for an empty field or "nan"). */
@@ -181,7 +182,9 @@ Test(paper, quick_run_writes_everything)
 
     /* exactly the expected files, no temporary directory left */
     static const char *const files[] = {"fig1.csv", "fig1.png", "fig2.csv", "fig2.png", "fig3.csv",   "fig3.png",
-                                        "fig4.csv", "fig4.png", "fig5.csv", "fig5.png", "table1.csv", "REPORT.md"};
+                                        "fig4.csv", "fig4.png", "fig5.csv", "fig5.png", "table1.csv", "REPORT.md",
+                                        "fig6.csv", "fig6.png", "fig7.csv", "fig7.png", "fig8.csv",   "fig8.png",
+                                        "fig9.csv", "fig9.png", "table89.csv"};
     const int nfiles = (int)(sizeof files / sizeof files[0]);
     cr_assert_eq(count_entries(out), nfiles, "unexpected number of entries in %s", out);
     for (int i = 0; i < nfiles; ++i) {
@@ -273,13 +276,93 @@ Test(paper, quick_run_writes_everything)
     cr_assert_eq(c.n, 24);
     free(c.text);
 
+    /* Fig. 6: point B (the last row, t = T) within 0.002 of the paper's s, phi within 0.002 of 4.944 */
+    csv_read(&c, out, "fig6.csv", "t,s1,s2,s3,phi");
+    cr_assert_eq(c.n, 1025, "fig6.csv: %d rows", c.n);
+    {
+        const char *b = c.lines[c.n - 1];
+        const double s[3] = {field(b, 1), field(b, 2), field(b, 3)}, paper[3] = {0, -0.085, -0.337};
+        const double d = sqrt((s[0] - paper[0]) * (s[0] - paper[0]) + (s[1] - paper[1]) * (s[1] - paper[1]) +
+                              (s[2] - paper[2]) * (s[2] - paper[2]));
+        cr_assert_lt(d, 0.002, "point B %s is %g from the paper's", b, d);
+        const double phi = field(b, 4);
+        cr_assert_lt(fabs(phi - 4.944), 0.002, "phi %g", phi);
+        cr_assert_lt(fabs(phi - 4 * atan2(1, sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]))), 1e-8);
+    }
+    free(c.text);
+
+    /* Fig. 7: L = I1/2 (a2 Pi3^2 - eb3 a3 Pi2^2) conserved along every orbit (relative to its scale) */
+    const sok3_model *m7 = sok3_scene_find("stabilized_s7");
+    cr_assert_not_null(m7);
+    const double *in = m7->inertia, *g = m7->gains;
+    const double a[3] = {1 / in[2] - 1 / in[1], 1 / in[0] - 1 / in[2], 1 / in[1] - 1 / in[0]}, eb3 = 1 - g[2];
+    {
+        char p7[PATH_LEN];
+        path_in(p7, out, "fig7.csv");
+        char *text = read_text(p7);
+        char *save = NULL, *line = strtok_r(text, "\n", &save);
+        cr_assert_str_eq(line, "meridian,n,t,pi1,pi2,pi3");
+        const double scale = in[0] / 2 * (fabs(a[1]) + fabs(eb3 * a[2])) * 4;
+        double l0 = 0, worst = 0;
+        int orbits = 0, rows = 0;
+        while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+            if (field(line, 0) < 0) continue; /* the separatrix */
+            const double p2 = field(line, 4), p3 = field(line, 5), l = in[0] / 2 * (a[1] * p3 * p3 - eb3 * a[2] * p2 * p2);
+            if (field(line, 2) == 0) l0 = l, ++orbits;
+            /* the CSV has 10 digits: the test bound allows for that rounding, the report gives the drift */
+            worst = fmax(worst, fabs(l - l0) / scale);
+            ++rows;
+        }
+        free(text);
+        cr_assert_eq(orbits, 40);
+        cr_assert_eq(rows, 40 * 501);
+        cr_assert_lt(worst, 1e-9, "L drift (from the 10-digit CSV) %g", worst);
+    }
+    /* alpha_s and the L drift as reported, against the closed form recomputed here */
+    {
+        char rp[PATH_LEN];
+        path_in(rp, out, "REPORT.md");
+        char *rep = read_text(rp);
+        const char *k = strstr(rep, "| alpha_s = arctan sqrt(eb3 a3 / a2) | ");
+        cr_assert_not_null(k);
+        const double alpha = strtod(k + strlen("| alpha_s = arctan sqrt(eb3 a3 / a2) | "), NULL);
+        cr_assert_lt(fabs(alpha - atan(sqrt(eb3 * a[2] / a[1]))), 1e-15, "alpha_s %.17g", alpha);
+        const char *num = strstr(k, "| ") + 2;
+        num = strstr(num, "| ") + 2;
+        const double bis = strtod(num, NULL);
+        cr_assert_lt(fabs(bis - alpha), 1e-12, "alpha_s by bisection %.17g", bis);
+        const char *dr = strstr(rep, "Max relative drift along the 40 orbits: L ");
+        cr_assert_not_null(dr);
+        const double drift = strtod(dr + strlen("Max relative drift along the 40 orbits: L "), NULL);
+        cr_assert(drift >= 0 && drift < 1e-12, "L drift %g", drift);
+        free(rep);
+    }
+
+    /* Figs. 8-9: the higher-precision runs keep the sign of L(0) (delta != 0; delta = 0 is the separatrix) */
+    csv_read(&c, out, "table89.csv",
+             "precision,delta_eps,L0,L_min,L_max,L_end,L_sign_changes,pi3_sign_changes,pi2_sign_changes,keeps_sign");
+    cr_assert(c.n == 6 || c.n == 9, "%d rows", c.n);
+    int high = 0;
+    for (int i = 0; i < c.n; ++i) {
+        if (field_is(c.lines[i], "double") || field(c.lines[i], 1) == 0) continue;
+        const double l0 = field(c.lines[i], 2), lmin = field(c.lines[i], 3), lmax = field(c.lines[i], 4);
+        cr_assert_gt(l0, 0, "delta < 0 gives L > 0: %s", c.lines[i]);
+        cr_assert(lmin > 0 && lmax > 0 && field(c.lines[i], 6) == 0 && field(c.lines[i], 9) == 1, "%s", c.lines[i]);
+        cr_assert_eq(field(c.lines[i], 8), 0, "an orbit about Pi2 keeps the sign of Pi2: %s", c.lines[i]);
+        ++high;
+    }
+    cr_assert_eq(high, c.n == 9 ? 4 : 2);
+    free(c.text);
+
     /* REPORT.md shows every figure and the table */
     char p[PATH_LEN];
     path_in(p, out, "REPORT.md");
     char *rep = read_text(p);
     static const char *const needles[] = {"![Fig. 1](fig1.png)", "![Fig. 2](fig2.png)", "![Fig. 3](fig3.png)",
                                           "![Fig. 4](fig4.png)", "![Fig. 5](fig5.png)", "## Table 1",
-                                          "MATH.md",             "Where we differ",     "0.0617"};
+                                          "MATH.md",             "Where we differ",     "0.0617",
+                                          "![Fig. 6](fig6.png)", "![Fig. 7](fig7.png)", "![Fig. 8](fig8.png)",
+                                          "![Fig. 9](fig9.png)", "## Section 7"};
     for (size_t k = 0; k < sizeof needles / sizeof needles[0]; ++k)
         cr_assert(strstr(rep, needles[k]) != NULL, "REPORT.md does not mention %s", needles[k]);
     free(rep);
