@@ -73,16 +73,12 @@ struct view {
     unsigned methods;
     unsigned has;       /* KB(k) iff kernel k is non-NULL */
     double u;           /* unit round-off of the kernel type */
-    /* Precision of the fields inertia/gains/sdiag: the specialised float128 descriptors print
-     * them from long double (see float128_descriptor_fields_match_its_kernels), so identities
-     * that use those fields can only hold to long double round-off there. 0 elsewhere. */
-    double field_u;
     W inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];
 };
 
 static W wabs(W a) { return a < 0 ? -a : a; }
 static W wmax(W a, W b) { return (a != a || a > b) ? a : b; }
-static double tol_u(const struct view *v) { return v->u > v->field_u ? v->u : v->field_u; }
+static double tol_u(const struct view *v) { return v->u; }
 
 /* max |v_i|, NaN if any v_i is NaN */
 static W maxabs(const W *v, int n)
