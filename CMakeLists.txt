@@ -51,6 +51,14 @@ target_include_directories(sok3 PUBLIC "$<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/ru
   "$<INSTALL_INTERFACE:${SOK3_INSTALL_INCLUDES}>")
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)
+# Optional: GSL's odeiv2 steppers, the peers in `sok3 paper`'s work-precision figure (runtime/paper.c).
+# Build-tree only: installed consumers of libsok3 do not pull paper.o, so they need no GSL.
+find_package(GSL QUIET)
+if(GSL_FOUND)
+  message(STATUS "sok3: GSL ${GSL_VERSION} found: sok3 paper measures the odeiv2 peers")
+  target_compile_definitions(sok3 PUBLIC $<BUILD_INTERFACE:SOK3_HAVE_GSL>)
+  target_link_libraries(sok3 PRIVATE $<BUILD_INTERFACE:GSL::gsl>)
+endif()
 
 add_executable(sok3_cli runtime/cli.c)
 set_target_properties(sok3_cli PROPERTIES OUTPUT_NAME sok3 EXPORT_NAME cli)

@@ -8,6 +8,11 @@
  *   fig4.csv, fig4.png   the same for Munthe-Kaas (+ RK4)
  *   table1.csv           the attitude methods: CPU time and error (69), beside the paper's Table 1
  *   fig5.csv, fig5.png   error (69) vs CPU time of the attitude methods
+ *   fig_wp.csv, .png     work-precision: error (53) vs CPU time of LS and MK beside GSL's odeiv2
+ *                        rk4, rk4imp (fixed dt) and rk8pd (tolerances) when built with GSL
+ *                        (SOK3_HAVE_GSL; without it only the kit's methods, and REPORT.md says so)
+ *   table_drift.csv      max |H/H0 - 1|, |K/K0 - 1| over T = 10^5 (--quick 10^3), dt = 1/8
+ *                        (rk8pd at tol 1e-10)
  *   REPORT.md            every figure, the table beside the paper's numbers, and where and why
  *                        our results differ (MATH.md errata)
  * Everything is first written into DIR/.tmp-XXXXXX; the files are then renamed into DIR, REPORT.md
@@ -36,18 +41,28 @@
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
 #include "sok3_stabilized_s7.h"
+#ifdef SOK3_HAVE_GSL
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_version.h>
+#define SOK3_GSL_VERSION GSL_VERSION
+#else
+#define SOK3_GSL_VERSION "(none)"
+#endif
 
 enum { EFINE = 12, NFINE = 30 << EFINE, PATHMAX = 4096, MAXREP = 16 };
 
 static const char paper_usage[] =
     "usage: sok3 paper [--out DIR] [--quick]\n"
     "Runs the experiments of the paper's sections 4 and 6 on the scene paper_s4 and writes into\n"
-    "DIR (default out/paper/) fig1..fig5 (.csv and .png, drawn by gnuplot's pngcairo terminal),\n"
-    "table1.csv and REPORT.md (the figures, Table 1 beside the paper's numbers, and where and why\n"
-    "the results differ). Progress on stderr.\n"
+    "DIR (default out/paper/) fig1..fig9 (.csv and .png, drawn by gnuplot's pngcairo terminal),\n"
+    "table1.csv, table89.csv, fig_wp (error vs CPU time of the kit beside GSL's odeiv2 rk4, rk4imp\n"
+    "and rk8pd when built with GSL), table_drift.csv (H and K drift over T = 10^5) and REPORT.md\n"
+    "(the figures, Table 1 beside the paper's numbers, where and why the results differ, and where\n"
+    "each method wins). Progress on stderr.\n"
     "  --out DIR   output directory (created if missing)\n"
-    "  --quick     fewer step sizes and repeats (Figs. 1-2: 2^-3..2^-8, 3 repeats; Table 1: 2^-3,\n"
-    "              2^-6, 2^-9)\n"
+    "  --quick     fewer step sizes and repeats (Figs. 1-2 and fig_wp: 2^-3..2^-8, 3 repeats; Table 1:\n"
+    "              2^-3, 2^-6, 2^-9; drift over T = 10^3)\n"
     "Exit status: 0 success, 2 usage error, 1 failure (gnuplot missing, DIR not writable, a failed\n"
     "step); on failure nothing is left in DIR but what was there before.\n";
 
@@ -354,6 +369,217 @@ static int fig34(void)
         if (!close_out(f, name)) return 0;
     }
     return 1;
+}
+
+/* ---- Fig. WP + table_drift: speed against error, the kit beside GSL's odeiv2 (when built with it) ---- */
+
+enum { WPMAX = 16, NPEER = 3, NDRIFT = 5 };
+typedef struct wp_result {
+    int e;             /* fixed steps: dt = 2^-e (0 for the adaptive rk8pd) */
+    double tol;        /* rk8pd: epsabs = epsrel = tol (NAN for fixed steps) */
+    unsigned long steps;
+    double cpu, err;   /* median CPU time [s], error (53) against the elliptic solution */
+} wp_result;
+static const char *const peer_names[NPEER] = {"gsl_rk4", "gsl_rk4imp", "gsl_rk8pd"};
+static wp_result wp_peer[NPEER][WPMAX];
+static int nwp_peer[NPEER];
+static int have_peers;
+
+typedef struct drift_result {
+    const char *name;
+    double dt, tol; /* NAN where it does not apply */
+    unsigned long steps;
+    double cpu, dh, dk; /* max |H/H0 - 1|, max |K/K0 - 1| on t = k/8 */
+} drift_result;
+static drift_result drift[NDRIFT];
+static int ndrift;
+static double drift_t;
+static const double drift_tol = 1e-10;
+
+static void hk_track(const double pi[3], double h0, double c0, double *dh, double *dk)
+{
+    const double a = fabs(model->energy(model->par, pi) / h0 - 1), b = fabs(model->casimir(model->par, pi) / c0 - 1);
+    if (!(a <= *dh)) *dh = a; /* NaN sticks */
+    if (!(b <= *dk)) *dk = b;
+}
+
+#ifdef SOK3_HAVE_GSL
+static int gsl_rhs(double t, const double y[], double dydt[], void *params)
+{
+    (void)t;
+    (void)params;
+    model->rhs(model->par, y, dydt);
+    return GSL_SUCCESS;
+}
+
+/* rhs is a quadratic form, rhs(y) = B(y, y) with B symmetric bilinear, so its Jacobian is exact by
+ * polarisation: J e_j = 2 B(y, e_j) = (rhs(y + e_j) - rhs(y - e_j)) / 2. */
+static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void *params)
+{
+    (void)t;
+    (void)params;
+    for (int j = 0; j < 3; ++j) {
+        double yp[3] = {y[0], y[1], y[2]}, ym[3] = {y[0], y[1], y[2]}, fp[3], fm[3];
+        yp[j] += 1;
+        ym[j] -= 1;
+        model->rhs(model->par, yp, fp);
+        model->rhs(model->par, ym, fm);
+        for (int i = 0; i < 3; ++i) dfdy[3 * i + j] = (fp[i] - fm[i]) / 2;
+        dfdt[j] = 0;
+    }
+    return GSL_SUCCESS;
+}
+
+/* A GSL run on [0, t_end] from pi0: kind 0 rk4 and 1 rk4imp with fixed steps 2^-e (rk4imp's Newton
+ * iteration at epsabs = epsrel = 1e-14), output at t = k/8; 2 rk8pd adaptive (epsabs = epsrel = tol)
+ * with output at t = 1, 2, ... mode 0: time only; 1: *err = error (53) against the elliptic solution
+ * (t_end <= 30) at every step (fixed) or output time (rk8pd); 2: the drifts of H and K at the output
+ * times. */
+static int peer_run(int kind, int e, double tol, double t_end, int mode, double *err, double *dh, double *dk,
+                    unsigned long *steps)
+{
+    static const gsl_odeiv2_step_type *const *types[NPEER] = {&gsl_odeiv2_step_rk4, &gsl_odeiv2_step_rk4imp,
+                                                               &gsl_odeiv2_step_rk8pd};
+    gsl_odeiv2_system sys = {gsl_rhs, gsl_jac, 3, NULL};
+    const double dt = kind < 2 ? ldexp(1.0, -e) : 0.125;
+    const double eps = kind == 0 ? 1e-6 : kind == 1 ? 1e-14 : tol;
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, *types[kind], dt, eps, eps);
+    if (!d) return 0;
+    double y[3] = {model->pi0[0], model->pi0[1], model->pi0[2]}, yerr[3], t = 0;
+    const double h0 = model->energy(model->par, y), c0 = model->casimir(model->par, y);
+    int ok = 1;
+    if (err) *err = 0;
+    if (dh) *dh = *dk = 0;
+    if (kind < 2) {
+        const long n = (long)(t_end / dt), stride = e <= EFINE ? 1L << (EFINE - e) : 0, per8 = 1L << (e - 3);
+        for (long s = 1; s <= n && ok; ++s) {
+            /* the stepper itself: the driver's fixed-step call would reject a step whose error
+             * estimate exceeds the control's tolerance */
+            if (gsl_odeiv2_step_apply(d->s, t, dt, y, yerr, NULL, NULL, &sys) != GSL_SUCCESS) ok = 0;
+            t = (double)s * dt;
+            if (mode == 1) {
+                const double a = dist_l(y, exact[s * stride]);
+                if (!(a <= *err)) *err = a;
+            } else if (mode == 2 && s % per8 == 0) {
+                hk_track(y, h0, c0, dh, dk);
+            }
+        }
+    } else {
+        /* output at t = 1, 2, ...: the driver ends a step on every output time */
+        const long n = (long)t_end;
+        for (long k = 1; k <= n && ok; ++k) {
+            if (gsl_odeiv2_driver_apply(d, &t, (double)k, y) != GSL_SUCCESS) ok = 0;
+            if (mode == 1) {
+                const double a = dist_l(y, exact[k << EFINE]);
+                if (!(a <= *err)) *err = a;
+            } else if (mode == 2) {
+                hk_track(y, h0, c0, dh, dk);
+            }
+        }
+    }
+    *steps = kind < 2 ? (unsigned long)(t_end / dt) : d->e->count;
+    gsl_odeiv2_driver_free(d);
+    if (!ok) fprintf(stderr, "sok3 paper: %s failed at t = %g\n", peer_names[kind], t);
+    return ok;
+}
+#endif
+
+static int figwp(int quick, int emax)
+{
+    /* the kit: the runs of Figs. 1-2; the long run for the drift */
+    drift_t = quick ? 1e3 : 1e5;
+    ndrift = 0;
+    const double h0 = model->energy(model->par, model->pi0), c0 = model->casimir(model->par, model->pi0);
+    for (int k = 0; k < 2; ++k) {
+        drift_result *r = &drift[ndrift++];
+        r->name = steppers[k]->name;
+        r->dt = 0.125;
+        r->tol = NAN;
+        r->steps = (unsigned long)(drift_t * 8);
+        r->dh = r->dk = 0;
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+        const double t0 = cpu_now();
+        for (unsigned long s = 1; s <= r->steps; ++s) {
+            if (steppers[k]->step(model, &w, r->dt, pi, NULL)) {
+                fprintf(stderr, "sok3 paper: drift: %s failed at step %lu\n", r->name, s);
+                return 0;
+            }
+            hk_track(pi, h0, c0, &r->dh, &r->dk);
+        }
+        r->cpu = cpu_now() - t0;
+    }
+    have_peers = 0;
+#ifdef SOK3_HAVE_GSL
+    gsl_set_error_handler_off();
+    have_peers = 1;
+    for (int kind = 0; kind < NPEER; ++kind) {
+        nwp_peer[kind] = kind < 2 ? emax - 2 : quick ? 5 : 11;
+        for (int j = 0; j < nwp_peer[kind]; ++j) {
+            wp_result *r = &wp_peer[kind][j];
+            r->e = kind < 2 ? 3 + j : 0;
+            r->tol = kind < 2 ? NAN : pow(10.0, -(3 + (quick ? 2 : 1) * j));
+            double t[MAXREP];
+            for (int rep = 0; rep < repeats; ++rep) {
+                const double t0 = cpu_now();
+                if (!peer_run(kind, r->e, r->tol, 30, 0, NULL, NULL, NULL, &r->steps)) return 0;
+                t[rep] = cpu_now() - t0;
+            }
+            r->cpu = median(t, repeats);
+            if (!peer_run(kind, r->e, r->tol, 30, 1, &r->err, NULL, NULL, &r->steps)) return 0;
+            if (kind < 2)
+                progress("fig_wp: %-10s dt = 2^-%-2d %8.1f ns/step  error %.3e", peer_names[kind], r->e,
+                         r->cpu / (double)r->steps * 1e9, r->err);
+            else
+                progress("fig_wp: %-10s tol = %.0e %6lu steps  cpu %.3e s  error %.3e", peer_names[kind], r->tol,
+                         r->steps, r->cpu, r->err);
+        }
+    }
+    for (int kind = 0; kind < NPEER; ++kind) {
+        drift_result *r = &drift[ndrift++];
+        r->name = peer_names[kind];
+        r->dt = kind < 2 ? 0.125 : NAN;
+        r->tol = kind < 2 ? NAN : drift_tol;
+        const double t0 = cpu_now();
+        if (!peer_run(kind, 3, drift_tol, drift_t, 2, NULL, &r->dh, &r->dk, &r->steps)) return 0;
+        r->cpu = cpu_now() - t0;
+    }
+#else
+    (void)quick;
+    (void)emax;
+#endif
+    for (int i = 0; i < ndrift; ++i)
+        progress("drift: %-11s T = %.0e: max |H/H0 - 1| = %.3e, max |K/K0 - 1| = %.3e (%lu steps, %.2f s)",
+                 drift[i].name, drift_t, drift[i].dh, drift[i].dk, drift[i].steps, drift[i].cpu);
+    FILE *f = open_out("fig_wp.csv");
+    if (!f) return 0;
+    fprintf(f, "method,dt_exp,tol,steps,cpu_s,err_exact\n");
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < ndyn; ++j)
+            fprintf(f, "%s,%d,,%ld,%.6e,%.6e\n", steppers[k]->name, dyn[k][j].e, dyn[k][j].steps, dyn[k][j].cpu,
+                    dyn[k][j].err_exact);
+    for (int kind = 0; have_peers && kind < NPEER; ++kind)
+        for (int j = 0; j < nwp_peer[kind]; ++j) {
+            const wp_result *r = &wp_peer[kind][j];
+            if (kind < 2)
+                fprintf(f, "%s,%d,,%lu,%.6e,%.6e\n", peer_names[kind], r->e, r->steps, r->cpu, r->err);
+            else
+                fprintf(f, "%s,,%.0e,%lu,%.6e,%.6e\n", peer_names[kind], r->tol, r->steps, r->cpu, r->err);
+        }
+    if (!close_out(f, "fig_wp.csv")) return 0;
+    f = open_out("table_drift.csv");
+    if (!f) return 0;
+    fprintf(f, "method,dt,tol,t_end,steps,cpu_s,max_dH_rel,max_dK_rel\n");
+    for (int i = 0; i < ndrift; ++i) {
+        const drift_result *r = &drift[i];
+        fprintf(f, "%s,", r->name);
+        if (!isnan(r->dt)) fprintf(f, "%.17g", r->dt);
+        fputc(',', f);
+        if (!isnan(r->tol)) fprintf(f, "%.0e", r->tol);
+        fprintf(f, ",%.0f,%lu,%.6e,%.6e,%.6e\n", drift_t, r->steps, r->cpu, r->dh, r->dk);
+    }
+    return close_out(f, "table_drift.csv");
 }
 
 /* ---- Table 1 + Fig. 5: the attitude methods ---- */
@@ -979,6 +1205,19 @@ static int plots(void)
                 k ? ", \\\n     " : "", name, name);
     }
     fputs("\n", f);
+    fputs("# Fig. WP\n"
+          "set output 'fig_wp.png'\n"
+          "set title 'Work-precision: error (53) against the elliptic solution vs CPU time (paper\\_s4, [0, 30])'\n"
+          "set xlabel 'CPU time [s] (median of repeats)'\nset ylabel 'max_i |{/Symbol P}(t_i) - {/Symbol P}(t_i)_{exact}|'\n"
+          "plot 'fig_wp.csv' every ::1 using 5:(sel(1,'lewis_simo',$6)) with linespoints lw 2 title 'Lewis-Simo (dt = 2^{-3}..)', \\\n"
+          "     '' every ::1 using 5:(sel(1,'munthe_kaas',$6)) with linespoints lw 2 dt 2 title 'Munthe-Kaas'",
+          f);
+    if (have_peers)
+        fputs(", \\\n     '' every ::1 using 5:(sel(1,'gsl_rk4',$6)) with linespoints lw 2 title 'GSL rk4 (fixed dt)', \\\n"
+              "     '' every ::1 using 5:(sel(1,'gsl_rk4imp',$6)) with linespoints lw 2 title 'GSL rk4imp (Gauss, fixed dt)', \\\n"
+              "     '' every ::1 using 5:(sel(1,'gsl_rk8pd',$6)) with linespoints lw 2 title 'GSL rk8pd (tol 10^{-3}..)'",
+              f);
+    fputs("\n", f);
     fprintf(f,
             "# Fig. 6\n"
             "unset logscale\nset format x '%%g'\nset format y '%%g'\nset key off\nset grid\n"
@@ -1056,7 +1295,7 @@ static int plots(void)
         return 0;
     }
     static const char *const pngs[] = {"fig1.png", "fig2.png", "fig3.png", "fig4.png", "fig5.png",
-                                       "fig6.png", "fig7.png", "fig8.png", "fig9.png"};
+                                       "fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig_wp.png"};
     for (size_t i = 0; i < sizeof pngs / sizeof pngs[0]; ++i) {
         struct stat sb;
         join(path, sizeof path, tmpdir, pngs[i]);
@@ -1078,6 +1317,169 @@ static void fmt_num(FILE *f, double v, const char *fmt)
         fputs("–", f);
     else
         fprintf(f, fmt, v);
+}
+
+/* The cheapest measured run of fig_wp whose error is at most target: its method and parameter
+ * into name/param, its CPU time returned (INFINITY if none reaches it). only: restrict to a method. */
+static double wp_cheapest(double target, const char *only, const char **name, char *param, size_t np)
+{
+    double best = INFINITY;
+    *name = NULL;
+    param[0] = '\0';
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < ndyn; ++j)
+            if (dyn[k][j].err_exact <= target && dyn[k][j].cpu < best && (!only || !strcmp(only, steppers[k]->name))) {
+                best = dyn[k][j].cpu;
+                *name = steppers[k]->name;
+                snprintf(param, np, "dt = 2^-%d", dyn[k][j].e);
+            }
+    for (int kind = 0; have_peers && kind < NPEER; ++kind)
+        for (int j = 0; j < nwp_peer[kind]; ++j) {
+            const wp_result *r = &wp_peer[kind][j];
+            if (r->err <= target && r->cpu < best && (!only || !strcmp(only, peer_names[kind]))) {
+                best = r->cpu;
+                *name = peer_names[kind];
+                if (kind < 2)
+                    snprintf(param, np, "dt = 2^-%d", r->e);
+                else
+                    snprintf(param, np, "tol = %.0e", r->tol);
+            }
+        }
+    return best;
+}
+
+static const drift_result *drift_of(const char *name)
+{
+    for (int i = 0; i < ndrift; ++i)
+        if (!strcmp(drift[i].name, name)) return &drift[i];
+    return NULL;
+}
+
+static int report_wp(FILE *f)
+{
+    fprintf(f,
+            "\n## Speed against error: the kit beside GSL's odeiv2 ([fig_wp.csv](fig_wp.csv), "
+            "[table_drift.csv](table_drift.csv))\n\n![Fig. WP](fig_wp.png)\n\n"
+            "Error (53) against the long double elliptic solution on [0, 30] vs CPU time (median of %d repeats). "
+            "Lewis–Simo and Munthe–Kaas: the runs of Figs. 1–2 (dt = 2^-3..2^-%d, error over every step). ",
+            repeats, dyn[0][ndyn - 1].e);
+    if (!have_peers) {
+        fputs("**GSL was not found when this sok3 was built: the peers (GSL's rk4, rk4imp and rk8pd) were not "
+              "measured**, and the table below has the kit's methods only.\n\n",
+              f);
+    } else {
+        fprintf(f,
+                "GSL %s odeiv2: `gsl_odeiv2_step_rk4` and `gsl_odeiv2_step_rk4imp` (2-stage Gauss, preserves "
+                "quadratic invariants; the Jacobian of rhs exact by polarisation, rhs being quadratic; Newton at "
+                "epsabs = epsrel = 1e-14) called step by step at the same dts, error over every step; "
+                "`gsl_odeiv2_step_rk8pd` under `gsl_odeiv2_driver` (epsabs = epsrel = tol, tol = 1e-3..%.0e), "
+                "output and error at t = 1, 2, ..., 30 (an output time ends a step, so finer output would cap its "
+                "step size). GSL's rk4 and rk4imp estimate their error by step doubling on every step: a step of "
+                "size dt is two steps of dt/2 plus one of dt (3x the work), and the result is the two half "
+                "steps'; that is what a GSL user pays, and what the figure shows.\n\n",
+                SOK3_GSL_VERSION, wp_peer[2][nwp_peer[2] - 1].tol);
+    }
+    fputs("| method | dt or tol | steps | CPU [s] | error (53) |\n|---|---|---|---|---|\n", f);
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < ndyn; ++j)
+            fprintf(f, "| %s | 2^-%d | %ld | %.3e | %.3e |\n", steppers[k]->name, dyn[k][j].e, dyn[k][j].steps,
+                    dyn[k][j].cpu, dyn[k][j].err_exact);
+    for (int kind = 0; have_peers && kind < NPEER; ++kind)
+        for (int j = 0; j < nwp_peer[kind]; ++j) {
+            const wp_result *r = &wp_peer[kind][j];
+            if (kind < 2)
+                fprintf(f, "| %s | 2^-%d | %lu | %.3e | %.3e |\n", peer_names[kind], r->e, r->steps, r->cpu, r->err);
+            else
+                fprintf(f, "| %s | %.0e | %lu | %.3e | %.3e |\n", peer_names[kind], r->tol, r->steps, r->cpu, r->err);
+        }
+    fprintf(f,
+            "\n### Invariant drift over T = %.0e ([table_drift.csv](table_drift.csv))\n\n"
+            "Fixed steps at dt = 1/8 (H and K after every step)%s",
+            drift_t, have_peers ? "; rk8pd at tol = " : "");
+    if (have_peers) fprintf(f, "%.0e with output at t = 1, 2, ... (H and K there)", drift_tol);
+    fputs(".\n\n| method | dt | tol | steps | CPU [s] | max \\|H/H0 - 1\\| | max \\|K/K0 - 1\\| |\n"
+          "|---|---|---|---|---|---|---|\n",
+          f);
+    for (int i = 0; i < ndrift; ++i) {
+        const drift_result *r = &drift[i];
+        fprintf(f, "| %s | ", r->name);
+        fmt_num(f, r->dt, "%g");
+        fputs(" | ", f);
+        fmt_num(f, r->tol, "%.0e");
+        fprintf(f, " | %lu | %.3f | %.3e | %.3e |\n", r->steps, r->cpu, r->dh, r->dk);
+    }
+    /* where each method wins, from the measured values */
+    fputs("\n**Where each method wins.** Cheapest measured run reaching an error (53) of at most", f);
+    static const double targets[] = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10};
+    int first = 1;
+    for (size_t t = 0; t < sizeof targets / sizeof targets[0]; ++t) {
+        const char *name, *lsname;
+        char param[64], lsparam[64];
+        const double c = wp_cheapest(targets[t], NULL, &name, param, sizeof param);
+        const double cls = wp_cheapest(targets[t], "lewis_simo", &lsname, lsparam, sizeof lsparam);
+        if (!name) continue;
+        fprintf(f, "%s %.0e: %s (%s, %.2e s", first ? "" : ";", targets[t], name, param, c);
+        if (lsname && strcmp(name, "lewis_simo"))
+            fprintf(f, "; Lewis–Simo needs %.2e s, %.1f times more, at %s", cls, cls / c, lsparam);
+        else if (!lsname)
+            fputs("; no Lewis–Simo run reaches it", f);
+        fputc(')', f);
+        first = 0;
+    }
+    fputs(".", f);
+    if (first) fputs(" (none of the targets is reached)", f);
+    const drift_result *ls = drift_of("lewis_simo"), *mk = drift_of("munthe_kaas");
+    fprintf(f,
+            " Over T = %.0e at dt = 1/8 Lewis–Simo keeps H and K to %.1e and %.1e, Munthe–Kaas to %.1e and %.1e "
+            "(its H as far as the simplified Newton iteration solves the step)",
+            drift_t, ls->dh, ls->dk, mk->dh, mk->dk);
+    if (have_peers) {
+        const drift_result *rk4 = drift_of("gsl_rk4"), *imp = drift_of("gsl_rk4imp"), *p8 = drift_of("gsl_rk8pd");
+        const char *n8, *nimp;
+        char q8[64], qimp[64];
+        const double tight = 1e-8;
+        const double c8 = wp_cheapest(tight, "gsl_rk8pd", &n8, q8, sizeof q8);
+        const double cimp = wp_cheapest(tight, "gsl_rk4imp", &nimp, qimp, sizeof qimp);
+        fprintf(f,
+                "; GSL's rk4imp, whose Gauss scheme preserves quadratic invariants, keeps them to %.1e and %.1e "
+                "(its Newton tolerance), while GSL's rk4 drifts by %.1e in H and %.1e in K (%.0e times Lewis–Simo's "
+                "H drift) and rk8pd at tol = 1e-10 by %.1e and %.1e. ",
+                imp->dh, imp->dk, rk4->dh, rk4->dk, rk4->dh / fmax(ls->dh, 1e-300), p8->dh, p8->dk);
+        if (n8 && nimp)
+            fprintf(f, "For an error of 1e-8 rk8pd costs %.2e s (%s) against rk4imp's %.2e s (%s), %.0f times less. ", c8,
+                    q8, cimp, qimp, cimp / c8);
+        fputs("So: ", f);
+        const char *cheap_name;
+        char cheap_param[64];
+        wp_cheapest(1e-6, NULL, &cheap_name, cheap_param, sizeof cheap_param);
+        if (cheap_name) {
+            const drift_result *cd = drift_of(cheap_name);
+            fprintf(f, "for accuracy over a finite horizon %s (%s) is the cheapest at an error of 1e-6", cheap_name,
+                    cheap_param);
+            if (cd && (cd->dh > 100 * ls->dh || cd->dk > 100 * ls->dk))
+                fprintf(f, ", but it does not keep H and K (%.1e and %.1e over T = %.0e)", cd->dh, cd->dk, drift_t);
+            fputs("; ", f);
+        }
+        const double ratio = imp->cpu / fmax(ls->cpu, 1e-9);
+        fprintf(f,
+                "for long runs where H and K must hold, Lewis–Simo (%.1e, %.1e) and rk4imp (%.1e, %.1e) keep them, "
+                "and Lewis–Simo takes %.2g times the CPU time of rk4imp over the same long run (%.3f s against "
+                "%.3f s, both at dt = 1/8, where rk4imp is the more accurate per step: order 4 against 2); ",
+                ls->dh, ls->dk, imp->dh, imp->dk, 1 / ratio, ls->cpu, imp->cpu);
+        int rk4_wins = 0;
+        for (size_t t = 0; t < sizeof targets / sizeof targets[0]; ++t) {
+            const char *name;
+            char param[64];
+            wp_cheapest(targets[t], NULL, &name, param, sizeof param);
+            if (name && !strcmp(name, "gsl_rk4")) rk4_wins = 1;
+        }
+        fprintf(f, "GSL's explicit rk4 is %s, and it drifts by %.1e in H over T = %.0e (%s rk8pd's %.1e).\n",
+                rk4_wins ? "the cheapest at some of these targets" : "the cheapest at none of these targets",
+                rk4->dh, drift_t, rk4->dh > p8->dh ? "more than" : "less than", p8->dh);
+    } else {
+        fputs(". The peers were not measured (no GSL), so there is nothing to compare against here.\n", f);
+    }
+    return 1;
 }
 
 static int report(int quick)
@@ -1331,6 +1733,10 @@ static int report(int quick)
             l10->l0, n89, d10->lmin, d10->lmax, d10->lmax - d10->lmin, 100 * (d10->lmax - d10->lmin) / fabs(l10->l0),
             d10->l_changes ? "; it changes sign" : "; in this run it does not change sign, but the margin is small",
             l10->lmin, l10->lmax, l10->l_changes ? " does not" : "");
+    if (!report_wp(f)) {
+        fclose(f);
+        return 0;
+    }
     return close_out(f, "REPORT.md");
 }
 
@@ -1471,7 +1877,7 @@ int sok3_paper_main(int argc, char **argv)
     }
     progress("writing into %s (via %s)%s", outdir, tmpdir, quick ? ", quick" : "");
     const double t0 = cpu_now();
-    int ok = setup() && fig12(quick ? 8 : 12) && fig34() && table1(quick) && fig6() && sec7() && fig7() && fig89(quick) && plots() && report(quick) && finish();
+    int ok = setup() && fig12(quick ? 8 : 12) && fig34() && figwp(quick, quick ? 8 : 12) && table1(quick) && fig6() && sec7() && fig7() && fig89(quick) && plots() && report(quick) && finish();
     free(exact);
     free(ls13);
     free(pi_fine);

@@ -4,6 +4,9 @@
  *     every PNG non-empty with the PNG signature, REPORT.md mentioning every figure and Table 1,
  *     no temporary directory left; the observed orders within bounds (LS and MK order 2 against
  *     the exact solution, the attitude methods order 2, the paper's Buss and Hairer order 1);
+ *     fig_wp.csv with a row per kit method and dt and, built with SOK3_HAVE_GSL, the GSL peers
+ *     (rk4 and rk4imp of order 4, rk8pd more accurate at tighter tolerances); table_drift.csv: LS,
+ *     MK and rk4imp keep H and K to 1e-10 over T = 10^3, GSL's rk4 drifts more than LS;
  *   - usage errors (status 2) and an unwritable DIR (status 1, nothing written);
  *   - sok3_elliptic_pi against `sok3ref scenes/paper_s4.toml --dt 1/8 --t-end 30 --elliptic`
  *     (40 digits): agreement to 1e-17 on t = k/8, k = 0..240.
@@ -184,7 +187,8 @@ Test(paper, quick_run_writes_everything)
     static const char *const files[] = {"fig1.csv", "fig1.png", "fig2.csv", "fig2.png", "fig3.csv",   "fig3.png",
                                         "fig4.csv", "fig4.png", "fig5.csv", "fig5.png", "table1.csv", "REPORT.md",
                                         "fig6.csv", "fig6.png", "fig7.csv", "fig7.png", "fig8.csv",   "fig8.png",
-                                        "fig9.csv", "fig9.png", "table89.csv"};
+                                        "fig9.csv", "fig9.png", "table89.csv", "fig_wp.csv", "fig_wp.png",
+                                        "table_drift.csv"};
     const int nfiles = (int)(sizeof files / sizeof files[0]);
     cr_assert_eq(count_entries(out), nfiles, "unexpected number of entries in %s", out);
     for (int i = 0; i < nfiles; ++i) {
@@ -354,6 +358,70 @@ Test(paper, quick_run_writes_everything)
     cr_assert_eq(high, c.n == 9 ? 4 : 2);
     free(c.text);
 
+    /* Speed against error: every kit method at dt = 2^-3..2^-8 and, built with GSL, the odeiv2 peers */
+    static const char *const wp_methods[] = {"lewis_simo", "munthe_kaas", "gsl_rk4", "gsl_rk4imp", "gsl_rk8pd"};
+#ifdef SOK3_HAVE_GSL
+    const int nwp = 5;
+#else
+    const int nwp = 2;
+#endif
+    csv_read(&c, out, "fig_wp.csv", "method,dt_exp,tol,steps,cpu_s,err_exact");
+    {
+        int rows[5] = {0};
+        double prev_err = NAN;
+        for (int i = 0; i < c.n; ++i) {
+            int k = -1;
+            for (int m = 0; m < 5; ++m)
+                if (field_is(c.lines[i], wp_methods[m])) k = m;
+            cr_assert(k >= 0 && k < nwp, "fig_wp.csv: unexpected row %s", c.lines[i]);
+            const double cpu = field(c.lines[i], 4), e = field(c.lines[i], 5);
+            cr_assert(cpu > 0 && e > 0 && e < 1, "%s", c.lines[i]);
+            if (k < 4) cr_assert_eq((int)field(c.lines[i], 1), 3 + rows[k], "%s", c.lines[i]);
+            /* the fourth-order GSL steppers: the error falls by 16 per halving of dt */
+            if ((k == 2 || k == 3) && rows[k] > 0) {
+                const double o = log2(prev_err / e);
+                cr_assert(o > 3.5 && o < 4.5, "order 4 expected: %s (order %g)", c.lines[i], o);
+            }
+            if (k == 4 && rows[k] > 0) cr_assert_lt(e, prev_err, "rk8pd: a tighter tolerance, no smaller error: %s", c.lines[i]);
+            prev_err = e;
+            ++rows[k];
+        }
+        cr_assert_eq(rows[0], 6);
+        cr_assert_eq(rows[1], 6);
+        if (nwp == 5) {
+            cr_assert_eq(rows[2], 6);
+            cr_assert_eq(rows[3], 6);
+            cr_assert_geq(rows[4], 3);
+        }
+    }
+    free(c.text);
+    /* the drift over T = 10^3 at dt = 1/8: LS, MK and rk4imp keep H and K; GSL's rk4 does not */
+    csv_read(&c, out, "table_drift.csv", "method,dt,tol,t_end,steps,cpu_s,max_dH_rel,max_dK_rel");
+    cr_assert_eq(c.n, nwp);
+    {
+        double dh[5], dk[5];
+        for (int i = 0; i < c.n; ++i) {
+            cr_assert(field_is(c.lines[i], wp_methods[i]), "table_drift.csv row %d: %s", i, c.lines[i]);
+            cr_assert_eq(field(c.lines[i], 3), 1000);
+            dh[i] = field(c.lines[i], 6);
+            dk[i] = field(c.lines[i], 7);
+            cr_assert(dh[i] >= 0 && dk[i] >= 0, "%s", c.lines[i]);
+        }
+        cr_assert_eq(field(c.lines[0], 4), 8000);
+        for (int i = 0; i < 2; ++i) {
+            cr_assert_lt(dh[i], 1e-10, "%s: |dH| %g", wp_methods[i], dh[i]);
+            cr_assert_lt(dk[i], 1e-10, "%s: |dK| %g", wp_methods[i], dk[i]);
+        }
+        if (nwp == 5) {
+            cr_assert_lt(dh[3], 1e-10, "rk4imp: |dH| %g", dh[3]);
+            cr_assert_lt(dk[3], 1e-10, "rk4imp: |dK| %g", dk[3]);
+            cr_assert_gt(dh[2], dh[0], "GSL rk4's H drift %g not larger than LS's %g", dh[2], dh[0]);
+            cr_assert_gt(dk[2], dk[0], "GSL rk4's K drift %g not larger than LS's %g", dk[2], dk[0]);
+            cr_assert_gt(dh[2], 1e-10, "GSL rk4's H drift %g implausibly small", dh[2]);
+        }
+    }
+    free(c.text);
+
     /* REPORT.md shows every figure and the table */
     char p[PATH_LEN];
     path_in(p, out, "REPORT.md");
@@ -362,7 +430,14 @@ Test(paper, quick_run_writes_everything)
                                           "![Fig. 4](fig4.png)", "![Fig. 5](fig5.png)", "## Table 1",
                                           "MATH.md",             "Where we differ",     "0.0617",
                                           "![Fig. 6](fig6.png)", "![Fig. 7](fig7.png)", "![Fig. 8](fig8.png)",
-                                          "![Fig. 9](fig9.png)", "## Section 7"};
+                                          "![Fig. 9](fig9.png)", "## Section 7",
+                                          "![Fig. WP](fig_wp.png)", "Where each method wins",
+#ifdef SOK3_HAVE_GSL
+                                          "gsl_rk4imp", "gsl_rk8pd"
+#else
+                                          "the peers (GSL's rk4, rk4imp and rk8pd) were not measured"
+#endif
+    };
     for (size_t k = 0; k < sizeof needles / sizeof needles[0]; ++k)
         cr_assert(strstr(rep, needles[k]) != NULL, "REPORT.md does not mention %s", needles[k]);
     free(rep);
