@@ -224,6 +224,7 @@ target_link_libraries(bench_steppers PRIVATE sok3 m)
 add_executable(bench_attitude bench/bench_attitude.c)
 target_compile_options(bench_attitude PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(bench_attitude PRIVATE sok3 m)
+target_include_directories(bench_attitude PRIVATE ${CMAKE_SOURCE_DIR}/runtime)  # paper_table1.h
 if(TARGET sok3ref)
   # `cmake --build build --target bench`: the 40-digit reference, then the figures.
   add_custom_target(bench

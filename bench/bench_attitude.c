@@ -30,30 +30,13 @@
 #include "sok3/attitude.h"
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
+#include "paper_table1.h"
 
 enum { NREF = 241, EFINE = 12, NFINE = 30 << EFINE, NDT = 4 };
 static const int exps[NDT] = {3, 6, 9, 12};
 static double ref_q[NREF][4], std_q[NREF][4]; /* the 40-digit reference; the paper's standard */
 static double (*pi_fine)[3]; /* Lewis-Simo at 2^-12: pi_fine[k] at t = k 2^-12 */
 
-/* The paper's Table 1 (NAN: not given); rows Heun, AKW, Buss, Hairer. */
-static const double paper_cpu[4][NDT] = {
-    {NAN, 0.62, 20.97, 183.07}, {0.17, 1.47, 11.17, 83.86}, {0.42, 2.88, 21.21, 142.37}, {8.10, 31.65, 199.56, 986.47}};
-static const double paper_err[4][NDT] = {{NAN, 0.0026, 4.1345e-5, 7.7044e-7},
-                                         {0.0617, 9.6541e-4, 4.8801e-5, 8.6025e-7},
-                                         {0.1939, 0.0242, 0.0030, 3.7799e-4},
-                                         {0.1198, 0.0123, 0.0015, 1.8883e-4}};
-static const char *const paper_rows[4] = {"Heun", "AKW", "Buss", "Hairer"};
-
-/* The paper's row printed beside each method (-1: none). */
-static int paper_row(const char *name)
-{
-    if (!strcmp(name, "mrp_heun")) return 0;
-    if (!strcmp(name, "akw_exp") || !strcmp(name, "akw_cayley")) return 1;
-    if (!strcmp(name, "buss") || !strcmp(name, "buss_paper")) return 2;
-    if (!strcmp(name, "hairer") || !strcmp(name, "hairer_paper")) return 3;
-    return -1;
-}
 
 static double cpu_now(void)
 {

@@ -40,6 +40,7 @@
 #include "sok3/elliptic.h"
 #include "sok3/sok3.h"
 #include "sok3/stepper.h"
+#include "paper_table1.h"
 #include "sok3_stabilized_s7.h"
 #ifdef SOK3_HAVE_GSL
 #include <gsl/gsl_errno.h>
@@ -590,23 +591,6 @@ static int ntab;
 static double std_q[NREF][4], ex_q[NREF][4]; /* the paper's standard; RK4 at 2^-12 on the exact Pi */
 static double std_vs_exact;
 
-/* The paper's Table 1 (NAN: not given); rows Heun, AKW, Buss, Hairer. */
-static const double paper_cpu[4][NTAB] = {
-    {NAN, 0.62, 20.97, 183.07}, {0.17, 1.47, 11.17, 83.86}, {0.42, 2.88, 21.21, 142.37}, {8.10, 31.65, 199.56, 986.47}};
-static const double paper_err[4][NTAB] = {{NAN, 0.0026, 4.1345e-5, 7.7044e-7},
-                                          {0.0617, 9.6541e-4, 4.8801e-5, 8.6025e-7},
-                                          {0.1939, 0.0242, 0.0030, 3.7799e-4},
-                                          {0.1198, 0.0123, 0.0015, 1.8883e-4}};
-static const char *const paper_rows[4] = {"Heun", "AKW", "Buss", "Hairer"};
-
-static int paper_row(const char *name)
-{
-    if (!strcmp(name, "mrp_heun")) return 0;
-    if (!strcmp(name, "akw_exp") || !strcmp(name, "akw_cayley")) return 1;
-    if (!strcmp(name, "buss") || !strcmp(name, "buss_paper")) return 2;
-    if (!strcmp(name, "hairer") || !strcmp(name, "hairer_paper")) return 3;
-    return -1;
-}
 
 typedef struct att_result {
     int ok;
