@@ -14,6 +14,8 @@
 
 #include <criterion/criterion.h>
 
+#include "files.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
@@ -67,37 +69,6 @@ static void in_workdir(char *dst, const char *name)
 {
     int n = snprintf(dst, PATH_LEN, "%s/%s", workdir, name);
     cr_assert(n > 0 && n < PATH_LEN, "path too long: %s/%s", workdir, name);
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
-    size_t len = strlen(text);
-    cr_assert_eq(fwrite(text, 1, len, f), len);
-    cr_assert_eq(fclose(f), 0);
-}
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    cr_assert_not_null(buf);
-    for (;;) {
-        if (len + 1 == cap) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-            cr_assert_not_null(buf);
-        }
-        size_t got = fread(buf + len, 1, cap - 1 - len, f);
-        if (got == 0) break;
-        len += got;
-    }
-    buf[len] = '\0';
-    fclose(f);
-    return buf;
 }
 
 /* What a run left: the exit status (-1 if it did not exit normally), stdout and stderr. */

@@ -16,6 +16,8 @@
 
 #include <criterion/criterion.h>
 
+#include "files.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -67,28 +69,6 @@ static void workdir_remove(void)
 {
     chmod(workdir, 0700);
     nftw(workdir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    cr_assert_not_null(buf);
-    for (;;) {
-        if (len + 1 == cap) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-            cr_assert_not_null(buf);
-        }
-        size_t got = fread(buf + len, 1, cap - 1 - len, f);
-        if (got == 0) break;
-        len += got;
-    }
-    buf[len] = '\0';
-    fclose(f);
-    return buf;
 }
 
 /* Runs argv[0] with argv, stdout to out_path, stderr to err_path; returns the exit status. */

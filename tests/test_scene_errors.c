@@ -10,6 +10,8 @@
 
 #include <criterion/criterion.h>
 
+#include "files.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -74,37 +76,6 @@ static int remove_entry(const char *path, const struct stat *st, int flag, struc
 static void workdir_remove(const struct workdir *w)
 {
     nftw(w->dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-static void write_text(const char *path, const char *text)
-{
-    FILE *f = fopen(path, "wb");
-    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
-    size_t len = strlen(text);
-    cr_assert_eq(fwrite(text, 1, len, f), len);
-    cr_assert_eq(fclose(f), 0);
-}
-
-static char *read_text(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
-    size_t cap = 256, len = 0;
-    char *buf = malloc(cap);
-    cr_assert_not_null(buf);
-    for (;;) {
-        if (len + 1 == cap) {
-            cap *= 2;
-            buf = realloc(buf, cap);
-            cr_assert_not_null(buf);
-        }
-        size_t got = fread(buf + len, 1, cap - 1 - len, f);
-        if (got == 0) break;
-        len += got;
-    }
-    buf[len] = '\0';
-    fclose(f);
-    return buf;
 }
 
 /* Runs the generator on `scene`, stderr into w->err; returns the wait status. */

@@ -1,0 +1,45 @@
+/* Whole-file reading and writing for the tests that run the kit's programs (test_cli,
+ * test_paper, test_scene_errors). Failures are test failures. */
+#ifndef SOK3_TESTS_FILES_H
+#define SOK3_TESTS_FILES_H
+
+#include <criterion/criterion.h>
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static inline void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
+    size_t len = strlen(text);
+    cr_assert_eq(fwrite(text, 1, len, f), len);
+    cr_assert_eq(fclose(f), 0);
+}
+
+/* The file's bytes, NUL-terminated; the caller frees. */
+static inline char *read_text(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    cr_assert_not_null(buf);
+    for (;;) {
+        if (len + 1 == cap) {
+            cap *= 2;
+            buf = realloc(buf, cap);
+            cr_assert_not_null(buf);
+        }
+        size_t got = fread(buf + len, 1, cap - 1 - len, f);
+        if (got == 0) break;
+        len += got;
+    }
+    buf[len] = '\0';
+    fclose(f);
+    return buf;
+}
+
+#endif /* SOK3_TESTS_FILES_H */
