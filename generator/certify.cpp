@@ -160,6 +160,46 @@ std::vector<certificate> certify(const derivation &d)
     };
     add("ls_jacobian_is_derivative", "DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi)) equals dF/dx", "MATH 1a",
         jacobian_matches(d.ls_f, d.ls_df));
+    {
+        // The Newton kernel (derive.hpp): Cayley-Hamilton for adj(1 + X^K/2), the scaled system,
+        // Cramer's rule, and the momentum update at a homogeneous iterate.
+        const matrix a = hat(s.x[0], s.x[1], s.x[2]).mul(d.kmat);
+        const matrix mplus = one.add(a.mul_scalar(numeric(1, 2)));
+        add("plus_adjugate_by_cayley_hamilton", "adj(1 + X^K/2) = D - X^K/2 + (X^K)^2/4, D = det(1 - X^K/2)", "MATH 1, Cayley pole",
+            zero_matrix(d.plus_adj.sub(one.mul_scalar(det)).add(a.mul_scalar(numeric(1, 2))).sub(a.mul(a).mul_scalar(numeric(1, 4)))));
+        // Over the symbol D (as the kernels compute them): times D both differences are
+        // polynomials that must vanish at D = det (the polynomial proof used for DF below).
+        const ex dsym = s.det;
+        auto vanishes_at_det = [&](const matrix &m) {
+            for (unsigned i = 0; i < m.rows(); ++i)
+                for (unsigned j = 0; j < m.cols(); ++j) {
+                    const ex poly = expand(expand(m(i, j) * dsym).subs(dsym == det));
+                    if (!poly.is_zero() && !is_zero_identity(poly)) return false;  // parameters in denominators
+                }
+            return true;
+        };
+        const matrix g_scaled = mplus.mul(d.ls_df).mul_scalar(dsym);
+        const matrix r_scaled = d.newton_g.mul(x).sub(mplus.mul(d.ls_f).mul_scalar(dsym));
+        add("newton_system_is_scaled_ls_jacobian",
+            "G = D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F, so G x_new = r is x_new = x - DF^-1 F", "MATH 1a",
+            vanishes_at_det(d.newton_g.sub(g_scaled)) && vanishes_at_det(d.newton_r.sub(r_scaled)));
+        matrix ga(3, 3), gb(3, 1);
+        for (unsigned i = 0; i < 3; ++i) {
+            gb(i, 0) = symbol("b" + std::to_string(i));
+            for (unsigned j = 0; j < 3; ++j) ga(i, j) = symbol("a" + std::to_string(i) + std::to_string(j));
+        }
+        const matrix z = cramer(ga, gb);
+        const matrix az = ga.mul(column(z(0, 0), z(1, 0), z(2, 0)));
+        add("cramer_solves_3x3", "a adj(a) b = det(a) b and the first-row expansion is det(a), for a generic 3x3 a", "linear algebra",
+            zero_matrix(az.sub(gb.mul_scalar(z(3, 0)))) && is_zero_identity(z(3, 0) - ga.determinant()));
+        exmap to_x;
+        for (int i = 0; i < 3; ++i) to_x[s.y[i]] = s.y[3] * s.x[i];
+        const matrix cpi = d.cminus_num.mul(pi).mul_scalar(pow(det, -1));
+        add("homogeneous_update_is_coadjoint_cayley",
+            "at y = y4 x: pi + (-y4 u + v/2)/den = C(X) pi and den = y4^2 det(1 - X^K/2)", "MATH 1a",
+            zero_matrix(ex_to<matrix>(unstaged(d.homog_update, d.update_stages).subs(to_x)).sub(cpi)) &&
+                is_zero_identity(d.homog_den.subs(to_x) - s.y[3] * s.y[3] * det));
+    }
     add("mk_residual_is_sinv_ls_residual", "F_MK = S^-1 F_LS", "(50), MATH 1b", zero_matrix(ex_to<matrix>(d.full(d.mk_f.sub(d.sinv.mul(d.ls_f))))));
     add("mk_jacobian_is_derivative", "S^-1 DF_LS equals dF_MK/dx", "MATH 1b", jacobian_matches(d.mk_f, d.mk_df));
     {

@@ -1,7 +1,9 @@
 // sok3gen: the derivation (see derive.hpp). Equation numbers: (n) the paper, "MATH x" MATH.md.
 #include "derive.hpp"
 
+#include <map>
 #include <stdexcept>
+#include <string>
 
 using namespace GiNaC;
 
@@ -20,6 +22,7 @@ const model_symbols &model_symbols::get()
             m.s[i] = symbol("s" + std::to_string(i + 1));
             m.omega[i] = symbol("omega" + std::to_string(i + 1));
         }
+        for (int i = 0; i < 4; ++i) m.y[i] = symbol("y" + std::to_string(i + 1));
         m.dt = symbol("dt");
         m.det = symbol("D");
         return m;
@@ -42,7 +45,47 @@ matrix column(const ex &a, const ex &b, const ex &c) { return matrix{{a}, {b}, {
 
 bool is_zero_identity(const ex &e) { return normal(expand(e)).is_zero(); }
 
+ex unstaged(const ex &e, const stage_list &stages)
+{
+    ex r = e;
+    for (auto it = stages.rbegin(); it != stages.rend(); ++it) r = r.subs(it->first == it->second);
+    return r;
+}
+
+matrix unstaged(const matrix &m, const stage_list &stages)
+{
+    matrix r(m.rows(), m.cols());
+    for (unsigned i = 0; i < m.rows(); ++i)
+        for (unsigned j = 0; j < m.cols(); ++j) r(i, j) = unstaged(m(i, j), stages);
+    return r;
+}
+
+matrix cramer(const matrix &a, const matrix &b)
+{
+    // cof(i, j) = (-1)^(i+j) minor_ij; adj = cof^T; det by the first row.
+    matrix cof(3, 3);
+    for (unsigned i = 0; i < 3; ++i)
+        for (unsigned j = 0; j < 3; ++j) {
+            const unsigned r0 = (i + 1) % 3, r1 = (i + 2) % 3, c0 = (j + 1) % 3, c1 = (j + 2) % 3;
+            cof(i, j) = a(r0, c0) * a(r1, c1) - a(r0, c1) * a(r1, c0);
+        }
+    matrix out(4, 1);
+    for (unsigned i = 0; i < 3; ++i) out(i, 0) = cof(0, i) * b(0, 0) + cof(1, i) * b(1, 0) + cof(2, i) * b(2, 0);
+    out(3, 0) = a(0, 0) * cof(0, 0) + a(0, 1) * cof(0, 1) + a(0, 2) * cof(0, 2);
+    return out;
+}
+
 namespace {
+
+// The symbol of a kernel stage (derive.hpp), one per name and index for the whole run.
+ex stage_symbol(const std::string &name, unsigned i)
+{
+    static std::map<std::string, symbol> table;
+    const std::string key = name + std::to_string(i + 1);
+    auto it = table.find(key);
+    if (it == table.end()) it = table.emplace(key, symbol(key)).first;
+    return it->second;
+}
 
 matrix identity3() { return ex_to<matrix>(unit_matrix(3)); }
 
@@ -113,6 +156,59 @@ void assemble(derivation &d)
     // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)) = S - dt/2 (1 + X^K/2)^-1 hat(Kmat w)
     const matrix v = d.kmat.mul(w);
     d.ls_df = d.smat.sub(scaled(d.plus_adj.mul(hat(v(0, 0), v(1, 0), v(2, 0))), s.dt / 2 * inv_det));
+
+    // One Newton iteration of Lewis-Simo in the scaled form (see derive.hpp). With A = X^K =
+    // hat(x) Kmat, Cayley-Hamilton (A^3 = -(x^T g x) A) gives adj(1 + A/2) = D - A/2 + A^2/4
+    // (certified), so D w = adj(1 + A/2) pi = D pi - u/2 + v/4 with u = A pi, v = A u, and with
+    // q = dt/2 Kmat D w:
+    //   G = D (1 + A/2) DF = D S + D/2 A S - hat(q),
+    //   r = G x - D (1 + A/2) F = dt D pi + x cross q   (the A S x and hat(q) x terms cancel).
+    {
+        const ex dsym = s.det;
+        const matrix a = hat(s.x[0], s.x[1], s.x[2]).mul(d.kmat);
+        stage_list &st = d.newton_stages;
+        st.clear();
+        auto stage = [&](const char *name, unsigned i, const ex &value) {
+            const ex sym = stage_symbol(name, i);
+            st.push_back({sym, value});
+            return sym;
+        };
+        matrix u(3, 1), v(3, 1), dw(3, 1), q(3, 1), g(3, 3), r(3, 1);
+        const matrix au = a.mul(pi);
+        for (unsigned i = 0; i < 3; ++i) u(i, 0) = stage("u", i, au(i, 0));
+        const matrix av = a.mul(u);
+        for (unsigned i = 0; i < 3; ++i) v(i, 0) = stage("v", i, av(i, 0));
+        for (unsigned i = 0; i < 3; ++i) dw(i, 0) = stage("dw", i, dsym * s.pi[i] - u(i, 0) / 2 + v(i, 0) / 4);
+        const matrix kq = d.kmat.mul(dw).mul_scalar(s.dt / 2);
+        for (unsigned i = 0; i < 3; ++i) q(i, 0) = stage("q", i, kq(i, 0));
+        const matrix gv = d.smat.mul_scalar(dsym).add(a.mul(d.smat).mul_scalar(dsym / 2)).sub(hat(q(0, 0), q(1, 0), q(2, 0)));
+        for (unsigned i = 0; i < 3; ++i)
+            for (unsigned j = 0; j < 3; ++j) g(i, j) = stage("g", 3 * i + j, gv(i, j));
+        const matrix rv = pi.mul_scalar(dsym * s.dt).add(hat(s.x[0], s.x[1], s.x[2]).mul(q));
+        for (unsigned i = 0; i < 3; ++i) r(i, 0) = stage("r", i, rv(i, 0));
+        d.newton_y = cramer(g, r);
+        d.newton_g = unstaged(g, st);
+        d.newton_r = unstaged(r, st);
+        // C(X) pi = pi + 2 (adj(1 + A/2) - D) pi / D = pi - (u - v/2) / D at x = y / y4, times y4^2.
+        stage_list &us = d.update_stages;
+        us.clear();
+        const matrix yv = column(s.y[0], s.y[1], s.y[2]);
+        const matrix ay = hat(s.y[0], s.y[1], s.y[2]).mul(d.kmat);
+        matrix uy(3, 1), vy(3, 1);
+        const matrix auy = ay.mul(pi);
+        for (unsigned i = 0; i < 3; ++i) {
+            uy(i, 0) = stage_symbol("uy", i);
+            us.push_back({uy(i, 0), auy(i, 0)});
+        }
+        const matrix avy = ay.mul(uy);
+        for (unsigned i = 0; i < 3; ++i) {
+            vy(i, 0) = stage_symbol("vy", i);
+            us.push_back({vy(i, 0), avy(i, 0)});
+        }
+        d.homog_den = tidy(s.y[3] * s.y[3] + (yv.transpose().mul(d.killing).mul(yv))(0, 0) / 4);
+        const ex inv = pow(d.homog_den, -1);
+        d.homog_update = pi.add(vy.mul_scalar(numeric(1, 2)).sub(uy.mul_scalar(s.y[3])).mul_scalar(inv));
+    }
 
     // Munthe-Kaas (46)-(50): sigma_1 = dt * mean-value discrete gradient (48) of h(P) = 1/2 P S^-1 P,
     // grad h(P) = S^-1 P, integrated in the placeholder momenta p0 (= P0) and p1 (= P1(sigma)).

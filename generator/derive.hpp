@@ -24,9 +24,16 @@ struct model_symbols {
     GiNaC::symbol s[3];        // modified Rodrigues parameters
     GiNaC::symbol omega[3];    // body angular velocity
     GiNaC::symbol det;         // named intermediate "det" = det(1 - X^K/2), see derivation
+    GiNaC::symbol y[4];        // homogeneous coordinates of a Newton iterate: x = (y1, y2, y3) / y4
     static const model_symbols &get();
     GiNaC::lst parameters() const;  // {I1, I2, I3, eps1, eps2, eps3}
 };
+
+// Named intermediates of a kernel: (symbol, value) in evaluation order; a value may use the
+// symbols of earlier stages. unstaged() substitutes them back (last first).
+using stage_list = std::vector<std::pair<GiNaC::ex, GiNaC::ex>>;
+GiNaC::ex unstaged(const GiNaC::ex &e, const stage_list &stages);
+GiNaC::matrix unstaged(const GiNaC::matrix &m, const stage_list &stages);
 
 // The residuals and Jacobians are written over the named intermediate `det` (the symbol D),
 // so that kernels compute the Cayley determinant once, divide once and monitor it for the pole;
@@ -50,6 +57,22 @@ struct derivation {
     GiNaC::matrix coadjoint{3, 1};   // C(X) pi = 2 w - pi
     GiNaC::matrix ls_f{3, 1};        // F(X; pi, dt) = S x - dt/2 (pi + C(X) pi)        (31)
     GiNaC::matrix ls_df{3, 3};       // DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C pi)), written over w
+    // One Lewis-Simo Newton iteration x_new = x - DF^-1 F, solved in the scaled form G x_new = r
+    // with G = D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F (the same iterate; both polynomial
+    // in x and D, no division). newton_g and newton_r are the full forms (for the certificates);
+    // the kernel computes them through named stages (u = x^K pi, v = x^K u, D w, q, G, r), each
+    // a temporary, in the order of newton_stages, and newton_y = (adj(G) r, det G) by Cramer's
+    // rule in the stage symbols: x_new = y / y4.
+    GiNaC::matrix newton_g{3, 3};
+    GiNaC::matrix newton_r{3, 1};
+    stage_list newton_stages;
+    GiNaC::matrix newton_y{4, 1};
+    // The momentum update C(X) pi at x = y / y4 over one division, in the symbols y:
+    // update = pi + (v/2 - y4 u) / den with the stages u = hat(y) Kmat pi, v = hat(y) Kmat u, and
+    // den = y4^2 det(1 - X^K/2) = y4^2 + y^T g y / 4 (the pole monitor of x_new).
+    stage_list update_stages;
+    GiNaC::matrix homog_update{3, 1};
+    GiNaC::ex homog_den;
     GiNaC::matrix mk_f{3, 1};        // (50) with the mean-value discrete gradient (48)
     GiNaC::matrix mk_df{3, 3};       // dF_MK/dx
     GiNaC::matrix mk_df0{3, 3};      // DF_MK(0), (52) corrected
@@ -81,5 +104,8 @@ bool is_zero_identity(const GiNaC::ex &e);
 // Small helpers shared with the emitter and the tests.
 GiNaC::matrix hat(const GiNaC::ex &a, const GiNaC::ex &b, const GiNaC::ex &c);
 GiNaC::matrix column(const GiNaC::ex &a, const GiNaC::ex &b, const GiNaC::ex &c);
+// Cramer's rule for a 3x3 system a z = b, unexpanded (the emitter shares the cofactors):
+// returns (adj(a) b, det a), so z = (first three) / (fourth) when det a != 0.
+GiNaC::matrix cramer(const GiNaC::matrix &a, const GiNaC::matrix &b);
 
 }  // namespace sok3

@@ -71,6 +71,21 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
                      "Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its analytic "
                      "Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns det(1 - X^K/2).",
                      {x, pi, dt}, {{"f", "F", entries(d.ls_f)}, {"dfdx", "DF", entries(d.ls_df)}}, true});
+    if (ls) {
+        std::vector<ex> ysyms(s.y, s.y + 4);
+        std::vector<ex> next = entries(d.homog_update);
+        next.push_back(d.homog_den);
+        k.push_back({"ls_newton",
+                     "One Lewis-Simo Newton iteration from x (MATH 1a): x_new = x - DF^-1 F, solved as G x_new = r with "
+                     "G = D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F (the same iterate, no division) by Cramer's rule; "
+                     "y = (adj(G) r, det G) are its homogeneous coordinates, x_new = y[0..2] / y[3]. next = C(X_new) pi over "
+                     "one division (the momentum the step commits if x_new is accepted) and next[3] = y[3]^2 det(1 - "
+                     "X_new^K/2), the pole monitor of x_new. Returns det(1 - X^K/2) at x.",
+                     {x, pi, dt},
+                     {{"y", "y = (adj(G) r, det G)", entries(d.newton_y), ysyms, d.newton_stages},
+                      {"next", "C(X_new) pi and y4^2 det(1 - X_new^K/2), X_new = y / y4", next, {}, d.update_stages}},
+                     true});
+    }
     if (mk) {
         k.push_back({"mk_residual",
                      "Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2 S^-1 (pi + "
@@ -188,6 +203,15 @@ bool is_constant_valued(const ex &e)
     return true;
 }
 
+// A product with a reciprocal factor b^-n among other factors.
+bool has_reciprocal(const ex &e)
+{
+    if (!is_a<mul>(e)) return false;
+    for (size_t i = 0; i < e.nops(); ++i)
+        if (is_a<power>(e.op(i)) && e.op(i).op(1).info(info_flags::negative)) return true;
+    return false;
+}
+
 // Common-subexpression elimination over GiNaC trees: every distinct non-leaf subexpression
 // becomes one named temporary, computed once, in dependency order.
 class cse_writer {
@@ -239,8 +263,11 @@ class cse_writer {
                 split_coeff(e.op(i), c, rest);
                 const bool neg = c.is_negative();
                 const numeric a = neg ? -c : c;
-                std::string term = rest.is_equal(1) ? literal(a) : (a.is_equal(1) ? ref(rest) : literal(a) + " * " + ref(rest));
-                if (!rest.is_equal(1) && !a.is_equal(1)) ++ops_;
+                // a term with a reciprocal takes its coefficient before the reciprocal (see mul)
+                const bool late = !a.is_equal(1) && has_reciprocal(rest);
+                std::string term = rest.is_equal(1) ? literal(a)
+                                   : (a.is_equal(1) ? ref(rest) : (late ? ref(a * rest) : literal(a) + " * " + ref(rest)));
+                if (!rest.is_equal(1) && !a.is_equal(1) && !late) ++ops_;
                 if (out.empty())
                     out = neg ? "-" + term : term;
                 else {
@@ -256,6 +283,22 @@ class cse_writer {
             numeric c;
             ex rest;
             split_coeff(e, c, rest);
+            // A product with a reciprocal: the coefficient and the other factors first, the
+            // reciprocal (usually the last value to be ready) last, so that it ends the chain.
+            if (is_a<mul>(rest)) {
+                ex recip = 1, other = 1;
+                for (size_t i = 0; i < rest.nops(); ++i) {
+                    const ex f = rest.op(i);
+                    if (is_a<power>(f) && f.op(1).info(info_flags::negative))
+                        recip *= f;
+                    else
+                        other *= f;
+                }
+                if (!recip.is_equal(1) && !other.is_equal(1)) {
+                    ++ops_;
+                    return ref(c * other) + " * " + ref(recip);
+                }
+            }
             if (c.is_negative()) {
                 // unary minus is exact; a - literal keeps the code readable
                 ++ops_;
@@ -496,8 +539,10 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
     hoister hoist(s.parameters());
     if (info.parametric)
         for (kernel &k : ks)
-            for (kernel_output &o : k.outputs)
+            for (kernel_output &o : k.outputs) {
+                for (auto &st : o.stages) st.second = hoist(st.second);
                 for (ex &e : o.exprs) e = hoist(e);
+            }
     // The diagonals of the parametric model are kernels over par as well.
     kernel diag{"diagonals", "Diagonals of Kmat, S and the Killing metric g for the bound parameters.", {}, {}, false};
     if (info.parametric) {
@@ -558,6 +603,11 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
             }
             std::string ret;
             for (const kernel_output &o : k.outputs) {
+                for (const auto &st : o.stages) {
+                    // a stage is computed once (counted once) and then a leaf of what follows
+                    tree += tree_ops(k.uses_det ? st.second.subs(s.det == det_ex) : st.second);
+                    w.bind(st.first, w.ref(st.second));
+                }
                 w.line("    /* " + c_comment(o.doc) + " */\n");
                 std::vector<std::string> refs;
                 for (const ex &e : o.exprs) {
@@ -569,6 +619,7 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
                 else
                     for (size_t i = 0; i < refs.size(); ++i)
                         w.line("    " + o.name + "[" + std::to_string(i) + "] = " + refs[i] + ";\n");
+                for (size_t i = 0; i < o.binds.size(); ++i) w.bind(o.binds[i], refs[i]);
             }
             if (k.uses_det) ret = "det";
             const std::string rtype = (scalar_return || k.uses_det) ? R : "void";
@@ -642,14 +693,29 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
         v["KDIAG"] = arr(kd, 3);
         v["SDIAG"] = arr(sd, 3);
         v["GDIAG"] = arr(gd, 3);
+        {
+            // The Newton bound's constants (sok3/stepper.h): |S^-1|_inf, |Kmat|_inf, |g|_inf / 4.
+            ex nb[3] = {0, 0, 0};
+            auto absmax = [&](const ex &cur, const ex &e) {
+                const digits_guard guard(50);
+                const ex a = abs(e), va = evalf(a), vc = evalf(cur);
+                return (is_a<numeric>(va) && is_a<numeric>(vc) && ex_to<numeric>(va) > ex_to<numeric>(vc)) ? a : cur;
+            };
+            for (unsigned i = 0; i < 3; ++i) {
+                nb[0] = absmax(nb[0], d.sinv(i, i));
+                nb[1] = absmax(nb[1], d.kmat(i, i));
+                nb[2] = absmax(nb[2], d.killing(i, i) / 4);
+            }
+            v["NORMS"] = arr(nb, 3);
+        }
         v["PI0"] = arr(info.pi0, 3);
         v["ATTITUDE0"] = arr(info.attitude0, 4);
         v["DT"] = info.parametric ? c_literal(0, t) : lit(info.dt);
         v["T_END"] = info.parametric ? c_literal(0, t) : lit(info.t_end);
         v["BIND"] = info.parametric ? prefix + "bind" + t.suffix : "NULL";
         v["DIAGONALS"] = info.parametric ? prefix + "diagonals" + t.suffix : "NULL";
-        for (const char *k : {"rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual", "mk_residual",
-                              "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"}) {
+        for (const char *k : {"rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual", "ls_newton",
+                              "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"}) {
             std::string up = k;
             std::transform(up.begin(), up.end(), up.begin(), ::toupper);
             v["K_" + up] = fn(k);

@@ -22,6 +22,11 @@ struct kernel_output {
     std::string name;
     std::string doc;
     std::vector<GiNaC::ex> exprs;
+    // Symbols that later outputs are written in, bound to this output's values (one per expr):
+    // the later outputs use the computed values, not their expressions.
+    std::vector<GiNaC::ex> binds = {};
+    // Named intermediates computed (as temporaries) before this output's exprs, which use them.
+    stage_list stages = {};
 };
 
 struct kernel {

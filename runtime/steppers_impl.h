@@ -38,11 +38,39 @@ static int SOK3_F(solve3_)(const SOK3_R j[9], const SOK3_R f[3], SOK3_R d[3])
     return SOK3_F(finite3_)(d);
 }
 
-/* The start of the iteration (sok3/stepper.h): `predictor` fixed-point sweeps of the midpoint
- * equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb. No sweep is the paper's
- * dt S^-1 pi_n (its "B = 0" start of (32)). */
-static void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], SOK3_R x[3])
+/* Does this step continue the workspace's history (sok3/stepper.h)? Exact comparisons: a
+ * trajectory fed back its own output continues; anything else starts afresh. */
+static int SOK3_F(continues_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
 {
+    return w->history_len > 0 && w->history_model == (const void *)m && w->history_dt == dt &&
+           w->history_pi[0] == pi[0] && w->history_pi[1] == pi[1] && w->history_pi[2] == pi[2];
+}
+
+/* The start of the iteration (sok3/stepper.h): with a history of at least `extrapolation` = p
+ * accepted x's, their order-p polynomial extrapolation; otherwise `predictor` fixed-point sweeps
+ * of the midpoint equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb (no
+ * sweep is the paper's dt S^-1 pi_n, its "B = 0" start of (32)). */
+static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], int continues, SOK3_R x[3])
+{
+    const int p = w->extrapolation;
+    if (continues && p > 0 && w->history_len >= p) {
+        /* (-1)^(j+1) binom(p, j), j = 1..p: exact for polynomials of degree p - 1 */
+        static const SOK3_R weight[6][6] = {{1, 0, 0, 0, 0, 0},
+                                            {2, -1, 0, 0, 0, 0},
+                                            {3, -3, 1, 0, 0, 0},
+                                            {4, -6, 4, -1, 0, 0},
+                                            {5, -10, 10, -5, 1, 0},
+                                            {6, -15, 20, -15, 6, -1}};
+        const SOK3_R *c = weight[p - 1];
+        SOK3_R acc[3] = {0, 0, 0};
+        int slot = w->history_head;
+        for (int j = 0; j < p; ++j) {
+            for (int i = 0; i < 3; ++i) acc[i] += c[j] * w->history[slot][i];
+            slot = slot == 0 ? 5 : slot - 1;
+        }
+        for (int i = 0; i < 3; ++i) x[i] = acc[i];
+        return;
+    }
     SOK3_R mid[3] = {pi[0], pi[1], pi[2]};
     for (int k = 0; k < w->predictor; ++k) {
         SOK3_R r[3];
@@ -52,12 +80,32 @@ static void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, c
     for (int i = 0; i < 3; ++i) x[i] = dt * mid[i] / m->sdiag[i];
 }
 
+/* The Newton-Kantorovich acceptance of sok3/stepper.h for full Newton, from an iterate x0 with
+ * |x0| = xn, det(1 - X0^K/2) = det, to x1 = x0 - dx with |dx| = n. The step's constants are
+ * k1 = |dt| sigma k |pi_n| and k2 = k1 k. With e = D_lo m (so m = e / D_lo) the conditions
+ * h <= 1/2, 4 c n <= 1 and 4 c n^2 <= target are multiplied through by powers of D_lo > 0 (no
+ * division). True only when the bound proves |x1 - x*| <= target; false when the model has no
+ * norms or anything is not finite. */
+static int SOK3_F(newton_bound_accepts_)(const SOK3_MODEL *m, SOK3_R k1, SOK3_R k2, SOK3_R xn, SOK3_R n, SOK3_R det, SOK3_R target)
+{
+    const SOK3_R k = m->norms[1], gamma = m->norms[2];
+    const SOK3_R rho = 2 * n, a = 2 * k * (xn + rho);
+    const SOK3_R dlo = det - 3 * gamma * (2 * xn * rho + rho * rho);
+    const SOK3_R e = dlo + (a / 2 + a * a / 4), e2 = e * e;
+    const SOK3_R p = dlo * dlo - k1 * e2;                /* (1 - h) D_lo^2 */
+    const SOK3_R lhs = 4 * k2 * e2 * e * n, rhs = p * dlo; /* 4 c n <= 1, times (1 - h) D_lo^3 */
+    return dlo > 0 && 2 * p >= dlo * dlo && lhs <= rhs && lhs * n <= target * rhs;
+}
+
 static int SOK3_F(check_args_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
 {
     if (!m || !w || !pi) return SOK3_EINVAL;
     if (!m->rhs || !m->coadjoint_cayley || (a && !m->cayley)) return SOK3_EINVAL;
     if (m->parametric && !m->par) return SOK3_EINVAL;
     if (!(w->tol > 0) || w->max_iter < 1 || w->predictor < 0 || w->predictor > 64) return SOK3_EINVAL;
+    if (w->extrapolation < 0 || w->extrapolation > 6 || w->history_len < 0 || w->history_len > 6 || w->history_head < 0 ||
+        w->history_head > 5)
+        return SOK3_EINVAL;
     if (!FINITE(dt) || !SOK3_F(finite3_)(pi)) return SOK3_ENONFINITE;
     if (a)
         for (int i = 0; i < 9; ++i)
@@ -72,12 +120,20 @@ static int SOK3_F(check_det_)(SOK3_R det)
     return det > 0 ? SOK3_OK : SOK3_ESINGULAR;
 }
 
-/* Given the converged x: pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
- * state only when everything is finite. */
-static int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, const SOK3_R x[3], SOK3_R pi[3], SOK3_R *a, int iterations)
+/* Given the converged x and next = C(X) pi_n with its pole monitor (from ls_newton; NULL: computed
+ * here by coadjoint_cayley): pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
+ * state and the predictor history only when everything is finite. */
+static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
+                           SOK3_R *a, int iterations)
 {
     SOK3_R out[3], anew[9];
-    int rc = SOK3_F(check_det_)(m->coadjoint_cayley(m->par, x, pi, out));
+    int rc;
+    if (next) {
+        rc = SOK3_F(check_det_)(next[3]);
+        for (int i = 0; i < 3; ++i) out[i] = next[i];
+    } else {
+        rc = SOK3_F(check_det_)(m->coadjoint_cayley(m->par, x, pi, out));
+    }
     if (rc) return rc;
     if (!SOK3_F(finite3_)(out)) return SOK3_ENONFINITE;
     if (a) {
@@ -93,35 +149,109 @@ static int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, const SOK3_R x[3], S
         for (int i = 0; i < 9; ++i) a[i] = anew[i];
     }
     for (int i = 0; i < 3; ++i) pi[i] = out[i];
+    /* the history: x is the accepted Cayley argument of this step */
+    const int head = w->history_head == 5 ? 0 : w->history_head + 1;
+    for (int i = 0; i < 3; ++i) {
+        w->history[head][i] = x[i];
+        w->history_pi[i] = out[i];
+    }
+    w->history_head = head;
+    if (w->history_len < 6) w->history_len += 1;
+    w->history_dt = dt;
+    w->history_model = (const void *)m;
     w->steps += 1;
     w->iterations += (unsigned long)iterations;
     w->last_iterations = iterations;
     return SOK3_OK;
 }
 
+/* Lewis-Simo on the fused ls_newton kernel: the iteration of newton_step_ (kind 0) written out
+ * for the common case, one kernel call per iteration. Arguments are checked by the caller. */
+static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a)
+{
+    SOK3_R x[3], y[4], next[4];
+    SOK3_F(predict_)(m, w, dt, pi, SOK3_F(continues_)(m, w, dt, pi), x);
+    SOK3_R xscale = 0;
+    for (int i = 0; i < 3; ++i) {
+        const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]);
+        xscale = v > xscale ? v : xscale; /* finite: pi, dt and sdiag are */
+    }
+    const SOK3_R xtol = w->tol * xscale;
+    const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
+    const SOK3_R sigma = m->norms[0], kn = m->norms[1], gamma = m->norms[2];
+    const int bounded = sigma > 0 && kn > 0 && gamma >= 0;
+    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * SOK3_F(norm_inf_)(pi, 3), k2 = k1 * kn;
+    int it = 0, rc = SOK3_OK;
+    for (;;) {
+        ++it;
+        const SOK3_R det = m->ls_newton(m->par, x, pi, dt, y, next);
+        if (!(det > 0)) {
+            rc = SOK3_F(check_det_)(det);
+            break;
+        }
+        const SOK3_R inv = 1 / y[3];
+        SOK3_R xnew[3], xn = 0, n = 0;
+        for (int i = 0; i < 3; ++i) xnew[i] = y[i] * inv;
+        const SOK3_R d0 = x[0] - xnew[0], d1 = x[1] - xnew[1], d2 = x[2] - xnew[2];
+        if (!FINITE(d0 + d1 + d2)) { /* Inf or NaN in any: the sum is not finite */
+            rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
+            break;
+        }
+        for (int i = 0; i < 3; ++i) {
+            const SOK3_R ax = SOK3_F(abs_)(x[i]);
+            xn = ax > xn ? ax : xn;
+        }
+        n = SOK3_F(abs_)(d0);
+        n = SOK3_F(abs_)(d1) > n ? SOK3_F(abs_)(d1) : n;
+        n = SOK3_F(abs_)(d2) > n ? SOK3_F(abs_)(d2) : n;
+        for (int i = 0; i < 3; ++i) x[i] = xnew[i];
+        if (n <= xtol || (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target))) break;
+        if (it >= w->max_iter) {
+            rc = SOK3_ENOCONV;
+            break;
+        }
+    }
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, next, pi, a, it);
+    if (rc) w->failures += 1;
+    return rc;
+}
+
 /* The Newton iteration shared by both methods: `kind` 0 Lewis-Simo (full Newton on F), 1
- * Munthe-Kaas simplified (DF_MK(0) throughout), 2 Munthe-Kaas full Newton. */
+ * Munthe-Kaas simplified (DF_MK(0) throughout), 2 Munthe-Kaas full Newton. Lewis-Simo runs on
+ * the fused ls_newton kernel when the model has it (one call per iteration: the Newton iterate,
+ * and the momentum it commits), else on ls_residual with the 3x3 solve. */
 static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, int kind)
 {
     int rc = SOK3_F(check_args_)(m, w, dt, pi, a);
-    if (rc == SOK3_OK && kind == 0 && !m->ls_residual) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == 0 && !m->ls_newton && !m->ls_residual) rc = SOK3_EINVAL;
     if (rc == SOK3_OK && kind == 1 && (!m->mk_residual || !m->mk_jacobian0)) rc = SOK3_EINVAL;
     if (rc == SOK3_OK && kind == 2 && (!m->mk_residual || !m->mk_jacobian)) rc = SOK3_EINVAL;
     if (rc) {
         if (w) w->failures += 1;
         return rc;
     }
-    SOK3_R x[3], f[3], jac[9], dx[3], scale[3];
-    SOK3_F(predict_)(m, w, dt, pi, x);
+    if (kind == 0 && m->ls_newton) return SOK3_F(ls_fused_)(m, w, dt, pi, a);
+    const int fused = 0;
+    SOK3_R x[3], f[3], jac[9], dx[3], scale[3], y[4], next[4];
+    SOK3_F(predict_)(m, w, dt, pi, SOK3_F(continues_)(m, w, dt, pi), x);
     for (int i = 0; i < 3; ++i) scale[i] = dt * pi[i] / m->sdiag[i];
     const SOK3_R xscale = SOK3_F(norm_inf_)(scale, 3), xtol = w->tol * xscale;
+    /* the Newton bound's constants (sok3/stepper.h); none without the model's norms */
+    const SOK3_R sigma = m->norms[0], kn = m->norms[1], gamma = m->norms[2];
+    const int bounded = kind != 1 && sigma > 0 && kn > 0 && gamma >= 0;
+    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * SOK3_F(norm_inf_)(pi, 3), k2 = k1 * kn;
+    /* held to the unit round-off of x (and to tol): the accepted x is as accurate as a confirmed
+     * one, so H stays conserved to round-off */
+    const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
     if (kind == 1) m->mk_jacobian0(m->par, pi, dt, jac);
     rc = SOK3_ENOCONV;
     SOK3_R n_prev = 0;
     int it;
     for (it = 1; it <= w->max_iter; ++it) {
         SOK3_R det;
-        if (kind == 0) {
+        if (fused) {
+            det = m->ls_newton(m->par, x, pi, dt, y, next);
+        } else if (kind == 0) {
             det = m->ls_residual(m->par, x, pi, dt, f, jac);
         } else {
             det = m->mk_residual(m->par, x, pi, dt, f);
@@ -132,37 +262,55 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
             rc = d;
             break;
         }
-        if (!SOK3_F(finite3_)(f)) {
-            rc = SOK3_ENONFINITE;
-            break;
+        if (fused) {
+            if (!SOK3_F(finite3_)(y) || !FINITE(y[3])) {
+                rc = SOK3_ENONFINITE;
+                break;
+            }
+            const SOK3_R inv = 1 / y[3];
+            for (int i = 0; i < 3; ++i) dx[i] = x[i] - y[i] * inv;
+            if (!(y[3] != 0) || !SOK3_F(finite3_)(dx)) {
+                rc = SOK3_ENOCONV; /* singular Jacobian */
+                break;
+            }
+        } else {
+            if (!SOK3_F(finite3_)(f)) {
+                rc = SOK3_ENONFINITE;
+                break;
+            }
+            if (!SOK3_F(solve3_)(jac, f, dx)) {
+                rc = SOK3_ENOCONV; /* singular Jacobian */
+                break;
+            }
         }
-        if (!SOK3_F(solve3_)(jac, f, dx)) {
-            rc = SOK3_ENOCONV; /* singular Jacobian */
-            break;
-        }
+        const SOK3_R xn = SOK3_F(norm_inf_)(x, 3);
         for (int i = 0; i < 3; ++i) x[i] -= dx[i];
         const SOK3_R n = SOK3_F(norm_inf_)(dx, 3);
         if (n <= xtol) {
             rc = SOK3_OK;
             break;
         }
-        /* A posteriori estimate of what the iteration would still change, from the last two
-         * updates (theta = n / n_prev < 1/2: it contracts): Newton converges quadratically,
-         * next ~ theta^2 n; simplified Newton linearly, the rest ~ theta / (1 - theta) n. When
-         * 16 times that is below the unit round-off of x, x is converged to round-off and the
-         * confirming evaluation is saved (the estimate is held to round-off, not to tol, so that
-         * the accepted x is as accurate as with the confirming step: H stays conserved). */
-        if (it >= 2 && n < n_prev / 2) {
+        if (kind != 1) {
+            /* full Newton: the Newton-Kantorovich bound of sok3/stepper.h */
+            if (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target)) {
+                rc = SOK3_OK;
+                break;
+            }
+        } else if (it >= 2 && n < n_prev / 2) {
+            /* Simplified Newton converges linearly: from the last two updates (theta = n / n_prev
+             * < 1/2) the rest of the iteration would change x by about theta / (1 - theta) n.
+             * When 16 times that is below the unit round-off of x, x is converged to round-off and
+             * the confirming evaluation is saved (held to round-off, not to tol, so that H stays
+             * conserved). */
             const SOK3_R theta = n / n_prev;
-            const SOK3_R next = kind == 1 ? theta / (1 - theta) * n : theta * theta * n;
-            if (16 * next <= SOK3_EPS / 2 * xscale) {
+            if (16 * (theta / (1 - theta) * n) <= SOK3_EPS / 2 * xscale) {
                 rc = SOK3_OK;
                 break;
             }
         }
         n_prev = n;
     }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, x, pi, a, it);
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, fused ? next : NULL, pi, a, it);
     if (rc) w->failures += 1;
     return rc;
 }
@@ -174,10 +322,18 @@ void SOK3_F(sok3_workspace_init)(SOK3_WS *w)
     w->max_iter = 50;
     w->full_newton = 0;
     w->predictor = 1;
+    w->extrapolation = 6;
     w->steps = 0;
     w->iterations = 0;
     w->failures = 0;
     w->last_iterations = 0;
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 3; ++i) w->history[j][i] = 0;
+    for (int i = 0; i < 3; ++i) w->history_pi[i] = 0;
+    w->history_len = 0;
+    w->history_head = 0;
+    w->history_dt = 0;
+    w->history_model = NULL;
 }
 
 int SOK3_F(sok3_ls_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])

@@ -129,15 +129,30 @@ reference evaluate(const sok3::derivation &d, const std::vector<sok3::kernel> &k
     const sok3::digits_guard guard(40);
     for (const sok3::kernel &k : ks) {
         std::vector<std::vector<numeric>> outs, mags;
+        exmap mk = m, mkabs = mabs;  // plus the kernel's stages and bound outputs
         for (const sok3::kernel_output &o : k.outputs) {
+            // Stages (named intermediates) exactly; their magnitudes from their own absolute
+            // forms, so that each stage's arithmetic is charged at the size it works at.
+            for (const auto &st : o.stages) {
+                const ex sv = st.second.subs(mk), sa = absolute_form(expand(st.second)).subs(mkabs).evalf();
+                if (!is_a<numeric>(sv) || !is_a<numeric>(sa)) cr_assert_fail("kernel %s: a stage did not evaluate", k.name.c_str());
+                mk[st.first] = sv;
+                mkabs[st.first] = sa;
+            }
             std::vector<numeric> v, a;
+            std::vector<ex> exact_vals;
             for (const ex &e : o.exprs) {
-                a.push_back(ex_to<numeric>(absolute_form(expand(e)).subs(mabs).evalf()));
-                ex val = e.subs(m);
+                a.push_back(ex_to<numeric>(absolute_form(expand(e)).subs(mkabs).evalf()));
+                ex val = e.subs(mk);
                 if (!is_a<numeric>(val)) cr_assert_fail("kernel %s did not evaluate to a number", k.name.c_str());
                 // exact rational; rounded to 40 digits as the reference
                 numeric n = ex_to<numeric>(val);
+                exact_vals.push_back(n);
                 v.push_back(ex_to<numeric>(n.evalf()));
+            }
+            for (size_t i = 0; i < o.binds.size(); ++i) {
+                mk[o.binds[i]] = exact_vals[i];
+                mkabs[o.binds[i]] = abs(ex_to<numeric>(exact_vals[i]));
             }
             outs.push_back(v);
             mags.push_back(a);
@@ -168,6 +183,7 @@ std::vector<std::vector<R>> call(const M *m, const std::string &name, const poin
     if (name == "cayley") return m->cayley(par, x, a), std::vector<std::vector<R>>{{a, a + 9}};
     if (name == "coadjoint_cayley") return m->coadjoint_cayley(par, x, pi, a), std::vector<std::vector<R>>{{a, a + 3}};
     if (name == "ls_residual") return m->ls_residual(par, x, pi, dt, a, b), std::vector<std::vector<R>>{{a, a + 3}, {b, b + 9}};
+    if (name == "ls_newton") return m->ls_newton(par, x, pi, dt, a, b), std::vector<std::vector<R>>{{a, a + 4}, {b, b + 4}};
     if (name == "mk_residual") return m->mk_residual(par, x, pi, dt, a), std::vector<std::vector<R>>{{a, a + 3}};
     if (name == "mk_jacobian") return m->mk_jacobian(par, x, pi, dt, a), std::vector<std::vector<R>>{{a, a + 9}};
     if (name == "mk_jacobian0") return m->mk_jacobian0(par, pi, dt, a), std::vector<std::vector<R>>{{a, a + 9}};
@@ -187,6 +203,7 @@ bool has_kernel(const M *m, const std::string &name)
     if (name == "cayley") return m->cayley;
     if (name == "coadjoint_cayley") return m->coadjoint_cayley;
     if (name == "ls_residual") return m->ls_residual;
+    if (name == "ls_newton") return m->ls_newton;
     if (name == "mk_residual") return m->mk_residual;
     if (name == "mk_jacobian") return m->mk_jacobian;
     if (name == "mk_jacobian0") return m->mk_jacobian0;
@@ -272,6 +289,57 @@ template <>
 double bound<sok3_float128>() { return 100 * 0x1p-113; }
 #endif
 
+// A kernel output that later outputs are written in (kernel_output::binds, e.g. the Newton
+// iterate y of ls_newton): the later outputs are referenced at the values the kernel computed,
+// so that each part is charged for its own arithmetic (the update at y / y4 is ill-conditioned
+// near the Cayley pole of the new iterate, which is not the code's error).
+template <class R>
+void rebind(const scene_case &c, const sok3::kernel &k, const point &p, const std::vector<std::vector<R>> &out,
+            std::vector<std::vector<numeric>> &ref, std::vector<std::vector<numeric>> &mag)
+{
+    bool bound = false;
+    exmap mk = substitution(p);
+    const ex det = c.d.cayley_det.subs(mk);
+    mk[sym().det] = det;
+    exmap mkabs;
+    for (const auto &kv : mk) mkabs[kv.first] = abs(ex_to<numeric>(kv.second));
+    const sok3::digits_guard guard(40);
+    for (size_t o = 0; o < k.outputs.size(); ++o) {
+        const sok3::kernel_output &ko = k.outputs[o];
+        if (bound) {
+            for (const auto &st : ko.stages) {
+                mk[st.first] = st.second.subs(mk);
+                mkabs[st.first] = absolute_form(expand(st.second)).subs(mkabs).evalf();
+            }
+            for (size_t j = 0; j < ko.exprs.size(); ++j) {
+                ref[o][j] = ex_to<numeric>(ex_to<numeric>(ko.exprs[j].subs(mk)).evalf());
+                mag[o][j] = ex_to<numeric>(absolute_form(expand(ko.exprs[j])).subs(mkabs).evalf());
+            }
+        }
+        if (!ko.binds.empty()) {
+            bound = true;
+            for (size_t j = 0; j < ko.binds.size(); ++j) {
+                mk[ko.binds[j]] = exact_r(out[o][j]);
+                mkabs[ko.binds[j]] = abs(exact_r(out[o][j]));
+            }
+        }
+    }
+}
+
+// The new iterate y / y4 of ls_newton is near the Cayley pole (indefinite K): as for the sampled
+// x (prepare), |det(1 - X^K/2)| below a tenth of its magnitude 1 + sum |g_i| x_i^2 / 4.
+template <class M, class R>
+bool near_pole(const M *m, const std::vector<R> &y)
+{
+    double den = static_cast<double>(y[3]) * static_cast<double>(y[3]), mag = den;
+    for (int i = 0; i < 3; ++i) {
+        const double t = static_cast<double>(m->gdiag[i]) / 4 * static_cast<double>(y[i]) * static_cast<double>(y[i]);
+        den += t;
+        mag += std::fabs(t);
+    }
+    return std::fabs(den) < 0.1 * mag;
+}
+
 template <class M, class R>
 void check_model(const scene_case &c, const M *m, const char *label)
 {
@@ -280,18 +348,28 @@ void check_model(const scene_case &c, const M *m, const char *label)
     for (const sok3::kernel &k : c.ks) {
         cr_assert(has_kernel(m, k.name), "%s: kernel %s missing from the descriptor", label, k.name.c_str());
         double worst = 0;
+        int skipped = 0;
         for (size_t i = 0; i < c.points.size(); ++i) {
             std::vector<std::vector<R>> out = call<M, R>(m, k.name, c.points[i]);
-            const std::vector<std::vector<numeric>> &ref = c.refs[i].outputs.at(k.name);
-            const std::vector<std::vector<numeric>> &mag = c.refs[i].magnitudes.at(k.name);
+            std::vector<std::vector<numeric>> ref = c.refs[i].outputs.at(k.name);
+            std::vector<std::vector<numeric>> mag = c.refs[i].magnitudes.at(k.name);
+            rebind(c, k, c.points[i], out, ref, mag);
+            if (k.name == "ls_newton" && near_pole(m, out[0])) {
+                out.resize(1); /* the update at a new iterate on the Cayley pole: its conditioning */
+                ref.resize(1);
+                mag.resize(1);
+                ++skipped;
+            }
             cr_assert_eq(out.size(), ref.size());
             for (size_t o = 0; o < out.size(); ++o) {
                 const double e = error_of(out[o], ref[o], mag[o]);
                 if (!(e <= worst)) worst = e;
             }
         }
-        std::fprintf(stderr, "  %-28s %-22s worst relative error %.3g over %d points\n", label, k.name.c_str(), worst,
-                     static_cast<int>(c.points.size()));
+        std::fprintf(stderr, "  %-28s %-22s worst relative error %.3g over %d points%s\n", label, k.name.c_str(), worst,
+                     static_cast<int>(c.points.size()), skipped ? " (the update: off the new iterate's pole)" : "");
+        cr_expect(skipped * 10 < static_cast<int>(c.points.size()), "%s: %s: %d of the points near the pole", label,
+                  k.name.c_str(), skipped);
         cr_expect(worst <= bound<R>(), "%s: kernel %s: relative error %.3g exceeds %.1g", label, k.name.c_str(), worst,
                   bound<R>());
         ++kernels;

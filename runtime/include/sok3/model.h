@@ -46,6 +46,8 @@ enum sok3_method_bit {
  *   parametric, npar, par  parametric models need par (npar slots) filled by bind
  *   methods               SOK3_METHOD_* bits
  *   inertia, gains        I and eps of the scene; kdiag, sdiag, gdiag: diagonals of Kmat, S, g
+ *   norms                 {|S^-1|_inf, |Kmat|_inf, |g|_inf / 4}: the constants of the Newton error
+ *                         bound of sok3/stepper.h (all zero: no bound, the plain test only)
  *   pi0, attitude0, dt, t_end  the scene's initial state and run settings
  *   (parametric models: all zero; a bound copy gets them from bind/diagonals and the caller)
  * Kernels (see each generated definition for the formula and its source):
@@ -55,6 +57,9 @@ enum sok3_method_bit {
  *   cayley(par, x, a)                       a = cay(X^K); returns det
  *   coadjoint_cayley(par, x, pi, out)       out = cay(-X^K) pi; returns det
  *   ls_residual(par, x, pi, dt, f, dfdx)    Lewis-Simo F and DF; returns det
+ *   ls_newton(par, x, pi, dt, y, next)      one Lewis-Simo Newton iteration: x_new = y[0..2]/y[3],
+ *                                           next[0..2] = cay(-X_new^K) pi, next[3] = y[3]^2 det at
+ *                                           x_new; returns det at x
  *   mk_residual(par, x, pi, dt, f)          Munthe-Kaas F_MK; returns det
  *   mk_jacobian(par, x, pi, dt, dfdx)       dF_MK/dx; returns det
  *   mk_jacobian0(par, pi, dt, dfdx)         DF_MK(0)
@@ -70,7 +75,7 @@ enum sok3_method_bit {
         size_t npar;                                                                \
         const R *par;                                                               \
         unsigned methods;                                                           \
-        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];                       \
+        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3], norms[3];             \
         R pi0[3], attitude0[4], dt, t_end;                                          \
         void (*bind)(const R inertia[3], const R gains[3], R par[]);                \
         void (*diagonals)(const R *par, R kdiag[3], R sdiag[3], R gdiag[3]);        \
@@ -82,6 +87,8 @@ enum sok3_method_bit {
         R (*coadjoint_cayley)(const R *par, const R x[3], const R pi[3], R out[3]); \
         R (*ls_residual)(const R *par, const R x[3], const R pi[3], R dt, R f[3],   \
                          R dfdx[9]);                                                \
+        R (*ls_newton)(const R *par, const R x[3], const R pi[3], R dt, R y[4],     \
+                       R next[4]);                                                  \
         R (*mk_residual)(const R *par, const R x[3], const R pi[3], R dt, R f[3]);  \
         R (*mk_jacobian)(const R *par, const R x[3], const R pi[3], R dt,           \
                          R dfdx[9]);                                                \

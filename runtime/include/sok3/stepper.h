@@ -14,11 +14,26 @@
  *   - no allocation, no printing, no exit;
  *   - the Cayley determinant det(1 - X^K/2) is checked on every Newton iterate: it starts at 1
  *     (X = 0); zero or negative means the iterate crossed the Cayley pole: SOK3_ESINGULAR;
- *   - convergence: |dx|_inf <= tol * dt |S^-1 pi_n|_inf (relative to |pi|; NaN never passes);
- *     no convergence within max_iter: SOK3_ENOCONV; a non-finite input, iterate or result
+ *   - convergence: |dx|_inf <= tol * dt |S^-1 pi_n|_inf (relative to |pi|; NaN never passes), or,
+ *     for full Newton, the Newton-Kantorovich bound below proves the new iterate within that
+ *     tolerance of the root; no convergence within max_iter: SOK3_ENOCONV; a non-finite input,
+ *     iterate or result
  *     (including an overflowing A): SOK3_ENONFINITE; bad arguments or settings: SOK3_EINVAL;
- *   - on any failure pi, a and the workspace counts other than `failures` are exactly as before
- *     the call. */
+ *   - on any failure pi, a and the workspace (counts other than `failures`, predictor history)
+ *     are exactly as before the call.
+ *
+ * The Newton error bound (full Newton: Lewis-Simo, Munthe-Kaas with full_newton). F(x) = S x -
+ * dt w(x), w = M(x)^-1 pi, M = 1 + X^K/2. For Newton's step x1 = x0 - DF(x0)^-1 F(x0) and a root
+ * x* = x0 + d the remainder is exact: x1 - x* = -dt DF(x0)^-1 M(x*)^-1 N M(x0)^-1 N w(x0) with
+ * N = hat(d) Kmat / 2. In the inf-norm, with sigma = |S^-1|, k = |Kmat|, gamma = |g| / 4 (the
+ * model's norms) and the ball |x - x0| <= rho = 2 |x1 - x0|: |A| = |X^K| <= a = 2 k (|x0| + rho),
+ * det(1 - X^K/2) >= D_lo = D(x0) - 3 gamma (2 |x0| rho + rho^2), |M^-1| <= m = 1 + (a/2 + a^2/4) /
+ * D_lo (Cayley-Hamilton), |DF(x0)^-1| <= sigma / (1 - h), h = |dt| sigma k m^2 |pi|, so
+ * |x1 - x*| <= c |d|^2 with c = |dt| sigma k^2 m^3 |pi| / (1 - h). When D_lo > 0, h <= 1/2 and
+ * 4 c |x1 - x0| <= 1 (the Kantorovich condition: a root lies in the ball), x1 is accepted if
+ * 4 c |x1 - x0|^2 <= min(tol, u) dt |S^-1 pi_n| (u the unit round-off: the accepted x is as
+ * accurate as a confirmed one, so H stays conserved to round-off). From a good predictor one
+ * Newton iteration then ends the step. */
 #ifndef SOK3_STEPPER_H
 #define SOK3_STEPPER_H
 
@@ -36,10 +51,16 @@ extern "C" {
         int max_iter;           /* iteration limit per step (default 50) */                 \
         int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */  \
         int predictor;          /* start sweeps, see below (default 1) */                  \
+        int extrapolation;      /* history predictor order 0..6, see below (default 6) */  \
         unsigned long steps;    /* successful steps */                                      \
         unsigned long iterations; /* Newton iterations of the successful steps */           \
         unsigned long failures; /* failed calls */                                          \
         int last_iterations;    /* iterations of the last successful step */                \
+        /* the history predictor's state (read-only for callers): the last accepted x's */  \
+        R history[6][3];                                                                    \
+        int history_len, history_head;                                                      \
+        R history_pi[3], history_dt; /* the state and dt the next step continues from */    \
+        const void *history_model;                                                          \
     }
 
 typedef SOK3_WORKSPACE_STRUCT(double, sok3_workspace) sok3_workspace;
@@ -53,17 +74,27 @@ typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
  * `predictor` explicit fixed-point sweeps of that equation from pb = pi_n give the start:
  * 0 is the paper's dt S^-1 pi_n (first order), 1 the explicit second-order guess
  * dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one order in dt (bench_steppers shows the
- * trade-off between sweeps and Newton iterations). */
+ * trade-off between sweeps and Newton iterations).
+ *
+ * The history predictor: when a step continues the previous one (same model, same dt, and pi
+ * bitwise the pi that step returned) and at least `extrapolation` = p steps were taken so, x
+ * starts from the polynomial extrapolation of the last p accepted x's (order p in dt:
+ * sum_j (-1)^(j+1) binom(p, j) x_{n+1-j}); otherwise from the sweeps above. x is smooth along a
+ * trajectory, so at dt = 2^-6 on paper_s4 the order-6 guess is within 3e-10 of the root and one
+ * Newton iteration (with the bound above) ends the step. The predictor changes only where
+ * Newton starts, not what it converges to. 0 turns it off. */
 
-/* *w = default settings (tol 1e-14, max_iter 50, full_newton 0, predictor 1), zero counts;
- * w must not be NULL. A workspace may be reused across steps and trajectories; its counts add up. */
+/* *w = default settings (tol 1e-14, max_iter 50, full_newton 0, predictor 1, extrapolation 6),
+ * zero counts, empty history; w must not be NULL. A workspace may be reused across steps and
+ * trajectories; its counts add up. */
 void sok3_workspace_init(sok3_workspace *w);
 void sok3_workspace_init_l(sok3_workspace_l *w);
 
 /* One step of size dt (dt may be negative: the step is symmetric).
  * In/out: pi[3]; a[9] the configuration, or NULL not to propagate it.
- * Needs the model's ls_residual (resp. mk_residual, mk_jacobian0 / mk_jacobian),
- * coadjoint_cayley, rhs, and cayley when a != NULL. */
+ * Needs the model's ls_newton or ls_residual (resp. mk_residual, mk_jacobian0 / mk_jacobian),
+ * coadjoint_cayley, rhs, and cayley when a != NULL. Lewis-Simo uses the fused ls_newton kernel
+ * when the model has one, else ls_residual and a 3x3 solve (the same iteration). */
 int sok3_ls_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
 int sok3_mk_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
 int sok3_ls_step_l(const sok3_model_l *m, sok3_workspace_l *w, long double dt, long double pi[3], long double a[9]);
