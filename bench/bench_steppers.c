@@ -1,10 +1,12 @@
 /* Speed against error of the steppers on the paper's scene (paper_s4, T = 30): ns/step (median of
  * repeats), Newton iterations per step and the error (53) against a high-precision reference, for
- *   - Lewis-Simo and Munthe-Kaas with the specialised kernels,
+ *   - Lewis-Simo and Munthe-Kaas with the specialised kernels; for Lewis-Simo also without the
+ *     fused ls_newton kernel (ls_residual and a 3x3 solve) and without the history predictor,
+ *     to show what each contributes,
  *   - the same with the parametric kernels bound to the scene,
  *   - a plain generic Lewis-Simo (3x3 matrices, LU solves, finite-difference Jacobian) as the
  *     baseline a user would write without the generator.
- * Usage: bench_steppers --reference FILE [--repeats N]
+ * Usage: bench_steppers --reference FILE [--repeats N]   (default 31, after one warm-up run)
  * FILE: CSV t,pi1,pi2,pi3,... of the reference on the grid t = k/8 (sok3ref --dt 1/8 --t-end 30).
  * A benchmark, not a test: it prints measured figures and asserts nothing about time. */
 #define _POSIX_C_SOURCE 199309L
@@ -146,9 +148,14 @@ typedef struct result {
     int ok;
 } result;
 
-enum kind { LS_SPEC, MK_SPEC, LS_PAR, MK_PAR, LS_GENERIC };
-static const char *const kind_names[] = {"lewis_simo specialised", "munthe_kaas specialised", "lewis_simo parametric",
-                                         "munthe_kaas parametric", "lewis_simo generic (FD Jacobian)"};
+enum kind { LS_SPEC, LS_RESIDUAL, LS_NOHISTORY, MK_SPEC, LS_PAR, MK_PAR, LS_GENERIC, NKINDS };
+static const char *const kind_names[] = {"lewis_simo specialised",
+                                         "  ls_residual + solve, no ls_newton",
+                                         "  no history predictor",
+                                         "munthe_kaas specialised",
+                                         "lewis_simo parametric",
+                                         "munthe_kaas parametric",
+                                         "lewis_simo generic (FD Jacobian)"};
 
 static int cmp(const void *a, const void *b)
 {
@@ -166,9 +173,13 @@ static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
         gb.k[i] = m->kdiag[i];
         gb.s[i] = m->sdiag[i];
     }
-    for (int rep = 0; rep < repeats; ++rep) {
+    sok3_model residual_path = *m;
+    residual_path.ls_newton = NULL; /* the stepper falls back to ls_residual and a 3x3 solve */
+    if (k == LS_RESIDUAL) m = &residual_path;
+    for (int rep = -1; rep < repeats; ++rep) { /* rep -1 warms caches and branch predictors */
         sok3_workspace w;
         sok3_workspace_init(&w);
+        if (k == LS_NOHISTORY) w.extrapolation = 0;
         double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
         int generic_iters = 0;
         const double t0 = now();
@@ -176,6 +187,8 @@ static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
             int rc;
             switch (k) {
             case LS_SPEC:
+            case LS_RESIDUAL:
+            case LS_NOHISTORY:
             case LS_PAR: rc = sok3_ls_step(m, &w, dt, pi, NULL); break;
             case MK_SPEC:
             case MK_PAR: rc = sok3_mk_step(m, &w, dt, pi, NULL); break;
@@ -192,6 +205,7 @@ static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
                 if (e > err) err = e;
             }
         }
+        if (rep < 0) continue;
         times[rep] = (now() - t0) / (double)n * 1e9;
         r.error = err;
         r.iterations_per_step = k == LS_GENERIC ? (double)generic_iters / (double)n : (double)w.iterations / (double)n;
@@ -204,7 +218,7 @@ static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
 int main(int argc, char **argv)
 {
     const char *reference = NULL;
-    int repeats = 7;
+    int repeats = 31;
     for (int i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) {
             reference = argv[++i];
@@ -235,7 +249,7 @@ int main(int argc, char **argv)
     printf("%-34s %8s %12s %10s %12s\n", "method", "dt", "ns/step", "iter/step", "error");
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
-        for (int k = 0; k < 5; ++k) {
+        for (int k = 0; k < NKINDS; ++k) {
             result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec, dt, repeats);
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");

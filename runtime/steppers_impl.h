@@ -124,7 +124,7 @@ static int SOK3_F(check_det_)(SOK3_R det)
  * here by coadjoint_cayley): pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
  * state and the predictor history only when everything is finite. */
 static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
-                           SOK3_R *a, int iterations)
+                                  SOK3_R *a, int iterations, int continues)
 {
     SOK3_R out[3], anew[9];
     int rc;
@@ -149,7 +149,9 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
         for (int i = 0; i < 9; ++i) a[i] = anew[i];
     }
     for (int i = 0; i < 3; ++i) pi[i] = out[i];
-    /* the history: x is the accepted Cayley argument of this step */
+    /* the history: x is the accepted Cayley argument of this step; a step that does not
+     * continue the last one starts it afresh */
+    if (!continues) w->history_len = 0;
     const int head = w->history_head == 5 ? 0 : w->history_head + 1;
     for (int i = 0; i < 3; ++i) {
         w->history[head][i] = x[i];
@@ -170,7 +172,8 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
 static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a)
 {
     SOK3_R x[3], y[4], next[4];
-    SOK3_F(predict_)(m, w, dt, pi, SOK3_F(continues_)(m, w, dt, pi), x);
+    const int continues = SOK3_F(continues_)(m, w, dt, pi);
+    SOK3_F(predict_)(m, w, dt, pi, continues, x);
     SOK3_R xscale = 0;
     for (int i = 0; i < 3; ++i) {
         const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]);
@@ -211,15 +214,15 @@ static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R 
             break;
         }
     }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, next, pi, a, it);
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, next, pi, a, it, continues);
     if (rc) w->failures += 1;
     return rc;
 }
 
 /* The Newton iteration shared by both methods: `kind` 0 Lewis-Simo (full Newton on F), 1
  * Munthe-Kaas simplified (DF_MK(0) throughout), 2 Munthe-Kaas full Newton. Lewis-Simo runs on
- * the fused ls_newton kernel when the model has it (one call per iteration: the Newton iterate,
- * and the momentum it commits), else on ls_residual with the 3x3 solve. */
+ * the fused ls_newton kernel (ls_fused_) when the model has it, else here on ls_residual with the
+ * 3x3 solve: the same iteration. */
 static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, int kind)
 {
     int rc = SOK3_F(check_args_)(m, w, dt, pi, a);
@@ -231,9 +234,9 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         return rc;
     }
     if (kind == 0 && m->ls_newton) return SOK3_F(ls_fused_)(m, w, dt, pi, a);
-    const int fused = 0;
-    SOK3_R x[3], f[3], jac[9], dx[3], scale[3], y[4], next[4];
-    SOK3_F(predict_)(m, w, dt, pi, SOK3_F(continues_)(m, w, dt, pi), x);
+    SOK3_R x[3], f[3], jac[9], dx[3], scale[3];
+    const int continues = SOK3_F(continues_)(m, w, dt, pi);
+    SOK3_F(predict_)(m, w, dt, pi, continues, x);
     for (int i = 0; i < 3; ++i) scale[i] = dt * pi[i] / m->sdiag[i];
     const SOK3_R xscale = SOK3_F(norm_inf_)(scale, 3), xtol = w->tol * xscale;
     /* the Newton bound's constants (sok3/stepper.h); none without the model's norms */
@@ -249,9 +252,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
     int it;
     for (it = 1; it <= w->max_iter; ++it) {
         SOK3_R det;
-        if (fused) {
-            det = m->ls_newton(m->par, x, pi, dt, y, next);
-        } else if (kind == 0) {
+        if (kind == 0) {
             det = m->ls_residual(m->par, x, pi, dt, f, jac);
         } else {
             det = m->mk_residual(m->par, x, pi, dt, f);
@@ -262,26 +263,13 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
             rc = d;
             break;
         }
-        if (fused) {
-            if (!SOK3_F(finite3_)(y) || !FINITE(y[3])) {
-                rc = SOK3_ENONFINITE;
-                break;
-            }
-            const SOK3_R inv = 1 / y[3];
-            for (int i = 0; i < 3; ++i) dx[i] = x[i] - y[i] * inv;
-            if (!(y[3] != 0) || !SOK3_F(finite3_)(dx)) {
-                rc = SOK3_ENOCONV; /* singular Jacobian */
-                break;
-            }
-        } else {
-            if (!SOK3_F(finite3_)(f)) {
-                rc = SOK3_ENONFINITE;
-                break;
-            }
-            if (!SOK3_F(solve3_)(jac, f, dx)) {
-                rc = SOK3_ENOCONV; /* singular Jacobian */
-                break;
-            }
+        if (!SOK3_F(finite3_)(f)) {
+            rc = SOK3_ENONFINITE;
+            break;
+        }
+        if (!SOK3_F(solve3_)(jac, f, dx)) {
+            rc = SOK3_ENOCONV; /* singular Jacobian */
+            break;
         }
         const SOK3_R xn = SOK3_F(norm_inf_)(x, 3);
         for (int i = 0; i < 3; ++i) x[i] -= dx[i];
@@ -310,7 +298,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         }
         n_prev = n;
     }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, fused ? next : NULL, pi, a, it);
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, NULL, pi, a, it, continues);
     if (rc) w->failures += 1;
     return rc;
 }

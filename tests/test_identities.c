@@ -54,11 +54,11 @@ static double rtype_u(int t)
 
 enum kern {
     K_RHS, K_ENERGY, K_CASIMIR, K_OMEGA, K_CAYLEY, K_COADJ, K_LS, K_MKRES, K_MKJAC, K_MKJAC0,
-    K_OMEGADOT, K_MRP, K_N
+    K_OMEGADOT, K_MRP, K_NEWTON, K_N
 };
 static const char *const kern_name[K_N] = {
     "rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual",
-    "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"};
+    "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate", "ls_newton"};
 #define KB(k) (1u << (k))
 
 enum { NPTS = 1000, MAXSCENES = 16, MAXVIEWS = 4 * MAXSCENES + 8 };
@@ -192,6 +192,8 @@ static void inv3(const W a[9], W r[9])
         r_ = m_->coadjoint_cayley(m_->par, x_, p_, o_); CONV(out, o_, 3); }
 #define KB_LS(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
         r_ = m_->ls_residual(m_->par, x_, p_, (R)dt, f_, j_); CONV(f, f_, 3); CONV(jac, j_, 9); }
+#define KB_NEWTON(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], y_[4], n_[4]; CONV(x_, x, 3); CONV(p_, pi, 3); \
+        r_ = m_->ls_newton(m_->par, x_, p_, (R)dt, y_, n_); CONV(y, y_, 4); CONV(next, n_, 4); }
 #define KB_MKRES(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3]; CONV(x_, x, 3); CONV(p_, pi, 3); \
         r_ = m_->mk_residual(m_->par, x_, p_, (R)dt, f_); CONV(f, f_, 3); }
 #define KB_MKJAC(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
@@ -212,6 +214,12 @@ static W k_ls(const struct view *v, const W x[3], const W pi[3], W dt, W f[3], W
 {
     W r_ = 0;
     DISPATCH(KB_LS)
+    return r_;
+}
+static W k_newton(const struct view *v, const W x[3], const W pi[3], W dt, W y[4], W next[4])
+{
+    W r_ = 0;
+    DISPATCH(KB_NEWTON)
     return r_;
 }
 static W k_mkres(const struct view *v, const W x[3], const W pi[3], W dt, W f[3])
@@ -238,7 +246,8 @@ static void k_mrp(const struct view *v, const W s[3], const W w[3], W out[3]) { 
      ((MP)->cayley ? KB(K_CAYLEY) : 0u) | ((MP)->coadjoint_cayley ? KB(K_COADJ) : 0u) |         \
      ((MP)->ls_residual ? KB(K_LS) : 0u) | ((MP)->mk_residual ? KB(K_MKRES) : 0u) |             \
      ((MP)->mk_jacobian ? KB(K_MKJAC) : 0u) | ((MP)->mk_jacobian0 ? KB(K_MKJAC0) : 0u) |        \
-     ((MP)->omega_dot ? KB(K_OMEGADOT) : 0u) | ((MP)->mrp_rate ? KB(K_MRP) : 0u))
+     ((MP)->omega_dot ? KB(K_OMEGADOT) : 0u) | ((MP)->mrp_rate ? KB(K_MRP) : 0u) |               \
+     ((MP)->ls_newton ? KB(K_NEWTON) : 0u))
 
 #define VIEW_FROM(VW, MP, TYPE)                                                    \
     do {                                                                           \
@@ -916,6 +925,78 @@ Test(ls_residual, jacobian_matches_the_closed_form)
     summary_print();
 }
 
+/* The Newton iteration x_new = x - DF^-1 F in W from ls_residual's F and DF, and the round-off
+ * scales of ls_newton's outputs: x_new carries cond(DF) times the residual's round-off, cond *
+ * (|S| |x| + dt |pi| (1 + |A|)) / |DF^-1|^-1 ~ kappa(DF) cond (|x| + |dx|); the update C(X_new) pi
+ * carries cond(x_new) (1 + |A_new|) |pi| on top of the error of x_new times its derivative. Points
+ * whose new iterate is near the Cayley pole (|det| < 0.1, as sample() rejects for x) compare
+ * x_new only. */
+struct newton_ref {
+    W xnew[3], next[3], detnew, xscale, nscale;
+    int near_pole;
+};
+
+static int newton_reference(const struct view *v, const struct point *p, struct newton_ref *r)
+{
+    W f[3], jac[9], jinv[9], dx[3], a[9];
+    k_ls(v, p->x, p->pi, p->dt, f, jac);
+    inv3(jac, jinv);
+    matvec3(jinv, f, dx);
+    for (int i = 0; i < 3; ++i) r->xnew[i] = p->x[i] - dx[i];
+    const W kappa = maxabs(jac, 9) * maxabs(jinv, 9);
+    if (!(kappa < 1e6)) return 0; /* a (nearly) singular Newton matrix: nothing to compare */
+    r->xscale = cond_of(v, p) * kappa * (maxabs(p->x, 3) + maxabs(dx, 3));
+    r->detnew = k_cayley(v, r->xnew, a);
+    r->near_pole = wabs(r->detnew) < (W)0.1 * pole_abs(v, r->xnew);
+    k_coadj(v, r->xnew, p->pi, r->next);
+    const W cn = pole_abs(v, r->xnew) / wabs(r->detnew);
+    /* d C(X) pi / dx ~ cond |K| |pi| (1 + |A|): the update inherits x_new's error through it */
+    r->nscale = cn * (1 + maxabs(a, 9)) * maxabs(p->pi, 3) * (1 + maxabs(v->kdiag, 3) * r->xscale);
+    return 1;
+}
+
+Test(ls_residual, ls_newton_is_one_newton_iteration)
+{
+    views_build();
+    int nv = 0;
+    for (size_t iv = 0; iv < nviews; ++iv) {
+        const struct view *v = &views[iv];
+        if (v->extra || !has(v, K_NEWTON)) continue;
+        ++nv;
+        struct check cx, cn, cd;
+        ck_begin(&cx, "ls_newton: x_new = y / y4 = x - DF^-1 F", v, 32 * tol_u(v));
+        ck_begin(&cn, "ls_newton: next = C(X_new) pi", v, 32 * tol_u(v));
+        ck_begin(&cd, "ls_newton: next[3] = y4^2 det(1 - X_new^K/2)", v, 32 * tol_u(v));
+        uint64_t rng = SEED;
+        int skipped = 0;
+        for (int n = 0; n < NPTS; ++n) {
+            struct point p;
+            sample(v, &rng, &p);
+            struct newton_ref r;
+            if (!newton_reference(v, &p, &r)) {
+                ++skipped;
+                continue;
+            }
+            W y[4], next[4], xnew[3];
+            const W det = k_newton(v, p.x, p.pi, p.dt, y, next);
+            for (int i = 0; i < 3; ++i) xnew[i] = y[i] / y[3];
+            ck(&cx, wmax(maxdiff(xnew, r.xnew, 3) / r.xscale, wabs(det - p.det) / pole_abs(v, p.x)), 1, &p);
+            if (r.near_pole) {
+                ++skipped;
+                continue;
+            }
+            ck(&cn, maxdiff(next, r.next, 3), r.nscale, &p);
+            ck(&cd, wabs(next[3] / (y[3] * y[3]) - r.detnew), pole_abs(v, r.xnew) * (1 + r.xscale), &p);
+        }
+        cr_expect(skipped * 5 < NPTS, "%s: %d of %d points skipped", v->name, skipped, NPTS);
+        ck_end(&cx);
+        ck_end(&cn);
+        ck_end(&cd);
+    }
+    cr_expect(nv > 0, "no model has an ls_newton kernel");
+    summary_print();
+}
+
 /* ------------------------------------------------------------------------------------ */
 /* 5. Munthe-Kaas                                                                       */
 
@@ -1537,6 +1618,16 @@ static void compare_models(const struct view *a, const struct view *b, double to
                 k_mkjac0(a, p.pi, p.dt, oa), k_mkjac0(b, p.pi, p.dt, ob);
                 err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9);
                 break;
+            case K_NEWTON: {
+                struct newton_ref ra, rb;
+                if (!newton_reference(a, &p, &ra) || !newton_reference(b, &p, &rb)) break;
+                W ya[4], yb[4], na[4], nb[4], xa[3], xb[3];
+                k_newton(a, p.x, p.pi, p.dt, ya, na), k_newton(b, p.x, p.pi, p.dt, yb, nb);
+                for (int i = 0; i < 3; ++i) xa[i] = ya[i] / ya[3], xb[i] = yb[i] / yb[3];
+                err = maxdiff(xa, xb, 3) / ra.xscale;
+                if (!ra.near_pole) err = wmax(err, maxdiff(na, nb, 3) / ra.nscale);
+                break;
+            }
             default: break;
             }
             ck(&c[k], err, sc, &p);
@@ -1782,7 +1873,7 @@ static unsigned expected_kernels(unsigned m)
 {
     unsigned e = KB(K_RHS) | KB(K_ENERGY) | KB(K_CASIMIR) | KB(K_OMEGA);
     if (m & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS)) e |= KB(K_CAYLEY) | KB(K_COADJ);
-    if (m & SOK3_METHOD_LEWIS_SIMO) e |= KB(K_LS);
+    if (m & SOK3_METHOD_LEWIS_SIMO) e |= KB(K_LS) | KB(K_NEWTON);
     if (m & SOK3_METHOD_MUNTHE_KAAS) e |= KB(K_MKRES) | KB(K_MKJAC) | KB(K_MKJAC0);
     if (m & (SOK3_METHOD_MRP_HEUN | SOK3_METHOD_RK4)) e |= KB(K_MRP);
     if (m & (SOK3_METHOD_BUSS | SOK3_METHOD_BUSS_PAPER)) e |= KB(K_OMEGADOT);

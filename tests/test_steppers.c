@@ -252,6 +252,7 @@ static void expect_failure_unchanged(const sok3_model *m, int (*step)(const sok3
     memcpy(pi_copy, pi, sizeof pi);
     memcpy(a_copy, a, sizeof a);
     const unsigned long steps = w->steps, iterations = w->iterations, failures = w->failures;
+    sok3_workspace before = *w;
     int rc = step(m, w, dt, pi, with_a ? a : NULL);
     cr_expect_eq(rc, expected, "%s dt %g: got %d (%s), expected %d (%s)", m->name, dt, rc, sok3_strerror(rc), expected,
                  sok3_strerror(expected));
@@ -260,6 +261,8 @@ static void expect_failure_unchanged(const sok3_model *m, int (*step)(const sok3
     cr_expect_eq(w->steps, steps);
     cr_expect_eq(w->iterations, iterations);
     cr_expect_eq(w->failures, failures + 1);
+    before.failures = w->failures; /* all else, the predictor history included, as it was */
+    cr_expect(memcmp(&before, w, sizeof before) == 0, "the workspace changed on failure");
 }
 
 Test(hard_cases, a_step_onto_the_cayley_pole_is_singular)
@@ -529,4 +532,168 @@ Test(lewis_simo, parametric_long_double_and_binary128_match_the_specialised_step
         cr_expect_lt((double)e, 1e-30, "binary128 component %d", i);
     }
 #endif
+}
+
+/* ---- the fused Newton kernel, the history predictor and the Newton-Kantorovich acceptance ---- */
+
+TestSuite(newton, .timeout = 120);
+
+/* paper_s4 at dt = 2^-6: once six steps are in the history, every step ends after exactly one
+ * Newton iteration (the extrapolated start is within ~3e-10 of the root and the bound of
+ * sok3/stepper.h accepts the first iterate); the residual-kernel path takes the same counts. */
+Test(newton, one_iteration_per_step_from_the_history)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_model residual_path = *m;
+    residual_path.ls_newton = NULL; /* ls_residual and the 3x3 solve */
+    const sok3_model *models[2] = {m, &residual_path};
+    for (int k = 0; k < 2; ++k) {
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        int more = 0;
+        for (int n = 0; n < 1920; ++n) {
+            cr_assert_eq(sok3_ls_step(models[k], &w, 0x1p-6, p, NULL), SOK3_OK);
+            if (n >= 6 && w.last_iterations != 1) ++more;
+        }
+        cr_expect_eq(more, 0, "%s path: %d steps after the first six took more than one iteration",
+                     k ? "residual" : "fused", more);
+        cr_expect_eq(w.history_len, 6);
+        cr_log_info("%s path: %.4f iterations/step over 1920 steps", k ? "residual" : "fused",
+                    (double)w.iterations / (double)w.steps);
+    }
+}
+
+/* What the bound accepts is the root to round-off: every step of a double trajectory against the
+ * same step in long double, Newton converged to 1e-18 from a fresh workspace (no history, no
+ * bound: extrapolation 0 and tol below the double's reach). A step accepted with x off the root
+ * by more than round-off moves pi by dt-independent amounts far above 8 u |pi|. Indefinite K
+ * (paper_s4) and the section-7 scene, dt from 2^-3 (poor extrapolation) to 2^-9. */
+Test(newton, accepted_iterates_are_the_root_to_round_off)
+{
+    const char *names[2] = {"paper_s4", "stabilized_s7"};
+    for (int sc = 0; sc < 2; ++sc) {
+        const sok3_model *m = scene(names[sc]);
+        sok3_model_l ml;
+        long double parl[SOK3_PARAMETRIC_NPAR];
+        long double inl[3], gnl[3];
+        for (int i = 0; i < 3; ++i) inl[i] = m->inertia[i], gnl[i] = m->gains[i];
+        cr_assert_eq(sok3_model_bind_l(&ml, inl, gnl, parl, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+        for (int e = 3; e <= 9; e += 3) {
+            const double dt = ldexp(1, -e);
+            sok3_workspace w;
+            sok3_workspace_init(&w);
+            double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, worst = 0;
+            for (int n = 0; n < 400; ++n) {
+                long double q[3] = {p[0], p[1], p[2]};
+                cr_assert_eq(sok3_ls_step(m, &w, dt, p, NULL), SOK3_OK);
+                sok3_workspace_l wl;
+                sok3_workspace_init_l(&wl);
+                wl.extrapolation = 0;
+                wl.tol = 1e-18L;
+                wl.predictor = 3;
+                cr_assert_eq(sok3_ls_step_l(&ml, &wl, dt, q, NULL), SOK3_OK);
+                double d = 0;
+                for (int i = 0; i < 3; ++i) d = fmax(d, (double)fabsl((long double)p[i] - q[i]));
+                worst = fmax(worst, d / norm_inf(p, 3));
+            }
+            cr_log_info("%s dt = 2^-%d: %.3f iterations/step, worst step error %.2g |pi|", names[sc], e,
+                        (double)w.iterations / (double)w.steps, worst);
+            cr_expect(worst <= 8 * 0x1p-53, "%s dt = 2^-%d: an accepted step is %.3g |pi| off the long double step",
+                      names[sc], e, worst);
+        }
+    }
+}
+
+/* The history is used only when the step continues the last one: a different pi (one ulp), dt or
+ * model starts afresh, so the step equals, bit for bit, the step from a new workspace. */
+Test(newton, the_history_restarts_unless_the_trajectory_continues)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_model other = *m; /* another descriptor of the same scene */
+    const double dt = 0x1p-6;
+    for (int variant = 0; variant < 3; ++variant) {
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        for (int n = 0; n < 20; ++n) cr_assert_eq(sok3_ls_step(m, &w, dt, p, NULL), SOK3_OK);
+        cr_assert_eq(w.history_len, 6);
+        double h = dt;
+        const sok3_model *mm = m;
+        if (variant == 0) p[1] = nextafter(p[1], 10);
+        if (variant == 1) h = dt * 0.5;
+        if (variant == 2) mm = &other;
+        double fresh[3] = {p[0], p[1], p[2]};
+        sok3_workspace wf;
+        sok3_workspace_init(&wf);
+        cr_assert_eq(sok3_ls_step(mm, &w, h, p, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step(mm, &wf, h, fresh, NULL), SOK3_OK);
+        cr_expect(memcmp(p, fresh, sizeof p) == 0, "variant %d: the step used a stale history", variant);
+        cr_expect_eq(w.history_len, 1, "variant %d: the history was not restarted", variant);
+        cr_expect_eq(w.last_iterations, wf.last_iterations);
+    }
+}
+
+/* Every extrapolation order, and none, lands on the same trajectory (to round-off); orders
+ * outside 0..6 are refused. */
+Test(newton, every_extrapolation_order_gives_the_same_trajectory)
+{
+    const sok3_model *m = scene("paper_s4");
+    double ref[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    sok3_workspace w0;
+    sok3_workspace_init(&w0);
+    w0.extrapolation = 0;
+    for (int n = 0; n < 500; ++n) cr_assert_eq(sok3_ls_step(m, &w0, 0x1p-6, ref, NULL), SOK3_OK);
+    for (int order = 1; order <= 6; ++order) {
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        w.extrapolation = order;
+        double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        for (int n = 0; n < 500; ++n) cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
+        cr_expect(max_abs_diff(p, ref, 3) <= 1e-13 * norm_inf(ref, 3), "order %d: %.3g off", order, max_abs_diff(p, ref, 3));
+        cr_log_info("extrapolation %d: %.3f iterations/step (none: %.3f)", order, (double)w.iterations / (double)w.steps,
+                    (double)w0.iterations / (double)w0.steps);
+        if (order == 6) cr_expect_lt(w.iterations, w0.iterations, "the history predictor saves no iteration");
+    }
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.extrapolation = 7;
+    expect_failure_unchanged(m, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+    sok3_workspace_init(&w);
+    w.extrapolation = -1;
+    expect_failure_unchanged(m, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
+}
+
+/* Without the model's norms there is no bound: the plain test |dx| <= tol dt |S^-1 pi| alone,
+ * one more iteration per step, the same trajectory. */
+Test(newton, without_norms_the_plain_test_alone)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_model plain = *m;
+    plain.norms[0] = plain.norms[1] = plain.norms[2] = 0;
+    double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, q[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    sok3_workspace w, wp;
+    sok3_workspace_init(&w);
+    sok3_workspace_init(&wp);
+    for (int n = 0; n < 500; ++n) {
+        cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
+        cr_assert_eq(sok3_ls_step(&plain, &wp, 0x1p-6, q, NULL), SOK3_OK);
+    }
+    cr_expect(max_abs_diff(p, q, 3) <= 1e-13 * norm_inf(p, 3));
+    cr_expect_gt(wp.iterations, w.iterations + 400, "%lu iterations without the bound, %lu with it", wp.iterations,
+                 w.iterations);
+}
+
+/* A failure in the middle of a trajectory (a step onto the Cayley pole) leaves the history as it
+ * was, and the trajectory continues on it. */
+Test(newton, a_failure_keeps_the_history)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    for (int n = 0; n < 10; ++n) cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
+    expect_failure_unchanged(m, sok3_ls_step, &w, 10.0, p, 0, SOK3_ESINGULAR);
+    cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
+    cr_expect_eq(w.last_iterations, 1, "the history was lost: %d iterations", w.last_iterations);
 }
