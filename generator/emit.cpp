@@ -807,6 +807,22 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
     auto in_eb = [&](const matrix &m) { return ex_to<matrix>(m.subs(to_eb)); };
     section("Lewis-Simo residual F(X; pi, dt) (31)", print_matrix(in_eb(symbolic.ls_f)), print_matrix(d.ls_f));
     section("Lewis-Simo Jacobian DF", print_matrix(in_eb(symbolic.ls_df)), print_matrix(d.ls_df));
+    {
+        // The fused Newton kernel's named stages, in evaluation order (derive.hpp).
+        auto stages_text = [&](const derivation &dd, bool eb_form) {
+            std::ostringstream o;
+            auto show = [&](const ex &e) { return eb_form ? fac(e) : e; };
+            for (const auto &st : dd.newton_stages) o << st.first << " = " << show(st.second) << "\n";
+            for (unsigned i = 0; i < 4; ++i) o << "y" << i + 1 << " = " << show(dd.newton_y(i, 0)) << "\n";
+            for (const auto &st : dd.update_stages) o << st.first << " = " << show(st.second) << "\n";
+            o << "den = " << show(dd.homog_den) << "\n";
+            for (unsigned i = 0; i < 3; ++i)  // as computed: pi + (v/2 - y4 u) / den
+                o << "next" << i + 1 << " = " << (eb_form ? dd.homog_update(i, 0).subs(to_eb) : dd.homog_update(i, 0)) << "\n";
+            return o.str();
+        };
+        section("Lewis-Simo Newton iteration (kernel ls_newton): named stages, x_new = y / y4, next = C(X_new) pi",
+                stages_text(symbolic, true), stages_text(d, false));
+    }
     section("Munthe-Kaas residual F_MK (50)", print_matrix(in_eb(symbolic.mk_f)), print_matrix(d.mk_f));
     section("Munthe-Kaas DF(0) (52) corrected", print_matrix(facm(symbolic.mk_df0)), print_matrix(d.mk_df0));
     section("Omega = I^-1 pi", print_matrix(symbolic.omega), print_matrix(d.omega));
