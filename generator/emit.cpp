@@ -816,8 +816,11 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
             for (unsigned i = 0; i < 4; ++i) o << "y" << i + 1 << " = " << show(dd.newton_y(i, 0)) << "\n";
             for (const auto &st : dd.update_stages) o << st.first << " = " << show(st.second) << "\n";
             o << "den = " << show(dd.homog_den) << "\n";
-            for (unsigned i = 0; i < 3; ++i)  // as computed: pi + (v/2 - y4 u) / den
-                o << "next" << i + 1 << " = " << (eb_form ? dd.homog_update(i, 0).subs(to_eb) : dd.homog_update(i, 0)) << "\n";
+            const symbol den("den");
+            for (unsigned i = 0; i < 3; ++i) {  // as computed: pi + (v/2 - y4 u) / den
+                const ex e = dd.homog_update(i, 0).subs(dd.homog_den == den);
+                o << "next" << i + 1 << " = " << (eb_form ? e.subs(to_eb) : e) << "\n";
+            }
             return o.str();
         };
         section("Lewis-Simo Newton iteration (kernel ls_newton): named stages, x_new = y / y4, next = C(X_new) pi",
