@@ -816,11 +816,9 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
             for (unsigned i = 0; i < 4; ++i) o << "y" << i + 1 << " = " << show(dd.newton_y(i, 0)) << "\n";
             for (const auto &st : dd.update_stages) o << st.first << " = " << show(st.second) << "\n";
             o << "den = " << show(dd.homog_den) << "\n";
-            const symbol den("den");
-            for (unsigned i = 0; i < 3; ++i) {  // as computed: pi + (v/2 - y4 u) / den
-                const ex e = dd.homog_update(i, 0).subs(dd.homog_den == den);
-                o << "next" << i + 1 << " = " << (eb_form ? e.subs(to_eb) : e) << "\n";
-            }
+            // next = pi + (v/2 - y4 u) / den, as derive.cpp builds it (GiNaC renormalises 1/den)
+            for (unsigned i = 0; i < 3; ++i)
+                o << "next" << i + 1 << " = pi" << i + 1 << " + (vy" << i + 1 << "/2 - y4*uy" << i + 1 << ")/den\n";
             return o.str();
         };
         section("Lewis-Simo Newton iteration (kernel ls_newton): named stages, x_new = y / y4, next = C(X_new) pi",
