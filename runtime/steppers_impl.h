@@ -55,12 +55,19 @@ static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_
     const int p = w->extrapolation;
     if (continues && p > 0 && w->history_len >= p) {
         /* (-1)^(j+1) binom(p, j), j = 1..p: exact for polynomials of degree p - 1 */
-        static const SOK3_R weight[6][6] = {{1, 0, 0, 0, 0, 0},
-                                            {2, -1, 0, 0, 0, 0},
-                                            {3, -3, 1, 0, 0, 0},
-                                            {4, -6, 4, -1, 0, 0},
-                                            {5, -10, 10, -5, 1, 0},
-                                            {6, -15, 20, -15, 6, -1}};
+        static const SOK3_R weight[5][5] = {{1, 0, 0, 0, 0},
+                                            {2, -1, 0, 0, 0},
+                                            {3, -3, 1, 0, 0},
+                                            {4, -6, 4, -1, 0},
+                                            {5, -10, 10, -5, 1}};
+        if (p == 6) { /* the default, paired: 6 (x0 + x4) - 15 (x1 + x3) + 20 x2 - x5 */
+            const int h = w->history_head;
+            const SOK3_R *x0 = w->history[h], *x1 = w->history[h >= 1 ? h - 1 : h + 5],
+                         *x2 = w->history[h >= 2 ? h - 2 : h + 4], *x3 = w->history[h >= 3 ? h - 3 : h + 3],
+                         *x4 = w->history[h >= 4 ? h - 4 : h + 2], *x5 = w->history[h >= 5 ? h - 5 : h + 1];
+            for (int i = 0; i < 3; ++i) x[i] = 6 * (x0[i] + x4[i]) - 15 * (x1[i] + x3[i]) + 20 * x2[i] - x5[i];
+            return;
+        }
         const SOK3_R *c = weight[p - 1];
         SOK3_R acc[3] = {0, 0, 0};
         int slot = w->history_head;
