@@ -12,37 +12,33 @@
 #include "sok3_paper_s4.h"
 
 /* One Lewis-Simo step (MATH 1a): solve F(x) = S x - dt/2 (pi + cay(-X^K) pi) = 0 by full Newton
- * with the generated Jacobian, from x = dt S^-1 pi; then pi <- cay(-X^K) pi. Returns 0, or -1
- * (Cayley pole, singular Jacobian, no convergence) with pi unchanged. */
+ * with the generated Jacobian, from x = dt S^-1 pi. The fused kernel ls_newton does one Newton
+ * iteration (residual, Jacobian and the 3x3 solve; the new iterate is y[0..2] / y[3]) and returns
+ * the momentum cay(-X_new^K) pi of the new iterate in next[0..2], with its Cayley-pole monitor in
+ * next[3]. Returns 0, or -1 (Cayley pole, singular Jacobian, no convergence) with pi unchanged. */
 static int ls_step(double dt, double pi[3])
 {
     const sok3_model *m = &sok3_paper_s4;
-    double x[3], f[3], j[9], scale = 0;
+    double x[3], y[4], next[4], scale = 0;
     for (int i = 0; i < 3; ++i) {
         x[i] = dt * pi[i] / m->sdiag[i];
         if (fabs(x[i]) > scale) scale = fabs(x[i]);
     }
     for (int it = 0; it < 50; ++it) {
-        if (!(sok3_paper_s4_ls_residual(NULL, x, pi, dt, f, j) > 0)) return -1; /* Cayley pole */
-        /* dx = J^-1 f by the adjugate */
-        const double c0 = j[4] * j[8] - j[5] * j[7], c1 = j[5] * j[6] - j[3] * j[8], c2 = j[3] * j[7] - j[4] * j[6];
-        const double det = j[0] * c0 + j[1] * c1 + j[2] * c2;
-        if (!(det != 0)) return -1;
-        const double dx[3] = {
-            (c0 * f[0] + (j[2] * j[7] - j[1] * j[8]) * f[1] + (j[1] * j[5] - j[2] * j[4]) * f[2]) / det,
-            (c1 * f[0] + (j[0] * j[8] - j[2] * j[6]) * f[1] + (j[2] * j[3] - j[0] * j[5]) * f[2]) / det,
-            (c2 * f[0] + (j[1] * j[6] - j[0] * j[7]) * f[1] + (j[0] * j[4] - j[1] * j[3]) * f[2]) / det};
+        if (!(sok3_paper_s4_ls_newton(NULL, x, pi, dt, y, next) > 0)) return -1; /* Cayley pole at x */
+        if (!(y[3] != 0)) return -1;                                            /* singular Jacobian */
         double n = 0;
         for (int i = 0; i < 3; ++i) {
-            x[i] -= dx[i];
-            if (fabs(dx[i]) > n) n = fabs(dx[i]);
+            const double xi = y[i] / y[3];
+            if (!(fabs(xi - x[i]) <= n)) n = fabs(xi - x[i]); /* NaN propagates */
+            x[i] = xi;
         }
         if (n <= 1e-15 * scale) {
-            double out[3];
-            if (!(sok3_paper_s4_coadjoint_cayley(NULL, x, pi, out) > 0)) return -1;
-            for (int i = 0; i < 3; ++i) pi[i] = out[i];
+            if (!(next[3] > 0)) return -1; /* the new iterate is across the Cayley pole */
+            for (int i = 0; i < 3; ++i) pi[i] = next[i];
             return 0;
         }
+        if (n != n) return -1;
     }
     return -1;
 }
