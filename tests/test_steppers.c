@@ -564,11 +564,13 @@ Test(newton, one_iteration_per_step_from_the_history)
     }
 }
 
-/* What the bound accepts is the root to round-off: every step of a double trajectory against the
- * same step in long double, Newton converged to 1e-18 from a fresh workspace (no history, no
- * bound: extrapolation 0 and tol below the double's reach). A step accepted with x off the root
- * by more than round-off moves pi by dt-independent amounts far above 8 u |pi|. Indefinite K
- * (paper_s4) and the section-7 scene, dt from 2^-3 (poor extrapolation) to 2^-9. */
+/* What the bound accepts is the root to round-off. Every step of a double trajectory (history
+ * predictor, one iteration where the bound allows) against the same step in long double from a
+ * fresh workspace, Newton converged to 1e-18 without history. Round-off of the step itself is a
+ * few u |pi| (more at large dt, where C(X) pi amplifies the round-off of x by |Kmat| |x|); an
+ * iterate accepted off the root by even the tolerance 1e-14 dt |S^-1 pi| would move pi by
+ * ~1e-14 |pi|, far above the 16 u |pi| allowed. Indefinite K (paper_s4) and the section-7 scene,
+ * dt from 1/4 (several iterations, det(1 - X^K/2) far from 1) to 2^-9. */
 Test(newton, accepted_iterates_are_the_root_to_round_off)
 {
     const char *names[2] = {"paper_s4", "stabilized_s7"};
@@ -579,8 +581,9 @@ Test(newton, accepted_iterates_are_the_root_to_round_off)
         long double inl[3], gnl[3];
         for (int i = 0; i < 3; ++i) inl[i] = m->inertia[i], gnl[i] = m->gains[i];
         cr_assert_eq(sok3_model_bind_l(&ml, inl, gnl, parl, SOK3_PARAMETRIC_NPAR), SOK3_OK);
-        for (int e = 3; e <= 9; e += 3) {
-            const double dt = ldexp(1, -e);
+        const double dts[5] = {0.25, 0x1p-3, 0x1p-5, 0x1p-6, 0x1p-9};
+        for (int id = 0; id < 5; ++id) {
+            const double dt = dts[id];
             sok3_workspace w;
             sok3_workspace_init(&w);
             double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, worst = 0;
@@ -593,14 +596,13 @@ Test(newton, accepted_iterates_are_the_root_to_round_off)
                 wl.tol = 1e-18L;
                 wl.predictor = 3;
                 cr_assert_eq(sok3_ls_step_l(&ml, &wl, dt, q, NULL), SOK3_OK);
-                double d = 0;
-                for (int i = 0; i < 3; ++i) d = fmax(d, (double)fabsl((long double)p[i] - q[i]));
-                worst = fmax(worst, d / norm_inf(p, 3));
+                const double scale = norm_inf(p, 3);
+                for (int i = 0; i < 3; ++i) worst = fmax(worst, (double)fabsl((long double)p[i] - q[i]) / scale);
             }
-            cr_log_info("%s dt = 2^-%d: %.3f iterations/step, worst step error %.2g |pi|", names[sc], e,
+            cr_log_info("%s dt = %g: %.3f iterations/step, worst step error %.2g |pi|", names[sc], dt,
                         (double)w.iterations / (double)w.steps, worst);
-            cr_expect(worst <= 8 * 0x1p-53, "%s dt = 2^-%d: an accepted step is %.3g |pi| off the long double step",
-                      names[sc], e, worst);
+            cr_expect(worst <= 16 * 0x1p-53, "%s dt = %g: a step is %.3g |pi| off the long double step", names[sc], dt,
+                      worst);
         }
     }
 }

@@ -30,7 +30,10 @@
  * det(1 - X^K/2) >= D_lo = D(x0) - 3 gamma (2 |x0| rho + rho^2), |M^-1| <= m = 1 + (a/2 + a^2/4) /
  * D_lo (Cayley-Hamilton), |DF(x0)^-1| <= sigma / (1 - h), h = |dt| sigma k m^2 |pi|, so
  * |x1 - x*| <= c |d|^2 with c = |dt| sigma k^2 m^3 |pi| / (1 - h). When D_lo > 0, h <= 1/2 and
- * 4 c |x1 - x0| <= 1 (the Kantorovich condition: a root lies in the ball), x1 is accepted if
+ * 4 c |x1 - x0| <= 1 (the same estimates bound the affine Lipschitz constant of DF on the ball by
+ * omega = 2 c, so omega |x1 - x0| <= 1/2: by the affine covariant Newton-Kantorovich theorem,
+ * Deuflhard, Newton Methods for Nonlinear Problems, 2004, ch. 2, a root lies within 2 |x1 - x0|
+ * of x0, i.e. in the ball), x1 is accepted if
  * 4 c |x1 - x0|^2 <= min(tol, u) dt |S^-1 pi_n| (u the unit round-off: the accepted x is as
  * accurate as a confirmed one, so H stays conserved to round-off). From a good predictor one
  * Newton iteration then ends the step. */
