@@ -233,7 +233,16 @@ class cse_writer {
         }
         auto it = names_.find(e);
         if (it != names_.end()) return it->second;
-        std::string code = build(e);
+        std::string code;
+        // A sum whose negation is already a temporary (GiNaC's sign normalisation writes -s as
+        // its own sum): one negation instead of the sum again.
+        auto neg = is_a<add>(e) ? names_.find(-e) : names_.end();
+        if (neg != names_.end() && neg->second.size() > 1 && neg->second[0] == 't') {
+            code = "-" + neg->second;
+            ++ops_;
+        } else {
+            code = build(e);
+        }
         std::string name = "t" + std::to_string(++count_);
         body_ << "    const " << type_.c_type << ' ' << name << " = " << code << ";\n";
         names_[e] = name;
@@ -300,11 +309,9 @@ class cse_writer {
                 }
             }
             if (c.is_negative()) {
-                // unary minus is exact; a - literal keeps the code readable
+                // -rest, or (-a) * rest: one operation (the sign of a product is exact)
                 ++ops_;
-                const numeric a = -c;
-                if (!a.is_equal(1)) ++ops_;
-                return a.is_equal(1) ? "-" + ref(rest) : "-(" + literal(a) + " * " + ref(rest) + ")";
+                return c.is_equal(-1) ? "-" + ref(rest) : literal(c) + " * " + ref(rest);
             }
             if (!c.is_equal(1)) {
                 ++ops_;
@@ -365,7 +372,7 @@ long tree_ops(const ex &e)
         ex rest;
         split_coeff(e, c, rest);
         if (c.is_equal(-1)) return 1 + tree_ops(rest);
-        if (c.is_negative()) return 2 + tree_ops(rest);
+        if (c.is_negative()) return 1 + tree_ops(rest);
         if (!c.is_equal(1)) return 1 + tree_ops(rest);
         n += static_cast<long>(e.nops()) - 1;
         for (size_t i = 0; i < e.nops(); ++i) n += tree_ops(e.op(i));

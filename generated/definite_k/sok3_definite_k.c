@@ -10,7 +10,7 @@
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 7 as a tree, 7 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_definite_k_rhs(const double *par, const double pi[3], double dpi[3])
 {
@@ -19,7 +19,7 @@ void sok3_definite_k_rhs(const double *par, const double pi[3], double dpi[3])
     const double t1 = pi[2] * pi[1];
     const double t2 = 1.071428571428571428571428571428571428571e+0 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(1.5e+0 * t3);
+    const double t4 = (-1.5e+0) * t3;
     const double t5 = pi[1] * pi[0];
     const double t6 = 8.571428571428571428571428571428571428571e-1 * t5;
     dpi[0] = t2;
@@ -76,7 +76,7 @@ void sok3_definite_k_omega(const double *par, const double pi[3], double omega[3
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 134 as a tree, 52 after common-subexpression elimination.
+ * Operations (+ - * /): 132 as a tree, 52 after common-subexpression elimination.
  */
 double sok3_definite_k_cayley(const double *par, const double x[3], double a[9])
 {
@@ -179,7 +179,7 @@ double sok3_definite_k_coadjoint_cayley(const double *par, const double x[3], co
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 619 as a tree, 132 after common-subexpression elimination.
+ * Operations (+ - * /): 618 as a tree, 128 after common-subexpression elimination.
  */
 double sok3_definite_k_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -246,7 +246,7 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
     const double t53 = t52 * t5;
     const double t54 = t51 + t53;
     const double t55 = dt * t54;
-    const double t56 = -(2.5e-1 * t55);
+    const double t56 = (-2.5e-1) * t55;
     const double t57 = t56 * t5;
     const double t58 = t9 * t26;
     const double t59 = t58 * t5;
@@ -254,7 +254,7 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
     const double t61 = t60 * t5;
     const double t62 = t59 + t61;
     const double t63 = t62 * dt;
-    const double t64 = -(2.5e-1 * t63);
+    const double t64 = (-2.5e-1) * t63;
     const double t65 = t64 * t5;
     const double t66 = t37 * t22;
     const double t67 = t66 * t5;
@@ -279,7 +279,7 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
     const double t86 = t85 * t5;
     const double t87 = t84 + t86;
     const double t88 = dt * t87;
-    const double t89 = -(2.5e-1 * t88);
+    const double t89 = (-2.5e-1) * t88;
     const double t90 = t89 * t5;
     const double t91 = t35 * t26;
     const double t92 = t91 * t5;
@@ -295,7 +295,7 @@ double sok3_definite_k_ls_residual(const double *par, const double x[3], const d
     const double t102 = t101 * t5;
     const double t103 = t100 - t102;
     const double t104 = t103 * dt;
-    const double t105 = -(5.0e-1 * t104);
+    const double t105 = (-5.0e-1) * t104;
     const double t106 = t105 * t5;
     const double t107 = t33 * t26;
     const double t108 = t107 * t5;
@@ -540,7 +540,7 @@ double sok3_definite_k_mk_residual(const double *par, const double x[3], const d
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 551 as a tree, 119 after common-subexpression elimination.
+ * Operations (+ - * /): 549 as a tree, 115 after common-subexpression elimination.
  */
 double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -592,7 +592,7 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
     const double t42 = t41 * t5;
     const double t43 = t36 + t42;
     const double t44 = dt * t43;
-    const double t45 = -(2.5e-1 * t44);
+    const double t45 = (-2.5e-1) * t44;
     const double t46 = t45 * t5;
     const double t47 = t34 * t25;
     const double t48 = t47 * t5;
@@ -600,7 +600,7 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
     const double t50 = t49 * t5;
     const double t51 = t48 + t50;
     const double t52 = t51 * dt;
-    const double t53 = -(2.5e-1 * t52);
+    const double t53 = (-2.5e-1) * t52;
     const double t54 = t53 * t5;
     const double t55 = t14 * t21;
     const double t56 = t55 * t5;
@@ -625,7 +625,7 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
     const double t75 = t74 * t5;
     const double t76 = t73 + t75;
     const double t77 = dt * t76;
-    const double t78 = -(3.571428571428571428571428571428571428571e-1 * t77);
+    const double t78 = (-3.571428571428571428571428571428571428571e-1) * t77;
     const double t79 = t78 * t5;
     const double t80 = t12 * t25;
     const double t81 = t80 * t5;
@@ -641,7 +641,7 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
     const double t91 = t90 * t5;
     const double t92 = t89 - t91;
     const double t93 = t92 * dt;
-    const double t94 = -(6.25e-1 * t93);
+    const double t94 = (-6.25e-1) * t93;
     const double t95 = t94 * t5;
     const double t96 = t10 * t25;
     const double t97 = t96 * t5;
@@ -667,7 +667,7 @@ double sok3_definite_k_mk_jacobian(const double *par, const double x[3], const d
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 14 as a tree, 11 after common-subexpression elimination.
+ * Operations (+ - * /): 12 as a tree, 9 after common-subexpression elimination.
  */
 void sok3_definite_k_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
@@ -677,11 +677,11 @@ void sok3_definite_k_mk_jacobian0(const double *par, const double pi[3], double 
     const double t2 = 5.0e-1 * t1;
     const double t3 = pi[1] * dt;
     const double t4 = -t3;
-    const double t5 = -(7.142857142857142857142857142857142857143e-1 * t1);
+    const double t5 = (-7.142857142857142857142857142857142857143e-1) * t1;
     const double t6 = pi[0] * dt;
     const double t7 = 1.428571428571428571428571428571428571429e+0 * t6;
     const double t8 = 1.25e+0 * t3;
-    const double t9 = -(1.25e+0 * t6);
+    const double t9 = (-1.25e+0) * t6;
     dfdx[0] = 1.0e+0;
     dfdx[1] = t2;
     dfdx[2] = t4;

@@ -10,7 +10,7 @@
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 7 as a tree, 7 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_free_body_rhs(const double *par, const double pi[3], double dpi[3])
 {
@@ -19,7 +19,7 @@ void sok3_free_body_rhs(const double *par, const double pi[3], double dpi[3])
     const double t1 = pi[2] * pi[1];
     const double t2 = 1.071428571428571428571428571428571428571e+0 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(1.5e+0 * t3);
+    const double t4 = (-1.5e+0) * t3;
     const double t5 = pi[1] * pi[0];
     const double t6 = 4.285714285714285714285714285714285714286e-1 * t5;
     dpi[0] = t2;
@@ -76,7 +76,7 @@ void sok3_free_body_omega(const double *par, const double pi[3], double omega[3]
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 127 as a tree, 56 after common-subexpression elimination.
+ * Operations (+ - * /): 125 as a tree, 56 after common-subexpression elimination.
  */
 double sok3_free_body_cayley(const double *par, const double x[3], double a[9])
 {
@@ -179,7 +179,7 @@ double sok3_free_body_coadjoint_cayley(const double *par, const double x[3], con
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 631 as a tree, 139 after common-subexpression elimination.
+ * Operations (+ - * /): 629 as a tree, 135 after common-subexpression elimination.
  */
 double sok3_free_body_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -247,7 +247,7 @@ double sok3_free_body_ls_residual(const double *par, const double x[3], const do
     const double t54 = t53 * t5;
     const double t55 = t52 - t54;
     const double t56 = dt * t55;
-    const double t57 = -(3.125e-2 * t56);
+    const double t57 = (-3.125e-2) * t56;
     const double t58 = t57 * t5;
     const double t59 = t9 * t26;
     const double t60 = t59 * t5;
@@ -255,7 +255,7 @@ double sok3_free_body_ls_residual(const double *par, const double x[3], const do
     const double t62 = t61 * t5;
     const double t63 = t60 + t62;
     const double t64 = dt * t63;
-    const double t65 = -(3.125e-2 * t64);
+    const double t65 = (-3.125e-2) * t64;
     const double t66 = t65 * t5;
     const double t67 = t19 * t37;
     const double t68 = t67 * t5;
@@ -263,7 +263,7 @@ double sok3_free_body_ls_residual(const double *par, const double x[3], const do
     const double t70 = t69 * t5;
     const double t71 = t68 - t70;
     const double t72 = t71 * dt;
-    const double t73 = -(3.125e-2 * t72);
+    const double t73 = (-3.125e-2) * t72;
     const double t74 = t73 * t5;
     const double t75 = t14 * t24;
     const double t76 = t75 * t5;
@@ -280,7 +280,7 @@ double sok3_free_body_ls_residual(const double *par, const double x[3], const do
     const double t87 = t86 * t5;
     const double t88 = t85 + t87;
     const double t89 = t88 * dt;
-    const double t90 = -(3.125e-2 * t89);
+    const double t90 = (-3.125e-2) * t89;
     const double t91 = t90 * t5;
     const double t92 = t35 * t37;
     const double t93 = t92 * t5;
@@ -543,7 +543,7 @@ double sok3_free_body_mk_residual(const double *par, const double x[3], const do
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 559 as a tree, 124 after common-subexpression elimination.
+ * Operations (+ - * /): 557 as a tree, 120 after common-subexpression elimination.
  */
 double sok3_free_body_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -595,7 +595,7 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
     const double t42 = t41 * t5;
     const double t43 = t40 - t42;
     const double t44 = dt * t43;
-    const double t45 = -(3.125e-2 * t44);
+    const double t45 = (-3.125e-2) * t44;
     const double t46 = t45 * t5;
     const double t47 = t35 * t26;
     const double t48 = t47 * t5;
@@ -603,7 +603,7 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
     const double t50 = t49 * t5;
     const double t51 = t48 + t50;
     const double t52 = dt * t51;
-    const double t53 = -(3.125e-2 * t52);
+    const double t53 = (-3.125e-2) * t52;
     const double t54 = t53 * t5;
     const double t55 = t20 * t16;
     const double t56 = t55 * t5;
@@ -611,7 +611,7 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
     const double t58 = t57 * t5;
     const double t59 = t56 - t58;
     const double t60 = t59 * dt;
-    const double t61 = -(4.464285714285714285714285714285714285714e-2 * t60);
+    const double t61 = (-4.464285714285714285714285714285714285714e-2) * t60;
     const double t62 = t61 * t5;
     const double t63 = t38 * t24;
     const double t64 = t63 * t5;
@@ -628,7 +628,7 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
     const double t75 = t74 * t5;
     const double t76 = t73 + t75;
     const double t77 = t76 * dt;
-    const double t78 = -(4.464285714285714285714285714285714285714e-2 * t77);
+    const double t78 = (-4.464285714285714285714285714285714285714e-2) * t77;
     const double t79 = t78 * t5;
     const double t80 = t14 * t16;
     const double t81 = t80 * t5;
@@ -670,7 +670,7 @@ double sok3_free_body_mk_jacobian(const double *par, const double x[3], const do
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 15 as a tree, 12 after common-subexpression elimination.
+ * Operations (+ - * /): 12 as a tree, 9 after common-subexpression elimination.
  */
 void sok3_free_body_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
@@ -679,12 +679,12 @@ void sok3_free_body_mk_jacobian0(const double *par, const double pi[3], double d
     const double t1 = pi[2] * dt;
     const double t2 = 5.0e-1 * t1;
     const double t3 = pi[1] * dt;
-    const double t4 = -(5.0e-1 * t3);
-    const double t5 = -(7.142857142857142857142857142857142857143e-1 * t1);
+    const double t4 = (-5.0e-1) * t3;
+    const double t5 = (-7.142857142857142857142857142857142857143e-1) * t1;
     const double t6 = pi[0] * dt;
     const double t7 = 7.142857142857142857142857142857142857143e-1 * t6;
     const double t8 = 1.25e+0 * t3;
-    const double t9 = -(1.25e+0 * t6);
+    const double t9 = (-1.25e+0) * t6;
     dfdx[0] = 1.0e+0;
     dfdx[1] = t2;
     dfdx[2] = t4;

@@ -10,7 +10,7 @@
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_paper_s4_rhs(const double *par, const double pi[3], double dpi[3])
 {
@@ -19,9 +19,9 @@ void sok3_paper_s4_rhs(const double *par, const double pi[3], double dpi[3])
     const double t1 = pi[2] * pi[1];
     const double t2 = 1.071428571428571428571428571428571428571e+0 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(1.5e+0 * t3);
+    const double t4 = (-1.5e+0) * t3;
     const double t5 = pi[1] * pi[0];
-    const double t6 = -(1.714285714285714285714285714285714285714e+0 * t5);
+    const double t6 = (-1.714285714285714285714285714285714285714e+0) * t5;
     dpi[0] = t2;
     dpi[1] = t4;
     dpi[2] = t6;
@@ -76,7 +76,7 @@ void sok3_paper_s4_omega(const double *par, const double pi[3], double omega[3])
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 136 as a tree, 54 after common-subexpression elimination.
+ * Operations (+ - * /): 135 as a tree, 54 after common-subexpression elimination.
  */
 double sok3_paper_s4_cayley(const double *par, const double x[3], double a[9])
 {
@@ -179,7 +179,7 @@ double sok3_paper_s4_coadjoint_cayley(const double *par, const double x[3], cons
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 710 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 710 as a tree, 137 after common-subexpression elimination.
  */
 double sok3_paper_s4_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -262,7 +262,7 @@ double sok3_paper_s4_ls_residual(const double *par, const double x[3], const dou
     const double t69 = t68 * t5;
     const double t70 = t67 - t69;
     const double t71 = dt * t70;
-    const double t72 = -(5.0e-1 * t71);
+    const double t72 = (-5.0e-1) * t71;
     const double t73 = t72 * t5;
     const double t74 = t19 * t37;
     const double t75 = t74 * t5;
@@ -324,7 +324,7 @@ double sok3_paper_s4_ls_residual(const double *par, const double x[3], const dou
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 357 as a tree, 209 after common-subexpression elimination.
+ * Operations (+ - * /): 355 as a tree, 202 after common-subexpression elimination.
  */
 double sok3_paper_s4_ls_newton(const double *par, const double x[3], const double pi[3], double dt, double y[4], double next[4])
 {
@@ -360,9 +360,9 @@ double sok3_paper_s4_ls_newton(const double *par, const double x[3], const doubl
     const double t27 = pi[2] * det;
     const double t28 = -5.0e-1 * t13 + t27 + 2.5e-1 * t22;
     const double t29 = dt * t24;
-    const double t30 = -(2.0e+0 * t29);
+    const double t30 = (-2.0e+0) * t29;
     const double t31 = t26 * dt;
-    const double t32 = -(2.0e+0 * t31);
+    const double t32 = (-2.0e+0) * t31;
     const double t33 = t28 * dt;
     const double t34 = 5.0e-1 * t33;
     const double t35 = det * x[2];
@@ -375,7 +375,7 @@ double sok3_paper_s4_ls_newton(const double *par, const double x[3], const doubl
     const double t42 = 8.0e-1 * t41 + t30;
     const double t43 = t32 + 2.0e+0 * t37;
     const double t44 = -1.4e+0 * t41 - t30;
-    const double t45 = -(1.6e+0 * det);
+    const double t45 = (-1.6e+0) * det;
     const double t46 = t32 * x[2];
     const double t47 = pi[0] * dt * det;
     const double t48 = x[1] * t34;
@@ -473,7 +473,7 @@ double sok3_paper_s4_ls_newton(const double *par, const double x[3], const doubl
     const double t134 = 5.0e-1 * t118 - t133;
     const double t135 = t134 * t124;
     const double t136 = pi[2] - t135;
-    const double t137 = -t119 + t120 - t121 + 4.0e+0 * t122;
+    const double t137 = -t123;
     next[0] = t128;
     next[1] = t132;
     next[2] = t136;
@@ -541,7 +541,7 @@ double sok3_paper_s4_mk_residual(const double *par, const double x[3], const dou
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 631 as a tree, 129 after common-subexpression elimination.
+ * Operations (+ - * /): 628 as a tree, 126 after common-subexpression elimination.
  */
 double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -609,7 +609,7 @@ double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const dou
     const double t58 = t57 * t5;
     const double t59 = t56 - t58;
     const double t60 = dt * t59;
-    const double t61 = -(7.142857142857142857142857142857142857143e-1 * t60);
+    const double t61 = (-7.142857142857142857142857142857142857143e-1) * t60;
     const double t62 = t61 * t5;
     const double t63 = t20 * t16;
     const double t64 = t63 * t5;
@@ -626,7 +626,7 @@ double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const dou
     const double t75 = t74 * t5;
     const double t76 = t73 - t75;
     const double t77 = t76 * dt;
-    const double t78 = -(1.428571428571428571428571428571428571429e+0 * t77);
+    const double t78 = (-1.428571428571428571428571428571428571429e+0) * t77;
     const double t79 = t78 * t5;
     const double t80 = t14 * t16;
     const double t81 = t80 * t5;
@@ -634,7 +634,7 @@ double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const dou
     const double t83 = t82 * t5;
     const double t84 = t81 + t83;
     const double t85 = dt * t84;
-    const double t86 = -(6.25e-1 * t85);
+    const double t86 = (-6.25e-1) * t85;
     const double t87 = t86 * t5;
     const double t88 = t40 * t11;
     const double t89 = t88 * t5;
@@ -668,7 +668,7 @@ double sok3_paper_s4_mk_jacobian(const double *par, const double x[3], const dou
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 15 as a tree, 12 after common-subexpression elimination.
+ * Operations (+ - * /): 12 as a tree, 9 after common-subexpression elimination.
  */
 void sok3_paper_s4_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
@@ -678,11 +678,11 @@ void sok3_paper_s4_mk_jacobian0(const double *par, const double pi[3], double dt
     const double t2 = 5.0e-1 * t1;
     const double t3 = pi[1] * dt;
     const double t4 = 2.0e+0 * t3;
-    const double t5 = -(7.142857142857142857142857142857142857143e-1 * t1);
+    const double t5 = (-7.142857142857142857142857142857142857143e-1) * t1;
     const double t6 = pi[0] * dt;
-    const double t7 = -(2.857142857142857142857142857142857142857e+0 * t6);
+    const double t7 = (-2.857142857142857142857142857142857142857e+0) * t6;
     const double t8 = 1.25e+0 * t3;
-    const double t9 = -(1.25e+0 * t6);
+    const double t9 = (-1.25e+0) * t6;
     dfdx[0] = 1.0e+0;
     dfdx[1] = t2;
     dfdx[2] = t4;
@@ -696,7 +696,7 @@ void sok3_paper_s4_mk_jacobian0(const double *par, const double pi[3], double dt
 
 /*
  * Omega_dot = I^-1 pi_dot along the forced dynamics (Buss, Algorithm 3 line 4 with (64)).
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_paper_s4_omega_dot(const double *par, const double pi[3], double domega[3])
 {
@@ -705,9 +705,9 @@ void sok3_paper_s4_omega_dot(const double *par, const double pi[3], double domeg
     const double t1 = pi[2] * pi[1];
     const double t2 = 1.071428571428571428571428571428571428571e+0 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(2.142857142857142857142857142857142857143e+0 * t3);
+    const double t4 = (-2.142857142857142857142857142857142857143e+0) * t3;
     const double t5 = pi[1] * pi[0];
-    const double t6 = -(4.285714285714285714285714285714285714286e+0 * t5);
+    const double t6 = (-4.285714285714285714285714285714285714286e+0) * t5;
     domega[0] = t2;
     domega[1] = t4;
     domega[2] = t6;

@@ -81,7 +81,7 @@ void sok3_parametric_omega(const double *par, const double pi[3], double omega[3
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 178 as a tree, 74 after common-subexpression elimination.
+ * Operations (+ - * /): 176 as a tree, 74 after common-subexpression elimination.
  */
 double sok3_parametric_cayley(const double *par, const double x[3], double a[9])
 {
@@ -208,7 +208,7 @@ double sok3_parametric_coadjoint_cayley(const double *par, const double x[3], co
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 876 as a tree, 173 after common-subexpression elimination.
+ * Operations (+ - * /): 875 as a tree, 171 after common-subexpression elimination.
  */
 double sok3_parametric_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -324,7 +324,7 @@ double sok3_parametric_ls_residual(const double *par, const double x[3], const d
     const double t102 = t101 * t9;
     const double t103 = t100 - t102;
     const double t104 = t103 * dt;
-    const double t105 = -(3.125e-2 * t104);
+    const double t105 = (-3.125e-2) * t104;
     const double t106 = t105 * t9;
     const double t107 = t48 * t52 * par[16];
     const double t108 = t107 * t9;
@@ -332,7 +332,7 @@ double sok3_parametric_ls_residual(const double *par, const double x[3], const d
     const double t110 = t109 * t9;
     const double t111 = t108 - t110;
     const double t112 = t111 * dt;
-    const double t113 = -(3.125e-2 * t112);
+    const double t113 = (-3.125e-2) * t112;
     const double t114 = t113 * t9;
     const double t115 = t44 * t52 * par[16];
     const double t116 = t115 * t9;
@@ -370,7 +370,7 @@ double sok3_parametric_ls_residual(const double *par, const double x[3], const d
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 876 as a tree, 381 after common-subexpression elimination.
+ * Operations (+ - * /): 874 as a tree, 381 after common-subexpression elimination.
  */
 double sok3_parametric_ls_newton(const double *par, const double x[3], const double pi[3], double dt, double y[4], double next[4])
 {
@@ -650,7 +650,7 @@ double sok3_parametric_mk_residual(const double *par, const double x[3], const d
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 797 as a tree, 167 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
  */
 double sok3_parametric_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -703,7 +703,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t43 = t42 * t8;
     const double t44 = t43 - par[45];
     const double t45 = par[3] * t44;
-    const double t46 = -(3.125e-2 * t45);
+    const double t46 = (-3.125e-2) * t45;
     const double t47 = t4 + 4.0e+0;
     const double t48 = t35 * par[16] * t47;
     const double t49 = t48 * t8;
@@ -731,7 +731,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t71 = t70 * t8;
     const double t72 = t69 - t71;
     const double t73 = par[5] * t72 * dt;
-    const double t74 = -(3.125e-2 * t73);
+    const double t74 = (-3.125e-2) * t73;
     const double t75 = t74 * t8;
     const double t76 = t13 * t35 * par[16];
     const double t77 = t76 * t8;
@@ -742,7 +742,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t82 = t81 * t8;
     const double t83 = t82 + par[46];
     const double t84 = t83 * par[5];
-    const double t85 = -(3.125e-2 * t84);
+    const double t85 = (-3.125e-2) * t84;
     const double t86 = t13 * t19 * par[15];
     const double t87 = t86 * t8;
     const double t88 = par[17] * t53 * t9;
@@ -765,7 +765,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t105 = t104 * t8;
     const double t106 = t103 - t105;
     const double t107 = t106 * dt * par[4];
-    const double t108 = -(3.125e-2 * t107);
+    const double t108 = (-3.125e-2) * t107;
     const double t109 = t108 * t8;
     const double t110 = t19 * t27 * par[15];
     const double t111 = t110 * t8;
@@ -792,24 +792,24 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 23 as a tree, 23 after common-subexpression elimination.
+ * Operations (+ - * /): 18 as a tree, 18 after common-subexpression elimination.
  */
 void sok3_parametric_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
     (void)par; /* some kernels need no parameter */
     /* DF(0) */
     const double t1 = pi[2] * dt * par[48];
-    const double t2 = -(5.0e-1 * t1);
+    const double t2 = (-5.0e-1) * t1;
     const double t3 = par[49] * pi[1] * dt;
-    const double t4 = -(5.0e-1 * t3);
+    const double t4 = (-5.0e-1) * t3;
     const double t5 = pi[2] * par[50] * dt;
-    const double t6 = -(5.0e-1 * t5);
+    const double t6 = (-5.0e-1) * t5;
     const double t7 = pi[0] * dt * par[51];
-    const double t8 = -(5.0e-1 * t7);
+    const double t8 = (-5.0e-1) * t7;
     const double t9 = par[52] * pi[1] * dt;
     const double t10 = 5.0e-1 * t9;
     const double t11 = par[53] * pi[0] * dt;
-    const double t12 = -(5.0e-1 * t11);
+    const double t12 = (-5.0e-1) * t11;
     dfdx[0] = 1.0e+0;
     dfdx[1] = t2;
     dfdx[2] = t4;
@@ -903,7 +903,7 @@ void sok3_parametric_diagonals(const double *par, double kdiag[3], double sdiag[
 
 /*
  * Fill the bound parameter block par[] (sok3_parametric_npar slots) from I and eps.
- * Operations (+ - * /): 279 as a tree, 153 after common-subexpression elimination.
+ * Operations (+ - * /): 279 as a tree, 146 after common-subexpression elimination.
  */
 void sok3_parametric_bind(const double inertia[3], const double gains[3], double par[57])
 {
@@ -963,8 +963,8 @@ void sok3_parametric_bind(const double inertia[3], const double gains[3], double
     const double t53 = t35 - gains[2] - gains[0] + 1.0e+0;
     const double t54 = t41 - gains[1] - gains[0] + 1.0e+0;
     const double t55 = t34 - gains[2] - gains[1] + 1.0e+0;
-    const double t56 = -t25 + inertia[1];
-    const double t57 = -t22 + inertia[2];
+    const double t56 = -t26;
+    const double t57 = -t23;
     const double t58 = t53 * t26;
     const double t59 = t54 * t23;
     const double t60 = t20 * t55;
@@ -972,18 +972,18 @@ void sok3_parametric_bind(const double inertia[3], const double gains[3], double
     const double t62 = -3.2e+1 * t25 + 3.2e+1 * inertia[1];
     const double t63 = 3.2e+1 * t22 - 3.2e+1 * inertia[2];
     const double t64 = t31 * t8;
-    const double t65 = -gains[2] + 1.0e+0;
+    const double t65 = -t28;
     const double t66 = t65 * t8;
-    const double t67 = -gains[0] + 1.0e+0;
+    const double t67 = -t29;
     const double t68 = t67 * t2;
     const double t69 = t28 * t2;
     const double t70 = t67 * t1;
-    const double t71 = -gains[1] + 1.0e+0;
+    const double t71 = -t31;
     const double t72 = t71 * t1;
     const double t73 = t1 * t2 * t8;
     const double t74 = t6 * t73;
     const double t75 = t12 * t73;
-    const double t76 = t15 + inertia[1] - inertia[0] - t16;
+    const double t76 = -t17;
     const double t77 = t76 * t73;
     par[0] = t7;
     par[1] = t13;
@@ -1118,7 +1118,7 @@ void sok3_parametric_omega_l(const long double *par, const long double pi[3], lo
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 178 as a tree, 74 after common-subexpression elimination.
+ * Operations (+ - * /): 176 as a tree, 74 after common-subexpression elimination.
  */
 long double sok3_parametric_cayley_l(const long double *par, const long double x[3], long double a[9])
 {
@@ -1245,7 +1245,7 @@ long double sok3_parametric_coadjoint_cayley_l(const long double *par, const lon
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 876 as a tree, 173 after common-subexpression elimination.
+ * Operations (+ - * /): 875 as a tree, 171 after common-subexpression elimination.
  */
 long double sok3_parametric_ls_residual_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double f[3], long double dfdx[9])
 {
@@ -1361,7 +1361,7 @@ long double sok3_parametric_ls_residual_l(const long double *par, const long dou
     const long double t102 = t101 * t9;
     const long double t103 = t100 - t102;
     const long double t104 = t103 * dt;
-    const long double t105 = -(3.125e-2L * t104);
+    const long double t105 = (-3.125e-2L) * t104;
     const long double t106 = t105 * t9;
     const long double t107 = t48 * t52 * par[16];
     const long double t108 = t107 * t9;
@@ -1369,7 +1369,7 @@ long double sok3_parametric_ls_residual_l(const long double *par, const long dou
     const long double t110 = t109 * t9;
     const long double t111 = t108 - t110;
     const long double t112 = t111 * dt;
-    const long double t113 = -(3.125e-2L * t112);
+    const long double t113 = (-3.125e-2L) * t112;
     const long double t114 = t113 * t9;
     const long double t115 = t44 * t52 * par[16];
     const long double t116 = t115 * t9;
@@ -1407,7 +1407,7 @@ long double sok3_parametric_ls_residual_l(const long double *par, const long dou
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 876 as a tree, 381 after common-subexpression elimination.
+ * Operations (+ - * /): 874 as a tree, 381 after common-subexpression elimination.
  */
 long double sok3_parametric_ls_newton_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double y[4], long double next[4])
 {
@@ -1687,7 +1687,7 @@ long double sok3_parametric_mk_residual_l(const long double *par, const long dou
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 797 as a tree, 167 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
  */
 long double sok3_parametric_mk_jacobian_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double dfdx[9])
 {
@@ -1740,7 +1740,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t43 = t42 * t8;
     const long double t44 = t43 - par[45];
     const long double t45 = par[3] * t44;
-    const long double t46 = -(3.125e-2L * t45);
+    const long double t46 = (-3.125e-2L) * t45;
     const long double t47 = t4 + 4.0e+0L;
     const long double t48 = t35 * par[16] * t47;
     const long double t49 = t48 * t8;
@@ -1768,7 +1768,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t71 = t70 * t8;
     const long double t72 = t69 - t71;
     const long double t73 = par[5] * t72 * dt;
-    const long double t74 = -(3.125e-2L * t73);
+    const long double t74 = (-3.125e-2L) * t73;
     const long double t75 = t74 * t8;
     const long double t76 = t13 * t35 * par[16];
     const long double t77 = t76 * t8;
@@ -1779,7 +1779,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t82 = t81 * t8;
     const long double t83 = t82 + par[46];
     const long double t84 = t83 * par[5];
-    const long double t85 = -(3.125e-2L * t84);
+    const long double t85 = (-3.125e-2L) * t84;
     const long double t86 = t13 * t19 * par[15];
     const long double t87 = t86 * t8;
     const long double t88 = par[17] * t53 * t9;
@@ -1802,7 +1802,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t105 = t104 * t8;
     const long double t106 = t103 - t105;
     const long double t107 = t106 * dt * par[4];
-    const long double t108 = -(3.125e-2L * t107);
+    const long double t108 = (-3.125e-2L) * t107;
     const long double t109 = t108 * t8;
     const long double t110 = t19 * t27 * par[15];
     const long double t111 = t110 * t8;
@@ -1829,24 +1829,24 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 23 as a tree, 23 after common-subexpression elimination.
+ * Operations (+ - * /): 18 as a tree, 18 after common-subexpression elimination.
  */
 void sok3_parametric_mk_jacobian0_l(const long double *par, const long double pi[3], long double dt, long double dfdx[9])
 {
     (void)par; /* some kernels need no parameter */
     /* DF(0) */
     const long double t1 = pi[2] * dt * par[48];
-    const long double t2 = -(5.0e-1L * t1);
+    const long double t2 = (-5.0e-1L) * t1;
     const long double t3 = par[49] * pi[1] * dt;
-    const long double t4 = -(5.0e-1L * t3);
+    const long double t4 = (-5.0e-1L) * t3;
     const long double t5 = pi[2] * par[50] * dt;
-    const long double t6 = -(5.0e-1L * t5);
+    const long double t6 = (-5.0e-1L) * t5;
     const long double t7 = pi[0] * dt * par[51];
-    const long double t8 = -(5.0e-1L * t7);
+    const long double t8 = (-5.0e-1L) * t7;
     const long double t9 = par[52] * pi[1] * dt;
     const long double t10 = 5.0e-1L * t9;
     const long double t11 = par[53] * pi[0] * dt;
-    const long double t12 = -(5.0e-1L * t11);
+    const long double t12 = (-5.0e-1L) * t11;
     dfdx[0] = 1.0e+0L;
     dfdx[1] = t2;
     dfdx[2] = t4;
@@ -1940,7 +1940,7 @@ void sok3_parametric_diagonals_l(const long double *par, long double kdiag[3], l
 
 /*
  * Fill the bound parameter block par[] (sok3_parametric_npar slots) from I and eps.
- * Operations (+ - * /): 279 as a tree, 153 after common-subexpression elimination.
+ * Operations (+ - * /): 279 as a tree, 146 after common-subexpression elimination.
  */
 void sok3_parametric_bind_l(const long double inertia[3], const long double gains[3], long double par[57])
 {
@@ -2000,8 +2000,8 @@ void sok3_parametric_bind_l(const long double inertia[3], const long double gain
     const long double t53 = t35 - gains[2] - gains[0] + 1.0e+0L;
     const long double t54 = t41 - gains[1] - gains[0] + 1.0e+0L;
     const long double t55 = t34 - gains[2] - gains[1] + 1.0e+0L;
-    const long double t56 = -t25 + inertia[1];
-    const long double t57 = -t22 + inertia[2];
+    const long double t56 = -t26;
+    const long double t57 = -t23;
     const long double t58 = t53 * t26;
     const long double t59 = t54 * t23;
     const long double t60 = t20 * t55;
@@ -2009,18 +2009,18 @@ void sok3_parametric_bind_l(const long double inertia[3], const long double gain
     const long double t62 = -3.2e+1L * t25 + 3.2e+1L * inertia[1];
     const long double t63 = 3.2e+1L * t22 - 3.2e+1L * inertia[2];
     const long double t64 = t31 * t8;
-    const long double t65 = -gains[2] + 1.0e+0L;
+    const long double t65 = -t28;
     const long double t66 = t65 * t8;
-    const long double t67 = -gains[0] + 1.0e+0L;
+    const long double t67 = -t29;
     const long double t68 = t67 * t2;
     const long double t69 = t28 * t2;
     const long double t70 = t67 * t1;
-    const long double t71 = -gains[1] + 1.0e+0L;
+    const long double t71 = -t31;
     const long double t72 = t71 * t1;
     const long double t73 = t1 * t2 * t8;
     const long double t74 = t6 * t73;
     const long double t75 = t12 * t73;
-    const long double t76 = t15 + inertia[1] - inertia[0] - t16;
+    const long double t76 = -t17;
     const long double t77 = t76 * t73;
     par[0] = t7;
     par[1] = t13;
@@ -2156,7 +2156,7 @@ void sok3_parametric_omega_q(const sok3_float128 *par, const sok3_float128 pi[3]
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 178 as a tree, 74 after common-subexpression elimination.
+ * Operations (+ - * /): 176 as a tree, 74 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_cayley_q(const sok3_float128 *par, const sok3_float128 x[3], sok3_float128 a[9])
 {
@@ -2283,7 +2283,7 @@ sok3_float128 sok3_parametric_coadjoint_cayley_q(const sok3_float128 *par, const
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 876 as a tree, 173 after common-subexpression elimination.
+ * Operations (+ - * /): 875 as a tree, 171 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 f[3], sok3_float128 dfdx[9])
 {
@@ -2399,7 +2399,7 @@ sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3
     const sok3_float128 t102 = t101 * t9;
     const sok3_float128 t103 = t100 - t102;
     const sok3_float128 t104 = t103 * dt;
-    const sok3_float128 t105 = -(__extension__ 3.125e-2Q * t104);
+    const sok3_float128 t105 = (__extension__ -3.125e-2Q) * t104;
     const sok3_float128 t106 = t105 * t9;
     const sok3_float128 t107 = t48 * t52 * par[16];
     const sok3_float128 t108 = t107 * t9;
@@ -2407,7 +2407,7 @@ sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3
     const sok3_float128 t110 = t109 * t9;
     const sok3_float128 t111 = t108 - t110;
     const sok3_float128 t112 = t111 * dt;
-    const sok3_float128 t113 = -(__extension__ 3.125e-2Q * t112);
+    const sok3_float128 t113 = (__extension__ -3.125e-2Q) * t112;
     const sok3_float128 t114 = t113 * t9;
     const sok3_float128 t115 = t44 * t52 * par[16];
     const sok3_float128 t116 = t115 * t9;
@@ -2445,7 +2445,7 @@ sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 876 as a tree, 381 after common-subexpression elimination.
+ * Operations (+ - * /): 874 as a tree, 381 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_ls_newton_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 y[4], sok3_float128 next[4])
 {
@@ -2725,7 +2725,7 @@ sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 797 as a tree, 167 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 dfdx[9])
 {
@@ -2778,7 +2778,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t43 = t42 * t8;
     const sok3_float128 t44 = t43 - par[45];
     const sok3_float128 t45 = par[3] * t44;
-    const sok3_float128 t46 = -(__extension__ 3.125e-2Q * t45);
+    const sok3_float128 t46 = (__extension__ -3.125e-2Q) * t45;
     const sok3_float128 t47 = t4 + __extension__ 4.0e+0Q;
     const sok3_float128 t48 = t35 * par[16] * t47;
     const sok3_float128 t49 = t48 * t8;
@@ -2806,7 +2806,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t71 = t70 * t8;
     const sok3_float128 t72 = t69 - t71;
     const sok3_float128 t73 = par[5] * t72 * dt;
-    const sok3_float128 t74 = -(__extension__ 3.125e-2Q * t73);
+    const sok3_float128 t74 = (__extension__ -3.125e-2Q) * t73;
     const sok3_float128 t75 = t74 * t8;
     const sok3_float128 t76 = t13 * t35 * par[16];
     const sok3_float128 t77 = t76 * t8;
@@ -2817,7 +2817,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t82 = t81 * t8;
     const sok3_float128 t83 = t82 + par[46];
     const sok3_float128 t84 = t83 * par[5];
-    const sok3_float128 t85 = -(__extension__ 3.125e-2Q * t84);
+    const sok3_float128 t85 = (__extension__ -3.125e-2Q) * t84;
     const sok3_float128 t86 = t13 * t19 * par[15];
     const sok3_float128 t87 = t86 * t8;
     const sok3_float128 t88 = par[17] * t53 * t9;
@@ -2840,7 +2840,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t105 = t104 * t8;
     const sok3_float128 t106 = t103 - t105;
     const sok3_float128 t107 = t106 * dt * par[4];
-    const sok3_float128 t108 = -(__extension__ 3.125e-2Q * t107);
+    const sok3_float128 t108 = (__extension__ -3.125e-2Q) * t107;
     const sok3_float128 t109 = t108 * t8;
     const sok3_float128 t110 = t19 * t27 * par[15];
     const sok3_float128 t111 = t110 * t8;
@@ -2867,24 +2867,24 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 23 as a tree, 23 after common-subexpression elimination.
+ * Operations (+ - * /): 18 as a tree, 18 after common-subexpression elimination.
  */
 void sok3_parametric_mk_jacobian0_q(const sok3_float128 *par, const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 dfdx[9])
 {
     (void)par; /* some kernels need no parameter */
     /* DF(0) */
     const sok3_float128 t1 = pi[2] * dt * par[48];
-    const sok3_float128 t2 = -(__extension__ 5.0e-1Q * t1);
+    const sok3_float128 t2 = (__extension__ -5.0e-1Q) * t1;
     const sok3_float128 t3 = par[49] * pi[1] * dt;
-    const sok3_float128 t4 = -(__extension__ 5.0e-1Q * t3);
+    const sok3_float128 t4 = (__extension__ -5.0e-1Q) * t3;
     const sok3_float128 t5 = pi[2] * par[50] * dt;
-    const sok3_float128 t6 = -(__extension__ 5.0e-1Q * t5);
+    const sok3_float128 t6 = (__extension__ -5.0e-1Q) * t5;
     const sok3_float128 t7 = pi[0] * dt * par[51];
-    const sok3_float128 t8 = -(__extension__ 5.0e-1Q * t7);
+    const sok3_float128 t8 = (__extension__ -5.0e-1Q) * t7;
     const sok3_float128 t9 = par[52] * pi[1] * dt;
     const sok3_float128 t10 = __extension__ 5.0e-1Q * t9;
     const sok3_float128 t11 = par[53] * pi[0] * dt;
-    const sok3_float128 t12 = -(__extension__ 5.0e-1Q * t11);
+    const sok3_float128 t12 = (__extension__ -5.0e-1Q) * t11;
     dfdx[0] = __extension__ 1.0e+0Q;
     dfdx[1] = t2;
     dfdx[2] = t4;
@@ -2978,7 +2978,7 @@ void sok3_parametric_diagonals_q(const sok3_float128 *par, sok3_float128 kdiag[3
 
 /*
  * Fill the bound parameter block par[] (sok3_parametric_npar slots) from I and eps.
- * Operations (+ - * /): 279 as a tree, 153 after common-subexpression elimination.
+ * Operations (+ - * /): 279 as a tree, 146 after common-subexpression elimination.
  */
 void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 gains[3], sok3_float128 par[57])
 {
@@ -3038,8 +3038,8 @@ void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 
     const sok3_float128 t53 = t35 - gains[2] - gains[0] + __extension__ 1.0e+0Q;
     const sok3_float128 t54 = t41 - gains[1] - gains[0] + __extension__ 1.0e+0Q;
     const sok3_float128 t55 = t34 - gains[2] - gains[1] + __extension__ 1.0e+0Q;
-    const sok3_float128 t56 = -t25 + inertia[1];
-    const sok3_float128 t57 = -t22 + inertia[2];
+    const sok3_float128 t56 = -t26;
+    const sok3_float128 t57 = -t23;
     const sok3_float128 t58 = t53 * t26;
     const sok3_float128 t59 = t54 * t23;
     const sok3_float128 t60 = t20 * t55;
@@ -3047,18 +3047,18 @@ void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 
     const sok3_float128 t62 = -__extension__ 3.2e+1Q * t25 + __extension__ 3.2e+1Q * inertia[1];
     const sok3_float128 t63 = __extension__ 3.2e+1Q * t22 - __extension__ 3.2e+1Q * inertia[2];
     const sok3_float128 t64 = t31 * t8;
-    const sok3_float128 t65 = -gains[2] + __extension__ 1.0e+0Q;
+    const sok3_float128 t65 = -t28;
     const sok3_float128 t66 = t65 * t8;
-    const sok3_float128 t67 = -gains[0] + __extension__ 1.0e+0Q;
+    const sok3_float128 t67 = -t29;
     const sok3_float128 t68 = t67 * t2;
     const sok3_float128 t69 = t28 * t2;
     const sok3_float128 t70 = t67 * t1;
-    const sok3_float128 t71 = -gains[1] + __extension__ 1.0e+0Q;
+    const sok3_float128 t71 = -t31;
     const sok3_float128 t72 = t71 * t1;
     const sok3_float128 t73 = t1 * t2 * t8;
     const sok3_float128 t74 = t6 * t73;
     const sok3_float128 t75 = t12 * t73;
-    const sok3_float128 t76 = t15 + inertia[1] - inertia[0] - t16;
+    const sok3_float128 t76 = -t17;
     const sok3_float128 t77 = t76 * t73;
     par[0] = t7;
     par[1] = t13;

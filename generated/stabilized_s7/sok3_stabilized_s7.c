@@ -10,7 +10,7 @@
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_stabilized_s7_rhs(const double *par, const double pi[3], double dpi[3])
 {
@@ -19,9 +19,9 @@ void sok3_stabilized_s7_rhs(const double *par, const double pi[3], double dpi[3]
     const double t1 = pi[2] * pi[1];
     const double t2 = 1.071428571428571428571428571428571428571e+0 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(1.5e+0 * t3);
+    const double t4 = (-1.5e+0) * t3;
     const double t5 = pi[1] * pi[0];
-    const double t6 = -(1.714285714285714285714285714285714285714e+0 * t5);
+    const double t6 = (-1.714285714285714285714285714285714285714e+0) * t5;
     dpi[0] = t2;
     dpi[1] = t4;
     dpi[2] = t6;
@@ -76,7 +76,7 @@ void sok3_stabilized_s7_omega(const double *par, const double pi[3], double omeg
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 136 as a tree, 54 after common-subexpression elimination.
+ * Operations (+ - * /): 135 as a tree, 54 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_cayley(const double *par, const double x[3], double a[9])
 {
@@ -179,7 +179,7 @@ double sok3_stabilized_s7_coadjoint_cayley(const double *par, const double x[3],
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 710 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 710 as a tree, 137 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -262,7 +262,7 @@ double sok3_stabilized_s7_ls_residual(const double *par, const double x[3], cons
     const double t69 = t68 * t5;
     const double t70 = t67 - t69;
     const double t71 = dt * t70;
-    const double t72 = -(5.0e-1 * t71);
+    const double t72 = (-5.0e-1) * t71;
     const double t73 = t72 * t5;
     const double t74 = t19 * t37;
     const double t75 = t74 * t5;
@@ -324,7 +324,7 @@ double sok3_stabilized_s7_ls_residual(const double *par, const double x[3], cons
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 357 as a tree, 209 after common-subexpression elimination.
+ * Operations (+ - * /): 355 as a tree, 202 after common-subexpression elimination.
  */
 double sok3_stabilized_s7_ls_newton(const double *par, const double x[3], const double pi[3], double dt, double y[4], double next[4])
 {
@@ -360,9 +360,9 @@ double sok3_stabilized_s7_ls_newton(const double *par, const double x[3], const 
     const double t27 = pi[2] * det;
     const double t28 = -5.0e-1 * t13 + t27 + 2.5e-1 * t22;
     const double t29 = dt * t24;
-    const double t30 = -(2.0e+0 * t29);
+    const double t30 = (-2.0e+0) * t29;
     const double t31 = t26 * dt;
-    const double t32 = -(2.0e+0 * t31);
+    const double t32 = (-2.0e+0) * t31;
     const double t33 = t28 * dt;
     const double t34 = 5.0e-1 * t33;
     const double t35 = det * x[2];
@@ -375,7 +375,7 @@ double sok3_stabilized_s7_ls_newton(const double *par, const double x[3], const 
     const double t42 = 8.0e-1 * t41 + t30;
     const double t43 = t32 + 2.0e+0 * t37;
     const double t44 = -1.4e+0 * t41 - t30;
-    const double t45 = -(1.6e+0 * det);
+    const double t45 = (-1.6e+0) * det;
     const double t46 = t32 * x[2];
     const double t47 = pi[0] * dt * det;
     const double t48 = x[1] * t34;
@@ -473,7 +473,7 @@ double sok3_stabilized_s7_ls_newton(const double *par, const double x[3], const 
     const double t134 = 5.0e-1 * t118 - t133;
     const double t135 = t134 * t124;
     const double t136 = pi[2] - t135;
-    const double t137 = -t119 + t120 - t121 + 4.0e+0 * t122;
+    const double t137 = -t123;
     next[0] = t128;
     next[1] = t132;
     next[2] = t136;
@@ -484,7 +484,7 @@ double sok3_stabilized_s7_ls_newton(const double *par, const double x[3], const 
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_stabilized_s7_rhs_l(const long double *par, const long double pi[3], long double dpi[3])
 {
@@ -493,9 +493,9 @@ void sok3_stabilized_s7_rhs_l(const long double *par, const long double pi[3], l
     const long double t1 = pi[2] * pi[1];
     const long double t2 = 1.071428571428571428571428571428571428571e+0L * t1;
     const long double t3 = pi[2] * pi[0];
-    const long double t4 = -(1.5e+0L * t3);
+    const long double t4 = (-1.5e+0L) * t3;
     const long double t5 = pi[1] * pi[0];
-    const long double t6 = -(1.714285714285714285714285714285714285714e+0L * t5);
+    const long double t6 = (-1.714285714285714285714285714285714285714e+0L) * t5;
     dpi[0] = t2;
     dpi[1] = t4;
     dpi[2] = t6;
@@ -550,7 +550,7 @@ void sok3_stabilized_s7_omega_l(const long double *par, const long double pi[3],
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 136 as a tree, 54 after common-subexpression elimination.
+ * Operations (+ - * /): 135 as a tree, 54 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_cayley_l(const long double *par, const long double x[3], long double a[9])
 {
@@ -653,7 +653,7 @@ long double sok3_stabilized_s7_coadjoint_cayley_l(const long double *par, const 
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 710 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 710 as a tree, 137 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_ls_residual_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double f[3], long double dfdx[9])
 {
@@ -736,7 +736,7 @@ long double sok3_stabilized_s7_ls_residual_l(const long double *par, const long 
     const long double t69 = t68 * t5;
     const long double t70 = t67 - t69;
     const long double t71 = dt * t70;
-    const long double t72 = -(5.0e-1L * t71);
+    const long double t72 = (-5.0e-1L) * t71;
     const long double t73 = t72 * t5;
     const long double t74 = t19 * t37;
     const long double t75 = t74 * t5;
@@ -798,7 +798,7 @@ long double sok3_stabilized_s7_ls_residual_l(const long double *par, const long 
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 357 as a tree, 209 after common-subexpression elimination.
+ * Operations (+ - * /): 355 as a tree, 202 after common-subexpression elimination.
  */
 long double sok3_stabilized_s7_ls_newton_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double y[4], long double next[4])
 {
@@ -834,9 +834,9 @@ long double sok3_stabilized_s7_ls_newton_l(const long double *par, const long do
     const long double t27 = pi[2] * det;
     const long double t28 = -5.0e-1L * t13 + t27 + 2.5e-1L * t22;
     const long double t29 = dt * t24;
-    const long double t30 = -(2.0e+0L * t29);
+    const long double t30 = (-2.0e+0L) * t29;
     const long double t31 = t26 * dt;
-    const long double t32 = -(2.0e+0L * t31);
+    const long double t32 = (-2.0e+0L) * t31;
     const long double t33 = t28 * dt;
     const long double t34 = 5.0e-1L * t33;
     const long double t35 = det * x[2];
@@ -849,7 +849,7 @@ long double sok3_stabilized_s7_ls_newton_l(const long double *par, const long do
     const long double t42 = 8.0e-1L * t41 + t30;
     const long double t43 = t32 + 2.0e+0L * t37;
     const long double t44 = -1.4e+0L * t41 - t30;
-    const long double t45 = -(1.6e+0L * det);
+    const long double t45 = (-1.6e+0L) * det;
     const long double t46 = t32 * x[2];
     const long double t47 = pi[0] * dt * det;
     const long double t48 = x[1] * t34;
@@ -947,7 +947,7 @@ long double sok3_stabilized_s7_ls_newton_l(const long double *par, const long do
     const long double t134 = 5.0e-1L * t118 - t133;
     const long double t135 = t134 * t124;
     const long double t136 = pi[2] - t135;
-    const long double t137 = -t119 + t120 - t121 + 4.0e+0L * t122;
+    const long double t137 = -t123;
     next[0] = t128;
     next[1] = t132;
     next[2] = t136;
@@ -959,7 +959,7 @@ long double sok3_stabilized_s7_ls_newton_l(const long double *par, const long do
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_stabilized_s7_rhs_q(const sok3_float128 *par, const sok3_float128 pi[3], sok3_float128 dpi[3])
 {
@@ -968,9 +968,9 @@ void sok3_stabilized_s7_rhs_q(const sok3_float128 *par, const sok3_float128 pi[3
     const sok3_float128 t1 = pi[2] * pi[1];
     const sok3_float128 t2 = __extension__ 1.071428571428571428571428571428571428571e+0Q * t1;
     const sok3_float128 t3 = pi[2] * pi[0];
-    const sok3_float128 t4 = -(__extension__ 1.5e+0Q * t3);
+    const sok3_float128 t4 = (__extension__ -1.5e+0Q) * t3;
     const sok3_float128 t5 = pi[1] * pi[0];
-    const sok3_float128 t6 = -(__extension__ 1.714285714285714285714285714285714285714e+0Q * t5);
+    const sok3_float128 t6 = (__extension__ -1.714285714285714285714285714285714285714e+0Q) * t5;
     dpi[0] = t2;
     dpi[1] = t4;
     dpi[2] = t6;
@@ -1025,7 +1025,7 @@ void sok3_stabilized_s7_omega_q(const sok3_float128 *par, const sok3_float128 pi
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 136 as a tree, 54 after common-subexpression elimination.
+ * Operations (+ - * /): 135 as a tree, 54 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_cayley_q(const sok3_float128 *par, const sok3_float128 x[3], sok3_float128 a[9])
 {
@@ -1128,7 +1128,7 @@ sok3_float128 sok3_stabilized_s7_coadjoint_cayley_q(const sok3_float128 *par, co
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 710 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 710 as a tree, 137 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_ls_residual_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 f[3], sok3_float128 dfdx[9])
 {
@@ -1211,7 +1211,7 @@ sok3_float128 sok3_stabilized_s7_ls_residual_q(const sok3_float128 *par, const s
     const sok3_float128 t69 = t68 * t5;
     const sok3_float128 t70 = t67 - t69;
     const sok3_float128 t71 = dt * t70;
-    const sok3_float128 t72 = -(__extension__ 5.0e-1Q * t71);
+    const sok3_float128 t72 = (__extension__ -5.0e-1Q) * t71;
     const sok3_float128 t73 = t72 * t5;
     const sok3_float128 t74 = t19 * t37;
     const sok3_float128 t75 = t74 * t5;
@@ -1273,7 +1273,7 @@ sok3_float128 sok3_stabilized_s7_ls_residual_q(const sok3_float128 *par, const s
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 357 as a tree, 209 after common-subexpression elimination.
+ * Operations (+ - * /): 355 as a tree, 202 after common-subexpression elimination.
  */
 sok3_float128 sok3_stabilized_s7_ls_newton_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 y[4], sok3_float128 next[4])
 {
@@ -1309,9 +1309,9 @@ sok3_float128 sok3_stabilized_s7_ls_newton_q(const sok3_float128 *par, const sok
     const sok3_float128 t27 = pi[2] * det;
     const sok3_float128 t28 = -__extension__ 5.0e-1Q * t13 + t27 + __extension__ 2.5e-1Q * t22;
     const sok3_float128 t29 = dt * t24;
-    const sok3_float128 t30 = -(__extension__ 2.0e+0Q * t29);
+    const sok3_float128 t30 = (__extension__ -2.0e+0Q) * t29;
     const sok3_float128 t31 = t26 * dt;
-    const sok3_float128 t32 = -(__extension__ 2.0e+0Q * t31);
+    const sok3_float128 t32 = (__extension__ -2.0e+0Q) * t31;
     const sok3_float128 t33 = t28 * dt;
     const sok3_float128 t34 = __extension__ 5.0e-1Q * t33;
     const sok3_float128 t35 = det * x[2];
@@ -1324,7 +1324,7 @@ sok3_float128 sok3_stabilized_s7_ls_newton_q(const sok3_float128 *par, const sok
     const sok3_float128 t42 = __extension__ 8.0e-1Q * t41 + t30;
     const sok3_float128 t43 = t32 + __extension__ 2.0e+0Q * t37;
     const sok3_float128 t44 = -__extension__ 1.4e+0Q * t41 - t30;
-    const sok3_float128 t45 = -(__extension__ 1.6e+0Q * det);
+    const sok3_float128 t45 = (__extension__ -1.6e+0Q) * det;
     const sok3_float128 t46 = t32 * x[2];
     const sok3_float128 t47 = pi[0] * dt * det;
     const sok3_float128 t48 = x[1] * t34;
@@ -1422,7 +1422,7 @@ sok3_float128 sok3_stabilized_s7_ls_newton_q(const sok3_float128 *par, const sok
     const sok3_float128 t134 = __extension__ 5.0e-1Q * t118 - t133;
     const sok3_float128 t135 = t134 * t124;
     const sok3_float128 t136 = pi[2] - t135;
-    const sok3_float128 t137 = -t119 + t120 - t121 + __extension__ 4.0e+0Q * t122;
+    const sok3_float128 t137 = -t123;
     next[0] = t128;
     next[1] = t132;
     next[2] = t136;

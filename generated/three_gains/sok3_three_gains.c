@@ -10,7 +10,7 @@
 /*
  * Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH
  * 1.
- * Operations (+ - * /): 8 as a tree, 8 after common-subexpression elimination.
+ * Operations (+ - * /): 6 as a tree, 6 after common-subexpression elimination.
  */
 void sok3_three_gains_rhs(const double *par, const double pi[3], double dpi[3])
 {
@@ -19,9 +19,9 @@ void sok3_three_gains_rhs(const double *par, const double pi[3], double dpi[3])
     const double t1 = pi[2] * pi[1];
     const double t2 = 5.357142857142857142857142857142857142857e-1 * t1;
     const double t3 = pi[2] * pi[0];
-    const double t4 = -(3.0e+0 * t3);
+    const double t4 = (-3.0e+0) * t3;
     const double t5 = pi[1] * pi[0];
-    const double t6 = -(2.142857142857142857142857142857142857143e-1 * t5);
+    const double t6 = (-2.142857142857142857142857142857142857143e-1) * t5;
     dpi[0] = t2;
     dpi[1] = t4;
     dpi[2] = t6;
@@ -76,7 +76,7 @@ void sok3_three_gains_omega(const double *par, const double pi[3], double omega[
  * a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration
  * update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley
  * pole).
- * Operations (+ - * /): 140 as a tree, 60 after common-subexpression elimination.
+ * Operations (+ - * /): 138 as a tree, 60 after common-subexpression elimination.
  */
 double sok3_three_gains_cayley(const double *par, const double x[3], double a[9])
 {
@@ -179,7 +179,7 @@ double sok3_three_gains_coadjoint_cayley(const double *par, const double x[3], c
  * Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its
  * analytic Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns
  * det(1 - X^K/2).
- * Operations (+ - * /): 662 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 661 as a tree, 136 after common-subexpression elimination.
  */
 double sok3_three_gains_ls_residual(const double *par, const double x[3], const double pi[3], double dt, double f[3], double dfdx[9])
 {
@@ -255,7 +255,7 @@ double sok3_three_gains_ls_residual(const double *par, const double x[3], const 
     const double t62 = t61 * t5;
     const double t63 = t60 - t62;
     const double t64 = dt * t63;
-    const double t65 = -(1.953125e-3 * t64);
+    const double t65 = (-1.953125e-3) * t64;
     const double t66 = t65 * t5;
     const double t67 = t26 * t24;
     const double t68 = t67 * t5;
@@ -296,7 +296,7 @@ double sok3_three_gains_ls_residual(const double *par, const double x[3], const 
     const double t103 = t102 * t5;
     const double t104 = t101 + t103;
     const double t105 = dt * t104;
-    const double t106 = -(1.953125e-3 * t105);
+    const double t106 = (-1.953125e-3) * t105;
     const double t107 = t106 * t5;
     const double t108 = t26 * t33;
     const double t109 = t108 * t5;
@@ -326,7 +326,7 @@ double sok3_three_gains_ls_residual(const double *par, const double x[3], const 
  * y[3]. next = C(X_new) pi over one division (the momentum the step commits if x_new is
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x.
- * Operations (+ - * /): 364 as a tree, 211 after common-subexpression elimination.
+ * Operations (+ - * /): 362 as a tree, 208 after common-subexpression elimination.
  */
 double sok3_three_gains_ls_newton(const double *par, const double x[3], const double pi[3], double dt, double y[4], double next[4])
 {
@@ -362,9 +362,9 @@ double sok3_three_gains_ls_newton(const double *par, const double x[3], const do
     const double t27 = pi[2] * det;
     const double t28 = -5.0e-1 * t13 + t27 + 2.5e-1 * t22;
     const double t29 = dt * t24;
-    const double t30 = -(5.0e-1 * t29);
+    const double t30 = (-5.0e-1) * t29;
     const double t31 = t26 * dt;
-    const double t32 = -(1.25e-1 * t31);
+    const double t32 = (-1.25e-1) * t31;
     const double t33 = t28 * dt;
     const double t34 = 5.0e-1 * t33;
     const double t35 = 5.0e-1 * det;
@@ -378,7 +378,7 @@ double sok3_three_gains_ls_newton(const double *par, const double x[3], const do
     const double t43 = 1.0e-1 * t42 + t30;
     const double t44 = t32 + 2.5e-1 * t38;
     const double t45 = -1.75e-1 * t42 - t30;
-    const double t46 = -(2.0e-1 * det);
+    const double t46 = (-2.0e-1) * det;
     const double t47 = t32 * x[2];
     const double t48 = pi[0] * dt * det;
     const double t49 = x[1] * t34;
@@ -544,7 +544,7 @@ double sok3_three_gains_mk_residual(const double *par, const double x[3], const 
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 583 as a tree, 123 after common-subexpression elimination.
+ * Operations (+ - * /): 582 as a tree, 121 after common-subexpression elimination.
  */
 double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -604,7 +604,7 @@ double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const 
     const double t50 = t49 * t5;
     const double t51 = t48 - t50;
     const double t52 = dt * t51;
-    const double t53 = -(3.90625e-3 * t52);
+    const double t53 = (-3.90625e-3) * t52;
     const double t54 = t53 * t5;
     const double t55 = t25 * t23;
     const double t56 = t55 * t5;
@@ -637,7 +637,7 @@ double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const 
     const double t83 = t82 * t5;
     const double t84 = t81 - t83;
     const double t85 = dt * t84;
-    const double t86 = -(9.765625e-3 * t85);
+    const double t86 = (-9.765625e-3) * t85;
     const double t87 = t86 * t5;
     const double t88 = t14 * t10;
     const double t89 = t88 * t5;
@@ -671,7 +671,7 @@ double sok3_three_gains_mk_jacobian(const double *par, const double x[3], const 
 /*
  * Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with
  * its sign corrected, MATH 1).
- * Operations (+ - * /): 14 as a tree, 11 after common-subexpression elimination.
+ * Operations (+ - * /): 11 as a tree, 8 after common-subexpression elimination.
  */
 void sok3_three_gains_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
@@ -680,11 +680,11 @@ void sok3_three_gains_mk_jacobian0(const double *par, const double pi[3], double
     const double t1 = pi[2] * dt;
     const double t2 = pi[1] * dt;
     const double t3 = 2.5e-1 * t2;
-    const double t4 = -(3.571428571428571428571428571428571428571e-1 * t1);
+    const double t4 = (-3.571428571428571428571428571428571428571e-1) * t1;
     const double t5 = pi[0] * dt;
-    const double t6 = -(3.571428571428571428571428571428571428571e-1 * t5);
+    const double t6 = (-3.571428571428571428571428571428571428571e-1) * t5;
     const double t7 = 6.25e-1 * t2;
-    const double t8 = -(2.5e+0 * t5);
+    const double t8 = (-2.5e+0) * t5;
     dfdx[0] = 1.0e+0;
     dfdx[1] = t1;
     dfdx[2] = t3;
