@@ -197,7 +197,7 @@ std::vector<certificate> certify(const derivation &d)
         const matrix cpi = d.cminus_num.mul(pi).mul_scalar(pow(det, -1));
         add("homogeneous_update_is_coadjoint_cayley",
             "at y = y4 x: pi + (-y4 u + v/2)/den = C(X) pi and den = y4^2 det(1 - X^K/2)", "MATH 1a",
-            zero_matrix(ex_to<matrix>(unstaged(d.homog_update, d.update_stages).subs(to_x)).sub(cpi)) &&
+            zero_matrix(ex_to<matrix>(unstaged(unstaged(d.homog_update, d.update_stages), d.newton_stages).subs(to_x)).sub(cpi)) &&
                 is_zero_identity(d.homog_den.subs(to_x) - s.y[3] * s.y[3] * det));
     }
     add("mk_residual_is_sinv_ls_residual", "F_MK = S^-1 F_LS", "(50), MATH 1b", zero_matrix(ex_to<matrix>(d.full(d.mk_f.sub(d.sinv.mul(d.ls_f))))));

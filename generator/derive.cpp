@@ -165,7 +165,7 @@ void assemble(derivation &d)
     //   r = G x - D (1 + A/2) F = dt D pi + x cross q   (the A S x and hat(q) x terms cancel).
     {
         const ex dsym = s.det;
-        const matrix a = hat(s.x[0], s.x[1], s.x[2]).mul(d.kmat);
+        const matrix a = hat(s.x[0], s.x[1], s.x[2]).mul(d.kmat);  // A = X^K
         stage_list &st = d.newton_stages;
         st.clear();
         auto stage = [&](const char *name, unsigned i, const ex &value) {
@@ -173,14 +173,19 @@ void assemble(derivation &d)
             st.push_back({sym, value});
             return sym;
         };
-        matrix u(3, 1), v(3, 1), dw(3, 1), q(3, 1), g(3, 3), r(3, 1);
-        const matrix au = a.mul(pi);
+        // Kmat is diagonal: Kmat v is a stage of its own, so that x^K v = x cross (Kmat v) costs a
+        // cross product (and Kmat pi is shared with the update below).
+        const matrix hx = hat(s.x[0], s.x[1], s.x[2]);
+        matrix kp(3, 1), u(3, 1), ku(3, 1), v(3, 1), dw(3, 1), hk(3, 1), q(3, 1), g(3, 3), r(3, 1);
+        for (unsigned i = 0; i < 3; ++i) kp(i, 0) = stage("kp", i, d.kmat(i, i) * s.pi[i]);
+        const matrix au = hx.mul(kp);
         for (unsigned i = 0; i < 3; ++i) u(i, 0) = stage("u", i, au(i, 0));
-        const matrix av = a.mul(u);
+        for (unsigned i = 0; i < 3; ++i) ku(i, 0) = stage("ku", i, d.kmat(i, i) * u(i, 0));
+        const matrix av = hx.mul(ku);
         for (unsigned i = 0; i < 3; ++i) v(i, 0) = stage("v", i, av(i, 0));
         for (unsigned i = 0; i < 3; ++i) dw(i, 0) = stage("dw", i, dsym * s.pi[i] - u(i, 0) / 2 + v(i, 0) / 4);
-        const matrix kq = d.kmat.mul(dw).mul_scalar(s.dt / 2);
-        for (unsigned i = 0; i < 3; ++i) q(i, 0) = stage("q", i, kq(i, 0));
+        for (unsigned i = 0; i < 3; ++i) hk(i, 0) = stage("hk", i, s.dt / 2 * d.kmat(i, i));
+        for (unsigned i = 0; i < 3; ++i) q(i, 0) = stage("q", i, hk(i, 0) * dw(i, 0));
         const matrix gv = d.smat.mul_scalar(dsym).add(a.mul(d.smat).mul_scalar(dsym / 2)).sub(hat(q(0, 0), q(1, 0), q(2, 0)));
         for (unsigned i = 0; i < 3; ++i)
             for (unsigned j = 0; j < 3; ++j) g(i, j) = stage("g", 3 * i + j, gv(i, j));
@@ -193,14 +198,18 @@ void assemble(derivation &d)
         stage_list &us = d.update_stages;
         us.clear();
         const matrix yv = column(s.y[0], s.y[1], s.y[2]);
-        const matrix ay = hat(s.y[0], s.y[1], s.y[2]).mul(d.kmat);
-        matrix uy(3, 1), vy(3, 1);
-        const matrix auy = ay.mul(pi);
+        const matrix hy = hat(s.y[0], s.y[1], s.y[2]);
+        matrix uy(3, 1), kuy(3, 1), vy(3, 1);
+        const matrix auy = hy.mul(kp);  // Kmat pi: the Newton stage kp
         for (unsigned i = 0; i < 3; ++i) {
             uy(i, 0) = stage_symbol("uy", i);
             us.push_back({uy(i, 0), auy(i, 0)});
         }
-        const matrix avy = ay.mul(uy);
+        for (unsigned i = 0; i < 3; ++i) {
+            kuy(i, 0) = stage_symbol("kuy", i);
+            us.push_back({kuy(i, 0), d.kmat(i, i) * uy(i, 0)});
+        }
+        const matrix avy = hy.mul(kuy);
         for (unsigned i = 0; i < 3; ++i) {
             vy(i, 0) = stage_symbol("vy", i);
             us.push_back({vy(i, 0), avy(i, 0)});

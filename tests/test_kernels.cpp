@@ -306,11 +306,11 @@ void rebind(const scene_case &c, const sok3::kernel &k, const point &p, const st
     const sok3::digits_guard guard(40);
     for (size_t o = 0; o < k.outputs.size(); ++o) {
         const sok3::kernel_output &ko = k.outputs[o];
+        for (const auto &st : ko.stages) { /* later outputs may use any earlier stage */
+            mk[st.first] = st.second.subs(mk);
+            mkabs[st.first] = absolute_form(expand(st.second)).subs(mkabs).evalf();
+        }
         if (bound) {
-            for (const auto &st : ko.stages) {
-                mk[st.first] = st.second.subs(mk);
-                mkabs[st.first] = absolute_form(expand(st.second)).subs(mkabs).evalf();
-            }
             for (size_t j = 0; j < ko.exprs.size(); ++j) {
                 ref[o][j] = ex_to<numeric>(ex_to<numeric>(ko.exprs[j].subs(mk)).evalf());
                 mag[o][j] = ex_to<numeric>(absolute_form(expand(ko.exprs[j])).subs(mkabs).evalf());
