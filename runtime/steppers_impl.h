@@ -6,6 +6,15 @@
  * kit never uses); works for every real type, including binary128, without libm. */
 #define FINITE(x) ((x) - (x) == 0)
 
+/* body for i = 0, 1, 2, unrolled by hand on the per-step path: GCC -O2 keeps 3-trip loops rolled,
+ * with their arrays in memory, and the step is then 1.6x slower than at -O3. */
+#define EACH3(i, body)          \
+    do {                        \
+        { const int i = 0; body } \
+        { const int i = 1; body } \
+        { const int i = 2; body } \
+    } while (0)
+
 static SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
 
 static int SOK3_F(finite3_)(const SOK3_R v[3]) { return FINITE(v[0]) && FINITE(v[1]) && FINITE(v[2]); }
@@ -65,7 +74,7 @@ static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_
             const SOK3_R *x0 = w->history[h], *x1 = w->history[h >= 1 ? h - 1 : h + 5],
                          *x2 = w->history[h >= 2 ? h - 2 : h + 4], *x3 = w->history[h >= 3 ? h - 3 : h + 3],
                          *x4 = w->history[h >= 4 ? h - 4 : h + 2], *x5 = w->history[h >= 5 ? h - 5 : h + 1];
-            for (int i = 0; i < 3; ++i) x[i] = 6 * (x0[i] + x4[i]) - 15 * (x1[i] + x3[i]) + 20 * x2[i] - x5[i];
+            EACH3(i, x[i] = 6 * (x0[i] + x4[i]) - 15 * (x1[i] + x3[i]) + 20 * x2[i] - x5[i];);
             return;
         }
         const SOK3_R *c = weight[p - 1];
@@ -137,7 +146,7 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
     int rc;
     if (next) {
         rc = SOK3_F(check_det_)(next[3]);
-        for (int i = 0; i < 3; ++i) out[i] = next[i];
+        EACH3(i, out[i] = next[i];);
     } else {
         rc = SOK3_F(check_det_)(m->coadjoint_cayley(m->par, x, pi, out));
     }
@@ -155,15 +164,12 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
             }
         for (int i = 0; i < 9; ++i) a[i] = anew[i];
     }
-    for (int i = 0; i < 3; ++i) pi[i] = out[i];
+    EACH3(i, pi[i] = out[i];);
     /* the history: x is the accepted Cayley argument of this step; a step that does not
      * continue the last one starts it afresh */
     if (!continues) w->history_len = 0;
     const int head = w->history_head == 5 ? 0 : w->history_head + 1;
-    for (int i = 0; i < 3; ++i) {
-        w->history[head][i] = x[i];
-        w->history_pi[i] = out[i];
-    }
+    EACH3(i, w->history[head][i] = x[i]; w->history_pi[i] = out[i];);
     w->history_head = head;
     if (w->history_len < 6) w->history_len += 1;
     w->history_dt = dt;
@@ -181,16 +187,14 @@ static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R 
     SOK3_R x[3], y[4], next[4];
     const int continues = SOK3_F(continues_)(m, w, dt, pi);
     SOK3_F(predict_)(m, w, dt, pi, continues, x);
-    SOK3_R xscale = 0;
-    for (int i = 0; i < 3; ++i) {
-        const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]);
-        xscale = v > xscale ? v : xscale; /* finite: pi, dt and sdiag are */
-    }
+    SOK3_R xscale = 0, pin = 0; /* finite: pi, dt and sdiag are */
+    EACH3(i, const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]); const SOK3_R ap = SOK3_F(abs_)(pi[i]);
+          xscale = v > xscale ? v : xscale; pin = ap > pin ? ap : pin;);
     const SOK3_R xtol = w->tol * xscale;
     const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
     const SOK3_R sigma = m->norms[0], kn = m->norms[1], gamma = m->norms[2];
     const int bounded = sigma > 0 && kn > 0 && gamma >= 0;
-    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * SOK3_F(norm_inf_)(pi, 3), k2 = k1 * kn;
+    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * pin, k2 = k1 * kn;
     int it = 0, rc = SOK3_OK;
     for (;;) {
         ++it;
@@ -201,20 +205,17 @@ static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R 
         }
         const SOK3_R inv = 1 / y[3];
         SOK3_R xnew[3], xn = 0, n = 0;
-        for (int i = 0; i < 3; ++i) xnew[i] = y[i] * inv;
+        EACH3(i, xnew[i] = y[i] * inv;);
         const SOK3_R d0 = x[0] - xnew[0], d1 = x[1] - xnew[1], d2 = x[2] - xnew[2];
         if (!FINITE(d0 + d1 + d2)) { /* Inf or NaN in any: the sum is not finite */
             rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
             break;
         }
-        for (int i = 0; i < 3; ++i) {
-            const SOK3_R ax = SOK3_F(abs_)(x[i]);
-            xn = ax > xn ? ax : xn;
-        }
+        EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); xn = ax > xn ? ax : xn;);
         n = SOK3_F(abs_)(d0);
         n = SOK3_F(abs_)(d1) > n ? SOK3_F(abs_)(d1) : n;
         n = SOK3_F(abs_)(d2) > n ? SOK3_F(abs_)(d2) : n;
-        for (int i = 0; i < 3; ++i) x[i] = xnew[i];
+        EACH3(i, x[i] = xnew[i];);
         if (n <= xtol || (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target))) break;
         if (it >= w->max_iter) {
             rc = SOK3_ENOCONV;
@@ -342,3 +343,4 @@ int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3
 }
 
 #undef FINITE
+#undef EACH3
