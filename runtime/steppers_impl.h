@@ -55,6 +55,12 @@ static int SOK3_F(continues_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, 
            w->history_pi[0] == pi[0] && w->history_pi[1] == pi[1] && w->history_pi[2] == pi[2];
 }
 
+/* Does the predictor start from the history (given that the step continues)? */
+static int SOK3_F(uses_history_)(const SOK3_WS *w, int continues)
+{
+    return continues && w->extrapolation > 0 && w->history_len >= w->extrapolation;
+}
+
 /* The start of the iteration (sok3/stepper.h): with a history of at least `extrapolation` = p
  * accepted x's, their order-p polynomial extrapolation; otherwise `predictor` fixed-point sweeps
  * of the midpoint equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb (no
@@ -62,7 +68,7 @@ static int SOK3_F(continues_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, 
 static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], int continues, SOK3_R x[3])
 {
     const int p = w->extrapolation;
-    if (continues && p > 0 && w->history_len >= p) {
+    if (SOK3_F(uses_history_)(w, continues)) {
         /* (-1)^(j+1) binom(p, j), j = 1..p: exact for polynomials of degree p - 1 */
         static const SOK3_R weight[5][5] = {{1, 0, 0, 0, 0},
                                             {2, -1, 0, 0, 0},
@@ -186,7 +192,6 @@ static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R 
 {
     SOK3_R x[3], y[4], next[4];
     const int continues = SOK3_F(continues_)(m, w, dt, pi);
-    SOK3_F(predict_)(m, w, dt, pi, continues, x);
     SOK3_R xscale = 0, pin = 0; /* finite: pi, dt and sdiag are */
     EACH3(i, const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]); const SOK3_R ap = SOK3_F(abs_)(pi[i]);
           xscale = v > xscale ? v : xscale; pin = ap > pin ? ap : pin;);
@@ -196,31 +201,40 @@ static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R 
     const int bounded = sigma > 0 && kn > 0 && gamma >= 0;
     const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * pin, k2 = k1 * kn;
     int it = 0, rc = SOK3_OK;
-    for (;;) {
-        ++it;
-        const SOK3_R det = m->ls_newton(m->par, x, pi, dt, y, next);
-        if (!(det > 0)) {
-            rc = SOK3_F(check_det_)(det);
-            break;
+    /* From the history when the step continues; if that start fails (it crossed the Cayley pole,
+     * or Newton did not converge from it), once more from the sweeps: the history only speeds
+     * the step up and never makes it fail. */
+    for (int from_history = continues; from_history >= 0; --from_history) {
+        SOK3_F(predict_)(m, w, dt, pi, from_history, x);
+        rc = SOK3_OK;
+        for (int k = 1;; ++k) {
+            ++it;
+            const SOK3_R det = m->ls_newton(m->par, x, pi, dt, y, next);
+            if (!(det > 0)) {
+                rc = SOK3_F(check_det_)(det);
+                break;
+            }
+            const SOK3_R inv = 1 / y[3];
+            SOK3_R xnew[3], xn = 0, n = 0;
+            EACH3(i, xnew[i] = y[i] * inv;);
+            const SOK3_R d0 = x[0] - xnew[0], d1 = x[1] - xnew[1], d2 = x[2] - xnew[2];
+            if (!FINITE(d0 + d1 + d2)) { /* Inf or NaN in any: the sum is not finite */
+                rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
+                break;
+            }
+            EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); xn = ax > xn ? ax : xn;);
+            n = SOK3_F(abs_)(d0);
+            n = SOK3_F(abs_)(d1) > n ? SOK3_F(abs_)(d1) : n;
+            n = SOK3_F(abs_)(d2) > n ? SOK3_F(abs_)(d2) : n;
+            EACH3(i, x[i] = xnew[i];);
+            if (n <= xtol || (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target))) break;
+            if (k >= w->max_iter) {
+                rc = SOK3_ENOCONV;
+                break;
+            }
         }
-        const SOK3_R inv = 1 / y[3];
-        SOK3_R xnew[3], xn = 0, n = 0;
-        EACH3(i, xnew[i] = y[i] * inv;);
-        const SOK3_R d0 = x[0] - xnew[0], d1 = x[1] - xnew[1], d2 = x[2] - xnew[2];
-        if (!FINITE(d0 + d1 + d2)) { /* Inf or NaN in any: the sum is not finite */
-            rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
-            break;
-        }
-        EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); xn = ax > xn ? ax : xn;);
-        n = SOK3_F(abs_)(d0);
-        n = SOK3_F(abs_)(d1) > n ? SOK3_F(abs_)(d1) : n;
-        n = SOK3_F(abs_)(d2) > n ? SOK3_F(abs_)(d2) : n;
-        EACH3(i, x[i] = xnew[i];);
-        if (n <= xtol || (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target))) break;
-        if (it >= w->max_iter) {
-            rc = SOK3_ENOCONV;
-            break;
-        }
+        if (rc != SOK3_ESINGULAR && rc != SOK3_ENOCONV) break;
+        if (!from_history || !SOK3_F(uses_history_)(w, from_history)) break;
     }
     if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, next, pi, a, it, continues);
     if (rc) w->failures += 1;
@@ -244,7 +258,6 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
     if (kind == 0 && m->ls_newton) return SOK3_F(ls_fused_)(m, w, dt, pi, a);
     SOK3_R x[3], f[3], jac[9], dx[3], scale[3];
     const int continues = SOK3_F(continues_)(m, w, dt, pi);
-    SOK3_F(predict_)(m, w, dt, pi, continues, x);
     for (int i = 0; i < 3; ++i) scale[i] = dt * pi[i] / m->sdiag[i];
     const SOK3_R xscale = SOK3_F(norm_inf_)(scale, 3), xtol = w->tol * xscale;
     /* the Newton bound's constants (sok3/stepper.h); none without the model's norms */
@@ -255,56 +268,63 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
      * one, so H stays conserved to round-off */
     const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
     if (kind == 1) m->mk_jacobian0(m->par, pi, dt, jac);
-    rc = SOK3_ENOCONV;
-    SOK3_R n_prev = 0;
-    int it;
-    for (it = 1; it <= w->max_iter; ++it) {
-        SOK3_R det;
-        if (kind == 0) {
-            det = m->ls_residual(m->par, x, pi, dt, f, jac);
-        } else {
-            det = m->mk_residual(m->par, x, pi, dt, f);
-            if (kind == 2 && SOK3_F(check_det_)(det) == SOK3_OK) m->mk_jacobian(m->par, x, pi, dt, jac);
-        }
-        int d = SOK3_F(check_det_)(det);
-        if (d) {
-            rc = d;
-            break;
-        }
-        if (!SOK3_F(finite3_)(f)) {
-            rc = SOK3_ENONFINITE;
-            break;
-        }
-        if (!SOK3_F(solve3_)(jac, f, dx)) {
-            rc = SOK3_ENOCONV; /* singular Jacobian */
-            break;
-        }
-        const SOK3_R xn = SOK3_F(norm_inf_)(x, 3);
-        for (int i = 0; i < 3; ++i) x[i] -= dx[i];
-        const SOK3_R n = SOK3_F(norm_inf_)(dx, 3);
-        if (n <= xtol) {
-            rc = SOK3_OK;
-            break;
-        }
-        if (kind != 1) {
-            /* full Newton: the Newton-Kantorovich bound of sok3/stepper.h */
-            if (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target)) {
+    int it = 0;
+    /* from the history, and once more from the sweeps if that start fails (see ls_fused_) */
+    for (int from_history = continues; from_history >= 0; --from_history) {
+        SOK3_F(predict_)(m, w, dt, pi, from_history, x);
+        rc = SOK3_ENOCONV;
+        SOK3_R n_prev = 0;
+        for (int k = 1; k <= w->max_iter; ++k) {
+            ++it;
+            SOK3_R det;
+            if (kind == 0) {
+                det = m->ls_residual(m->par, x, pi, dt, f, jac);
+            } else {
+                det = m->mk_residual(m->par, x, pi, dt, f);
+                if (kind == 2 && SOK3_F(check_det_)(det) == SOK3_OK) m->mk_jacobian(m->par, x, pi, dt, jac);
+            }
+            int d = SOK3_F(check_det_)(det);
+            if (d) {
+                rc = d;
+                break;
+            }
+            if (!SOK3_F(finite3_)(f)) {
+                rc = SOK3_ENONFINITE;
+                break;
+            }
+            if (!SOK3_F(solve3_)(jac, f, dx)) {
+                rc = SOK3_ENOCONV; /* singular Jacobian */
+                break;
+            }
+            const SOK3_R xn = SOK3_F(norm_inf_)(x, 3);
+            for (int i = 0; i < 3; ++i) x[i] -= dx[i];
+            const SOK3_R n = SOK3_F(norm_inf_)(dx, 3);
+            if (n <= xtol) {
                 rc = SOK3_OK;
                 break;
             }
-        } else if (it >= 2 && n < n_prev / 2) {
-            /* Simplified Newton converges linearly: from the last two updates (theta = n / n_prev
-             * < 1/2) the rest of the iteration would change x by about theta / (1 - theta) n.
-             * When 16 times that is below the unit round-off of x, x is converged to round-off and
-             * the confirming evaluation is saved (held to round-off, not to tol, so that H stays
-             * conserved). */
-            const SOK3_R theta = n / n_prev;
-            if (16 * (theta / (1 - theta) * n) <= SOK3_EPS / 2 * xscale) {
-                rc = SOK3_OK;
-                break;
+            if (kind != 1) {
+                /* full Newton: the Newton-Kantorovich bound of sok3/stepper.h */
+                if (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target)) {
+                    rc = SOK3_OK;
+                    break;
+                }
+            } else if (k >= 2 && n < n_prev / 2) {
+                /* Simplified Newton converges linearly: from the last two updates (theta = n /
+                 * n_prev < 1/2) the rest of the iteration would change x by about theta / (1 -
+                 * theta) n. When 16 times that is below the unit round-off of x, x is converged to
+                 * round-off and the confirming evaluation is saved (held to round-off, not to tol,
+                 * so that H stays conserved). */
+                const SOK3_R theta = n / n_prev;
+                if (16 * (theta / (1 - theta) * n) <= SOK3_EPS / 2 * xscale) {
+                    rc = SOK3_OK;
+                    break;
+                }
             }
+            n_prev = n;
         }
-        n_prev = n;
+        if (rc != SOK3_ESINGULAR && rc != SOK3_ENOCONV) break;
+        if (!from_history || !SOK3_F(uses_history_)(w, from_history)) break;
     }
     if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, NULL, pi, a, it, continues);
     if (rc) w->failures += 1;

@@ -699,3 +699,31 @@ Test(newton, a_failure_keeps_the_history)
     cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
     cr_expect_eq(w.last_iterations, 1, "the history was lost: %d iterations", w.last_iterations);
 }
+
+/* A start from the history that fails (here a corrupted history puts it beyond the Cayley pole)
+ * is retried from the sweeps: the step then equals, bit for bit, the step from a new workspace,
+ * for Lewis-Simo (fused and residual paths) and Munthe-Kaas. */
+Test(newton, a_failed_start_from_the_history_is_retried_from_the_sweeps)
+{
+    const sok3_model *m = scene("paper_s4");
+    sok3_model residual_path = *m;
+    residual_path.ls_newton = NULL;
+    const sok3_model *models[3] = {m, &residual_path, m};
+    for (int k = 0; k < 3; ++k) {
+        int (*step)(const sok3_model *, sok3_workspace *, double, double *, double *) = k == 2 ? sok3_mk_step : sok3_ls_step;
+        sok3_workspace w;
+        sok3_workspace_init(&w);
+        double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        for (int n = 0; n < 10; ++n) cr_assert_eq(step(models[k], &w, 0x1p-6, p, NULL), SOK3_OK);
+        for (int j = 0; j < 6; ++j) /* det(1 - X^K/2) = 1 - 10^2 - 10^2 < 0 at x = (10, 10, 0) */
+            w.history[j][0] = w.history[j][1] = 10, w.history[j][2] = 0;
+        double fresh[3] = {p[0], p[1], p[2]};
+        sok3_workspace wf;
+        sok3_workspace_init(&wf);
+        cr_assert_eq(step(models[k], &w, 0x1p-6, p, NULL), SOK3_OK, "case %d: the retry from the sweeps failed", k);
+        cr_assert_eq(step(models[k], &wf, 0x1p-6, fresh, NULL), SOK3_OK);
+        cr_expect(memcmp(p, fresh, sizeof p) == 0, "case %d: the retried step differs from a fresh one", k);
+        cr_expect_eq(w.last_iterations, wf.last_iterations + 1, "case %d: %d iterations, fresh %d + the failed start", k,
+                     w.last_iterations, wf.last_iterations);
+    }
+}

@@ -85,7 +85,9 @@ typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
  * sum_j (-1)^(j+1) binom(p, j) x_{n+1-j}); otherwise from the sweeps above. x is smooth along a
  * trajectory, so at dt = 2^-6 on paper_s4 the order-6 guess is within 3e-10 of the root and one
  * Newton iteration (with the bound above) ends the step. The predictor changes only where
- * Newton starts, not what it converges to. 0 turns it off. */
+ * Newton starts, not what it converges to; a start from the history that fails (across the
+ * Cayley pole, or no convergence) is retried once from the sweeps, so the history never makes a
+ * step fail. 0 turns it off. */
 
 /* *w = default settings (tol 1e-14, max_iter 50, full_newton 0, predictor 1, extrapolation 6),
  * zero counts, empty history; w must not be NULL. A workspace may be reused across steps and
