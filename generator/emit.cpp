@@ -700,21 +700,6 @@ emission emit_model(const derivation &d, const derivation &symbolic, const std::
         v["KDIAG"] = arr(kd, 3);
         v["SDIAG"] = arr(sd, 3);
         v["GDIAG"] = arr(gd, 3);
-        {
-            // The Newton bound's constants (sok3/stepper.h): |S^-1|_inf, |Kmat|_inf, |g|_inf / 4.
-            ex nb[3] = {0, 0, 0};
-            auto absmax = [&](const ex &cur, const ex &e) {
-                const digits_guard guard(50);
-                const ex a = abs(e), va = evalf(a), vc = evalf(cur);
-                return (is_a<numeric>(va) && is_a<numeric>(vc) && ex_to<numeric>(va) > ex_to<numeric>(vc)) ? a : cur;
-            };
-            for (unsigned i = 0; i < 3; ++i) {
-                nb[0] = absmax(nb[0], d.sinv(i, i));
-                nb[1] = absmax(nb[1], d.kmat(i, i));
-                nb[2] = absmax(nb[2], d.killing(i, i) / 4);
-            }
-            v["NORMS"] = arr(nb, 3);
-        }
         v["PI0"] = arr(info.pi0, 3);
         v["ATTITUDE0"] = arr(info.attitude0, 4);
         v["DT"] = info.parametric ? c_literal(0, t) : lit(info.dt);

@@ -48,14 +48,6 @@ const sok3_model *sok3_scene_find(const char *name)
             b.gains[i] = gains[i];                                                                      \
         }                                                                                               \
         b.diagonals(par, b.kdiag, b.sdiag, b.gdiag);                                                    \
-        for (int i = 0; i < 3; ++i) { /* the Newton bound's constants (sok3/stepper.h) */             \
-            const R si = 1 / (b.sdiag[i] < 0 ? -b.sdiag[i] : b.sdiag[i]);                              \
-            const R ki = b.kdiag[i] < 0 ? -b.kdiag[i] : b.kdiag[i];                                     \
-            const R gi = (b.gdiag[i] < 0 ? -b.gdiag[i] : b.gdiag[i]) / 4;                               \
-            b.norms[0] = i == 0 || si > b.norms[0] ? si : b.norms[0];                                   \
-            b.norms[1] = i == 0 || ki > b.norms[1] ? ki : b.norms[1];                                   \
-            b.norms[2] = i == 0 || gi > b.norms[2] ? gi : b.norms[2];                                   \
-        }                                                                                               \
         *m = b;                                                                                         \
         return SOK3_OK;                                                                                 \
     }

@@ -19,16 +19,6 @@ static SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
 
 static int SOK3_F(finite3_)(const SOK3_R v[3]) { return FINITE(v[0]) && FINITE(v[1]) && FINITE(v[2]); }
 
-static SOK3_R SOK3_F(norm_inf_)(const SOK3_R *v, int n)
-{
-    SOK3_R m = 0;
-    for (int i = 0; i < n; ++i) {
-        SOK3_R a = SOK3_F(abs_)(v[i]);
-        if (!(a <= m)) m = a; /* NaN propagates */
-    }
-    return m;
-}
-
 /* Solve J d = f for 3x3 row-major J by the adjugate: d = adj(J) f / det(J), straight-line with
  * one division. The Newton matrices here are S + O(dt) (Lewis-Simo) or 1 + O(dt) (Munthe-Kaas),
  * well conditioned for any step Newton can take, where this is as accurate as pivoted
@@ -102,21 +92,47 @@ static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_
     for (int i = 0; i < 3; ++i) x[i] = dt * mid[i] / m->sdiag[i];
 }
 
-/* The Newton-Kantorovich acceptance of sok3/stepper.h for full Newton, from an iterate x0 with
- * |x0| = xn, det(1 - X0^K/2) = det, to x1 = x0 - dx with |dx| = n. The step's constants are
- * k1 = |dt| sigma k |pi_n| and k2 = k1 k. With e = D_lo m (so m = e / D_lo) the conditions
- * h <= 1/2, 4 c n <= 1 and 4 c n^2 <= target are multiplied through by powers of D_lo > 0 (no
- * division). True only when the bound proves |x1 - x*| <= target; false when the model has no
- * norms or anything is not finite. */
-static int SOK3_F(newton_bound_accepts_)(const SOK3_MODEL *m, SOK3_R k1, SOK3_R k2, SOK3_R xn, SOK3_R n, SOK3_R det, SOK3_R target)
+/* The step's tolerances and the constants of the Newton bound (sok3/stepper.h), computed once
+ * per step from pi_n, dt and the model's diagonals (finite: check_args_ ran):
+ *   xscale = |dt S^-1 pi_n|, xtol = tol xscale (the plain test), target = min(tol, u) xscale
+ *   (the bound's, held to the unit round-off of x so that H stays conserved to round-off);
+ *   k = |Kmat|, gamma = |g| / 4, k1 = |dt| sigma k |pi_n| with sigma = |S^-1|, k2 = k1 k. */
+typedef struct {
+    SOK3_R xscale, xtol, target, k, gamma, k1, k2;
+} SOK3_F(step_scales_);
+
+static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
 {
-    const SOK3_R k = m->norms[1], gamma = m->norms[2];
-    const SOK3_R rho = 2 * n, a = 2 * k * (xn + rho);
-    const SOK3_R dlo = det - 3 * gamma * (2 * xn * rho + rho * rho);
+    SOK3_F(step_scales_) c;
+    SOK3_R xscale = 0, pin = 0, sigma = 0, k = 0, gamma = 0;
+    EACH3(i, const SOK3_R si = 1 / SOK3_F(abs_)(m->sdiag[i]); const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * si;
+          const SOK3_R ap = SOK3_F(abs_)(pi[i]); const SOK3_R ak = SOK3_F(abs_)(m->kdiag[i]);
+          const SOK3_R ag = SOK3_F(abs_)(m->gdiag[i]) / 4; xscale = v > xscale ? v : xscale; pin = ap > pin ? ap : pin;
+          sigma = si > sigma ? si : sigma; k = ak > k ? ak : k; gamma = ag > gamma ? ag : gamma;);
+    c.xscale = xscale;
+    c.xtol = w->tol * xscale;
+    c.target = SOK3_EPS / 2 * xscale < c.xtol ? SOK3_EPS / 2 * xscale : c.xtol;
+    c.k = k;
+    c.gamma = gamma;
+    c.k1 = SOK3_F(abs_)(dt) * sigma * k * pin;
+    c.k2 = c.k1 * k;
+    return c;
+}
+
+/* The Newton-Kantorovich acceptance of sok3/stepper.h for full Newton, from an iterate x0 with
+ * |x0| = xn, det(1 - X0^K/2) = det, to x1 = x0 - dx with |dx| = n. With e = D_lo m (so
+ * m = e / D_lo) the conditions h <= 1/2, 4 c n <= 1 and 4 c n^2 <= target are multiplied through
+ * by powers of D_lo > 0 (no division). True only when the bound proves |x1 - x*| <= target;
+ * false when its constants do not apply (k1 = 0: pi = 0, where the plain test decides) or
+ * anything is not finite. */
+static inline int SOK3_F(newton_bound_accepts_)(const SOK3_F(step_scales_) *c, SOK3_R xn, SOK3_R n, SOK3_R det)
+{
+    const SOK3_R rho = 2 * n, a = 2 * c->k * (xn + rho);
+    const SOK3_R dlo = det - 3 * c->gamma * (2 * xn * rho + rho * rho);
     const SOK3_R e = dlo + (a / 2 + a * a / 4), e2 = e * e;
-    const SOK3_R p = dlo * dlo - k1 * e2;                /* (1 - h) D_lo^2 */
-    const SOK3_R lhs = 4 * k2 * e2 * e * n, rhs = p * dlo; /* 4 c n <= 1, times (1 - h) D_lo^3 */
-    return dlo > 0 && 2 * p >= dlo * dlo && lhs <= rhs && lhs * n <= target * rhs;
+    const SOK3_R p = dlo * dlo - c->k1 * e2;                /* (1 - h) D_lo^2 */
+    const SOK3_R lhs = 4 * c->k2 * e2 * e * n, rhs = p * dlo; /* 4 c n <= 1, times (1 - h) D_lo^3 */
+    return c->k2 > 0 && dlo > 0 && 2 * p >= dlo * dlo && lhs <= rhs && lhs * n <= c->target * rhs;
 }
 
 static int SOK3_F(check_args_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
@@ -186,65 +202,10 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
     return SOK3_OK;
 }
 
-/* Lewis-Simo on the fused ls_newton kernel: the iteration of newton_step_ (kind 0) written out
- * for the common case, one kernel call per iteration. Arguments are checked by the caller. */
-static int SOK3_F(ls_fused_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a)
-{
-    SOK3_R x[3], y[4], next[4];
-    const int continues = SOK3_F(continues_)(m, w, dt, pi);
-    SOK3_R xscale = 0, pin = 0; /* finite: pi, dt and sdiag are */
-    EACH3(i, const SOK3_R v = SOK3_F(abs_)(dt * pi[i] / m->sdiag[i]); const SOK3_R ap = SOK3_F(abs_)(pi[i]);
-          xscale = v > xscale ? v : xscale; pin = ap > pin ? ap : pin;);
-    const SOK3_R xtol = w->tol * xscale;
-    const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
-    const SOK3_R sigma = m->norms[0], kn = m->norms[1], gamma = m->norms[2];
-    const int bounded = sigma > 0 && kn > 0 && gamma >= 0;
-    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * pin, k2 = k1 * kn;
-    int it = 0, rc = SOK3_OK;
-    /* From the history when the step continues; if that start fails (it crossed the Cayley pole,
-     * or Newton did not converge from it), once more from the sweeps: the history only speeds
-     * the step up and never makes it fail. */
-    for (int from_history = continues; from_history >= 0; --from_history) {
-        SOK3_F(predict_)(m, w, dt, pi, from_history, x);
-        rc = SOK3_OK;
-        for (int k = 1;; ++k) {
-            ++it;
-            const SOK3_R det = m->ls_newton(m->par, x, pi, dt, y, next);
-            if (!(det > 0)) {
-                rc = SOK3_F(check_det_)(det);
-                break;
-            }
-            const SOK3_R inv = 1 / y[3];
-            SOK3_R xnew[3], xn = 0, n = 0;
-            EACH3(i, xnew[i] = y[i] * inv;);
-            const SOK3_R d0 = x[0] - xnew[0], d1 = x[1] - xnew[1], d2 = x[2] - xnew[2];
-            if (!FINITE(d0 + d1 + d2)) { /* Inf or NaN in any: the sum is not finite */
-                rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
-                break;
-            }
-            EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); xn = ax > xn ? ax : xn;);
-            n = SOK3_F(abs_)(d0);
-            n = SOK3_F(abs_)(d1) > n ? SOK3_F(abs_)(d1) : n;
-            n = SOK3_F(abs_)(d2) > n ? SOK3_F(abs_)(d2) : n;
-            EACH3(i, x[i] = xnew[i];);
-            if (n <= xtol || (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target))) break;
-            if (k >= w->max_iter) {
-                rc = SOK3_ENOCONV;
-                break;
-            }
-        }
-        if (rc != SOK3_ESINGULAR && rc != SOK3_ENOCONV) break;
-        if (!from_history || !SOK3_F(uses_history_)(w, from_history)) break;
-    }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, next, pi, a, it, continues);
-    if (rc) w->failures += 1;
-    return rc;
-}
-
 /* The Newton iteration shared by both methods: `kind` 0 Lewis-Simo (full Newton on F), 1
  * Munthe-Kaas simplified (DF_MK(0) throughout), 2 Munthe-Kaas full Newton. Lewis-Simo runs on
- * the fused ls_newton kernel (ls_fused_) when the model has it, else here on ls_residual with the
- * 3x3 solve: the same iteration. */
+ * the fused ls_newton kernel when the model has it (one call per iteration: the new iterate and
+ * the momentum it commits), else on ls_residual with the 3x3 solve: the same iteration. */
 static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, int kind)
 {
     int rc = SOK3_F(check_args_)(m, w, dt, pi, a);
@@ -255,21 +216,15 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         if (w) w->failures += 1;
         return rc;
     }
-    if (kind == 0 && m->ls_newton) return SOK3_F(ls_fused_)(m, w, dt, pi, a);
-    SOK3_R x[3], f[3], jac[9], dx[3], scale[3];
+    const int fused = kind == 0 && m->ls_newton;
+    SOK3_R x[3], f[3], jac[9], dx[3], y[4], next[4];
     const int continues = SOK3_F(continues_)(m, w, dt, pi);
-    for (int i = 0; i < 3; ++i) scale[i] = dt * pi[i] / m->sdiag[i];
-    const SOK3_R xscale = SOK3_F(norm_inf_)(scale, 3), xtol = w->tol * xscale;
-    /* the Newton bound's constants (sok3/stepper.h); none without the model's norms */
-    const SOK3_R sigma = m->norms[0], kn = m->norms[1], gamma = m->norms[2];
-    const int bounded = kind != 1 && sigma > 0 && kn > 0 && gamma >= 0;
-    const SOK3_R k1 = SOK3_F(abs_)(dt) * sigma * kn * SOK3_F(norm_inf_)(pi, 3), k2 = k1 * kn;
-    /* held to the unit round-off of x (and to tol): the accepted x is as accurate as a confirmed
-     * one, so H stays conserved to round-off */
-    const SOK3_R target = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
+    const SOK3_F(step_scales_) c = SOK3_F(step_scales_of_)(m, w, dt, pi);
     if (kind == 1) m->mk_jacobian0(m->par, pi, dt, jac);
     int it = 0;
-    /* from the history, and once more from the sweeps if that start fails (see ls_fused_) */
+    /* From the history when the step continues; if that start fails (it crossed the Cayley pole,
+     * or Newton did not converge from it), once more from the sweeps: the history only speeds
+     * the step up and never makes it fail. */
     for (int from_history = continues; from_history >= 0; --from_history) {
         SOK3_F(predict_)(m, w, dt, pi, from_history, x);
         rc = SOK3_ENOCONV;
@@ -277,7 +232,9 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         for (int k = 1; k <= w->max_iter; ++k) {
             ++it;
             SOK3_R det;
-            if (kind == 0) {
+            if (fused) {
+                det = m->ls_newton(m->par, x, pi, dt, y, next);
+            } else if (kind == 0) {
                 det = m->ls_residual(m->par, x, pi, dt, f, jac);
             } else {
                 det = m->mk_residual(m->par, x, pi, dt, f);
@@ -288,24 +245,35 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
                 rc = d;
                 break;
             }
-            if (!SOK3_F(finite3_)(f)) {
-                rc = SOK3_ENONFINITE;
-                break;
+            SOK3_R xnew[3];
+            if (fused) { /* x_new = y / y4 */
+                const SOK3_R inv = 1 / y[3];
+                EACH3(i, xnew[i] = y[i] * inv; dx[i] = x[i] - xnew[i];);
+                if (!FINITE(dx[0] + dx[1] + dx[2])) { /* Inf or NaN in any: the sum is not finite */
+                    rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
+                    break;
+                }
+            } else {
+                if (!SOK3_F(finite3_)(f)) {
+                    rc = SOK3_ENONFINITE;
+                    break;
+                }
+                if (!SOK3_F(solve3_)(jac, f, dx)) {
+                    rc = SOK3_ENOCONV; /* singular Jacobian */
+                    break;
+                }
+                EACH3(i, xnew[i] = x[i] - dx[i];);
             }
-            if (!SOK3_F(solve3_)(jac, f, dx)) {
-                rc = SOK3_ENOCONV; /* singular Jacobian */
-                break;
-            }
-            const SOK3_R xn = SOK3_F(norm_inf_)(x, 3);
-            for (int i = 0; i < 3; ++i) x[i] -= dx[i];
-            const SOK3_R n = SOK3_F(norm_inf_)(dx, 3);
-            if (n <= xtol) {
+            SOK3_R xn = 0, n = 0; /* finite here */
+            EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); const SOK3_R ad = SOK3_F(abs_)(dx[i]); xn = ax > xn ? ax : xn;
+                  n = ad > n ? ad : n; x[i] = xnew[i];);
+            if (n <= c.xtol) {
                 rc = SOK3_OK;
                 break;
             }
             if (kind != 1) {
                 /* full Newton: the Newton-Kantorovich bound of sok3/stepper.h */
-                if (bounded && SOK3_F(newton_bound_accepts_)(m, k1, k2, xn, n, det, target)) {
+                if (SOK3_F(newton_bound_accepts_)(&c, xn, n, det)) {
                     rc = SOK3_OK;
                     break;
                 }
@@ -316,7 +284,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
                  * round-off and the confirming evaluation is saved (held to round-off, not to tol,
                  * so that H stays conserved). */
                 const SOK3_R theta = n / n_prev;
-                if (16 * (theta / (1 - theta) * n) <= SOK3_EPS / 2 * xscale) {
+                if (16 * (theta / (1 - theta) * n) <= SOK3_EPS / 2 * c.xscale) {
                     rc = SOK3_OK;
                     break;
                 }
@@ -326,7 +294,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         if (rc != SOK3_ESINGULAR && rc != SOK3_ENOCONV) break;
         if (!from_history || !SOK3_F(uses_history_)(w, from_history)) break;
     }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, NULL, pi, a, it, continues);
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, fused ? next : NULL, pi, a, it, continues);
     if (rc) w->failures += 1;
     return rc;
 }

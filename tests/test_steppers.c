@@ -666,26 +666,6 @@ Test(newton, every_extrapolation_order_gives_the_same_trajectory)
     expect_failure_unchanged(m, sok3_ls_step, &w, 0.1, m->pi0, 0, SOK3_EINVAL);
 }
 
-/* Without the model's norms there is no bound: the plain test |dx| <= tol dt |S^-1 pi| alone,
- * one more iteration per step, the same trajectory. */
-Test(newton, without_norms_the_plain_test_alone)
-{
-    const sok3_model *m = scene("paper_s4");
-    sok3_model plain = *m;
-    plain.norms[0] = plain.norms[1] = plain.norms[2] = 0;
-    double p[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, q[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
-    sok3_workspace w, wp;
-    sok3_workspace_init(&w);
-    sok3_workspace_init(&wp);
-    for (int n = 0; n < 500; ++n) {
-        cr_assert_eq(sok3_ls_step(m, &w, 0x1p-6, p, NULL), SOK3_OK);
-        cr_assert_eq(sok3_ls_step(&plain, &wp, 0x1p-6, q, NULL), SOK3_OK);
-    }
-    cr_expect(max_abs_diff(p, q, 3) <= 1e-13 * norm_inf(p, 3));
-    cr_expect_gt(wp.iterations, w.iterations + 400, "%lu iterations without the bound, %lu with it", wp.iterations,
-                 w.iterations);
-}
-
 /* A failure in the middle of a trajectory (a step onto the Cayley pole) leaves the history as it
  * was, and the trajectory continues on it. */
 Test(newton, a_failure_keeps_the_history)

@@ -46,8 +46,6 @@ enum sok3_method_bit {
  *   parametric, npar, par  parametric models need par (npar slots) filled by bind
  *   methods               SOK3_METHOD_* bits
  *   inertia, gains        I and eps of the scene; kdiag, sdiag, gdiag: diagonals of Kmat, S, g
- *   norms                 {|S^-1|_inf, |Kmat|_inf, |g|_inf / 4}: the constants of the Newton error
- *                         bound of sok3/stepper.h (all zero: no bound, the plain test only)
  *   pi0, attitude0, dt, t_end  the scene's initial state and run settings
  *   (parametric models: all zero; a bound copy gets them from bind/diagonals and the caller)
  * Kernels (see each generated definition for the formula and its source):
@@ -75,7 +73,7 @@ enum sok3_method_bit {
         size_t npar;                                                                \
         const R *par;                                                               \
         unsigned methods;                                                           \
-        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3], norms[3];             \
+        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];                       \
         R pi0[3], attitude0[4], dt, t_end;                                          \
         void (*bind)(const R inertia[3], const R gains[3], R par[]);                \
         void (*diagonals)(const R *par, R kdiag[3], R sdiag[3], R gdiag[3]);        \

@@ -25,8 +25,8 @@
  * The Newton error bound (full Newton: Lewis-Simo, Munthe-Kaas with full_newton). F(x) = S x -
  * dt w(x), w = M(x)^-1 pi, M = 1 + X^K/2. For Newton's step x1 = x0 - DF(x0)^-1 F(x0) and a root
  * x* = x0 + d the remainder is exact: x1 - x* = -dt DF(x0)^-1 M(x*)^-1 N M(x0)^-1 N w(x0) with
- * N = hat(d) Kmat / 2. In the inf-norm, with sigma = |S^-1|, k = |Kmat|, gamma = |g| / 4 (the
- * model's norms) and the ball |x - x0| <= rho = 2 |x1 - x0|: |A| = |X^K| <= a = 2 k (|x0| + rho),
+ * N = hat(d) Kmat / 2. In the inf-norm, with sigma = |S^-1|, k = |Kmat|, gamma = |g| / 4 (from
+ * the model's diagonals) and the ball |x - x0| <= rho = 2 |x1 - x0|: |A| = |X^K| <= a = 2 k (|x0| + rho),
  * det(1 - X^K/2) >= D_lo = D(x0) - 3 gamma (2 |x0| rho + rho^2), |M^-1| <= m = 1 + (a/2 + a^2/4) /
  * D_lo (Cayley-Hamilton), |DF(x0)^-1| <= sigma / (1 - h), h = |dt| sigma k m^2 |pi|, so
  * |x1 - x*| <= c |d|^2 with c = |dt| sigma k^2 m^3 |pi| / (1 - h). When D_lo > 0, h <= 1/2 and
