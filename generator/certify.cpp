@@ -27,6 +27,16 @@ matrix gradient(const ex &f, const symbol v[3])
 
 ex dot(const matrix &a, const matrix &b) { return (a.transpose().mul(b))(0, 0); }
 
+// e, written over the symbol D of the kernels, vanishes at D = det: times D^power it is a
+// polynomial, expanded to zero after the substitution (much faster than rational normalisation
+// in six parameters; is_zero_identity when parameters stay in denominators).
+bool vanishes_at_det(const ex &e, const ex &det, int power)
+{
+    const ex dsym = model_symbols::get().det;
+    const ex poly = expand(expand(e * pow(dsym, power)).subs(dsym == det));
+    return poly.is_zero() || is_zero_identity(poly);
+}
+
 }  // namespace
 
 std::vector<certificate> certify(const derivation &d)
@@ -153,8 +163,7 @@ std::vector<certificate> certify(const derivation &d)
         for (unsigned i = 0; i < 3; ++i)
             for (unsigned j = 0; j < 3; ++j) {
                 const ex total = f(i, 0).diff(s.x[j]) + f(i, 0).diff(dsym) * det.diff(s.x[j]);
-                const ex poly = expand(expand((df(i, j) - total) * dsym * dsym).subs(dsym == det));
-                if (!poly.is_zero() && !is_zero_identity(poly)) return false;  // parameters in denominators
+                if (!vanishes_at_det(df(i, j) - total, det, 2)) return false;
             }
         return true;
     };
@@ -168,21 +177,19 @@ std::vector<certificate> certify(const derivation &d)
         add("plus_adjugate_by_cayley_hamilton", "adj(1 + X^K/2) = D - X^K/2 + (X^K)^2/4, D = det(1 - X^K/2)", "MATH 1, Cayley pole",
             zero_matrix(d.plus_adj.sub(one.mul_scalar(det)).add(a.mul_scalar(numeric(1, 2))).sub(a.mul(a).mul_scalar(numeric(1, 4)))));
         // Over the symbol D (as the kernels compute them): times D both differences are
-        // polynomials that must vanish at D = det (the polynomial proof used for DF below).
+        // polynomials that must vanish at D = det.
         const ex dsym = s.det;
-        auto vanishes_at_det = [&](const matrix &m) {
+        auto all_vanish = [&](const matrix &m) {
             for (unsigned i = 0; i < m.rows(); ++i)
-                for (unsigned j = 0; j < m.cols(); ++j) {
-                    const ex poly = expand(expand(m(i, j) * dsym).subs(dsym == det));
-                    if (!poly.is_zero() && !is_zero_identity(poly)) return false;  // parameters in denominators
-                }
+                for (unsigned j = 0; j < m.cols(); ++j)
+                    if (!vanishes_at_det(m(i, j), det, 1)) return false;
             return true;
         };
         const matrix g_scaled = mplus.mul(d.ls_df).mul_scalar(dsym);
         const matrix r_scaled = d.newton_g.mul(x).sub(mplus.mul(d.ls_f).mul_scalar(dsym));
         add("newton_system_is_scaled_ls_jacobian",
             "G = D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F, so G x_new = r is x_new = x - DF^-1 F", "MATH 1a",
-            vanishes_at_det(d.newton_g.sub(g_scaled)) && vanishes_at_det(d.newton_r.sub(r_scaled)));
+            all_vanish(d.newton_g.sub(g_scaled)) && all_vanish(d.newton_r.sub(r_scaled)));
         matrix ga(3, 3), gb(3, 1);
         for (unsigned i = 0; i < 3; ++i) {
             gb(i, 0) = symbol("b" + std::to_string(i));
