@@ -29,8 +29,9 @@
 
 #include "sok3/attitude.h"
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
-#include "paper_table1.h"
+#include "table1.h"
 
 enum { NREF = 241, EFINE = 12, NFINE = 30 << EFINE, NDT = 4 };
 static const int exps[NDT] = {3, 6, 9, 12};

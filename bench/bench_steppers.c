@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
 #include "sok3_parametric.h"
 

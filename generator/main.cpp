@@ -2,12 +2,14 @@
 //
 //   sok3gen SCENE.toml -o DIR       kernels for one scene: DIR/sok3_<name>.{h,c}, DIR/<name>.audit.md
 //   sok3gen --parametric -o DIR     the parametric model (I, eps bound at run time)
+//   sok3gen --resolve SCENE.toml    the validated scene as numbers only, on stdout (resolve.hpp)
 //
 // Exit status: 0 success; 2 bad input (scene, arguments, output folder), with one line on
 // stderr; 1 a failed certificate or an internal error. Nothing is written unless everything
 // succeeded: files are written to temporaries in DIR and renamed at the end.
 #include "derive.hpp"
 #include "emit.hpp"
+#include "resolve.hpp"
 #include "scene.hpp"
 
 #include <sys/personality.h>
@@ -31,10 +33,13 @@ namespace {
 const char *const usage =
     "usage: sok3gen SCENE.toml -o DIR [--templates DIR]\n"
     "       sok3gen --parametric -o DIR [--templates DIR]\n"
+    "       sok3gen --resolve SCENE.toml\n"
     "Derives the SO_K(3) kernels symbolically (GiNaC), certifies them and writes\n"
     "DIR/sok3_<name>.h, DIR/sok3_<name>.c and DIR/<name>.audit.md.\n"
     "  -o DIR            output folder (created if missing)\n"
     "  --parametric      the parametric model: I and eps are run-time inputs\n"
+    "  --resolve         validate the scene and print it as numbers only (hexadecimal\n"
+    "                    doubles, docs/scene-format.md) on stdout, for sok3 run and info\n"
     "  --templates DIR   templates folder (default: ../share/sok3/templates next to this\n"
     "                    executable when installed, else " SOK3_TEMPLATE_DIR ")\n"
     "  --quiet           no summary line on stdout\n"
@@ -156,7 +161,7 @@ int run(int argc, char **argv)
     // numbers, so a fixed creation order keeps the generated text identical between runs.
     const sok3::model_symbols &sym = sok3::model_symbols::get();
     std::string scene_path, out_dir, template_dir = default_template_dir();
-    bool parametric = false, quiet = false;
+    bool parametric = false, quiet = false, resolve = false;
     std::string fault;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -171,6 +176,8 @@ int run(int argc, char **argv)
             (a == "-o" ? out_dir : template_dir) = argv[++i];
         } else if (a == "--parametric") {
             parametric = true;
+        } else if (a == "--resolve") {
+            resolve = true;
         } else if (a == "--quiet") {
             quiet = true;
         } else if (a.rfind("--inject-fault=", 0) == 0) {
@@ -186,6 +193,16 @@ int run(int argc, char **argv)
         } else {
             throw usage_error(a + ": more than one scene file");
         }
+    }
+    if (resolve) {
+        if (parametric || !out_dir.empty()) throw usage_error("--resolve takes a scene file only (no -o, no --parametric)");
+        if (scene_path.empty()) throw usage_error("--resolve: a scene file is required");
+        const sok3::scene sc = sok3::load_scene(scene_path);
+        const std::string text = sok3::resolved_scene(sc, "sok3gen --resolve " + basename_of(scene_path));
+        std::fwrite(text.data(), 1, text.size(), stdout);
+        if (std::fflush(stdout) != 0 || std::ferror(stdout))
+            throw usage_error(std::string("standard output: ") + std::strerror(errno));
+        return 0;
     }
     if (out_dir.empty()) throw usage_error("-o DIR is required");
     if (parametric == !scene_path.empty())

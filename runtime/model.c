@@ -1,31 +1,9 @@
-/* libsok3: scene lookup, binding of the parametric model, status strings. */
+/* libsok3: binding the parametric model to a body and gains. */
 #include <math.h>
 #include <string.h>
 
 #include "sok3/sok3.h"
 #include "sok3_parametric.h"
-
-const char *sok3_strerror(int status)
-{
-    switch (status) {
-    case SOK3_OK: return "success";
-    case SOK3_EINVAL: return "invalid argument";
-    case SOK3_EDOMAIN: return "argument outside the model's domain";
-    case SOK3_ESINGULAR: return "Cayley pole: det(1 - X^K/2) vanished or changed sign";
-    case SOK3_ENOCONV: return "Newton iteration did not converge";
-    case SOK3_ENONFINITE: return "non-finite value";
-    case SOK3_ESINK: return "the output sink refused a row";
-    default: return "unknown status";
-    }
-}
-
-const sok3_model *sok3_scene_find(const char *name)
-{
-    if (!name) return NULL;
-    for (size_t i = 0; i < sok3_nscenes; ++i)
-        if (strcmp(sok3_scenes[i]->name, name) == 0) return sok3_scenes[i];
-    return NULL;
-}
 
 /* sok3_model_bind for each real type (sok3.h): the same checks and binding, written once. */
 #define SOK3_DEFINE_BIND(NAME, MODEL, R, PARAMETRIC)                                                    \

@@ -24,6 +24,7 @@
 extern "C" {
 #include "sok3/attitude.h"
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
 #include "sok3_parametric.h"
 }

@@ -14,7 +14,7 @@
 
 #include <criterion/criterion.h>
 
-#include "files.h"
+#include "proc.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -42,88 +42,9 @@ TestSuite(cli, .timeout = 120);
 /* ------------------------------------------------------------------------------------ */
 /* Helpers                                                                              */
 
-enum { PATH_LEN = 4096, MAX_ARGS = 32 };
-
-static char workdir[PATH_LEN];
-
-static void workdir_make(void)
-{
-    const char *tmp = getenv("TMPDIR");
-    if (tmp == NULL || *tmp == '\0') tmp = "/tmp";
-    int n = snprintf(workdir, sizeof workdir, "%s/sok3_cli_XXXXXX", tmp);
-    cr_assert(n > 0 && (size_t)n < sizeof workdir);
-    cr_assert_not_null(mkdtemp(workdir), "mkdtemp(%s): %s", workdir, strerror(errno));
-}
-
-static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-    (void)st;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
-}
-
-static void workdir_remove(void) { nftw(workdir, remove_entry, 16, FTW_DEPTH | FTW_PHYS); }
-
-static void in_workdir(char *dst, const char *name)
-{
-    int n = snprintf(dst, PATH_LEN, "%s/%s", workdir, name);
-    cr_assert(n > 0 && n < PATH_LEN, "path too long: %s/%s", workdir, name);
-}
-
-/* What a run left: the exit status (-1 if it did not exit normally), stdout and stderr. */
-struct output {
-    int status;
-    char *out;
-    char *err;
-};
-
-static void output_free(struct output *o)
-{
-    free(o->out);
-    free(o->err);
-}
-
-/* Runs sok3 with the given arguments (NULL-terminated list). */
-static struct output sok3(const char *first, ...)
-{
-    const char *argv[MAX_ARGS + 2];
-    int argc = 0;
-    argv[argc++] = SOK3_CLI_PATH;
-    va_list ap;
-    va_start(ap, first);
-    for (const char *a = first; a != NULL; a = va_arg(ap, const char *)) {
-        cr_assert_lt(argc, MAX_ARGS);
-        argv[argc++] = a;
-    }
-    va_end(ap);
-    argv[argc] = NULL;
-
-    char out_path[PATH_LEN], err_path[PATH_LEN];
-    in_workdir(out_path, "stdout.txt");
-    in_workdir(err_path, "stderr.txt");
-    fflush(NULL);
-    pid_t pid = fork();
-    cr_assert_neq(pid, -1, "fork: %s", strerror(errno));
-    if (pid == 0) {
-        int in = open("/dev/null", O_RDONLY);
-        int out = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int err = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (in < 0 || out < 0 || err < 0 || dup2(in, 0) < 0 || dup2(out, 1) < 0 || dup2(err, 2) < 0) _exit(126);
-        execv(SOK3_CLI_PATH, (char *const *)argv);
-        _exit(127);
-    }
-    int status;
-    while (waitpid(pid, &status, 0) < 0) cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
-    struct output o;
-    o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.out = read_text(out_path);
-    o.err = read_text(err_path);
-    cr_assert_neq(o.status, 127, "could not execute %s", SOK3_CLI_PATH);
-    remove(out_path);
-    remove(err_path);
-    return o;
-}
+/* sok3 with the given arguments (NULL-terminated list). */
+#define sok3(...) proc_runl(SOK3_CLI_PATH, __VA_ARGS__)
+#define sok3gen(...) proc_runl(SOK3GEN_PATH, __VA_ARGS__)
 
 static bool is_one_line(const char *s)
 {
@@ -132,12 +53,12 @@ static bool is_one_line(const char *s)
 }
 
 /* A usage error: status 2, one line on stderr, nothing on stdout. */
-static void expect_usage_error(struct output o, const char *what)
+static void expect_usage_error(struct proc_output o, const char *what)
 {
     cr_expect_eq(o.status, 2, "%s: status %d, expected 2; stderr: %s", what, o.status, o.err);
     cr_expect(is_one_line(o.err), "%s: stderr is not one line: \"%s\"", what, o.err);
     cr_expect_str_empty(o.out, "%s: stdout not empty: %s", what, o.out);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 /* The CSV on stdout: the header and the rows, with the text of each t field. */
@@ -216,16 +137,16 @@ static char *replace(const char *src, const char *from, const char *to)
 
 Test(cli, list_prints_the_five_scenes, .init = workdir_make, .fini = workdir_remove)
 {
-    struct output o = sok3("list", NULL);
+    struct proc_output o = sok3("list", NULL);
     cr_expect_eq(o.status, 0);
     cr_expect_str_eq(o.out, "paper_s4\nfree_body\nstabilized_s7\nthree_gains\ndefinite_k\n");
     cr_expect_str_empty(o.err);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, info_shows_kmat_and_passing_certificates, .init = workdir_make, .fini = workdir_remove)
 {
-    struct output o = sok3("info", "paper_s4", NULL);
+    struct proc_output o = sok3("info", "paper_s4", NULL);
     cr_expect_eq(o.status, 0, "stderr: %s", o.err);
     cr_expect_not_null(strstr(o.out, "\nKmat     diag(-4, -4, 1)\n"), "no Kmat line: %s", o.out);
     const char *c = strstr(o.out, "certificates (checked symbolically by sok3gen):\n");
@@ -238,7 +159,7 @@ Test(cli, info_shows_kmat_and_passing_certificates, .init = workdir_make, .fini 
                   (int)len, c);
     }
     cr_expect_gt(n, 10, "only %d certificates", n);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, help_on_every_subcommand_is_status_0, .init = workdir_make, .fini = workdir_remove)
@@ -246,10 +167,10 @@ Test(cli, help_on_every_subcommand_is_status_0, .init = workdir_make, .fini = wo
     const char *const cmds[][2] = {
         {"--help", NULL}, {"-h", NULL}, {"list", "--help"}, {"info", "--help"}, {"run", "--help"}};
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
-        struct output o = sok3(cmds[i][0], cmds[i][1], NULL);
+        struct proc_output o = sok3(cmds[i][0], cmds[i][1], NULL);
         cr_expect_eq(o.status, 0, "sok3 %s %s: status %d", cmds[i][0], cmds[i][1] ? cmds[i][1] : "", o.status);
         cr_expect_not_null(strstr(o.out, "usage: sok3"), "sok3 %s: no usage on stdout", cmds[i][0]);
-        output_free(&o);
+        proc_output_free(&o);
     }
 }
 
@@ -258,7 +179,7 @@ Test(cli, help_on_every_subcommand_is_status_0, .init = workdir_make, .fini = wo
 
 Test(cli, run_writes_the_header_and_every_8th_step, .init = workdir_make, .fini = workdir_remove)
 {
-    struct output o = sok3("run", "paper_s4", "--every", "8", NULL);
+    struct proc_output o = sok3("run", "paper_s4", "--every", "8", NULL);
     cr_assert_eq(o.status, 0, "stderr: %s", o.err);
     cr_expect_str_empty(o.err);
     cr_assert(strncmp(o.out, "t,pi1,pi2,pi3,H,K\n", 18) == 0, "header: %.40s", o.out);
@@ -285,18 +206,18 @@ Test(cli, run_writes_the_header_and_every_8th_step, .init = workdir_make, .fini 
                   "pi0[%d] is not printed as %%.17g: %.30s", k, field);
     }
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, run_with_dt_and_t_end_fractions, .init = workdir_make, .fini = workdir_remove)
 {
-    struct output o = sok3("run", "paper_s4", "--dt", "1/64", "--t-end", "1/8", NULL);
+    struct proc_output o = sok3("run", "paper_s4", "--dt", "1/64", "--t-end", "1/8", NULL);
     cr_assert_eq(o.status, 0, "stderr: %s", o.err);
     struct csv c = parse_csv(o.out);
     cr_expect_eq(c.n, 9, "%zu rows, expected 9", c.n);
     cr_expect_eq(c.row[c.n - 1][0], 0.125);
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, every_usage_error_is_status_2_with_one_line, .init = workdir_make, .fini = workdir_remove)
@@ -322,7 +243,7 @@ Test(cli, every_usage_error_is_status_2_with_one_line, .init = workdir_make, .fi
 Test(cli, a_failed_run_is_status_1_after_the_rows_before, .init = workdir_make, .fini = workdir_remove)
 {
     /* dt = 10 takes the first Cayley step across the pole */
-    struct output o = sok3("run", "paper_s4", "--dt", "10", "--t-end", "20", NULL);
+    struct proc_output o = sok3("run", "paper_s4", "--dt", "10", "--t-end", "20", NULL);
     cr_expect_eq(o.status, 1, "status %d; stderr: %s", o.status, o.err);
     cr_expect(is_one_line(o.err), "stderr is not one line: %s", o.err);
     long step = -1;
@@ -335,7 +256,7 @@ Test(cli, a_failed_run_is_status_1_after_the_rows_before, .init = workdir_make, 
     cr_expect_eq((long)c.n, step, "%zu rows before failing step %ld", c.n, step);
     cr_expect_eq(strtod(t, NULL), 10.0 * (double)(step - 1), "t = %s for step %ld", t, step);
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -343,15 +264,15 @@ Test(cli, a_failed_run_is_status_1_after_the_rows_before, .init = workdir_make, 
 
 Test(cli, the_paper_s4_file_gives_the_compiled_in_output, .init = workdir_make, .fini = workdir_remove)
 {
-    struct output a = sok3("run", "paper_s4", NULL);
-    struct output b = sok3("run", PAPER_S4_TOML, NULL);
+    struct proc_output a = sok3("run", "paper_s4", NULL);
+    struct proc_output b = sok3("run", PAPER_S4_TOML, NULL);
     cr_assert_eq(a.status, 0, "stderr: %s", a.err);
     cr_assert_eq(b.status, 0, "stderr: %s", b.err);
     cr_expect_str_empty(b.err);
     cr_expect(strlen(a.out) > 1000);
     cr_expect_str_eq(b.out, a.out, "the file's output differs from the compiled-in scene's");
-    output_free(&a);
-    output_free(&b);
+    proc_output_free(&a);
+    proc_output_free(&b);
 }
 
 /* A copy of paper_s4.toml with one replacement, written to the work directory. */
@@ -360,7 +281,7 @@ static void write_variant(char *path, const char *name, const char *from, const 
     char *src = read_text(PAPER_S4_TOML);
     char *named = replace(src, "name = \"paper_s4\"", name);
     char *text = from ? replace(named, from, to) : named;
-    in_workdir(path, "variant.toml");
+    workdir_path(path, "variant.toml");
     write_text(path, text);
     if (text != named) free(text);
     free(named);
@@ -369,10 +290,10 @@ static void write_variant(char *path, const char *name, const char *from, const 
 
 Test(cli, another_body_runs_on_the_parametric_model, .init = workdir_make, .fini = workdir_remove)
 {
-    char path[PATH_LEN];
+    char path[PROC_PATH_LEN];
     write_variant(path, "name = \"custom\"", "inertia = [\"1\", \"7/10\", \"2/5\"]",
                   "inertia = [\"1\", \"3/4\", \"1/2\"]");
-    struct output o = sok3("run", path, NULL);
+    struct proc_output o = sok3("run", path, NULL);
     cr_assert_eq(o.status, 0, "stderr: %s", o.err);
     cr_expect_str_empty(o.err);
     struct csv c = parse_csv(o.out);
@@ -386,19 +307,19 @@ Test(cli, another_body_runs_on_the_parametric_model, .init = workdir_make, .fini
     cr_expect_leq(dH, 1e-12, "H drifts by %g relative", dH);
     cr_expect_leq(dK, 1e-12, "K drifts by %g relative", dK);
     /* it is another body: the motion differs from paper_s4's */
-    struct output p = sok3("run", "paper_s4", NULL);
+    struct proc_output p = sok3("run", "paper_s4", NULL);
     cr_expect(strcmp(p.out, o.out) != 0);
-    output_free(&p);
+    proc_output_free(&p);
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, a_renamed_paper_s4_agrees_with_the_specialised_kernels, .init = workdir_make, .fini = workdir_remove)
 {
-    char path[PATH_LEN];
+    char path[PROC_PATH_LEN];
     write_variant(path, "name = \"copy\"", NULL, NULL);
-    struct output a = sok3("run", "paper_s4", NULL);
-    struct output b = sok3("run", path, NULL);
+    struct proc_output a = sok3("run", "paper_s4", NULL);
+    struct proc_output b = sok3("run", path, NULL);
     cr_assert_eq(a.status, 0);
     cr_assert_eq(b.status, 0, "stderr: %s", b.err);
     struct csv ca = parse_csv(a.out), cb = parse_csv(b.out);
@@ -413,176 +334,210 @@ Test(cli, a_renamed_paper_s4_agrees_with_the_specialised_kernels, .init = workdi
     cr_expect_leq(worst, 1e-12, "parametric and specialised differ by %g over 30 s", worst);
     csv_free(&ca);
     csv_free(&cb);
-    output_free(&a);
-    output_free(&b);
+    proc_output_free(&a);
+    proc_output_free(&b);
 }
 
 Test(cli, a_scene_file_may_use_a_method_it_does_not_list, .init = workdir_make, .fini = workdir_remove)
 {
     /* stabilized_s7's kernels have no Munthe-Kaas residual: its file runs on the parametric model */
-    struct output o =
+    struct proc_output o =
         sok3("run", SOK3_SOURCE_DIR "/scenes/stabilized_s7.toml", "--method", "munthe_kaas", "--t-end", "1", NULL);
     cr_expect_eq(o.status, 0, "stderr: %s", o.err);
     struct csv c = parse_csv(o.out);
     cr_expect_eq(c.n, 11);
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 
-    char path[PATH_LEN];
+    char path[PROC_PATH_LEN];
     write_variant(path, "name = \"mk_only\"", "dynamics = [\"lewis_simo\", \"munthe_kaas\"]",
                   "dynamics = [\"munthe_kaas\"]");
     o = sok3("run", path, "--method", "lewis_simo", "--t-end", "1", NULL);
     cr_expect_eq(o.status, 0, "stderr: %s", o.err);
-    output_free(&o);
+    proc_output_free(&o);
     o = sok3("run", path, "--t-end", "1", NULL);
     cr_expect_eq(o.status, 0, "stderr: %s", o.err);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, a_scene_file_with_a_different_dt_uses_it, .init = workdir_make, .fini = workdir_remove)
 {
-    char path[PATH_LEN];
+    char path[PROC_PATH_LEN];
     write_variant(path, "name = \"paper_s4\"", "dt = \"1/8\"", "dt = \"1/4\"");
-    struct output o = sok3("run", path, "--t-end", "1", NULL);
+    struct proc_output o = sok3("run", path, "--t-end", "1", NULL);
     cr_assert_eq(o.status, 0, "stderr: %s", o.err);
     struct csv c = parse_csv(o.out);
     cr_expect_eq(c.n, 5);
     cr_expect_eq(c.row[1][0], 0.25);
     csv_free(&c);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 /* ------------------------------------------------------------------------------------ */
-/* Bad scene files: the generator's messages (tests/test_scene_errors.c)                */
+/* Scene files are read by the generator: its messages, resolved scenes, no generator        */
 
-#define NAME "name = \"t\"\n"
-#define BODY "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\n"
-#define CONTROL "[control]\ngains = [\"0\", \"0\", \"5\"]\n"
-#define INITIAL "[initial]\npi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]\n"
-#define RUN "[run]\ndt = \"1/8\"\nt_end = 30\n"
-
-#define WITH_INERTIA(v) NAME "[body]\ninertia = " v "\n" CONTROL INITIAL RUN
-#define WITH_GAINS(v) NAME BODY "[control]\ngains = " v "\n" INITIAL RUN
-#define WITH_PI(v) NAME BODY CONTROL "[initial]\npi = " v "\n" RUN
-#define WITH_ATTITUDE(v)                                                                                               \
-    NAME BODY CONTROL "[initial]\npi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]\n"                                    \
-                      "attitude = " v "\n" RUN
-#define WITH_RUN(lines) NAME BODY CONTROL INITIAL "[run]\n" lines
-
-/* Writes `toml` as <dir>/scene.toml, runs it, expects status 2, nothing on stdout and exactly
-   "<dir>/scene.toml" + tail on stderr. */
-static void expect_file_error(const char *toml, const char *tail)
+/* A bad scene file gets exactly the message `sok3gen --resolve` gives (status 2, one line,
+ * nothing on stdout). The messages themselves are tested once, in tests/test_scene_errors.c. */
+static void expect_generator_message(const char *toml)
 {
-    char path[PATH_LEN];
-    in_workdir(path, "scene.toml");
+    char path[PROC_PATH_LEN];
+    workdir_path(path, "scene.toml");
     write_text(path, toml);
-    struct output o = sok3("run", path, NULL);
-    char expected[2 * PATH_LEN];
-    snprintf(expected, sizeof expected, "%s%s\n", path, tail);
-    cr_expect_eq(o.status, 2, "status %d for: %s", o.status, tail);
-    cr_expect_str_eq(o.err, expected);
-    cr_expect_str_empty(o.out);
-    output_free(&o);
+    struct proc_output gen = sok3gen("--resolve", path, NULL), run = sok3("run", path, NULL),
+                       info = sok3("info", path, NULL);
+    cr_expect_eq(gen.status, 2, "sok3gen --resolve: status %d", gen.status);
+    cr_expect_eq(run.status, 2, "sok3 run: status %d", run.status);
+    cr_expect_eq(info.status, 2, "sok3 info: status %d", info.status);
+    cr_expect(is_one_line(gen.err) && strncmp(gen.err, path, strlen(path)) == 0, "%s", gen.err);
+    cr_expect_str_eq(run.err, gen.err);
+    cr_expect_str_eq(info.err, gen.err);
+    cr_expect_str_empty(run.out);
+    cr_expect_str_empty(info.out);
+    proc_output_free(&gen);
+    proc_output_free(&run);
+    proc_output_free(&info);
 }
 
-Test(cli, bad_files_missing_and_unknown_keys, .init = workdir_make, .fini = workdir_remove)
+Test(cli, a_bad_scene_file_gets_the_generators_message, .init = workdir_make, .fini = workdir_remove)
 {
-    expect_file_error(NAME BODY INITIAL RUN, ": control.gains: missing required key");
-    expect_file_error(BODY CONTROL INITIAL RUN, ": name: missing required key");
-    expect_file_error(WITH_RUN("dt = \"1/8\"\n"), ": run.t_end: missing required key");
-    expect_file_error(NAME "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\nmass = 3\n" CONTROL INITIAL RUN,
-                      ": body.mass: unknown key");
-    expect_file_error(NAME RUN "zz = 1\n"
-                               "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\naa = 1\n" CONTROL INITIAL,
-                      ": run.zz: unknown key");
-    expect_file_error("[body]\nmass = 1\n", ": body.mass: unknown key");
-}
-
-Test(cli, bad_files_syntax_and_types, .init = workdir_make, .fini = workdir_remove)
-{
-    expect_file_error(NAME "[body\n", ":2:6: Error while parsing table header: expected ']', saw '\\n'");
-    expect_file_error("name = \"t\n", ":1:10: Error while parsing string: unescaped control characters other than "
-                                      "TAB (U+0009) are explicitly prohibited");
-    expect_file_error(NAME "name = \"u\"\n" BODY CONTROL INITIAL RUN,
-                      ":2:8: Error while parsing key-value pair: cannot redefine existing string 'name'");
-    expect_file_error(NAME "[body]\ninertia = [\"1\", \"7/10\", \"2/5\"]\ninertia.x = 1\n" CONTROL INITIAL RUN,
-                      ":4:1: Error while parsing key-value pair: cannot redefine existing array as "
-                      "dotted key-value pair (key \"inertia.x\")");
-    expect_file_error(WITH_INERTIA("[\"1\", true, \"2/5\"]"),
-                      ": body.inertia[1]: expected a number or a string, got boolean");
-    expect_file_error(WITH_INERTIA("[\"1\", \"7/10\"]"), ": body.inertia: expected an array of 3 values, got 2");
-    expect_file_error(WITH_RUN("dt = 1979-05-27\nt_end = 30\n"), ": run.dt: expected a number or a string, got date");
-    expect_file_error(NAME "body = 1\n" CONTROL INITIAL RUN, ": body: expected a table, got integer");
-}
-
-Test(cli, bad_files_values, .init = workdir_make, .fini = workdir_remove)
-{
-    expect_file_error(WITH_INERTIA("[\"1\", \"7/10\", \"7//10\"]"),
-                      ": body.inertia[2]: malformed number or expression \"7//10\"");
-    expect_file_error(WITH_PI("[\"Euler\", 0, 1]"), ": initial.pi[0]: malformed number or expression \"Euler\"");
-    expect_file_error(WITH_INERTIA("[nan, \"7/10\", \"2/5\"]"), ": body.inertia[0]: must be finite, got nan");
-    expect_file_error(WITH_GAINS("[-inf, 0, 5]"), ": control.gains[0]: must be finite, got -inf");
-    expect_file_error(WITH_PI("[\"10^400\", 0, 1]"), ": initial.pi[0]: must be finite, got inf");
-    expect_file_error(WITH_INERTIA("[\"1\", \"7/10\", \"1/0\"]"),
-                      ": body.inertia[2]: cannot evaluate \"1/0\": division by zero");
-    expect_file_error(WITH_PI("[0, 1, \"tan(Pi/2)\"]"), ": initial.pi[2]: cannot evaluate \"tan(Pi/2)\": simple pole");
-    expect_file_error(WITH_PI("[0, \"log(0)\", 1]"), ": initial.pi[1]: cannot evaluate \"log(0)\": log(0)");
-    expect_file_error(WITH_PI("[\"sqrt(-1)\", 0, 1]"), ": initial.pi[0]: must be a real number, got \"sqrt(-1)\"");
-    expect_file_error(WITH_RUN("dt = 'a\"b'\nt_end = 30\n"), ": run.dt: malformed number or expression \"a\\\"b\"");
-}
-
-Test(cli, bad_files_body_and_gains, .init = workdir_make, .fini = workdir_remove)
-{
-    expect_file_error(WITH_INERTIA("[\"1\", \"1/5\", \"2/5\"]"),
-                      ": body.inertia: require I1 > I2 > I3, got I2 = 1/5, I3 = 2/5");
-    expect_file_error(WITH_INERTIA("[\"2*cos(3/10)^2\", \"1+cos(3/5)\", \"1\"]"),
-                      ": body.inertia: require I1 > I2 > I3, got I1 = 2*cos(3/10)^2, I2 = 1+cos(3/5)");
-    expect_file_error(WITH_INERTIA("[\"1\", \"2/5\", \"1/5\"]"),
-                      ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 2/5 + 1/5 < 1");
-    expect_file_error(WITH_INERTIA("[1, 0.7, 0.2]"),
-                      ": body.inertia: triangle inequality I2 + I3 >= I1 violated: 7/10 + 1/5 < 1");
-    expect_file_error(WITH_INERTIA("[\"1\", \"7/10\", \"-2/5\"]"), ": body.inertia: require I3 > 0, got I3 = -2/5");
-    expect_file_error(WITH_INERTIA("[0, \"-1\", \"-2\"]"), ": body.inertia: require I1 > 0, got I1 = 0");
-    expect_file_error(WITH_GAINS("[0, 1, 5]"),
-                      ": control.gains: eps2 = 1 makes I2 (1 - eps2) = 0, so H (eq. 8) is undefined");
-    expect_file_error(WITH_GAINS("[\"2/2\", 0, 5]"),
-                      ": control.gains: eps1 = 1 makes I1 (1 - eps1) = 0, so H (eq. 8) is undefined");
-}
-
-Test(cli, bad_files_name_attitude_and_run, .init = workdir_make, .fini = workdir_remove)
-{
-    expect_file_error("name = \"paper-s4\"\n" BODY CONTROL INITIAL RUN, ": name: \"paper-s4\" is not a C identifier");
-    expect_file_error("name = \"parametric\"\n" BODY CONTROL INITIAL RUN,
-                      ": name: \"parametric\" is reserved for the parametric model");
-    expect_file_error(WITH_ATTITUDE("[0, 0, 0, 2]"), ": initial.attitude: require a unit quaternion, got norm 2");
-    expect_file_error(WITH_ATTITUDE("[0, 0, 0, \"1 + 10^(-11)\"]"),
-                      ": initial.attitude: require a unit quaternion, got norm 1.00000000001");
-    expect_file_error(WITH_RUN("dt = \"-1/8\"\nt_end = 30\n"), ": run.dt: require dt > 0, got -1/8");
-    expect_file_error(WITH_RUN("dt = -0.125\nt_end = 30\n"), ": run.dt: require dt > 0, got -1/8");
-    expect_file_error(WITH_RUN("dt = \"1/8\"\nt_end = 0\n"), ": run.t_end: require t_end > 0, got 0");
-    expect_file_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\ndynamics = [\"lewis\"]\n"),
-                      ": run.dynamics[0]: unknown method \"lewis\", expected one of: lewis_simo, munthe_kaas");
-    expect_file_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"akw_cayley\", \"akw_cayley\"]\n"),
-                      ": run.attitude[1]: duplicate method \"akw_cayley\"");
+    char *src = read_text(PAPER_S4_TOML);
+    char *syntax = replace(src, "[body]", "[body");
+    char *domain = replace(src, "[body]", "[body]\nmass = 1");
+    expect_generator_message(syntax);
+    expect_generator_message(domain);
+    expect_generator_message("name = \"t\"\n");
+    free(syntax);
+    free(domain);
+    free(src);
 }
 
 Test(cli, a_missing_scene_file, .init = workdir_make, .fini = workdir_remove)
 {
-    char path[PATH_LEN], expected[2 * PATH_LEN];
-    in_workdir(path, "missing.toml");
-    struct output o = sok3("run", path, NULL);
+    char path[PROC_PATH_LEN], expected[2 * PROC_PATH_LEN];
+    workdir_path(path, "missing.toml");
+    struct proc_output o = sok3("run", path, NULL);
     snprintf(expected, sizeof expected, "%s: cannot read scene file: %s\n", path, strerror(ENOENT));
     cr_expect_eq(o.status, 2);
     cr_expect_str_eq(o.err, expected);
     cr_expect_str_empty(o.out);
-    output_free(&o);
+    proc_output_free(&o);
+}
+
+/* `sok3gen --resolve FILE > R`: R runs as FILE does, without the generator. */
+static void write_resolved(char *path, const char *toml)
+{
+    struct proc_output gen = sok3gen("--resolve", toml, NULL);
+    cr_assert_eq(gen.status, 0, "%s", gen.err);
+    cr_assert(strncmp(gen.out, "# sok3 resolved scene", 21) == 0, "%s", gen.out);
+    workdir_path(path, "resolved.txt");
+    write_text(path, gen.out);
+    proc_output_free(&gen);
+}
+
+Test(cli, a_resolved_scene_runs_as_its_scene_file, .init = workdir_make, .fini = workdir_remove)
+{
+    char resolved[PROC_PATH_LEN];
+    write_resolved(resolved, PAPER_S4_TOML);
+    const char *const variants[][3] = {{"--every", "8", NULL}, {"--method", "munthe_kaas", NULL},
+                                       {"--attitude", "buss", NULL}};
+    for (int i = 0; i < 3; ++i) {
+        struct proc_output a = sok3("run", PAPER_S4_TOML, variants[i][0], variants[i][1], NULL);
+        struct proc_output b = sok3("run", resolved, variants[i][0], variants[i][1], NULL);
+        struct proc_output c = sok3("run", "paper_s4", variants[i][0], variants[i][1], NULL);
+        cr_assert(a.status == 0 && b.status == 0 && c.status == 0, "%s%s%s", a.err, b.err, c.err);
+        cr_expect(strlen(a.out) > 1000);
+        cr_expect_str_eq(b.out, a.out, "%s %s", variants[i][0], variants[i][1]);
+        cr_expect_str_eq(c.out, a.out, "%s %s", variants[i][0], variants[i][1]);
+        proc_output_free(&a);
+        proc_output_free(&b);
+        proc_output_free(&c);
+    }
+    struct proc_output a = sok3("info", PAPER_S4_TOML, NULL), b = sok3("info", resolved, NULL),
+                       c = sok3("info", "paper_s4", NULL);
+    cr_assert(a.status == 0 && b.status == 0 && c.status == 0);
+    cr_expect_str_eq(b.out, a.out);
+    cr_expect_str_eq(c.out, a.out);
+    proc_output_free(&a);
+    proc_output_free(&b);
+    proc_output_free(&c);
+}
+
+/* A damaged resolved scene: status 2, one line "PATH:LINE: KEY: REASON" (or "PATH: KEY: REASON"
+ * for a missing key), nothing on stdout. */
+static void expect_resolved_error(const char *from, const char *to, const char *tail)
+{
+    char resolved[PROC_PATH_LEN], expected[2 * PROC_PATH_LEN];
+    write_resolved(resolved, PAPER_S4_TOML);
+    char *text = read_text(resolved);
+    char *bad = replace(text, from, to);
+    write_text(resolved, bad);
+    struct proc_output o = sok3("run", resolved, NULL);
+    snprintf(expected, sizeof expected, "%s%s\n", resolved, tail);
+    cr_expect_eq(o.status, 2, "status %d for %s", o.status, tail);
+    cr_expect_str_eq(o.err, expected);
+    cr_expect_str_empty(o.out);
+    proc_output_free(&o);
+    free(bad);
+    free(text);
+}
+
+Test(cli, a_damaged_resolved_scene_is_refused, .init = workdir_make, .fini = workdir_remove)
+{
+    expect_resolved_error("dt = 0x1p-3\n", "", ": dt: missing (the file is not complete: write it again with sok3gen --resolve)");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3 7\n", ":10: dt: expected finite numbers");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = -0x1p-3\n", ":10: dt: expected a positive number");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = inf\n", ":10: dt: expected finite numbers");
+    expect_resolved_error("gains = 0x0p+0 0x0p+0 0x1.4p+2\n", "gains = 0x0p+0 0x0p+0\n", ":7: gains: expected finite numbers");
+    expect_resolved_error("format = 1\n", "format = 2\n", ":3: format: unknown format (this sok3 reads format 1)");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3\ndt = 0x1p-3\n", ":11: dt: given twice");
+    expect_resolved_error("dt = 0x1p-3\n", "dt: 0x1p-3\n", ":10: expected KEY = VALUE");
+    expect_resolved_error("dt = 0x1p-3\n", "mass = 1\n", ":10: mass: unknown key");
+    expect_resolved_error("dynamics = lewis_simo", "dynamics = lewis", ":13: dynamics: unknown method name");
+    expect_resolved_error("name = paper_s4", "name = paper s4", ":4: name: expected a C identifier of at most 127 characters");
+}
+
+Test(cli, without_the_generator_a_scene_file_gets_a_clear_message, .init = workdir_make, .fini = workdir_remove)
+{
+    /* A copy of sok3 in a folder without sok3gen, with no sok3gen on PATH and SOK3GEN unset. */
+    char copy[PROC_PATH_LEN], resolved[PROC_PATH_LEN];
+    workdir_path(copy, "sok3");
+    char *bin = read_text(SOK3_CLI_PATH);
+    struct stat st;
+    cr_assert_eq(stat(SOK3_CLI_PATH, &st), 0);
+    FILE *f = fopen(copy, "wb");
+    cr_assert_not_null(f);
+    cr_assert_eq(fwrite(bin, 1, (size_t)st.st_size, f), (size_t)st.st_size);
+    cr_assert_eq(fclose(f), 0);
+    cr_assert_eq(chmod(copy, 0700), 0);
+    free(bin);
+    write_resolved(resolved, PAPER_S4_TOML);
+    struct proc_output o = proc_runl("/usr/bin/env", "-i", "PATH=/nonexistent", copy, "run", PAPER_S4_TOML, NULL);
+    cr_expect_eq(o.status, 2);
+    cr_expect(is_one_line(o.err) && strstr(o.err, "needs the generator sok3gen, and none was found") &&
+                  strstr(o.err, PAPER_S4_TOML) && strstr(o.err, "sok3gen --resolve"),
+              "%s", o.err);
+    cr_expect_str_empty(o.out);
+    proc_output_free(&o);
+    /* ... and a resolved scene still runs. */
+    o = proc_runl("/usr/bin/env", "-i", "PATH=/nonexistent", copy, "run", resolved, "--t-end", "1", NULL);
+    cr_expect_eq(o.status, 0, "%s", o.err);
+    cr_expect_str_empty(o.err);
+    proc_output_free(&o);
+    /* SOK3GEN names the generator; one that cannot run is said so. */
+    o = proc_runl("/usr/bin/env", "-i", "SOK3GEN=/nonexistent/sok3gen", copy, "run", PAPER_S4_TOML, NULL);
+    cr_expect_eq(o.status, 2);
+    cr_expect(is_one_line(o.err) && strstr(o.err, "cannot run /nonexistent/sok3gen"), "%s", o.err);
+    proc_output_free(&o);
+    o = proc_runl("/usr/bin/env", "-i", "SOK3GEN=" SOK3GEN_PATH, copy, "run", PAPER_S4_TOML, "--t-end", "1", NULL);
+    cr_expect_eq(o.status, 0, "%s", o.err);
+    proc_output_free(&o);
 }
 
 /* --attitude appends q1..q4 (and s1..s3 for the MRP methods): unit quaternions from the scene's
    initial attitude. */
 static void expect_attitude_columns(const char *method, int mrp)
 {
-    struct output o = sok3("run", "paper_s4", "--attitude", method, "--every", "8", NULL);
+    struct proc_output o = sok3("run", "paper_s4", "--attitude", method, "--every", "8", NULL);
     cr_assert_eq(o.status, 0, "%s: stderr: %s", method, o.err);
     const char *header = mrp ? "t,pi1,pi2,pi3,H,K,q1,q2,q3,q4,s1,s2,s3\n" : "t,pi1,pi2,pi3,H,K,q1,q2,q3,q4\n";
     cr_assert(strncmp(o.out, header, strlen(header)) == 0, "%s: header %.60s", method, o.out);
@@ -604,7 +559,7 @@ static void expect_attitude_columns(const char *method, int mrp)
         p = q;
     }
     cr_expect_eq(rows, 31, "%s: %d rows", method, rows);
-    output_free(&o);
+    proc_output_free(&o);
 }
 
 Test(cli, run_with_an_attitude_method_appends_the_quaternion, .init = workdir_make, .fini = workdir_remove)

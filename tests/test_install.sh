@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The kit used from another project (README "Use it from your project"):
-#   1. `cmake --install` into a temporary prefix lays out lib, headers (and the compiled-in scenes'
-#      headers), bin/sok3, bin/sok3gen, share/sok3/templates, the CMake package and sok3.pc;
+#   1. `cmake --install` into a temporary prefix lays out lib, headers (sok3/*.h and the parametric
+#      model's header, one include folder), bin/sok3, bin/sok3gen, share/sok3/templates, the CMake
+#      package and sok3.pc; libsok3.a is the runtime only (no process control, GSL or printing
+#      to the standard streams);
 #   2. the installed sok3gen reads the installed templates by default;
 #   3. examples/attitude_sim, configured and built out of tree against the prefix, regenerates its
 #      scene with the installed sok3gen, runs, and conserves H and K (relative 1e-12) with a unit
@@ -23,8 +25,7 @@ step "install into $prefix"
 log=$tmp/install.log
 "$cmake" --install "$build" --prefix "$prefix" >"$log" 2>&1 || fail "cmake --install"
 for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/stepper.h include/sok3/attitude.h \
-         include/sok3/trajectory.h include/sok3/status.h include/sok3/scene_file.h \
-         include/sok3/generated/paper_s4/sok3_paper_s4.h include/sok3/generated/parametric/sok3_parametric.h \
+         include/sok3/trajectory.h include/sok3/status.h include/sok3_parametric.h \
          bin/sok3 bin/sok3gen share/sok3/templates/model.h.in share/sok3/templates/model.c.in \
          share/sok3/templates/kernel.c.in share/sok3/templates/descriptor.c.in \
          lib/cmake/sok3/sok3Config.cmake lib/cmake/sok3/sok3ConfigVersion.cmake lib/cmake/sok3/sok3Functions.cmake \
@@ -32,6 +33,13 @@ for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/ste
     [ -f "$prefix/$f" ] || fail "not installed: $f"
 done
 "$prefix/bin/sok3" list | grep -qx paper_s4 || fail "installed sok3 list"
+for f in include/sok3/scene_file.h include/sok3/elliptic.h include/sok3/generated; do
+    [ -e "$prefix/$f" ] && fail "installed, but not part of libsok3: $f"
+done
+bad=$(nm -u "$prefix/lib/libsok3.a" | grep -wE 'fork|execvp|execv|_exit|exit|system|popen|mkdtemp|printf|puts|stdout|stderr|gsl_[a-z0-9_]*|sok3_scene_find|sok3_elliptic[a-z_]*' | sort -u)
+[ -z "$bad" ] || fail "libsok3.a needs symbols a runtime library must not: $bad"
+"$prefix/bin/sok3" run "$src/scenes/three_gains.toml" --t-end 1 >"$tmp/file.csv" 2>"$tmp/file.err" ||
+    { cat "$tmp/file.err"; fail "installed sok3 run FILE.toml (through the installed sok3gen)"; }
 
 step "installed sok3gen defaults to PREFIX/share/sok3/templates"
 cp -a "$prefix" "$tmp/marked"
@@ -110,8 +118,20 @@ step "pkg-config sok3"
 cat >"$tmp/pc.c" <<'C'
 #include <stdio.h>
 #include "sok3/sok3.h"
-#include "sok3_paper_s4.h"
-int main(void) { return sok3_scene_find("paper_s4") == &sok3_paper_s4 && sok3_paper_s4.energy(NULL, sok3_paper_s4.pi0) > 0 ? 0 : 1; }
+#include "sok3_parametric.h"
+int main(void)
+{
+    const double inertia[3] = {1, 0.7, 0.4}, gains[3] = {0, 0, 5}, pi0[3] = {0, 1.9, 0.6};
+    double par[SOK3_PARAMETRIC_NPAR], pi[3] = {0, 1.9, 0.6};
+    sok3_model m;
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    if (sok3_model_bind(&m, inertia, gains, par, SOK3_PARAMETRIC_NPAR) != SOK3_OK) return 1;
+    for (int n = 0; n < 64; ++n)
+        if (sok3_lewis_simo.step(&m, &w, 1.0 / 64, pi, NULL) != SOK3_OK) return 1;
+    double dh = m.energy(m.par, pi) - m.energy(m.par, pi0);
+    return dh < 1e-12 && dh > -1e-12 ? 0 : 1;
+}
 C
 flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs sok3) || fail "pkg-config sok3"
 log=$tmp/pc.log

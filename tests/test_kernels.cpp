@@ -26,6 +26,7 @@
 
 extern "C" {
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3_parametric.h"
 #include "sok3_stabilized_s7.h"
 }

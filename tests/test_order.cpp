@@ -19,6 +19,7 @@
 
 extern "C" {
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
 #include "sok3_parametric.h"
 }

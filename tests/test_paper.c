@@ -31,8 +31,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "sok3/elliptic.h"
+#include "elliptic.h"
 #include "sok3/sok3.h"
+#include "scenes.h"
 
 #ifndef SOK3_CLI_PATH
 #error "compile with -DSOK3_CLI_PATH='\"/path/to/sok3\"'"

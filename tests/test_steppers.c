@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
 #include "sok3/trajectory.h"
 #include "sok3_parametric.h"

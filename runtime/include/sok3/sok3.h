@@ -1,23 +1,18 @@
-/* sok3: public interface of libsok3. */
+/* sok3: the umbrella header of libsok3 (the runtime), and binding the parametric model. */
 #ifndef SOK3_SOK3_H
 #define SOK3_SOK3_H
 
 #include <stddef.h>
 
+#include "sok3/attitude.h"
 #include "sok3/model.h"
 #include "sok3/status.h"
+#include "sok3/stepper.h"
+#include "sok3/trajectory.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* The compiled-in scenes (double descriptors), in the order of CMakeLists.txt's SOK3_SCENES. */
-extern const sok3_model *const sok3_scenes[];
-extern const size_t sok3_nscenes;
-
-/* The compiled-in scene called name, or NULL (also for a NULL name). A scene generated into the
- * application (sok3_add_scene) is not in this table: use its descriptor sok3_<name> directly. */
-const sok3_model *sok3_scene_find(const char *name);
 
 /* Bind the parametric model to a body and gains.
  * In:  inertia (I1 > I2 > I3 > 0, I_i + I_j >= I_k), gains (eps_i != 1), par with npar slots

@@ -4,9 +4,12 @@
  *   sok3 info SCENE    derived constants and the generation-time certificates of a scene
  *   sok3 run SCENE [--method M] [--dt DT] [--t-end T] [--every N] [--newton-tol TOL] [--max-iter M]
  *                      CSV t,pi1,pi2,pi3,H,K on stdout
+ *   sok3 paper ...     the paper's experiments (apps/paper)
  *
- * SCENE is a compiled-in scene, or else a scene file (scenes/NAME.toml format, read by
- * sok3_scene_file_read). A file whose name is a compiled-in scene with exactly the same inertia
+ * SCENE is a compiled-in scene, or else a scene file. The command does not parse scene files:
+ * the generator does (`sok3gen --resolve FILE` prints the validated scene as numbers only,
+ * apps/sok3/resolved.h), so there is one reader and one set of messages. A resolved scene may
+ * also be given directly. A file whose name is a compiled-in scene with exactly the same inertia
  * and gains (as doubles) runs on that scene's specialised kernels, provided they include the
  * chosen method; any other file runs on the parametric model bound to its inertia and gains
  * (every method is available there). Either way the file's initial momentum, attitude, dt and
@@ -14,14 +17,21 @@
  *
  * Exit status: 0 success, 2 usage error, 1 a failed run (one line on stderr).
  */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sok3/scene_file.h"
+#include "resolved.h"
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
 #include "sok3/attitude.h"
 #include "sok3/trajectory.h"
@@ -31,7 +41,7 @@
 static int usage(FILE *to)
 {
     fputs("usage: sok3 list\n"
-          "       sok3 info SCENE\n"
+          "       sok3 info SCENE            (a compiled-in scene or a scene file)\n"
           "       sok3 run SCENE [options]   (sok3 run --help)\n"
           "       sok3 paper [--out DIR] [--quick]   (sok3 paper --help)\n"
           "  list   print the compiled-in scenes, one per line\n"
@@ -123,7 +133,7 @@ static int parse_long(const char *s, long *out)
 }
 
 /* Whether SCENE (not a compiled-in scene) is to be read as a scene file: it can be opened, or
- * it looks like a path (then the reader says why it cannot be read). */
+ * it looks like a path (then the generator says why it cannot be read). */
 static int is_scene_file(const char *scene)
 {
     FILE *f = fopen(scene, "rb");
@@ -133,6 +143,147 @@ static int is_scene_file(const char *scene)
     }
     size_t n = strlen(scene);
     return errno != ENOENT || strchr(scene, '/') != NULL || (n >= 5 && strcmp(scene + n - 5, ".toml") == 0);
+}
+
+extern char **environ;
+
+/* Runs `sok3gen --resolve path` (sok3gen: $SOK3GEN, else next to this program, else on PATH) and
+ * reads what it prints into text (size bytes, NUL-terminated). Its stderr is ours: a bad scene
+ * gets the generator's own one-line message. Returns 0, or the exit status to give. */
+static int run_sok3gen(const char *who, const char *path, char *text, size_t size)
+{
+    char self[PATH_MAX], exe[PATH_MAX + 16];
+    const char *gen = getenv("SOK3GEN");
+    int search = 0;
+    if (!gen || !*gen) {
+        ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+        char *slash = n > 0 ? (self[n] = '\0', strrchr(self, '/')) : NULL;
+        if (slash) {
+            *slash = '\0';
+            snprintf(exe, sizeof exe, "%s/sok3gen", self);
+        }
+        gen = slash && access(exe, X_OK) == 0 ? exe : "sok3gen";
+        search = gen != exe;
+    }
+    int fd[2];
+    if (pipe(fd) != 0) {
+        fprintf(stderr, "%s: %s: cannot run sok3gen: pipe: %s\n", who, path, strerror(errno));
+        return 1;
+    }
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, fd[1], 1);
+    posix_spawn_file_actions_addclose(&fa, fd[0]);
+    posix_spawn_file_actions_addclose(&fa, fd[1]);
+    char *const argv[] = {(char *)gen, (char *)"--resolve", (char *)path, NULL};
+    pid_t pid;
+    int rc = search ? posix_spawnp(&pid, gen, &fa, NULL, argv, environ) : posix_spawn(&pid, gen, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(fd[1]);
+    if (rc != 0) {
+        close(fd[0]);
+        if (search && rc == ENOENT)
+            fprintf(stderr,
+                    "%s: %s: reading a scene file needs the generator sok3gen, and none was found (not next to "
+                    "sok3, not on PATH, SOK3GEN unset): build the kit with -DSOK3_REGENERATE=ON, or give a "
+                    "resolved scene written by `sok3gen --resolve FILE` on a machine that has it\n",
+                    who, path);
+        else
+            fprintf(stderr, "%s: %s: cannot run %s: %s\n", who, path, gen, strerror(rc));
+        return 2;
+    }
+    size_t len = 0;
+    ssize_t got;
+    int overflow = 0;
+    while ((got = read(fd[0], text + len, size - 1 - len)) != 0) {
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) break;
+        len += (size_t)got;
+        if (len == size - 1) {
+            char sink[256];
+            while ((got = read(fd[0], sink, sizeof sink)) > 0) overflow = 1;
+            break;
+        }
+    }
+    text[len] = '\0';
+    close(fd[0]);
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return 1;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 2) return 2; /* sok3gen said why */
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || overflow) {
+        fprintf(stderr, "%s: %s: %s --resolve failed (%s %d)\n", who, path, gen,
+                WIFEXITED(status) ? "exit status" : "signal", WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
+        return 1;
+    }
+    return 0;
+}
+
+/* The scene file at path, resolved: read as it is if it is a resolved scene, else through
+ * sok3gen. Returns 0, or the exit status to give (the message is printed). */
+static int read_scene_file(const char *who, const char *path, resolved_scene *rs)
+{
+    static char text[1 << 16];
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    if (f) {
+        n = fread(text, 1, sizeof text - 1, f);
+        int bad = ferror(f) || !feof(f);
+        fclose(f);
+        if (bad) n = 0;
+    }
+    text[n] = '\0';
+    if (n < strlen(SOK3_RESOLVED_MAGIC) || strncmp(text, SOK3_RESOLVED_MAGIC, strlen(SOK3_RESOLVED_MAGIC)) != 0) {
+        int rc = run_sok3gen(who, path, text, sizeof text);
+        if (rc) return rc;
+    }
+    char message[1024];
+    if (resolved_scene_parse(text, path, rs, message, sizeof message) != 0) {
+        fprintf(stderr, "%s\n", message);
+        return 2;
+    }
+    return 0;
+}
+
+/* A scene file as a model: the compiled-in scene's own kernels when the file names one with the
+ * same inertia and gains and they have the methods asked for (want), else the parametric model
+ * bound to the file's body and gains. *available: the methods the kernels have. */
+static int model_of_file(const char *who, const char *path, unsigned want, sok3_model *local, double *par,
+                         unsigned *available, unsigned *first_dynamics, long long *steps)
+{
+    resolved_scene file;
+    int rc = read_scene_file(who, path, &file);
+    if (rc) return rc;
+    const sok3_model *spec = sok3_scene_find(file.name);
+    if (!(want & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS))) want |= file.first_dynamics;
+    int same = spec != NULL && (spec->methods & want) == want;
+    for (int i = 0; same && i < 3; ++i) same = spec->inertia[i] == file.inertia[i] && spec->gains[i] == file.gains[i];
+    if (same) {
+        *local = *spec;
+        *available = spec->methods;
+    } else {
+        rc = sok3_model_bind(local, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
+        if (rc != SOK3_OK) {
+            fprintf(stderr, "%s: body.inertia, control.gains: outside the parametric model once rounded to double: %s\n",
+                    path, sok3_strerror(rc));
+            return 2;
+        }
+        local->methods = file.methods;
+        *available = sok3_parametric.methods;
+    }
+    static char name[sizeof file.name], description[sizeof file.description];
+    memcpy(name, file.name, sizeof name);
+    memcpy(description, file.description, sizeof description);
+    local->name = name;
+    local->description = description;
+    for (int i = 0; i < 3; ++i) local->pi0[i] = file.pi0[i];
+    for (int i = 0; i < 4; ++i) local->attitude0[i] = file.attitude0[i];
+    local->dt = file.dt;
+    local->t_end = file.t_end;
+    *first_dynamics = file.first_dynamics;
+    *steps = file.steps;
+    return 0;
 }
 
 static int run_error(const char *what, const char *value, const char *why)
@@ -184,18 +335,8 @@ static int run(int argc, char **argv)
         fputs(run_usage, stderr);
         return 2;
     }
-    /* A scene file runs on the bound parametric model or on a copy of the specialised one,
-     * with the file's initial state and run settings. */
     const sok3_model *m = sok3_scene_find(scene);
-    sok3_scene_file file;
-    if (!m) {
-        if (!is_scene_file(scene)) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
-        char message[1024];
-        if (sok3_scene_file_read(scene, &file, message, sizeof message) != SOK3_OK) {
-            fprintf(stderr, "%s\n", message);
-            return 2;
-        }
-    }
+    if (!m && !is_scene_file(scene)) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
     const sok3_stepper *st = NULL;
     if (method) {
         st = sok3_stepper_find(method);
@@ -208,52 +349,42 @@ static int run(int argc, char **argv)
             return run_error("--attitude", attitude,
                              "unknown method (mrp_heun, akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper, rk4)");
     }
+    /* A scene file runs on the bound parametric model or on a copy of the specialised one,
+     * with the file's initial state and run settings. */
     sok3_model local;
     double par[SOK3_PARAMETRIC_NPAR];
     unsigned available; /* the methods whose kernels the model has */
+    long long file_steps = 0;
     if (m) {
         available = m->methods;
         if (!st) st = (m->methods & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
     } else {
-        if (!st) st = file.first_dynamics == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
-        const sok3_model *spec = sok3_scene_find(file.name);
-        int same = spec != NULL && (spec->methods & st->method) && (!am || (spec->methods & am->method));
-        for (int i = 0; same && i < 3; ++i)
-            same = spec->inertia[i] == file.inertia[i] && spec->gains[i] == file.gains[i];
-        if (same) {
-            local = *spec;
-            available = spec->methods;
-        } else {
-            int rc = sok3_model_bind(&local, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
-            if (rc != SOK3_OK) {
-                fprintf(stderr,
-                        "%s: body.inertia, control.gains: outside the parametric model once rounded to double: %s\n",
-                        scene, sok3_strerror(rc));
-                return 2;
-            }
-            local.methods = file.methods;
-            available = sok3_parametric.methods;
-        }
-        local.name = file.name;
-        local.description = file.description;
-        for (int i = 0; i < 3; ++i) local.pi0[i] = file.pi0[i];
-        for (int i = 0; i < 4; ++i) local.attitude0[i] = file.attitude0[i];
-        local.dt = file.dt;
-        local.t_end = file.t_end;
+        unsigned first = 0;
+        int rc = model_of_file("sok3 run", scene, (st ? st->method : 0) | (am ? am->method : 0), &local, par,
+                               &available, &first, &file_steps);
+        if (rc) return rc;
+        if (!st) st = first == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
         m = &local;
     }
     if (!(available & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
     if (am && !(available & am->method))
         return run_error("--attitude", am->name, "the scene was not generated for this method");
-    if (isnan(dt)) dt = m->dt;
-    if (isnan(t_end)) t_end = m->t_end;
-    const double steps = t_end / dt;
-    const double nearest = floor(steps + 0.5);
-    /* t_end must be a whole number of steps (up to the rounding of decimal inputs) */
-    if (!(fabs(steps - nearest) <= 1e-9 * (nearest > 1 ? nearest : 1)) || nearest > 1e12) {
-        char v[64];
-        snprintf(v, sizeof v, "%.17g", t_end);
-        return run_error("--t-end", v, "not a whole number of steps of size dt");
+    long long nsteps;
+    if (file_steps && file_steps <= 1000000000000LL && isnan(dt) && isnan(t_end)) {
+        nsteps = file_steps; /* t_end / dt, exactly (sok3gen --resolve) */
+        dt = m->dt;
+    } else {
+        if (isnan(dt)) dt = m->dt;
+        if (isnan(t_end)) t_end = m->t_end;
+        const double steps = t_end / dt;
+        const double nearest = floor(steps + 0.5);
+        /* t_end must be a whole number of steps (up to the rounding of decimal inputs) */
+        if (!(fabs(steps - nearest) <= 1e-9 * (nearest > 1 ? nearest : 1)) || nearest > 1e12) {
+            char v[64];
+            snprintf(v, sizeof v, "%.17g", t_end);
+            return run_error("--t-end", v, "not a whole number of steps of size dt");
+        }
+        nsteps = (long long)nearest;
     }
     sok3_workspace w;
     sok3_workspace_init(&w);
@@ -273,9 +404,9 @@ static int run(int argc, char **argv)
             fprintf(stderr, "sok3 run: %s: initial attitude: %s\n", m->name, sok3_strerror(rc));
             return 2;
         }
-        rc = sok3_trajectory_attitude(m, st, &w, am, &aw, dt, (long)nearest, every, pi, &att, &sink, &done);
+        rc = sok3_trajectory_attitude(m, st, &w, am, &aw, dt, (long)nsteps, every, pi, &att, &sink, &done);
     } else {
-        rc = sok3_trajectory(m, st, &w, dt, (long)nearest, every, pi, NULL, &sink, &done);
+        rc = sok3_trajectory(m, st, &w, dt, (long)nsteps, every, pi, NULL, &sink, &done);
     }
     if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
@@ -303,13 +434,22 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "info") == 0) {
         if (argc == 3 && strcmp(argv[2], "--help") == 0) return usage(stdout);
         if (argc != 3) {
-            fprintf(stderr, "sok3 info: expected one SCENE argument (see sok3 list)\n");
+            fprintf(stderr, "sok3 info: expected one SCENE argument: a compiled-in scene (see sok3 list) or a scene file\n");
             return 2;
         }
         const sok3_model *m = sok3_scene_find(argv[2]);
+        sok3_model local;
+        double par[SOK3_PARAMETRIC_NPAR];
         if (!m) {
-            fprintf(stderr, "sok3 info: %s: no such compiled-in scene (see sok3 list)\n", argv[2]);
-            return 2;
+            if (!is_scene_file(argv[2])) {
+                fprintf(stderr, "sok3 info: %s: not a compiled-in scene (see sok3 list) nor a scene file\n", argv[2]);
+                return 2;
+            }
+            unsigned available, first;
+            long long steps;
+            int rc = model_of_file("sok3 info", argv[2], 0, &local, par, &available, &first, &steps);
+            if (rc) return rc;
+            m = &local;
         }
         return info(m);
     }

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "sok3/elliptic.h"
+#include "elliptic.h"
 #include "sok3/status.h"
 
 enum { AGM_MAX = 40 };

@@ -37,10 +37,11 @@
 
 #include "paper.h"
 #include "sok3/attitude.h"
-#include "sok3/elliptic.h"
+#include "elliptic.h"
 #include "sok3/sok3.h"
+#include "scenes.h"
 #include "sok3/stepper.h"
-#include "paper_table1.h"
+#include "table1.h"
 #include "sok3_stabilized_s7.h"
 #ifdef SOK3_HAVE_GSL
 #include <gsl/gsl_errno.h>

@@ -1,0 +1,15 @@
+# Benchmarks: print measured figures (medians of repeated batches); never tests.
+add_executable(bench_steppers bench_steppers.c)
+target_compile_options(bench_steppers PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(bench_steppers PRIVATE sok3_scenes sok3 m)
+add_executable(bench_attitude bench_attitude.c)
+target_compile_options(bench_attitude PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(bench_attitude PRIVATE sok3_paper sok3_scenes sok3 m)  # table1.h
+if(TARGET sok3ref)
+  # `cmake --build build --target bench`: the 40-digit reference, then the figures.
+  add_custom_target(bench
+    COMMAND sok3ref ${PROJECT_SOURCE_DIR}/scenes/paper_s4.toml --dt 1/8 --t-end 30 > ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
+    COMMAND bench_steppers --reference ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
+    COMMAND bench_attitude --reference ${CMAKE_BINARY_DIR}/paper_s4_reference.csv
+    DEPENDS sok3ref bench_steppers bench_attitude USES_TERMINAL)
+endif()

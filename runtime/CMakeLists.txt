@@ -1,0 +1,19 @@
+# libsok3: the runtime (model binding, status, steppers, attitude, trajectory and sinks) and the
+# parametric model (generated/parametric). No printing except through a sink the caller made, no
+# process control, no scene parsing, no optional dependencies: the same archive for every build.
+add_library(sok3_parametric OBJECT ${PROJECT_SOURCE_DIR}/generated/parametric/sok3_parametric.c)
+target_include_directories(sok3_parametric PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/generated/parametric)
+target_compile_options(sok3_parametric PRIVATE ${SOK3_GENERATED_FLAGS})
+
+set(sources model.c status.c steppers.c attitude.c trajectory.c)
+add_library(sok3 STATIC ${sources} $<TARGET_OBJECTS:sok3_parametric>)
+# For test_reproducible, which compiles the same sources at -O0.
+list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set(SOK3_RUNTIME_SOURCES ${sources} ${PROJECT_SOURCE_DIR}/generated/parametric/sok3_parametric.c PARENT_SCOPE)
+# Installed: PREFIX/include holds sok3/*.h and sok3_parametric.h (one include folder).
+target_include_directories(sok3 PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include;${PROJECT_SOURCE_DIR}/generated/parametric>"
+  "$<INSTALL_INTERFACE:include>")
+target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(sok3 PUBLIC m)

@@ -1,0 +1,16 @@
+/* libsok3: the status strings (sok3/status.h). */
+#include "sok3/status.h"
+
+const char *sok3_strerror(int status)
+{
+    switch (status) {
+    case SOK3_OK: return "success";
+    case SOK3_EINVAL: return "invalid argument";
+    case SOK3_EDOMAIN: return "argument outside the model's domain";
+    case SOK3_ESINGULAR: return "Cayley pole: det(1 - X^K/2) vanished or changed sign";
+    case SOK3_ENOCONV: return "Newton iteration did not converge";
+    case SOK3_ENONFINITE: return "non-finite value";
+    case SOK3_ESINK: return "the output sink refused a row";
+    default: return "unknown status";
+    }
+}

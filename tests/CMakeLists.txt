@@ -1,0 +1,73 @@
+# The tests: one table, one function. Labels: `fast` (the unit suites, ctest -L fast, seconds)
+# and `slow` (40-digit kernel checks, regeneration, whole processes, install).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CRITERION REQUIRED IMPORTED_TARGET criterion)
+# Criterion exits 0 when nothing ran: fail on that, and on an unknown option.
+set(SOK3_TEST_GUARD "Tested: 0 |unrecognized option|unknown option")
+
+# sok3_add_test(<name> LABEL fast|slow [SOURCES ...] [LIBS ...] [DEFS ...] [DEPENDS ...])
+# A Criterion program tests/<name>.c or .cpp (unless SOURCES), linked with Criterion and LIBS.
+# DEFS always receive SOK3_SOURCE_DIR; DEPENDS are programs the test runs.
+function(sok3_add_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "LABEL" "SOURCES;LIBS;DEFS;DEPENDS")
+  if(NOT T_SOURCES)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+      set(T_SOURCES ${name}.cpp)
+    else()
+      set(T_SOURCES ${name}.c)
+    endif()
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  if(T_SOURCES MATCHES "\\.cpp")
+    target_compile_options(${name} PRIVATE -Wall -Wextra ${SOK3_WERROR})
+  else()
+    target_compile_options(${name} PRIVATE ${SOK3_C_FLAGS})
+  endif()
+  target_compile_definitions(${name} PRIVATE SOK3_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${T_DEFS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} PkgConfig::CRITERION m)
+  if(T_DEPENDS)
+    add_dependencies(${name} ${T_DEPENDS})
+  endif()
+  add_test(NAME ${name} COMMAND ${name} --verbose=0 -j1)
+  set_tests_properties(${name} PROPERTIES FAIL_REGULAR_EXPRESSION "${SOK3_TEST_GUARD}" TIMEOUT 600
+    LABELS ${T_LABEL})
+endfunction()
+
+set(sok3gen_path SOK3GEN_PATH="$<TARGET_FILE:sok3gen>")
+set(cli_path SOK3_CLI_PATH="$<TARGET_FILE:sok3_cli>")
+set(ref_path SOK3REF_PATH="$<TARGET_FILE:sok3ref>")
+
+# Unit suites (fast)
+sok3_add_test(test_identities LABEL fast LIBS sok3_scenes sok3)
+sok3_add_test(test_steppers   LABEL fast LIBS sok3_scenes sok3)
+sok3_add_test(test_order      LABEL fast LIBS sok3ref_lib sok3_scenes sok3)
+sok3_add_test(test_cli        LABEL fast DEFS ${cli_path} ${sok3gen_path} DEPENDS sok3_cli sok3gen)
+# 40-digit kernel checks, references, whole programs (slow)
+sok3_add_test(test_kernels    LABEL slow LIBS sok3gen_lib sok3_scenes sok3)
+sok3_add_test(test_attitude   LABEL slow LIBS sok3ref_lib sok3_scenes sok3)
+sok3_add_test(test_reference  LABEL slow LIBS sok3ref_lib)
+sok3_add_test(test_scene_errors LABEL slow DEFS ${sok3gen_path} DEPENDS sok3gen)
+sok3_add_test(test_regenerate LABEL slow DEFS ${sok3gen_path} SOK3_C_COMPILER="${CMAKE_C_COMPILER}" DEPENDS sok3gen)
+get_property(paper_gsl GLOBAL PROPERTY SOK3_PAPER_GSL)
+if(paper_gsl)
+  set(paper_gsl SOK3_HAVE_GSL)
+endif()
+sok3_add_test(test_paper      LABEL slow LIBS sok3_paper sok3_scenes sok3 DEFS ${cli_path} ${ref_path} ${paper_gsl}
+  DEPENDS sok3_cli sok3ref)
+# The sok3 command once more from the same source lists, at -O0: its trajectories must be
+# byte-identical to the optimised build's.
+add_executable(sok3_o0 ${SOK3_RUNTIME_SOURCES} ${SOK3_CLI_SOURCES} ${SOK3_PAPER_SOURCES})
+target_include_directories(sok3_o0 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/generated/parametric
+  ${SOK3_CLI_INCLUDES} ${PROJECT_SOURCE_DIR}/apps/paper)
+target_compile_options(sok3_o0 PRIVATE -O0 -ffp-contract=off)  # after the build type's -O3: the last -O wins
+target_link_libraries(sok3_o0 PRIVATE m)
+sok3_add_test(test_reproducible LABEL fast DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
+  DEPENDS sok3_cli sok3_o0)
+
+# Install into a temporary prefix; build and run examples/attitude_sim against it (the installed
+# sok3gen regenerates its scene) and examples/embedded with plain cc (tests/test_install.sh).
+add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh
+  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})
+set_tests_properties(test_install PROPERTIES FAIL_REGULAR_EXPRESSION "${SOK3_TEST_GUARD}|FAIL:" TIMEOUT 120
+  LABELS slow)
