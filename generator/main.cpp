@@ -159,10 +159,9 @@ int run(int argc, char **argv)
 {
     // Create the derivation's symbols before anything else: GiNaC orders terms by symbol serial
     // numbers, so a fixed creation order keeps the generated text identical between runs.
-    const sok3::model_symbols &sym = sok3::model_symbols::get();
+    (void)sok3::model_symbols::get();
     std::string scene_path, out_dir, template_dir = default_template_dir();
     bool parametric = false, quiet = false, resolve = false;
-    std::string fault;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--help" || a == "-h") {
@@ -180,12 +179,6 @@ int run(int argc, char **argv)
             resolve = true;
         } else if (a == "--quiet") {
             quiet = true;
-        } else if (a.rfind("--inject-fault=", 0) == 0) {
-            // Test hook (tests/test_regenerate.c): corrupt one derived quantity so that the
-            // real certificate check must catch it.
-            fault = a.substr(15);
-            if (fault != "rhs_sign" && fault != "jacobian" && fault != "cayley")
-                throw usage_error(a + ": unknown fault (rhs_sign, jacobian, cayley)");
         } else if (!a.empty() && a[0] == '-') {
             throw usage_error(a + ": unknown option");
         } else if (scene_path.empty()) {
@@ -223,9 +216,6 @@ int run(int argc, char **argv)
     sok3::scene sc;
     if (!parametric) sc = sok3::load_scene(scene_path);  // bad input fails before any work
     sok3::derivation symbolic = sok3::derive();
-    if (fault == "rhs_sign") symbolic.rhs = symbolic.rhs.mul_scalar(-1);
-    if (fault == "jacobian") symbolic.ls_df(0, 0) += sym.x[0];
-    if (fault == "cayley") symbolic.cminus_num = symbolic.cayley_num;
     sok3::derivation d = symbolic;
     std::vector<sok3::certificate> certs = sok3::certify(symbolic);
     if (parametric) {
