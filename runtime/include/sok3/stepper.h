@@ -22,21 +22,9 @@
  *   - on any failure pi, a and the workspace (counts other than `failures`, predictor history)
  *     are exactly as before the call.
  *
- * The Newton error bound (full Newton: Lewis-Simo, Munthe-Kaas with full_newton). F(x) = S x -
- * dt w(x), w = M(x)^-1 pi, M = 1 + X^K/2. For Newton's step x1 = x0 - DF(x0)^-1 F(x0) and a root
- * x* = x0 + d the remainder is exact: x1 - x* = -dt DF(x0)^-1 M(x*)^-1 N M(x0)^-1 N w(x0) with
- * N = hat(d) Kmat / 2. In the inf-norm, with sigma = |S^-1|, k = |Kmat|, gamma = |g| / 4 (from
- * the model's diagonals) and the ball |x - x0| <= rho = 2 |x1 - x0|: |A| = |X^K| <= a = 2 k (|x0| + rho),
- * det(1 - X^K/2) >= D_lo = D(x0) - 3 gamma (2 |x0| rho + rho^2), |M^-1| <= m = 1 + (a/2 + a^2/4) /
- * D_lo (Cayley-Hamilton), |DF(x0)^-1| <= sigma / (1 - h), h = |dt| sigma k m^2 |pi|, so
- * |x1 - x*| <= c |d|^2 with c = |dt| sigma k^2 m^3 |pi| / (1 - h). When D_lo > 0, h <= 1/2 and
- * 4 c |x1 - x0| <= 1 (the same estimates bound the affine Lipschitz constant of DF on the ball by
- * omega = 2 c, so omega |x1 - x0| <= 1/2: by the affine covariant Newton-Kantorovich theorem,
- * Deuflhard, Newton Methods for Nonlinear Problems, 2004, ch. 2, a root lies within 2 |x1 - x0|
- * of x0, i.e. in the ball), x1 is accepted if
- * 4 c |x1 - x0|^2 <= min(tol, u) dt |S^-1 pi_n| (u the unit round-off: the accepted x is as
- * accurate as a confirmed one, so H stays conserved to round-off). From a good predictor one
- * Newton iteration then ends the step. */
+ * Full Newton (Lewis-Simo, Munthe-Kaas with full_newton) accepts an iterate also by the
+ * Newton-Kantorovich bound of docs/MATH.md 4b, with constants from the model's diagonals: from a
+ * good predictor one iteration then ends the step. */
 #ifndef SOK3_STEPPER_H
 #define SOK3_STEPPER_H
 
