@@ -10,13 +10,12 @@
 
 #include <criterion/criterion.h>
 
-#include "files.h"
+#include "proc.h"
 
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
-#include <spawn.h>
 #include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
@@ -31,20 +30,19 @@
 #error "compile with -DSOK3GEN_PATH='\"/path/to/sok3gen\"'"
 #endif
 
-extern char **environ;
 
 TestSuite(scene_errors, .timeout = 60);
 
 /* ------------------------------------------------------------------------------------ */
 /* Helpers                                                                              */
 
-enum { PATH_MAX_LEN = 4096 };
+enum { PATH_MAX_LEN = PROC_PATH_LEN };
 
+/* The paths of one test in its work folder (tests/proc.h). */
 struct workdir {
     char dir[PATH_MAX_LEN];
     char scene[PATH_MAX_LEN];
     char out[PATH_MAX_LEN];
-    char err[PATH_MAX_LEN];
 };
 
 static void join(char *dst, const char *dir, const char *name)
@@ -53,50 +51,29 @@ static void join(char *dst, const char *dir, const char *name)
     cr_assert(n > 0 && n < PATH_MAX_LEN, "path too long: %s/%s", dir, name);
 }
 
-static void workdir_make(struct workdir *w)
+static void workdir_open(struct workdir *w)
 {
-    const char *tmp = getenv("TMPDIR");
-    if (tmp == NULL || *tmp == '\0') tmp = "/tmp";
-    int n = snprintf(w->dir, sizeof w->dir, "%s/sok3_scene_XXXXXX", tmp);
-    cr_assert(n > 0 && (size_t)n < sizeof w->dir);
-    cr_assert_not_null(mkdtemp(w->dir), "mkdtemp(%s): %s", w->dir, strerror(errno));
-    join(w->scene, w->dir, "scene.toml");
-    join(w->out, w->dir, "out");
-    join(w->err, w->dir, "stderr.txt");
+    workdir_make();
+    join(w->dir, workdir, "");
+    w->dir[strlen(w->dir) - 1] = '\0';
+    workdir_path(w->scene, "scene.toml");
+    workdir_path(w->out, "out");
 }
 
-static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+static void workdir_close(const struct workdir *w)
 {
-    (void)st;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
+    (void)w;
+    workdir_remove();
 }
 
-static void workdir_remove(const struct workdir *w)
+/* Runs the generator on `scene` with -o w->out; returns its exit status (-1: it did not exit)
+ * and its stderr in *err (the caller frees). */
+static int run_generator(const struct workdir *w, const char *scene, char **err)
 {
-    nftw(w->dir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-/* Runs the generator on `scene`, stderr into w->err; returns the wait status. */
-static int run_generator(const struct workdir *w, const char *scene)
-{
-    posix_spawn_file_actions_t fa;
-    cr_assert_eq(posix_spawn_file_actions_init(&fa), 0);
-    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0), 0);
-    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0), 0);
-    cr_assert_eq(posix_spawn_file_actions_addopen(&fa, 2, w->err, O_WRONLY | O_CREAT | O_TRUNC,
-                                                  0600),
-                 0);
-    char *argv[] = {(char *)SOK3GEN_PATH, (char *)scene, (char *)"-o", (char *)w->out, NULL};
-    pid_t pid;
-    int rc = posix_spawn(&pid, SOK3GEN_PATH, &fa, NULL, argv, environ);
-    posix_spawn_file_actions_destroy(&fa);
-    cr_assert_eq(rc, 0, "posix_spawn(%s): %s", SOK3GEN_PATH, strerror(rc));
-    int status;
-    while (waitpid(pid, &status, 0) < 0)
-        cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
-    return status;
+    struct proc_output o = proc_runl(SOK3GEN_PATH, scene, "-o", w->out, NULL);
+    free(o.out);
+    *err = o.err;
+    return o.status;
 }
 
 /* Number of entries in a directory, not counting . and .. */
@@ -125,17 +102,14 @@ static bool absent_or_empty(const char *path)
    `scene` + `tail`. */
 static void expect_message_at(struct workdir *w, const char *scene, const char *tail)
 {
-    int status = run_generator(w, scene);
-    char *err = read_text(w->err);
+    char *err;
+    int status = run_generator(w, scene, &err);
     size_t len = strlen(scene) + strlen(tail) + 2;
     char *expected = malloc(len);
     cr_assert_not_null(expected);
     snprintf(expected, len, "%s%s\n", scene, tail);
 
-    cr_expect(WIFEXITED(status), "generator did not exit normally (status %d)", status);
-    if (WIFEXITED(status))
-        cr_expect_eq(WEXITSTATUS(status), 2, "exit status %d, expected 2; stderr: %s",
-                     WEXITSTATUS(status), err);
+    cr_expect_eq(status, 2, "exit status %d, expected 2; stderr: %s", status, err);
     cr_expect_str_eq(err, expected);
     cr_expect(absent_or_empty(w->out), "%s was written", w->out);
 
@@ -147,27 +121,26 @@ static void expect_message_at(struct workdir *w, const char *scene, const char *
 static void expect_error(const char *toml, const char *tail)
 {
     struct workdir w;
-    workdir_make(&w);
+    workdir_open(&w);
     write_text(w.scene, toml);
     expect_message_at(&w, w.scene, tail);
-    workdir_remove(&w);
+    workdir_close(&w);
 }
 
 static void expect_success(const char *toml)
 {
     struct workdir w;
-    workdir_make(&w);
+    workdir_open(&w);
     write_text(w.scene, toml);
-    int status = run_generator(&w, w.scene);
-    char *err = read_text(w.err);
-    cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 0,
-              "generator failed (status %d); stderr: %s", status, err);
+    char *err;
+    int status = run_generator(&w, w.scene, &err);
+    cr_expect_eq(status, 0, "generator failed (status %d); stderr: %s", status, err);
     struct stat st;
     cr_expect(stat(w.out, &st) == 0 && S_ISDIR(st.st_mode), "%s is not a directory", w.out);
     if (stat(w.out, &st) == 0 && S_ISDIR(st.st_mode))
         cr_expect_gt(count_entries(w.out), 0, "%s is empty", w.out);
     free(err);
-    workdir_remove(&w);
+    workdir_close(&w);
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -227,24 +200,24 @@ Test(scene_errors, accepts_a_quaternion_within_1e_12_of_unit_length)
 Test(scene_errors, rejects_a_missing_file)
 {
     struct workdir w;
-    workdir_make(&w);
+    workdir_open(&w);
     char missing[PATH_MAX_LEN], tail[256];
     join(missing, w.dir, "missing.toml");
     snprintf(tail, sizeof tail, ": cannot read scene file: %s", strerror(ENOENT));
     expect_message_at(&w, missing, tail);
-    workdir_remove(&w);
+    workdir_close(&w);
 }
 
 Test(scene_errors, rejects_a_directory_as_scene_file)
 {
     struct workdir w;
-    workdir_make(&w);
+    workdir_open(&w);
     char sub[PATH_MAX_LEN], tail[256];
     join(sub, w.dir, "scene.d");
     cr_assert_eq(mkdir(sub, 0700), 0);
     snprintf(tail, sizeof tail, ": cannot read scene file: %s", strerror(EISDIR));
     expect_message_at(&w, sub, tail);
-    workdir_remove(&w);
+    workdir_close(&w);
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -740,23 +713,23 @@ Test(scene_errors, reports_the_body_before_the_run)
 Test(scene_errors, rejects_an_output_folder_that_cannot_be_created)
 {
     struct workdir w;
-    workdir_make(&w);
+    workdir_open(&w);
     write_text(w.scene, paper_s4);
     char blocker[PATH_MAX_LEN];
     join(blocker, w.dir, "blocker");
     write_text(blocker, "");
     join(w.out, blocker, "out");
-    int status = run_generator(&w, w.scene);
-    char *err = read_text(w.err);
+    char *err;
+    int status = run_generator(&w, w.scene, &err);
     char expected[3 * PATH_MAX_LEN];
     snprintf(expected, sizeof expected, "sok3gen: %s: output folder: cannot create: %s is not a folder\n", w.out,
              blocker);
-    cr_expect(WIFEXITED(status) && WEXITSTATUS(status) == 2, "status %d; stderr: %s", status, err);
+    cr_expect_eq(status, 2, "status %d; stderr: %s", status, err);
     cr_expect_str_eq(err, expected);
     struct stat st;
     cr_expect(stat(blocker, &st) == 0 && st.st_size == 0, "the blocking file was written to");
     free(err);
-    workdir_remove(&w);
+    workdir_close(&w);
 }
 
 /* A function without arguments is malformed (GiNaC's own parser would crash on it). */
