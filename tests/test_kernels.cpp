@@ -1,27 +1,40 @@
-// Every generated kernel against its symbolic expression evaluated by GiNaC.
+// Every generated kernel against its symbolic expression evaluated exactly.
 //
-// For each compiled-in scene, the test re-derives the scene's expressions with the generator's
-// own derivation (generator/derive.cpp, kernels_for in emit.cpp), evaluates them at seeded
-// random points exactly in rational arithmetic and rounds the result to 40 digits (the
-// reference), and compares the compiled C kernels of every real type the scene was generated
-// for, and the parametric kernels bound to the scene's I and eps. The error of a kernel output
-// is normwise: max_j |c_j - ref_j| / max_j |ref_j| over the entries of one output array.
+// For each compiled-in scene, the test derives the scene's expressions with the generator's own
+// derivation (generator/derive.cpp: derive() once, specialise() to the scene; kernels_for in
+// emit.cpp), evaluates them at 1000 seeded random points exactly in rational arithmetic and rounds
+// the result to 40 digits (the reference). Against that one reference per point it compares the
+// compiled C kernels of every real type the scene was generated for (run.precision in
+// scenes/<scene>.toml) and, for paper_s4, three_gains and definite_k, the parametric kernels
+// bound to the scene's I and eps. The error of a kernel output is normwise: max_j |c_j - ref_j| /
+// max_j mag_j over the entries of one output array, mag_j its round-off scale (absolute_form);
+// the bound is 100 u of the kernel's type. One line per scene on stderr ("[kernels] ...") gives
+// the points, each descriptor's worst error in units of u and the time.
+//
+// The expressions are compiled once per scene into straight-line programs (one node per distinct
+// subexpression; a kernel's stages and det are named nodes): an exact one over CLN rationals and
+// one in double for the magnitudes. A point costs one pass of rational arithmetic shared by all
+// the descriptors checked against it.
 #include <criterion/criterion.h>
 
+#include <cln/dfloat.h>
 #include <cln/float.h>
 #include <cln/rational.h>
 #include <cln/real.h>
 
+#include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "derive.hpp"
-#include "digits.hpp"
 #include "emit.hpp"
+#include "rng.h"
 #include "scene.hpp"
 
 extern "C" {
@@ -31,52 +44,31 @@ extern "C" {
 }
 
 using namespace GiNaC;
+using cln::cl_F;
+using cln::cl_RA;
 
 namespace {
 
+// 1000 seeded points per scene (the same stream as always: the seed depends on the scene's name).
 const int kPoints = 1000;
 
-// splitmix64: a fixed, portable stream of test points.
-struct rng {
-    uint64_t s;
-    double uniform(double lo, double hi)
-    {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return lo + (hi - lo) * (static_cast<double>(z >> 11) * 0x1.0p-53);
-    }
-};
-
-numeric exact(double v) { return numeric(cln::rational(cln::cl_R(cln::cl_DF(v)))); }
+cl_RA exact(double v) { return cln::rational(cln::cl_DF(v)); }
 
 // A value of any of the kit's real types, exactly, as a sum of doubles.
 template <class R>
-numeric exact_r(R v)
+cl_RA exact_r(R v)
 {
-    numeric n = 0;
+    cl_RA n = 0;
     for (int i = 0; i < 5 && v != 0; ++i) {
         const double h = static_cast<double>(v);
-        n += exact(h);
+        n = n + exact(h);
         v -= static_cast<R>(h);
     }
     return n;
 }
 
-double as_double(const numeric &n) { return n.to_double(); }
-
-struct point {
-    double x[3], pi[3], dt, s[3], omega[3];
-};
-
-struct reference {
-    // kernel name -> output index -> entries (40-digit rounded, as numerics)
-    std::map<std::string, std::vector<std::vector<numeric>>> outputs;
-    // the same, evaluated in absolute values (the scale of the round-off of each entry)
-    std::map<std::string, std::vector<std::vector<numeric>>> magnitudes;
-    numeric det;
-};
+// The reference: the exact value rounded to 40 digits.
+cl_F rounded(const cl_RA &v) { return cln::cl_float(v, cln::float_format(40)); }
 
 // e with every coefficient replaced by its absolute value: evaluated at |inputs| it bounds the
 // terms whose rounding errors a straight-line evaluation of e accumulates, so error/magnitude
@@ -101,69 +93,225 @@ ex absolute_form(const ex &e)
     return e;
 }
 
+// ---- straight-line programs ----
+
+// Leaves: the kernel inputs (known before the kernels are called) and the homogeneous
+// coordinates y of ls_newton's iterate, bound to the values a kernel computed ("late": every
+// node that depends on them is evaluated per descriptor).
+enum slot { X0 = 0, PI0 = 3, S0 = 6, W0 = 9, DT = 12, Y0 = 13, NSLOTS = 17 };
+
+// Expressions compiled to nodes in evaluation order, one node per distinct subexpression
+// (GiNaC's structural order); symbols are leaves or aliases of nodes (stages, det).
+class program {
+public:
+    enum kind { CONST, LEAF, ADD, MUL, POW };
+    struct node {
+        kind k;
+        int arg;  // CONST: index into consts; LEAF: slot; POW: exponent
+        std::vector<int> in;
+        bool late;
+    };
+
+    void leaf(const ex &sym, int s, bool late) { symbols_[sym] = add_node({LEAF, s, {}, late}); }
+    void alias(const ex &sym, int n) { symbols_[sym] = n; }
+
+    int compile(const ex &e)
+    {
+        auto it = memo_.find(e);
+        if (it != memo_.end()) return it->second;
+        int n = -1;
+        if (is_a<numeric>(e)) {
+            if (!e.info(info_flags::rational)) cr_assert_fail("a coefficient is not rational");
+            consts_.push_back(cln::the<cl_RA>(ex_to<numeric>(e).to_cl_N()));
+            n = add_node({CONST, static_cast<int>(consts_.size() - 1), {}, false});
+        } else if (is_a<symbol>(e)) {
+            auto s = symbols_.find(e);
+            if (s == symbols_.end()) cr_assert_fail("unbound symbol %s", ex_to<symbol>(e).get_name().c_str());
+            n = s->second;
+        } else if (is_a<add>(e) || is_a<mul>(e)) {
+            node nd{is_a<add>(e) ? ADD : MUL, 0, {}, false};
+            for (size_t i = 0; i < e.nops(); ++i) {
+                nd.in.push_back(compile(e.op(i)));
+                nd.late = nd.late || nodes_[nd.in.back()].late;
+            }
+            n = add_node(nd);
+        } else if (is_a<power>(e)) {
+            if (!e.op(1).info(info_flags::integer)) cr_assert_fail("a non-integer power");
+            const int b = compile(e.op(0));
+            n = add_node({POW, ex_to<numeric>(e.op(1)).to_int(), {b}, nodes_[b].late});
+        } else {
+            cr_assert_fail("program: unexpected expression");
+        }
+        memo_.emplace(e, n);
+        return n;
+    }
+
+    size_t size() const { return nodes_.size(); }
+
+    // Evaluates the nodes (late or not) into v (sized by the caller); leaves from `leaves`.
+    template <class T>
+    void run(std::vector<T> &v, const T *leaves, const std::vector<T> &consts, bool late) const
+    {
+        for (size_t i = 0; i < nodes_.size(); ++i) {
+            const node &nd = nodes_[i];
+            if (nd.late != late) continue;
+            switch (nd.k) {
+            case CONST: v[i] = consts[nd.arg]; break;
+            case LEAF: v[i] = leaves[nd.arg]; break;
+            case ADD: {
+                T s = v[nd.in[0]];
+                for (size_t j = 1; j < nd.in.size(); ++j) s = s + v[nd.in[j]];
+                v[i] = s;
+                break;
+            }
+            case MUL: {
+                T s = v[nd.in[0]];
+                for (size_t j = 1; j < nd.in.size(); ++j) s = s * v[nd.in[j]];
+                v[i] = s;
+                break;
+            }
+            case POW: v[i] = power_of(v[nd.in[0]], nd.arg); break;
+            }
+        }
+    }
+
+    const std::vector<cl_RA> &consts() const { return consts_; }
+
+private:
+    static cl_RA power_of(const cl_RA &b, int n) { return cln::expt(b, n); }
+    static double power_of(double b, int n) { return std::pow(b, n); }
+    int add_node(const node &nd)
+    {
+        nodes_.push_back(nd);
+        return static_cast<int>(nodes_.size() - 1);
+    }
+    std::vector<node> nodes_;
+    std::vector<cl_RA> consts_;
+    std::map<ex, int, ex_is_less> memo_, symbols_;
+};
+
+// One kernel output: the nodes of its entries in the exact and the magnitude program.
+struct output_nodes {
+    std::vector<int> exact, mag;
+    bool late = false;  // written in an earlier output's values (kernel_output::binds)
+};
+
+struct kernel_nodes {
+    std::string name;
+    std::vector<output_nodes> outputs;
+};
+
+// The magnitude program has one more leaf: |det| from the exact value.
+const int DETSLOT = NSLOTS;
+
+struct point {
+    double x[3], pi[3], dt, s[3], omega[3];
+};
+
+struct scene_case {
+    sok3::scene sc;
+    sok3::derivation d;
+    std::vector<sok3::kernel> ks;
+    std::vector<point> points;
+    program exact, mag;  // the exact values and their magnitudes
+    std::vector<double> mag_consts;
+    std::vector<kernel_nodes> kn;
+    int det_node = -1;
+};
+
 const sok3::model_symbols &sym() { return sok3::model_symbols::get(); }
 
-exmap substitution(const point &p)
+// Compiles the scene's kernels: stages are named nodes (exact: their value; magnitude: their own
+// absolute form, so that each stage's arithmetic is charged at the size it works at); det is the
+// Cayley determinant (magnitude: |det|); binds are late leaves (magnitude: their absolute value).
+void compile(scene_case &c)
 {
     const sok3::model_symbols &s = sym();
-    exmap m;
-    for (int i = 0; i < 3; ++i) {
-        m[s.x[i]] = exact(p.x[i]);
-        m[s.pi[i]] = exact(p.pi[i]);
-        m[s.s[i]] = exact(p.s[i]);
-        m[s.omega[i]] = exact(p.omega[i]);
-    }
-    m[s.dt] = exact(p.dt);
-    return m;
-}
-
-reference evaluate(const sok3::derivation &d, const std::vector<sok3::kernel> &ks, const point &p)
-{
-    reference r;
-    exmap m = substitution(p);
-    const ex det = d.cayley_det.subs(m);
-    r.det = ex_to<numeric>(det);
-    m[sym().det] = det;
-    exmap mabs;
-    for (const auto &kv : m) mabs[kv.first] = abs(ex_to<numeric>(kv.second));
-    const sok3::digits_guard guard(40);
-    for (const sok3::kernel &k : ks) {
-        std::vector<std::vector<numeric>> outs, mags;
-        exmap mk = m, mkabs = mabs;  // plus the kernel's stages and bound outputs
-        for (const sok3::kernel_output &o : k.outputs) {
-            // Stages (named intermediates) exactly; their magnitudes from their own absolute
-            // forms, so that each stage's arithmetic is charged at the size it works at.
-            for (const auto &st : o.stages) {
-                const ex sv = st.second.subs(mk), sa = absolute_form(expand(st.second)).subs(mkabs).evalf();
-                if (!is_a<numeric>(sv) || !is_a<numeric>(sa)) cr_assert_fail("kernel %s: a stage did not evaluate", k.name.c_str());
-                mk[st.first] = sv;
-                mkabs[st.first] = sa;
-            }
-            std::vector<numeric> v, a;
-            std::vector<ex> exact_vals;
-            for (const ex &e : o.exprs) {
-                a.push_back(ex_to<numeric>(absolute_form(expand(e)).subs(mkabs).evalf()));
-                ex val = e.subs(mk);
-                if (!is_a<numeric>(val)) cr_assert_fail("kernel %s did not evaluate to a number", k.name.c_str());
-                // exact rational; rounded to 40 digits as the reference
-                numeric n = ex_to<numeric>(val);
-                exact_vals.push_back(n);
-                v.push_back(ex_to<numeric>(n.evalf()));
-            }
-            for (size_t i = 0; i < o.binds.size(); ++i) {
-                mk[o.binds[i]] = exact_vals[i];
-                mkabs[o.binds[i]] = abs(ex_to<numeric>(exact_vals[i]));
-            }
-            outs.push_back(v);
-            mags.push_back(a);
+    for (program *p : {&c.exact, &c.mag}) {
+        for (int i = 0; i < 3; ++i) {
+            p->leaf(s.x[i], X0 + i, false);
+            p->leaf(s.pi[i], PI0 + i, false);
+            p->leaf(s.s[i], S0 + i, false);
+            p->leaf(s.omega[i], W0 + i, false);
         }
-        r.outputs[k.name] = outs;
-        r.magnitudes[k.name] = mags;
+        p->leaf(s.dt, DT, false);
     }
-    return r;
+    c.det_node = c.exact.compile(c.d.cayley_det);
+    c.exact.alias(s.det, c.det_node);
+    c.mag.leaf(s.det, DETSLOT, false);
+    for (const sok3::kernel &k : c.ks) {
+        kernel_nodes kn{k.name, {}};
+        bool bound = false;
+        for (const sok3::kernel_output &o : k.outputs) {
+            for (const auto &st : o.stages) {
+                c.exact.alias(st.first, c.exact.compile(st.second));
+                c.mag.alias(st.first, c.mag.compile(absolute_form(expand(st.second))));
+            }
+            output_nodes on;
+            on.late = bound;
+            for (const ex &e : o.exprs) {
+                on.exact.push_back(c.exact.compile(e));
+                on.mag.push_back(c.mag.compile(absolute_form(expand(e))));
+            }
+            for (size_t j = 0; j < o.binds.size(); ++j) {
+                cr_assert(o.binds[j].is_equal(s.y[j]), "kernel %s: binds other than y", k.name.c_str());
+                c.exact.leaf(s.y[j], Y0 + static_cast<int>(j), true);
+                c.mag.leaf(s.y[j], Y0 + static_cast<int>(j), true);
+                bound = true;
+            }
+            kn.outputs.push_back(on);
+        }
+        c.kn.push_back(kn);
+    }
+    for (const cl_RA &v : c.mag.consts()) c.mag_consts.push_back(cln::double_approx(v));
 }
 
-// Calls the C kernel `name` of a descriptor of any real type; returns its outputs.
+const sok3::derivation &symbolic()
+{
+    static const sok3::derivation d = sok3::derive();
+    return d;
+}
+
+// The scene, its kernels compiled, its points. The derivation is specialised to the scene's I
+// and eps, or (the self-check) to I with I[which] scaled by `scale`.
+std::unique_ptr<scene_case> prepare(const std::string &name, int which = 0, const ex &scale = 1)
+{
+    std::unique_ptr<scene_case> c(new scene_case);
+    c->sc = sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/" + name + ".toml");
+    ex inertia[3] = {c->sc.inertia[0], c->sc.inertia[1], c->sc.inertia[2]};
+    inertia[which] *= scale;
+    c->d = sok3::specialise(symbolic(), inertia, c->sc.gains);
+    c->ks = sok3::kernels_for(c->d, c->sc.dynamics, c->sc.attitude);
+    compile(*c);
+    uint64_t g = 0x5eed0000u + name.size();
+    while (static_cast<int>(c->points.size()) < kPoints) {
+        point p;
+        for (int i = 0; i < 3; ++i) {
+            p.x[i] = sok3_rng_uniform(&g, -1, 1);
+            p.pi[i] = sok3_rng_uniform(&g, -2, 2);
+            p.s[i] = sok3_rng_uniform(&g, -1, 1);
+            p.omega[i] = sok3_rng_uniform(&g, -3, 3);
+        }
+        p.dt = sok3_rng_uniform(&g, 1.0 / 64, 1.0 / 4);
+        // Stay off the Cayley pole (indefinite K): near det = 0 the kernels are ill-conditioned
+        // and a relative bound would measure the conditioning, not the code.
+        double det = 1;
+        for (int i = 0; i < 3; ++i) det += 0.25 * ex_to<numeric>(evalf(c->d.killing(i, i))).to_double() * p.x[i] * p.x[i];
+        if (std::fabs(det) < 0.1) continue;
+        c->points.push_back(p);
+    }
+    return c;
+}
+
+// ---- the descriptors ----
+
+// A kernel's outputs in its own type R, exactly, and as doubles.
+struct outputs {
+    std::vector<std::vector<cl_RA>> exact;
+    std::vector<std::vector<double>> approx;
+};
+
+// Calls the C kernel `name` of a descriptor of any real type.
 template <class M, class R>
 std::vector<std::vector<R>> call(const M *m, const std::string &name, const point &p)
 {
@@ -212,215 +360,306 @@ bool has_kernel(const M *m, const std::string &name)
     return false;
 }
 
-// Normwise error of one output array relative to its magnitude (see absolute_form), exactly.
-template <class R>
-double error_of(const std::vector<R> &c, const std::vector<numeric> &ref, const std::vector<numeric> &mag)
+// Bounds on the error relative to the magnitude: each kernel output is at most ~100 roundings
+// deep, so 100 unit roundoffs of the type (a kernel printed with a wrong or truncated constant
+// is off by far more).
+const int kBoundU = 100;
+
+// A descriptor of one real type, behind one interface: its name, unit roundoff and kernels.
+struct descriptor {
+    std::string label;
+    double u;
+    virtual ~descriptor() = default;
+    virtual bool has(const std::string &kernel) const = 0;
+    virtual outputs call(const std::string &kernel, const point &p) const = 0;
+    virtual bool near_pole(const std::vector<double> &y) const = 0;
+};
+
+template <class M, class R>
+struct typed_descriptor : descriptor {
+    const M *m;
+    typed_descriptor(std::string l, double unit, const M *model) : m(model)
+    {
+        label = std::move(l);
+        u = unit;
+    }
+    bool has(const std::string &kernel) const override { return has_kernel(m, kernel); }
+    outputs call(const std::string &kernel, const point &p) const override
+    {
+        outputs o;
+        for (const std::vector<R> &v : ::call<M, R>(m, kernel, p)) {
+            o.exact.emplace_back();
+            o.approx.emplace_back();
+            for (R r : v) {
+                o.approx.back().push_back(static_cast<double>(r));
+                o.exact.back().push_back(std::isfinite(static_cast<double>(r)) ? exact_r(r) : cl_RA(0));
+            }
+        }
+        return o;
+    }
+    // The new iterate y / y4 of ls_newton is near the Cayley pole (indefinite K): as for the
+    // sampled x (prepare), |det(1 - X^K/2)| below a tenth of its magnitude 1 + sum |g_i| x_i^2 / 4.
+    bool near_pole(const std::vector<double> &y) const override
+    {
+        double den = y[3] * y[3], mag = den;
+        for (int i = 0; i < 3; ++i) {
+            const double t = static_cast<double>(m->gdiag[i]) / 4 * y[i] * y[i];
+            den += t;
+            mag += std::fabs(t);
+        }
+        return std::fabs(den) < 0.1 * mag;
+    }
+};
+
+// Normwise error of one output array relative to its magnitude (see absolute_form).
+double error_of(const std::vector<cl_RA> &c, const std::vector<double> &approx, const std::vector<cl_F> &ref,
+                const std::vector<double> &mag)
 {
-    numeric num = 0, den = 0;
+    cl_F num = rounded(0);
+    double den = 0;
     for (size_t j = 0; j < ref.size(); ++j) {
-        if (!std::isfinite(static_cast<double>(c[j]))) return INFINITY;
-        numeric e = abs(exact_r(c[j]) - ref[j]);
+        if (!std::isfinite(approx[j])) return INFINITY;
+        const cl_F e = cln::abs(c[j] - ref[j]);
         if (e > num) num = e;
         if (mag[j] > den) den = mag[j];
     }
-    return den.is_zero() ? as_double(num) : as_double(num / den);
+    return den == 0 ? cln::double_approx(num) : cln::double_approx(num) / den;
 }
 
-struct scene_case {
-    sok3::scene sc;
-    sok3::derivation d;
-    std::vector<sok3::kernel> ks;
-    std::vector<point> points;
-    std::vector<reference> refs;
+// The worst error of one kernel of one descriptor.
+struct worst_case {
+    double worst = 0;
+    int skipped = 0;
 };
 
-const sok3::derivation &symbolic()
+// Checks every descriptor against the scene's one reference per point and returns the worst
+// error of each (descriptor, kernel). A kernel output that later outputs are written in
+// (kernel_output::binds, the Newton iterate y of ls_newton): the later outputs are referenced at
+// the values the kernel computed, so that each part is charged for its own arithmetic (the update
+// at y / y4 is ill-conditioned near the Cayley pole of the new iterate, which is not the code's
+// error); where that iterate is near the pole, only y is compared.
+std::vector<std::vector<worst_case>> measure(const scene_case &c, const std::vector<std::unique_ptr<descriptor>> &ds)
 {
-    static const sok3::derivation d = sok3::derive();
-    return d;
-}
-
-scene_case prepare(const std::string &name)
-{
-    scene_case c;
-    c.sc = sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/" + name + ".toml");
-    c.d = sok3::specialise(symbolic(), c.sc.inertia, c.sc.gains);
-    c.ks = sok3::kernels_for(c.d, c.sc.dynamics, c.sc.attitude);
-    rng g{0x5eed0000u + name.size()};
-    while (static_cast<int>(c.points.size()) < kPoints) {
-        point p;
-        for (int i = 0; i < 3; ++i) {
-            p.x[i] = g.uniform(-1, 1);
-            p.pi[i] = g.uniform(-2, 2);
-            p.s[i] = g.uniform(-1, 1);
-            p.omega[i] = g.uniform(-3, 3);
-        }
-        p.dt = g.uniform(1.0 / 64, 1.0 / 4);
-        // Stay off the Cayley pole (indefinite K): near det = 0 the kernels are ill-conditioned
-        // and a relative bound would measure the conditioning, not the code.
-        double det = 1;
-        for (int i = 0; i < 3; ++i) det += 0.25 * as_double(ex_to<numeric>(evalf(c.d.killing(i, i)))) * p.x[i] * p.x[i];
-        if (std::fabs(det) < 0.1) continue;
-        c.points.push_back(p);
+    for (const auto &dp : ds)
+        for (const sok3::kernel &k : c.ks)
+            cr_assert(dp->has(k.name), "%s: kernel %s missing from the descriptor", dp->label.c_str(), k.name.c_str());
+    std::vector<std::vector<worst_case>> w(ds.size(), std::vector<worst_case>(c.kn.size()));
+    std::vector<cl_RA> ev(c.exact.size()), leaves(NSLOTS, cl_RA(0));
+    std::vector<double> mv(c.mag.size()), mleaves(NSLOTS + 1, 0.0);
+    // per kernel, per output: the reference entries and their magnitudes at the current point
+    std::vector<std::vector<std::vector<cl_F>>> ref(c.kn.size());
+    std::vector<std::vector<std::vector<double>>> mag(c.kn.size());
+    for (size_t k = 0; k < c.kn.size(); ++k) {
+        ref[k].resize(c.kn[k].outputs.size());
+        mag[k].resize(c.kn[k].outputs.size());
     }
-    for (const point &p : c.points) c.refs.push_back(evaluate(c.d, c.ks, p));
-    return c;
+    auto fill = [&](size_t k, size_t o) {
+        const output_nodes &on = c.kn[k].outputs[o];
+        ref[k][o].clear();
+        mag[k][o].clear();
+        for (size_t j = 0; j < on.exact.size(); ++j) {
+            ref[k][o].push_back(rounded(ev[on.exact[j]]));
+            mag[k][o].push_back(mv[on.mag[j]]);
+        }
+    };
+    for (const point &p : c.points) {
+        for (int i = 0; i < 3; ++i) {
+            leaves[X0 + i] = exact(p.x[i]);
+            leaves[PI0 + i] = exact(p.pi[i]);
+            leaves[S0 + i] = exact(p.s[i]);
+            leaves[W0 + i] = exact(p.omega[i]);
+            mleaves[X0 + i] = std::fabs(p.x[i]);
+            mleaves[PI0 + i] = std::fabs(p.pi[i]);
+            mleaves[S0 + i] = std::fabs(p.s[i]);
+            mleaves[W0 + i] = std::fabs(p.omega[i]);
+        }
+        leaves[DT] = exact(p.dt);
+        mleaves[DT] = p.dt;
+        c.exact.run(ev, leaves.data(), c.exact.consts(), false);
+        mleaves[DETSLOT] = cln::double_approx(cln::abs(ev[c.det_node]));
+        c.mag.run(mv, mleaves.data(), c.mag_consts, false);
+        for (size_t k = 0; k < c.kn.size(); ++k)
+            for (size_t o = 0; o < c.kn[k].outputs.size(); ++o)
+                if (!c.kn[k].outputs[o].late) fill(k, o);
+        for (size_t d = 0; d < ds.size(); ++d)
+            for (size_t k = 0; k < c.kn.size(); ++k) {
+                const kernel_nodes &kn = c.kn[k];
+                const outputs out = ds[d]->call(kn.name, p);
+                cr_assert_eq(out.exact.size(), kn.outputs.size());
+                bool skip_late = false;
+                for (size_t o = 0; o < kn.outputs.size(); ++o) {
+                    double e;
+                    if (kn.outputs[o].late) {
+                        if (skip_late) continue;
+                        const std::vector<double> &y = out.approx[0];
+                        bool finite = true;
+                        for (double v : y) finite = finite && std::isfinite(v);
+                        if (finite && ds[d]->near_pole(y)) { /* the update at a new iterate on the Cayley pole: its conditioning */
+                            ++w[d][k].skipped;
+                            skip_late = true;
+                            continue;
+                        }
+                        if (finite) {
+                            for (int j = 0; j < 4; ++j) {
+                                leaves[Y0 + j] = out.exact[0][j];
+                                mleaves[Y0 + j] = std::fabs(y[j]);
+                            }
+                            c.exact.run(ev, leaves.data(), c.exact.consts(), true);
+                            c.mag.run(mv, mleaves.data(), c.mag_consts, true);
+                            fill(k, o);
+                            e = error_of(out.exact[o], out.approx[o], ref[k][o], mag[k][o]);
+                        } else {
+                            e = INFINITY;
+                        }
+                    } else {
+                        e = error_of(out.exact[o], out.approx[o], ref[k][o], mag[k][o]);
+                    }
+                    if (!(e <= w[d][k].worst)) w[d][k].worst = e;
+                }
+            }
+    }
+    return w;
 }
 
-const scene_case &cached(const std::string &name)
+double seconds_since(std::chrono::steady_clock::time_point t0)
 {
-    static std::map<std::string, scene_case> cache;
-    auto it = cache.find(name);
-    if (it == cache.end()) it = cache.emplace(name, prepare(name)).first;
-    return it->second;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Bounds on the error relative to the magnitude: each kernel output is at most ~100 roundings
-// deep, so 100 unit roundoffs of the type (a kernel printed with a wrong or truncated constant
-// is off by far more). Measured worst cases are printed by the test.
-template <class R>
-double bound();
-template <>
-double bound<double>() { return 100 * 0x1p-53; }
-template <>
-double bound<long double>() { return 100 * 0x1p-64; }
+// One line per scene: the points, each descriptor's worst error in units of its u (and where),
+// the time.
+void print_line(const scene_case &c, const std::vector<std::unique_ptr<descriptor>> &ds,
+                const std::vector<std::vector<worst_case>> &w, double seconds)
+{
+    std::string line = "[kernels] " + c.sc.name + ": " + std::to_string(c.points.size()) + " points x " +
+                       std::to_string(c.ks.size()) + " kernels;";
+    for (size_t d = 0; d < ds.size(); ++d) {
+        size_t at = 0;
+        for (size_t k = 0; k < w[d].size(); ++k)
+            if (!(w[d][k].worst <= w[d][at].worst)) at = k;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " %s worst %.3g u (%s);", ds[d]->label.c_str(), w[d][at].worst / ds[d]->u,
+                      c.kn[at].name.c_str());
+        line += buf;
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %.2f s\n", seconds);
+    std::fputs((line + buf).c_str(), stderr);
+}
+
+template <class M, class R>
+std::unique_ptr<descriptor> make(const std::string &label, double u, const M *m)
+{
+    cr_assert(m != nullptr, "%s: no descriptor", label.c_str());
+    return std::unique_ptr<descriptor>(new typed_descriptor<M, R>(label, u, m));
+}
+
+// The descriptors of the types beyond double that the test has compiled in, by scene.
+const sok3_model_l *long_double_descriptor(const std::string &name)
+{
+    return name == "stabilized_s7" ? &sok3_stabilized_s7_l : nullptr;
+}
 #ifdef SOK3_HAVE_FLOAT128
-template <>
-double bound<sok3_float128>() { return 100 * 0x1p-113; }
+const sok3_model_q *float128_descriptor(const std::string &name)
+{
+    return name == "stabilized_s7" ? &sok3_stabilized_s7_q : nullptr;
+}
 #endif
 
-// A kernel output that later outputs are written in (kernel_output::binds, e.g. the Newton
-// iterate y of ls_newton): the later outputs are referenced at the values the kernel computed,
-// so that each part is charged for its own arithmetic (the update at y / y4 is ill-conditioned
-// near the Cayley pole of the new iterate, which is not the code's error).
-template <class R>
-void rebind(const scene_case &c, const sok3::kernel &k, const point &p, const std::vector<std::vector<R>> &out,
-            std::vector<std::vector<numeric>> &ref, std::vector<std::vector<numeric>> &mag)
+// Every type the scene was generated for, and (with_parametric) the parametric model bound to
+// its I and eps (which computes what the scene asked for, and more), against one reference.
+void check_scene(const std::string &name, bool with_parametric)
 {
-    bool bound = false;
-    exmap mk = substitution(p);
-    const ex det = c.d.cayley_det.subs(mk);
-    mk[sym().det] = det;
-    exmap mkabs;
-    for (const auto &kv : mk) mkabs[kv.first] = abs(ex_to<numeric>(kv.second));
-    const sok3::digits_guard guard(40);
-    for (size_t o = 0; o < k.outputs.size(); ++o) {
-        const sok3::kernel_output &ko = k.outputs[o];
-        for (const auto &st : ko.stages) { /* later outputs may use any earlier stage */
-            mk[st.first] = st.second.subs(mk);
-            mkabs[st.first] = absolute_form(expand(st.second)).subs(mkabs).evalf();
-        }
-        if (bound) {
-            for (size_t j = 0; j < ko.exprs.size(); ++j) {
-                ref[o][j] = ex_to<numeric>(ex_to<numeric>(ko.exprs[j].subs(mk)).evalf());
-                mag[o][j] = ex_to<numeric>(absolute_form(expand(ko.exprs[j])).subs(mkabs).evalf());
-            }
-        }
-        if (!ko.binds.empty()) {
-            bound = true;
-            for (size_t j = 0; j < ko.binds.size(); ++j) {
-                mk[ko.binds[j]] = exact_r(out[o][j]);
-                mkabs[ko.binds[j]] = abs(exact_r(out[o][j]));
-            }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::unique_ptr<scene_case> c = prepare(name);
+    std::vector<std::unique_ptr<descriptor>> ds;
+    for (const std::string &t : c->sc.precision) {
+        if (t == "double") {
+            const sok3_model *m = sok3_scene_find(name.c_str());
+            cr_assert(m, "scene %s not compiled in", name.c_str());
+            ds.push_back(make<sok3_model, double>("double", 0x1p-53, m));
+        } else if (t == "long_double") {
+            const sok3_model_l *m = long_double_descriptor(name);
+            cr_assert(m, "%s is generated for long double: its descriptor is not in the test", name.c_str());
+            ds.push_back(make<sok3_model_l, long double>("long double", LDBL_EPSILON / 2, m));
+        } else if (t == "float128") {
+#ifdef SOK3_HAVE_FLOAT128
+            const sok3_model_q *m = float128_descriptor(name);
+            cr_assert(m, "%s is generated for float128: its descriptor is not in the test", name.c_str());
+            ds.push_back(make<sok3_model_q, sok3_float128>("float128", 0x1p-113, m));
+#endif
+        } else {
+            cr_assert_fail("%s: unknown precision %s", name.c_str(), t.c_str());
         }
     }
-}
-
-// The new iterate y / y4 of ls_newton is near the Cayley pole (indefinite K): as for the sampled
-// x (prepare), |det(1 - X^K/2)| below a tenth of its magnitude 1 + sum |g_i| x_i^2 / 4.
-template <class M, class R>
-bool near_pole(const M *m, const std::vector<R> &y)
-{
-    double den = static_cast<double>(y[3]) * static_cast<double>(y[3]), mag = den;
-    for (int i = 0; i < 3; ++i) {
-        const double t = static_cast<double>(m->gdiag[i]) / 4 * static_cast<double>(y[i]) * static_cast<double>(y[i]);
-        den += t;
-        mag += std::fabs(t);
-    }
-    return std::fabs(den) < 0.1 * mag;
-}
-
-template <class M, class R>
-void check_model(const scene_case &c, const M *m, const char *label)
-{
-    cr_assert(m != nullptr);
-    int kernels = 0;
-    for (const sok3::kernel &k : c.ks) {
-        cr_assert(has_kernel(m, k.name), "%s: kernel %s missing from the descriptor", label, k.name.c_str());
-        double worst = 0;
-        int skipped = 0;
-        for (size_t i = 0; i < c.points.size(); ++i) {
-            std::vector<std::vector<R>> out = call<M, R>(m, k.name, c.points[i]);
-            std::vector<std::vector<numeric>> ref = c.refs[i].outputs.at(k.name);
-            std::vector<std::vector<numeric>> mag = c.refs[i].magnitudes.at(k.name);
-            rebind(c, k, c.points[i], out, ref, mag);
-            if (k.name == "ls_newton" && near_pole(m, out[0])) {
-                out.resize(1); /* the update at a new iterate on the Cayley pole: its conditioning */
-                ref.resize(1);
-                mag.resize(1);
-                ++skipped;
-            }
-            cr_assert_eq(out.size(), ref.size());
-            for (size_t o = 0; o < out.size(); ++o) {
-                const double e = error_of(out[o], ref[o], mag[o]);
-                if (!(e <= worst)) worst = e;
-            }
-        }
-        std::fprintf(stderr, "  %-28s %-22s worst relative error %.3g over %d points%s\n", label, k.name.c_str(), worst,
-                     static_cast<int>(c.points.size()), skipped ? " (the update: off the new iterate's pole)" : "");
-        cr_expect(skipped * 10 < static_cast<int>(c.points.size()), "%s: %s: %d of the points near the pole", label,
-                  k.name.c_str(), skipped);
-        cr_expect(worst <= bound<R>(), "%s: kernel %s: relative error %.3g exceeds %.1g", label, k.name.c_str(), worst,
-                  bound<R>());
-        ++kernels;
-    }
-    cr_assert_gt(kernels, 3);
-}
-
-void check_scene(const std::string &name)
-{
-    const scene_case &c = cached(name);
-    const sok3_model *m = sok3_scene_find(name.c_str());
-    cr_assert(m, "scene %s not compiled in", name.c_str());
-    check_model<sok3_model, double>(c, m, (name + " double").c_str());
-}
-
-void check_parametric(const std::string &name)
-{
-    const scene_case &c = cached(name);
-    const sok3_model *spec = sok3_scene_find(name.c_str());
-    cr_assert(spec);
-    sok3_model m;
+    sok3_model bound;
     std::vector<double> par(sok3_parametric.npar);
-    cr_assert_eq(sok3_model_bind(&m, spec->inertia, spec->gains, par.data(), par.size()), SOK3_OK);
-    // The parametric model computes what the scene asked for, and more.
-    check_model<sok3_model, double>(c, &m, (name + " parametric").c_str());
+    if (with_parametric) {
+        const sok3_model *spec = sok3_scene_find(name.c_str());
+        cr_assert(spec);
+        cr_assert_eq(sok3_model_bind(&bound, spec->inertia, spec->gains, par.data(), par.size()), SOK3_OK);
+        ds.push_back(make<sok3_model, double>("parametric", 0x1p-53, &bound));
+    }
+    const std::vector<std::vector<worst_case>> w = measure(*c, ds);
+    print_line(*c, ds, w, seconds_since(t0));
+    cr_assert_gt(c->ks.size(), 3u);
+    for (size_t d = 0; d < ds.size(); ++d)
+        for (size_t k = 0; k < c->kn.size(); ++k) {
+            const char *label = ds[d]->label.c_str(), *kernel = c->kn[k].name.c_str();
+            cr_expect(w[d][k].skipped * 10 < static_cast<int>(c->points.size()), "%s %s: %s: %d of the points near the pole",
+                      name.c_str(), label, kernel, w[d][k].skipped);
+            cr_expect(w[d][k].worst <= kBoundU * ds[d]->u, "%s %s: kernel %s: relative error %.3g = %.3g u exceeds %d u",
+                      name.c_str(), label, kernel, w[d][k].worst, w[d][k].worst / ds[d]->u, kBoundU);
+        }
 }
 
 }  // namespace
 
 TestSuite(kernels, .timeout = 600);
 
-Test(kernels, paper_s4_matches_exact_evaluation) { check_scene("paper_s4"); }
-Test(kernels, free_body_matches_exact_evaluation) { check_scene("free_body"); }
-Test(kernels, stabilized_s7_matches_exact_evaluation) { check_scene("stabilized_s7"); }
-Test(kernels, three_gains_matches_exact_evaluation) { check_scene("three_gains"); }
-Test(kernels, definite_k_matches_exact_evaluation) { check_scene("definite_k"); }
-
-Test(kernels, parametric_bound_to_paper_s4_matches_exact_evaluation) { check_parametric("paper_s4"); }
-Test(kernels, parametric_bound_to_three_gains_matches_exact_evaluation) { check_parametric("three_gains"); }
-Test(kernels, parametric_bound_to_definite_k_matches_exact_evaluation) { check_parametric("definite_k"); }
-
-Test(kernels, long_double_kernels_match_exact_evaluation)
+Test(kernels, paper_s4_and_the_parametric_model_bound_to_it_match_exact_evaluation) { check_scene("paper_s4", true); }
+Test(kernels, free_body_matches_exact_evaluation) { check_scene("free_body", false); }
+Test(kernels, stabilized_s7_matches_exact_evaluation_in_double_long_double_and_float128)
 {
-    const scene_case &c = cached("stabilized_s7");
-    check_model<sok3_model_l, long double>(c, &sok3_stabilized_s7_l, "stabilized_s7 long double");
+    check_scene("stabilized_s7", false);
 }
+Test(kernels, three_gains_and_the_parametric_model_bound_to_it_match_exact_evaluation) { check_scene("three_gains", true); }
+Test(kernels, definite_k_and_the_parametric_model_bound_to_it_match_exact_evaluation) { check_scene("definite_k", true); }
 
-#ifdef SOK3_HAVE_FLOAT128
-Test(kernels, float128_kernels_match_exact_evaluation)
+// The check can fail: against a reference derived with I2 off by 2^-43 relative (~1000 u of
+// double, a constant printed to 13 digits), every kernel of paper_s4 whose expressions depend on
+// I2 exceeds the bound at the test's points (measured: 830 u and more), and the ones that do not
+// depend on it stay within.
+Test(kernels, a_reference_with_i2_off_by_a_thousand_roundoffs_fails_the_check)
 {
-    const scene_case &c = cached("stabilized_s7");
-    check_model<sok3_model_q, sok3_float128>(c, &sok3_stabilized_s7_q, "stabilized_s7 float128");
+    const std::unique_ptr<scene_case> c = prepare("paper_s4", 1, 1 + ex(numeric(1, 1L << 43)));
+    const sok3::scene sc = sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/paper_s4.toml");
+    const std::vector<sok3::kernel> ok =
+        sok3::kernels_for(sok3::specialise(symbolic(), sc.inertia, sc.gains), sc.dynamics, sc.attitude);
+    std::vector<std::unique_ptr<descriptor>> ds;
+    ds.push_back(make<sok3_model, double>("double", 0x1p-53, sok3_scene_find("paper_s4")));
+    const std::vector<std::vector<worst_case>> w = measure(*c, ds);
+    cr_assert_eq(ok.size(), c->ks.size());
+    int caught = 0, independent = 0;
+    for (size_t k = 0; k < c->ks.size(); ++k) {
+        bool depends = false;
+        for (size_t o = 0; o < ok[k].outputs.size(); ++o) {
+            const sok3::kernel_output &a = c->ks[k].outputs[o], &b = ok[k].outputs[o];
+            for (size_t j = 0; j < a.exprs.size(); ++j) depends = depends || !a.exprs[j].is_equal(b.exprs[j]);
+            for (size_t j = 0; j < a.stages.size(); ++j) depends = depends || !a.stages[j].second.is_equal(b.stages[j].second);
+        }
+        const double e = w[0][k].worst / 0x1p-53;
+        if (depends) {
+            ++caught;
+            cr_expect(e > kBoundU, "kernel %s depends on I2, but the perturbed reference passed (%.3g u)",
+                      c->kn[k].name.c_str(), e);
+        } else {
+            ++independent;
+            cr_expect(e <= kBoundU, "kernel %s does not depend on I2, but failed (%.3g u)", c->kn[k].name.c_str(), e);
+        }
+    }
+    std::fprintf(stderr, "[kernels] I2 off by 2^-43: %d kernels depend on it, all caught; %d do not, all within the bound\n",
+                 caught, independent);
+    cr_expect_gt(caught, 8);
+    cr_expect_gt(independent, 0);
 }
-#endif
