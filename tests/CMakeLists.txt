@@ -76,3 +76,13 @@ add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install
   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})
 set_tests_properties(test_install PROPERTIES FAIL_REGULAR_EXPRESSION "${SOK3_TEST_GUARD}|FAIL:" TIMEOUT 120
   LABELS slow)
+
+# No timing history on a fresh clone: start the long tests first so that `ctest -j2` packs them
+# (COST is a relative schedule weight, measured seconds on the development machine).
+foreach(t IN ITEMS test_attitude:36 test_regenerate:27 test_scene_errors:21 test_reference:17 test_install:15
+        test_certify:12 test_kernels:11)
+  string(REPLACE ":" ";" t ${t})
+  list(GET t 0 name)
+  list(GET t 1 cost)
+  set_tests_properties(${name} PROPERTIES COST ${cost})
+endforeach()

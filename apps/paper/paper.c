@@ -1477,7 +1477,7 @@ static int report(int quick)
                "Scene `paper_s4`: I = (1, 0.7, 0.4), eps = (0, 0, 5), Pi(0) = (0, 2 cos 0.3, 2 sin 0.3), T = 30.\n"
                "Command: `sok3 paper%s`. CPU times are process CPU time, median of %d repeats, on this machine\n"
                "(the paper's: MATLAB on a 450 MHz Pentium, so only ratios between methods are comparable).\n"
-               "Corrected mathematics and errata: `MATH.md` (../shared/design/MATH.md). Every number below is in\n"
+               "Corrected mathematics and errata: `docs/MATH.md` in the sok3 repository. Every number below is in\n"
                "the CSV next to its figure.\n\n",
             quick ? " --quick" : "", repeats);
 
