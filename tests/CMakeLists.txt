@@ -47,7 +47,15 @@ set_tests_properties(test_docs PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:" LABELS
 sok3_add_test(test_cli        LABEL fast DEFS ${cli_path} ${sok3gen_path} DEPENDS sok3_cli sok3gen)
 # 40-digit kernel checks, references, whole programs (slow)
 sok3_add_test(test_kernels    LABEL slow LIBS sok3gen_lib sok3_scenes sok3)
-sok3_add_test(test_attitude   LABEL slow LIBS sok3ref_lib sok3_scenes sok3)
+# The 40-digit reference trajectory of paper_s4 on t = k/256, 0 <= t <= 30, computed once per ctest
+# run by sok3ref (a fixture) for every test of test_attitude instead of once in each test process.
+set(attitude_reference ${CMAKE_CURRENT_BINARY_DIR}/paper_s4_reference_256.csv)
+add_test(NAME reference_for_test_attitude COMMAND sh -c "\"$1\" \"$2\" --dt 1/256 --t-end 30 > \"$3.tmp\" && mv \"$3.tmp\" \"$3\""
+  sh $<TARGET_FILE:sok3ref> ${PROJECT_SOURCE_DIR}/scenes/paper_s4.toml ${attitude_reference})
+set_tests_properties(reference_for_test_attitude PROPERTIES FIXTURES_SETUP attitude_reference LABELS slow COST 40)
+sok3_add_test(test_attitude   LABEL slow LIBS sok3ref_lib sok3_scenes sok3
+  DEFS SOK3_ATTITUDE_REFERENCE="${attitude_reference}" DEPENDS sok3ref)
+set_tests_properties(test_attitude PROPERTIES FIXTURES_REQUIRED attitude_reference)
 sok3_add_test(test_reference  LABEL slow LIBS sok3ref_lib)
 sok3_add_test(test_scene_errors LABEL slow DEFS ${sok3gen_path} DEPENDS sok3gen)
 string(REPLACE ";" "," demo_scenes "${SOK3_SCENES}")

@@ -52,10 +52,36 @@ struct reference_grid {
     std::vector<std::array<double, 4>> q;
 };
 
+// Read from the file sok3ref wrote for this ctest run (tests/CMakeLists.txt, the fixture
+// reference_for_test_attitude: t,pi1..pi3,q1..q4 at 25 digits, each read as the nearest double);
+// computed here with the same reference integrator when the file is not there (a run by hand).
+bool read_reference(reference_grid &g)
+{
+    std::FILE *f = std::fopen(SOK3_ATTITUDE_REFERENCE, "r");
+    if (!f) return false;
+    char line[1024];
+    bool ok = std::fgets(line, sizeof line, f) && std::strncmp(line, "t,pi1,pi2,pi3,q1,q2,q3,q4", 25) == 0;
+    for (int k = 0; ok && k <= k_steps; ++k) {
+        double t, v[7];
+        ok = std::fgets(line, sizeof line, f) &&
+             std::sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6) == 8 &&
+             t == static_cast<double>(k) / k_fine;
+        if (ok) {
+            g.pi.push_back({v[0], v[1], v[2]});
+            g.q.push_back({v[3], v[4], v[5], v[6]});
+        }
+    }
+    ok = ok && !std::fgets(line, sizeof line, f);
+    std::fclose(f);
+    cr_assert(ok, "%s: not the reference on t = k/256, 0 <= t <= 30 (rerun ctest)", SOK3_ATTITUDE_REFERENCE);
+    return true;
+}
+
 const reference_grid &reference()
 {
     static reference_grid g;
     if (!g.pi.empty()) return g;
+    if (read_reference(g)) return g;
     const sok3::scene sc = paper_scene();
     std::vector<cln::cl_RA> times;
     for (int k = 0; k <= k_steps; ++k) times.push_back(cln::cl_RA(k) / k_fine);
