@@ -4,15 +4,19 @@
  * inertia and gains, and the long double / float128 descriptors are wrapped in a "view": the
  * kernels are called in their own type R, and every reference quantity is computed in a wider
  * type W (float128 when available, else long double) from the descriptor's fields. Inputs are
- * seeded pseudo-random points (splitmix64, fixed seed): x in [-1,1]^3 with |det| >= 0.1 where
+ * seeded pseudo-random points (tests/rng.h, fixed seed): x in [-1,1]^3 with |det| >= 0.1 where
  * det is the value the Cayley kernel returns (away from the Cayley pole of indefinite K),
  * pi in [-2,2]^3, dt in [1/64, 1/4], MRP s in [-1,1]^3 and omega in [-4,4]^3, all on the grid
  * 2^-40 so that x +- k h is exact for the finite-difference steps h = 2^-20, 2^-18, 2^-28.
  *
- * Tolerances are written as C u, u the unit round-off of the kernel's type R, times a natural
- * round-off scale of the identity (stated with each test). Near the pole every rational kernel
- * loses accuracy by the condition number of det, cond = (1 + sum |g_i| x_i^2 / 4) / |det|
- * (<= 70 here), which multiplies the scales where 1/det enters.
+ * Each identity is one row of the table `identities`: the kernels it needs, a check of one
+ * point, its tolerance. One driver (run_test) runs the rows of a test over every view that has
+ * their kernels, at the same NPTS points of that view, and expects each row's worst error within
+ * its tolerance. Tolerances are written as C u, u the unit round-off of the kernel's type R,
+ * times a natural round-off scale of the identity (stated with each row). Near the pole every
+ * rational kernel loses accuracy by the condition number of det,
+ * cond = (1 + sum |g_i| x_i^2 / 4) / |det| (<= 70 here), which multiplies the scales where 1/det
+ * enters.
  *
  * The worst error of each identity is printed once per test on stderr, as a relative error and
  * in units of u ("[identities] ...").
@@ -26,6 +30,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "rng.h"
 #include "sok3/sok3.h"
 #include "sok3_parametric.h"
 #include "sok3_stabilized_s7.h"
@@ -78,7 +83,6 @@ struct view {
 
 static W wabs(W a) { return a < 0 ? -a : a; }
 static W wmax(W a, W b) { return (a != a || a > b) ? a : b; }
-static double tol_u(const struct view *v) { return v->u; }
 
 /* max |v_i|, NaN if any v_i is NaN */
 static W maxabs(const W *v, int n)
@@ -158,143 +162,15 @@ static void inv3(const W a[9], W r[9])
 }
 
 /* ------------------------------------------------------------------------------------ */
-/* Kernel calls in the view's own type                                                  */
+/* The three descriptor types                                                           */
 
-#define CONV(dst, src, n)                                 \
-    do {                                                  \
-        for (int c_ = 0; c_ < (n); ++c_) (dst)[c_] = (src)[c_]; \
-    } while (0)
-
-#ifdef SOK3_HAVE_FLOAT128
-#define DISPATCH(F)                                             \
-    switch (v->type) {                                          \
-    case RT_D: F(double, sok3_model) break;                     \
-    case RT_L: F(long double, sok3_model_l) break;              \
-    case RT_Q: F(sok3_float128, sok3_model_q) break;            \
-    default: cr_assert_fail("unknown view type %d", v->type);   \
-    }
-#else
-#define DISPATCH(F)                                             \
-    switch (v->type) {                                          \
-    case RT_D: F(double, sok3_model) break;                     \
-    case RT_L: F(long double, sok3_model_l) break;              \
-    default: cr_assert_fail("unknown view type %d", v->type);   \
-    }
-#endif
-
-#define KB_RHS(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->rhs(m_->par, p_, o_); CONV(out, o_, 3); }
-#define KB_ENERGY(R, MT) { const MT *m_ = v->m; R p_[3]; CONV(p_, pi, 3); r_ = m_->energy(m_->par, p_); }
-#define KB_CASIMIR(R, MT) { const MT *m_ = v->m; R p_[3]; CONV(p_, pi, 3); r_ = m_->casimir(m_->par, p_); }
-#define KB_OMEGA(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->omega(m_->par, p_, o_); CONV(out, o_, 3); }
-#define KB_OMEGADOT(R, MT) { const MT *m_ = v->m; R p_[3], o_[3]; CONV(p_, pi, 3); m_->omega_dot(m_->par, p_, o_); CONV(out, o_, 3); }
-#define KB_CAYLEY(R, MT) { const MT *m_ = v->m; R x_[3], a_[9]; CONV(x_, x, 3); r_ = m_->cayley(m_->par, x_, a_); CONV(a, a_, 9); }
-#define KB_COADJ(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], o_[3]; CONV(x_, x, 3); CONV(p_, pi, 3); \
-        r_ = m_->coadjoint_cayley(m_->par, x_, p_, o_); CONV(out, o_, 3); }
-#define KB_LS(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
-        r_ = m_->ls_residual(m_->par, x_, p_, (R)dt, f_, j_); CONV(f, f_, 3); CONV(jac, j_, 9); }
-#define KB_NEWTON(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], y_[4], n_[4]; CONV(x_, x, 3); CONV(p_, pi, 3); \
-        r_ = m_->ls_newton(m_->par, x_, p_, (R)dt, y_, n_); CONV(y, y_, 4); CONV(next, n_, 4); }
-#define KB_MKRES(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], f_[3]; CONV(x_, x, 3); CONV(p_, pi, 3); \
-        r_ = m_->mk_residual(m_->par, x_, p_, (R)dt, f_); CONV(f, f_, 3); }
-#define KB_MKJAC(R, MT) { const MT *m_ = v->m; R x_[3], p_[3], j_[9]; CONV(x_, x, 3); CONV(p_, pi, 3); \
-        r_ = m_->mk_jacobian(m_->par, x_, p_, (R)dt, j_); CONV(jac, j_, 9); }
-#define KB_MKJAC0(R, MT) { const MT *m_ = v->m; R p_[3], j_[9]; CONV(p_, pi, 3); \
-        m_->mk_jacobian0(m_->par, p_, (R)dt, j_); CONV(jac, j_, 9); }
-#define KB_MRP(R, MT) { const MT *m_ = v->m; R s_[3], w_[3], o_[3]; CONV(s_, s, 3); CONV(w_, w, 3); \
-        m_->mrp_rate(m_->par, s_, w_, o_); CONV(out, o_, 3); }
-
-static void k_rhs(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_RHS) }
-static W k_energy(const struct view *v, const W pi[3]) { W r_ = 0; DISPATCH(KB_ENERGY) return r_; }
-static W k_casimir(const struct view *v, const W pi[3]) { W r_ = 0; DISPATCH(KB_CASIMIR) return r_; }
-static void k_omega(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_OMEGA) }
-static void k_omega_dot(const struct view *v, const W pi[3], W out[3]) { DISPATCH(KB_OMEGADOT) }
-static W k_cayley(const struct view *v, const W x[3], W a[9]) { W r_ = 0; DISPATCH(KB_CAYLEY) return r_; }
-static W k_coadj(const struct view *v, const W x[3], const W pi[3], W out[3]) { W r_ = 0; DISPATCH(KB_COADJ) return r_; }
-static W k_ls(const struct view *v, const W x[3], const W pi[3], W dt, W f[3], W jac[9])
-{
-    W r_ = 0;
-    DISPATCH(KB_LS)
-    return r_;
-}
-static W k_newton(const struct view *v, const W x[3], const W pi[3], W dt, W y[4], W next[4])
-{
-    W r_ = 0;
-    DISPATCH(KB_NEWTON)
-    return r_;
-}
-static W k_mkres(const struct view *v, const W x[3], const W pi[3], W dt, W f[3])
-{
-    W r_ = 0;
-    DISPATCH(KB_MKRES)
-    return r_;
-}
-static W k_mkjac(const struct view *v, const W x[3], const W pi[3], W dt, W jac[9])
-{
-    W r_ = 0;
-    DISPATCH(KB_MKJAC)
-    return r_;
-}
-static void k_mkjac0(const struct view *v, const W pi[3], W dt, W jac[9]) { DISPATCH(KB_MKJAC0) }
-static void k_mrp(const struct view *v, const W s[3], const W w[3], W out[3]) { DISPATCH(KB_MRP) }
-
-/* ------------------------------------------------------------------------------------ */
-/* Views                                                                                */
-
-#define HAS_BITS(MP)                                                                            \
-    (((MP)->rhs ? KB(K_RHS) : 0u) | ((MP)->energy ? KB(K_ENERGY) : 0u) |                        \
-     ((MP)->casimir ? KB(K_CASIMIR) : 0u) | ((MP)->omega ? KB(K_OMEGA) : 0u) |                  \
-     ((MP)->cayley ? KB(K_CAYLEY) : 0u) | ((MP)->coadjoint_cayley ? KB(K_COADJ) : 0u) |         \
-     ((MP)->ls_residual ? KB(K_LS) : 0u) | ((MP)->mk_residual ? KB(K_MKRES) : 0u) |             \
-     ((MP)->mk_jacobian ? KB(K_MKJAC) : 0u) | ((MP)->mk_jacobian0 ? KB(K_MKJAC0) : 0u) |        \
-     ((MP)->omega_dot ? KB(K_OMEGADOT) : 0u) | ((MP)->mrp_rate ? KB(K_MRP) : 0u) |               \
-     ((MP)->ls_newton ? KB(K_NEWTON) : 0u))
-
-#define VIEW_FROM(VW, MP, TYPE)                                                    \
-    do {                                                                           \
-        (VW)->type = (TYPE);                                                       \
-        (VW)->m = (MP);                                                            \
-        (VW)->parametric = (MP)->parametric;                                       \
-        (VW)->methods = (MP)->methods;                                             \
-        (VW)->has = HAS_BITS(MP);                                                  \
-        (VW)->u = rtype_u(TYPE);                                                   \
-        for (int i_ = 0; i_ < 3; ++i_) {                                           \
-            (VW)->inertia[i_] = (MP)->inertia[i_];                                 \
-            (VW)->gains[i_] = (MP)->gains[i_];                                     \
-            (VW)->kdiag[i_] = (MP)->kdiag[i_];                                     \
-            (VW)->sdiag[i_] = (MP)->sdiag[i_];                                     \
-            (VW)->gdiag[i_] = (MP)->gdiag[i_];                                     \
-        }                                                                          \
-    } while (0)
+/* The sizes of kernel k's output arrays (0: none; energy and casimir return their value). */
+static const int kout[K_N][2] = {[K_RHS] = {3, 0},   [K_OMEGA] = {3, 0}, [K_CAYLEY] = {9, 0}, [K_COADJ] = {3, 0},
+                                  [K_LS] = {3, 9},    [K_MKRES] = {3, 0}, [K_MKJAC] = {9, 0},  [K_MKJAC0] = {9, 0},
+                                  [K_OMEGADOT] = {3, 0}, [K_MRP] = {3, 0}, [K_NEWTON] = {4, 4}};
 
 static struct view views[MAXVIEWS];
 static size_t nviews;
-/* indices into views[] */
-static size_t iv_scene[MAXSCENES], iv_par_d[MAXSCENES], iv_par_l[MAXSCENES], iv_par_q[MAXSCENES];
-static size_t iv_stab_d, iv_stab_l, iv_stab_l_par, iv_stab_q, iv_stab_q_par;
-
-static sok3_model bound_d[MAXSCENES];
-static double par_d[MAXSCENES][SOK3_PARAMETRIC_NPAR];
-static sok3_model_l bound_l[MAXSCENES + 1];
-static long double par_l[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];
-#ifdef SOK3_HAVE_FLOAT128
-static sok3_model_q bound_q[MAXSCENES + 1];
-static sok3_float128 par_q[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];
-#endif
-
-/* The long double / float128 parametric models have no runtime bind: do what sok3_model_bind
- * does for double. */
-/* The runtime's binding (sok3_model_bind_l / _q); the scenes' bodies are in its domain. */
-static void bind_l(sok3_model_l *b, long double *par, const long double inertia[3], const long double gains[3])
-{
-    cr_assert_eq(sok3_model_bind_l(b, inertia, gains, par, sok3_parametric_l.npar), SOK3_OK);
-}
-
-#ifdef SOK3_HAVE_FLOAT128
-static void bind_q(sok3_model_q *b, sok3_float128 *par, const sok3_float128 inertia[3], const sok3_float128 gains[3])
-{
-    cr_assert_eq(sok3_model_bind_q(b, inertia, gains, par, sok3_parametric_q.npar), SOK3_OK);
-}
-#endif
 
 static struct view *view_new(void)
 {
@@ -304,96 +180,148 @@ static struct view *view_new(void)
     return v;
 }
 
+/* The descriptor structs of the three real types differ, so what touches their fields is written
+ * once here and instantiated per type (SUF: d, l, q):
+ *   kcall_SUF   calls kernel k with the inputs converted to R and its outputs widened to W (it
+ *               returns the kernel's value: det, H or K; 0 for the void kernels);
+ *   view_SUF    a new view of a descriptor;
+ *   bind_SUF    the parametric model bound to inertia and gains in slot i of a static pool. */
+#define DEFINE_TYPE(SUF, R, MT, RT, PARAMETRIC, BIND)                                                    \
+    static W kcall_##SUF(const struct view *v, int k, const W x[3], const W pi[3], W dt, const W s[3],   \
+                         const W w[3], W *o1, W *o2)                                                     \
+    {                                                                                                    \
+        const MT *m = v->m;                                                                              \
+        R x_[3], p_[3], s_[3], w_[3], a_[9], b_[9], r_ = 0, dt_ = (R)dt;                                 \
+        for (int i = 0; i < 3; ++i) x_[i] = (R)x[i], p_[i] = (R)pi[i], s_[i] = (R)s[i], w_[i] = (R)w[i]; \
+        switch (k) {                                                                                     \
+        case K_RHS: m->rhs(m->par, p_, a_); break;                                                       \
+        case K_ENERGY: r_ = m->energy(m->par, p_); break;                                                \
+        case K_CASIMIR: r_ = m->casimir(m->par, p_); break;                                              \
+        case K_OMEGA: m->omega(m->par, p_, a_); break;                                                   \
+        case K_CAYLEY: r_ = m->cayley(m->par, x_, a_); break;                                            \
+        case K_COADJ: r_ = m->coadjoint_cayley(m->par, x_, p_, a_); break;                               \
+        case K_LS: r_ = m->ls_residual(m->par, x_, p_, dt_, a_, b_); break;                              \
+        case K_MKRES: r_ = m->mk_residual(m->par, x_, p_, dt_, a_); break;                               \
+        case K_MKJAC: r_ = m->mk_jacobian(m->par, x_, p_, dt_, a_); break;                               \
+        case K_MKJAC0: m->mk_jacobian0(m->par, p_, dt_, a_); break;                                      \
+        case K_OMEGADOT: m->omega_dot(m->par, p_, a_); break;                                            \
+        case K_MRP: m->mrp_rate(m->par, s_, w_, a_); break;                                              \
+        case K_NEWTON: r_ = m->ls_newton(m->par, x_, p_, dt_, a_, b_); break;                            \
+        default: cr_assert_fail("unknown kernel %d", k);                                                 \
+        }                                                                                                \
+        for (int i = 0; i < kout[k][0]; ++i) o1[i] = a_[i];                                              \
+        for (int i = 0; i < kout[k][1]; ++i) o2[i] = b_[i];                                              \
+        return r_;                                                                                       \
+    }                                                                                                    \
+    static struct view *view_##SUF(const MT *mp, int extra, const char *name)                            \
+    {                                                                                                    \
+        struct view *v = view_new();                                                                     \
+        snprintf(v->name, sizeof v->name, "%s", name);                                                   \
+        v->type = RT, v->m = mp, v->parametric = mp->parametric, v->extra = extra;                       \
+        v->methods = mp->methods, v->u = rtype_u(RT);                                                    \
+        const int fns[K_N] = {                                                                           \
+            [K_RHS] = !!mp->rhs, [K_ENERGY] = !!mp->energy, [K_CASIMIR] = !!mp->casimir,                 \
+            [K_OMEGA] = !!mp->omega, [K_CAYLEY] = !!mp->cayley, [K_COADJ] = !!mp->coadjoint_cayley,      \
+            [K_LS] = !!mp->ls_residual, [K_MKRES] = !!mp->mk_residual, [K_MKJAC] = !!mp->mk_jacobian,    \
+            [K_MKJAC0] = !!mp->mk_jacobian0, [K_OMEGADOT] = !!mp->omega_dot,                             \
+            [K_MRP] = !!mp->mrp_rate, [K_NEWTON] = !!mp->ls_newton};                                     \
+        for (int k = 0; k < K_N; ++k) v->has |= fns[k] ? KB(k) : 0u;                                     \
+        for (int i = 0; i < 3; ++i) {                                                                    \
+            v->inertia[i] = mp->inertia[i], v->gains[i] = mp->gains[i], v->kdiag[i] = mp->kdiag[i];      \
+            v->sdiag[i] = mp->sdiag[i], v->gdiag[i] = mp->gdiag[i];                                      \
+        }                                                                                                \
+        return v;                                                                                        \
+    }                                                                                                    \
+    static MT bound_##SUF[MAXSCENES + 1];                                                                \
+    static R par_##SUF[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];                                             \
+    static const MT *bind_##SUF(size_t i, const R inertia[3], const R gains[3])                          \
+    {                                                                                                    \
+        int rc = BIND(&bound_##SUF[i], inertia, gains, par_##SUF[i], PARAMETRIC.npar);                   \
+        cr_assert_eq(rc, SOK3_OK, "bind (" #R ") %zu: %s", i, sok3_strerror(rc));                        \
+        return &bound_##SUF[i];                                                                          \
+    }
+
+DEFINE_TYPE(d, double, sok3_model, RT_D, sok3_parametric, sok3_model_bind)
+DEFINE_TYPE(l, long double, sok3_model_l, RT_L, sok3_parametric_l, sok3_model_bind_l)
+#ifdef SOK3_HAVE_FLOAT128
+DEFINE_TYPE(q, sok3_float128, sok3_model_q, RT_Q, sok3_parametric_q, sok3_model_bind_q)
+#endif
+
+static int has(const struct view *v, int k) { return (v->has & KB(k)) != 0; }
+
+/* Kernel k of the view at (x, pi, dt, s, w) (NULL: zeros), in the view's own type. */
+static W kat(const struct view *v, int k, const W x[3], const W pi[3], W dt, const W s[3], const W w[3], W *o1,
+             W *o2)
+{
+    static const W zero[3] = {0, 0, 0};
+    x = x ? x : zero, pi = pi ? pi : zero, s = s ? s : zero, w = w ? w : zero;
+    switch (v->type) {
+    case RT_D: return kcall_d(v, k, x, pi, dt, s, w, o1, o2);
+    case RT_L: return kcall_l(v, k, x, pi, dt, s, w, o1, o2);
+#ifdef SOK3_HAVE_FLOAT128
+    case RT_Q: return kcall_q(v, k, x, pi, dt, s, w, o1, o2);
+#endif
+    default: cr_assert_fail("unknown view type %d", v->type);
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Views                                                                                */
+
+/* indices into views[] */
+static size_t iv_scene[MAXSCENES], iv_par_d[MAXSCENES], iv_par_l[MAXSCENES], iv_par_q[MAXSCENES];
+static size_t iv_stab_d, iv_stab_l, iv_stab_l_par, iv_stab_q, iv_stab_q_par;
+
 static size_t view_index(const struct view *v) { return (size_t)(v - views); }
 
+/* Each scene in double, the parametric model bound to its I and eps in every type, the
+ * long double / float128 stabilized_s7 and (extra, for the pair comparisons only) the parametric
+ * model bound to their I and eps. Pool slot MAXSCENES holds the latter bindings. */
 static void views_build(void)
 {
     if (nviews) return;
     cr_assert(sok3_nscenes > 0 && sok3_nscenes <= MAXSCENES, "sok3_nscenes = %zu", sok3_nscenes);
+    char name[80];
     for (size_t i = 0; i < sok3_nscenes; ++i) {
         const sok3_model *s = sok3_scenes[i];
         cr_assert_not_null(s);
-        struct view *v = view_new();
-        VIEW_FROM(v, s, RT_D);
-        snprintf(v->name, sizeof v->name, "%s", s->name);
-        iv_scene[i] = view_index(v);
-        if (strcmp(s->name, "stabilized_s7") == 0) iv_stab_d = view_index(v);
-
-        int rc = sok3_model_bind(&bound_d[i], s->inertia, s->gains, par_d[i], SOK3_PARAMETRIC_NPAR);
-        cr_assert_eq(rc, SOK3_OK, "sok3_model_bind(%s): %s", s->name, sok3_strerror(rc));
-        v = view_new();
-        VIEW_FROM(v, &bound_d[i], RT_D);
-        snprintf(v->name, sizeof v->name, "parametric[%s]", s->name);
-        iv_par_d[i] = view_index(v);
-
+        iv_scene[i] = view_index(view_d(s, 0, s->name));
+        if (strcmp(s->name, "stabilized_s7") == 0) iv_stab_d = iv_scene[i];
+        snprintf(name, sizeof name, "parametric[%s]", s->name);
+        iv_par_d[i] = view_index(view_d(bind_d(i, s->inertia, s->gains), 0, name));
         long double il[3], gl[3];
-        CONV(il, s->inertia, 3);
-        CONV(gl, s->gains, 3);
-        bind_l(&bound_l[i], par_l[i], il, gl);
-        v = view_new();
-        VIEW_FROM(v, &bound_l[i], RT_L);
-        snprintf(v->name, sizeof v->name, "parametric_l[%s]", s->name);
-        iv_par_l[i] = view_index(v);
-
+        for (int j = 0; j < 3; ++j) il[j] = s->inertia[j], gl[j] = s->gains[j];
+        snprintf(name, sizeof name, "parametric_l[%s]", s->name);
+        iv_par_l[i] = view_index(view_l(bind_l(i, il, gl), 0, name));
 #ifdef SOK3_HAVE_FLOAT128
         sok3_float128 iq[3], gq[3];
-        CONV(iq, s->inertia, 3);
-        CONV(gq, s->gains, 3);
-        bind_q(&bound_q[i], par_q[i], iq, gq);
-        v = view_new();
-        VIEW_FROM(v, &bound_q[i], RT_Q);
-        snprintf(v->name, sizeof v->name, "parametric_q[%s]", s->name);
-        iv_par_q[i] = view_index(v);
+        for (int j = 0; j < 3; ++j) iq[j] = s->inertia[j], gq[j] = s->gains[j];
+        snprintf(name, sizeof name, "parametric_q[%s]", s->name);
+        iv_par_q[i] = view_index(view_q(bind_q(i, iq, gq), 0, name));
 #endif
     }
     cr_assert(strcmp(views[iv_stab_d].name, "stabilized_s7") == 0, "stabilized_s7 is not compiled in");
-
-    struct view *v = view_new();
-    VIEW_FROM(v, &sok3_stabilized_s7_l, RT_L);
-    snprintf(v->name, sizeof v->name, "stabilized_s7_l");
-    iv_stab_l = view_index(v);
-    bind_l(&bound_l[MAXSCENES], par_l[MAXSCENES], sok3_stabilized_s7_l.inertia, sok3_stabilized_s7_l.gains);
-    v = view_new();
-    VIEW_FROM(v, &bound_l[MAXSCENES], RT_L);
-    snprintf(v->name, sizeof v->name, "parametric_l[stabilized_s7_l]");
-    v->extra = 1;
-    iv_stab_l_par = view_index(v);
+    const sok3_model_l *sl = &sok3_stabilized_s7_l;
+    iv_stab_l = view_index(view_l(sl, 0, "stabilized_s7_l"));
+    iv_stab_l_par = view_index(view_l(bind_l(MAXSCENES, sl->inertia, sl->gains), 1, "parametric_l[stabilized_s7_l]"));
 #ifdef SOK3_HAVE_FLOAT128
-    v = view_new();
-    VIEW_FROM(v, &sok3_stabilized_s7_q, RT_Q);
-    snprintf(v->name, sizeof v->name, "stabilized_s7_q");
-    iv_stab_q = view_index(v);
-    bind_q(&bound_q[MAXSCENES], par_q[MAXSCENES], sok3_stabilized_s7_q.inertia, sok3_stabilized_s7_q.gains);
-    v = view_new();
-    VIEW_FROM(v, &bound_q[MAXSCENES], RT_Q);
-    snprintf(v->name, sizeof v->name, "parametric_q[stabilized_s7_q]");
-    v->extra = 1;
-
-    iv_stab_q_par = view_index(v);
+    const sok3_model_q *sq = &sok3_stabilized_s7_q;
+    iv_stab_q = view_index(view_q(sq, 0, "stabilized_s7_q"));
+    iv_stab_q_par = view_index(view_q(bind_q(MAXSCENES, sq->inertia, sq->gains), 1, "parametric_q[stabilized_s7_q]"));
 #else
     iv_stab_q = iv_stab_q_par = (size_t)-1;
     iv_par_q[0] = 0;
 #endif
 }
 
-static int has(const struct view *v, int k) { return (v->has & KB(k)) != 0; }
-
 /* ------------------------------------------------------------------------------------ */
 /* Points                                                                               */
-
-static uint64_t splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
 
 /* uniform in [lo, hi], on the grid 2^-40 */
 static double uniform(uint64_t *state, double lo, double hi)
 {
-    double t = (double)(splitmix64(state) >> 11) * 0x1p-53;
-    return ldexp(nearbyint(ldexp(lo + (hi - lo) * t, 40)), -40);
+    return ldexp(nearbyint(ldexp(sok3_rng_uniform(state, lo, hi), 40)), -40);
 }
 
 enum { SEED = 0x243F6A88u };
@@ -402,6 +330,12 @@ struct point {
     W x[3], pi[3], dt, det;
     W s[3], w[3];
 };
+
+/* Kernel k at the point (o1, o2 as kat). */
+static W kp(const struct view *v, int k, const struct point *p, W *o1, W *o2)
+{
+    return kat(v, k, p->x, p->pi, p->dt, p->s, p->w, o1, o2);
+}
 
 static W pole_poly(const struct view *v, const W x[3])
 {
@@ -424,7 +358,7 @@ static void sample(const struct view *v, uint64_t *rng, struct point *p)
         for (int i = 0; i < 3; ++i) p->x[i] = uniform(rng, -1, 1);
         if (has(v, K_CAYLEY)) {
             W a[9];
-            p->det = k_cayley(v, p->x, a);
+            p->det = kat(v, K_CAYLEY, p->x, NULL, 0, NULL, NULL, a, NULL);
         } else {
             p->det = pole_poly(v, p->x);
         }
@@ -528,43 +462,25 @@ static void summary_print(void)
 /* ------------------------------------------------------------------------------------ */
 /* Finite differences                                                                   */
 
-/* A residual of x for a fixed (pi, dt). */
-typedef void (*resid_fn)(const struct view *v, const W x[3], const struct point *p, W f[3]);
-
-static void resid_ls(const struct view *v, const W x[3], const struct point *p, W f[3])
-{
-    W j[9];
-    k_ls(v, x, p->pi, p->dt, f, j);
-}
-
-static void resid_mk(const struct view *v, const W x[3], const struct point *p, W f[3])
-{
-    k_mkres(v, x, p->pi, p->dt, f);
-}
-
-/* Step of the difference quotients: double uses the central difference with h = 2^-20 ~ 1e-6
+/* Step of the difference quotients of the residual kernel k (ls_residual's F or mk_residual)
+ * in x for a fixed (pi, dt): double uses the central difference with h = 2^-20 ~ 1e-6
  * (|x| <= 1, so relative ~ absolute); long double and float128 use the fourth-order stencil
  * (-f(2h) + 8 f(h) - 8 f(-h) + f(-2h)) / 12h with h = 2^-18 resp. 2^-28, near the optimum
  * (u / h ~ (85 h)^4, 85 ~ |grad det| / |det| at worst). All x +- k h are exact. */
-static void fd_jacobian(const struct view *v, resid_fn fn, const struct point *p, const W x0[3], W jac[9])
+static void fd_jacobian(const struct view *v, int k, const struct point *p, const W x0[3], W jac[9])
 {
     int fourth = v->type != RT_D;
     W h = (W)ldexp(1.0, v->type == RT_D ? -20 : v->type == RT_L ? -18 : -28);
     for (int j = 0; j < 3; ++j) {
-        W xs[3], f1[3], fm1[3], f2[3], fm2[3];
-        CONV(xs, x0, 3);
-        xs[j] = x0[j] + h;
-        fn(v, xs, p, f1);
-        xs[j] = x0[j] - h;
-        fn(v, xs, p, fm1);
-        if (fourth) {
-            xs[j] = x0[j] + 2 * h;
-            fn(v, xs, p, f2);
-            xs[j] = x0[j] - 2 * h;
-            fn(v, xs, p, fm2);
+        W xs[3] = {x0[0], x0[1], x0[2]}, f[4][3], dfdx[9];
+        const W step[4] = {h, -h, 2 * h, -2 * h};
+        for (int s = 0; s < (fourth ? 4 : 2); ++s) {
+            xs[j] = x0[j] + step[s];
+            kat(v, k, xs, p->pi, p->dt, NULL, NULL, f[s], dfdx);
         }
         for (int i = 0; i < 3; ++i)
-            jac[3 * i + j] = fourth ? (-f2[i] + 8 * f1[i] - 8 * fm1[i] + fm2[i]) / (12 * h) : (f1[i] - fm1[i]) / (2 * h);
+            jac[3 * i + j] = fourth ? (-f[2][i] + 8 * f[0][i] - 8 * f[1][i] + f[3][i]) / (12 * h)
+                                    : (f[0][i] - f[1][i]) / (2 * h);
     }
 }
 
@@ -619,312 +535,6 @@ static void mrp_formula(const W s[3], const W w[3], W out[3])
     for (int i = 0; i < 3; ++i) out[i] = -((1 - ss) * w[i] / 2 - sxw[i] + s[i] * sw) / 2;
 }
 
-/* ------------------------------------------------------------------------------------ */
-/* 1, 2. cayley                                                                         */
-
-TestSuite(cayley, .timeout = 60);
-
-/* A^T Kmat A = Kmat. The entries of A are ratios N / det with |N| ~ |A| |det|; each carries
- * round-off ~ cond u |A|, so the residual is bounded by ~ cond u |A|_F^2 max|k|: C = 32. */
-Test(cayley, maps_into_the_so_k_group)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_CAYLEY)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "cayley: A^T Kmat A = Kmat", v, 32 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], ka[9], r[9], kk = maxabs(v->kdiag, 3), fro = 0;
-            k_cayley(v, p.x, a);
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) ka[3 * i + j] = v->kdiag[i] * a[3 * i + j];
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) {
-                    r[3 * i + j] = a[i] * ka[j] + a[3 + i] * ka[3 + j] + a[6 + i] * ka[6 + j] - (i == j ? v->kdiag[i] : 0);
-                }
-            for (int i = 0; i < 9; ++i) fro += a[i] * a[i];
-            ck(&c, maxabs(r, 9), cond_of(v, &p) * fro * kk, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a cayley kernel");
-    summary_print();
-}
-
-/* det(A) = 1. The six products of det3 have the size of the permanent of |A|, and each entry
- * carries cond u relative round-off: |det A - 1| <= ~3 cond u perm|A|: C = 32. */
-Test(cayley, has_determinant_one)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_CAYLEY)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "cayley: det A = 1", v, 32 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9];
-            k_cayley(v, p.x, a);
-            ck(&c, wabs(det3(a) - 1), cond_of(v, &p) * perm3abs(a), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a cayley kernel");
-    summary_print();
-}
-
-/* Every kernel that involves the Cayley map returns det(1 - X^K/2) = 1 + x^T g x / 4. A sum of
- * four terms: C = 8, relative to 1 + sum |g_i| x_i^2 / 4. */
-Test(cayley, kernels_return_the_pole_polynomial)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_CAYLEY)) continue;
-        ++nv;
-        struct check c[5];
-        const char *what[5] = {"cayley returns 1 + x^T g x / 4", "coadjoint_cayley returns 1 + x^T g x / 4",
-                               "ls_residual returns 1 + x^T g x / 4", "mk_residual returns 1 + x^T g x / 4",
-                               "mk_jacobian returns 1 + x^T g x / 4"};
-        const int kern[5] = {K_CAYLEY, K_COADJ, K_LS, K_MKRES, K_MKJAC};
-        for (int k = 0; k < 5; ++k) ck_begin(&c[k], what[k], v, 8 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], o[3], f[3], j[9], d[5] = {0, 0, 0, 0, 0};
-            d[0] = k_cayley(v, p.x, a);
-            if (has(v, K_COADJ)) d[1] = k_coadj(v, p.x, p.pi, o);
-            if (has(v, K_LS)) d[2] = k_ls(v, p.x, p.pi, p.dt, f, j);
-            if (has(v, K_MKRES)) d[3] = k_mkres(v, p.x, p.pi, p.dt, f);
-            if (has(v, K_MKJAC)) d[4] = k_mkjac(v, p.x, p.pi, p.dt, j);
-            W ref = pole_poly(v, p.x), sc = pole_abs(v, p.x);
-            for (int k = 0; k < 5; ++k)
-                if (has(v, kern[k])) ck(&c[k], wabs(d[k] - ref), sc, &p);
-        }
-        for (int k = 0; k < 5; ++k)
-            if (has(v, kern[k])) ck_end(&c[k]);
-    }
-    cr_expect(nv > 0, "no model has a cayley kernel");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 3. coadjoint_cayley                                                                  */
-
-TestSuite(coadjoint_cayley, .timeout = 60);
-
-/* out = cay(-X^K) pi = cay(X^K)^-1 pi: A out = pi with A from the cayley kernel. (The sign
- * matters: cay(+X^K) pi is the step for -dt, MATH 1a.) The residual is ~ cond u (|A| |out| +
- * |pi|) with the conditioning of A (|A^-1| = |Kmat^-1 A^T Kmat|) in |out|: C = 64. */
-Test(coadjoint_cayley, inverts_the_cayley_matrix)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_COADJ)) continue;
-        ++nv;
-        cr_expect(has(v, K_CAYLEY), "%s: coadjoint_cayley without cayley", v->name);
-        if (!has(v, K_CAYLEY)) continue;
-        struct check c;
-        ck_begin(&c, "coadjoint_cayley: cay(X^K) out = pi", v, 64 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], out[3], r[3];
-            k_cayley(v, p.x, a);
-            k_coadj(v, p.x, p.pi, out);
-            matvec3(a, out, r);
-            for (int i = 0; i < 3; ++i) r[i] -= p.pi[i];
-            ck(&c, maxabs(r, 3), cond_of(v, &p) * (maxabs(a, 9) * maxabs(out, 3) + maxabs(p.pi, 3)), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
-    summary_print();
-}
-
-/* K(out) = K(pi) (C(X) in SO_K(3)), K evaluated in W from kdiag: the error is that of out,
- * ~ cond u, relative to 1/2 sum |k_i| (out_i^2 + pi_i^2): C = 32. */
-Test(coadjoint_cayley, conserves_the_casimir)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_COADJ)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "coadjoint_cayley: K(C(X) pi) = K(pi)", v, 32 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], ko[3], kp[3];
-            k_coadj(v, p.x, p.pi, out);
-            kmat_times(v, out, ko);
-            kmat_times(v, p.pi, kp);
-            W err = wabs(dot3(out, ko) - dot3(p.pi, kp)) / 2;
-            ck(&c, err, cond_of(v, &p) * (casimir_abs(v, out) + casimir_abs(v, p.pi)), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
-    summary_print();
-}
-
-/* C(X)^T x = x for every x ((X^K)^T x = -Kmat hat(x) x = 0), hence (C(X) pi - pi) . x = 0: the
- * identity behind the energy conservation of the fixed point (30). Relative to
- * cond sum |x_i| (|out_i| + |pi_i|): C = 32. */
-Test(coadjoint_cayley, satisfies_the_fixed_point_identity)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_COADJ)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "coadjoint_cayley: (C(X) pi - pi) . x = 0", v, 32 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], d[3], sc = 0;
-            k_coadj(v, p.x, p.pi, out);
-            for (int i = 0; i < 3; ++i) {
-                d[i] = out[i] - p.pi[i];
-                sc += wabs(p.x[i]) * (wabs(out[i]) + wabs(p.pi[i]));
-            }
-            ck(&c, wabs(dot3(d, p.x)), cond_of(v, &p) * sc, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a coadjoint_cayley kernel");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 4. ls_residual                                                                       */
-
-TestSuite(ls_residual, .timeout = 60);
-
-/* F = S x - dt/2 (pi + C(X) pi), C(X) pi from coadjoint_cayley, S from sdiag. The kernel's
- * own C(X) pi carries ~ cond u |A| |pi|: relative to cond (|S| |x| + dt (|pi| + |A| |pi|)),
- * C = 32. */
-Test(ls_residual, equals_its_definition)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_LS)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "ls_residual: F = S x - dt/2 (pi + C(X) pi)", v, 32 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], cp[3], f[3], j[9], ref[3];
-            k_cayley(v, p.x, a);
-            k_coadj(v, p.x, p.pi, cp);
-            k_ls(v, p.x, p.pi, p.dt, f, j);
-            for (int i = 0; i < 3; ++i) ref[i] = v->sdiag[i] * p.x[i] - p.dt / 2 * (p.pi[i] + cp[i]);
-            W sc = maxabs(v->sdiag, 3) * maxabs(p.x, 3) + p.dt * maxabs(p.pi, 3) * (1 + maxabs(a, 9));
-            ck(&c, maxdiff(f, ref, 3), cond_of(v, &p) * sc, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an ls_residual kernel");
-    summary_print();
-}
-
-static void fd_test(int kern, resid_fn fn, const char *what)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, kern)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, what, v, fd_tol(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W f[3], jac[9], fd[9];
-            if (kern == K_LS) k_ls(v, p.x, p.pi, p.dt, f, jac);
-            else k_mkjac(v, p.x, p.pi, p.dt, jac);
-            fd_jacobian(v, fn, &p, p.x, fd);
-            ck(&c, maxdiff(jac, fd, 9), wmax(1, maxabs(jac, 9)), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a %s kernel", kern_name[kern]);
-    summary_print();
-}
-
-/* dfdx against difference quotients of f (tolerance: fd_tol). */
-Test(ls_residual, jacobian_matches_difference_quotients)
-{
-    fd_test(K_LS, resid_ls, "ls_residual: DF = difference quotients of F");
-}
-
-/* DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)) (MATH 1a), evaluated in W with C(X) pi
- * from coadjoint_cayley. (1 + X^K/2)^-1 ~ adj / det adds a second factor cond: relative to
- * cond^2 (|S| + dt |K| |pi| (1 + |A|) / |det|), C = 32. */
-Test(ls_residual, jacobian_matches_the_closed_form)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_LS)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "ls_residual: DF = S - dt/4 (1 + X^K/2)^-1 hat(K (pi + C pi))", v, 32 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], cp[3], f[3], jac[9], hx[9], mp[9], minv[9], sum[3], ks[3], hk[9], t[9], ref[9];
-            k_cayley(v, p.x, a);
-            k_coadj(v, p.x, p.pi, cp);
-            k_ls(v, p.x, p.pi, p.dt, f, jac);
-            hat3(p.x, hx);
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) mp[3 * i + j] = (i == j ? 1 : 0) + hx[3 * i + j] * v->kdiag[j] / 2;
-            inv3(mp, minv);
-            for (int i = 0; i < 3; ++i) sum[i] = p.pi[i] + cp[i];
-            kmat_times(v, sum, ks);
-            hat3(ks, hk);
-            matmul3(minv, hk, t);
-            for (int i = 0; i < 9; ++i) ref[i] = (i % 4 == 0 ? v->sdiag[i / 4] : 0) - p.dt / 4 * t[i];
-            W cd = cond_of(v, &p);
-            W sc = maxabs(v->sdiag, 3) + p.dt * maxabs(v->kdiag, 3) * maxabs(p.pi, 3) * (1 + maxabs(a, 9)) / wabs(p.det);
-            ck(&c, maxdiff(jac, ref, 9), cd * cd * sc, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an ls_residual kernel");
-    summary_print();
-}
-
 /* The Newton iteration x_new = x - DF^-1 F in W from ls_residual's F and DF, and the round-off
  * scales of ls_newton's outputs: x_new carries cond(DF) times the residual's round-off, cond *
  * (|S| |x| + dt |pi| (1 + |A|)) / |DF^-1|^-1 ~ kappa(DF) cond (|x| + |dx|); the update C(X_new) pi
@@ -939,182 +549,29 @@ struct newton_ref {
 static int newton_reference(const struct view *v, const struct point *p, struct newton_ref *r)
 {
     W f[3], jac[9], jinv[9], dx[3], a[9];
-    k_ls(v, p->x, p->pi, p->dt, f, jac);
+    kp(v, K_LS, p, f, jac);
     inv3(jac, jinv);
     matvec3(jinv, f, dx);
     for (int i = 0; i < 3; ++i) r->xnew[i] = p->x[i] - dx[i];
     const W kappa = maxabs(jac, 9) * maxabs(jinv, 9);
     if (!(kappa < 1e6)) return 0; /* a (nearly) singular Newton matrix: nothing to compare */
     r->xscale = cond_of(v, p) * kappa * (maxabs(p->x, 3) + maxabs(dx, 3));
-    r->detnew = k_cayley(v, r->xnew, a);
+    r->detnew = kat(v, K_CAYLEY, r->xnew, NULL, 0, NULL, NULL, a, NULL);
     r->near_pole = wabs(r->detnew) < (W)0.1 * pole_abs(v, r->xnew);
-    k_coadj(v, r->xnew, p->pi, r->next);
+    kat(v, K_COADJ, r->xnew, p->pi, 0, NULL, NULL, r->next, NULL);
     const W cn = pole_abs(v, r->xnew) / wabs(r->detnew);
     /* d C(X) pi / dx ~ cond |K| |pi| (1 + |A|): the update inherits x_new's error through it */
     r->nscale = cn * (1 + maxabs(a, 9)) * maxabs(p->pi, 3) * (1 + maxabs(v->kdiag, 3) * r->xscale);
     return 1;
 }
 
-Test(ls_residual, ls_newton_is_one_newton_iteration)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_NEWTON)) continue;
-        ++nv;
-        struct check cx, cn, cd;
-        ck_begin(&cx, "ls_newton: x_new = y / y4 = x - DF^-1 F", v, 32 * tol_u(v));
-        ck_begin(&cn, "ls_newton: next = C(X_new) pi", v, 32 * tol_u(v));
-        ck_begin(&cd, "ls_newton: next[3] = y4^2 det(1 - X_new^K/2)", v, 32 * tol_u(v));
-        uint64_t rng = SEED;
-        int skipped = 0;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            struct newton_ref r;
-            if (!newton_reference(v, &p, &r)) {
-                ++skipped;
-                continue;
-            }
-            W y[4], next[4], xnew[3];
-            const W det = k_newton(v, p.x, p.pi, p.dt, y, next);
-            for (int i = 0; i < 3; ++i) xnew[i] = y[i] / y[3];
-            ck(&cx, wmax(maxdiff(xnew, r.xnew, 3) / r.xscale, wabs(det - p.det) / pole_abs(v, p.x)), 1, &p);
-            if (r.near_pole) {
-                ++skipped;
-                continue;
-            }
-            ck(&cn, maxdiff(next, r.next, 3), r.nscale, &p);
-            ck(&cd, wabs(next[3] / (y[3] * y[3]) - r.detnew), pole_abs(v, r.xnew) * (1 + r.xscale), &p);
-        }
-        cr_expect(skipped * 5 < NPTS, "%s: %d of %d points skipped", v->name, skipped, NPTS);
-        ck_end(&cx);
-        ck_end(&cn);
-        ck_end(&cd);
-    }
-    cr_expect(nv > 0, "no model has an ls_newton kernel");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 5. Munthe-Kaas                                                                       */
-
-TestSuite(munthe_kaas, .timeout = 60);
-
-/* F_MK = S^-1 F_LS (MATH 1b): both carry the round-off of C(X) pi: relative to
- * cond (|x| + dt max(1/|S_i|) |pi| (1 + |A|)), C = 32. */
-Test(munthe_kaas, residual_is_s_inverse_times_the_ls_residual)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MKRES)) continue;
-        ++nv;
-        cr_expect(has(v, K_LS), "%s: mk_residual without ls_residual", v->name);
-        if (!has(v, K_LS)) continue;
-        struct check c;
-        ck_begin(&c, "mk_residual = S^-1 ls_residual", v, 32 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W a[9], fl[3], jl[9], fm[3], ref[3], sinv = 0;
-            k_cayley(v, p.x, a);
-            k_ls(v, p.x, p.pi, p.dt, fl, jl);
-            k_mkres(v, p.x, p.pi, p.dt, fm);
-            for (int i = 0; i < 3; ++i) {
-                ref[i] = fl[i] / v->sdiag[i];
-                sinv = wmax(sinv, 1 / wabs(v->sdiag[i]));
-            }
-            W sc = maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + maxabs(a, 9));
-            ck(&c, maxdiff(fm, ref, 3), cond_of(v, &p) * sc, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an mk_residual kernel");
-    summary_print();
-}
-
-/* dF_MK/dx = S^-1 DF_LS, row by row: relative to cond^2 (1 + max_ij |DF_ij| / |S_i|) (each
- * entry of DF is a sum of terms ~ 1/det^2), C = 32. */
-Test(munthe_kaas, jacobian_is_s_inverse_times_the_ls_jacobian)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MKJAC)) continue;
-        ++nv;
-        cr_expect(has(v, K_LS), "%s: mk_jacobian without ls_residual", v->name);
-        if (!has(v, K_LS)) continue;
-        struct check c;
-        ck_begin(&c, "mk_jacobian = S^-1 ls_residual's DF", v, 32 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W fl[3], jl[9], jm[9], ref[9];
-            k_ls(v, p.x, p.pi, p.dt, fl, jl);
-            k_mkjac(v, p.x, p.pi, p.dt, jm);
-            for (int i = 0; i < 9; ++i) ref[i] = jl[i] / v->sdiag[i / 3];
-            W cd = cond_of(v, &p);
-            ck(&c, maxdiff(jm, ref, 9), cd * cd * (1 + maxabs(ref, 9)), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an mk_jacobian kernel");
-    summary_print();
-}
-
-/* dF_MK/dx against difference quotients of F_MK (tolerance: fd_tol). */
-Test(munthe_kaas, jacobian_matches_difference_quotients)
-{
-    fd_test(K_MKJAC, resid_mk, "mk_jacobian: difference quotients of F_MK");
-}
-
-/* mk_jacobian0(pi, dt) = mk_jacobian(0, pi, dt): det = 1 there (exactly); relative to 1 + |J|,
- * C = 16. */
-Test(munthe_kaas, jacobian0_is_the_jacobian_at_zero)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MKJAC0)) continue;
-        ++nv;
-        cr_expect(has(v, K_MKJAC), "%s: mk_jacobian0 without mk_jacobian", v->name);
-        if (!has(v, K_MKJAC)) continue;
-        struct check c;
-        struct check cd;
-        ck_begin(&c, "mk_jacobian0 = mk_jacobian at x = 0", v, 16 * v->u);
-        ck_begin(&cd, "mk_jacobian returns det = 1 at x = 0", v, 0); /* 1 + 0: exact */
-        uint64_t rng = SEED;
-        const W zero[3] = {0, 0, 0};
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W j0[9], j[9];
-            k_mkjac0(v, p.pi, p.dt, j0);
-            W d = k_mkjac(v, zero, p.pi, p.dt, j);
-            ck(&cd, wabs(d - 1), 1, &p);
-            ck(&c, maxdiff(j0, j, 9), 1 + maxabs(j, 9), &p);
-        }
-        ck_end(&c);
-        ck_end(&cd);
-    }
-    cr_expect(nv > 0, "no model has an mk_jacobian0 kernel");
-    summary_print();
-}
-
-/* DF_MK(0) = 1 - dt/2 S^-1 hat(Kmat pi), eq. (52) with the sign corrected (MATH 1). Products of
- * three factors: relative to 1 + dt max|k_i pi_i / S_j|, C = 16. */
+/* DF_MK(0) = 1 + sign dt/2 S^-1 hat(Kmat pi) (sign -1: eq. (52) corrected, MATH 1); *scale the
+ * largest |dt/2 S^-1 hat(Kmat pi)| entry. */
 static void eq52(const struct view *v, const struct point *p, W sign, W ref[9], W *scale)
 {
-    W kp[3], h[9];
-    kmat_times(v, p->pi, kp);
-    hat3(kp, h);
+    W kp_[3], h[9];
+    kmat_times(v, p->pi, kp_);
+    hat3(kp_, h);
     W m = 0;
     for (int i = 0; i < 9; ++i) {
         W t = p->dt / 2 * h[i] / v->sdiag[i / 3];
@@ -1122,330 +579,6 @@ static void eq52(const struct view *v, const struct point *p, W sign, W ref[9], 
         m = wmax(m, wabs(t));
     }
     *scale = m;
-}
-
-Test(munthe_kaas, jacobian0_is_the_corrected_eq52)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MKJAC0)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "mk_jacobian0 = 1 - dt/2 S^-1 hat(Kmat pi)", v, 16 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W j0[9], ref[9], t;
-            k_mkjac0(v, p.pi, p.dt, j0);
-            eq52(v, &p, -1, ref, &t);
-            ck(&c, maxdiff(j0, ref, 9), 1 + t, &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an mk_jacobian0 kernel");
-    summary_print();
-}
-
-/* Erratum (52): the printed 1 + dt/2 S^-1 hat(Kmat pi) is not the derivative of F_MK at 0.
- * Against the central difference quotient of mk_residual at x = 0 (det = 1, benign), the
- * kernel agrees (fd_tol) and the printed form is off by the whole dt S^-1 hat(Kmat pi) term:
- * at every point where that term is not tiny (> 1e-6) the printed form misses by more than half
- * of it, and such points are >= 99% of the sample. */
-Test(munthe_kaas, printed_eq52_sign_is_not_the_derivative)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MKJAC0) || !has(v, K_MKRES)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "mk_jacobian0 = difference quotients of F_MK at 0", v, fd_tol(v));
-        uint64_t rng = SEED;
-        int generic = 0, printed_wrong = 0;
-        const W zero[3] = {0, 0, 0};
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W j0[9], fd[9], printed[9], t;
-            k_mkjac0(v, p.pi, p.dt, j0);
-            fd_jacobian(v, resid_mk, &p, zero, fd);
-            ck(&c, maxdiff(j0, fd, 9), wmax(1, maxabs(j0, 9)), &p);
-            eq52(v, &p, +1, printed, &t);
-            if (t > (W)1e-6) {
-                ++generic;
-                if (maxdiff(printed, fd, 9) > t) ++printed_wrong; /* the miss is ~ 2 t */
-            }
-        }
-        ck_end(&c);
-        cr_expect(generic >= NPTS * 99 / 100, "%s: only %d of %d points have a non-tiny J term", v->name, generic, NPTS);
-        cr_expect_eq(printed_wrong, generic,
-                     "%s: the printed (52) matched the derivative at %d of %d generic points (the sign erratum "
-                     "should make it miss everywhere)",
-                     v->name, generic - printed_wrong, generic);
-    }
-    cr_expect(nv > 0, "no model has mk_jacobian0 and mk_residual kernels");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 6. rhs                                                                               */
-
-TestSuite(rhs, .timeout = 60);
-
-/* rhs = forced Euler (2)+(4) written out from inertia and gains (forced_euler). One product per
- * component; the a_i carry the round-off of 1/I_j, 1/I_k: relative to forced_euler's scale,
- * C = 8. */
-Test(rhs, is_the_forced_euler_equations)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_RHS)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "rhs = forced Euler (2)+(4)", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], ref[3], sc[3];
-            k_rhs(v, p.pi, out);
-            forced_euler(v, p.pi, ref, sc);
-            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - ref[i]), sc[i], &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an rhs kernel");
-    summary_print();
-}
-
-/* dH/dt = (S^-1 pi) . rhs = 0 and dK/dt = (Kmat pi) . rhs = 0. Each rhs_i is one rounded
- * product, so the dot products vanish to ~ u sum |w_i rhs_i|, w = S^-1 pi resp. Kmat pi: C = 8. */
-Test(rhs, conserves_energy_and_casimir)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_RHS)) continue;
-        ++nv;
-        struct check ch, ck_;
-        ck_begin(&ch, "rhs: dH/dt = grad H . rhs = 0", v, 8 * tol_u(v));
-        ck_begin(&ck_, "rhs: dK/dt = grad K . rhs = 0", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], gh[3], gk[3], sh = 0, sk = 0;
-            k_rhs(v, p.pi, out);
-            for (int i = 0; i < 3; ++i) {
-                gh[i] = p.pi[i] / v->sdiag[i];
-                gk[i] = v->kdiag[i] * p.pi[i];
-                sh += wabs(gh[i] * out[i]);
-                sk += wabs(gk[i] * out[i]);
-            }
-            ck(&ch, wabs(dot3(gh, out)), sh, &p);
-            ck(&ck_, wabs(dot3(gk, out)), sk, &p);
-        }
-        ck_end(&ch);
-        ck_end(&ck_);
-    }
-    cr_expect(nv > 0, "no model has an rhs kernel");
-    summary_print();
-}
-
-/* Erratum (5): the printed Pi x S^-1 Pi is the right-hand side only for eps = 0. With gains,
- * it differs from rhs by more than 1% (of |rhs|) at >= 90% of the points; for the free body it
- * coincides with rhs to round-off (two products per component: C = 8). */
-Test(rhs, printed_eq5_holds_only_without_gains)
-{
-    views_build();
-    int nfree = 0, nforced = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_RHS)) continue;
-        int free_body = v->gains[0] == 0 && v->gains[1] == 0 && v->gains[2] == 0;
-        struct check c;
-        if (free_body) ck_begin(&c, "rhs = printed (5) Pi x S^-1 Pi when eps = 0", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        int differ = 0;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], w[3], printed[3], sc[3];
-            k_rhs(v, p.pi, out);
-            for (int i = 0; i < 3; ++i) w[i] = p.pi[i] / v->sdiag[i];
-            cross3(p.pi, w, printed);
-            if (free_body) {
-                for (int i = 0; i < 3; ++i) {
-                    int j = (i + 1) % 3, k = (i + 2) % 3;
-                    sc[i] = wabs(p.pi[j] * w[k]) + wabs(p.pi[k] * w[j]);
-                    ck(&c, wabs(out[i] - printed[i]), sc[i], &p);
-                }
-            } else if (maxdiff(out, printed, 3) > maxabs(out, 3) / 100) {
-                ++differ;
-            }
-        }
-        if (free_body) {
-            ++nfree;
-            ck_end(&c);
-        } else {
-            ++nforced;
-            cr_expect(differ >= NPTS * 9 / 10,
-                      "%s (eps = %Lg, %Lg, %Lg): the printed (5) agreed with rhs to 1%% at %d of %d points", v->name,
-                      (long double)v->gains[0], (long double)v->gains[1], (long double)v->gains[2], NPTS - differ, NPTS);
-            fprintf(stderr, "[identities] printed (5) differs from rhs by > 1%% at %4d of %d points   (%s)\n", differ,
-                    NPTS, v->name);
-        }
-    }
-    cr_expect(nfree > 0, "no model without gains (free_body) was checked");
-    cr_expect(nforced > 0, "no model with gains was checked");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 7. energy and casimir                                                                */
-
-TestSuite(integrals, .timeout = 60);
-
-/* H = 1/2 pi^T S^-1 pi from sdiag; a three-term sum: relative to 1/2 sum pi_i^2 / |S_i|, C = 8. */
-Test(integrals, energy_is_half_pi_s_inverse_pi)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_ENERGY)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "energy = 1/2 pi^T S^-1 pi", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W ref = 0;
-            for (int i = 0; i < 3; ++i) ref += p.pi[i] * p.pi[i] / v->sdiag[i];
-            ck(&c, wabs(k_energy(v, p.pi) - ref / 2), energy_abs(v, p.pi), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an energy kernel");
-    summary_print();
-}
-
-/* K = 1/2 pi^T Kmat pi from kdiag: relative to 1/2 sum |k_i| pi_i^2, C = 8. */
-Test(integrals, casimir_is_half_pi_kmat_pi)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_CASIMIR)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "casimir = 1/2 pi^T Kmat pi", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W ref = 0;
-            for (int i = 0; i < 3; ++i) ref += v->kdiag[i] * p.pi[i] * p.pi[i];
-            ck(&c, wabs(k_casimir(v, p.pi) - ref / 2), casimir_abs(v, p.pi), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has a casimir kernel");
-    summary_print();
-}
-
-/* ------------------------------------------------------------------------------------ */
-/* 8. attitude kernels                                                                  */
-
-TestSuite(attitude, .timeout = 60);
-
-/* omega = pi / I: one rounded product (the kernel multiplies by a rounded 1/I): relative to
- * |pi_i / I_i|, C = 8. */
-Test(attitude, omega_is_pi_over_inertia)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_OMEGA)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "omega = pi / I", v, 8 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3];
-            k_omega(v, p.pi, out);
-            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - p.pi[i] / v->inertia[i]), wabs(p.pi[i] / v->inertia[i]), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an omega kernel");
-    summary_print();
-}
-
-/* omega_dot = rhs / I, rhs from the rhs kernel: both are one product per component with a
- * rounded coefficient (b_i resp. b_i / I_i), so they agree to a few u of |rhs_i / I_i|: C = 16. */
-Test(attitude, omega_dot_is_rhs_over_inertia)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_OMEGADOT)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "omega_dot = rhs / I", v, 16 * tol_u(v));
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], r[3];
-            k_omega_dot(v, p.pi, out);
-            k_rhs(v, p.pi, r);
-            for (int i = 0; i < 3; ++i) ck(&c, wabs(out[i] - r[i] / v->inertia[i]), wabs(r[i] / v->inertia[i]), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an omega_dot kernel");
-    summary_print();
-}
-
-/* mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega (MATH 1c): a few products and sums
- * of size |omega| (1 + s.s): C = 16. */
-Test(attitude, mrp_rate_is_the_corrected_eq58)
-{
-    views_build();
-    int nv = 0;
-    for (size_t iv = 0; iv < nviews; ++iv) {
-        const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MRP)) continue;
-        ++nv;
-        struct check c;
-        ck_begin(&c, "mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega", v, 16 * v->u);
-        uint64_t rng = SEED;
-        for (int n = 0; n < NPTS; ++n) {
-            struct point p;
-            sample(v, &rng, &p);
-            W out[3], ref[3];
-            k_mrp(v, p.s, p.w, out);
-            mrp_formula(p.s, p.w, ref);
-            ck(&c, maxdiff(out, ref, 3), maxabs(p.w, 3) * (1 + dot3(p.s, p.s)), &p);
-        }
-        ck_end(&c);
-    }
-    cr_expect(nv > 0, "no model has an mrp_rate kernel");
-    summary_print();
 }
 
 /* Quaternions, scalar last: (u, u4) (x) (v, v4) = (u4 v + v4 u + u x v, u4 v4 - u.v). */
@@ -1485,68 +618,577 @@ static void mrp_along(const W s[3], const W w[3], W tau, W out[3])
     for (int i = 0; i < 3; ++i) out[i] = q[i] / (1 - q[3]);
 }
 
+/* ------------------------------------------------------------------------------------ */
+/* The identities                                                                       */
+
+/* One identity on one view: up to three parts (each a check, i.e. a summary line and one
+ * expectation per view) and counters for the statistics some identities expect of a view. */
+struct run {
+    const struct identity *id;
+    struct check c[3];
+    int count[2];
+};
+
+typedef void (*check_fn)(struct run *r, const struct view *v, const struct point *p);
+
+struct identity {
+    const char *test;                      /* the Criterion test that runs it, "suite::name" */
+    const char *what[3];                   /* its parts (none: only `end`'s expectations) */
+    unsigned on;                           /* it runs on the views with all of these kernels */
+    unsigned needs;                        /* ... which must also have these (expected) */
+    int (*accepts)(const struct view *v);  /* a further selection of views, or NULL */
+    double c[3];                           /* the tolerance of each part: c u */
+    double (*tol)(const struct view *v);   /* ... or this, for every part, if not NULL */
+    int arg;                               /* a kernel, for check functions shared by rows */
+    check_fn fn;                           /* checks one point */
+    void (*end)(struct run *r, const struct view *v); /* expectations on the counters, or NULL */
+};
+
+/* A^T Kmat A = Kmat. The entries of A are ratios N / det with |N| ~ |A| |det|; each carries
+ * round-off ~ cond u |A|, so the residual is bounded by ~ cond u |A|_F^2 max|k|: C = 32. */
+static void so_k_group(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9], ka[9], res[9], kk = maxabs(v->kdiag, 3), fro = 0;
+    kp(v, K_CAYLEY, p, a, NULL);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) ka[3 * i + j] = v->kdiag[i] * a[3 * i + j];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            res[3 * i + j] = a[i] * ka[j] + a[3 + i] * ka[3 + j] + a[6 + i] * ka[6 + j] - (i == j ? v->kdiag[i] : 0);
+    for (int i = 0; i < 9; ++i) fro += a[i] * a[i];
+    ck(&r->c[0], maxabs(res, 9), cond_of(v, p) * fro * kk, p);
+}
+
+/* det(A) = 1. The six products of det3 have the size of the permanent of |A|, and each entry
+ * carries cond u relative round-off: |det A - 1| <= ~3 cond u perm|A|: C = 32. */
+static void det_one(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9];
+    kp(v, K_CAYLEY, p, a, NULL);
+    ck(&r->c[0], wabs(det3(a) - 1), cond_of(v, p) * perm3abs(a), p);
+}
+
+/* Every kernel that involves the Cayley map (arg) returns det(1 - X^K/2) = 1 + x^T g x / 4. A
+ * sum of four terms: C = 8, relative to 1 + sum |g_i| x_i^2 / 4. */
+static void pole_polynomial(struct run *r, const struct view *v, const struct point *p)
+{
+    W o1[9], o2[9];
+    ck(&r->c[0], wabs(kp(v, r->id->arg, p, o1, o2) - pole_poly(v, p->x)), pole_abs(v, p->x), p);
+}
+
+/* out = cay(-X^K) pi = cay(X^K)^-1 pi: A out = pi with A from the cayley kernel. (The sign
+ * matters: cay(+X^K) pi is the step for -dt, MATH 1a.) The residual is ~ cond u (|A| |out| +
+ * |pi|) with the conditioning of A (|A^-1| = |Kmat^-1 A^T Kmat|) in |out|: C = 64. */
+static void coadjoint_inverts(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9], out[3], res[3];
+    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, K_COADJ, p, out, NULL);
+    matvec3(a, out, res);
+    for (int i = 0; i < 3; ++i) res[i] -= p->pi[i];
+    ck(&r->c[0], maxabs(res, 3), cond_of(v, p) * (maxabs(a, 9) * maxabs(out, 3) + maxabs(p->pi, 3)), p);
+}
+
+/* K(out) = K(pi) (C(X) in SO_K(3)), K evaluated in W from kdiag: the error is that of out,
+ * ~ cond u, relative to 1/2 sum |k_i| (out_i^2 + pi_i^2): C = 32. */
+static void coadjoint_casimir(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], ko[3], kpi[3];
+    kp(v, K_COADJ, p, out, NULL);
+    kmat_times(v, out, ko);
+    kmat_times(v, p->pi, kpi);
+    W err = wabs(dot3(out, ko) - dot3(p->pi, kpi)) / 2;
+    ck(&r->c[0], err, cond_of(v, p) * (casimir_abs(v, out) + casimir_abs(v, p->pi)), p);
+}
+
+/* C(X)^T x = x for every x ((X^K)^T x = -Kmat hat(x) x = 0), hence (C(X) pi - pi) . x = 0: the
+ * identity behind the energy conservation of the fixed point (30). Relative to
+ * cond sum |x_i| (|out_i| + |pi_i|): C = 32. */
+static void coadjoint_fixed_point(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], d[3], sc = 0;
+    kp(v, K_COADJ, p, out, NULL);
+    for (int i = 0; i < 3; ++i) {
+        d[i] = out[i] - p->pi[i];
+        sc += wabs(p->x[i]) * (wabs(out[i]) + wabs(p->pi[i]));
+    }
+    ck(&r->c[0], wabs(dot3(d, p->x)), cond_of(v, p) * sc, p);
+}
+
+/* F = S x - dt/2 (pi + C(X) pi), C(X) pi from coadjoint_cayley, S from sdiag. The kernel's
+ * own C(X) pi carries ~ cond u |A| |pi|: relative to cond (|S| |x| + dt (|pi| + |A| |pi|)),
+ * C = 32. */
+static void ls_definition(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9], cp[3], f[3], j[9], ref[3];
+    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, K_COADJ, p, cp, NULL);
+    kp(v, K_LS, p, f, j);
+    for (int i = 0; i < 3; ++i) ref[i] = v->sdiag[i] * p->x[i] - p->dt / 2 * (p->pi[i] + cp[i]);
+    W sc = maxabs(v->sdiag, 3) * maxabs(p->x, 3) + p->dt * maxabs(p->pi, 3) * (1 + maxabs(a, 9));
+    ck(&r->c[0], maxdiff(f, ref, 3), cond_of(v, p) * sc, p);
+}
+
+/* The analytic Jacobian of ls_residual (arg K_LS) or mk_jacobian (arg K_MKJAC) against
+ * difference quotients of its residual (tolerance: fd_tol). */
+static void jacobian_fd(struct run *r, const struct view *v, const struct point *p)
+{
+    W f[3], jac[9], fd[9];
+    if (r->id->arg == K_LS) kp(v, K_LS, p, f, jac);
+    else kp(v, K_MKJAC, p, jac, NULL);
+    fd_jacobian(v, r->id->arg == K_LS ? K_LS : K_MKRES, p, p->x, fd);
+    ck(&r->c[0], maxdiff(jac, fd, 9), wmax(1, maxabs(jac, 9)), p);
+}
+
+/* DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)) (MATH 1a), evaluated in W with C(X) pi
+ * from coadjoint_cayley. (1 + X^K/2)^-1 ~ adj / det adds a second factor cond: relative to
+ * cond^2 (|S| + dt |K| |pi| (1 + |A|) / |det|), C = 32. */
+static void ls_jacobian_closed_form(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9], cp[3], f[3], jac[9], hx[9], mp[9], minv[9], sum[3], ks[3], hk[9], t[9], ref[9];
+    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, K_COADJ, p, cp, NULL);
+    kp(v, K_LS, p, f, jac);
+    hat3(p->x, hx);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) mp[3 * i + j] = (i == j ? 1 : 0) + hx[3 * i + j] * v->kdiag[j] / 2;
+    inv3(mp, minv);
+    for (int i = 0; i < 3; ++i) sum[i] = p->pi[i] + cp[i];
+    kmat_times(v, sum, ks);
+    hat3(ks, hk);
+    matmul3(minv, hk, t);
+    for (int i = 0; i < 9; ++i) ref[i] = (i % 4 == 0 ? v->sdiag[i / 4] : 0) - p->dt / 4 * t[i];
+    W cd = cond_of(v, p);
+    W sc = maxabs(v->sdiag, 3) + p->dt * maxabs(v->kdiag, 3) * maxabs(p->pi, 3) * (1 + maxabs(a, 9)) / wabs(p->det);
+    ck(&r->c[0], maxdiff(jac, ref, 9), cd * cd * sc, p);
+}
+
+/* ls_newton against newton_reference: x_new (and the returned det at x), the update and its
+ * pole monitor next[3] = y4^2 det(1 - X_new^K/2), C = 32 on newton_reference's scales. count[0]:
+ * the points skipped (a singular Newton matrix, or the update at a new iterate near the pole). */
+static void newton_iteration(struct run *r, const struct view *v, const struct point *p)
+{
+    struct newton_ref nr;
+    if (!newton_reference(v, p, &nr)) {
+        ++r->count[0];
+        return;
+    }
+    W y[4], next[4], xnew[3];
+    const W det = kp(v, K_NEWTON, p, y, next);
+    for (int i = 0; i < 3; ++i) xnew[i] = y[i] / y[3];
+    ck(&r->c[0], wmax(maxdiff(xnew, nr.xnew, 3) / nr.xscale, wabs(det - p->det) / pole_abs(v, p->x)), 1, p);
+    if (nr.near_pole) {
+        ++r->count[0];
+        return;
+    }
+    ck(&r->c[1], maxdiff(next, nr.next, 3), nr.nscale, p);
+    ck(&r->c[2], wabs(next[3] / (y[3] * y[3]) - nr.detnew), pole_abs(v, nr.xnew) * (1 + nr.xscale), p);
+}
+
+static void newton_skipped(struct run *r, const struct view *v)
+{
+    cr_expect(r->count[0] * 5 < NPTS, "%s: %d of %d points skipped", v->name, r->count[0], NPTS);
+}
+
+/* F_MK = S^-1 F_LS (MATH 1b): both carry the round-off of C(X) pi: relative to
+ * cond (|x| + dt max(1/|S_i|) |pi| (1 + |A|)), C = 32. */
+static void mk_residual_is_s_inverse_ls(struct run *r, const struct view *v, const struct point *p)
+{
+    W a[9], fl[3], jl[9], fm[3], ref[3], sinv = 0;
+    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, K_LS, p, fl, jl);
+    kp(v, K_MKRES, p, fm, NULL);
+    for (int i = 0; i < 3; ++i) {
+        ref[i] = fl[i] / v->sdiag[i];
+        sinv = wmax(sinv, 1 / wabs(v->sdiag[i]));
+    }
+    W sc = maxabs(p->x, 3) + p->dt * sinv * maxabs(p->pi, 3) * (1 + maxabs(a, 9));
+    ck(&r->c[0], maxdiff(fm, ref, 3), cond_of(v, p) * sc, p);
+}
+
+/* dF_MK/dx = S^-1 DF_LS, row by row: relative to cond^2 (1 + max_ij |DF_ij| / |S_i|) (each
+ * entry of DF is a sum of terms ~ 1/det^2), C = 32. */
+static void mk_jacobian_is_s_inverse_ls(struct run *r, const struct view *v, const struct point *p)
+{
+    W fl[3], jl[9], jm[9], ref[9];
+    kp(v, K_LS, p, fl, jl);
+    kp(v, K_MKJAC, p, jm, NULL);
+    for (int i = 0; i < 9; ++i) ref[i] = jl[i] / v->sdiag[i / 3];
+    W cd = cond_of(v, p);
+    ck(&r->c[0], maxdiff(jm, ref, 9), cd * cd * (1 + maxabs(ref, 9)), p);
+}
+
+/* mk_jacobian0(pi, dt) = mk_jacobian(0, pi, dt): det = 1 there (exactly); relative to 1 + |J|,
+ * C = 16; the returned det is exactly 1 (C = 0). */
+static void mk_jacobian0_at_zero(struct run *r, const struct view *v, const struct point *p)
+{
+    W j0[9], j[9];
+    kp(v, K_MKJAC0, p, j0, NULL);
+    W d = kat(v, K_MKJAC, NULL, p->pi, p->dt, NULL, NULL, j, NULL);
+    ck(&r->c[1], wabs(d - 1), 1, p);
+    ck(&r->c[0], maxdiff(j0, j, 9), 1 + maxabs(j, 9), p);
+}
+
+/* DF_MK(0) = 1 - dt/2 S^-1 hat(Kmat pi), eq. (52) with the sign corrected (MATH 1). Products of
+ * three factors: relative to 1 + dt max|k_i pi_i / S_j|, C = 16. */
+static void mk_jacobian0_eq52(struct run *r, const struct view *v, const struct point *p)
+{
+    W j0[9], ref[9], t;
+    kp(v, K_MKJAC0, p, j0, NULL);
+    eq52(v, p, -1, ref, &t);
+    ck(&r->c[0], maxdiff(j0, ref, 9), 1 + t, p);
+}
+
+/* Erratum (52): the printed 1 + dt/2 S^-1 hat(Kmat pi) is not the derivative of F_MK at 0.
+ * Against the central difference quotient of mk_residual at x = 0 (det = 1, benign), the
+ * kernel agrees (fd_tol) and the printed form is off by the whole dt S^-1 hat(Kmat pi) term:
+ * at every point where that term is not tiny (> 1e-6) the printed form misses by more than half
+ * of it, and such points are >= 99% of the sample. count: [0] such points, [1] printed misses. */
+static void printed_eq52(struct run *r, const struct view *v, const struct point *p)
+{
+    static const W zero[3] = {0, 0, 0};
+    W j0[9], fd[9], printed[9], t;
+    kp(v, K_MKJAC0, p, j0, NULL);
+    fd_jacobian(v, K_MKRES, p, zero, fd);
+    ck(&r->c[0], maxdiff(j0, fd, 9), wmax(1, maxabs(j0, 9)), p);
+    eq52(v, p, +1, printed, &t);
+    if (t > (W)1e-6) {
+        ++r->count[0];
+        if (maxdiff(printed, fd, 9) > t) ++r->count[1]; /* the miss is ~ 2 t */
+    }
+}
+
+/* Shared by the two printed-erratum rows: count[0] generic points, count[1] misses. */
+static void erratum_everywhere(struct run *r, const struct view *v)
+{
+    const int generic = r->count[0], wrong = r->count[1];
+    cr_expect(generic >= NPTS * 99 / 100, "%s: %s: only %d of %d points are generic", v->name, r->id->what[0], generic,
+              NPTS);
+    cr_expect_eq(wrong, generic, "%s: %s: the printed formula matched the derivative at %d of %d generic points",
+                 v->name, r->id->what[0], generic - wrong, generic);
+}
+
+/* rhs = forced Euler (2)+(4) written out from inertia and gains (forced_euler). One product per
+ * component; the a_i carry the round-off of 1/I_j, 1/I_k: relative to forced_euler's scale,
+ * C = 8. */
+static void rhs_forced_euler(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], ref[3], sc[3];
+    kp(v, K_RHS, p, out, NULL);
+    forced_euler(v, p->pi, ref, sc);
+    for (int i = 0; i < 3; ++i) ck(&r->c[0], wabs(out[i] - ref[i]), sc[i], p);
+}
+
+/* dH/dt = (S^-1 pi) . rhs = 0 and dK/dt = (Kmat pi) . rhs = 0. Each rhs_i is one rounded
+ * product, so the dot products vanish to ~ u sum |w_i rhs_i|, w = S^-1 pi resp. Kmat pi: C = 8. */
+static void rhs_conserves(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], gh[3], gk[3], sh = 0, sk = 0;
+    kp(v, K_RHS, p, out, NULL);
+    for (int i = 0; i < 3; ++i) {
+        gh[i] = p->pi[i] / v->sdiag[i];
+        gk[i] = v->kdiag[i] * p->pi[i];
+        sh += wabs(gh[i] * out[i]);
+        sk += wabs(gk[i] * out[i]);
+    }
+    ck(&r->c[0], wabs(dot3(gh, out)), sh, p);
+    ck(&r->c[1], wabs(dot3(gk, out)), sk, p);
+}
+
+/* Erratum (5): the printed Pi x S^-1 Pi is the right-hand side only for eps = 0. For the free
+ * body it coincides with rhs to round-off (two products per component: C = 8); with gains, it
+ * differs from rhs by more than 1% (of |rhs|) at >= 90% of the points (count[0]). */
+static int free_body(const struct view *v) { return v->gains[0] == 0 && v->gains[1] == 0 && v->gains[2] == 0; }
+static int forced_body(const struct view *v) { return !free_body(v); }
+
+static void printed_eq5(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], w[3], printed[3];
+    kp(v, K_RHS, p, out, NULL);
+    for (int i = 0; i < 3; ++i) w[i] = p->pi[i] / v->sdiag[i];
+    cross3(p->pi, w, printed);
+    if (!free_body(v)) {
+        if (maxdiff(out, printed, 3) > maxabs(out, 3) / 100) ++r->count[0];
+        return;
+    }
+    for (int i = 0; i < 3; ++i) {
+        int j = (i + 1) % 3, k = (i + 2) % 3;
+        ck(&r->c[0], wabs(out[i] - printed[i]), wabs(p->pi[j] * w[k]) + wabs(p->pi[k] * w[j]), p);
+    }
+}
+
+static void printed_eq5_differs(struct run *r, const struct view *v)
+{
+    const int differ = r->count[0];
+    cr_expect(differ >= NPTS * 9 / 10, "%s (eps = %Lg, %Lg, %Lg): the printed (5) agreed with rhs to 1%% at %d of %d points",
+              v->name, (long double)v->gains[0], (long double)v->gains[1], (long double)v->gains[2], NPTS - differ, NPTS);
+    fprintf(stderr, "[identities] printed (5) differs from rhs by > 1%% at %4d of %d points   (%s)\n", differ, NPTS,
+            v->name);
+}
+
+/* H = 1/2 pi^T S^-1 pi from sdiag; a three-term sum: relative to 1/2 sum pi_i^2 / |S_i|, C = 8. */
+static void energy_formula(struct run *r, const struct view *v, const struct point *p)
+{
+    W ref = 0;
+    for (int i = 0; i < 3; ++i) ref += p->pi[i] * p->pi[i] / v->sdiag[i];
+    ck(&r->c[0], wabs(kp(v, K_ENERGY, p, NULL, NULL) - ref / 2), energy_abs(v, p->pi), p);
+}
+
+/* K = 1/2 pi^T Kmat pi from kdiag: relative to 1/2 sum |k_i| pi_i^2, C = 8. */
+static void casimir_formula(struct run *r, const struct view *v, const struct point *p)
+{
+    W ref = 0;
+    for (int i = 0; i < 3; ++i) ref += v->kdiag[i] * p->pi[i] * p->pi[i];
+    ck(&r->c[0], wabs(kp(v, K_CASIMIR, p, NULL, NULL) - ref / 2), casimir_abs(v, p->pi), p);
+}
+
+/* omega = pi / I: one rounded product (the kernel multiplies by a rounded 1/I): relative to
+ * |pi_i / I_i|, C = 8. */
+static void omega_formula(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3];
+    kp(v, K_OMEGA, p, out, NULL);
+    for (int i = 0; i < 3; ++i)
+        ck(&r->c[0], wabs(out[i] - p->pi[i] / v->inertia[i]), wabs(p->pi[i] / v->inertia[i]), p);
+}
+
+/* omega_dot = rhs / I, rhs from the rhs kernel: both are one product per component with a
+ * rounded coefficient (b_i resp. b_i / I_i), so they agree to a few u of |rhs_i / I_i|: C = 16. */
+static void omega_dot_formula(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], rh[3];
+    kp(v, K_OMEGADOT, p, out, NULL);
+    kp(v, K_RHS, p, rh, NULL);
+    for (int i = 0; i < 3; ++i) ck(&r->c[0], wabs(out[i] - rh[i] / v->inertia[i]), wabs(rh[i] / v->inertia[i]), p);
+}
+
+/* mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega (MATH 1c): a few products and sums
+ * of size |omega| (1 + s.s): C = 16. */
+static void mrp_formula_check(struct run *r, const struct view *v, const struct point *p)
+{
+    W out[3], ref[3];
+    kp(v, K_MRP, p, out, NULL);
+    mrp_formula(p->s, p->w, ref);
+    ck(&r->c[0], maxdiff(out, ref, 3), maxabs(p->w, 3) * (1 + dot3(p->s, p->s)), p);
+}
+
 /* mrp_rate against d/dtau s(tau) at 0 along the quaternion kinematics, by the fourth-order
  * stencil with h = 2^-16 in W: truncation h^4 |s^(5)| / 30 ~ 2e-18 at |omega| <= 4, cancellation
  * u_W / h (1e-29 in float128, 4e-15 if W is long double). Relative to |omega| (1 + s.s):
  * max(64 u, 1e-15) with a float128 W, 1e-12 with a long double W (this check is about the
- * formula, the round-off is checked by mrp_rate_is_the_corrected_eq58). The printed (58) (the opposite sign, MATH 1c) misses by ~ 2 |s_dot| at every point
- * where s_dot is not tiny (> 1e-6), >= 99% of the sample. */
-Test(attitude, mrp_rate_is_the_rate_of_the_quaternion_kinematics)
+ * formula, the round-off is checked by mrp_rate_is_the_corrected_eq58). The printed (58) (the
+ * opposite sign, MATH 1c) misses by ~ 2 |s_dot| at every point where s_dot is not tiny (> 1e-6),
+ * >= 99% of the sample (count: [0] such points, [1] printed misses). */
+static double mrp_kinematics_tol(const struct view *v)
+{
+#ifdef SOK3_HAVE_FLOAT128
+    const double floor_tol = 1e-15;
+#else
+    const double floor_tol = 1e-12;
+#endif
+    return 64 * v->u > floor_tol ? 64 * v->u : floor_tol;
+}
+
+static void mrp_kinematics(struct run *r, const struct view *v, const struct point *p)
+{
+    const W h = (W)ldexp(1.0, -16);
+    W out[3], s1[3], sm1[3], s2[3], sm2[3], fd[3], printed[3];
+    kp(v, K_MRP, p, out, NULL);
+    mrp_along(p->s, p->w, h, s1);
+    mrp_along(p->s, p->w, -h, sm1);
+    mrp_along(p->s, p->w, 2 * h, s2);
+    mrp_along(p->s, p->w, -2 * h, sm2);
+    for (int i = 0; i < 3; ++i) {
+        fd[i] = (-s2[i] + 8 * s1[i] - 8 * sm1[i] + sm2[i]) / (12 * h);
+        printed[i] = -out[i];
+    }
+    ck(&r->c[0], maxdiff(out, fd, 3), maxabs(p->w, 3) * (1 + dot3(p->s, p->s)), p);
+    if (maxabs(fd, 3) > (W)1e-6) {
+        ++r->count[0];
+        if (maxdiff(printed, fd, 3) > maxabs(fd, 3)) ++r->count[1];
+    }
+}
+
+#define ALSO(k) (KB(K_CAYLEY) | KB(k))
+static const struct identity identities[] = {
+    {"cayley::maps_into_the_so_k_group", {"cayley: A^T Kmat A = Kmat"}, KB(K_CAYLEY), 0, NULL, {32}, NULL, 0,
+     so_k_group, NULL},
+    {"cayley::has_determinant_one", {"cayley: det A = 1"}, KB(K_CAYLEY), 0, NULL, {32}, NULL, 0, det_one, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"cayley returns 1 + x^T g x / 4"}, KB(K_CAYLEY), 0, NULL, {8},
+     NULL, K_CAYLEY, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"coadjoint_cayley returns 1 + x^T g x / 4"}, ALSO(K_COADJ), 0,
+     NULL, {8}, NULL, K_COADJ, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"ls_residual returns 1 + x^T g x / 4"}, ALSO(K_LS), 0, NULL, {8},
+     NULL, K_LS, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"mk_residual returns 1 + x^T g x / 4"}, ALSO(K_MKRES), 0, NULL,
+     {8}, NULL, K_MKRES, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"mk_jacobian returns 1 + x^T g x / 4"}, ALSO(K_MKJAC), 0, NULL,
+     {8}, NULL, K_MKJAC, pole_polynomial, NULL},
+    {"coadjoint_cayley::inverts_the_cayley_matrix", {"coadjoint_cayley: cay(X^K) out = pi"}, KB(K_COADJ),
+     KB(K_CAYLEY), NULL, {64}, NULL, 0, coadjoint_inverts, NULL},
+    {"coadjoint_cayley::conserves_the_casimir", {"coadjoint_cayley: K(C(X) pi) = K(pi)"}, KB(K_COADJ), 0, NULL, {32},
+     NULL, 0, coadjoint_casimir, NULL},
+    {"coadjoint_cayley::satisfies_the_fixed_point_identity", {"coadjoint_cayley: (C(X) pi - pi) . x = 0"},
+     KB(K_COADJ), 0, NULL, {32}, NULL, 0, coadjoint_fixed_point, NULL},
+    {"ls_residual::equals_its_definition", {"ls_residual: F = S x - dt/2 (pi + C(X) pi)"}, KB(K_LS),
+     KB(K_CAYLEY) | KB(K_COADJ), NULL, {32}, NULL, 0, ls_definition, NULL},
+    {"ls_residual::jacobian_matches_difference_quotients", {"ls_residual: DF = difference quotients of F"}, KB(K_LS),
+     0, NULL, {0}, fd_tol, K_LS, jacobian_fd, NULL},
+    {"ls_residual::jacobian_matches_the_closed_form", {"ls_residual: DF = S - dt/4 (1 + X^K/2)^-1 hat(K (pi + C pi))"},
+     KB(K_LS), KB(K_CAYLEY) | KB(K_COADJ), NULL, {32}, NULL, 0, ls_jacobian_closed_form, NULL},
+    {"ls_residual::ls_newton_is_one_newton_iteration",
+     {"ls_newton: x_new = y / y4 = x - DF^-1 F", "ls_newton: next = C(X_new) pi",
+      "ls_newton: next[3] = y4^2 det(1 - X_new^K/2)"},
+     KB(K_NEWTON), KB(K_LS) | KB(K_CAYLEY) | KB(K_COADJ), NULL, {32, 32, 32}, NULL, 0, newton_iteration,
+     newton_skipped},
+    {"munthe_kaas::residual_is_s_inverse_times_the_ls_residual", {"mk_residual = S^-1 ls_residual"}, KB(K_MKRES),
+     KB(K_LS) | KB(K_CAYLEY), NULL, {32}, NULL, 0, mk_residual_is_s_inverse_ls, NULL},
+    {"munthe_kaas::jacobian_is_s_inverse_times_the_ls_jacobian", {"mk_jacobian = S^-1 ls_residual's DF"},
+     KB(K_MKJAC), KB(K_LS), NULL, {32}, NULL, 0, mk_jacobian_is_s_inverse_ls, NULL},
+    {"munthe_kaas::jacobian_matches_difference_quotients", {"mk_jacobian: difference quotients of F_MK"},
+     KB(K_MKJAC), KB(K_MKRES), NULL, {0}, fd_tol, K_MKJAC, jacobian_fd, NULL},
+    {"munthe_kaas::jacobian0_is_the_jacobian_at_zero",
+     {"mk_jacobian0 = mk_jacobian at x = 0", "mk_jacobian returns det = 1 at x = 0"}, KB(K_MKJAC0), KB(K_MKJAC), NULL,
+     {16, 0}, NULL, 0, mk_jacobian0_at_zero, NULL},
+    {"munthe_kaas::jacobian0_is_the_corrected_eq52", {"mk_jacobian0 = 1 - dt/2 S^-1 hat(Kmat pi)"}, KB(K_MKJAC0), 0,
+     NULL, {16}, NULL, 0, mk_jacobian0_eq52, NULL},
+    {"munthe_kaas::printed_eq52_sign_is_not_the_derivative", {"mk_jacobian0 = difference quotients of F_MK at 0"},
+     KB(K_MKJAC0) | KB(K_MKRES), 0, NULL, {0}, fd_tol, 0, printed_eq52, erratum_everywhere},
+    {"rhs::is_the_forced_euler_equations", {"rhs = forced Euler (2)+(4)"}, KB(K_RHS), 0, NULL, {8}, NULL, 0,
+     rhs_forced_euler, NULL},
+    {"rhs::conserves_energy_and_casimir", {"rhs: dH/dt = grad H . rhs = 0", "rhs: dK/dt = grad K . rhs = 0"},
+     KB(K_RHS), 0, NULL, {8, 8}, NULL, 0, rhs_conserves, NULL},
+    {"rhs::printed_eq5_holds_only_without_gains", {"rhs = printed (5) Pi x S^-1 Pi when eps = 0"}, KB(K_RHS), 0,
+     free_body, {8}, NULL, 0, printed_eq5, NULL},
+    {"rhs::printed_eq5_holds_only_without_gains", {NULL}, KB(K_RHS), 0, forced_body, {0}, NULL, 0, printed_eq5,
+     printed_eq5_differs},
+    {"integrals::energy_is_half_pi_s_inverse_pi", {"energy = 1/2 pi^T S^-1 pi"}, KB(K_ENERGY), 0, NULL, {8}, NULL, 0,
+     energy_formula, NULL},
+    {"integrals::casimir_is_half_pi_kmat_pi", {"casimir = 1/2 pi^T Kmat pi"}, KB(K_CASIMIR), 0, NULL, {8}, NULL, 0,
+     casimir_formula, NULL},
+    {"attitude::omega_is_pi_over_inertia", {"omega = pi / I"}, KB(K_OMEGA), 0, NULL, {8}, NULL, 0, omega_formula,
+     NULL},
+    {"attitude::omega_dot_is_rhs_over_inertia", {"omega_dot = rhs / I"}, KB(K_OMEGADOT), KB(K_RHS), NULL, {16}, NULL,
+     0, omega_dot_formula, NULL},
+    {"attitude::mrp_rate_is_the_corrected_eq58", {"mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega"},
+     KB(K_MRP), 0, NULL, {16}, NULL, 0, mrp_formula_check, NULL},
+    {"attitude::mrp_rate_is_the_rate_of_the_quaternion_kinematics",
+     {"mrp_rate = d/dt s along q_dot = 1/2 q (x) (omega, 0)"}, KB(K_MRP), 0, NULL, {0}, mrp_kinematics_tol, 0,
+     mrp_kinematics, erratum_everywhere},
+};
+#undef ALSO
+
+static int selects(const struct identity *id, const struct view *v)
+{
+    return !v->extra && (v->has & id->on) == id->on && (!id->accepts || id->accepts(v));
+}
+
+/* The driver: every identity of `test` on every view it selects, at the view's NPTS points. */
+enum { MAXROWS = 8 };
+static void run_test(const char *test)
 {
     views_build();
-    int nv = 0;
+    const struct identity *rows[MAXROWS];
+    int nr = 0, nv[MAXROWS] = {0};
+    for (size_t i = 0; i < sizeof identities / sizeof identities[0]; ++i)
+        if (strcmp(identities[i].test, test) == 0) {
+            cr_assert(nr < MAXROWS);
+            rows[nr++] = &identities[i];
+        }
+    cr_assert(nr > 0, "no identity is run by %s", test);
     for (size_t iv = 0; iv < nviews; ++iv) {
         const struct view *v = &views[iv];
-        if (v->extra || !has(v, K_MRP)) continue;
-        ++nv;
-        struct check c;
-#ifdef SOK3_HAVE_FLOAT128
-        const double floor_tol = 1e-15;
-#else
-        const double floor_tol = 1e-12;
-#endif
-        ck_begin(&c, "mrp_rate = d/dt s along q_dot = 1/2 q (x) (omega, 0)", v,
-                 64 * v->u > floor_tol ? 64 * v->u : floor_tol);
+        struct run r[MAXROWS];
+        int active[MAXROWS], any = 0;
+        for (int i = 0; i < nr; ++i) {
+            const struct identity *id = rows[i];
+            active[i] = selects(id, v);
+            if (!active[i]) continue;
+            ++nv[i];
+            for (int k = 0; k < K_N; ++k)
+                if (id->needs & KB(k)) {
+                    cr_expect(has(v, k), "%s: %s needs %s, which it lacks", v->name, id->what[0] ? id->what[0] : test,
+                              kern_name[k]);
+                    active[i] = active[i] && has(v, k);
+                }
+            if (!active[i]) continue;
+            any = 1;
+            memset(&r[i], 0, sizeof r[i]);
+            r[i].id = id;
+            for (int j = 0; j < 3 && id->what[j]; ++j)
+                ck_begin(&r[i].c[j], id->what[j], v, id->tol ? id->tol(v) : id->c[j] * v->u);
+        }
+        if (!any) continue;
         uint64_t rng = SEED;
-        int generic = 0, printed_wrong = 0;
-        const W h = (W)ldexp(1.0, -16);
         for (int n = 0; n < NPTS; ++n) {
             struct point p;
             sample(v, &rng, &p);
-            W out[3], s1[3], sm1[3], s2[3], sm2[3], fd[3], printed[3];
-            k_mrp(v, p.s, p.w, out);
-            mrp_along(p.s, p.w, h, s1);
-            mrp_along(p.s, p.w, -h, sm1);
-            mrp_along(p.s, p.w, 2 * h, s2);
-            mrp_along(p.s, p.w, -2 * h, sm2);
-            for (int i = 0; i < 3; ++i) {
-                fd[i] = (-s2[i] + 8 * s1[i] - 8 * sm1[i] + sm2[i]) / (12 * h);
-                printed[i] = -out[i];
-            }
-            ck(&c, maxdiff(out, fd, 3), maxabs(p.w, 3) * (1 + dot3(p.s, p.s)), &p);
-            if (maxabs(fd, 3) > (W)1e-6) {
-                ++generic;
-                if (maxdiff(printed, fd, 3) > maxabs(fd, 3)) ++printed_wrong;
-            }
+            for (int i = 0; i < nr; ++i)
+                if (active[i]) rows[i]->fn(&r[i], v, &p);
         }
-        ck_end(&c);
-        cr_expect(generic >= NPTS * 99 / 100, "%s: only %d of %d points have s_dot > 1e-6", v->name, generic, NPTS);
-        cr_expect_eq(printed_wrong, generic, "%s: the printed (58) matched the derivative at %d of %d points", v->name,
-                     generic - printed_wrong, generic);
+        for (int i = 0; i < nr; ++i) {
+            if (!active[i]) continue;
+            for (int j = 0; j < 3 && rows[i]->what[j]; ++j) ck_end(&r[i].c[j]);
+            if (rows[i]->end) rows[i]->end(&r[i], v);
+        }
     }
-    cr_expect(nv > 0, "no model has an mrp_rate kernel");
+    for (int i = 0; i < nr; ++i)
+        cr_expect(nv[i] > 0, "%s: no model has the kernels of %s", test, rows[i]->what[0] ? rows[i]->what[0] : "its row");
     summary_print();
 }
 
+#define IDENTITY_TEST(suite, name) \
+    Test(suite, name) { run_test(#suite "::" #name); }
+
+TestSuite(cayley, .timeout = 60);
+IDENTITY_TEST(cayley, maps_into_the_so_k_group)
+IDENTITY_TEST(cayley, has_determinant_one)
+IDENTITY_TEST(cayley, kernels_return_the_pole_polynomial)
+
+TestSuite(coadjoint_cayley, .timeout = 60);
+IDENTITY_TEST(coadjoint_cayley, inverts_the_cayley_matrix)
+IDENTITY_TEST(coadjoint_cayley, conserves_the_casimir)
+IDENTITY_TEST(coadjoint_cayley, satisfies_the_fixed_point_identity)
+
+TestSuite(ls_residual, .timeout = 60);
+IDENTITY_TEST(ls_residual, equals_its_definition)
+IDENTITY_TEST(ls_residual, jacobian_matches_difference_quotients)
+IDENTITY_TEST(ls_residual, jacobian_matches_the_closed_form)
+IDENTITY_TEST(ls_residual, ls_newton_is_one_newton_iteration)
+
+TestSuite(munthe_kaas, .timeout = 60);
+IDENTITY_TEST(munthe_kaas, residual_is_s_inverse_times_the_ls_residual)
+IDENTITY_TEST(munthe_kaas, jacobian_is_s_inverse_times_the_ls_jacobian)
+IDENTITY_TEST(munthe_kaas, jacobian_matches_difference_quotients)
+IDENTITY_TEST(munthe_kaas, jacobian0_is_the_jacobian_at_zero)
+IDENTITY_TEST(munthe_kaas, jacobian0_is_the_corrected_eq52)
+IDENTITY_TEST(munthe_kaas, printed_eq52_sign_is_not_the_derivative)
+
+TestSuite(rhs, .timeout = 60);
+IDENTITY_TEST(rhs, is_the_forced_euler_equations)
+IDENTITY_TEST(rhs, conserves_energy_and_casimir)
+IDENTITY_TEST(rhs, printed_eq5_holds_only_without_gains)
+
+TestSuite(integrals, .timeout = 60);
+IDENTITY_TEST(integrals, energy_is_half_pi_s_inverse_pi)
+IDENTITY_TEST(integrals, casimir_is_half_pi_kmat_pi)
+
+TestSuite(attitude, .timeout = 60);
+IDENTITY_TEST(attitude, omega_is_pi_over_inertia)
+IDENTITY_TEST(attitude, omega_dot_is_rhs_over_inertia)
+IDENTITY_TEST(attitude, mrp_rate_is_the_corrected_eq58)
+IDENTITY_TEST(attitude, mrp_rate_is_the_rate_of_the_quaternion_kinematics)
+
 /* ------------------------------------------------------------------------------------ */
-/* 9, 10. Two models of the same body, kernel by kernel                                 */
+/* Two models of the same body, kernel by kernel                                        */
 
 /* Compare every kernel of a (which b must also have) at the same points (sampled with a's
  * det). tol is relative to a natural scale per kernel:
  *   rhs, omega, omega_dot, mrp_rate, cayley's det: max |output| (resp. 1 + sum |g_i| x_i^2/4);
  *   energy, casimir: 1/2 sum pi_i^2 / |S_i|, 1/2 sum |k_i| pi_i^2;
  *   cayley: cond |A|; coadjoint_cayley: cond |A| |pi|; ls/mk residuals: cond (|S| |x| + dt |pi|
- *   (1 + |A|)) resp. the same over S; ls/mk Jacobians: cond^2 (|S| + |DF|); mk_jacobian0: 1 + |J|. */
+ *   (1 + |A|)) resp. the same over S; ls/mk Jacobians: cond^2 (|S| + |DF|); mk_jacobian0: 1 + |J|;
+ *   ls_newton: newton_reference's scales. */
 static void compare_models(const struct view *a, const struct view *b, double tol, const char *label)
 {
     struct check c[K_N];
@@ -1563,69 +1205,43 @@ static void compare_models(const struct view *a, const struct view *b, double to
     for (int n = 0; n < NPTS; ++n) {
         struct point p;
         sample(a, &rng, &p);
-        W cd = cond_of(a, &p), A[9], Ab[9], absA = 0;
-        if (has(a, K_CAYLEY) && has(b, K_CAYLEY)) {
-            W da = k_cayley(a, p.x, A), db = k_cayley(b, p.x, Ab);
+        W cd = cond_of(a, &p), absA = 0;
+        if (has(a, K_CAYLEY) && has(b, K_CAYLEY)) { /* first: the others' scales use |A| */
+            W A[9], Ab[9];
+            W da = kp(a, K_CAYLEY, &p, A, NULL), db = kp(b, K_CAYLEY, &p, Ab, NULL);
             absA = maxabs(A, 9);
             ck(&c[K_CAYLEY], wmax(maxdiff(A, Ab, 9) / (cd * absA), wabs(da - db) / pole_abs(a, p.x)), 1, &p);
         }
         for (int k = 0; k < K_N; ++k) {
             if (!has(a, k) || !has(b, k) || k == K_CAYLEY) continue;
-            W oa[9], ob[9], fa[3], fb[3], err = 0, sc = 1;
+            W oa[9], ob[9], fa[9], fb[9], err = 0, sc = 1;
+            const W ra = kp(a, k, &p, oa, fa), rb = kp(b, k, &p, ob, fb);
             switch (k) {
             case K_RHS:
-                k_rhs(a, p.pi, oa), k_rhs(b, p.pi, ob);
-                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
-                break;
             case K_OMEGA:
-                k_omega(a, p.pi, oa), k_omega(b, p.pi, ob);
-                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
-                break;
-            case K_OMEGADOT:
-                k_omega_dot(a, p.pi, oa), k_omega_dot(b, p.pi, ob);
-                err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3);
-                break;
-            case K_MRP:
-                k_mrp(a, p.s, p.w, oa), k_mrp(b, p.s, p.w, ob);
-                err = maxdiff(oa, ob, 3), sc = maxabs(p.w, 3) * (1 + dot3(p.s, p.s));
-                break;
-            case K_ENERGY:
-                err = wabs(k_energy(a, p.pi) - k_energy(b, p.pi)), sc = energy_abs(a, p.pi);
-                break;
-            case K_CASIMIR:
-                err = wabs(k_casimir(a, p.pi) - k_casimir(b, p.pi)), sc = casimir_abs(a, p.pi);
-                break;
-            case K_COADJ:
-                k_coadj(a, p.x, p.pi, oa), k_coadj(b, p.x, p.pi, ob);
-                err = maxdiff(oa, ob, 3), sc = cd * (1 + absA) * maxabs(p.pi, 3);
-                break;
-            case K_LS: {
-                k_ls(a, p.x, p.pi, p.dt, fa, oa), k_ls(b, p.x, p.pi, p.dt, fb, ob);
+            case K_OMEGADOT: err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3); break;
+            case K_MRP: err = maxdiff(oa, ob, 3), sc = maxabs(p.w, 3) * (1 + dot3(p.s, p.s)); break;
+            case K_ENERGY: err = wabs(ra - rb), sc = energy_abs(a, p.pi); break;
+            case K_CASIMIR: err = wabs(ra - rb), sc = casimir_abs(a, p.pi); break;
+            case K_COADJ: err = maxdiff(oa, ob, 3), sc = cd * (1 + absA) * maxabs(p.pi, 3); break;
+            case K_LS: { /* oa: F, fa: DF */
                 W sf = cd * (maxabs(a->sdiag, 3) * maxabs(p.x, 3) + p.dt * maxabs(p.pi, 3) * (1 + absA));
-                W sj = cd * cd * (maxabs(a->sdiag, 3) + maxabs(oa, 9));
-                err = wmax(maxdiff(fa, fb, 3) / sf, maxdiff(oa, ob, 9) / sj);
+                W sj = cd * cd * (maxabs(a->sdiag, 3) + maxabs(fa, 9));
+                err = wmax(maxdiff(oa, ob, 3) / sf, maxdiff(fa, fb, 9) / sj);
                 break;
             }
             case K_MKRES:
-                k_mkres(a, p.x, p.pi, p.dt, fa), k_mkres(b, p.x, p.pi, p.dt, fb);
-                err = maxdiff(fa, fb, 3), sc = cd * (maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + absA));
+                err = maxdiff(oa, ob, 3), sc = cd * (maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + absA));
                 break;
-            case K_MKJAC:
-                k_mkjac(a, p.x, p.pi, p.dt, oa), k_mkjac(b, p.x, p.pi, p.dt, ob);
-                err = maxdiff(oa, ob, 9), sc = cd * cd * (1 + maxabs(oa, 9));
-                break;
-            case K_MKJAC0:
-                k_mkjac0(a, p.pi, p.dt, oa), k_mkjac0(b, p.pi, p.dt, ob);
-                err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9);
-                break;
-            case K_NEWTON: {
-                struct newton_ref ra, rb;
-                if (!newton_reference(a, &p, &ra) || !newton_reference(b, &p, &rb)) break;
-                W ya[4], yb[4], na[4], nb[4], xa[3], xb[3];
-                k_newton(a, p.x, p.pi, p.dt, ya, na), k_newton(b, p.x, p.pi, p.dt, yb, nb);
-                for (int i = 0; i < 3; ++i) xa[i] = ya[i] / ya[3], xb[i] = yb[i] / yb[3];
-                err = maxdiff(xa, xb, 3) / ra.xscale;
-                if (!ra.near_pole) err = wmax(err, maxdiff(na, nb, 3) / ra.nscale);
+            case K_MKJAC: err = maxdiff(oa, ob, 9), sc = cd * cd * (1 + maxabs(oa, 9)); break;
+            case K_MKJAC0: err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9); break;
+            case K_NEWTON: { /* oa: y, fa: next */
+                struct newton_ref na, nb;
+                if (!newton_reference(a, &p, &na) || !newton_reference(b, &p, &nb)) break;
+                W xa[3], xb[3];
+                for (int i = 0; i < 3; ++i) xa[i] = oa[i] / oa[3], xb[i] = ob[i] / ob[3];
+                err = maxdiff(xa, xb, 3) / na.xscale;
+                if (!na.near_pole) err = wmax(err, maxdiff(fa, fb, 3) / na.nscale);
                 break;
             }
             default: break;
@@ -1639,11 +1255,7 @@ static void compare_models(const struct view *a, const struct view *b, double to
     cr_expect(compared >= 4, "%s: only %d kernels compared", label, compared);
 }
 
-static double pair_u(const struct view *a, const struct view *b)
-{
-    double u = tol_u(a);
-    return tol_u(b) > u ? tol_u(b) : u;
-}
+static double pair_u(const struct view *a, const struct view *b) { return a->u > b->u ? a->u : b->u; }
 
 TestSuite(parametric, .timeout = 60);
 
@@ -1654,16 +1266,16 @@ TestSuite(parametric, .timeout = 60);
 Test(parametric, matches_every_specialised_kernel)
 {
     views_build();
-    for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const struct view *s = &views[iv_scene[i]], *p = &views[iv_par_d[i]];
+    size_t pairs[MAXSCENES + 2][2], np = 0;
+    for (size_t i = 0; i < sok3_nscenes; ++i) pairs[np][0] = iv_scene[i], pairs[np++][1] = iv_par_d[i];
+    pairs[np][0] = iv_stab_l, pairs[np++][1] = iv_stab_l_par;
+#ifdef SOK3_HAVE_FLOAT128
+    pairs[np][0] = iv_stab_q, pairs[np++][1] = iv_stab_q_par;
+#endif
+    for (size_t i = 0; i < np; ++i) {
+        const struct view *s = &views[pairs[i][0]], *p = &views[pairs[i][1]];
         compare_models(s, p, 128 * pair_u(s, p), "parametric = specialised");
     }
-    compare_models(&views[iv_stab_l], &views[iv_stab_l_par], 128 * pair_u(&views[iv_stab_l], &views[iv_stab_l_par]),
-                   "parametric = specialised");
-#ifdef SOK3_HAVE_FLOAT128
-    compare_models(&views[iv_stab_q], &views[iv_stab_q_par], 128 * pair_u(&views[iv_stab_q], &views[iv_stab_q_par]),
-                   "parametric = specialised");
-#endif
     summary_print();
 }
 
@@ -1842,8 +1454,9 @@ Test(precision, descriptor_fields_match_their_kernels)
         for (int i = 0; i < 3; ++i) {
             W e[3] = {0, 0, 0}, om[3];
             e[i] = 1;
-            W s = 1 / (2 * k_energy(v, e)), k = 2 * k_casimir(v, e);
-            k_omega(v, e, om);
+            W s = 1 / (2 * kat(v, K_ENERGY, NULL, e, 0, NULL, NULL, NULL, NULL));
+            W k = 2 * kat(v, K_CASIMIR, NULL, e, 0, NULL, NULL, NULL, NULL);
+            kat(v, K_OMEGA, NULL, e, 0, NULL, NULL, om, NULL);
             W inert = 1 / om[i];
             W g = v->kdiag[(i + 1) % 3] * v->kdiag[(i + 2) % 3];
             W eps = 1 - s / inert;
@@ -1855,7 +1468,7 @@ Test(precision, descriptor_fields_match_their_kernels)
                 if (!(rel <= worst)) worst = rel, worst_field = name[f];
             }
         }
-        double tol = 8 * tol_u(v);
+        double tol = 8 * v->u;
         cr_expect(worst <= tol, "%s: field %s differs from its kernels by %Lg relative (tolerance %g)", v->name,
                   worst_field, (long double)worst, tol);
         fprintf(stderr, "[identities] descriptor fields vs kernels   %-11s worst %.2e = %8.3g u (%s: %s)   tol %.2e\n",
