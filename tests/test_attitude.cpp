@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "elliptic.hpp"
+#include "rng.h"
 #include "scene.hpp"
 #include "taylor.hpp"
 
@@ -145,17 +147,8 @@ void matmul(const double a[9], const double b[9], double c[9])
     std::memcpy(c, t, sizeof t);
 }
 
-// A small deterministic generator (xorshift64*), uniform in [-1, 1).
-struct rng {
-    unsigned long long s;
-    double next()
-    {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        return static_cast<double>((s * 2685821657736338717ULL) >> 11) * 0x1p-52 - 1;
-    }
-};
+// Uniform in [-1, 1) from the tests' stream (tests/rng.h).
+double next(uint64_t &g) { return sok3_rng_uniform(&g, -1, 1); }
 
 }  // namespace
 
@@ -309,9 +302,9 @@ Test(attitude_shadow, switching_keeps_the_rotation_matrix_continuous)
 // has the same R, and is the MRP of -q.
 Test(attitude_shadow, the_shadow_set_is_the_same_attitude)
 {
-    rng g{0x9e3779b97f4a7c15ULL};
+    uint64_t g = 0x9e3779b97f4a7c15ULL;
     for (int k = 0; k < 1000; ++k) {
-        double s[3] = {3 * g.next(), 3 * g.next(), 3 * g.next()}, t[3], u[3], q[4], p[4], rq[9], rp[9], back[3];
+        double s[3] = {3 * next(g), 3 * next(g), 3 * next(g)}, t[3], u[3], q[4], p[4], rq[9], rp[9], back[3];
         const double n2 = s[0] * s[0] + s[1] * s[1] + s[2] * s[2];
         if (n2 <= 1) continue;
         sok3_mrp_shadow(s, t);
@@ -399,18 +392,18 @@ Test(attitude_fig6, one_period_from_the_identity_reaches_the_papers_point_b)
 Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
 {
     const sok3_model *m = paper();
-    rng g{12345};
+    uint64_t g = 12345;
     for (int k = 0; k < 400; ++k) {
         const double scale = k < 200 ? 0.3 : 3; /* Taylor branch and trigonometric branch */
         double pi0[3], pi1[3], q[4];
         for (int i = 0; i < 3; ++i) {
-            pi0[i] = 2 * g.next();
-            pi1[i] = pi0[i] + 0.1 * g.next();
+            pi0[i] = 2 * next(g);
+            pi1[i] = pi0[i] + 0.1 * next(g);
         }
-        for (double &v : q) v = g.next();
+        for (double &v : q) v = next(g);
         const double nq = norm4(q);
         for (double &v : q) v /= nq;
-        const double dt = scale * (0.5 + 0.5 * g.next());
+        const double dt = scale * (0.5 + 0.5 * next(g));
         double om0[3], om1[3], om[3];
         m->omega(nullptr, pi0, om0);
         m->omega(nullptr, pi1, om1);
@@ -522,17 +515,17 @@ Test(attitude_steps, buss_paper_is_buss_without_the_torque)
 Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
 {
     const sok3_model *m = paper();
-    rng g{777};
+    uint64_t g = 777;
     for (int k = 0; k < 200; ++k) {
         double pi0[3], pi1[3], q[4];
         for (int i = 0; i < 3; ++i) {
-            pi0[i] = 1.5 * g.next();
-            pi1[i] = pi0[i] + 0.3 * g.next();
+            pi0[i] = 1.5 * next(g);
+            pi1[i] = pi0[i] + 0.3 * next(g);
         }
-        for (double &v : q) v = g.next();
+        for (double &v : q) v = next(g);
         const double nq = norm4(q);
         for (double &v : q) v /= nq;
-        const double dt = 0.075 * (1 + g.next()); /* dt |Omega| < 0.75: Newton contracts */
+        const double dt = 0.075 * (1 + next(g)); /* dt |Omega| < 0.75: Newton contracts */
         for (int paper_variant = 0; paper_variant < 2; ++paper_variant) {
             double om0[3], om1[3];
             m->omega(nullptr, pi0, om0);
@@ -627,12 +620,12 @@ Test(attitude_steps, the_symmetric_methods_are_reversible)
 Test(attitude_steps, the_mrp_rate_kernel_is_the_quaternion_kinematics)
 {
     const sok3_model *m = paper();
-    rng g{4242};
+    uint64_t g = 4242;
     for (int k = 0; k < 500; ++k) {
         double s[3], om[3], q[4], qd[4], sdot[3], want[3];
         for (int i = 0; i < 3; ++i) {
-            s[i] = g.next() / 1.8;
-            om[i] = 3 * g.next();
+            s[i] = next(g) / 1.8;
+            om[i] = 3 * next(g);
         }
         sok3_quat_from_mrp(s, q);
         const double w4[4] = {om[0], om[1], om[2], 0};
