@@ -1,13 +1,14 @@
 # sok3_add_scene(<target> <scene.toml> [GENERATED_DIR <dir>])
 #
 # Compiles the kernels of a scene into <target> and links it to sok3::sok3.
-#   - The scene's name (the output files are sok3_<name>.{h,c}) is read from the file's top-level
-#     `name = "..."` at configure time; editing the file re-runs the configuration.
+#   - The scene's name (the output files are sok3_<name>.{h,c}) comes from `sok3gen --resolve` at
+#     configure time (a bad scene stops the configuration with the generator's message); editing
+#     the file re-runs the configuration.
 #   - Without GENERATED_DIR: at build time `sok3gen <scene> -o <binary dir>/sok3_scenes/<name>`
 #     (needs sok3::sok3gen, i.e. an install built with SOK3_REGENERATE or SOK3_TESTS); the kernels
 #     are regenerated whenever the scene file or sok3gen changes.
 #   - With GENERATED_DIR <dir> (a folder sok3gen wrote before, for machines without GiNaC):
-#     <dir>/sok3_<name>.c is compiled as it is and sok3gen is not needed.
+#     <dir>/sok3_<name>.c, the one model there, is compiled as it is and sok3gen is not needed.
 # In both cases the folder of sok3_<name>.h is added to <target>'s include path (PRIVATE), so
 # the application writes #include "sok3_<name>.h" and uses the descriptor sok3_<name>.
 function(sok3_add_scene target scene)
@@ -24,34 +25,35 @@ function(sok3_add_scene target scene)
   endif()
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${scene}")
 
-  # The top-level name = "..." (before the first [table] header).
-  file(STRINGS "${scene}" lines)
-  set(name "")
-  foreach(line IN LISTS lines)
-    if(line MATCHES "^[ \t]*\\[")
-      break()
-    endif()
-    if(line MATCHES "^[ \t]*name[ \t]*=[ \t]*[\"']([A-Za-z_][A-Za-z0-9_]*)[\"']")
-      set(name "${CMAKE_MATCH_1}")
-      break()
-    endif()
-  endforeach()
-  if(name STREQUAL "")
-    message(FATAL_ERROR "sok3_add_scene: ${scene}: no top-level name = \"<C identifier>\" found "
-      "(it must come before the first [table] header)")
-  endif()
-
   if(ARG_GENERATED_DIR)
+    # The folder sok3gen wrote holds one model: its name is that of sok3_<name>.c.
     get_filename_component(dir "${ARG_GENERATED_DIR}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-    if(NOT EXISTS "${dir}/sok3_${name}.c" OR NOT EXISTS "${dir}/sok3_${name}.h")
-      message(FATAL_ERROR "sok3_add_scene: GENERATED_DIR ${dir} has no sok3_${name}.c and sok3_${name}.h "
-        "(the scene's name is \"${name}\")")
+    file(GLOB sources RELATIVE "${dir}" "${dir}/sok3_*.c")
+    list(LENGTH sources n)
+    if(NOT n EQUAL 1)
+      message(FATAL_ERROR "sok3_add_scene: GENERATED_DIR ${dir} must hold the files of one model "
+        "(sok3_<name>.c and sok3_<name>.h, as sok3gen writes them); found ${n} sok3_*.c")
+    endif()
+    string(REGEX REPLACE "^sok3_(.*)\\.c$" "\\1" name "${sources}")
+    if(NOT EXISTS "${dir}/sok3_${name}.h")
+      message(FATAL_ERROR "sok3_add_scene: GENERATED_DIR ${dir} has sok3_${name}.c but no sok3_${name}.h")
     endif()
   else()
     if(NOT TARGET sok3::sok3gen)
       message(FATAL_ERROR "sok3_add_scene: sok3::sok3gen is not installed (build sok3 with "
         "-DSOK3_REGENERATE=ON, or pass GENERATED_DIR <folder written by sok3gen>)")
     endif()
+    # The scene's name, from the generator (the one scene reader): bad files fail here with its
+    # one-line message.
+    get_target_property(sok3gen sok3::sok3gen LOCATION)
+    execute_process(COMMAND "${sok3gen}" --resolve "${scene}" OUTPUT_VARIABLE resolved ERROR_VARIABLE why
+      RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      string(STRIP "${why}" why)
+      message(FATAL_ERROR "sok3_add_scene: ${why}")
+    endif()
+    string(REGEX MATCH "\nname = ([A-Za-z_][A-Za-z0-9_]*)\n" line "${resolved}")
+    set(name "${CMAKE_MATCH_1}")
     set(dir "${CMAKE_CURRENT_BINARY_DIR}/sok3_scenes/${name}")
     add_custom_command(
       OUTPUT "${dir}/sok3_${name}.h" "${dir}/sok3_${name}.c" "${dir}/${name}.audit.md"

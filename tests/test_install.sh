@@ -9,7 +9,7 @@
 #      scene with the installed sok3gen, runs, and conserves H and K (relative 1e-12) with a unit
 #      attitude quaternion (1e-12) for three attitude methods; editing the scene regenerates it;
 #      GENERATED_DIR builds it without sok3gen; a failed step exits 1 with the reason; a scene
-#      without a name stops the configuration;
+#      without a name stops the configuration with the generator's message;
 #   4. pkg-config --cflags --libs sok3 compiles and links a plain C program;
 #   5. examples/embedded builds with one cc command and runs.
 # Usage: test_install.sh SOURCE_DIR BUILD_DIR CMAKE C_COMPILER
@@ -112,7 +112,8 @@ echo 'int main(void) { return 0; }' >"$tmp/noname/main.c"
 if "$cmake" -S "$tmp/noname" -B "$tmp/noname-build" -DCMAKE_PREFIX_PATH="$prefix" >"$tmp/noname.log" 2>&1; then
     fail "a scene without a name was accepted"
 fi
-grep -q "no top-level name" "$tmp/noname.log" || { cat "$tmp/noname.log"; fail "no clear message for a scene without a name"; }
+tr -s ' \n' ' ' <"$tmp/noname.log" | grep -qF "sok3_add_scene: $tmp/noname/bad.toml: name: missing required key" ||
+    { cat "$tmp/noname.log"; fail "no clear message (the generator's) for a scene without a name"; }
 
 step "pkg-config sok3"
 cat >"$tmp/pc.c" <<'C'
