@@ -33,6 +33,9 @@ if(SOK3_REGENERATE OR SOK3_TESTS)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   set(CMAKE_CXX_EXTENSIONS OFF)
+  # The C++ (generator, reference, C++ tests) spends its time inside GiNaC and CLN, which Debian
+  # compiles; at -O1 it builds in half the time of -O3 and writes the same files (test_regenerate).
+  string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
   set(SOK3_WITH_GENERATOR ON)
 endif()
 
