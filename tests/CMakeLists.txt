@@ -44,7 +44,9 @@ sok3_add_test(test_steppers   LABEL fast LIBS sok3_scenes sok3)
 sok3_add_test(test_order      LABEL fast LIBS sok3ref_lib sok3_scenes sok3)
 add_test(NAME test_docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_docs PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:" LABELS fast TIMEOUT 60)
-sok3_add_test(test_cli        LABEL fast DEFS ${cli_path} ${sok3gen_path} DEPENDS sok3_cli sok3gen)
+string(REPLACE ";" "," demo_scenes "${SOK3_SCENES}")
+sok3_add_test(test_cli        LABEL fast DEFS ${cli_path} ${sok3gen_path} SOK3_DEMO_SCENES="${demo_scenes}"
+  DEPENDS sok3_cli sok3gen)
 # 40-digit kernel checks, references, whole programs (slow)
 sok3_add_test(test_kernels    LABEL slow LIBS sok3gen_lib sok3_scenes sok3)
 # The 40-digit reference trajectory of paper_s4 on t = k/256, 0 <= t <= 30, computed once per ctest
@@ -58,7 +60,6 @@ sok3_add_test(test_attitude   LABEL slow LIBS sok3ref_lib sok3_scenes sok3
 set_tests_properties(test_attitude PROPERTIES FIXTURES_REQUIRED attitude_reference)
 sok3_add_test(test_reference  LABEL slow LIBS sok3ref_lib)
 sok3_add_test(test_scene_errors LABEL slow DEFS ${sok3gen_path} DEPENDS sok3gen)
-string(REPLACE ";" "," demo_scenes "${SOK3_SCENES}")
 sok3_add_test(test_regenerate LABEL slow DEFS ${sok3gen_path} SOK3_C_COMPILER="${CMAKE_C_COMPILER}"
   SOK3_DEMO_SCENES="${demo_scenes}" DEPENDS sok3gen)
 sok3_add_test(test_certify    LABEL slow LIBS sok3gen_lib)

@@ -135,11 +135,16 @@ static char *replace(const char *src, const char *from, const char *to)
 /* ------------------------------------------------------------------------------------ */
 /* list, info, --help                                                                   */
 
-Test(cli, list_prints_the_five_scenes, .init = workdir_make, .fini = workdir_remove)
+Test(cli, list_prints_the_demo_scenes_in_order, .init = workdir_make, .fini = workdir_remove)
 {
+    /* SOK3_DEMO_SCENES: CMakeLists.txt's list, comma-separated */
+    char expected[1024];
+    snprintf(expected, sizeof expected, "%s\n", SOK3_DEMO_SCENES);
+    for (char *c = expected; *c; ++c)
+        if (*c == ',') *c = '\n';
     struct proc_output o = sok3("list", NULL);
     cr_expect_eq(o.status, 0);
-    cr_expect_str_eq(o.out, "paper_s4\nfree_body\nstabilized_s7\nthree_gains\ndefinite_k\n");
+    cr_expect_str_eq(o.out, expected);
     cr_expect_str_empty(o.err);
     proc_output_free(&o);
 }
