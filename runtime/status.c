@@ -1,4 +1,4 @@
-/* libsok3: the status strings (sok3/status.h). */
+/* libsok3: the status strings and classes (sok3/status.h). */
 #include "sok3/status.h"
 
 const char *sok3_strerror(int status)
@@ -14,3 +14,5 @@ const char *sok3_strerror(int status)
     default: return "unknown status";
     }
 }
+
+int sok3_status_recoverable(int status) { return status == SOK3_ESINGULAR || status == SOK3_ENOCONV; }

@@ -202,25 +202,34 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
     return SOK3_OK;
 }
 
-/* The Newton iteration shared by both methods: `kind` 0 Lewis-Simo (full Newton on F), 1
- * Munthe-Kaas simplified (DF_MK(0) throughout), 2 Munthe-Kaas full Newton. Lewis-Simo runs on
+#ifndef SOK3_NEWTON_KIND_DEFINED
+#define SOK3_NEWTON_KIND_DEFINED
+/* Which Newton iteration a step runs. */
+enum newton_kind {
+    NEWTON_LS,             /* Lewis-Simo: full Newton on F */
+    NEWTON_MK_SIMPLIFIED,  /* Munthe-Kaas: simplified Newton, DF_MK(0) throughout */
+    NEWTON_MK_FULL         /* Munthe-Kaas: full Newton */
+};
+#endif
+
+/* The Newton iteration shared by both methods. Lewis-Simo runs on
  * the fused ls_newton kernel when the model has it (one call per iteration: the new iterate and
  * the momentum it commits), else on ls_residual with the 3x3 solve: the same iteration. */
-static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, int kind)
+static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, enum newton_kind kind)
 {
     int rc = SOK3_F(check_args_)(m, w, dt, pi, a);
-    if (rc == SOK3_OK && kind == 0 && !m->ls_newton && !m->ls_residual) rc = SOK3_EINVAL;
-    if (rc == SOK3_OK && kind == 1 && (!m->mk_residual || !m->mk_jacobian0)) rc = SOK3_EINVAL;
-    if (rc == SOK3_OK && kind == 2 && (!m->mk_residual || !m->mk_jacobian)) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == NEWTON_LS && !m->ls_newton && !m->ls_residual) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == NEWTON_MK_SIMPLIFIED && (!m->mk_residual || !m->mk_jacobian0)) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == NEWTON_MK_FULL && (!m->mk_residual || !m->mk_jacobian)) rc = SOK3_EINVAL;
     if (rc) {
         if (w) w->failures += 1;
         return rc;
     }
-    const int fused = kind == 0 && m->ls_newton;
+    const int fused = kind == NEWTON_LS && m->ls_newton;
     SOK3_R x[3], f[3], jac[9], dx[3], y[4], next[4];
     const int continues = SOK3_F(continues_)(m, w, dt, pi);
     const SOK3_F(step_scales_) c = SOK3_F(step_scales_of_)(m, w, dt, pi);
-    if (kind == 1) m->mk_jacobian0(m->par, pi, dt, jac);
+    if (kind == NEWTON_MK_SIMPLIFIED) m->mk_jacobian0(m->par, pi, dt, jac);
     int it = 0;
     /* From the history when the step continues; if that start fails (it crossed the Cayley pole,
      * or Newton did not converge from it), once more from the sweeps: the history only speeds
@@ -234,11 +243,11 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
             SOK3_R det;
             if (fused) {
                 det = m->ls_newton(m->par, x, pi, dt, y, next);
-            } else if (kind == 0) {
+            } else if (kind == NEWTON_LS) {
                 det = m->ls_residual(m->par, x, pi, dt, f, jac);
             } else {
                 det = m->mk_residual(m->par, x, pi, dt, f);
-                if (kind == 2 && SOK3_F(check_det_)(det) == SOK3_OK) m->mk_jacobian(m->par, x, pi, dt, jac);
+                if (kind == NEWTON_MK_FULL && SOK3_F(check_det_)(det) == SOK3_OK) m->mk_jacobian(m->par, x, pi, dt, jac);
             }
             int d = SOK3_F(check_det_)(det);
             if (d) {
@@ -271,7 +280,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
                 rc = SOK3_OK;
                 break;
             }
-            if (kind != 1) {
+            if (kind != NEWTON_MK_SIMPLIFIED) {
                 /* full Newton: the Newton-Kantorovich bound of sok3/stepper.h */
                 if (SOK3_F(newton_bound_accepts_)(&c, xn, n, det)) {
                     rc = SOK3_OK;
@@ -322,12 +331,12 @@ void SOK3_F(sok3_workspace_init)(SOK3_WS *w)
 
 int SOK3_F(sok3_ls_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
 {
-    return SOK3_F(newton_step_)(m, w, dt, pi, a, 0);
+    return SOK3_F(newton_step_)(m, w, dt, pi, a, NEWTON_LS);
 }
 
 int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
 {
-    return SOK3_F(newton_step_)(m, w, dt, pi, a, w && w->full_newton ? 2 : 1);
+    return SOK3_F(newton_step_)(m, w, dt, pi, a, w && w->full_newton ? NEWTON_MK_FULL : NEWTON_MK_SIMPLIFIED);
 }
 
 #undef FINITE

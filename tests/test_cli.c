@@ -257,6 +257,7 @@ Test(cli, a_failed_run_is_status_1_after_the_rows_before, .init = workdir_make, 
     cr_assert_not_null(at, "no step in: %s", o.err);
     cr_assert_eq(sscanf(at, "step %ld failed at t = %63[^:]", &step, t), 2, "message: %s", o.err);
     cr_expect_not_null(strstr(o.err, "Cayley pole"), "reason missing: %s", o.err);
+    cr_expect_not_null(strstr(o.err, "(a smaller --dt may succeed)"), "recoverable, but not said so: %s", o.err);
     struct csv c = parse_csv(o.out);
     cr_expect_eq((long)c.n, step, "%zu rows before failing step %ld", c.n, step);
     cr_expect_eq(strtod(t, NULL), 10.0 * (double)(step - 1), "t = %s for step %ld", t, step);

@@ -708,3 +708,23 @@ Test(newton, a_failed_start_from_the_history_is_retried_from_the_sweeps)
                      w.last_iterations, wf.last_iterations);
     }
 }
+
+/* The recoverable class: exactly the codes a smaller dt can cure; every code has a description. */
+Test(status, recoverable_is_the_cayley_pole_and_non_convergence)
+{
+    const int recoverable[] = {SOK3_ESINGULAR, SOK3_ENOCONV};
+    const int other[] = {SOK3_OK, SOK3_EINVAL, SOK3_EDOMAIN, SOK3_ENONFINITE, SOK3_ESINK, -1, 99};
+    for (size_t i = 0; i < sizeof recoverable / sizeof recoverable[0]; ++i)
+        cr_expect(sok3_status_recoverable(recoverable[i]), "%d", recoverable[i]);
+    for (size_t i = 0; i < sizeof other / sizeof other[0]; ++i)
+        cr_expect(!sok3_status_recoverable(other[i]), "%d", other[i]);
+    for (int c = SOK3_OK; c <= SOK3_ESINK; ++c) cr_expect_str_neq(sok3_strerror(c), sok3_strerror(99), "%d", c);
+    /* a step over the pole is recoverable, and a smaller step then succeeds */
+    const sok3_model *m = sok3_scene_find("paper_s4");
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    const int rc = sok3_ls_step(m, &w, 4.0, pi, NULL);
+    cr_expect(rc != SOK3_OK && sok3_status_recoverable(rc), "dt = 4: %d (%s)", rc, sok3_strerror(rc));
+    cr_expect_eq(sok3_ls_step(m, &w, 1.0 / 64, pi, NULL), SOK3_OK);
+}

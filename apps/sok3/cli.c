@@ -411,8 +411,9 @@ static int run(int argc, char **argv)
     }
     if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
-        fprintf(stderr, "sok3 run: %s%s%s: step %ld failed at t = %.17g: %s\n", st->name, am ? " + " : "",
-                am ? am->name : "", done + 1, (double)done * dt, sok3_strerror(rc));
+        fprintf(stderr, "sok3 run: %s%s%s: step %ld failed at t = %.17g: %s%s\n", st->name, am ? " + " : "",
+                am ? am->name : "", done + 1, (double)done * dt, sok3_strerror(rc),
+                sok3_status_recoverable(rc) ? " (a smaller --dt may succeed)" : "");
         return 1;
     }
     return 0;

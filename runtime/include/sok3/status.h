@@ -10,14 +10,19 @@ typedef enum sok3_status {
     SOK3_OK = 0,
     SOK3_EINVAL = 1,     /* bad argument (NULL pointer, size too small, unknown name) */
     SOK3_EDOMAIN = 2,    /* argument outside the model's domain (I not decreasing, eps_i = 1, ...) */
-    SOK3_ESINGULAR = 3,  /* Cayley pole: det(1 - X^K/2) vanished or changed sign (recoverable: smaller dt) */
-    SOK3_ENOCONV = 4,    /* Newton did not converge (recoverable: smaller dt) */
+    SOK3_ESINGULAR = 3,  /* Cayley pole: det(1 - X^K/2) vanished or changed sign (recoverable) */
+    SOK3_ENOCONV = 4,    /* Newton did not converge (recoverable) */
     SOK3_ENONFINITE = 5, /* non-finite input or result */
     SOK3_ESINK = 6       /* an output sink refused a row (buffer full, write error) */
 } sok3_status;
 
 /* A short, constant description of a status code ("Cayley pole", ...). */
 const char *sok3_strerror(int status);
+
+/* Whether a failed step may succeed with a smaller dt: 1 for SOK3_ESINGULAR (the Cayley pole)
+ * and SOK3_ENOCONV (Newton did not converge), 0 for every other code, success included. A driver
+ * retries or halves dt on these alone, without its own list of codes. */
+int sok3_status_recoverable(int status);
 
 #ifdef __cplusplus
 }
