@@ -6,14 +6,13 @@
  * kit never uses); works for every real type, including binary128, without libm. */
 #define FINITE(x) ((x) - (x) == 0)
 
-/* body for i = 0, 1, 2, unrolled by hand on the per-step path: GCC -O2 keeps 3-trip loops rolled,
- * with their arrays in memory, and the step is then 1.6x slower than at -O3. */
-#define EACH3(i, body)          \
-    do {                        \
-        { const int i = 0; body } \
-        { const int i = 1; body } \
-        { const int i = 2; body } \
-    } while (0)
+/* The 3-trip loops of the per-step path, unrolled also at -O2 (which otherwise keeps them rolled,
+ * with their arrays in memory). */
+#if defined(__GNUC__)
+#define UNROLL3 _Pragma("GCC unroll 3")
+#else
+#define UNROLL3
+#endif
 
 static SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
 
@@ -70,7 +69,9 @@ static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_
             const SOK3_R *x0 = w->history[h], *x1 = w->history[h >= 1 ? h - 1 : h + 5],
                          *x2 = w->history[h >= 2 ? h - 2 : h + 4], *x3 = w->history[h >= 3 ? h - 3 : h + 3],
                          *x4 = w->history[h >= 4 ? h - 4 : h + 2], *x5 = w->history[h >= 5 ? h - 5 : h + 1];
-            EACH3(i, x[i] = 6 * (x0[i] + x4[i]) - 15 * (x1[i] + x3[i]) + 20 * x2[i] - x5[i];);
+            UNROLL3 for (int i = 0; i < 3; ++i) {
+                x[i] = 6 * (x0[i] + x4[i]) - 15 * (x1[i] + x3[i]) + 20 * x2[i] - x5[i];
+            }
             return;
         }
         const SOK3_R *c = weight[p - 1];
@@ -105,10 +106,18 @@ static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_MODEL *m, 
 {
     SOK3_F(step_scales_) c;
     SOK3_R xscale = 0, pin = 0, sigma = 0, k = 0, gamma = 0;
-    EACH3(i, const SOK3_R si = 1 / SOK3_F(abs_)(m->sdiag[i]); const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * si;
-          const SOK3_R ap = SOK3_F(abs_)(pi[i]); const SOK3_R ak = SOK3_F(abs_)(m->kdiag[i]);
-          const SOK3_R ag = SOK3_F(abs_)(m->gdiag[i]) / 4; xscale = v > xscale ? v : xscale; pin = ap > pin ? ap : pin;
-          sigma = si > sigma ? si : sigma; k = ak > k ? ak : k; gamma = ag > gamma ? ag : gamma;);
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        const SOK3_R si = 1 / SOK3_F(abs_)(m->sdiag[i]);
+        const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * si;
+        const SOK3_R ap = SOK3_F(abs_)(pi[i]);
+        const SOK3_R ak = SOK3_F(abs_)(m->kdiag[i]);
+        const SOK3_R ag = SOK3_F(abs_)(m->gdiag[i]) / 4;
+        xscale = v > xscale ? v : xscale;
+        pin = ap > pin ? ap : pin;
+        sigma = si > sigma ? si : sigma;
+        k = ak > k ? ak : k;
+        gamma = ag > gamma ? ag : gamma;
+    }
     c.xscale = xscale;
     c.xtol = w->tol * xscale;
     c.target = SOK3_EPS / 2 * xscale < c.xtol ? SOK3_EPS / 2 * xscale : c.xtol;
@@ -168,7 +177,9 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
     int rc;
     if (next) {
         rc = SOK3_F(check_det_)(next[3]);
-        EACH3(i, out[i] = next[i];);
+        UNROLL3 for (int i = 0; i < 3; ++i) {
+            out[i] = next[i];
+        }
     } else {
         rc = SOK3_F(check_det_)(m->coadjoint_cayley(m->par, x, pi, out));
     }
@@ -186,12 +197,17 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
             }
         for (int i = 0; i < 9; ++i) a[i] = anew[i];
     }
-    EACH3(i, pi[i] = out[i];);
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        pi[i] = out[i];
+    }
     /* the history: x is the accepted Cayley argument of this step; a step that does not
      * continue the last one starts it afresh */
     if (!continues) w->history_len = 0;
     const int head = w->history_head == 5 ? 0 : w->history_head + 1;
-    EACH3(i, w->history[head][i] = x[i]; w->history_pi[i] = out[i];);
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        w->history[head][i] = x[i];
+        w->history_pi[i] = out[i];
+    }
     w->history_head = head;
     if (w->history_len < 6) w->history_len += 1;
     w->history_dt = dt;
@@ -257,7 +273,10 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
             SOK3_R xnew[3];
             if (fused) { /* x_new = y / y4 */
                 const SOK3_R inv = 1 / y[3];
-                EACH3(i, xnew[i] = y[i] * inv; dx[i] = x[i] - xnew[i];);
+                UNROLL3 for (int i = 0; i < 3; ++i) {
+                    xnew[i] = y[i] * inv;
+                    dx[i] = x[i] - xnew[i];
+                }
                 if (!FINITE(dx[0] + dx[1] + dx[2])) { /* Inf or NaN in any: the sum is not finite */
                     rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
                     break;
@@ -271,11 +290,18 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
                     rc = SOK3_ENOCONV; /* singular Jacobian */
                     break;
                 }
-                EACH3(i, xnew[i] = x[i] - dx[i];);
+                UNROLL3 for (int i = 0; i < 3; ++i) {
+                    xnew[i] = x[i] - dx[i];
+                }
             }
             SOK3_R xn = 0, n = 0; /* finite here */
-            EACH3(i, const SOK3_R ax = SOK3_F(abs_)(x[i]); const SOK3_R ad = SOK3_F(abs_)(dx[i]); xn = ax > xn ? ax : xn;
-                  n = ad > n ? ad : n; x[i] = xnew[i];);
+            UNROLL3 for (int i = 0; i < 3; ++i) {
+                const SOK3_R ax = SOK3_F(abs_)(x[i]);
+                const SOK3_R ad = SOK3_F(abs_)(dx[i]);
+                xn = ax > xn ? ax : xn;
+                n = ad > n ? ad : n;
+                x[i] = xnew[i];
+            }
             if (n <= c.xtol) {
                 rc = SOK3_OK;
                 break;
@@ -340,4 +366,4 @@ int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3
 }
 
 #undef FINITE
-#undef EACH3
+#undef UNROLL3
