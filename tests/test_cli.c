@@ -1,14 +1,16 @@
 /* The sok3 command-line tool, run as a program.
  *
- * Each test runs SOK3_CLI_PATH (fork and exec, stdin from /dev/null, stdout and stderr into
- * files of a fresh temporary directory) and checks the exit status and both streams:
+ * Each test runs SOK3_CLI_PATH (tests/proc.h: stdin from /dev/null, stdout and stderr captured,
+ * a fresh temporary folder) and checks the exit status and both streams:
  *   - sok3 list, sok3 info, --help on every subcommand;
  *   - sok3 run: the CSV header, the rows and their times, every usage error (status 2, one line
  *     on stderr, nothing on stdout), a failed run (status 1, the rows written before);
  *   - scene files: scenes/paper_s4.toml gives the compiled-in scene's bytes, other bodies run on
- *     the parametric model (H and K conserved, agreement with the specialised kernels), and bad
- *     files give the generator's messages (the same texts as tests/test_scene_errors.c).
- * SOK3_CLI_PATH and SOK3_SOURCE_DIR are string literals given at compile time.
+ *     the parametric model (H and K conserved, agreement with the specialised kernels); files are
+ *     read by `sok3gen --resolve`, so a bad file gets exactly the generator's message (whose
+ *     texts tests/test_scene_errors.c checks); resolved scenes run without the generator, and a
+ *     damaged one is refused; without a generator a scene file gets a clear message.
+ * SOK3_CLI_PATH, SOK3GEN_PATH, SOK3_DEMO_SCENES and SOK3_SOURCE_DIR are given at compile time.
  */
 #define _XOPEN_SOURCE 700
 
