@@ -1,4 +1,4 @@
-/* sok3: the `sok3 paper` subcommand (runtime/paper.c), private to the command-line tool. */
+/* sok3: the `sok3 paper` subcommand (apps/paper/main.c), linked into the sok3 command. */
 #ifndef SOK3_PAPER_H
 #define SOK3_PAPER_H
 

@@ -1,6 +1,6 @@
 /* The paper's published Table 1 (CPU time in s on its 450 MHz Pentium, global error (69)) at
  * dt = 2^-3, 2^-6, 2^-9, 2^-12, rows Heun, AKW, Buss, Hairer; NAN: not given. Shared by
- * `sok3 paper` (runtime/paper.c) and bench/bench_attitude.c. */
+ * `sok3 paper` (apps/paper/table1.c) and bench/bench_attitude.c. */
 #ifndef SOK3_PAPER_TABLE1_H
 #define SOK3_PAPER_TABLE1_H
 

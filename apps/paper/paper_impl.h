@@ -1,0 +1,201 @@
+/* sok3 paper: what the experiments share, private to apps/paper.
+ *
+ * One run is one `paper_ctx`: the options, the output transaction (main.c), the section 4
+ * references computed once by setup (main.c), and one block of results per experiment, filled by
+ * its file and read by plots.c and report.c:
+ *   fig12.c   Figs. 1-2      CPU time and error (53) of Lewis-Simo and Munthe-Kaas
+ *   fig34.c   Figs. 3-4      H and K along the trajectory at dt = 1/8
+ *   wp.c      Fig. WP        speed against error beside GSL's odeiv2 (gsl_peers.c), the drift table
+ *   table1.c  Table 1, Fig. 5 the attitude methods
+ *   sec7.c    Fig. 6, section 7's closed forms, Fig. 7
+ *   fig89.c   Figs. 8-9      near the separatrix in double, long double and binary128
+ *   plots.c   the gnuplot script and its run;  report.c  REPORT.md from report.md.in
+ * Every step returns 1 on success and 0 after a message on stderr. */
+#ifndef SOK3_PAPER_IMPL_H
+#define SOK3_PAPER_IMPL_H
+
+#include <math.h>
+#include <stdio.h>
+
+#include "sok3/attitude.h"
+#include "sok3/sok3.h"
+#include "sok3/stepper.h"
+
+enum {
+    EFINE = 12,             /* the references live on t = k 2^-12 */
+    NFINE = 30 << EFINE,    /* ... k = 0..NFINE, on [0, 30] */
+    PATHMAX = 4096,
+    MAXREP = 16,            /* repeats of a timing */
+    NDYN = 16,              /* step sizes of Figs. 1-2 */
+    N34 = 240,              /* steps of Figs. 3-4 */
+    WPMAX = 16, NPEER = 3, NDRIFT = 5,
+    NREF = 241, NTAB = 4, NATT = 16, /* Table 1: t = k/8; step sizes; attitude methods */
+    E6 = 16, N6 = 1 << E6, EVERY6 = 1 << 6,
+    N7 = 500,
+    MAXOUT = 32             /* files written */
+};
+#ifdef SOK3_HAVE_FLOAT128
+enum { NPREC = 3 };
+#else
+enum { NPREC = 2 };
+#endif
+#define PI_D 3.14159265358979323846
+
+/* the shared constants (defined beside their experiment) */
+extern const sok3_stepper *const paper_steppers[2]; /* Lewis-Simo, Munthe-Kaas (fig12.c) */
+extern const char *const paper_peer_names[NPEER];   /* gsl_rk4, gsl_rk4imp, gsl_rk8pd (wp.c) */
+extern const double paper_drift_tol;                /* rk8pd's tolerance in the drift table (wp.c) */
+extern const int paper_tab_exps[NTAB];              /* Table 1: dt = 2^-3, 2^-6, 2^-9, 2^-12 (table1.c) */
+extern const double paper_b[3], paper_phi;          /* Fig. 6: the paper's point B (sec7.c) */
+extern const long double paper_I7[3], paper_G7[3];  /* section 7's body (sec7.c) */
+extern const char *const paper_prec_names[3];       /* Figs. 8-9 (fig89.c) */
+extern const int paper_delta_eps[3];
+
+typedef struct dyn_result {
+    int e;
+    long steps;
+    double cpu, ns_per_step, iter_per_step, err_exact, err_ls13;
+} dyn_result;
+
+typedef struct wp_result {
+    int e;           /* fixed steps: dt = 2^-e (0 for the adaptive rk8pd) */
+    double tol;      /* rk8pd: epsabs = epsrel = tol (NAN for fixed steps) */
+    unsigned long steps;
+    double cpu, err; /* median CPU time [s], error (53) against the elliptic solution */
+} wp_result;
+
+typedef struct drift_result {
+    const char *name;
+    double dt, tol; /* NAN where it does not apply */
+    unsigned long steps;
+    double cpu, dh, dk; /* max |H/H0 - 1|, max |K/K0 - 1| on t = k/8 */
+} drift_result;
+
+typedef struct att_result {
+    int ok;
+    double cpu, ns_per_step, err_std, err_exact, err_e2e;
+} att_result;
+
+typedef struct run89 {
+    double l0, lmin, lmax, lend;
+    long l_changes, pi3_changes, pi2_changes;
+} run89;
+
+typedef struct paper_ctx {
+    int quick, repeats;
+    /* the output transaction (main.c): files go into tmpdir, then are renamed into outdir */
+    char tmpdir[PATHMAX], outdir[PATHMAX];
+    char written[MAXOUT][64];
+    int nwritten;
+    /* section 4's references (main.c) */
+    const sok3_model *model;  /* paper_s4 */
+    long double (*exact)[3];  /* the elliptic solution at t = k 2^-12 */
+    double (*ls13)[3];        /* Lewis-Simo at 2^-13, at t = k 2^-12 (the paper's standard) */
+    double (*pi_fine)[3];     /* Lewis-Simo at 2^-12 (the paper's Pi for section 6) */
+    double (*pi_exact)[3];    /* the elliptic solution at t = k 2^-12, rounded to double */
+    double std13_bias;        /* max |ls13 - exact| */
+    long double period;       /* the period of Pi (elliptic solution) */
+    struct {                  /* Figs. 1-2 */
+        dyn_result dyn[2][NDYN];
+        int ndyn;
+    } f12;
+    struct {                  /* Figs. 3-4: LS, MK, RK4: relative errors of H, K */
+        double hk[3][N34 + 1][2];
+        double hk_max[3][2];
+    } f34;
+    struct {                  /* Fig. WP and the drift table */
+        wp_result peer[NPEER][WPMAX];
+        int npeer[NPEER];
+        int have_peers;
+        drift_result drift[NDRIFT];
+        int ndrift;
+        double drift_t;
+    } wp;
+    struct {                  /* Table 1, Fig. 5 */
+        int ntab;
+        double std_q[NREF][4], ex_q[NREF][4]; /* the paper's standard; RK4 at 2^-12 on the exact Pi */
+        double std_vs_exact;
+        att_result att[NATT][NTAB];
+    } t1;
+    struct {                  /* Fig. 6: point B by rk4, mrp_heun */
+        double b_s[2][3], b_phi[2];
+        unsigned long b_switches;
+    } f6;
+    struct {                  /* section 7 and Fig. 7 */
+        const sok3_model *model7, *free_body;
+        long double a[3], eb[3], alpha_s, tan_s;
+        double alpha_bisect, sep_dev, sep_plane_dev, lam2[2], stay[2];
+        double M_sep, lam_sep;
+        double l7_drift, h7_drift, k7_drift;
+        double beta7[4];
+    } s7;
+    struct {                  /* Figs. 8-9 */
+        run89 r[3][3];
+        long n;
+        double (*traj)[3][3][3]; /* [step][prec][delta][component] */
+    } f89;
+} paper_ctx;
+
+/* main.c: progress lines on stderr; the files of the transaction */
+void paper_progress(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void paper_join(char *dst, size_t n, const char *a, const char *b);
+FILE *paper_open_out(paper_ctx *c, const char *name);
+int paper_close_out(const paper_ctx *c, FILE *f, const char *name);
+int paper_run_program(const char *dir, char *const argv[], int quiet);
+double paper_cpu_now(void);
+double paper_median(double *v, int n);
+
+/* the steps, in the order main.c runs them */
+int paper_fig12(paper_ctx *c, int emax);
+int paper_fig34(paper_ctx *c);
+int paper_figwp(paper_ctx *c, int emax);
+int paper_table1(paper_ctx *c);
+int paper_fig6(paper_ctx *c);
+int paper_sec7(paper_ctx *c);
+int paper_fig7(paper_ctx *c);
+int paper_fig89(paper_ctx *c);
+int paper_plots(paper_ctx *c);
+int paper_report(paper_ctx *c);
+
+/* gsl_peers.c (built with SOK3_HAVE_GSL only): a GSL odeiv2 run on [0, t_end] from pi0; see there */
+const char *paper_gsl_version(void);
+void paper_gsl_errors_off(void); /* failures are return values, not aborts */
+int paper_peer_run(const paper_ctx *c, int kind, int e, double tol, double t_end, int mode, double *err, double *dh,
+                   double *dk, unsigned long *steps);
+
+/* sec7.c: L = K - eb3 I1 H of section 7 */
+long double paper_l_of(const paper_ctx *c, const long double p[3]);
+
+static inline double paper_dist_l(const double p[3], const long double q[3])
+{
+    long double s = 0;
+    for (int i = 0; i < 3; ++i) {
+        const long double d = (long double)p[i] - q[i];
+        s += d * d;
+    }
+    return (double)sqrtl(s);
+}
+
+static inline double paper_dist_d(const double p[3], const double q[3])
+{
+    double s = 0;
+    for (int i = 0; i < 3; ++i) s += (p[i] - q[i]) * (p[i] - q[i]);
+    return sqrt(s);
+}
+
+/* The observed order between two errors whose step sizes differ by 2^ratio_log2. */
+static inline double paper_order(double coarse, double fine, double ratio_log2)
+{
+    if (!(coarse > 0) || !(fine > 0)) return NAN;
+    return log2(coarse / fine) / ratio_log2;
+}
+
+/* |H/H0 - 1| and |K/K0 - 1| into their maxima (a NaN sticks). */
+static inline void paper_hk_track(const sok3_model *m, const double pi[3], double h0, double c0, double *dh, double *dk)
+{
+    const double a = fabs(m->energy(m->par, pi) / h0 - 1), b = fabs(m->casimir(m->par, pi) / c0 - 1);
+    if (!(a <= *dh)) *dh = a;
+    if (!(b <= *dk)) *dk = b;
+}
+
+#endif /* SOK3_PAPER_IMPL_H */
