@@ -1,10 +1,29 @@
 # The paper reproduction (`sok3 paper`): the experiments of sections 4, 6 and 7, the report and
 # its figures. An application on libsok3 and the demo scenes, linked into the sok3 command.
 # GSL (optional, private to it) adds the odeiv2 peers of the work-precision figure (gsl_peers.c).
-set(sources main.c fig12.c fig34.c wp.c table1.c sec7.c fig89.c plots.c report.c elliptic.c)
-add_library(sok3_paper STATIC ${sources})
+
+# The report's prose, report.md.in, becomes a byte array in report_template.c at configure time
+# (and again whenever it changes): the installed sok3 needs nothing from the source tree.
+set(template ${CMAKE_CURRENT_SOURCE_DIR}/report.md.in)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${template})
+file(READ ${template} hex HEX)
+string(LENGTH "${hex}" nhex)
+math(EXPR nbytes "${nhex} / 2")
+string(REPEAT "[0-9a-f]" 32 sixteen)
+string(REGEX REPLACE "(${sixteen})" "\\1\n" hex "${hex}")
+string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," bytes "${hex}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/report_template.c.new
+  "/* Written by apps/paper/CMakeLists.txt from apps/paper/report.md.in: do not edit. */\n"
+  "#include <stddef.h>\n"
+  "const unsigned char paper_report_template[] = {\n${bytes}0};\n"
+  "const size_t paper_report_template_len = ${nbytes};\n")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/report_template.c.new ${CMAKE_CURRENT_BINARY_DIR}/report_template.c COPYONLY)
+
+set(sources main.c fig12.c fig34.c wp.c table1.c sec7.c fig89.c plots.c report.c template.c elliptic.c)
+add_library(sok3_paper STATIC ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c)
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-set(SOK3_PAPER_SOURCES ${sources} PARENT_SCOPE)  # for test_reproducible (-O0, without GSL)
+# for test_reproducible (-O0, without GSL)
+set(SOK3_PAPER_SOURCES ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c PARENT_SCOPE)
 target_include_directories(sok3_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sok3_paper PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3_paper PUBLIC sok3_scenes sok3)

@@ -46,7 +46,7 @@
 
 static const char paper_usage[] =
     "usage: sok3 paper [--out DIR] [--quick]\n"
-    "Runs the experiments of the paper's sections 4 and 6 on the scene paper_s4 and writes into\n"
+    "Runs the experiments of the paper's sections 4, 6 and 7 (scenes paper_s4, stabilized_s7) and writes into\n"
     "DIR (default out/paper/) fig1..fig9 (.csv and .png, drawn by gnuplot's pngcairo terminal),\n"
     "table1.csv, table89.csv, fig_wp (error vs CPU time of the kit beside GSL's odeiv2 rk4, rk4imp\n"
     "and rk8pd when built with GSL), table_drift.csv (H and K drift over T = 10^5) and REPORT.md\n"
