@@ -46,12 +46,12 @@
 
 static const char paper_usage[] =
     "usage: sok3 paper [--out DIR] [--quick]\n"
-    "Runs the experiments of the paper's sections 4, 6 and 7 (scenes paper_s4, stabilized_s7) and writes into\n"
-    "DIR (default out/paper/) fig1..fig9 (.csv and .png, drawn by gnuplot's pngcairo terminal),\n"
-    "table1.csv, table89.csv, fig_wp (error vs CPU time of the kit beside GSL's odeiv2 rk4, rk4imp\n"
-    "and rk8pd when built with GSL), table_drift.csv (H and K drift over T = 10^5) and REPORT.md\n"
-    "(the figures, Table 1 beside the paper's numbers, where and why the results differ, and where\n"
-    "each method wins). Progress on stderr.\n"
+    "Runs the experiments of the paper's sections 4, 6 and 7 on the scenes paper_s4 and stabilized_s7\n"
+    "and writes into DIR (default out/paper/) fig1..fig9 (.csv and .png, drawn by gnuplot's pngcairo\n"
+    "terminal), table1.csv, table89.csv, fig_wp (error vs CPU time of the kit beside GSL's odeiv2 rk4,\n"
+    "rk4imp and rk8pd when built with GSL), table_drift.csv (H and K drift over T = 10^5) and\n"
+    "REPORT.md (the figures, Table 1 beside the paper's numbers, where and why the results differ, and\n"
+    "where each method wins). Progress on stderr.\n"
     "  --out DIR   output directory (created if missing)\n"
     "  --quick     fewer step sizes and repeats (Figs. 1-2 and fig_wp: 2^-3..2^-8, 3 repeats; Table 1:\n"
     "              2^-3, 2^-6, 2^-9; drift over T = 10^3)\n"

@@ -126,7 +126,7 @@ typedef struct paper_ctx {
         long double a[3], eb[3], alpha_s, tan_s;
         double alpha_bisect, sep_dev, sep_plane_dev, lam2[2], stay[2];
         double M_sep, lam_sep;
-        double l7_drift, h7_drift, k7_drift;
+        double l7_drift, h7_drift, k7_drift, norm7_dev; /* norm7_dev: max ||Pi| - 2| along Fig. 7 */
         double beta7[4];
     } s7;
     struct {                  /* Figs. 8-9 */

@@ -74,9 +74,8 @@ static void vars_fig1234(const paper_ctx *c, tpl *t)
             fputs(" |\n", r.f);
         }
     rows_set(&r, t, "fig12_rows");
-    double ratio_min = INFINITY, mk_ls_diff = 0;
+    double mk_ls_diff = 0;
     for (int j = 0; j < ndyn; ++j) {
-        if (mk[j].cpu / ls[j].cpu < ratio_min) ratio_min = mk[j].cpu / ls[j].cpu;
         const double d = fabs(mk[j].err_exact - ls[j].err_exact) / ls[j].err_exact;
         if (d > mk_ls_diff) mk_ls_diff = d;
     }
@@ -85,13 +84,22 @@ static void vars_fig1234(const paper_ctx *c, tpl *t)
     tpl_long(t, "e_fine", ls[last].e);
     tpl_double(t, "mk_it_coarse", mk[0].iter_per_step);
     tpl_double(t, "ls_it_coarse", ls[0].iter_per_step);
-    tpl_bool(t, "mk_faster_somewhere", ratio_min < 1);
+    /* faster or slower: by more than 5%, the spread of repeated timings on a quiet machine */
+    tpl_bool(t, "mk_slower_coarse", mk[0].cpu > 1.05 * ls[0].cpu);
+    tpl_bool(t, "mk_faster_fine", 1.05 * mk[last].cpu < ls[last].cpu);
+    tpl_bool(t, "mk_slower_fine", mk[last].cpu > 1.05 * ls[last].cpu);
     tpl_double(t, "mk_it_fine", mk[last].iter_per_step);
     tpl_double(t, "ls_it_fine", ls[last].iter_per_step);
     tpl_double(t, "mk_ns_fine", mk[last].ns_per_step);
     tpl_double(t, "ls_ns_fine", ls[last].ns_per_step);
     tpl_double(t, "mk_ls_err_diff", mk_ls_diff);
-    tpl_double(t, "ls_order_fine", last ? paper_order(ls[last - 1].err_exact, ls[last].err_exact, 1) : NAN);
+    tpl_bool(t, "same_errors", mk_ls_diff < 1e-6); /* the Newton tolerance is 1e-14 */
+    const double o_ls = last ? paper_order(ls[last - 1].err_exact, ls[last].err_exact, 1) : NAN,
+                 o_mk = last ? paper_order(mk[last - 1].err_exact, mk[last].err_exact, 1) : NAN;
+    tpl_double(t, "ls_order_fine", o_ls);
+    tpl_double(t, "mk_order_fine", o_mk);
+    tpl_bool(t, "second_order", fabs(o_ls - 2) < 0.1 && fabs(o_mk - 2) < 0.1);
+    tpl_bool(t, "ls13_biased_low", ls[last].err_ls13 < ls[last].err_exact);
     tpl_double(t, "ls_order13_fine", last ? paper_order(ls[last - 1].err_ls13, ls[last].err_ls13, 1) : NAN);
     tpl_double(t, "std13_bias", c->std13_bias);
     tpl_double(t, "ls_err13_fine", ls[last].err_ls13);
@@ -104,6 +112,9 @@ static void vars_fig1234(const paper_ctx *c, tpl *t)
     tpl_double(t, "mk_dk", hk[1][1]);
     tpl_double(t, "rk4_dh", hk[2][0]);
     tpl_double(t, "rk4_dk", hk[2][1]);
+    const double kit_dh = fmax(hk[0][0], hk[1][0]), kit_dk = fmax(hk[0][1], hk[1][1]);
+    tpl_bool(t, "hk_roundoff", kit_dh < 1e-12 && kit_dk < 1e-12);
+    tpl_bool(t, "rk4_drifts", hk[2][0] > 100 * kit_dh && hk[2][1] > 100 * kit_dk);
 }
 
 /* ---- Table 1, Fig. 5 ---- */
@@ -146,7 +157,7 @@ static void vars_table1(const paper_ctx *c, tpl *t)
         }
     rows_set(&r, t, "table1_rows");
     /* the measured orders quoted in the paragraph */
-    double o_akw = NAN, o_buss = NAN, o_bussp = NAN, o_hair = NAN, o_hairp = NAN;
+    double o_akw = NAN, o_heun = NAN, o_buss = NAN, o_bussp = NAN, o_hair = NAN, o_hairp = NAN;
     double ns[3][2] = {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}; /* akw_exp, mrp_heun, hairer: coarsest, finest */
     size_t buss_k = 0, akw_k = 0;
     double speed_lo = INFINITY, speed_hi = 0;            /* paper CPU / ours */
@@ -159,6 +170,7 @@ static void vars_table1(const paper_ctx *c, tpl *t)
         if (which >= 0) ns[which][0] = a[0].ns_per_step, ns[which][1] = a[ntab - 1].ns_per_step;
         if (!strcmp(name, "akw_exp")) o_akw = o, akw_k = k;
         if (!strcmp(name, "buss")) o_buss = o, buss_k = k;
+        if (!strcmp(name, "mrp_heun")) o_heun = o;
         if (!strcmp(name, "buss_paper")) o_bussp = o;
         if (!strcmp(name, "hairer")) o_hair = o;
         if (!strcmp(name, "hairer_paper")) o_hairp = o;
@@ -174,7 +186,40 @@ static void vars_table1(const paper_ctx *c, tpl *t)
             }
         }
     }
+    /* per step: is akw_exp the cheapest of the kit's counterparts of the paper's other rows at every
+     * dt, is hairer the dearest at the coarsest; and how often AKW is the cheapest in the paper */
+    int akw_cheapest = 1, hairer_dearest = 1, paper_akw_n = 0;
+    for (int j = 0; j < ntab; ++j) {
+        int paper_cheapest = 1;
+        for (int row = 0; row < SOK3_TABLE1_NROWS; ++row)
+            if (row != 1 && paper_cpu[row][j] < paper_cpu[1][j]) paper_cheapest = 0; /* NAN: not given */
+        paper_akw_n += paper_cheapest;
+        for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+            const int row = paper_row(sok3_attitude_methods[k]->name);
+            if (row >= 0 && row != 1 && c->t1.att[k][j].ns_per_step < c->t1.att[akw_k][j].ns_per_step) akw_cheapest = 0;
+            if (row >= 0 && j == 0 && c->t1.att[k][0].ns_per_step > ns[2][0]) hairer_dearest = 0;
+        }
+    }
+    tpl_bool(t, "akw_cheapest", akw_cheapest);
+    tpl_long(t, "paper_akw_cheapest_n", paper_akw_n);
+    tpl_bool(t, "paper_akw_cheapest", paper_akw_n == ntab);
+    tpl_long(t, "ntab", ntab);
+    tpl_long(t, "e_tab_fine", paper_tab_exps[ntab - 1]);
+    tpl_bool(t, "hairer_dearest_coarse", hairer_dearest);
+    const double hairer_heun = ns[2][1] / ns[1][1];
+    tpl_double(t, "hairer_heun_fine", hairer_heun);
+    tpl_bool(t, "hairer_like_heun_fine", hairer_heun > 2.0 / 3 && hairer_heun < 1.5);
+    tpl_double(t, "paper_hairer_heun", paper_cpu[3][ntab - 1] / paper_cpu[0][ntab - 1]);
+    tpl_double(t, "o_heun", o_heun);
+    tpl_bool(t, "variants_first_order", o_bussp > 0.8 && o_bussp < 1.3 && o_hairp > 0.8 && o_hairp < 1.3);
+    tpl_bool(t, "corrected_second_order", o_buss > 1.8 && o_buss < 2.3 && o_hair > 1.8 && o_hair < 2.3);
+    tpl_bool(t, "heun_akw_second_order", o_heun > 1.8 && o_heun < 2.3 && o_akw > 1.8 && o_akw < 2.3);
+    tpl_bool(t, "same_magnitudes", ratio[0][0] >= 0.1 && ratio[1][0] >= 0.1 && ratio[0][1] <= 10 && ratio[1][1] <= 10);
     const att_result *akw = c->t1.att[akw_k], *buss = c->t1.att[buss_k];
+    /* both of order 2: akw_exp reaches buss's error with sqrt(gain) times the steps */
+    const double gain = akw[2].err_std / buss[2].err_std, cost = buss[2].cpu / akw[2].cpu;
+    tpl_double(t, "buss_steps", sqrt(gain));
+    tpl_bool(t, "buss_more_efficient", cost < sqrt(gain));
     tpl_double(t, "o_buss_paper", o_bussp);
     tpl_double(t, "o_hairer_paper", o_hairp);
     tpl_double(t, "o_buss", o_buss);
@@ -187,8 +232,8 @@ static void vars_table1(const paper_ctx *c, tpl *t)
     tpl_double(t, "speed_lo", speed_lo);
     tpl_double(t, "speed_hi", speed_hi);
     tpl_double(t, "akw_ns_fine", ns[0][1]);
-    tpl_double(t, "buss_gain", akw[2].err_std / buss[2].err_std);
-    tpl_double(t, "buss_cost", buss[2].cpu / akw[2].cpu);
+    tpl_double(t, "buss_gain", gain);
+    tpl_double(t, "buss_cost", cost);
     tpl_double(t, "hairer_ns_coarse", ns[2][0]);
     tpl_double(t, "heun_ns_coarse", ns[1][0]);
     tpl_double(t, "hairer_ns_fine", ns[2][1]);
@@ -210,6 +255,8 @@ static void vars_sec7(const paper_ctx *c, tpl *t)
     }
     tpl_double(t, "b_dist", paper_dist_d(c->f6.b_s[0], paper_b));
     tpl_double(t, "phi_dist", fabs(c->f6.b_phi[0] - paper_phi));
+    /* the paper gives three decimals */
+    tpl_bool(t, "b_reproduced", paper_dist_d(c->f6.b_s[0], paper_b) <= 1e-3 && fabs(c->f6.b_phi[0] - paper_phi) <= 1e-3);
     /* section 7 */
     const long double *a = c->s7.a, *eb = c->s7.eb;
     static const char *const a_names[3] = {"a1", "a2", "a3"}, *const eb_names[3] = {"eb1", "eb2", "eb3"};
@@ -226,6 +273,10 @@ static void vars_sec7(const paper_ctx *c, tpl *t)
     tpl_double(t, "sep_dev", c->s7.sep_dev);
     tpl_double(t, "l7_drift", c->s7.l7_drift);
     tpl_ldouble(t, "eb1eb3", eb[0] * eb[2]);
+    tpl_bool(t, "pi2_centre", eb[0] * eb[2] < 0);
+    tpl_bool(t, "stabilized", c->s7.lam2[0] < 0 && c->s7.stay[0] < 0.1);
+    tpl_bool(t, "free_leaves", c->s7.stay[1] > 10 * c->s7.stay[0]);
+    tpl_bool(t, "l_conserved", c->s7.l7_drift < 1e-12);
     tpl_ldouble(t, "lam2_closed", eb[0] * eb[2] * a[0] * a[2] * 4);
     tpl_double(t, "lam2_stab", c->s7.lam2[0]);
     tpl_double(t, "stay_stab", c->s7.stay[0]);
@@ -233,10 +284,13 @@ static void vars_sec7(const paper_ctx *c, tpl *t)
     tpl_double(t, "stay_free", c->s7.stay[1]);
     tpl_ldouble(t, "cos_alpha_s", 1 / sqrtl(1 + c->s7.tan_s * c->s7.tan_s));
     tpl_double(t, "alpha_diff", fabs(c->s7.alpha_bisect - (double)c->s7.alpha_s));
+    tpl_bool(t, "alpha_agrees", fabs(c->s7.alpha_bisect - (double)c->s7.alpha_s) < 1e-10);
     /* Fig. 7 */
     tpl_double(t, "beta7", c->s7.beta7[2]);
     tpl_double(t, "h7_drift", c->s7.h7_drift);
     tpl_double(t, "k7_drift", c->s7.k7_drift);
+    tpl_double(t, "norm7_dev", c->s7.norm7_dev);
+    tpl_bool(t, "leaves_sphere", c->s7.norm7_dev > 1e-6);
 }
 
 /* ---- Figs. 8-9 ---- */
@@ -264,6 +318,16 @@ static void vars_fig89(const paper_ctx *c, tpl *t)
     tpl_double(t, "l10_lmin", l10->lmin);
     tpl_double(t, "l10_lmax", l10->lmax);
     tpl_bool(t, "l10_changes", l10->l_changes != 0);
+    /* the higher precisions keep the sign of L(0) at delta = -10 eps */
+    int high_keeps = 1;
+    for (int p = 1; p < NPREC; ++p) {
+        const run89 *q = &c->f89.r[p][1];
+        high_keeps = high_keeps && q->l_changes == 0 && (q->l0 > 0 ? q->lmin > 0 : q->lmax < 0);
+    }
+    tpl_bool(t, "high_keeps", high_keeps);
+    /* L(0) in ulps of its terms, I1/2 a2 Pi3^2 = I1/2 eb3 a3 Pi2^2 at alpha_s, in double */
+    const double term = fabs((double)(paper_I7[0] / 2 * c->s7.a[1]) * 4 * pow(sin((double)c->s7.alpha_s), 2));
+    tpl_double(t, "l10_ulps", fabs(l10->l0) / (nextafter(term, INFINITY) - term));
 }
 
 /* ---- Fig. WP and the drift table ---- */
@@ -381,6 +445,9 @@ static void vars_wp(const paper_ctx *c, tpl *t)
     tpl_bool(t, "cheap6", 0);
     tpl_bool(t, "cheap6_drifts", 0);
     tpl_bool(t, "rk4_above_rk8", 0);
+    tpl_bool(t, "rk8_cheaper8", 0);
+    tpl_bool(t, "ls_imp_keep", 0);
+    tpl_bool(t, "imp_more_accurate", 0);
     if (!have_peers) return;
     const drift_result *rk4 = drift_of(c, "gsl_rk4"), *imp = drift_of(c, "gsl_rk4imp"), *p8 = drift_of(c, "gsl_rk8pd");
     tpl_double(t, "imp_drift_h", imp->dh);
@@ -400,6 +467,8 @@ static void vars_wp(const paper_ctx *c, tpl *t)
     tpl_double(t, "imp_cost8", cimp);
     tpl_text(t, "imp_param8", qimp);
     tpl_double(t, "rk8_imp_gain", cimp / c8);
+    tpl_double(t, "imp_rk8_gain", c8 / cimp);
+    tpl_bool(t, "rk8_cheaper8", c8 < cimp);
     const char *cheap_name;
     char cheap_param[64];
     wp_cheapest(c, 1e-6, NULL, &cheap_name, cheap_param, sizeof cheap_param);
@@ -418,6 +487,8 @@ static void vars_wp(const paper_ctx *c, tpl *t)
     tpl_double(t, "ls_drift_cpu", ls->cpu);
     tpl_double(t, "imp_drift_cpu", imp->cpu);
     tpl_bool(t, "rk4_above_rk8", rk4->dh > p8->dh);
+    tpl_bool(t, "ls_imp_keep", fmax(fmax(ls->dh, ls->dk), fmax(imp->dh, imp->dk)) < 1e-10);
+    tpl_bool(t, "imp_more_accurate", c->wp.peer[1][0].err < c->f12.dyn[0][0].err_exact); /* at dt = 2^-3 */
 }
 
 int paper_report(paper_ctx *c)

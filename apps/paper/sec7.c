@@ -187,7 +187,7 @@ int paper_fig7(paper_ctx *c)
     FILE *f = paper_open_out(c, "fig7.csv");
     if (!f) return 0;
     fprintf(f, "meridian,n,t,pi1,pi2,pi3\n");
-    c->s7.l7_drift = c->s7.h7_drift = c->s7.k7_drift = 0;
+    c->s7.l7_drift = c->s7.h7_drift = c->s7.k7_drift = c->s7.norm7_dev = 0;
     const long double lscale = paper_I7[0] / 2 * (fabsl(a7[1]) + fabsl(eb7[2] * a7[2])) * 4;
     for (int m = 0; m < 4; ++m)
         for (int n = 1; n <= 10; ++n) {
@@ -213,6 +213,8 @@ int paper_fig7(paper_ctx *c)
                 const double dk = fabs(model7->casimir(model7->par, pi) - c0) / fmax(fabs(c0), 1e-300);
                 if (dh > c->s7.h7_drift) c->s7.h7_drift = dh;
                 if (dk > c->s7.k7_drift) c->s7.k7_drift = dk;
+                const double dn = fabs(sqrt(pi[0] * pi[0] + pi[1] * pi[1] + pi[2] * pi[2]) - 2);
+                if (dn > c->s7.norm7_dev) c->s7.norm7_dev = dn;
             }
             fputc('\n', f);
         }

@@ -7,7 +7,7 @@
 #include <math.h>
 #include <string.h>
 
-enum { SOK3_TABLE1_NDT = 4 };
+enum { SOK3_TABLE1_NDT = 4, SOK3_TABLE1_NROWS = 4 };
 
 static const double paper_cpu[4][SOK3_TABLE1_NDT] = {
     {NAN, 0.62, 20.97, 183.07}, {0.17, 1.47, 11.17, 83.86}, {0.42, 2.88, 21.21, 142.37}, {8.10, 31.65, 199.56, 986.47}};
