@@ -96,15 +96,17 @@ int paper_plots(paper_ctx *c)
             "set output 'fig6.png'\nset terminal pngcairo size 1200,600 enhanced font 'Sans,11'\n"
             "set multiplot layout 1,2 title 'Fig. 6: MRP s(t) over one period of {/Symbol P} (paper\\_s4, from the identity; B = s(T))'\n"
             "set size ratio -1\n"
-            "set title '(a.1) projection on the {/Symbol P}_1{/Symbol P}_2 plane'\nset xlabel 's_1'\nset ylabel 's_2'\n"
+            "set title '(a.1) projection on the (s_1, s_2) plane'\nset xlabel 's_1'\nset ylabel 's_2'\n"
+            "set xtics 0.2\nset ytics 0.2\n" /* s1 spans only about 0.7: the default 0.1 labels overlap */
             "plot 'fig6.csv' every ::1 using 2:3 with lines lw 2, '' every ::1 using 2:3 with points pt 7 ps 0.3, "
             "'-' using 1:2:3 with labels offset 1,1 font ',12', '-' using 1:2 with points pt 7 ps 1.5\n"
             "%.6f,%.6f,B\ne\n%.6f,%.6f\ne\n"
-            "set title '(a.2) projection on the {/Symbol P}_2{/Symbol P}_3 plane'\nset xlabel 's_2'\nset ylabel 's_3'\n"
+            "set title '(a.2) projection on the (s_2, s_3) plane'\nset xlabel 's_2'\nset ylabel 's_3'\n"
+            "set xtics 0.4\nset ytics 0.1\n"
             "plot 'fig6.csv' every ::1 using 3:4 with lines lw 2, '' every ::1 using 3:4 with points pt 7 ps 0.3, "
             "'-' using 1:2:3 with labels offset 1,1 font ',12', '-' using 1:2 with points pt 7 ps 1.5\n"
             "%.6f,%.6f,B\ne\n%.6f,%.6f\ne\n"
-            "unset multiplot\nset size noratio\n",
+            "unset multiplot\nset size noratio\nset xtics autofreq\nset ytics autofreq\n",
             b_s[0][0], b_s[0][1], b_s[0][0], b_s[0][1], b_s[0][1], b_s[0][2], b_s[0][1], b_s[0][2]);
     fprintf(f,
             "# Fig. 7\n"
