@@ -24,6 +24,7 @@ add_library(sok3_paper STATIC ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_temp
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 # for test_reproducible (-O0, without GSL)
 set(SOK3_PAPER_SOURCES ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c PARENT_SCOPE)
+set(SOK3_PAPER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)
 target_include_directories(sok3_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sok3_paper PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3_paper PUBLIC sok3_scenes sok3)
