@@ -59,7 +59,7 @@ sok3_add_test(test_paper      LABEL slow LIBS sok3_paper sok3_scenes sok3 DEFS $
 # byte-identical to the optimised build's.
 add_executable(sok3_o0 ${SOK3_RUNTIME_SOURCES} ${SOK3_CLI_SOURCES} ${SOK3_PAPER_SOURCES})
 target_include_directories(sok3_o0 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/generated/parametric
-  ${SOK3_CLI_INCLUDES} ${PROJECT_SOURCE_DIR}/apps/paper)
+  ${SOK3_CLI_INCLUDES} ${SOK3_PAPER_INCLUDES})
 target_compile_options(sok3_o0 PRIVATE -O0 -ffp-contract=off)  # after the build type's -O3: the last -O wins
 target_link_libraries(sok3_o0 PRIVATE m)
 sok3_add_test(test_reproducible LABEL fast DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
