@@ -1,10 +1,15 @@
 # Benchmarks: print measured figures (medians of repeated batches); never tests.
+# sok3_bench_harness: batch timing and the benchmarks' command line, shared with `sok3 paper`.
+add_library(sok3_bench_harness STATIC harness.c)
+target_include_directories(sok3_bench_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(sok3_bench_harness PRIVATE ${SOK3_C_FLAGS})
+target_link_libraries(sok3_bench_harness PUBLIC m)
 add_executable(bench_steppers bench_steppers.c)
 target_compile_options(bench_steppers PRIVATE ${SOK3_C_FLAGS})
-target_link_libraries(bench_steppers PRIVATE sok3_scenes sok3 m)
+target_link_libraries(bench_steppers PRIVATE sok3_bench_harness sok3_scenes sok3 m)
 add_executable(bench_attitude bench_attitude.c)
 target_compile_options(bench_attitude PRIVATE ${SOK3_C_FLAGS})
-target_link_libraries(bench_attitude PRIVATE sok3_paper sok3_scenes sok3 m)  # table1.h
+target_link_libraries(bench_attitude PRIVATE sok3_paper sok3_bench_harness sok3_scenes sok3 m)  # table1.h
 if(TARGET sok3ref)
   # `cmake --build build --target bench`: the 40-digit reference, then the figures.
   add_custom_target(bench

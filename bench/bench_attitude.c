@@ -17,61 +17,27 @@
  * and hairer_paper (MATH.md 1c). "order" is log2 of the error ratio per halving of dt, from the
  * previous row (dt * 8).
  *
- * Usage: bench_attitude --reference FILE [--repeats N]
+ * Times: CPU time per run, the median of N batches of runs (bench/harness.h); the run itself is the
+ * Table 1 experiment of `sok3 paper` (apps/paper/table1.h).
+ *
+ * Usage: bench_attitude --reference FILE [--repeats N]   (N batches, default 7)
  * FILE: CSV t,pi1,pi2,pi3,q1,q2,q3,q4 on t = k/8, k = 0..240 (sok3ref scenes/paper_s4.toml
  * --dt 1/8 --t-end 30). A benchmark, not a test: it prints measured figures and asserts nothing. */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "harness.h"
+#include "scenes.h"
 #include "sok3/attitude.h"
 #include "sok3/sok3.h"
-#include "scenes.h"
 #include "sok3/stepper.h"
 #include "table1.h"
 
-enum { NREF = 241, EFINE = 12, NFINE = 30 << EFINE, NDT = 4 };
+enum { NREF = SOK3_TABLE1_NREF, EFINE = SOK3_TABLE1_EFINE, NFINE = SOK3_TABLE1_NFINE, NDT = 4 };
 static const int exps[NDT] = {3, 6, 9, 12};
-static double ref_q[NREF][4], std_q[NREF][4]; /* the 40-digit reference; the paper's standard */
-static double (*pi_fine)[3]; /* Lewis-Simo at 2^-12: pi_fine[k] at t = k 2^-12 */
-
-
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int read_reference(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char line[2048];
-    int n = 0;
-    if (!fgets(line, sizeof line, f)) n = -1; /* header */
-    while (n >= 0 && n < NREF && fgets(line, sizeof line, f)) {
-        double t, p[3];
-        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &t, &p[0], &p[1], &p[2], &ref_q[n][0], &ref_q[n][1],
-                   &ref_q[n][2], &ref_q[n][3]) != 8 ||
-            fabs(t - n / 8.0) > 1e-12) {
-            n = -1;
-            break;
-        }
-        ++n;
-    }
-    fclose(f);
-    return n == NREF;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 typedef struct result {
     int ok;
@@ -79,71 +45,22 @@ typedef struct result {
     double error[3]; /* err(std), err(ref), err(LS dt) */
 } result;
 
-/* Run am at dt = 2^-e over [0, 30]: Pi from pi_fine (ls_dt = 0) or from Lewis-Simo at dt; the
- * attitude at t = k/8 into out (if not NULL), the errors against ref_q and std_q into err[2]. */
-static int run(const sok3_attitude_method *am, const sok3_model *m, int e, int ls_dt, double (*out)[4], double err[2],
-               double *iterations_per_step)
+/* One method at dt = 2^-e: timed batches on the stored Pi, then the errors (untimed) against the
+ * standards std = {ref_q, std_q}. */
+static result measure(const sok3_attitude_method *am, const sok3_model *m, int e, int repeats, double (*pi_fine)[3],
+                      double (*const std[2])[4])
 {
-    const double dt = ldexp(1.0, -e);
-    const long n = 30L << e, stride = 1L << (EFINE - e), every = 1L << (e - 3);
-    sok3_attitude_workspace w;
-    sok3_attitude_workspace_init(&w);
-    sok3_workspace ws;
-    sok3_workspace_init(&ws);
-    sok3_attitude_state st;
-    sok3_attitude_init(&st, m->attitude0);
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
-    err[0] = err[1] = 0;
-    if (out) memcpy(out[0], st.q, sizeof out[0]);
-    for (long s = 1; s <= n; ++s) {
-        double next[3];
-        if (!ls_dt) {
-            memcpy(pi, pi_fine[(s - 1) * stride], sizeof pi);
-            memcpy(next, pi_fine[s * stride], sizeof next);
-        } else {
-            memcpy(next, pi, sizeof next);
-            if (sok3_ls_step(m, &ws, dt, next, NULL)) return 0;
-        }
-        if (am->step(m, &w, dt, pi, next, &st)) return 0;
-        memcpy(pi, next, sizeof pi);
-        if (s % every == 0) {
-            const double dr = sok3_quat_distance(st.q, ref_q[s / every]), ds = sok3_quat_distance(st.q, std_q[s / every]);
-            if (dr > err[0]) err[0] = dr;
-            if (ds > err[1]) err[1] = ds;
-            if (out) memcpy(out[s / every], st.q, sizeof out[0]);
-        }
-    }
-    if (iterations_per_step) *iterations_per_step = (double)w.iterations / (double)n;
-    return 1;
-}
-
-/* One method at dt = 2^-e: timed runs on the stored Pi, then the errors (untimed). */
-static result measure(const sok3_attitude_method *am, const sok3_model *m, int e, int repeats)
-{
-    const double dt = ldexp(1.0, -e);
-    const long n = 30L << e, stride = 1L << (EFINE - e);
     result r = {1, 0, 0, 0, {0, 0, 0}};
-    double times[64], err[2];
-    for (int rep = 0; rep < repeats; ++rep) {
-        sok3_attitude_workspace w;
-        sok3_attitude_workspace_init(&w);
-        sok3_attitude_state st;
-        sok3_attitude_init(&st, m->attitude0);
-        const double t0 = cpu_now();
-        for (long s = 0; s < n; ++s)
-            if (am->step(m, &w, dt, pi_fine[s * stride], pi_fine[(s + 1) * stride], &st)) {
-                r.ok = 0;
-                return r;
-            }
-        times[rep] = cpu_now() - t0;
+    double err[2];
+    if (!sok3_table1_time(m, am, e, pi_fine, repeats, &r.cpu)) {
+        r.ok = 0;
+        return r;
     }
-    qsort(times, (size_t)repeats, sizeof times[0], cmp);
-    r.cpu = times[repeats / 2];
-    r.ns_per_step = r.cpu / (double)n * 1e9;
-    if (!run(am, m, e, 0, NULL, err, &r.iterations_per_step)) r.ok = 0;
+    r.ns_per_step = r.cpu / (double)(30L << e) * 1e9;
+    if (!sok3_table1_run(m, am, e, pi_fine, std, NULL, err, &r.iterations_per_step)) r.ok = 0;
     r.error[0] = err[1];
     r.error[1] = err[0];
-    if (!run(am, m, e, 1, NULL, err, NULL)) r.ok = 0;
+    if (!sok3_table1_run(m, am, e, NULL, std, NULL, err, NULL)) r.ok = 0;
     r.error[2] = err[0];
     return r;
 }
@@ -158,29 +75,17 @@ static void print_num(double v, const char *fmt, int width)
 
 int main(int argc, char **argv)
 {
-    const char *reference = NULL;
-    int repeats = 7;
-    for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) {
-            reference = argv[++i];
-        } else if (strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) {
-            repeats = atoi(argv[++i]);
-        } else {
-            fprintf(stderr, "usage: bench_attitude --reference FILE [--repeats N]\n");
-            return 2;
-        }
-    }
-    if (!reference || repeats < 1 || repeats > 64) {
-        fprintf(stderr, "usage: bench_attitude --reference FILE [--repeats N (1..64)]\n");
+    static double ref_q[NREF][4], std_q[NREF][4]; /* the 40-digit reference; the paper's standard */
+    static double ref_rows[NREF][7];
+    sok3_bench_args args;
+    if (!sok3_bench_parse_args(argc, argv, "bench_attitude", 7, &args)) return 2;
+    if (!sok3_bench_read_reference("bench_attitude", args.reference, NREF, 7, "t,pi1,pi2,pi3,q1,q2,q3,q4",
+                                   &ref_rows[0][0]))
         return 2;
-    }
-    if (!read_reference(reference)) {
-        fprintf(stderr, "bench_attitude: %s: expected %d rows t,pi1,pi2,pi3,q1,q2,q3,q4 at t = k/8, k = 0..240, after a header\n",
-                reference, NREF);
-        return 2;
-    }
+    for (int k = 0; k < NREF; ++k) memcpy(ref_q[k], &ref_rows[k][3], sizeof ref_q[k]);
+    const int repeats = args.repeats;
     const sok3_model *m = sok3_scene_find("paper_s4");
-    pi_fine = malloc(sizeof *pi_fine * (NFINE + 1));
+    double (*pi_fine)[3] = malloc(sizeof *pi_fine * (NFINE + 1)); /* Lewis-Simo at 2^-12: t = k 2^-12 */
     if (!m || !pi_fine) {
         fprintf(stderr, "bench_attitude: cannot set up paper_s4\n");
         return 1;
@@ -197,18 +102,19 @@ int main(int argc, char **argv)
             }
         }
     }
+    double (*const std[2])[4] = {ref_q, std_q};
     {
         double err[2];
-        memcpy(std_q, ref_q, sizeof std_q); /* placeholder while the standard itself is computed */
-        if (!run(&sok3_attitude_rk4, m, EFINE, 0, std_q, err, NULL)) {
+        double (*const ref_only[2])[4] = {ref_q, NULL};
+        if (!sok3_table1_run(m, &sok3_attitude_rk4, EFINE, pi_fine, ref_only, std_q, err, NULL)) {
             fprintf(stderr, "bench_attitude: the RK4 standard failed\n");
             return 1;
         }
         printf("paper_s4, [0, 30], q(0) = identity, Pi from Lewis-Simo at dt = 2^-12; CPU time of the attitude steps,\n"
-               "median of %d repeats; errors (69) on t = k/8 against: std = RK4 at 2^-12 on the same Pi (the paper's\n"
+               "median of %d batches; errors (69) on t = k/8 against: std = RK4 at 2^-12 on the same Pi (the paper's\n"
                "standard), ref = %s (40 digits; the paper's standard is %.2e from it),\n"
                "LS dt = the same reference with the attitude driven by Lewis-Simo at dt. Paper: Table 1.\n\n",
-               repeats, reference, err[0]);
+               repeats, args.reference, err[0]);
     }
     printf("%-13s %6s %9s %8s %6s %11s %5s %11s %5s %11s %5s | %-6s %7s %11s %5s\n", "method", "dt", "CPU s", "ns/step",
            "iter", "err(std)", "order", "err(ref)", "order", "err(LS dt)", "order", "paper", "CPU s", "error", "order");
@@ -217,7 +123,7 @@ int main(int argc, char **argv)
         const int row = paper_row(am->name);
         double prev[3] = {NAN, NAN, NAN}, prev_paper = NAN;
         for (int j = 0; j < NDT; ++j) {
-            const result r = measure(am, m, exps[j], repeats);
+            const result r = measure(am, m, exps[j], repeats, pi_fine, std);
             printf("%-13s  2^-%-2d ", j == 0 ? am->name : "", exps[j]);
             if (!r.ok) {
                 printf("%9s\n", "failed");

@@ -6,49 +6,24 @@
  *   - the same with the parametric kernels bound to the scene,
  *   - a plain generic Lewis-Simo (3x3 matrices, LU solves, finite-difference Jacobian) as the
  *     baseline a user would write without the generator.
- * Usage: bench_steppers --reference FILE [--repeats N]   (default 31, after one warm-up run)
+ * Times: CPU time per step, the median of N batches of whole runs (bench/harness.h; a batch lasts at
+ * least 2 ms, its size set by one warm-up run).
+ * Usage: bench_steppers --reference FILE [--repeats N]   (N batches, default 31)
  * FILE: CSV t,pi1,pi2,pi3,... of the reference on the grid t = k/8 (sok3ref --dt 1/8 --t-end 30).
  * A benchmark, not a test: it prints measured figures and asserts nothing about time. */
-#define _POSIX_C_SOURCE 199309L
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "sok3/sok3.h"
+#include "harness.h"
 #include "scenes.h"
+#include "sok3/sok3.h"
 #include "sok3/stepper.h"
 #include "sok3_parametric.h"
 
 enum { NREF = 241 }; /* t = 0, 1/8, ..., 30 */
-static double ref[NREF][3];
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int read_reference(const char *path)
-{
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char line[1024];
-    int n = 0;
-    if (!fgets(line, sizeof line, f)) n = -1; /* header */
-    while (n >= 0 && n < NREF && fgets(line, sizeof line, f)) {
-        double t;
-        if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &ref[n][0], &ref[n][1], &ref[n][2]) != 4 || fabs(t - n / 8.0) > 1e-12) {
-            n = -1;
-            break;
-        }
-        ++n;
-    }
-    fclose(f);
-    return n == NREF;
-}
 
 /* ---- the generic baseline: what one writes with 3x3 matrix routines ---- */
 
@@ -158,17 +133,54 @@ static const char *const kind_names[] = {"lewis_simo specialised",
                                          "munthe_kaas parametric",
                                          "lewis_simo generic (FD Jacobian)"};
 
-static int cmp(const void *a, const void *b)
+/* One whole run over [0, 30], the unit that is timed: the steps and, every 1/8, the error (53). */
+typedef struct run {
+    enum kind kind;
+    const sok3_model *m;
+    const generic_body *gb;
+    double (*ref)[3];
+    double dt;
+    long n, every;
+    double error, iterations_per_step; /* of the last run */
+} run;
+
+static int run_once(void *ctx)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    run *r = ctx;
+    const sok3_model *m = r->m;
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    if (r->kind == LS_NOHISTORY) w.extrapolation = 0;
+    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+    int generic_iters = 0;
+    for (long s = 1; s <= r->n; ++s) {
+        int rc;
+        switch (r->kind) {
+        case LS_SPEC:
+        case LS_RESIDUAL:
+        case LS_NOHISTORY:
+        case LS_PAR: rc = sok3_ls_step(m, &w, r->dt, pi, NULL); break;
+        case MK_SPEC:
+        case MK_PAR: rc = sok3_mk_step(m, &w, r->dt, pi, NULL); break;
+        default: rc = generic_ls_step(r->gb, r->dt, pi, w.tol, w.max_iter, &generic_iters) ? SOK3_OK : SOK3_ENOCONV;
+        }
+        if (rc) return 0;
+        if (s % r->every == 0) { /* (53), on the reference grid; cheap next to a step */
+            const double *p = r->ref[s / r->every];
+            const double e = sqrt((pi[0] - p[0]) * (pi[0] - p[0]) + (pi[1] - p[1]) * (pi[1] - p[1]) +
+                                  (pi[2] - p[2]) * (pi[2] - p[2]));
+            if (e > err) err = e;
+        }
+    }
+    r->error = err;
+    r->iterations_per_step =
+        r->kind == LS_GENERIC ? (double)generic_iters / (double)r->n : (double)w.iterations / (double)r->n;
+    return 1;
 }
 
-static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
+static result measure(enum kind k, const sok3_model *m, double (*ref)[3], double dt, int repeats)
 {
-    const long n = (long)(30 / dt + 0.5), every = (long)(0.125 / dt + 0.5);
-    double times[64];
-    result r = {0, 0, 0, 1};
+    result res = {0, 0, 0, 1};
     generic_body gb;
     for (int i = 0; i < 3; ++i) {
         gb.k[i] = m->kdiag[i];
@@ -176,68 +188,27 @@ static result measure(enum kind k, const sok3_model *m, double dt, int repeats)
     }
     sok3_model residual_path = *m;
     residual_path.ls_newton = NULL; /* the stepper falls back to ls_residual and a 3x3 solve */
-    if (k == LS_RESIDUAL) m = &residual_path;
-    for (int rep = -1; rep < repeats; ++rep) { /* rep -1 warms caches and branch predictors */
-        sok3_workspace w;
-        sok3_workspace_init(&w);
-        if (k == LS_NOHISTORY) w.extrapolation = 0;
-        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
-        int generic_iters = 0;
-        const double t0 = now();
-        for (long s = 1; s <= n; ++s) {
-            int rc;
-            switch (k) {
-            case LS_SPEC:
-            case LS_RESIDUAL:
-            case LS_NOHISTORY:
-            case LS_PAR: rc = sok3_ls_step(m, &w, dt, pi, NULL); break;
-            case MK_SPEC:
-            case MK_PAR: rc = sok3_mk_step(m, &w, dt, pi, NULL); break;
-            default: rc = generic_ls_step(&gb, dt, pi, w.tol, w.max_iter, &generic_iters) ? SOK3_OK : SOK3_ENOCONV;
-            }
-            if (rc) {
-                r.ok = 0;
-                return r;
-            }
-            if (s % every == 0) { /* (53), on the reference grid; cheap next to a step */
-                const double *p = ref[s / every];
-                const double e = sqrt((pi[0] - p[0]) * (pi[0] - p[0]) + (pi[1] - p[1]) * (pi[1] - p[1]) +
-                                      (pi[2] - p[2]) * (pi[2] - p[2]));
-                if (e > err) err = e;
-            }
-        }
-        if (rep < 0) continue;
-        times[rep] = (now() - t0) / (double)n * 1e9;
-        r.error = err;
-        r.iterations_per_step = k == LS_GENERIC ? (double)generic_iters / (double)n : (double)w.iterations / (double)n;
+    run r = {k, k == LS_RESIDUAL ? &residual_path : m, &gb, ref, dt, (long)(30 / dt + 0.5), (long)(0.125 / dt + 0.5),
+             0, 0};
+    double seconds;
+    if (!sok3_bench_measure(run_once, &r, repeats, &seconds)) {
+        res.ok = 0;
+        return res;
     }
-    qsort(times, (size_t)repeats, sizeof times[0], cmp);
-    r.ns_per_step = times[repeats / 2];
-    return r;
+    res.ns_per_step = seconds / (double)r.n * 1e9;
+    res.error = r.error;
+    res.iterations_per_step = r.iterations_per_step;
+    return res;
 }
 
 int main(int argc, char **argv)
 {
-    const char *reference = NULL;
-    int repeats = 31;
-    for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--reference") == 0 && i + 1 < argc) {
-            reference = argv[++i];
-        } else if (strcmp(argv[i], "--repeats") == 0 && i + 1 < argc) {
-            repeats = atoi(argv[++i]);
-        } else {
-            fprintf(stderr, "usage: bench_steppers --reference FILE [--repeats N]\n");
-            return 2;
-        }
-    }
-    if (!reference || repeats < 1 || repeats > 64) {
-        fprintf(stderr, "usage: bench_steppers --reference FILE [--repeats N (1..64)]\n");
-        return 2;
-    }
-    if (!read_reference(reference)) {
-        fprintf(stderr, "bench_steppers: %s: expected %d rows t = k/8, k = 0..240, after a header\n", reference, NREF);
-        return 2;
-    }
+    static double ref[NREF][3];
+    sok3_bench_args args;
+    if (!sok3_bench_parse_args(argc, argv, "bench_steppers", 31, &args)) return 2;
+    if (!sok3_bench_read_reference("bench_steppers", args.reference, NREF, 3, "t,pi1,pi2,pi3,...", &ref[0][0])) return 2;
+    const char *reference = args.reference;
+    const int repeats = args.repeats;
     const sok3_model *spec = sok3_scene_find("paper_s4");
     sok3_model par;
     double parblock[SOK3_PARAMETRIC_NPAR];
@@ -246,12 +217,12 @@ int main(int argc, char **argv)
         return 1;
     }
     memcpy(par.pi0, spec->pi0, sizeof par.pi0);
-    printf("paper_s4, T = 30, error (53) against the reference %s; median of %d repeats\n\n", reference, repeats);
+    printf("paper_s4, T = 30, error (53) against the reference %s; median of %d batches\n\n", reference, repeats);
     printf("%-34s %8s %12s %10s %12s\n", "method", "dt", "ns/step", "iter/step", "error");
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
         for (int k = 0; k < NKINDS; ++k) {
-            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec, dt, repeats);
+            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec, ref, dt, repeats);
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
             else

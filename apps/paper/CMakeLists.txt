@@ -19,15 +19,19 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/report_template.c.new
   "const size_t paper_report_template_len = ${nbytes};\n")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/report_template.c.new ${CMAKE_CURRENT_BINARY_DIR}/report_template.c COPYONLY)
 
-set(sources main.c fig12.c fig34.c wp.c table1.c sec7.c fig89.c plots.c report.c template.c elliptic.c)
+# table1_runs.c is the Table 1 experiment that bench_attitude runs too; the timing harness is
+# bench/harness.c (the target sok3_bench_harness, bench/CMakeLists.txt).
+set(sources main.c fig12.c fig34.c wp.c table1.c table1_runs.c sec7.c fig89.c plots.c report.c template.c
+  elliptic.c)
 add_library(sok3_paper STATIC ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c)
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-# for test_reproducible (-O0, without GSL)
-set(SOK3_PAPER_SOURCES ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c PARENT_SCOPE)
-set(SOK3_PAPER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} PARENT_SCOPE)
+# for test_reproducible: the same program at -O0 (without GSL)
+set(SOK3_PAPER_SOURCES ${sources} ${CMAKE_CURRENT_BINARY_DIR}/report_template.c ${PROJECT_SOURCE_DIR}/bench/harness.c
+  PARENT_SCOPE)
+set(SOK3_PAPER_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/bench PARENT_SCOPE)
 target_include_directories(sok3_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(sok3_paper PRIVATE ${SOK3_C_FLAGS})
-target_link_libraries(sok3_paper PUBLIC sok3_scenes sok3)
+target_link_libraries(sok3_paper PUBLIC sok3_bench_harness sok3_scenes sok3)
 find_package(GSL QUIET)
 if(GSL_FOUND)
   message(STATUS "sok3: GSL ${GSL_VERSION} found: sok3 paper measures the odeiv2 peers")

@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 
+#include "harness.h"
 #include "paper_impl.h"
 
 const sok3_stepper *const paper_steppers[2] = {&sok3_lewis_simo, &sok3_munthe_kaas};
@@ -33,6 +34,18 @@ static int dyn_run(const paper_ctx *c, const sok3_stepper *st, int e, int check,
         r->iter_per_step = (double)w.iterations / (double)n;
     }
     return 1;
+}
+
+typedef struct timed_run {
+    const paper_ctx *c;
+    const sok3_stepper *st;
+    int e;
+} timed_run;
+
+static int run_once(void *ctx)
+{
+    const timed_run *t = ctx;
+    return dyn_run(t->c, t->st, t->e, 0, NULL);
 }
 
 static int write_csv(paper_ctx *c)
@@ -71,13 +84,8 @@ int paper_fig12(paper_ctx *c, int emax)
             dyn_result *r = &c->f12.dyn[k][j];
             r->e = e;
             r->steps = 30L << e;
-            double t[MAXREP];
-            for (int rep = 0; rep < c->repeats; ++rep) {
-                const double t0 = paper_cpu_now();
-                if (!dyn_run(c, paper_steppers[k], e, 0, r)) goto failed;
-                t[rep] = paper_cpu_now() - t0;
-            }
-            r->cpu = paper_median(t, c->repeats);
+            timed_run t = {c, paper_steppers[k], e};
+            if (!sok3_bench_measure(run_once, &t, c->repeats, &r->cpu)) goto failed;
             r->ns_per_step = r->cpu / (double)r->steps * 1e9;
             if (!dyn_run(c, paper_steppers[k], e, 1, r)) goto failed;
             paper_progress("fig1-2: %-11s dt = 2^-%-2d %8.1f ns/step  %5.2f Newton it/step  error %.3e (exact), "

@@ -36,10 +36,10 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "elliptic.h"
+#include "harness.h"
 #include "paper.h"
 #include "paper_impl.h"
 #include "scenes.h"
@@ -66,25 +66,6 @@ void paper_progress(const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
-}
-
-double paper_cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-double paper_median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof v[0], cmp_double);
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 /* ---- files in the temporary directory ---- */
@@ -348,13 +329,13 @@ int sok3_paper_main(int argc, char **argv)
         return 1;
     }
     paper_progress("writing into %s (via %s)%s", c->outdir, c->tmpdir, quick ? ", quick" : "");
-    const double t0 = paper_cpu_now();
+    const double t0 = sok3_bench_cpu_now();
     const int ok = run(c);
     if (!ok) {
         remove_tmpdir(c);
         fprintf(stderr, "sok3 paper: failed; %s is as it was\n", c->outdir);
     } else {
-        paper_progress("done in %.1f s CPU: %s/REPORT.md", paper_cpu_now() - t0, c->outdir);
+        paper_progress("done in %.1f s CPU: %s/REPORT.md", sok3_bench_cpu_now() - t0, c->outdir);
     }
     release(c);
     return ok ? 0 : 1;

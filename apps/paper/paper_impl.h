@@ -25,7 +25,6 @@ enum {
     EFINE = 12,             /* the references live on t = k 2^-12 */
     NFINE = 30 << EFINE,    /* ... k = 0..NFINE, on [0, 30] */
     PATHMAX = 4096,
-    MAXREP = 16,            /* repeats of a timing */
     NDYN = 16,              /* step sizes of Figs. 1-2 */
     N34 = 240,              /* steps of Figs. 3-4 */
     WPMAX = 16, NPEER = 3, NDRIFT = 5,
@@ -73,7 +72,7 @@ typedef struct drift_result {
 
 typedef struct att_result {
     int ok;
-    double cpu, ns_per_step, err_std, err_exact, err_e2e;
+    double cpu, ns_per_step, iter_per_step, err_std, err_exact, err_e2e;
 } att_result;
 
 typedef struct run89 {
@@ -142,10 +141,9 @@ void paper_join(char *dst, size_t n, const char *a, const char *b);
 FILE *paper_open_out(paper_ctx *c, const char *name);
 int paper_close_out(const paper_ctx *c, FILE *f, const char *name);
 int paper_run_program(const char *dir, char *const argv[], int quiet);
-double paper_cpu_now(void);
-double paper_median(double *v, int n);
 
 /* the steps, in the order main.c runs them */
+/* Timings (bench/harness.h): repeats batches, each of as many runs as last 2 ms, the median. */
 int paper_fig12(paper_ctx *c, int emax);
 int paper_fig34(paper_ctx *c);
 int paper_figwp(paper_ctx *c, int emax);

@@ -206,6 +206,13 @@ static void vars_table1(const paper_ctx *c, tpl *t)
     tpl_long(t, "ntab", ntab);
     tpl_long(t, "e_tab_fine", paper_tab_exps[ntab - 1]);
     tpl_bool(t, "hairer_dearest_coarse", hairer_dearest);
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k)
+        if (!strcmp(sok3_attitude_methods[k]->name, "hairer")) {
+            const att_result *a = c->t1.att[k];
+            tpl_double(t, "hairer_it_coarse", a[0].iter_per_step);
+            tpl_double(t, "hairer_it_fine", a[ntab - 1].iter_per_step);
+            tpl_bool(t, "hairer_fewer_iterations", a[ntab - 1].iter_per_step < a[0].iter_per_step);
+        }
     const double hairer_heun = ns[2][1] / ns[1][1];
     tpl_double(t, "hairer_heun_fine", hairer_heun);
     tpl_bool(t, "hairer_like_heun_fine", hairer_heun > 2.0 / 3 && hairer_heun < 1.5);

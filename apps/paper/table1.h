@@ -1,13 +1,29 @@
-/* The paper's published Table 1 (CPU time in s on its 450 MHz Pentium, global error (69)) at
- * dt = 2^-3, 2^-6, 2^-9, 2^-12, rows Heun, AKW, Buss, Hairer; NAN: not given. Shared by
- * `sok3 paper` (apps/paper/table1.c) and bench/bench_attitude.c. */
+/* The paper's Table 1 and the experiment behind it, shared by `sok3 paper` (table1.c) and
+ * bench/bench_attitude.c.
+ *
+ * The published table: CPU time in s on the paper's 450 MHz Pentium and global error (69) at
+ * dt = 2^-3, 2^-6, 2^-9, 2^-12, rows Heun, AKW, Buss, Hairer; NAN: not given.
+ *
+ * The experiment (table1_runs.c): an attitude method on the paper's scene over [0, 30] from the
+ * scene's attitude0 and pi0 at dt = 2^-e, driven as in the paper by Pi from Lewis-Simo at 2^-12
+ * sampled at dt (or by Lewis-Simo at dt itself, end to end), the error (69) on t = k/8 against
+ * given standards, and the CPU time of the attitude steps alone. No printing. */
 #ifndef SOK3_PAPER_TABLE1_H
 #define SOK3_PAPER_TABLE1_H
 
 #include <math.h>
 #include <string.h>
 
-enum { SOK3_TABLE1_NDT = 4, SOK3_TABLE1_NROWS = 4 };
+#include "sok3/attitude.h"
+#include "sok3/sok3.h"
+
+enum {
+    SOK3_TABLE1_NDT = 4,
+    SOK3_TABLE1_NROWS = 4,
+    SOK3_TABLE1_EFINE = 12,                        /* the stored Pi: t = k 2^-12 ... */
+    SOK3_TABLE1_NFINE = 30 << SOK3_TABLE1_EFINE,   /* ... k = 0..NFINE */
+    SOK3_TABLE1_NREF = 241                         /* the standards: t = k/8, k = 0..240 */
+};
 
 static const double paper_cpu[4][SOK3_TABLE1_NDT] = {
     {NAN, 0.62, 20.97, 183.07}, {0.17, 1.47, 11.17, 83.86}, {0.42, 2.88, 21.21, 142.37}, {8.10, 31.65, 199.56, 986.47}};
@@ -26,5 +42,18 @@ static inline int paper_row(const char *name)
     if (!strcmp(name, "hairer") || !strcmp(name, "hairer_paper")) return 3;
     return -1;
 }
+
+/* am at dt = 2^-e (3 <= e <= 12) over [0, 30]. Pi from pi (t = k 2^-12, sampled every 2^(12-e))
+ * or, if pi is NULL, from Lewis-Simo at dt. At t = k/8: the error (69) against std[0] and std[1]
+ * (NULL: none, error 0) into err[0], err[1], and the attitude into out[k] (if out is not NULL).
+ * The method's Newton iterations per step into *iterations (if not NULL). Returns 0 if a step
+ * fails. */
+int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi)[3],
+                    double (*const std[2])[4], double (*out)[4], double err[2], double *iterations);
+
+/* The CPU time [s] of the attitude steps alone of one such run on the stored pi: the median over
+ * `batches` batches (bench/harness.h). Returns 0 if a step fails. */
+int sok3_table1_time(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi)[3], int batches,
+                     double *seconds);
 
 #endif /* SOK3_PAPER_TABLE1_H */

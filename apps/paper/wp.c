@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 
+#include "harness.h"
 #include "paper_impl.h"
 
 const char *const paper_peer_names[NPEER] = {"gsl_rk4", "gsl_rk4imp", "gsl_rk8pd"};
@@ -24,7 +25,7 @@ static int kit_drift(paper_ctx *c)
         sok3_workspace w;
         sok3_workspace_init(&w);
         double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
-        const double t0 = paper_cpu_now();
+        const double t0 = sok3_bench_cpu_now();
         for (unsigned long s = 1; s <= r->steps; ++s) {
             if (paper_steppers[k]->step(model, &w, r->dt, pi, NULL)) {
                 fprintf(stderr, "sok3 paper: drift: %s failed at step %lu\n", r->name, s);
@@ -32,12 +33,24 @@ static int kit_drift(paper_ctx *c)
             }
             paper_hk_track(model, pi, h0, c0, &r->dh, &r->dk);
         }
-        r->cpu = paper_cpu_now() - t0;
+        r->cpu = sok3_bench_cpu_now() - t0;
     }
     return 1;
 }
 
 #ifdef SOK3_HAVE_GSL
+typedef struct timed_run {
+    const paper_ctx *c;
+    int kind;
+    wp_result *r;
+} timed_run;
+
+static int run_once(void *ctx)
+{
+    const timed_run *t = ctx;
+    return paper_peer_run(t->c, t->kind, t->r->e, t->r->tol, 30, 0, NULL, NULL, NULL, &t->r->steps);
+}
+
 /* The peers at the dts of Figs. 1-2 (rk8pd at tol = 1e-3.., a decade apart, --quick two), then
  * their long runs. */
 static int peers(paper_ctx *c, int emax)
@@ -50,13 +63,8 @@ static int peers(paper_ctx *c, int emax)
             wp_result *r = &c->wp.peer[kind][j];
             r->e = kind < 2 ? 3 + j : 0;
             r->tol = kind < 2 ? NAN : pow(10.0, -(3 + (c->quick ? 2 : 1) * j));
-            double t[MAXREP];
-            for (int rep = 0; rep < c->repeats; ++rep) {
-                const double t0 = paper_cpu_now();
-                if (!paper_peer_run(c, kind, r->e, r->tol, 30, 0, NULL, NULL, NULL, &r->steps)) return 0;
-                t[rep] = paper_cpu_now() - t0;
-            }
-            r->cpu = paper_median(t, c->repeats);
+            timed_run t = {c, kind, r};
+            if (!sok3_bench_measure(run_once, &t, c->repeats, &r->cpu)) return 0;
             if (!paper_peer_run(c, kind, r->e, r->tol, 30, 1, &r->err, NULL, NULL, &r->steps)) return 0;
             if (kind < 2)
                 paper_progress("fig_wp: %-10s dt = 2^-%-2d %8.1f ns/step  error %.3e", paper_peer_names[kind], r->e,
@@ -71,9 +79,9 @@ static int peers(paper_ctx *c, int emax)
         r->name = paper_peer_names[kind];
         r->dt = kind < 2 ? 0.125 : NAN;
         r->tol = kind < 2 ? NAN : paper_drift_tol;
-        const double t0 = paper_cpu_now();
+        const double t0 = sok3_bench_cpu_now();
         if (!paper_peer_run(c, kind, 3, paper_drift_tol, c->wp.drift_t, 2, NULL, &r->dh, &r->dk, &r->steps)) return 0;
-        r->cpu = paper_cpu_now() - t0;
+        r->cpu = sok3_bench_cpu_now() - t0;
     }
     return 1;
 }
