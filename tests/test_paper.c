@@ -1,9 +1,10 @@
-/* sok3 paper, run as a program, and the Jacobi-elliptic reference (sok3/elliptic.h).
+/* sok3 paper, run as a program, and the Jacobi-elliptic reference (apps/paper/elliptic.h).
  *
- *   - `sok3 paper --quick --out TMP` (fork and exec): exit 0; every CSV with its header and rows,
- *     every PNG non-empty with the PNG signature, REPORT.md mentioning every figure and Table 1,
- *     no temporary directory left; the observed orders within bounds (LS and MK order 2 against
- *     the exact solution, the attitude methods order 2, the paper's Buss and Hairer order 1);
+ *   - `sok3 paper --quick --out TMP` (run by tests/proc.h): exit 0; every CSV with its header and
+ *     rows, every PNG non-empty with the PNG signature, REPORT.md mentioning every figure, Table 1
+ *     and the sections in its title, with every template tag filled; no temporary directory left;
+ *     the observed orders within bounds (LS and MK order 2 against the exact solution, the
+ *     attitude methods order 2, the paper's Buss and Hairer order 1);
  *     fig_wp.csv with a row per kit method and dt and, built with SOK3_HAVE_GSL, the GSL peers
  *     (rk4 and rk4imp of order 4, rk8pd more accurate at tighter tolerances); table_drift.csv: LS,
  *     MK and rk4imp keep H and K to 1e-10 over T = 10^3, GSL's rk4 drifts more than LS;
@@ -16,20 +17,14 @@
 
 #include <criterion/criterion.h>
 
-#include "files.h"
+#include "proc.h"
 
 #include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <ftw.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "elliptic.h"
 #include "sok3/sok3.h"
@@ -47,52 +42,9 @@
 
 TestSuite(paper, .timeout = 300);
 
-enum { PATH_LEN = 4096 };
-static char workdir[PATH_LEN];
+enum { PATH_LEN = PROC_PATH_LEN };
 
-static void workdir_make(void)
-{
-    const char *tmp = getenv("TMPDIR");
-    if (tmp == NULL || *tmp == '\0') tmp = "/tmp";
-    snprintf(workdir, sizeof workdir, "%s/sok3_paper_XXXXXX", tmp);
-    cr_assert_not_null(mkdtemp(workdir), "mkdtemp(%s): %s", workdir, strerror(errno));
-}
-
-static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
-{
-    (void)st;
-    (void)flag;
-    (void)ftw;
-    return remove(path);
-}
-
-static void workdir_remove(void)
-{
-    chmod(workdir, 0700);
-    nftw(workdir, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
-}
-
-/* Runs argv[0] with argv, stdout to out_path, stderr to err_path; returns the exit status. */
-static int run(char *const argv[], const char *out_path, const char *err_path)
-{
-    fflush(NULL);
-    pid_t pid = fork();
-    cr_assert_neq(pid, -1, "fork: %s", strerror(errno));
-    if (pid == 0) {
-        int in = open("/dev/null", O_RDONLY);
-        int out = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        int err = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-        if (in < 0 || out < 0 || err < 0) _exit(126);
-        dup2(in, 0);
-        dup2(out, 1);
-        dup2(err, 2);
-        execv(argv[0], argv);
-        _exit(127);
-    }
-    int status;
-    cr_assert_eq(waitpid(pid, &status, 0), pid);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+#define sok3(...) proc_runl(SOK3_CLI_PATH, __VA_ARGS__)
 
 static void path_in(char *dst, const char *dir, const char *name)
 {
@@ -150,19 +102,14 @@ static int field_is(const char *line, const char *name)
     return strncmp(line, name, n) == 0 && line[n] == ',';
 }
 
-Test(paper, quick_run_writes_everything)
+Test(paper, quick_run_writes_everything, .init = workdir_make, .fini = workdir_remove)
 {
-    workdir_make();
-    char out[PATH_LEN], so[PATH_LEN], se[PATH_LEN];
-    path_in(out, workdir, "paper");
-    path_in(so, workdir, "stdout.txt");
-    path_in(se, workdir, "stderr.txt");
-    char *argv[] = {SOK3_CLI_PATH, "paper", "--quick", "--out", out, NULL};
-    int status = run(argv, so, se);
-    char *err = read_text(se);
-    cr_assert_eq(status, 0, "sok3 paper --quick: status %d, stderr:\n%s", status, err);
-    cr_assert(strstr(err, "ns/step") != NULL, "no progress lines with ns/step on stderr");
-    free(err);
+    char out[PATH_LEN];
+    workdir_path(out, "paper");
+    struct proc_output o = sok3("paper", "--quick", "--out", out, NULL);
+    cr_assert_eq(o.status, 0, "sok3 paper --quick: status %d, stderr:\n%s", o.status, o.err);
+    cr_assert(strstr(o.err, "ns/step") != NULL, "no progress lines with ns/step on stderr");
+    proc_output_free(&o);
 
     /* exactly the expected files, no temporary directory left */
     static const char *const files[] = {"fig1.csv", "fig1.png", "fig2.csv", "fig2.png", "fig3.csv",   "fig3.png",
@@ -413,6 +360,7 @@ Test(paper, quick_run_writes_everything)
                                           "![Fig. 6](fig6.png)", "![Fig. 7](fig7.png)", "![Fig. 8](fig8.png)",
                                           "![Fig. 9](fig9.png)", "## Section 7",
                                           "![Fig. WP](fig_wp.png)", "Where each method wins",
+                                          "reproducing the paper's sections 4, 6 and 7",
 #ifdef SOK3_HAVE_GSL
                                           "gsl_rk4imp", "gsl_rk8pd"
 #else
@@ -421,64 +369,52 @@ Test(paper, quick_run_writes_everything)
     };
     for (size_t k = 0; k < sizeof needles / sizeof needles[0]; ++k)
         cr_assert(strstr(rep, needles[k]) != NULL, "REPORT.md does not mention %s", needles[k]);
+    cr_assert_null(strstr(rep, "{{"), "REPORT.md has an unfilled template tag: %.80s", strstr(rep, "{{"));
     free(rep);
-    workdir_remove();
 }
 
-Test(paper, usage_errors)
+Test(paper, usage_errors, .init = workdir_make, .fini = workdir_remove)
 {
-    workdir_make();
-    char so[PATH_LEN], se[PATH_LEN];
-    path_in(so, workdir, "stdout.txt");
-    path_in(se, workdir, "stderr.txt");
-    char *a1[] = {SOK3_CLI_PATH, "paper", "--bogus", NULL};
-    cr_assert_eq(run(a1, so, se), 2);
-    char *a2[] = {SOK3_CLI_PATH, "paper", "--out", NULL};
-    cr_assert_eq(run(a2, so, se), 2);
-    char *a3[] = {SOK3_CLI_PATH, "paper", "--help", NULL};
-    cr_assert_eq(run(a3, so, se), 0);
-    char *text = read_text(so);
-    cr_assert(strstr(text, "usage: sok3 paper") != NULL);
-    free(text);
-    workdir_remove();
+    struct proc_output o = sok3("paper", "--bogus", NULL);
+    cr_assert_eq(o.status, 2);
+    proc_output_free(&o);
+    o = sok3("paper", "--out", NULL);
+    cr_assert_eq(o.status, 2);
+    proc_output_free(&o);
+    o = sok3("paper", "--help", NULL);
+    cr_assert_eq(o.status, 0);
+    cr_assert(strstr(o.out, "usage: sok3 paper") != NULL);
+    proc_output_free(&o);
 }
 
 /* An output folder that cannot be created: its parent is a regular file (root ignores permission
  * bits, so a read-only folder would not fail in CI). Exit status 1, a message, nothing written. */
-Test(paper, an_output_folder_that_cannot_be_created_is_an_error)
+Test(paper, an_output_folder_that_cannot_be_created_is_an_error, .init = workdir_make, .fini = workdir_remove)
 {
-    workdir_make();
-    char blocker[PATH_LEN], out[PATH_LEN], so[PATH_LEN], se[PATH_LEN];
-    path_in(blocker, workdir, "blocker");
-    path_in(so, workdir, "stdout.txt");
-    path_in(se, workdir, "stderr.txt");
+    char blocker[PATH_LEN], out[PATH_LEN];
+    workdir_path(blocker, "blocker");
     FILE *f = fopen(blocker, "w");
     cr_assert_not_null(f);
     fclose(f);
     path_in(out, blocker, "paper");
-    char *a1[] = {SOK3_CLI_PATH, "paper", "--quick", "--out", out, NULL};
-    cr_assert_eq(run(a1, so, se), 1);
-    char *err = read_text(se);
-    cr_assert(strlen(err) > 0, "no message on stderr");
-    free(err);
+    struct proc_output o = sok3("paper", "--quick", "--out", out, NULL);
+    cr_assert_eq(o.status, 1);
+    cr_assert(strlen(o.err) > 0, "no message on stderr");
+    proc_output_free(&o);
     struct stat st;
     cr_assert(stat(blocker, &st) == 0 && S_ISREG(st.st_mode) && st.st_size == 0, "the blocking file was touched");
-    workdir_remove();
 }
 
-Test(paper, elliptic_matches_sok3ref)
+Test(paper, elliptic_matches_sok3ref, .init = workdir_make, .fini = workdir_remove)
 {
-    workdir_make();
-    char so[PATH_LEN], se[PATH_LEN];
-    path_in(so, workdir, "ref.csv");
-    path_in(se, workdir, "stderr.txt");
-    char *argv[] = {SOK3REF_PATH, SOK3_SOURCE_DIR "/scenes/paper_s4.toml", "--dt", "1/8", "--t-end", "30", "--elliptic", NULL};
-    cr_assert_eq(run(argv, so, se), 0);
+    struct proc_output o = proc_runl(SOK3REF_PATH, SOK3_SOURCE_DIR "/scenes/paper_s4.toml", "--dt", "1/8", "--t-end",
+                                     "30", "--elliptic", NULL);
+    cr_assert_eq(o.status, 0, "sok3ref --elliptic: status %d, stderr:\n%s", o.status, o.err);
     const long double inertia[3] = {1, 7.0L / 10, 2.0L / 5}, gains[3] = {0, 0, 5},
                       pi0[3] = {0, 2 * cosl(0.3L), 2 * sinl(0.3L)};
-    sok3_elliptic_orbit o;
-    cr_assert_eq(sok3_elliptic_orbit_init(&o, inertia, gains, pi0), 0);
-    FILE *f = fopen(so, "r");
+    sok3_elliptic_orbit orbit;
+    cr_assert_eq(sok3_elliptic_orbit_init(&orbit, inertia, gains, pi0), 0);
+    FILE *f = fmemopen(o.out, strlen(o.out), "r");
     cr_assert_not_null(f);
     char line[1024];
     cr_assert_not_null(fgets(line, sizeof line, f));
@@ -489,18 +425,18 @@ Test(paper, elliptic_matches_sok3ref)
         long double t, p[3], q[3];
         cr_assert_eq(sscanf(line, "%Lf,%Lf,%Lf,%Lf", &t, &p[0], &p[1], &p[2]), 4, "%s", line);
         cr_assert(fabsl(t - n / 8.0L) < 1e-15L);
-        sok3_elliptic_pi(&o, n / 8.0L, q);
+        sok3_elliptic_pi(&orbit, n / 8.0L, q);
         for (int i = 0; i < 3; ++i) worst = fmaxl(worst, fabsl(p[i] - q[i]));
         ++n;
     }
     fclose(f);
+    proc_output_free(&o);
     cr_assert_eq(n, 241);
     cr_assert_lt((double)worst, 1e-17, "elliptic vs sok3ref: %Lg", worst);
     /* the period: Pi returns to Pi0 */
     long double q[3];
-    sok3_elliptic_pi(&o, o.period, q);
+    sok3_elliptic_pi(&orbit, orbit.period, q);
     for (int i = 0; i < 3; ++i) cr_assert_lt((double)fabsl(q[i] - pi0[i]), 1e-16);
-    workdir_remove();
 }
 
 Test(paper, jacobi_identities)
