@@ -1,4 +1,4 @@
-/* sok3: the Jacobi-elliptic closed form (sok3/elliptic.h, MATH.md 2). */
+/* sok3: the Jacobi-elliptic closed form (elliptic.h, MATH.md 2). */
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
