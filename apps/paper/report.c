@@ -1,0 +1,527 @@
+/* sok3 paper: REPORT.md. The prose is report.md.in (embedded at build time as
+ * paper_report_template); this file computes what it quotes from the measurements in the context:
+ * the values, the conditions that choose its sentences, and the rows of its tables. */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "paper_impl.h"
+#include "table1.h"
+#include "template.h"
+
+/* report_template.c, written by CMake from report.md.in */
+extern const unsigned char paper_report_template[];
+extern const size_t paper_report_template_len;
+
+/* ---- table rows: text built with a memory stream, the last newline dropped ---- */
+
+typedef struct rows {
+    FILE *f;
+    char *buf;
+    size_t len;
+} rows;
+
+static FILE *rows_open(rows *r)
+{
+    r->buf = NULL;
+    r->len = 0;
+    r->f = open_memstream(&r->buf, &r->len);
+    return r->f;
+}
+
+/* Closes the stream and hands the text to t as name (an allocation failure is remembered by t). */
+static void rows_set(rows *r, tpl *t, const char *name)
+{
+    if (!r->f) {
+        tpl_text_own(t, name, NULL);
+        return;
+    }
+    const int bad = ferror(r->f);
+    if (fclose(r->f) != 0 || bad) {
+        free(r->buf);
+        tpl_text_own(t, name, NULL);
+        return;
+    }
+    if (r->len && r->buf[r->len - 1] == '\n') r->buf[--r->len] = '\0';
+    tpl_text_own(t, name, r->buf);
+}
+
+static void fmt_num(FILE *f, double v, const char *fmt)
+{
+    if (isnan(v))
+        fputs("–", f);
+    else
+        fprintf(f, fmt, v);
+}
+
+/* ---- the header, Figs. 1-4 ---- */
+
+static void vars_fig1234(const paper_ctx *c, tpl *t)
+{
+    tpl_text(t, "options", c->quick ? " --quick" : "");
+    tpl_long(t, "repeats", c->repeats);
+    const dyn_result *ls = c->f12.dyn[0], *mk = c->f12.dyn[1];
+    const int ndyn = c->f12.ndyn, last = ndyn - 1;
+    rows r;
+    if (rows_open(&r))
+        for (int j = 0; j < ndyn; ++j) {
+            fprintf(r.f, "| 2^-%d | %.1f | %.2f | %.1f | %.2f | %.3e | ", ls[j].e, ls[j].ns_per_step,
+                    ls[j].iter_per_step, mk[j].ns_per_step, mk[j].iter_per_step, ls[j].err_exact);
+            fmt_num(r.f, j ? paper_order(ls[j - 1].err_exact, ls[j].err_exact, 1) : NAN, "%.2f");
+            fprintf(r.f, " | %.3e | %.3e | ", mk[j].err_exact, ls[j].err_ls13);
+            fmt_num(r.f, j ? paper_order(ls[j - 1].err_ls13, ls[j].err_ls13, 1) : NAN, "%.2f");
+            fputs(" |\n", r.f);
+        }
+    rows_set(&r, t, "fig12_rows");
+    double mk_ls_diff = 0;
+    for (int j = 0; j < ndyn; ++j) {
+        const double d = fabs(mk[j].err_exact - ls[j].err_exact) / ls[j].err_exact;
+        if (d > mk_ls_diff) mk_ls_diff = d;
+    }
+    tpl_double(t, "mk_ls_cpu_coarse", mk[0].cpu / ls[0].cpu);
+    tpl_double(t, "mk_ls_cpu_fine", mk[last].cpu / ls[last].cpu);
+    tpl_long(t, "e_fine", ls[last].e);
+    tpl_double(t, "mk_it_coarse", mk[0].iter_per_step);
+    tpl_double(t, "ls_it_coarse", ls[0].iter_per_step);
+    /* faster or slower: by more than 5%, the spread of repeated timings on a quiet machine */
+    tpl_bool(t, "mk_slower_coarse", mk[0].cpu > 1.05 * ls[0].cpu);
+    tpl_bool(t, "mk_faster_fine", 1.05 * mk[last].cpu < ls[last].cpu);
+    tpl_bool(t, "mk_slower_fine", mk[last].cpu > 1.05 * ls[last].cpu);
+    tpl_double(t, "mk_it_fine", mk[last].iter_per_step);
+    tpl_double(t, "ls_it_fine", ls[last].iter_per_step);
+    tpl_double(t, "mk_ns_fine", mk[last].ns_per_step);
+    tpl_double(t, "ls_ns_fine", ls[last].ns_per_step);
+    tpl_double(t, "mk_ls_err_diff", mk_ls_diff);
+    tpl_bool(t, "same_errors", mk_ls_diff < 1e-6); /* the Newton tolerance is 1e-14 */
+    const double o_ls = last ? paper_order(ls[last - 1].err_exact, ls[last].err_exact, 1) : NAN,
+                 o_mk = last ? paper_order(mk[last - 1].err_exact, mk[last].err_exact, 1) : NAN;
+    tpl_double(t, "ls_order_fine", o_ls);
+    tpl_double(t, "mk_order_fine", o_mk);
+    tpl_bool(t, "second_order", fabs(o_ls - 2) < 0.1 && fabs(o_mk - 2) < 0.1);
+    tpl_bool(t, "ls13_biased_low", ls[last].err_ls13 < ls[last].err_exact);
+    tpl_double(t, "ls_order13_fine", last ? paper_order(ls[last - 1].err_ls13, ls[last].err_ls13, 1) : NAN);
+    tpl_double(t, "std13_bias", c->std13_bias);
+    tpl_double(t, "ls_err13_fine", ls[last].err_ls13);
+    tpl_double(t, "ls_err_fine", ls[last].err_exact);
+    /* Figs. 3-4 */
+    const double (*hk)[2] = (const double (*)[2])c->f34.hk_max;
+    tpl_double(t, "ls_dh", hk[0][0]);
+    tpl_double(t, "ls_dk", hk[0][1]);
+    tpl_double(t, "mk_dh", hk[1][0]);
+    tpl_double(t, "mk_dk", hk[1][1]);
+    tpl_double(t, "rk4_dh", hk[2][0]);
+    tpl_double(t, "rk4_dk", hk[2][1]);
+    const double kit_dh = fmax(hk[0][0], hk[1][0]), kit_dk = fmax(hk[0][1], hk[1][1]);
+    tpl_bool(t, "hk_roundoff", kit_dh < 1e-12 && kit_dk < 1e-12);
+    tpl_bool(t, "rk4_drifts", hk[2][0] > 100 * kit_dh && hk[2][1] > 100 * kit_dk);
+}
+
+/* ---- Table 1, Fig. 5 ---- */
+
+static void vars_table1(const paper_ctx *c, tpl *t)
+{
+    const int ntab = c->t1.ntab;
+    tpl_double(t, "std_vs_exact", c->t1.std_vs_exact);
+    rows r;
+    if (rows_open(&r))
+        for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+            const char *name = sok3_attitude_methods[k]->name;
+            const int row = paper_row(name);
+            const att_result *a = c->t1.att[k];
+            for (int j = 0; j < ntab; ++j) {
+                fprintf(r.f, "| %s | 2^-%d | %.1f | %.2e | ", j ? "" : name, paper_tab_exps[j], a[j].ns_per_step,
+                        a[j].cpu);
+                if (a[j].err_std == 0)
+                    fputs("(standard) | – | ", r.f);
+                else {
+                    fprintf(r.f, "%.3e | ", a[j].err_std);
+                    fmt_num(r.f, j && a[j - 1].err_std > 0 ? paper_order(a[j - 1].err_std, a[j].err_std, 3) : NAN,
+                            "%.2f");
+                    fputs(" | ", r.f);
+                }
+                fprintf(r.f, "%.3e | %.3e | ", a[j].err_exact, a[j].err_e2e);
+                fmt_num(r.f, j ? paper_order(a[j - 1].err_e2e, a[j].err_e2e, 3) : NAN, "%.2f");
+                if (row >= 0) {
+                    fprintf(r.f, " | %s | ", j ? "" : paper_rows[row]);
+                    fmt_num(r.f, paper_cpu[row][j], "%.2f");
+                    fputs(" | ", r.f);
+                    fmt_num(r.f, paper_err[row][j], "%.5g");
+                    fputs(" | ", r.f);
+                    fmt_num(r.f, j ? paper_order(paper_err[row][j - 1], paper_err[row][j], 3) : NAN, "%.2f");
+                    fputs(" |\n", r.f);
+                } else {
+                    fputs(" | | | | |\n", r.f);
+                }
+            }
+        }
+    rows_set(&r, t, "table1_rows");
+    /* the measured orders quoted in the paragraph */
+    double o_akw = NAN, o_heun = NAN, o_buss = NAN, o_bussp = NAN, o_hair = NAN, o_hairp = NAN;
+    double ns[3][2] = {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}; /* akw_exp, mrp_heun, hairer: coarsest, finest */
+    size_t buss_k = 0, akw_k = 0;
+    double speed_lo = INFINITY, speed_hi = 0;            /* paper CPU / ours */
+    double ratio[2][2] = {{INFINITY, 0}, {INFINITY, 0}}; /* ours / paper error: Heun, AKW (61) */
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const char *name = sok3_attitude_methods[k]->name;
+        const att_result *a = c->t1.att[k];
+        const double o = paper_order(a[0].err_std, a[1].err_std, 3);
+        const int which = !strcmp(name, "akw_exp") ? 0 : !strcmp(name, "mrp_heun") ? 1 : !strcmp(name, "hairer") ? 2 : -1;
+        if (which >= 0) ns[which][0] = a[0].ns_per_step, ns[which][1] = a[ntab - 1].ns_per_step;
+        if (!strcmp(name, "akw_exp")) o_akw = o, akw_k = k;
+        if (!strcmp(name, "buss")) o_buss = o, buss_k = k;
+        if (!strcmp(name, "mrp_heun")) o_heun = o;
+        if (!strcmp(name, "buss_paper")) o_bussp = o;
+        if (!strcmp(name, "hairer")) o_hair = o;
+        if (!strcmp(name, "hairer_paper")) o_hairp = o;
+        const int row = paper_row(name);
+        for (int j = 0; j < ntab && row >= 0; ++j) {
+            const double sp = paper_cpu[row][j] / a[j].cpu;
+            if (sp < speed_lo) speed_lo = sp;
+            if (sp > speed_hi) speed_hi = sp;
+            if (which == 0 || which == 1) {
+                const double q = a[j].err_std / paper_err[row][j];
+                if (q < ratio[which][0]) ratio[which][0] = q;
+                if (q > ratio[which][1]) ratio[which][1] = q;
+            }
+        }
+    }
+    /* per step: is akw_exp the cheapest of the kit's counterparts of the paper's other rows at every
+     * dt, is hairer the dearest at the coarsest; and how often AKW is the cheapest in the paper */
+    int akw_cheapest = 1, hairer_dearest = 1, paper_akw_n = 0;
+    for (int j = 0; j < ntab; ++j) {
+        int paper_cheapest = 1;
+        for (int row = 0; row < SOK3_TABLE1_NROWS; ++row)
+            if (row != 1 && paper_cpu[row][j] < paper_cpu[1][j]) paper_cheapest = 0; /* NAN: not given */
+        paper_akw_n += paper_cheapest;
+        for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+            const int row = paper_row(sok3_attitude_methods[k]->name);
+            if (row >= 0 && row != 1 && c->t1.att[k][j].ns_per_step < c->t1.att[akw_k][j].ns_per_step) akw_cheapest = 0;
+            if (row >= 0 && j == 0 && c->t1.att[k][0].ns_per_step > ns[2][0]) hairer_dearest = 0;
+        }
+    }
+    tpl_bool(t, "akw_cheapest", akw_cheapest);
+    tpl_long(t, "paper_akw_cheapest_n", paper_akw_n);
+    tpl_bool(t, "paper_akw_cheapest", paper_akw_n == ntab);
+    tpl_long(t, "ntab", ntab);
+    tpl_long(t, "e_tab_fine", paper_tab_exps[ntab - 1]);
+    tpl_bool(t, "hairer_dearest_coarse", hairer_dearest);
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k)
+        if (!strcmp(sok3_attitude_methods[k]->name, "hairer")) {
+            const att_result *a = c->t1.att[k];
+            tpl_double(t, "hairer_it_coarse", a[0].iter_per_step);
+            tpl_double(t, "hairer_it_fine", a[ntab - 1].iter_per_step);
+            tpl_bool(t, "hairer_fewer_iterations", a[ntab - 1].iter_per_step < a[0].iter_per_step);
+        }
+    const double hairer_heun = ns[2][1] / ns[1][1];
+    tpl_double(t, "hairer_heun_fine", hairer_heun);
+    tpl_bool(t, "hairer_like_heun_fine", hairer_heun > 2.0 / 3 && hairer_heun < 1.5);
+    tpl_double(t, "paper_hairer_heun", paper_cpu[3][ntab - 1] / paper_cpu[0][ntab - 1]);
+    tpl_double(t, "o_heun", o_heun);
+    tpl_bool(t, "variants_first_order", o_bussp > 0.8 && o_bussp < 1.3 && o_hairp > 0.8 && o_hairp < 1.3);
+    tpl_bool(t, "corrected_second_order", o_buss > 1.8 && o_buss < 2.3 && o_hair > 1.8 && o_hair < 2.3);
+    tpl_bool(t, "heun_akw_second_order", o_heun > 1.8 && o_heun < 2.3 && o_akw > 1.8 && o_akw < 2.3);
+    tpl_bool(t, "same_magnitudes", ratio[0][0] >= 0.1 && ratio[1][0] >= 0.1 && ratio[0][1] <= 10 && ratio[1][1] <= 10);
+    const att_result *akw = c->t1.att[akw_k], *buss = c->t1.att[buss_k];
+    /* both of order 2: akw_exp reaches buss's error with sqrt(gain) times the steps */
+    const double gain = akw[2].err_std / buss[2].err_std, cost = buss[2].cpu / akw[2].cpu;
+    tpl_double(t, "buss_steps", sqrt(gain));
+    tpl_bool(t, "buss_more_efficient", cost < sqrt(gain));
+    tpl_double(t, "o_buss_paper", o_bussp);
+    tpl_double(t, "o_hairer_paper", o_hairp);
+    tpl_double(t, "o_buss", o_buss);
+    tpl_double(t, "o_hairer", o_hair);
+    tpl_double(t, "o_akw", o_akw);
+    tpl_double(t, "heun_ratio_lo", ratio[1][0]);
+    tpl_double(t, "heun_ratio_hi", ratio[1][1]);
+    tpl_double(t, "akw_ratio_lo", ratio[0][0]);
+    tpl_double(t, "akw_ratio_hi", ratio[0][1]);
+    tpl_double(t, "speed_lo", speed_lo);
+    tpl_double(t, "speed_hi", speed_hi);
+    tpl_double(t, "akw_ns_fine", ns[0][1]);
+    tpl_double(t, "buss_gain", gain);
+    tpl_double(t, "buss_cost", cost);
+    tpl_double(t, "hairer_ns_coarse", ns[2][0]);
+    tpl_double(t, "heun_ns_coarse", ns[1][0]);
+    tpl_double(t, "hairer_ns_fine", ns[2][1]);
+    tpl_double(t, "heun_ns_fine", ns[1][1]);
+}
+
+/* ---- Fig. 6, section 7, Fig. 7 ---- */
+
+static void vars_sec7(const paper_ctx *c, tpl *t)
+{
+    tpl_ldouble(t, "period", c->period);
+    tpl_long(t, "switches", (long)c->f6.b_switches);
+    tpl_long(t, "e6", E6);
+    static const char *const b_names[2][4] = {{"b_rk4_1", "b_rk4_2", "b_rk4_3", "phi_rk4"},
+                                              {"b_heun_1", "b_heun_2", "b_heun_3", "phi_heun"}};
+    for (int k = 0; k < 2; ++k) {
+        for (int i = 0; i < 3; ++i) tpl_double(t, b_names[k][i], c->f6.b_s[k][i]);
+        tpl_double(t, b_names[k][3], c->f6.b_phi[k]);
+    }
+    tpl_double(t, "b_dist", paper_dist_d(c->f6.b_s[0], paper_b));
+    tpl_double(t, "phi_dist", fabs(c->f6.b_phi[0] - paper_phi));
+    /* the paper gives three decimals */
+    tpl_bool(t, "b_reproduced", paper_dist_d(c->f6.b_s[0], paper_b) <= 1e-3 && fabs(c->f6.b_phi[0] - paper_phi) <= 1e-3);
+    /* section 7 */
+    const long double *a = c->s7.a, *eb = c->s7.eb;
+    static const char *const a_names[3] = {"a1", "a2", "a3"}, *const eb_names[3] = {"eb1", "eb2", "eb3"};
+    for (int i = 0; i < 3; ++i) {
+        tpl_ldouble(t, a_names[i], a[i]);
+        tpl_ldouble(t, eb_names[i], eb[i]);
+    }
+    tpl_ldouble(t, "alpha_s", c->s7.alpha_s);
+    tpl_double(t, "alpha_bisect", c->s7.alpha_bisect);
+    tpl_ldouble(t, "tan_s", c->s7.tan_s);
+    tpl_double(t, "sep_plane_dev", c->s7.sep_plane_dev);
+    tpl_double(t, "M_sep", c->s7.M_sep);
+    tpl_double(t, "lam_sep", c->s7.lam_sep);
+    tpl_double(t, "sep_dev", c->s7.sep_dev);
+    tpl_double(t, "l7_drift", c->s7.l7_drift);
+    tpl_ldouble(t, "eb1eb3", eb[0] * eb[2]);
+    tpl_bool(t, "pi2_centre", eb[0] * eb[2] < 0);
+    tpl_bool(t, "stabilized", c->s7.lam2[0] < 0 && c->s7.stay[0] < 0.1);
+    tpl_bool(t, "free_leaves", c->s7.stay[1] > 10 * c->s7.stay[0]);
+    tpl_bool(t, "l_conserved", c->s7.l7_drift < 1e-12);
+    tpl_ldouble(t, "lam2_closed", eb[0] * eb[2] * a[0] * a[2] * 4);
+    tpl_double(t, "lam2_stab", c->s7.lam2[0]);
+    tpl_double(t, "stay_stab", c->s7.stay[0]);
+    tpl_double(t, "lam2_free", c->s7.lam2[1]);
+    tpl_double(t, "stay_free", c->s7.stay[1]);
+    tpl_ldouble(t, "cos_alpha_s", 1 / sqrtl(1 + c->s7.tan_s * c->s7.tan_s));
+    tpl_double(t, "alpha_diff", fabs(c->s7.alpha_bisect - (double)c->s7.alpha_s));
+    tpl_bool(t, "alpha_agrees", fabs(c->s7.alpha_bisect - (double)c->s7.alpha_s) < 1e-10);
+    /* Fig. 7 */
+    tpl_double(t, "beta7", c->s7.beta7[2]);
+    tpl_double(t, "h7_drift", c->s7.h7_drift);
+    tpl_double(t, "k7_drift", c->s7.k7_drift);
+    tpl_double(t, "norm7_dev", c->s7.norm7_dev);
+    tpl_bool(t, "leaves_sphere", c->s7.norm7_dev > 1e-6);
+}
+
+/* ---- Figs. 8-9 ---- */
+
+static void vars_fig89(const paper_ctx *c, tpl *t)
+{
+    tpl_double(t, "t89", (double)c->f89.n * 0.1);
+    rows r;
+    if (rows_open(&r))
+        for (int p = 0; p < NPREC; ++p)
+            for (int d = 0; d < 3; ++d) {
+                const run89 *q = &c->f89.r[p][d];
+                fprintf(r.f, "| %s | %d eps | %+.3e | %+.3e | %+.3e | %ld | %ld | %ld |\n", paper_prec_names[p],
+                        paper_delta_eps[d], q->l0, q->lmin, q->lmax, q->l_changes, q->pi3_changes, q->pi2_changes);
+            }
+    rows_set(&r, t, "table89_rows");
+    const run89 *d10 = &c->f89.r[0][1], *l10 = &c->f89.r[1][1];
+    tpl_double(t, "l10_l0", l10->l0);
+    tpl_long(t, "n89", c->f89.n);
+    tpl_double(t, "d10_lmin", d10->lmin);
+    tpl_double(t, "d10_lmax", d10->lmax);
+    tpl_double(t, "d10_spread", d10->lmax - d10->lmin);
+    tpl_double(t, "d10_spread_pct", 100 * (d10->lmax - d10->lmin) / fabs(l10->l0));
+    tpl_bool(t, "d10_changes", d10->l_changes != 0);
+    tpl_double(t, "l10_lmin", l10->lmin);
+    tpl_double(t, "l10_lmax", l10->lmax);
+    tpl_bool(t, "l10_changes", l10->l_changes != 0);
+    /* the higher precisions keep the sign of L(0) at delta = -10 eps */
+    int high_keeps = 1;
+    for (int p = 1; p < NPREC; ++p) {
+        const run89 *q = &c->f89.r[p][1];
+        high_keeps = high_keeps && q->l_changes == 0 && (q->l0 > 0 ? q->lmin > 0 : q->lmax < 0);
+    }
+    tpl_bool(t, "high_keeps", high_keeps);
+    /* L(0) in ulps of its terms, I1/2 a2 Pi3^2 = I1/2 eb3 a3 Pi2^2 at alpha_s, in double */
+    const double term = fabs((double)(paper_I7[0] / 2 * c->s7.a[1]) * 4 * pow(sin((double)c->s7.alpha_s), 2));
+    tpl_double(t, "l10_ulps", fabs(l10->l0) / (nextafter(term, INFINITY) - term));
+}
+
+/* ---- Fig. WP and the drift table ---- */
+
+/* The cheapest measured run of fig_wp whose error is at most target: its method and parameter
+ * into name/param, its CPU time returned (INFINITY if none reaches it). only: restrict to a method. */
+static double wp_cheapest(const paper_ctx *c, double target, const char *only, const char **name, char *param,
+                          size_t np)
+{
+    double best = INFINITY;
+    *name = NULL;
+    param[0] = '\0';
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < c->f12.ndyn; ++j) {
+            const dyn_result *d = &c->f12.dyn[k][j];
+            if (d->err_exact <= target && d->cpu < best && (!only || !strcmp(only, paper_steppers[k]->name))) {
+                best = d->cpu;
+                *name = paper_steppers[k]->name;
+                snprintf(param, np, "dt = 2^-%d", d->e);
+            }
+        }
+    for (int kind = 0; c->wp.have_peers && kind < NPEER; ++kind)
+        for (int j = 0; j < c->wp.npeer[kind]; ++j) {
+            const wp_result *r = &c->wp.peer[kind][j];
+            if (r->err <= target && r->cpu < best && (!only || !strcmp(only, paper_peer_names[kind]))) {
+                best = r->cpu;
+                *name = paper_peer_names[kind];
+                if (kind < 2)
+                    snprintf(param, np, "dt = 2^-%d", r->e);
+                else
+                    snprintf(param, np, "tol = %.0e", r->tol);
+            }
+        }
+    return best;
+}
+
+static const drift_result *drift_of(const paper_ctx *c, const char *name)
+{
+    for (int i = 0; i < c->wp.ndrift; ++i)
+        if (!strcmp(c->wp.drift[i].name, name)) return &c->wp.drift[i];
+    return NULL;
+}
+
+static const double wp_targets[] = {1e-2, 1e-4, 1e-6, 1e-8, 1e-10};
+enum { NTARGETS = sizeof wp_targets / sizeof wp_targets[0] };
+
+static void vars_wp(const paper_ctx *c, tpl *t)
+{
+    const int have_peers = c->wp.have_peers;
+    tpl_bool(t, "have_peers", have_peers);
+#ifdef SOK3_HAVE_GSL
+    tpl_text(t, "gsl_version", paper_gsl_version());
+#endif
+    if (have_peers) tpl_double(t, "rk8pd_tol_last", c->wp.peer[2][c->wp.npeer[2] - 1].tol);
+    rows r;
+    if (rows_open(&r)) {
+        for (int k = 0; k < 2; ++k)
+            for (int j = 0; j < c->f12.ndyn; ++j) {
+                const dyn_result *d = &c->f12.dyn[k][j];
+                fprintf(r.f, "| %s | 2^-%d | %ld | %.3e | %.3e |\n", paper_steppers[k]->name, d->e, d->steps, d->cpu,
+                        d->err_exact);
+            }
+        for (int kind = 0; have_peers && kind < NPEER; ++kind)
+            for (int j = 0; j < c->wp.npeer[kind]; ++j) {
+                const wp_result *p = &c->wp.peer[kind][j];
+                if (kind < 2)
+                    fprintf(r.f, "| %s | 2^-%d | %lu | %.3e | %.3e |\n", paper_peer_names[kind], p->e, p->steps, p->cpu,
+                            p->err);
+                else
+                    fprintf(r.f, "| %s | %.0e | %lu | %.3e | %.3e |\n", paper_peer_names[kind], p->tol, p->steps,
+                            p->cpu, p->err);
+            }
+    }
+    rows_set(&r, t, "wp_rows");
+    tpl_double(t, "drift_t", c->wp.drift_t);
+    tpl_double(t, "drift_tol", paper_drift_tol);
+    if (rows_open(&r))
+        for (int i = 0; i < c->wp.ndrift; ++i) {
+            const drift_result *d = &c->wp.drift[i];
+            fprintf(r.f, "| %s | ", d->name);
+            fmt_num(r.f, d->dt, "%g");
+            fputs(" | ", r.f);
+            fmt_num(r.f, d->tol, "%.0e");
+            fprintf(r.f, " | %lu | %.3f | %.3e | %.3e |\n", d->steps, d->cpu, d->dh, d->dk);
+        }
+    rows_set(&r, t, "drift_rows");
+    /* where each method wins, from the measured values: the cheapest run per target */
+    int any = 0, rk4_wins = 0;
+    if (rows_open(&r)) {
+        for (size_t k = 0; k < NTARGETS; ++k) {
+            const char *name, *lsname;
+            char param[64], lsparam[64];
+            const double cost = wp_cheapest(c, wp_targets[k], NULL, &name, param, sizeof param);
+            const double cls = wp_cheapest(c, wp_targets[k], "lewis_simo", &lsname, lsparam, sizeof lsparam);
+            if (!name) continue;
+            if (!strcmp(name, "gsl_rk4")) rk4_wins = 1;
+            fprintf(r.f, "%s %.0e: %s (%s, %.2e s", any ? ";" : "", wp_targets[k], name, param, cost);
+            if (lsname && strcmp(name, "lewis_simo"))
+                fprintf(r.f, "; Lewis–Simo needs %.2e s, %.1f times more, at %s", cls, cls / cost, lsparam);
+            else if (!lsname)
+                fputs("; no Lewis–Simo run reaches it", r.f);
+            fputc(')', r.f);
+            any = 1;
+        }
+    }
+    rows_set(&r, t, "wins");
+    tpl_bool(t, "any_wins", any);
+    tpl_bool(t, "rk4_wins", rk4_wins);
+    const drift_result *ls = drift_of(c, "lewis_simo"), *mk = drift_of(c, "munthe_kaas");
+    tpl_double(t, "ls_drift_h", ls->dh);
+    tpl_double(t, "ls_drift_k", ls->dk);
+    tpl_double(t, "mk_drift_h", mk->dh);
+    tpl_double(t, "mk_drift_k", mk->dk);
+    tpl_bool(t, "rk8_imp_both", 0);
+    tpl_bool(t, "cheap6", 0);
+    tpl_bool(t, "cheap6_drifts", 0);
+    tpl_bool(t, "rk4_above_rk8", 0);
+    tpl_bool(t, "rk8_cheaper8", 0);
+    tpl_bool(t, "ls_imp_keep", 0);
+    tpl_bool(t, "imp_more_accurate", 0);
+    if (!have_peers) return;
+    const drift_result *rk4 = drift_of(c, "gsl_rk4"), *imp = drift_of(c, "gsl_rk4imp"), *p8 = drift_of(c, "gsl_rk8pd");
+    tpl_double(t, "imp_drift_h", imp->dh);
+    tpl_double(t, "imp_drift_k", imp->dk);
+    tpl_double(t, "rk4_drift_h", rk4->dh);
+    tpl_double(t, "rk4_drift_k", rk4->dk);
+    tpl_double(t, "rk4_ls_drift", rk4->dh / fmax(ls->dh, 1e-300));
+    tpl_double(t, "rk8_drift_h", p8->dh);
+    tpl_double(t, "rk8_drift_k", p8->dk);
+    const char *n8, *nimp;
+    char q8[64], qimp[64];
+    const double c8 = wp_cheapest(c, 1e-8, "gsl_rk8pd", &n8, q8, sizeof q8);
+    const double cimp = wp_cheapest(c, 1e-8, "gsl_rk4imp", &nimp, qimp, sizeof qimp);
+    tpl_bool(t, "rk8_imp_both", n8 && nimp);
+    tpl_double(t, "rk8_cost8", c8);
+    tpl_text(t, "rk8_param8", q8);
+    tpl_double(t, "imp_cost8", cimp);
+    tpl_text(t, "imp_param8", qimp);
+    tpl_double(t, "rk8_imp_gain", cimp / c8);
+    tpl_double(t, "imp_rk8_gain", c8 / cimp);
+    tpl_bool(t, "rk8_cheaper8", c8 < cimp);
+    const char *cheap_name;
+    char cheap_param[64];
+    wp_cheapest(c, 1e-6, NULL, &cheap_name, cheap_param, sizeof cheap_param);
+    tpl_bool(t, "cheap6", cheap_name != NULL);
+    if (cheap_name) {
+        const drift_result *cd = drift_of(c, cheap_name);
+        tpl_text(t, "cheap6_name", cheap_name);
+        tpl_text(t, "cheap6_param", cheap_param);
+        tpl_bool(t, "cheap6_drifts", cd && (cd->dh > 100 * ls->dh || cd->dk > 100 * ls->dk));
+        if (cd) {
+            tpl_double(t, "cheap6_dh", cd->dh);
+            tpl_double(t, "cheap6_dk", cd->dk);
+        }
+    }
+    tpl_double(t, "ls_imp_cpu", 1 / (imp->cpu / fmax(ls->cpu, 1e-9)));
+    tpl_double(t, "ls_drift_cpu", ls->cpu);
+    tpl_double(t, "imp_drift_cpu", imp->cpu);
+    tpl_bool(t, "rk4_above_rk8", rk4->dh > p8->dh);
+    tpl_bool(t, "ls_imp_keep", fmax(fmax(ls->dh, ls->dk), fmax(imp->dh, imp->dk)) < 1e-10);
+    tpl_bool(t, "imp_more_accurate", c->wp.peer[1][0].err < c->f12.dyn[0][0].err_exact); /* at dt = 2^-3 */
+}
+
+int paper_report(paper_ctx *c)
+{
+    tpl *t = tpl_new();
+    if (!t) {
+        fprintf(stderr, "sok3 paper: out of memory\n");
+        return 0;
+    }
+    vars_fig1234(c, t);
+    vars_table1(c, t);
+    vars_sec7(c, t);
+    vars_fig89(c, t);
+    vars_wp(c, t);
+    FILE *f = paper_open_out(c, "REPORT.md");
+    if (!f) {
+        tpl_free(t);
+        return 0;
+    }
+    char err[256];
+    const int ok = tpl_render(f, (const char *)paper_report_template, paper_report_template_len, t, err, sizeof err);
+    tpl_free(t);
+    if (!ok) {
+        fclose(f);
+        fprintf(stderr, "sok3 paper: report.md.in: %s\n", err);
+        return 0;
+    }
+    return paper_close_out(c, f, "REPORT.md");
+}
