@@ -118,6 +118,31 @@ std::string make_folder(const std::string &dir)
     return "";
 }
 
+// What make_folder would refuse, found without creating anything, so that a bad -o fails before
+// the derivation: a component that exists and is not a folder, or a first missing component whose
+// parent is not writable. Returns "" or the reason, in make_folder's words.
+std::string check_folder(const std::string &dir)
+{
+    std::string partial, parent = dir[0] == '/' ? "/" : ".";
+    std::stringstream ss(dir);
+    std::string part;
+    if (!dir.empty() && dir[0] == '/') partial = "/";
+    while (std::getline(ss, part, '/')) {
+        if (part.empty()) continue;
+        partial += part;
+        struct stat st;
+        if (stat(partial.c_str(), &st) != 0) {
+            if (access(parent.c_str(), W_OK) != 0) return std::string("cannot create: ") + std::strerror(errno);
+            return "";
+        }
+        if (!S_ISDIR(st.st_mode)) return "cannot create: " + partial + " is not a folder";
+        parent = partial;
+        partial += "/";
+    }
+    if (access(dir.c_str(), W_OK) != 0) return std::string("not writable: ") + std::strerror(errno);
+    return "";
+}
+
 struct output_file {
     std::string name, content;
 };
@@ -215,6 +240,8 @@ int run(int argc, char **argv)
     sok3::model_info info;
     sok3::scene sc;
     if (!parametric) sc = sok3::load_scene(scene_path);  // bad input fails before any work
+    const std::string unusable = check_folder(out_dir);
+    if (!unusable.empty()) throw usage_error(out_dir + ": output folder: " + unusable);
     sok3::derivation symbolic = sok3::derive();
     sok3::derivation d = symbolic;
     std::vector<sok3::certificate> certs = sok3::certify(symbolic);

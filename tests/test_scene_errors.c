@@ -143,6 +143,20 @@ static void expect_success(const char *toml)
     workdir_close(&w);
 }
 
+/* A scene the generator accepts: --resolve validates it as generation does (the same reader),
+ * without deriving its kernels. */
+static void expect_valid(const char *toml)
+{
+    struct workdir w;
+    workdir_open(&w);
+    write_text(w.scene, toml);
+    struct proc_output o = proc_runl(SOK3GEN_PATH, "--resolve", w.scene, NULL);
+    cr_expect_eq(o.status, 0, "sok3gen --resolve failed (status %d); stderr: %s", o.status, o.err);
+    cr_expect(strncmp(o.out, "# sok3 resolved scene", 21) == 0, "%s", o.out);
+    proc_output_free(&o);
+    workdir_close(&w);
+}
+
 /* ------------------------------------------------------------------------------------ */
 /* Scene pieces. A test replaces one piece to make exactly one thing wrong.             */
 
@@ -191,7 +205,7 @@ Test(scene_errors, accepts_paper_s4_and_writes_files)
 
 Test(scene_errors, accepts_a_quaternion_within_1e_12_of_unit_length)
 {
-    expect_success(WITH_ATTITUDE("[0.7071067811865476, 0, 0, 0.7071067811865476]"));
+    expect_valid(WITH_ATTITUDE("[0.7071067811865476, 0, 0, 0.7071067811865476]"));
 }
 
 /* ------------------------------------------------------------------------------------ */
