@@ -241,7 +241,7 @@ static int mrp_rate_(const sok3_model *m, const double s[3], const double om[3],
     return finite_n(sdot, 3);
 }
 
-int sok3_mrp_heun_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int mrp_heun_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                        const double pi_np1[3], sok3_attitude_state *st)
 {
     int sign = 1, rc = check_(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_S, &sign);
@@ -258,7 +258,7 @@ int sok3_mrp_heun_step(const sok3_model *m, sok3_attitude_workspace *w, double d
 /* RK4 on s_dot = B(s) Omega(t). Omega(t_n + dt/2) = I^-1 Pi_m with Pi_m the cubic Hermite
  * interpolant at the midpoint, (Pi_n + Pi_{n+1})/2 + dt/8 (Pi_dot_n - Pi_dot_{n+1}): its error
  * is O(dt^4), so the stages keep the method's order 4 (the linear interpolant would cut it to 2). */
-int sok3_rk4_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int rk4_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                   const double pi_np1[3], sok3_attitude_state *st)
 {
     int sign = 1, rc = check_(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_RHS | NEED_S, &sign);
@@ -293,7 +293,7 @@ static int omega_mid_(const sok3_model *m, const double pi_n[3], const double pi
     return SOK3_OK;
 }
 
-int sok3_akw_cayley_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int akw_cayley_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                          const double pi_np1[3], sok3_attitude_state *st)
 {
     int rc = check_(m, w, dt, pi_n, pi_np1, st, 0, NULL);
@@ -305,7 +305,7 @@ int sok3_akw_cayley_step(const sok3_model *m, sok3_attitude_workspace *w, double
     return commit_q_(w, st, q, 0);
 }
 
-int sok3_akw_exp_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int akw_exp_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                       const double pi_np1[3], sok3_attitude_state *st)
 {
     int rc = check_(m, w, dt, pi_n, pi_np1, st, 0, NULL);
@@ -347,13 +347,13 @@ static int buss_(const sok3_model *m, sok3_attitude_workspace *w, double dt, con
     return commit_q_(w, st, q, 0);
 }
 
-int sok3_buss_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int buss_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                    const double pi_np1[3], sok3_attitude_state *st)
 {
     return buss_(m, w, dt, pi_n, pi_np1, st, 0);
 }
 
-int sok3_buss_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int buss_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                          const double pi_np1[3], sok3_attitude_state *st)
 {
     return buss_(m, w, dt, pi_n, pi_np1, st, 1);
@@ -428,13 +428,13 @@ static int hairer_(const sok3_model *m, sok3_attitude_workspace *w, double dt, c
     return commit_q_(w, st, y, it);
 }
 
-int sok3_hairer_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int hairer_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                      const double pi_np1[3], sok3_attitude_state *st)
 {
     return hairer_(m, w, dt, pi_n, pi_np1, st, 0);
 }
 
-int sok3_hairer_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
+static int hairer_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
                            const double pi_np1[3], sok3_attitude_state *st)
 {
     return hairer_(m, w, dt, pi_n, pi_np1, st, 1);
@@ -442,17 +442,17 @@ int sok3_hairer_paper_step(const sok3_model *m, sok3_attitude_workspace *w, doub
 
 /* ---- descriptors ---- */
 
-const sok3_attitude_method sok3_attitude_mrp_heun = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, sok3_mrp_heun_step};
+const sok3_attitude_method sok3_attitude_mrp_heun = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, mrp_heun_step};
 const sok3_attitude_method sok3_attitude_akw_cayley = {"akw_cayley", 2, SOK3_METHOD_AKW_CAYLEY, 0,
-                                                       sok3_akw_cayley_step};
-const sok3_attitude_method sok3_attitude_akw_exp = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, sok3_akw_exp_step};
-const sok3_attitude_method sok3_attitude_buss = {"buss", 2, SOK3_METHOD_BUSS, 0, sok3_buss_step};
+                                                       akw_cayley_step};
+const sok3_attitude_method sok3_attitude_akw_exp = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, akw_exp_step};
+const sok3_attitude_method sok3_attitude_buss = {"buss", 2, SOK3_METHOD_BUSS, 0, buss_step};
 const sok3_attitude_method sok3_attitude_buss_paper = {"buss_paper", 1, SOK3_METHOD_BUSS_PAPER, 0,
-                                                       sok3_buss_paper_step};
-const sok3_attitude_method sok3_attitude_hairer = {"hairer", 2, SOK3_METHOD_HAIRER, 0, sok3_hairer_step};
+                                                       buss_paper_step};
+const sok3_attitude_method sok3_attitude_hairer = {"hairer", 2, SOK3_METHOD_HAIRER, 0, hairer_step};
 const sok3_attitude_method sok3_attitude_hairer_paper = {"hairer_paper", 1, SOK3_METHOD_HAIRER_PAPER, 0,
-                                                         sok3_hairer_paper_step};
-const sok3_attitude_method sok3_attitude_rk4 = {"rk4", 4, SOK3_METHOD_RK4, 1, sok3_rk4_step};
+                                                         hairer_paper_step};
+const sok3_attitude_method sok3_attitude_rk4 = {"rk4", 4, SOK3_METHOD_RK4, 1, rk4_step};
 
 const sok3_attitude_method *const sok3_attitude_methods[] = {
     &sok3_attitude_mrp_heun, &sok3_attitude_akw_cayley,   &sok3_attitude_akw_exp,      &sok3_attitude_buss,

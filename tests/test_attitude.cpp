@@ -462,7 +462,7 @@ Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
             sok3_attitude_workspace_init(&w);
             sok3_attitude_state st;
             cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
-            cr_assert_eq(sok3_akw_cayley_step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            cr_assert_eq(sok3_attitude_akw_cayley.step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
             double got[9];
             sok3_quat_to_matrix(st.q, got);
             cr_expect(max_abs_diff(got, want, 9) < 1e-14, "akw_cayley: |R - R_n cay| = %.3g (dt %g)",
@@ -492,7 +492,7 @@ Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
             sok3_attitude_workspace_init(&w);
             sok3_attitude_state st;
             cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
-            cr_assert_eq(sok3_akw_exp_step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            cr_assert_eq(sok3_attitude_akw_exp.step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
             double got[9];
             sok3_quat_to_matrix(st.q, got);
             cr_expect(max_abs_diff(got, want, 9) < 2e-15 * (1 + static_cast<double>(th)),
@@ -526,8 +526,8 @@ Test(attitude_steps, buss_paper_is_buss_without_the_torque)
         sok3_attitude_state a, b;
         cr_assert_eq(sok3_attitude_init(&a, q0), SOK3_OK);
         b = a;
-        cr_assert_eq(sok3_buss_step(m, &w, 0.1, pi0, pi1, &a), SOK3_OK);
-        cr_assert_eq(sok3_buss_paper_step(m, &w, 0.1, pi0, pi1, &b), SOK3_OK);
+        cr_assert_eq(sok3_attitude_buss.step(m, &w, 0.1, pi0, pi1, &a), SOK3_OK);
+        cr_assert_eq(sok3_attitude_buss_paper.step(m, &w, 0.1, pi0, pi1, &b), SOK3_OK);
         const double d = max_abs_diff(a.q, b.q, 4);
         if (m == spec)
             cr_expect(d > 1e-4, "with torque: buss and buss_paper agree (%.3g)", d);
@@ -608,7 +608,7 @@ Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
             sok3_attitude_workspace_init(&w);
             sok3_attitude_state st;
             cr_assert_eq(sok3_attitude_init(&st, q), SOK3_OK);
-            cr_assert_eq((paper_variant ? sok3_hairer_paper_step : sok3_hairer_step)(m, &w, dt, pi0, pi1, &st), SOK3_OK);
+            cr_assert_eq((paper_variant ? sok3_attitude_hairer_paper : sok3_attitude_hairer).step(m, &w, dt, pi0, pi1, &st), SOK3_OK);
             cr_expect(max_abs_diff(st.q, y, 4) < 1e-14, "%s: off the projected trapezoid by %.3g (dt %g)",
                       paper_variant ? "hairer_paper" : "hairer", max_abs_diff(st.q, y, 4), dt);
             cr_expect(std::fabs(norm4(st.q) - 1) < 4e-16, "norm %.17g", norm4(st.q));
@@ -744,7 +744,7 @@ Test(attitude_errors, bad_quaternions_are_refused_with_the_state_unchanged)
     st.s[1] = 0.5;
     expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "mrp_heun");
     expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "rk4");
-    cr_expect_eq(sok3_akw_exp_step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK, "the quaternion methods ignore s");
+    cr_expect_eq(sok3_attitude_akw_exp.step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK, "the quaternion methods ignore s");
     const double q2[4] = {0, 0, 0, -1};
     cr_assert_eq(sok3_attitude_init(&st, q2), SOK3_OK);
     st.s[2] = 1.5; /* the shadow of (0, 0, -1/1.5) is not q2 anyway; and |s| > 1 */
@@ -799,7 +799,7 @@ Test(attitude_errors, null_arguments_missing_kernels_and_bad_settings_are_refuse
     c = *m;
     c.omega_dot = nullptr;
     expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no omega_dot kernel", "buss");
-    cr_expect_eq(sok3_buss_paper_step(&c, &w, 0.125, pi0, pi1, &st), SOK3_OK, "buss_paper needs no omega_dot");
+    cr_expect_eq(sok3_attitude_buss_paper.step(&c, &w, 0.125, pi0, pi1, &st), SOK3_OK, "buss_paper needs no omega_dot");
     c = *m;
     c.rhs = nullptr;
     expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no rhs kernel", "rk4");
@@ -807,8 +807,8 @@ Test(attitude_errors, null_arguments_missing_kernels_and_bad_settings_are_refuse
     const sok3_model *fb = sok3_scene_find("free_body");
     cr_assert_not_null(fb);
     expect_failure(fb, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "free_body has no mrp_rate", "mrp_heun");
-    cr_expect_eq(sok3_akw_cayley_step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
-    cr_expect_eq(sok3_hairer_step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    cr_expect_eq(sok3_attitude_akw_cayley.step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    cr_expect_eq(sok3_attitude_hairer.step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
     // an unbound parametric model
     expect_failure(&sok3_parametric, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unbound parametric model");
 
@@ -839,6 +839,6 @@ Test(attitude_errors, hairer_reports_no_convergence_with_the_state_unchanged)
     w.max_iter = 1;
     expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_ENOCONV, "one Newton iteration", "hairer");
     sok3_attitude_workspace_init(&w);
-    cr_expect_eq(sok3_hairer_step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    cr_expect_eq(sok3_attitude_hairer.step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK);
     std::fprintf(stderr, "  hairer at dt = 1/8: %d Newton iterations\n", w.last_iterations);
 }

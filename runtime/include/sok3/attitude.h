@@ -88,24 +88,9 @@ int sok3_attitude_init(sok3_attitude_state *st, const double q0[4]);
  * momenta pi_n at t_n and pi_np1 at t_n + dt. In/out: *st. */
 typedef int (*sok3_attitude_step_fn)(const sok3_model *m, sok3_attitude_workspace *w, double dt,
                                      const double pi_n[3], const double pi_np1[3], sok3_attitude_state *st);
-int sok3_mrp_heun_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                       const double pi_np1[3], sok3_attitude_state *st);
-int sok3_akw_cayley_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                         const double pi_np1[3], sok3_attitude_state *st);
-int sok3_akw_exp_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                      const double pi_np1[3], sok3_attitude_state *st);
-int sok3_buss_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                   const double pi_np1[3], sok3_attitude_state *st);
-int sok3_buss_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                         const double pi_np1[3], sok3_attitude_state *st);
-int sok3_hairer_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                     const double pi_np1[3], sok3_attitude_state *st);
-int sok3_hairer_paper_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                           const double pi_np1[3], sok3_attitude_state *st);
-int sok3_rk4_step(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double pi_n[3],
-                  const double pi_np1[3], sok3_attitude_state *st);
 
-/* Method descriptors (GSL style), for drivers and tables. */
+/* Method descriptors (GSL style): a method's one public name; step with am->step(...) or
+ * sok3_attitude_step(am, ...). */
 typedef struct sok3_attitude_method {
     const char *name;           /* "mrp_heun", "akw_cayley", ... as in a scene's run.attitude */
     int order;                  /* 2; 1 for buss_paper and hairer_paper; 4 for rk4 */
