@@ -1,6 +1,6 @@
-/* The Lewis-Simo and Munthe-Kaas steps for one real type; included by steppers.c once per type
- * with SOK3_R (the type), SOK3_F(name) (the public name with the type's suffix), SOK3_MODEL and
- * SOK3_WS (descriptor and workspace types) defined. See sok3/stepper.h for the contract. */
+/* The Lewis-Simo and Munthe-Kaas steps and their descriptors for one real type; included by
+ * steppers.c once per type after real.h (SOK3_R, SOK3_F(name), SOK3_EPS, SOK3_MODEL, SOK3_WS).
+ * See sok3/stepper.h for the contract. */
 
 /* Finite: x - x is 0 for finite x and NaN for Inf and NaN (valid without -ffast-math, which the
  * kit never uses); works for every real type, including binary128, without libm. */
@@ -363,6 +363,17 @@ int SOK3_F(sok3_ls_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3
 int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
 {
     return SOK3_F(newton_step_)(m, w, dt, pi, a, w && w->full_newton ? NEWTON_MK_FULL : NEWTON_MK_SIMPLIFIED);
+}
+
+const SOK3_F(sok3_stepper) SOK3_F(sok3_lewis_simo) = {"lewis_simo", 2, SOK3_METHOD_LEWIS_SIMO, SOK3_F(sok3_ls_step)};
+const SOK3_F(sok3_stepper) SOK3_F(sok3_munthe_kaas) = {"munthe_kaas", 2, SOK3_METHOD_MUNTHE_KAAS, SOK3_F(sok3_mk_step)};
+
+const SOK3_F(sok3_stepper) *SOK3_F(sok3_stepper_find)(const char *name)
+{
+    if (!name) return NULL;
+    if (strcmp(name, SOK3_F(sok3_lewis_simo).name) == 0) return &SOK3_F(sok3_lewis_simo);
+    if (strcmp(name, SOK3_F(sok3_munthe_kaas).name) == 0) return &SOK3_F(sok3_munthe_kaas);
+    return NULL;
 }
 
 #undef FINITE

@@ -35,32 +35,13 @@
 extern "C" {
 #endif
 
-/* Newton settings and counts. */
-#define SOK3_WORKSPACE_STRUCT(R, TAG)                                                       \
-    struct TAG {                                                                            \
-        R tol;                  /* convergence tolerance, see above (default 1e-14) */      \
-        int max_iter;           /* iteration limit per step (default 50) */                 \
-        int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */  \
-        int predictor;          /* start sweeps, see below (default 1) */                  \
-        int extrapolation;      /* history predictor order 0..6, see below (default 6) */  \
-        unsigned long steps;    /* successful steps */                                      \
-        unsigned long iterations; /* Newton iterations of the successful steps */           \
-        unsigned long failures; /* failed calls */                                          \
-        int last_iterations;    /* iterations of the last successful step */                \
-        /* the history predictor's state (read-only for callers): the last accepted x's */  \
-        R history[6][3];                                                                    \
-        int history_len, history_head;                                                      \
-        R history_pi[3], history_dt; /* the state and dt the next step continues from */    \
-        const void *history_model;                                                          \
-    }
-
-typedef SOK3_WORKSPACE_STRUCT(double, sok3_workspace) sok3_workspace;
-typedef SOK3_WORKSPACE_STRUCT(long double, sok3_workspace_l) sok3_workspace_l;
-#ifdef SOK3_HAVE_FLOAT128
-typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
-#endif
-
-/* The start of the Newton iteration: x = dt S^-1 pb, pb = (pi_n + pi_{n+1})/2, where pb solves the
+/* The API, for a real type R with the name suffix S (none: double, _l: long double, _q:
+ * binary128), stamped for each type below by SOK3_STEPPER_API(R, S); the names here are the
+ * double ones (sok3_workspace, sok3_ls_step, sok3_lewis_simo; sok3_workspace_l, ...).
+ *
+ * sok3_workspace: Newton settings and counts.
+ *
+ * The start of the Newton iteration: x = dt S^-1 pb, pb = (pi_n + pi_{n+1})/2, where pb solves the
  * midpoint equation pb = pi_n + dt/2 rhs(pb) (MATH 1a: the step is the implicit midpoint rule).
  * `predictor` explicit fixed-point sweeps of that equation from pb = pi_n give the start:
  * 0 is the paper's dt S^-1 pi_n (first order), 1 the explicit second-order guess
@@ -75,42 +56,57 @@ typedef SOK3_WORKSPACE_STRUCT(sok3_float128, sok3_workspace_q) sok3_workspace_q;
  * Newton iteration (with the bound above) ends the step. The predictor changes only where
  * Newton starts, not what it converges to; a start from the history that fails (across the
  * Cayley pole, or no convergence) is retried once from the sweeps, so the history never makes a
- * step fail. 0 turns it off. */
-
-/* *w = default settings (tol 1e-14, max_iter 50, full_newton 0, predictor 1, extrapolation 6),
- * zero counts, empty history; w must not be NULL. A workspace may be reused across steps and
- * trajectories; its counts add up. */
-void sok3_workspace_init(sok3_workspace *w);
-void sok3_workspace_init_l(sok3_workspace_l *w);
-
-/* One step of size dt (dt may be negative: the step is symmetric).
- * In/out: pi[3]; a[9] the configuration, or NULL not to propagate it.
+ * step fail. 0 turns it off.
+ *
+ * sok3_workspace_init(w): *w = default settings (tol 1e-14, max_iter 50, full_newton 0,
+ * predictor 1, extrapolation 6; the same in every type: set tol near the type's epsilon to solve
+ * to its round-off), zero counts, empty history; w must not be NULL. A workspace may be reused
+ * across steps and trajectories; its counts add up.
+ *
+ * sok3_ls_step, sok3_mk_step(m, w, dt, pi, a): one step of size dt (dt may be negative: the step
+ * is symmetric). In/out: pi[3]; a[9] the configuration, or NULL not to propagate it.
  * Needs the model's ls_newton or ls_residual (resp. mk_residual, mk_jacobian0 / mk_jacobian),
  * coadjoint_cayley, rhs, and cayley when a != NULL. Lewis-Simo uses the fused ls_newton kernel
- * when the model has one, else ls_residual and a 3x3 solve (the same iteration). */
-int sok3_ls_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
-int sok3_mk_step(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
-int sok3_ls_step_l(const sok3_model_l *m, sok3_workspace_l *w, long double dt, long double pi[3], long double a[9]);
-int sok3_mk_step_l(const sok3_model_l *m, sok3_workspace_l *w, long double dt, long double pi[3], long double a[9]);
+ * when the model has one, else ls_residual and a 3x3 solve (the same iteration).
+ *
+ * sok3_stepper: the stepper descriptors (GSL style), for drivers and tables: sok3_lewis_simo,
+ * sok3_munthe_kaas. sok3_stepper_find(name): the stepper called name ("lewis_simo",
+ * "munthe_kaas"), or NULL (also for a NULL name). */
+#define SOK3_STEPPER_API(R, S)                                                                  \
+    typedef struct sok3_workspace##S {                                                          \
+        R tol;                  /* convergence tolerance, see above (default 1e-14) */          \
+        int max_iter;           /* iteration limit per step (default 50) */                     \
+        int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */      \
+        int predictor;          /* start sweeps, see above (default 1) */                      \
+        int extrapolation;      /* history predictor order 0..6, see above (default 6) */      \
+        unsigned long steps;    /* successful steps */                                          \
+        unsigned long iterations; /* Newton iterations of the successful steps */               \
+        unsigned long failures; /* failed calls */                                              \
+        int last_iterations;    /* iterations of the last successful step */                    \
+        /* the history predictor's state (read-only for callers): the last accepted x's */      \
+        R history[6][3];                                                                        \
+        int history_len, history_head;                                                          \
+        R history_pi[3], history_dt; /* the state and dt the next step continues from */        \
+        const void *history_model;                                                              \
+    } sok3_workspace##S;                                                                        \
+    void sok3_workspace_init##S(sok3_workspace##S *w);                                          \
+    int sok3_ls_step##S(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);   \
+    int sok3_mk_step##S(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);   \
+    typedef struct sok3_stepper##S {                                                            \
+        const char *name; /* "lewis_simo", "munthe_kaas" */                                     \
+        int order;        /* 2 */                                                               \
+        unsigned method;  /* SOK3_METHOD_* bit the model must have */                           \
+        int (*step)(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);       \
+    } sok3_stepper##S;                                                                          \
+    extern const sok3_stepper##S sok3_lewis_simo##S;                                            \
+    extern const sok3_stepper##S sok3_munthe_kaas##S;                                           \
+    const sok3_stepper##S *sok3_stepper_find##S(const char *name)
+
+SOK3_STEPPER_API(double, );
+SOK3_STEPPER_API(long double, _l);
 #ifdef SOK3_HAVE_FLOAT128
-void sok3_workspace_init_q(sok3_workspace_q *w);
-int sok3_ls_step_q(const sok3_model_q *m, sok3_workspace_q *w, sok3_float128 dt, sok3_float128 pi[3], sok3_float128 a[9]);
-int sok3_mk_step_q(const sok3_model_q *m, sok3_workspace_q *w, sok3_float128 dt, sok3_float128 pi[3], sok3_float128 a[9]);
+SOK3_STEPPER_API(sok3_float128, _q);
 #endif
-
-/* Stepper descriptors (GSL style), for drivers and tables. */
-typedef struct sok3_stepper {
-    const char *name; /* "lewis_simo", "munthe_kaas" */
-    int order;        /* 2 */
-    unsigned method;  /* SOK3_METHOD_* bit the model must have */
-    int (*step)(const sok3_model *m, sok3_workspace *w, double dt, double pi[3], double a[9]);
-} sok3_stepper;
-
-extern const sok3_stepper sok3_lewis_simo;
-extern const sok3_stepper sok3_munthe_kaas;
-
-/* The stepper called name ("lewis_simo", "munthe_kaas"), or NULL (also for a NULL name). */
-const sok3_stepper *sok3_stepper_find(const char *name);
 
 #ifdef __cplusplus
 }
