@@ -8,6 +8,7 @@
  *
  * real.h first undefines everything it defines (so that it can be included again for the next
  * type), then for the chosen type defines
+ *   SOK3_THIS_REAL      SOK3_REAL's value, for the few per-type constants of a template (#if)
  *   SOK3_R              the type: double, long double, sok3_float128
  *   SOK3_F(name)        name with the type's suffix: name, name##_l, name##_q (functions, types,
  *                       descriptors: SOK3_F(sok3_model) is the type's model descriptor)
@@ -34,6 +35,7 @@
 #define SOK3_REAL_LONG 2
 #define SOK3_REAL_QUAD 3
 
+#undef SOK3_THIS_REAL
 #undef SOK3_R
 #undef SOK3_F
 #undef SOK3_MODEL
@@ -49,6 +51,7 @@
 #if !defined(SOK3_REAL)
 #error "real.h: define SOK3_REAL (SOK3_REAL_DOUBLE, SOK3_REAL_LONG or SOK3_REAL_QUAD) first"
 #elif SOK3_REAL == SOK3_REAL_DOUBLE
+#define SOK3_THIS_REAL SOK3_REAL_DOUBLE
 #define SOK3_R double
 #define SOK3_F(name) name
 #define SOK3_EPS DBL_EPSILON
@@ -59,6 +62,7 @@
 #define SOK3_ATAN2 atan2
 #define SOK3_FABS fabs
 #elif SOK3_REAL == SOK3_REAL_LONG
+#define SOK3_THIS_REAL SOK3_REAL_LONG
 #define SOK3_R long double
 #define SOK3_F(name) name##_l
 #define SOK3_EPS LDBL_EPSILON
@@ -69,6 +73,7 @@
 #define SOK3_ATAN2 atan2l
 #define SOK3_FABS fabsl
 #elif SOK3_REAL == SOK3_REAL_QUAD && defined(SOK3_HAVE_FLOAT128)
+#define SOK3_THIS_REAL SOK3_REAL_QUAD
 #define SOK3_R sok3_float128
 #define SOK3_F(name) name##_q
 #define SOK3_EPS 0x1p-112 /* binary128: 2^-112, exact in every type */

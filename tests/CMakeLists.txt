@@ -75,7 +75,7 @@ add_executable(sok3_o0 ${SOK3_RUNTIME_SOURCES} ${SOK3_CLI_SOURCES} ${SOK3_PAPER_
 target_include_directories(sok3_o0 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/generated/parametric
   ${SOK3_CLI_INCLUDES} ${SOK3_PAPER_INCLUDES})
 target_compile_options(sok3_o0 PRIVATE -O0 -ffp-contract=off)  # after the build type's -O3: the last -O wins
-target_link_libraries(sok3_o0 PRIVATE m)
+target_link_libraries(sok3_o0 PRIVATE m $<$<BOOL:${SOK3_HAVE_FLOAT128}>:quadmath>)
 sok3_add_test(test_reproducible LABEL fast DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
   DEPENDS sok3_cli sok3_o0)
 

@@ -57,91 +57,109 @@
 extern "C" {
 #endif
 
-/* The attitude: q (scalar last, unit) and its MRP s (|s| <= 1). */
-typedef struct sok3_attitude_state {
-    double q[4];
-    double s[3];
-} sok3_attitude_state;
+/* The API, for a real type R with the name suffix S (none: double, _l: long double, _q:
+ * binary128), stamped for each type below by SOK3_ATTITUDE_API(R, S); the names here are the
+ * double ones (sok3_attitude_state, sok3_attitude_hairer; sok3_attitude_state_l, ...). A method
+ * descriptor of one type steps that type's state with that type's model.
+ *
+ * sok3_attitude_state: the attitude, q (scalar last, unit) and its MRP s (|s| <= 1).
+ * sok3_attitude_workspace: settings and counts.
+ *
+ * sok3_attitude_workspace_init(w): *w = default settings (tol 1e-15 for double, 4 epsilon of the
+ * type for long double and binary128; max_iter 50, unit_tol 1e-8), zero counts; w not NULL.
+ *
+ * sok3_attitude_init(st, q0): the state of the attitude q0 (finite, nonzero; normalised here):
+ * st->q = q0 / |q0|, st->s its MRP in the shadow set |s| <= 1. Errors: SOK3_EINVAL (NULL, zero or
+ * non-finite q0); *st is then unchanged.
+ *
+ * sok3_attitude_step_fn: one attitude step of size dt (any finite dt, negative included) from t_n
+ * to t_n + dt, given the momenta pi_n at t_n and pi_np1 at t_n + dt. In/out: *st.
+ *
+ * sok3_attitude_method: the method descriptors (GSL style), a method's one public name; step with
+ * am->step(...) or sok3_attitude_step(am, ...): sok3_attitude_mrp_heun, _akw_cayley, _akw_exp,
+ * _buss, _buss_paper, _hairer, _hairer_paper, _rk4; all of them, in that order, in
+ * sok3_attitude_methods[sok3_nattitude_methods].
+ * sok3_attitude_find(name): the method called name (as in a scene's run.attitude), or NULL (also
+ * for a NULL name).
+ * sok3_attitude_step(am, m, w, dt, pi_n, pi_np1, st): am->step(m, w, dt, pi_n, pi_np1, st);
+ * SOK3_EINVAL (and nothing else happens) if am is NULL.
+ *
+ * Quaternion and MRP algebra (no checks; outputs may alias inputs):
+ *   sok3_quat_mul(p, q, out)      out = p (x) q
+ *   sok3_quat_to_matrix(q, r)     r = R(q) of (55), row-major; a rotation matrix for unit q
+ *   sok3_quat_distance(p, q)      the attitude distance d(p, q) = min(|p - q|, |p + q|) (q and -q
+ *                                 are the same attitude)
+ *   sok3_quat_from_rotvec(x, r)   r = the quaternion of exp(hat(x)): (sin(|x|/2) x/|x|,
+ *                                 cos(|x|/2)), by a Taylor series for small |x| (its range chosen
+ *                                 for the type's round-off) and sin/cos otherwise
+ *   sok3_quat_from_cayley(w, r)   r = the quaternion of the AKW Cayley rotation
+ *                                 (1 + hat(w))(1 - hat(w))^-1 (angle 2 atan |w| about w):
+ *                                 (w, 1) / sqrt(1 + |w|^2)
+ *   sok3_quat_from_mrp(s, q)      q = the quaternion with MRP s = q/(1 - q4):
+ *                                 (2 s, |s|^2 - 1) / (1 + |s|^2); q4 <= 0 iff |s| <= 1
+ *   sok3_mrp_from_quat(q, s)      s = the MRP of unit q in the shadow set |s| <= 1: q/(1 - q4) if
+ *                                 q4 <= 0, else the MRP of -q, -q/(1 + q4). Returns +1 if
+ *                                 q = quat_from_mrp(s), -1 if q = -quat_from_mrp(s)
+ *   sok3_mrp_shadow(s, out)       out = -s / |s|^2, the other MRP of the same attitude (s != 0)
+ *   sok3_mrp_angle(s)             the rotation angle phi = 4 arccot |s| in [0, 2 pi] (the paper's
+ *                                 section 5.1) */
+#define SOK3_ATTITUDE_API(R, S)                                                                        \
+    typedef struct sok3_attitude_state##S {                                                            \
+        R q[4];                                                                                        \
+        R s[3];                                                                                        \
+    } sok3_attitude_state##S;                                                                          \
+    typedef struct sok3_attitude_workspace##S {                                                        \
+        R tol;      /* hairer: Newton tolerance on |dq|_inf and |dmu| (default 1e-15 for double) */    \
+        int max_iter; /* hairer: iteration limit per step (default 50) */                              \
+        R unit_tol; /* accepted | |q|^2 - 1 | / 2 and, for the MRP methods, distance between q and     \
+                       the quaternion of s (default 1e-8) */                                           \
+        unsigned long steps;      /* successful steps */                                               \
+        unsigned long switches;   /* shadow-set switches (MRP methods) */                              \
+        unsigned long iterations; /* Newton iterations of the successful steps (hairer) */             \
+        unsigned long failures;   /* failed calls */                                                   \
+        int last_iterations;      /* Newton iterations of the last successful step */                  \
+    } sok3_attitude_workspace##S;                                                                      \
+    void sok3_attitude_workspace_init##S(sok3_attitude_workspace##S *w);                               \
+    int sok3_attitude_init##S(sok3_attitude_state##S *st, const R q0[4]);                              \
+    typedef int (*sok3_attitude_step_fn##S)(const sok3_model##S *m, sok3_attitude_workspace##S *w,     \
+                                            R dt, const R pi_n[3], const R pi_np1[3],                  \
+                                            sok3_attitude_state##S *st);                               \
+    typedef struct sok3_attitude_method##S {                                                           \
+        const char *name; /* "mrp_heun", "akw_cayley", ... as in a scene's run.attitude */             \
+        int order;        /* 2; 1 for buss_paper and hairer_paper; 4 for rk4 */                        \
+        unsigned method;  /* the SOK3_METHOD_* bit of the scene's run.attitude */                      \
+        int mrp;          /* 1: integrates s (shadow switching), 0: integrates q */                    \
+        sok3_attitude_step_fn##S step;                                                                 \
+    } sok3_attitude_method##S;                                                                         \
+    extern const sok3_attitude_method##S sok3_attitude_mrp_heun##S;                                    \
+    extern const sok3_attitude_method##S sok3_attitude_akw_cayley##S;                                  \
+    extern const sok3_attitude_method##S sok3_attitude_akw_exp##S;                                     \
+    extern const sok3_attitude_method##S sok3_attitude_buss##S;                                        \
+    extern const sok3_attitude_method##S sok3_attitude_buss_paper##S;                                  \
+    extern const sok3_attitude_method##S sok3_attitude_hairer##S;                                      \
+    extern const sok3_attitude_method##S sok3_attitude_hairer_paper##S;                                \
+    extern const sok3_attitude_method##S sok3_attitude_rk4##S;                                         \
+    extern const sok3_attitude_method##S *const sok3_attitude_methods##S[];                            \
+    extern const size_t sok3_nattitude_methods##S;                                                     \
+    const sok3_attitude_method##S *sok3_attitude_find##S(const char *name);                            \
+    int sok3_attitude_step##S(const sok3_attitude_method##S *am, const sok3_model##S *m,               \
+                              sok3_attitude_workspace##S *w, R dt, const R pi_n[3],                    \
+                              const R pi_np1[3], sok3_attitude_state##S *st);                          \
+    void sok3_quat_mul##S(const R p[4], const R q[4], R out[4]);                                       \
+    void sok3_quat_to_matrix##S(const R q[4], R r[9]);                                                 \
+    R sok3_quat_distance##S(const R p[4], const R q[4]);                                               \
+    void sok3_quat_from_rotvec##S(const R x[3], R r[4]);                                               \
+    void sok3_quat_from_cayley##S(const R w[3], R r[4]);                                               \
+    void sok3_quat_from_mrp##S(const R s[3], R q[4]);                                                  \
+    int sok3_mrp_from_quat##S(const R q[4], R s[3]);                                                   \
+    void sok3_mrp_shadow##S(const R s[3], R out[3]);                                                   \
+    R sok3_mrp_angle##S(const R s[3])
 
-/* Settings and counts. */
-typedef struct sok3_attitude_workspace {
-    double tol;      /* hairer: Newton tolerance on |dq|_inf and |dmu| (default 1e-15) */
-    int max_iter;    /* hairer: iteration limit per step (default 50) */
-    double unit_tol; /* accepted | |q|^2 - 1 | / 2 and, for the MRP methods, distance between q and
-                        the quaternion of s (default 1e-8) */
-    unsigned long steps;      /* successful steps */
-    unsigned long switches;   /* shadow-set switches (MRP methods) */
-    unsigned long iterations; /* Newton iterations of the successful steps (hairer) */
-    unsigned long failures;   /* failed calls */
-    int last_iterations;      /* Newton iterations of the last successful step */
-} sok3_attitude_workspace;
-
-/* *w = default settings (tol 1e-15, max_iter 50, unit_tol 1e-8), zero counts; w not NULL. */
-void sok3_attitude_workspace_init(sok3_attitude_workspace *w);
-
-/* The state of the attitude q0 (finite, nonzero; normalised here): st->q = q0 / |q0|, st->s its
- * MRP in the shadow set |s| <= 1. Errors: SOK3_EINVAL (NULL, zero or non-finite q0); *st is then
- * unchanged. */
-int sok3_attitude_init(sok3_attitude_state *st, const double q0[4]);
-
-/* One attitude step of size dt (any finite dt, negative included) from t_n to t_n + dt, given the
- * momenta pi_n at t_n and pi_np1 at t_n + dt. In/out: *st. */
-typedef int (*sok3_attitude_step_fn)(const sok3_model *m, sok3_attitude_workspace *w, double dt,
-                                     const double pi_n[3], const double pi_np1[3], sok3_attitude_state *st);
-
-/* Method descriptors (GSL style): a method's one public name; step with am->step(...) or
- * sok3_attitude_step(am, ...). */
-typedef struct sok3_attitude_method {
-    const char *name;           /* "mrp_heun", "akw_cayley", ... as in a scene's run.attitude */
-    int order;                  /* 2; 1 for buss_paper and hairer_paper; 4 for rk4 */
-    unsigned method;            /* the SOK3_METHOD_* bit of the scene's run.attitude */
-    int mrp;                    /* 1: integrates s (shadow switching), 0: integrates q */
-    sok3_attitude_step_fn step;
-} sok3_attitude_method;
-
-extern const sok3_attitude_method sok3_attitude_mrp_heun;
-extern const sok3_attitude_method sok3_attitude_akw_cayley;
-extern const sok3_attitude_method sok3_attitude_akw_exp;
-extern const sok3_attitude_method sok3_attitude_buss;
-extern const sok3_attitude_method sok3_attitude_buss_paper;
-extern const sok3_attitude_method sok3_attitude_hairer;
-extern const sok3_attitude_method sok3_attitude_hairer_paper;
-extern const sok3_attitude_method sok3_attitude_rk4;
-
-/* All of them, in the order above. */
-extern const sok3_attitude_method *const sok3_attitude_methods[];
-extern const size_t sok3_nattitude_methods;
-
-/* The method called name (as in a scene's run.attitude), or NULL (also for a NULL name). */
-const sok3_attitude_method *sok3_attitude_find(const char *name);
-
-/* am->step(m, w, dt, pi_n, pi_np1, st); SOK3_EINVAL (and nothing else happens) if am is NULL. */
-int sok3_attitude_step(const sok3_attitude_method *am, const sok3_model *m, sok3_attitude_workspace *w, double dt,
-                       const double pi_n[3], const double pi_np1[3], sok3_attitude_state *st);
-
-/* ---- quaternion and MRP algebra (no checks; outputs may alias inputs) ---- */
-
-/* out = p (x) q. */
-void sok3_quat_mul(const double p[4], const double q[4], double out[4]);
-/* r = R(q) of (55), row-major; a rotation matrix for unit q. */
-void sok3_quat_to_matrix(const double q[4], double r[9]);
-/* The attitude distance d(p, q) = min(|p - q|, |p + q|) (q and -q are the same attitude). */
-double sok3_quat_distance(const double p[4], const double q[4]);
-/* r = the quaternion of exp(hat(x)): (sin(|x|/2) x/|x|, cos(|x|/2)), by a Taylor series for small
- * |x| and sin/cos otherwise. */
-void sok3_quat_from_rotvec(const double x[3], double r[4]);
-/* r = the quaternion of the AKW Cayley rotation (1 + hat(w))(1 - hat(w))^-1 (angle 2 atan |w|
- * about w): (w, 1) / sqrt(1 + |w|^2). */
-void sok3_quat_from_cayley(const double w[3], double r[4]);
-/* q = the quaternion with MRP s = q/(1 - q4): (2 s, |s|^2 - 1) / (1 + |s|^2); q4 <= 0 iff |s| <= 1. */
-void sok3_quat_from_mrp(const double s[3], double q[4]);
-/* s = the MRP of unit q in the shadow set |s| <= 1: q/(1 - q4) if q4 <= 0, else the MRP of -q,
- * -q/(1 + q4). Returns +1 if q = quat_from_mrp(s), -1 if q = -quat_from_mrp(s). */
-int sok3_mrp_from_quat(const double q[4], double s[3]);
-/* out = -s / |s|^2, the other MRP of the same attitude (s != 0). */
-void sok3_mrp_shadow(const double s[3], double out[3]);
-/* The rotation angle phi = 4 arccot |s| in [0, 2 pi] (the paper's section 5.1). */
-double sok3_mrp_angle(const double s[3]);
+SOK3_ATTITUDE_API(double, );
+SOK3_ATTITUDE_API(long double, _l);
+#ifdef SOK3_HAVE_FLOAT128
+SOK3_ATTITUDE_API(sok3_float128, _q);
+#endif
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,492 @@
+/* The attitude methods and the quaternion / MRP algebra of sok3/attitude.h for one real type;
+ * included by attitude.c once per type after real.h (SOK3_R, SOK3_F(name), SOK3_MODEL, the libm
+ * macros SOK3_SQRT, ...). All in one file so that the small algebra routines inline into the
+ * steps. */
+
+/* Finite: x - x is 0 for finite x and NaN for Inf and NaN (the kit never uses -ffast-math). */
+#define FINITE(x) ((x) - (x) == 0)
+
+static int SOK3_F(finite_n)(const SOK3_R *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!FINITE(v[i])) return 0;
+    return 1;
+}
+
+static SOK3_R SOK3_F(dot3)(const SOK3_R a[3], const SOK3_R b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void SOK3_F(cross3)(const SOK3_R a[3], const SOK3_R b[3], SOK3_R c[3])
+{
+    const SOK3_R c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2], c2 = a[0] * b[1] - a[1] * b[0];
+    c[0] = c0;
+    c[1] = c1;
+    c[2] = c2;
+}
+
+/* ---- quaternion and MRP algebra ---- */
+
+void SOK3_F(sok3_quat_mul)(const SOK3_R p[4], const SOK3_R q[4], SOK3_R out[4])
+{
+    const SOK3_R o0 = p[3] * q[0] + q[3] * p[0] + (p[1] * q[2] - p[2] * q[1]);
+    const SOK3_R o1 = p[3] * q[1] + q[3] * p[1] + (p[2] * q[0] - p[0] * q[2]);
+    const SOK3_R o2 = p[3] * q[2] + q[3] * p[2] + (p[0] * q[1] - p[1] * q[0]);
+    const SOK3_R o3 = p[3] * q[3] - (p[0] * q[0] + p[1] * q[1] + p[2] * q[2]);
+    out[0] = o0;
+    out[1] = o1;
+    out[2] = o2;
+    out[3] = o3;
+}
+
+void SOK3_F(sok3_quat_to_matrix)(const SOK3_R q[4], SOK3_R r[9])
+{
+    const SOK3_R a = q[0], b = q[1], c = q[2], d = q[3];
+    r[0] = d * d + a * a - b * b - c * c;
+    r[1] = 2 * (a * b - c * d);
+    r[2] = 2 * (a * c + d * b);
+    r[3] = 2 * (a * b + c * d);
+    r[4] = d * d - a * a + b * b - c * c;
+    r[5] = 2 * (b * c - d * a);
+    r[6] = 2 * (a * c - d * b);
+    r[7] = 2 * (b * c + d * a);
+    r[8] = d * d - a * a - b * b + c * c;
+}
+
+SOK3_R SOK3_F(sok3_quat_distance)(const SOK3_R p[4], const SOK3_R q[4])
+{
+    SOK3_R m = 0, s = 0;
+    for (int i = 0; i < 4; ++i) {
+        m += (p[i] - q[i]) * (p[i] - q[i]);
+        s += (p[i] + q[i]) * (p[i] + q[i]);
+    }
+    return SOK3_SQRT(m < s ? m : s);
+}
+
+/* The Taylor branch of sok3_quat_from_rotvec: cos h and sin(h)/h for h = |x|/2 through h^12.
+ * The first omitted terms, h^14/14! and h^14/15!, stay below the unit round-off u = 2^-p (half an
+ * ulp of cos h >= 0.9) while h^2 <= (14! 2^-p)^(1/7): 0.19217... for double (p = 53), the branch
+ * taken for h^2 <= 3/16; 0.06466... for long double (p = 64), taken for h^2 <= 1/16; 5.0516e-4
+ * for binary128 (p = 113), taken for h^2 <= 1/2048. */
+#undef ROTVEC_TAYLOR_H2
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define ROTVEC_TAYLOR_H2 ((SOK3_R)3 / 16)
+#elif SOK3_THIS_REAL == SOK3_REAL_LONG
+#define ROTVEC_TAYLOR_H2 ((SOK3_R)1 / 16)
+#else
+#define ROTVEC_TAYLOR_H2 ((SOK3_R)1 / 2048)
+#endif
+
+void SOK3_F(sok3_quat_from_rotvec)(const SOK3_R x[3], SOK3_R r[4])
+{
+    const SOK3_R h2 = SOK3_F(dot3)(x, x) / 4;
+    SOK3_R c, sinc;
+    if (h2 <= ROTVEC_TAYLOR_H2) {
+        const SOK3_R one = 1; /* the coefficients 1/n! correctly rounded in the type */
+        c = 1 + h2 * (-one / 2 + h2 * (one / 24 + h2 * (-one / 720 + h2 * (one / 40320 + h2 * (-one / 3628800 +
+                                                                                           h2 / 479001600)))));
+        sinc = 1 + h2 * (-one / 6 + h2 * (one / 120 + h2 * (-one / 5040 + h2 * (one / 362880 + h2 * (-one / 39916800 +
+                                                                                              h2 / (SOK3_R)6227020800)))));
+    } else {
+        const SOK3_R h = SOK3_SQRT(h2);
+        c = SOK3_COS(h);
+        sinc = SOK3_SIN(h) / h;
+    }
+    const SOK3_R f = sinc / 2, x0 = x[0], x1 = x[1], x2 = x[2];
+    r[0] = f * x0;
+    r[1] = f * x1;
+    r[2] = f * x2;
+    r[3] = c;
+}
+
+void SOK3_F(sok3_quat_from_cayley)(const SOK3_R w[3], SOK3_R r[4])
+{
+    const SOK3_R f = 1 / SOK3_SQRT(1 + SOK3_F(dot3)(w, w)), w0 = w[0], w1 = w[1], w2 = w[2];
+    r[0] = f * w0;
+    r[1] = f * w1;
+    r[2] = f * w2;
+    r[3] = f;
+}
+
+void SOK3_F(sok3_quat_from_mrp)(const SOK3_R s[3], SOK3_R q[4])
+{
+    const SOK3_R s2 = SOK3_F(dot3)(s, s), f = 1 / (1 + s2), s0 = s[0], s1 = s[1], sz = s[2];
+    q[0] = 2 * s0 * f;
+    q[1] = 2 * s1 * f;
+    q[2] = 2 * sz * f;
+    q[3] = (s2 - 1) * f;
+}
+
+int SOK3_F(sok3_mrp_from_quat)(const SOK3_R q[4], SOK3_R s[3])
+{
+    /* Both branches divide by 1 + |q4| >= 1: no cancellation. */
+    const int sign = q[3] <= 0 ? 1 : -1;
+    const SOK3_R f = sign / (1 + SOK3_FABS(q[3]));
+    s[0] = f * q[0];
+    s[1] = f * q[1];
+    s[2] = f * q[2];
+    return sign;
+}
+
+void SOK3_F(sok3_mrp_shadow)(const SOK3_R s[3], SOK3_R out[3])
+{
+    const SOK3_R f = -1 / SOK3_F(dot3)(s, s), s0 = s[0], s1 = s[1], s2 = s[2];
+    out[0] = f * s0;
+    out[1] = f * s1;
+    out[2] = f * s2;
+}
+
+SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3_SQRT(SOK3_F(dot3)(s, s))); }
+
+/* ---- the common part of every step ---- */
+
+#ifndef SOK3_ATTITUDE_NEEDS_DEFINED
+#define SOK3_ATTITUDE_NEEDS_DEFINED
+enum needs { NEED_MRP_RATE = 1, NEED_OMEGA_DOT = 2, NEED_RHS = 4, NEED_S = 8 };
+#endif
+
+void SOK3_F(sok3_attitude_workspace_init)(SOK3_F(sok3_attitude_workspace) *w)
+{
+    if (!w) return;
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+    w->tol = 1e-15;
+#else
+    w->tol = 4 * SOK3_EPS; /* as double's 1e-15 = 4.5 DBL_EPSILON: the type's round-off */
+#endif
+    w->max_iter = 50;
+    w->unit_tol = (SOK3_R)1 / 100000000; /* 1e-8 */
+    w->steps = 0;
+    w->switches = 0;
+    w->iterations = 0;
+    w->failures = 0;
+    w->last_iterations = 0;
+}
+
+int SOK3_F(sok3_attitude_init)(SOK3_F(sok3_attitude_state) *st, const SOK3_R q0[4])
+{
+    if (!st || !q0 || !SOK3_F(finite_n)(q0, 4)) return SOK3_EINVAL;
+    const SOK3_R n = SOK3_SQRT(q0[0] * q0[0] + q0[1] * q0[1] + q0[2] * q0[2] + q0[3] * q0[3]);
+    if (!(n > 0) || !FINITE(n)) return SOK3_EINVAL;
+    SOK3_F(sok3_attitude_state) t;
+    for (int i = 0; i < 4; ++i) t.q[i] = q0[i] / n;
+    SOK3_F(sok3_mrp_from_quat)(t.q, t.s);
+    for (int i = 0; i < 3; ++i) t.s[i] += 0; /* -0 (the shadow of the identity) prints as 0 */
+    *st = t;
+    return SOK3_OK;
+}
+
+/* Arguments, kernels and settings; the unit quaternion; for the MRP methods the s of the state
+ * (finite, |s| <= 1 + unit_tol, the attitude of q) and *sign with q = sign quat_from_mrp(s);
+ * finally dt and the momenta. */
+static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                  const SOK3_R pi_np1[3], const SOK3_F(sok3_attitude_state) *st, unsigned needs, int *sign)
+{
+    if (!m || !w || !pi_n || !pi_np1 || !st) return SOK3_EINVAL;
+    if (!m->omega || ((needs & NEED_MRP_RATE) && !m->mrp_rate) || ((needs & NEED_OMEGA_DOT) && !m->omega_dot) ||
+        ((needs & NEED_RHS) && !m->rhs))
+        return SOK3_EINVAL;
+    if (m->parametric && !m->par) return SOK3_EINVAL;
+    if (!(w->tol > 0) || w->max_iter < 1 || !(w->unit_tol > 0 && w->unit_tol < 1)) return SOK3_EINVAL;
+    const SOK3_R *q = st->q;
+    const SOK3_R n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    if (!(SOK3_FABS(n2 - 1) <= 2 * w->unit_tol)) return SOK3_EINVAL; /* | |q| - 1 | <~ unit_tol; NaN fails */
+    if (needs & NEED_S) {
+        SOK3_R qs[4];
+        if (!SOK3_F(finite_n)(st->s, 3) || !(SOK3_F(dot3)(st->s, st->s) <= 1 + 2 * w->unit_tol)) return SOK3_EINVAL;
+        SOK3_F(sok3_quat_from_mrp)(st->s, qs);
+        if (!(SOK3_F(sok3_quat_distance)(q, qs) <= w->unit_tol)) return SOK3_EINVAL;
+        *sign = q[0] * qs[0] + q[1] * qs[1] + q[2] * qs[2] + q[3] * qs[3] >= 0 ? 1 : -1;
+    }
+    if (!FINITE(dt) || !SOK3_F(finite_n)(pi_n, 3) || !SOK3_F(finite_n)(pi_np1, 3)) return SOK3_ENONFINITE;
+    return SOK3_OK;
+}
+
+static int SOK3_F(omega_)(const SOK3_MODEL *m, const SOK3_R pi[3], SOK3_R om[3])
+{
+    m->omega(m->par, pi, om);
+    return SOK3_F(finite_n)(om, 3) ? SOK3_OK : SOK3_ENONFINITE;
+}
+
+static int SOK3_F(fail_)(SOK3_F(sok3_attitude_workspace) *w, int rc)
+{
+    if (w) w->failures += 1;
+    return rc;
+}
+
+/* Commit a new quaternion (quaternion methods): s follows. */
+static int SOK3_F(commit_q_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st, const SOK3_R q[4], int iterations)
+{
+    if (!SOK3_F(finite_n)(q, 4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    memcpy(st->q, q, sizeof st->q);
+    SOK3_F(sok3_mrp_from_quat)(st->q, st->s);
+    w->steps += 1;
+    w->iterations += (unsigned long)iterations;
+    w->last_iterations = iterations;
+    return SOK3_OK;
+}
+
+/* Commit a new s (MRP methods): switch to the shadow set if |s| > 1; q = sign quat_from_mrp(s)
+ * with the sign flipped at a switch, so that q stays continuous (quat_from_mrp of the shadow is
+ * -quat_from_mrp(s)). */
+static int SOK3_F(commit_s_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st, const SOK3_R snew[3], int sign)
+{
+    SOK3_R s[3] = {snew[0], snew[1], snew[2]}, q[4];
+    int switched = 0;
+    if (!SOK3_F(finite_n)(s, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (SOK3_F(dot3)(s, s) > 1) {
+        SOK3_F(sok3_mrp_shadow)(s, s);
+        sign = -sign;
+        switched = 1;
+    }
+    SOK3_F(sok3_quat_from_mrp)(s, q);
+    for (int i = 0; i < 4; ++i) q[i] *= sign;
+    if (!SOK3_F(finite_n)(s, 3) || !SOK3_F(finite_n)(q, 4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    memcpy(st->s, s, sizeof st->s);
+    memcpy(st->q, q, sizeof st->q);
+    w->steps += 1;
+    w->switches += (unsigned long)switched;
+    w->last_iterations = 0;
+    return SOK3_OK;
+}
+
+/* ---- Method I: MRP ---- */
+
+static int SOK3_F(mrp_rate_)(const SOK3_MODEL *m, const SOK3_R s[3], const SOK3_R om[3], SOK3_R sdot[3])
+{
+    m->mrp_rate(m->par, s, om, sdot);
+    return SOK3_F(finite_n)(sdot, 3);
+}
+
+static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                       const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_S, &sign);
+    SOK3_R om0[3], om1[3], k1[3], k2[3], sp[3], s1[3];
+    if (rc) return SOK3_F(fail_)(w, rc);
+    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1))) return SOK3_F(fail_)(w, rc);
+    if (!SOK3_F(mrp_rate_)(m, st->s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) sp[i] = st->s[i] + dt * k1[i];
+    if (!SOK3_F(mrp_rate_)(m, sp, om1, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) s1[i] = st->s[i] + dt / 2 * (k1[i] + k2[i]);
+    return SOK3_F(commit_s_)(w, st, s1, sign);
+}
+
+/* RK4 on s_dot = B(s) Omega(t). Omega(t_n + dt/2) = I^-1 Pi_m with Pi_m the cubic Hermite
+ * interpolant at the midpoint, (Pi_n + Pi_{n+1})/2 + dt/8 (Pi_dot_n - Pi_dot_{n+1}): its error
+ * is O(dt^4), so the stages keep the method's order 4 (the linear interpolant would cut it to 2). */
+static int SOK3_F(rk4_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                  const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_RHS | NEED_S, &sign);
+    SOK3_R om0[3], om1[3], omm[3], d0[3], d1[3], pim[3], k1[3], k2[3], k3[3], k4[3], y[3], s1[3];
+    const SOK3_R *s = st->s;
+    if (rc) return SOK3_F(fail_)(w, rc);
+    m->rhs(m->par, pi_n, d0);
+    m->rhs(m->par, pi_np1, d1);
+    for (int i = 0; i < 3; ++i) pim[i] = (pi_n[i] + pi_np1[i]) / 2 + dt / 8 * (d0[i] - d1[i]);
+    if (!SOK3_F(finite_n)(pim, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1)) || (rc = SOK3_F(omega_)(m, pim, omm)))
+        return SOK3_F(fail_)(w, rc);
+    if (!SOK3_F(mrp_rate_)(m, s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) y[i] = s[i] + dt / 2 * k1[i];
+    if (!SOK3_F(mrp_rate_)(m, y, omm, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) y[i] = s[i] + dt / 2 * k2[i];
+    if (!SOK3_F(mrp_rate_)(m, y, omm, k3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) y[i] = s[i] + dt * k3[i];
+    if (!SOK3_F(mrp_rate_)(m, y, om1, k4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    for (int i = 0; i < 3; ++i) s1[i] = s[i] + dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    return SOK3_F(commit_s_)(w, st, s1, sign);
+}
+
+/* ---- Method II: Austin-Krishnaprasad-Wang ---- */
+
+static int SOK3_F(omega_mid_)(const SOK3_MODEL *m, const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_R om[3])
+{
+    SOK3_R om0[3], om1[3];
+    int rc;
+    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1))) return rc;
+    for (int i = 0; i < 3; ++i) om[i] = (om0[i] + om1[i]) / 2;
+    return SOK3_OK;
+}
+
+static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    SOK3_R om[3], x[3], r[4], q[4];
+    if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
+    for (int i = 0; i < 3; ++i) x[i] = dt / 2 * om[i];
+    SOK3_F(sok3_quat_from_cayley)(x, r);
+    SOK3_F(sok3_quat_mul)(st->q, r, q);
+    return SOK3_F(commit_q_)(w, st, q, 0);
+}
+
+static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                      const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    SOK3_R om[3], x[3], r[4], q[4];
+    if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
+    for (int i = 0; i < 3; ++i) x[i] = dt * om[i];
+    SOK3_F(sok3_quat_from_rotvec)(x, r);
+    SOK3_F(sok3_quat_mul)(st->q, r, q);
+    return SOK3_F(commit_q_)(w, st, q, 0);
+}
+
+/* ---- Method III: Buss (Algorithm 3) ----
+ *
+ * X = dt (Omega_n + dt/2 Omega_dot_n + dt^2/12 Omega_dot_n x Omega_n), q_{n+1} = q_n (x) quat(exp(hat X)),
+ * is exactly Buss's space-frame step exp(hat X_s) A_n, X_s = dt (w + dt/2 w_dot + dt^2/12 w_dot x w),
+ * pulled back to the body (A_n^T X_s = X, since w = A Omega and w_dot = A Omega_dot). It drops the
+ * space-frame w_ddot = A (Omega_ddot + Omega x Omega_dot): the local error is O(dt^3), order 2.
+ * (In the body-frame Magnus series the commutator term is +dt^3/12 Omega x Omega_dot, with
+ * dt^3/6 Omega_ddot beside it; the two truncations differ at third order only, and Buss's is the
+ * more accurate on the paper's scene: error 6.4e-3 against 6.3e-2 without the term at dt = 2^-3.) */
+
+static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                 const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+{
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, paper ? 0 : NEED_OMEGA_DOT, NULL);
+    SOK3_R om[3], omd[3], c[3], x[3], r[4], q[4];
+    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om))) return SOK3_F(fail_)(w, rc);
+    if (paper) { /* line 4 as printed: I^-1 (Pi x I^-1 Pi), the torque left out */
+        SOK3_F(cross3)(pi_n, om, c);
+        m->omega(m->par, c, omd);
+    } else {
+        m->omega_dot(m->par, pi_n, omd);
+    }
+    if (!SOK3_F(finite_n)(omd, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    SOK3_F(cross3)(omd, om, c);
+    for (int i = 0; i < 3; ++i) x[i] = dt * (om[i] + dt / 2 * omd[i] + dt * dt / 12 * c[i]);
+    SOK3_F(sok3_quat_from_rotvec)(x, r);
+    SOK3_F(sok3_quat_mul)(st->q, r, q);
+    return SOK3_F(commit_q_)(w, st, q, 0);
+}
+
+static int SOK3_F(buss_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                   const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 0);
+}
+
+static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 1);
+}
+
+/* ---- Method IV: Hairer's symmetric projection (Algorithm 4) ----
+ *
+ * The trapezoidal rule for the linear q_dot = L(t) q, L(t) q = 1/2 q (x) (Omega(t), 0):
+ *   (1 - dt/2 L_{n+1}) y = (1 + dt/2 L_n) p,  i.e.  y = Phi(p) = p (x) a (x) b  with
+ *   a = (dt/4 Omega_n, 1),  b = (dt/4 Omega_{n+1}, 1) / (1 + dt^2/16 |Omega_{n+1}|^2),
+ * since (1 + dt/2 L) p = p (x) (dt/4 Omega, 1) and (v, 1)^-1 = (-v, 1)/(1 + |v|^2): the implicit
+ * stage solved exactly. Phi scales the norm by sqrt((1 + dt^2|Omega_n|^2/16) / (1 + dt^2|Omega_{n+1}|^2/16)).
+ * The projection (g(q) = |q|^2 - 1, G(q) = 2 q^T):
+ *   q~_n = q_n + G(q_n)^T mu,  q~_{n+1} = Phi(q~_n),  q_{n+1} = q~_{n+1} + G(q_{n+1})^T mu,  g(q_{n+1}) = 0,
+ * i.e. with phi = Phi(q_n) (Phi is linear) the 5 equations in (y = q_{n+1}, mu)
+ *   F1 = y - (1 + 2 mu) phi - 2 mu y = 0,   F2 = y.y - 1 = 0,
+ * solved by simplified Newton with the Jacobian (68) [[1, -2 G(q_n)^T], [G(q_n), 0]] from
+ * (y, mu) = (phi, 0): J (dy, dmu) = -(F1, F2) gives
+ *   dmu = (2 q_n.F1 - F2) / (8 |q_n|^2),   dy = -F1 + 4 q_n dmu.
+ * (Its solution is phi/|phi|.)
+ * The paper's (67) evaluates f at t_n at both ends: Omega_{n+1} replaced by Omega_n. */
+static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                   const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+{
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    SOK3_R om0[3], om1[3], a[4], b[4], phi[4], y[4], mu = 0;
+    const SOK3_R *q = st->q;
+    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(m, pi_np1, om1)))) return SOK3_F(fail_)(w, rc);
+    if (paper) memcpy(om1, om0, sizeof om1);
+    const SOK3_R fb = 1 / (1 + dt * dt / 16 * SOK3_F(dot3)(om1, om1));
+    for (int i = 0; i < 3; ++i) {
+        a[i] = dt / 4 * om0[i];
+        b[i] = dt / 4 * om1[i] * fb;
+    }
+    a[3] = 1;
+    b[3] = fb;
+    SOK3_F(sok3_quat_mul)(q, a, phi);
+    SOK3_F(sok3_quat_mul)(phi, b, phi);
+    memcpy(y, phi, sizeof y);
+    const SOK3_R qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    int it;
+    rc = SOK3_ENOCONV;
+    for (it = 1; it <= w->max_iter; ++it) {
+        SOK3_R f1[4], f2 = -1, qf = 0, n;
+        for (int i = 0; i < 4; ++i) {
+            f1[i] = y[i] - (1 + 2 * mu) * phi[i] - 2 * mu * y[i];
+            f2 += y[i] * y[i];
+            qf += q[i] * f1[i];
+        }
+        const SOK3_R dmu = (2 * qf - f2) / (8 * qq);
+        n = SOK3_FABS(dmu);
+        for (int i = 0; i < 4; ++i) {
+            const SOK3_R dy = -f1[i] + 4 * q[i] * dmu;
+            y[i] += dy;
+            if (!(SOK3_FABS(dy) <= n)) n = SOK3_FABS(dy); /* NaN propagates */
+        }
+        mu += dmu;
+        /* The iteration contracts linearly at a rate of about dt |Omega| (the Jacobian (68) is
+         * frozen at q_n): the error left after an update n <= tol is about dt |Omega| n. (Stopping
+         * on an a posteriori estimate of that error instead saves one iteration but leaves
+         * |q| - 1 at up to 1e-15, four times the round-off.) */
+        if (n <= w->tol) {
+            rc = SOK3_OK;
+            break;
+        }
+        if (!(n == n)) {
+            rc = SOK3_ENONFINITE;
+            break;
+        }
+    }
+    if (rc) return SOK3_F(fail_)(w, rc);
+    return SOK3_F(commit_q_)(w, st, y, it);
+}
+
+static int SOK3_F(hairer_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                     const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 0);
+}
+
+static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                           const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1);
+}
+
+/* ---- descriptors ---- */
+
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_mrp_heun) = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, SOK3_F(mrp_heun_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_akw_cayley) = {"akw_cayley", 2, SOK3_METHOD_AKW_CAYLEY, 0,
+                                                       SOK3_F(akw_cayley_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_akw_exp) = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, SOK3_F(akw_exp_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_buss) = {"buss", 2, SOK3_METHOD_BUSS, 0, SOK3_F(buss_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_buss_paper) = {"buss_paper", 1, SOK3_METHOD_BUSS_PAPER, 0,
+                                                       SOK3_F(buss_paper_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_hairer) = {"hairer", 2, SOK3_METHOD_HAIRER, 0, SOK3_F(hairer_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_hairer_paper) = {"hairer_paper", 1, SOK3_METHOD_HAIRER_PAPER, 0,
+                                                         SOK3_F(hairer_paper_step)};
+const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_rk4) = {"rk4", 4, SOK3_METHOD_RK4, 1, SOK3_F(rk4_step)};
+
+const SOK3_F(sok3_attitude_method) *const SOK3_F(sok3_attitude_methods)[] = {
+    &SOK3_F(sok3_attitude_mrp_heun), &SOK3_F(sok3_attitude_akw_cayley),   &SOK3_F(sok3_attitude_akw_exp),      &SOK3_F(sok3_attitude_buss),
+    &SOK3_F(sok3_attitude_buss_paper), &SOK3_F(sok3_attitude_hairer), &SOK3_F(sok3_attitude_hairer_paper), &SOK3_F(sok3_attitude_rk4)};
+const size_t SOK3_F(sok3_nattitude_methods) = sizeof SOK3_F(sok3_attitude_methods) / sizeof SOK3_F(sok3_attitude_methods)[0];
+
+const SOK3_F(sok3_attitude_method) *SOK3_F(sok3_attitude_find)(const char *name)
+{
+    if (!name) return NULL;
+    for (size_t i = 0; i < SOK3_F(sok3_nattitude_methods); ++i)
+        if (strcmp(SOK3_F(sok3_attitude_methods)[i]->name, name) == 0) return SOK3_F(sok3_attitude_methods)[i];
+    return NULL;
+}
+
+int SOK3_F(sok3_attitude_step)(const SOK3_F(sok3_attitude_method) *am, const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                       const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    if (!am || !am->step) return SOK3_F(fail_)(w, SOK3_EINVAL);
+    return am->step(m, w, dt, pi_n, pi_np1, st);
+}
+
+#undef FINITE
+#undef ROTVEC_TAYLOR_H2
