@@ -1,0 +1,128 @@
+/* The trajectory driver and its sinks (sok3/trajectory.h) for one real type; included by
+ * trajectory.c once per type after real.h. */
+
+/* Write v[0..n-1] to f with SOK3_DIGITS significant digits (17, 21, 36: each number reads back
+ * as itself), comma separated, after a comma when lead; negative on an output error. */
+static int SOK3_F(put_)(FILE *f, const SOK3_R *v, int n, int lead)
+{
+    for (int i = 0; i < n; ++i) {
+        if ((lead || i > 0) && fputc(',', f) == EOF) return -1;
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+        if (fprintf(f, "%.17g", v[i]) < 0) return -1;
+#elif SOK3_THIS_REAL == SOK3_REAL_LONG
+        if (fprintf(f, "%.21Lg", v[i]) < 0) return -1;
+#else
+        char buf[64];
+        const int len = quadmath_snprintf(buf, sizeof buf, "%.36Qg", v[i]);
+        if (len < 0 || (size_t)len >= sizeof buf || fputs(buf, f) < 0) return -1;
+#endif
+    }
+    return 0;
+}
+
+static int SOK3_F(csv_write)(void *ctx, const SOK3_F(sok3_row) *r)
+{
+    SOK3_F(sok3_csv_sink) *s = ctx;
+    if (!s->header_written) {
+        if (fputs("t,pi1,pi2,pi3,H,K", s->stream) < 0) return SOK3_ESINK;
+        if (r->has_attitude && fputs(",q1,q2,q3,q4", s->stream) < 0) return SOK3_ESINK;
+        if (r->has_mrp && fputs(",s1,s2,s3", s->stream) < 0) return SOK3_ESINK;
+        if (fputs("\n", s->stream) < 0) return SOK3_ESINK;
+        s->header_written = 1;
+    }
+    const SOK3_R head[6] = {r->t, r->pi[0], r->pi[1], r->pi[2], r->energy, r->casimir};
+    if (SOK3_F(put_)(s->stream, head, 6, 0) < 0) return SOK3_ESINK;
+    if (r->has_attitude && SOK3_F(put_)(s->stream, r->q, 4, 1) < 0) return SOK3_ESINK;
+    if (r->has_mrp && SOK3_F(put_)(s->stream, r->s, 3, 1) < 0) return SOK3_ESINK;
+    if (fputs("\n", s->stream) < 0) return SOK3_ESINK;
+    return SOK3_OK;
+}
+
+SOK3_F(sok3_sink) SOK3_F(sok3_csv_sink_make)(SOK3_F(sok3_csv_sink) *s, FILE *stream)
+{
+    s->stream = stream;
+    s->header_written = 0;
+    SOK3_F(sok3_sink) k = {SOK3_F(csv_write), s};
+    return k;
+}
+
+static int SOK3_F(memory_write)(void *ctx, const SOK3_F(sok3_row) *r)
+{
+    SOK3_F(sok3_memory_sink) *s = ctx;
+    if (s->count >= s->capacity) return SOK3_ESINK;
+    s->rows[s->count++] = *r;
+    return SOK3_OK;
+}
+
+SOK3_F(sok3_sink) SOK3_F(sok3_memory_sink_make)(SOK3_F(sok3_memory_sink) *s, SOK3_F(sok3_row) *rows, size_t capacity)
+{
+    s->rows = rows;
+    s->capacity = capacity;
+    s->count = 0;
+    SOK3_F(sok3_sink) k = {SOK3_F(memory_write), s};
+    return k;
+}
+
+static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3_R t, const SOK3_R pi[3],
+                const SOK3_F(sok3_attitude_method) *am, const SOK3_F(sok3_attitude_state) *att)
+{
+    if (!sink) return SOK3_OK;
+    SOK3_F(sok3_row) r;
+    memset(&r, 0, sizeof r);
+    r.t = t;
+    memcpy(r.pi, pi, sizeof r.pi);
+    r.energy = m->energy(m->par, pi);
+    r.casimir = m->casimir(m->par, pi);
+    if (am && att) {
+        r.has_attitude = 1;
+        memcpy(r.q, att->q, sizeof r.q);
+        r.has_mrp = am->mrp;
+        memcpy(r.s, att->s, sizeof r.s);
+    }
+    return sink->write(sink->ctx, &r);
+}
+
+/* The driver: a (configuration) may be given only without an attitude method. */
+static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w, const SOK3_F(sok3_attitude_method) *am,
+                 SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps, long every, SOK3_R pi[3], SOK3_R a[9],
+                 SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink, long *done)
+{
+    if (done) *done = 0;
+    if (!m || !stepper || !w || !pi || nsteps < 0 || every < 1 || (sink && !sink->write)) return SOK3_EINVAL;
+    if (am && (!aw || !att || a)) return SOK3_EINVAL;
+    int rc = SOK3_F(emit)(m, sink, 0, pi, am, att);
+    if (rc) return rc;
+    for (long n = 1; n <= nsteps; ++n) {
+        SOK3_R before[3];
+        memcpy(before, pi, sizeof before);
+        rc = stepper->step(m, w, dt, pi, a);
+        if (rc) return rc;
+        if (am) {
+            rc = am->step(m, aw, dt, before, pi, att);
+            if (rc) {
+                memcpy(pi, before, sizeof before); /* both at t = (n - 1) dt */
+                return rc;
+            }
+        }
+        if (done) *done = n;
+        if (n % every == 0 || n == nsteps) {
+            rc = SOK3_F(emit)(m, sink, (SOK3_R)n * dt, pi, am, att);
+            if (rc) return rc;
+        }
+    }
+    return SOK3_OK;
+}
+
+int SOK3_F(sok3_trajectory)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w, SOK3_R dt, long nsteps,
+                    long every, SOK3_R pi[3], SOK3_R a[9], const SOK3_F(sok3_sink) *sink, long *done)
+{
+    return SOK3_F(drive)(m, stepper, w, NULL, NULL, dt, nsteps, every, pi, a, NULL, sink, done);
+}
+
+int SOK3_F(sok3_trajectory_attitude)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
+                             const SOK3_F(sok3_attitude_method) *am, SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps,
+                             long every, SOK3_R pi[3], SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink, long *done)
+{
+    if (!am) return SOK3_EINVAL;
+    return SOK3_F(drive)(m, stepper, w, am, aw, dt, nsteps, every, pi, NULL, att, sink, done);
+}
