@@ -81,10 +81,12 @@ void SOK3_F(sok3_quat_from_rotvec)(const SOK3_R x[3], SOK3_R r[4])
     SOK3_R c, sinc;
     if (h2 <= ROTVEC_TAYLOR_H2) {
         const SOK3_R one = 1; /* the coefficients 1/n! correctly rounded in the type */
-        c = 1 + h2 * (-one / 2 + h2 * (one / 24 + h2 * (-one / 720 + h2 * (one / 40320 + h2 * (-one / 3628800 +
-                                                                                           h2 / 479001600)))));
-        sinc = 1 + h2 * (-one / 6 + h2 * (one / 120 + h2 * (-one / 5040 + h2 * (one / 362880 + h2 * (-one / 39916800 +
-                                                                                              h2 / (SOK3_R)6227020800)))));
+        c = 1 + h2 * (-one / 2 + h2 * (one / 24 + h2 * (-one / 720 +
+                                                        h2 * (one / 40320 + h2 * (-one / 3628800 + h2 / 479001600)))));
+        sinc =
+            1 + h2 * (-one / 6 +
+                      h2 * (one / 120 + h2 * (-one / 5040 +
+                                              h2 * (one / 362880 + h2 * (-one / 39916800 + h2 / (SOK3_R)6227020800)))));
     } else {
         const SOK3_R h = SOK3_SQRT(h2);
         c = SOK3_COS(h);
@@ -176,8 +178,9 @@ int SOK3_F(sok3_attitude_init)(SOK3_F(sok3_attitude_state) *st, const SOK3_R q0[
 /* Arguments, kernels and settings; the unit quaternion; for the MRP methods the s of the state
  * (finite, |s| <= 1 + unit_tol, the attitude of q) and *sign with q = sign quat_from_mrp(s);
  * finally dt and the momenta. */
-static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                  const SOK3_R pi_np1[3], const SOK3_F(sok3_attitude_state) *st, unsigned needs, int *sign)
+static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                          const SOK3_R pi_n[3], const SOK3_R pi_np1[3], const SOK3_F(sok3_attitude_state) *st,
+                          unsigned needs, int *sign)
 {
     if (!m || !w || !pi_n || !pi_np1 || !st) return SOK3_EINVAL;
     if (!m->omega || ((needs & NEED_MRP_RATE) && !m->mrp_rate) || ((needs & NEED_OMEGA_DOT) && !m->omega_dot) ||
@@ -212,7 +215,8 @@ static int SOK3_F(fail_)(SOK3_F(sok3_attitude_workspace) *w, int rc)
 }
 
 /* Commit a new quaternion (quaternion methods): s follows. */
-static int SOK3_F(commit_q_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st, const SOK3_R q[4], int iterations)
+static int SOK3_F(commit_q_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st, const SOK3_R q[4],
+                             int iterations)
 {
     if (!SOK3_F(finite_n)(q, 4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     memcpy(st->q, q, sizeof st->q);
@@ -226,7 +230,8 @@ static int SOK3_F(commit_q_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_att
 /* Commit a new s (MRP methods): switch to the shadow set if |s| > 1; q = sign quat_from_mrp(s)
  * with the sign flipped at a switch, so that q stays continuous (quat_from_mrp of the shadow is
  * -quat_from_mrp(s)). */
-static int SOK3_F(commit_s_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st, const SOK3_R snew[3], int sign)
+static int SOK3_F(commit_s_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_attitude_state) *st,
+                             const SOK3_R snew[3], int sign)
 {
     SOK3_R s[3] = {snew[0], snew[1], snew[2]}, q[4];
     int switched = 0;
@@ -255,8 +260,8 @@ static int SOK3_F(mrp_rate_)(const SOK3_MODEL *m, const SOK3_R s[3], const SOK3_
     return SOK3_F(finite_n)(sdot, 3);
 }
 
-static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                       const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                 const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_S, &sign);
     SOK3_R om0[3], om1[3], k1[3], k2[3], sp[3], s1[3];
@@ -273,7 +278,7 @@ static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_works
  * interpolant at the midpoint, (Pi_n + Pi_{n+1})/2 + dt/8 (Pi_dot_n - Pi_dot_{n+1}): its error
  * is O(dt^4), so the stages keep the method's order 4 (the linear interpolant would cut it to 2). */
 static int SOK3_F(rk4_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                  const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+                            const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_RHS | NEED_S, &sign);
     SOK3_R om0[3], om1[3], omm[3], d0[3], d1[3], pim[3], k1[3], k2[3], k3[3], k4[3], y[3], s1[3];
@@ -283,7 +288,8 @@ static int SOK3_F(rk4_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace)
     m->rhs(m->par, pi_np1, d1);
     for (int i = 0; i < 3; ++i) pim[i] = (pi_n[i] + pi_np1[i]) / 2 + dt / 8 * (d0[i] - d1[i]);
     if (!SOK3_F(finite_n)(pim, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
-    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1)) || (rc = SOK3_F(omega_)(m, pim, omm)))
+    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1)) ||
+        (rc = SOK3_F(omega_)(m, pim, omm)))
         return SOK3_F(fail_)(w, rc);
     if (!SOK3_F(mrp_rate_)(m, s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) y[i] = s[i] + dt / 2 * k1[i];
@@ -307,8 +313,8 @@ static int SOK3_F(omega_mid_)(const SOK3_MODEL *m, const SOK3_R pi_n[3], const S
     return SOK3_OK;
 }
 
-static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                   const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
     SOK3_R om[3], x[3], r[4], q[4];
@@ -319,8 +325,8 @@ static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_wor
     return SOK3_F(commit_q_)(w, st, q, 0);
 }
 
-static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                      const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
     SOK3_R om[3], x[3], r[4], q[4];
@@ -342,7 +348,7 @@ static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_worksp
  * more accurate on the paper's scene: error 6.4e-3 against 6.3e-2 without the term at dt = 2^-3.) */
 
 static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                 const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
 {
     int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, paper ? 0 : NEED_OMEGA_DOT, NULL);
     SOK3_R om[3], omd[3], c[3], x[3], r[4], q[4];
@@ -362,13 +368,13 @@ static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w
 }
 
 static int SOK3_F(buss_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                   const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+                             const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 0);
 }
 
-static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                   const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 1);
 }
@@ -390,12 +396,13 @@ static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_wor
  * (Its solution is phi/|phi|.)
  * The paper's (67) evaluates f at t_n at both ends: Omega_{n+1} replaced by Omega_n. */
 static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                   const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+                           const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
 {
     int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
     SOK3_R om0[3], om1[3], a[4], b[4], phi[4], y[4], mu = 0;
     const SOK3_R *q = st->q;
-    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(m, pi_np1, om1)))) return SOK3_F(fail_)(w, rc);
+    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(m, pi_np1, om1))))
+        return SOK3_F(fail_)(w, rc);
     if (paper) memcpy(om1, om0, sizeof om1);
     const SOK3_R fb = 1 / (1 + dt * dt / 16 * SOK3_F(dot3)(om1, om1));
     for (int i = 0; i < 3; ++i) {
@@ -442,36 +449,41 @@ static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) 
     return SOK3_F(commit_q_)(w, st, y, it);
 }
 
-static int SOK3_F(hairer_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                     const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(hairer_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                               const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 0);
 }
 
-static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                           const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                     const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1);
 }
 
 /* ---- descriptors ---- */
 
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_mrp_heun) = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, SOK3_F(mrp_heun_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_akw_cayley) = {"akw_cayley", 2, SOK3_METHOD_AKW_CAYLEY, 0,
-                                                       SOK3_F(akw_cayley_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_akw_exp) = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, SOK3_F(akw_exp_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_mrp_heun) = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, SOK3_F(mrp_heun_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_akw_cayley) = {"akw_cayley", 2, SOK3_METHOD_AKW_CAYLEY, 0, SOK3_F(akw_cayley_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_akw_exp) = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, SOK3_F(akw_exp_step)};
 const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_buss) = {"buss", 2, SOK3_METHOD_BUSS, 0, SOK3_F(buss_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_buss_paper) = {"buss_paper", 1, SOK3_METHOD_BUSS_PAPER, 0,
-                                                       SOK3_F(buss_paper_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_hairer) = {"hairer", 2, SOK3_METHOD_HAIRER, 0, SOK3_F(hairer_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_hairer_paper) = {"hairer_paper", 1, SOK3_METHOD_HAIRER_PAPER, 0,
-                                                         SOK3_F(hairer_paper_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_buss_paper) = {"buss_paper", 1, SOK3_METHOD_BUSS_PAPER, 0, SOK3_F(buss_paper_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_hairer) = {"hairer", 2, SOK3_METHOD_HAIRER, 0, SOK3_F(hairer_step)};
+const SOK3_F(sok3_attitude_method)
+    SOK3_F(sok3_attitude_hairer_paper) = {"hairer_paper", 1, SOK3_METHOD_HAIRER_PAPER, 0, SOK3_F(hairer_paper_step)};
 const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_rk4) = {"rk4", 4, SOK3_METHOD_RK4, 1, SOK3_F(rk4_step)};
 
 const SOK3_F(sok3_attitude_method) *const SOK3_F(sok3_attitude_methods)[] = {
-    &SOK3_F(sok3_attitude_mrp_heun), &SOK3_F(sok3_attitude_akw_cayley),   &SOK3_F(sok3_attitude_akw_exp),      &SOK3_F(sok3_attitude_buss),
-    &SOK3_F(sok3_attitude_buss_paper), &SOK3_F(sok3_attitude_hairer), &SOK3_F(sok3_attitude_hairer_paper), &SOK3_F(sok3_attitude_rk4)};
-const size_t SOK3_F(sok3_nattitude_methods) = sizeof SOK3_F(sok3_attitude_methods) / sizeof SOK3_F(sok3_attitude_methods)[0];
+    &SOK3_F(sok3_attitude_mrp_heun),     &SOK3_F(sok3_attitude_akw_cayley), &SOK3_F(sok3_attitude_akw_exp),
+    &SOK3_F(sok3_attitude_buss),         &SOK3_F(sok3_attitude_buss_paper), &SOK3_F(sok3_attitude_hairer),
+    &SOK3_F(sok3_attitude_hairer_paper), &SOK3_F(sok3_attitude_rk4)};
+const size_t SOK3_F(sok3_nattitude_methods) = sizeof SOK3_F(sok3_attitude_methods) /
+                                              sizeof SOK3_F(sok3_attitude_methods)[0];
 
 const SOK3_F(sok3_attitude_method) *SOK3_F(sok3_attitude_find)(const char *name)
 {
@@ -481,8 +493,9 @@ const SOK3_F(sok3_attitude_method) *SOK3_F(sok3_attitude_find)(const char *name)
     return NULL;
 }
 
-int SOK3_F(sok3_attitude_step)(const SOK3_F(sok3_attitude_method) *am, const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
-                       const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+int SOK3_F(sok3_attitude_step)(const SOK3_F(sok3_attitude_method) *am, const SOK3_MODEL *m,
+                               SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+                               const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     if (!am || !am->step) return SOK3_F(fail_)(w, SOK3_EINVAL);
     return am->step(m, w, dt, pi_n, pi_np1, st);

@@ -64,7 +64,7 @@ SOK3_F(sok3_sink) SOK3_F(sok3_memory_sink_make)(SOK3_F(sok3_memory_sink) *s, SOK
 }
 
 static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3_R t, const SOK3_R pi[3],
-                const SOK3_F(sok3_attitude_method) *am, const SOK3_F(sok3_attitude_state) *att)
+                        const SOK3_F(sok3_attitude_method) *am, const SOK3_F(sok3_attitude_state) *att)
 {
     if (!sink) return SOK3_OK;
     SOK3_F(sok3_row) r;
@@ -83,9 +83,10 @@ static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3
 }
 
 /* The driver: a (configuration) may be given only without an attitude method. */
-static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w, const SOK3_F(sok3_attitude_method) *am,
-                 SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps, long every, SOK3_R pi[3], SOK3_R a[9],
-                 SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink, long *done)
+static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
+                         const SOK3_F(sok3_attitude_method) *am, SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt,
+                         long nsteps, long every, SOK3_R pi[3], SOK3_R a[9], SOK3_F(sok3_attitude_state) *att,
+                         const SOK3_F(sok3_sink) *sink, long *done)
 {
     if (done) *done = 0;
     if (!m || !stepper || !w || !pi || nsteps < 0 || every < 1 || (sink && !sink->write)) return SOK3_EINVAL;
@@ -113,15 +114,18 @@ static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *steppe
     return SOK3_OK;
 }
 
-int SOK3_F(sok3_trajectory)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w, SOK3_R dt, long nsteps,
-                    long every, SOK3_R pi[3], SOK3_R a[9], const SOK3_F(sok3_sink) *sink, long *done)
+int SOK3_F(sok3_trajectory)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
+                            SOK3_R dt, long nsteps, long every, SOK3_R pi[3], SOK3_R a[9],
+                            const SOK3_F(sok3_sink) *sink, long *done)
 {
     return SOK3_F(drive)(m, stepper, w, NULL, NULL, dt, nsteps, every, pi, a, NULL, sink, done);
 }
 
-int SOK3_F(sok3_trajectory_attitude)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
-                             const SOK3_F(sok3_attitude_method) *am, SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps,
-                             long every, SOK3_R pi[3], SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink, long *done)
+int SOK3_F(sok3_trajectory_attitude)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper,
+                                     SOK3_F(sok3_workspace) *w, const SOK3_F(sok3_attitude_method) *am,
+                                     SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps, long every,
+                                     SOK3_R pi[3], SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink,
+                                     long *done)
 {
     if (!am) return SOK3_EINVAL;
     return SOK3_F(drive)(m, stepper, w, am, aw, dt, nsteps, every, pi, NULL, att, sink, done);
