@@ -41,6 +41,7 @@ set(ref_path SOK3REF_PATH="$<TARGET_FILE:sok3ref>")
 # Unit suites (fast)
 sok3_add_test(test_identities LABEL fast LIBS sok3_scenes sok3)
 sok3_add_test(test_steppers   LABEL fast LIBS sok3_scenes sok3)
+sok3_add_test(test_precision  LABEL fast LIBS sok3ref_lib sok3)
 sok3_add_test(test_order      LABEL fast LIBS sok3ref_lib sok3_scenes sok3)
 add_test(NAME test_docs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_docs PROPERTIES FAIL_REGULAR_EXPRESSION "FAIL:" LABELS fast TIMEOUT 60)
@@ -75,7 +76,7 @@ add_executable(sok3_o0 ${SOK3_RUNTIME_SOURCES} ${SOK3_CLI_SOURCES} ${SOK3_PAPER_
 target_include_directories(sok3_o0 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include ${PROJECT_SOURCE_DIR}/generated/parametric
   ${SOK3_CLI_INCLUDES} ${SOK3_PAPER_INCLUDES})
 target_compile_options(sok3_o0 PRIVATE -O0 -ffp-contract=off)  # after the build type's -O3: the last -O wins
-target_link_libraries(sok3_o0 PRIVATE m)
+target_link_libraries(sok3_o0 PRIVATE m $<$<BOOL:${SOK3_HAVE_FLOAT128}>:quadmath>)
 sok3_add_test(test_reproducible LABEL fast DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
   DEPENDS sok3_cli sok3_o0)
 
