@@ -73,7 +73,7 @@ if(TARGET sok3gen)
 endif()
 install(TARGETS ${SOK3_EXPORTED} EXPORT sok3Targets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY runtime/include/sok3 DESTINATION include FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY runtime/include/sok3 DESTINATION include FILES_MATCHING PATTERN "*.h" PATTERN "*.def")
 install(FILES generated/parametric/sok3_parametric.h DESTINATION include)
 install(EXPORT sok3Targets NAMESPACE sok3:: DESTINATION ${SOK3_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/sok3ConfigVersion.cmake COMPATIBILITY SameMinorVersion)

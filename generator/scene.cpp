@@ -23,9 +23,17 @@
 
 namespace sok3 {
 
-const std::vector<std::string> dynamics_names = {"lewis_simo", "munthe_kaas"};
+// The method names, from the runtime's table (runtime/include/sok3/methods.def).
+const std::vector<std::string> dynamics_names = {
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) #name,
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+};
 const std::vector<std::string> attitude_names = {
-    "mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper", "rk4"};
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) #name,
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
 const std::vector<std::string> precision_names = {"double", "long_double", "float128"};
 
 namespace {

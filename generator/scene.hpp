@@ -19,10 +19,10 @@ struct scene_error : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Method names a scene may ask for (run.dynamics, run.attitude, run.precision).
-extern const std::vector<std::string> dynamics_names;   // lewis_simo, munthe_kaas
-extern const std::vector<std::string> attitude_names;   // mrp_heun, akw_cayley, akw_exp, buss,
-                                                        // hairer, buss_paper, hairer_paper, rk4
+// Method names a scene may ask for (run.dynamics, run.attitude: runtime/include/sok3/methods.def;
+// run.precision).
+extern const std::vector<std::string> dynamics_names;
+extern const std::vector<std::string> attitude_names;
 extern const std::vector<std::string> precision_names;  // double, long_double, float128
 
 struct scene {

@@ -142,7 +142,9 @@ SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3
 
 #ifndef SOK3_ATTITUDE_NEEDS_DEFINED
 #define SOK3_ATTITUDE_NEEDS_DEFINED
-enum needs { NEED_MRP_RATE = 1, NEED_OMEGA_DOT = 2, NEED_RHS = 4, NEED_S = 8 };
+/* What a step checks the model and state for: the kernels of sok3/methods.def's last column,
+ * rhs, and a finite s. */
+enum needs { NEED_MRP_RATE = SOK3_NEEDS_MRP_RATE, NEED_OMEGA_DOT = SOK3_NEEDS_OMEGA_DOT, NEED_RHS = 1u << 8, NEED_S = 1u << 9 };
 #endif
 
 void SOK3_F(sok3_attitude_workspace_init)(SOK3_F(sok3_attitude_workspace) *w)
@@ -461,27 +463,18 @@ static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_w
     return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1);
 }
 
-/* ---- descriptors ---- */
+/* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
 
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_mrp_heun) = {"mrp_heun", 2, SOK3_METHOD_MRP_HEUN, 1, SOK3_F(mrp_heun_step)};
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_akw_cayley) = {"akw_cayley", 2, SOK3_METHOD_AKW_CAYLEY, 0, SOK3_F(akw_cayley_step)};
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_akw_exp) = {"akw_exp", 2, SOK3_METHOD_AKW_EXP, 0, SOK3_F(akw_exp_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_buss) = {"buss", 2, SOK3_METHOD_BUSS, 0, SOK3_F(buss_step)};
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_buss_paper) = {"buss_paper", 1, SOK3_METHOD_BUSS_PAPER, 0, SOK3_F(buss_paper_step)};
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_hairer) = {"hairer", 2, SOK3_METHOD_HAIRER, 0, SOK3_F(hairer_step)};
-const SOK3_F(sok3_attitude_method)
-    SOK3_F(sok3_attitude_hairer_paper) = {"hairer_paper", 1, SOK3_METHOD_HAIRER_PAPER, 0, SOK3_F(hairer_paper_step)};
-const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_rk4) = {"rk4", 4, SOK3_METHOD_RK4, 1, SOK3_F(rk4_step)};
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+    const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_##name) = {#name, order, SOK3_METHOD_##NAME, mrp, SOK3_F(name##_step)};
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
 
 const SOK3_F(sok3_attitude_method) *const SOK3_F(sok3_attitude_methods)[] = {
-    &SOK3_F(sok3_attitude_mrp_heun),     &SOK3_F(sok3_attitude_akw_cayley), &SOK3_F(sok3_attitude_akw_exp),
-    &SOK3_F(sok3_attitude_buss),         &SOK3_F(sok3_attitude_buss_paper), &SOK3_F(sok3_attitude_hairer),
-    &SOK3_F(sok3_attitude_hairer_paper), &SOK3_F(sok3_attitude_rk4)};
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) &SOK3_F(sok3_attitude_##name),
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
 const size_t SOK3_F(sok3_nattitude_methods) = sizeof SOK3_F(sok3_attitude_methods) /
                                               sizeof SOK3_F(sok3_attitude_methods)[0];
 

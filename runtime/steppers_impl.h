@@ -365,14 +365,29 @@ int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3
     return SOK3_F(newton_step_)(m, w, dt, pi, a, w && w->full_newton ? NEWTON_MK_FULL : NEWTON_MK_SIMPLIFIED);
 }
 
-const SOK3_F(sok3_stepper) SOK3_F(sok3_lewis_simo) = {"lewis_simo", 2, SOK3_METHOD_LEWIS_SIMO, SOK3_F(sok3_ls_step)};
-const SOK3_F(sok3_stepper) SOK3_F(sok3_munthe_kaas) = {"munthe_kaas", 2, SOK3_METHOD_MUNTHE_KAAS, SOK3_F(sok3_mk_step)};
+/* The descriptors, from sok3/methods.def: each dynamics method's step is <name>_step_. */
+static int SOK3_F(lewis_simo_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
+{
+    return SOK3_F(sok3_ls_step)(m, w, dt, pi, a);
+}
+
+static int SOK3_F(munthe_kaas_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
+{
+    return SOK3_F(sok3_mk_step)(m, w, dt, pi, a);
+}
+
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) \
+    const SOK3_F(sok3_stepper) SOK3_F(sok3_##name) = {#name, order, SOK3_METHOD_##NAME, SOK3_F(name##_step_)};
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
 
 const SOK3_F(sok3_stepper) *SOK3_F(sok3_stepper_find)(const char *name)
 {
     if (!name) return NULL;
-    if (strcmp(name, SOK3_F(sok3_lewis_simo).name) == 0) return &SOK3_F(sok3_lewis_simo);
-    if (strcmp(name, SOK3_F(sok3_munthe_kaas).name) == 0) return &SOK3_F(sok3_munthe_kaas);
+#define SOK3_DYNAMICS_METHOD(name_, NAME, bit, order) \
+    if (strcmp(name, #name_) == 0) return &SOK3_F(sok3_##name_);
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
     return NULL;
 }
 

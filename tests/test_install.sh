@@ -25,7 +25,7 @@ step "install into $prefix"
 log=$tmp/install.log
 "$cmake" --install "$build" --prefix "$prefix" >"$log" 2>&1 || fail "cmake --install"
 for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/stepper.h include/sok3/attitude.h \
-         include/sok3/trajectory.h include/sok3/status.h include/sok3_parametric.h \
+         include/sok3/trajectory.h include/sok3/status.h include/sok3/methods.def include/sok3_parametric.h \
          bin/sok3 bin/sok3gen share/sok3/templates/model.h.in share/sok3/templates/model.c.in \
          share/sok3/templates/kernel.c.in share/sok3/templates/descriptor.c.in \
          lib/cmake/sok3/sok3Config.cmake lib/cmake/sok3/sok3ConfigVersion.cmake lib/cmake/sok3/sok3Functions.cmake \

@@ -84,26 +84,52 @@ static int info(const sok3_model *m)
     return 0;
 }
 
-static const char run_usage[] =
-    "usage: sok3 run SCENE [--method lewis_simo|munthe_kaas] [--dt DT] [--t-end T] [--every N]\n"
-    "                      [--newton-tol TOL] [--max-iter M] [--attitude A]\n"
-    "Integrates the scene's dynamics with a fixed step and writes CSV on stdout: the header\n"
-    "t,pi1,pi2,pi3,H,K, then one row per output step from t = 0 (17 significant digits).\n"
-    "  SCENE         a compiled-in scene (sok3 list), or a scene file (scenes/*.toml format,\n"
-    "                read by sok3gen --resolve; or a resolved scene it wrote): its own kernels\n"
-    "                if it is a compiled-in scene's body and gains, the parametric model\n"
-    "                otherwise, where every method is available\n"
-    "  --method      stepper (default: the scene's first dynamics method)\n"
-    "  --dt DT       step size, a decimal or a fraction such as 1/64 (default: the scene's)\n"
-    "  --t-end T     final time, a multiple of DT (default: the scene's)\n"
-    "  --every N     output every N steps (default 1)\n"
-    "  --newton-tol  Newton tolerance relative to dt |S^-1 pi| (default 1e-14)\n"
-    "  --max-iter M  Newton iteration limit per step (default 50)\n"
-    "  --attitude A  also reconstruct the attitude from the scene's initial quaternion with\n"
-    "                mrp_heun, akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper or\n"
-    "                rk4: appends q1,q2,q3,q4 (scalar last), and s1,s2,s3 (MRP) for mrp_heun\n"
-    "                and rk4\n"
-    "Exit status: 0 success, 2 usage error, 1 a failed step (stderr says at which t and why).\n";
+/* The method names, from sok3/methods.def: " lewis_simo munthe_kaas", ... */
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) " " #name
+static const char dynamics_names[] =
+#include "sok3/methods.def"
+    ;
+#undef SOK3_DYNAMICS_METHOD
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) " " #name
+static const char attitude_names[] =
+#include "sok3/methods.def"
+    ;
+#undef SOK3_ATTITUDE_METHOD
+#define MRP_0(name) ""
+#define MRP_1(name) " " name
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) MRP_##mrp(#name)
+static const char mrp_names[] =
+#include "sok3/methods.def"
+    ;
+#undef SOK3_ATTITUDE_METHOD
+#undef MRP_0
+#undef MRP_1
+
+static int run_usage(FILE *to)
+{
+    fprintf(to,
+            "usage: sok3 run SCENE [--method M] [--dt DT] [--t-end T] [--every N]\n"
+            "                      [--newton-tol TOL] [--max-iter M] [--attitude A]\n"
+            "Integrates the scene's dynamics with a fixed step and writes CSV on stdout: the header\n"
+            "t,pi1,pi2,pi3,H,K, then one row per output step from t = 0 (17 significant digits).\n"
+            "  SCENE         a compiled-in scene (sok3 list), or a scene file (scenes/*.toml format,\n"
+            "                read by sok3gen --resolve; or a resolved scene it wrote): its own kernels\n"
+            "                if it is a compiled-in scene's body and gains, the parametric model\n"
+            "                otherwise, where every method is available\n"
+            "  --method M    stepper, one of:%s\n"
+            "                (default: the scene's first dynamics method)\n"
+            "  --dt DT       step size, a decimal or a fraction such as 1/64 (default: the scene's)\n"
+            "  --t-end T     final time, a multiple of DT (default: the scene's)\n"
+            "  --every N     output every N steps (default 1)\n"
+            "  --newton-tol  Newton tolerance relative to dt |S^-1 pi| (default 1e-14)\n"
+            "  --max-iter M  Newton iteration limit per step (default 50)\n"
+            "  --attitude A  also reconstruct the attitude from the scene's initial quaternion with one\n"
+            "                of:%s\n"
+            "                appends q1,q2,q3,q4 (scalar last), and s1,s2,s3 (MRP) for%s\n"
+            "Exit status: 0 success, 2 usage error, 1 a failed step (stderr says at which t and why).\n",
+            dynamics_names, attitude_names, mrp_names);
+    return to == stdout ? 0 : 2;
+}
 
 /* A decimal or a fraction p/q, finite. */
 static int parse_real(const char *s, double *out)
@@ -301,8 +327,7 @@ static int run(int argc, char **argv)
     for (int i = 2; i < argc; ++i) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0) {
-            fputs(run_usage, stdout);
-            return 0;
+            return run_usage(stdout);
         }
         if (a[0] == '-' && a[1] == '-') {
             if (i + 1 >= argc) return run_error("option", a, "missing value");
@@ -333,22 +358,25 @@ static int run(int argc, char **argv)
         }
     }
     if (!scene) {
-        fputs(run_usage, stderr);
-        return 2;
+        return run_usage(stderr);
     }
     const sok3_model *m = sok3_scene_find(scene);
     if (!m && !is_scene_file(scene)) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
     const sok3_stepper *st = NULL;
     if (method) {
         st = sok3_stepper_find(method);
-        if (!st) return run_error("--method", method, "unknown method (lewis_simo, munthe_kaas)");
+        if (!st) {
+            fprintf(stderr, "sok3 run: --method %s: unknown method (one of:%s)\n", method, dynamics_names);
+            return 2;
+        }
     }
     const sok3_attitude_method *am = NULL;
     if (attitude) {
         am = sok3_attitude_find(attitude);
-        if (!am)
-            return run_error("--attitude", attitude,
-                             "unknown method (mrp_heun, akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper, rk4)");
+        if (!am) {
+            fprintf(stderr, "sok3 run: --attitude %s: unknown method (one of:%s)\n", attitude, attitude_names);
+            return 2;
+        }
     }
     /* A scene file runs on the bound parametric model or on a copy of the specialised one,
      * with the file's initial state and run settings. */

@@ -131,14 +131,6 @@ extern "C" {
         int mrp;          /* 1: integrates s (shadow switching), 0: integrates q */                    \
         sok3_attitude_step_fn##S step;                                                                 \
     } sok3_attitude_method##S;                                                                         \
-    extern const sok3_attitude_method##S sok3_attitude_mrp_heun##S;                                    \
-    extern const sok3_attitude_method##S sok3_attitude_akw_cayley##S;                                  \
-    extern const sok3_attitude_method##S sok3_attitude_akw_exp##S;                                     \
-    extern const sok3_attitude_method##S sok3_attitude_buss##S;                                        \
-    extern const sok3_attitude_method##S sok3_attitude_buss_paper##S;                                  \
-    extern const sok3_attitude_method##S sok3_attitude_hairer##S;                                      \
-    extern const sok3_attitude_method##S sok3_attitude_hairer_paper##S;                                \
-    extern const sok3_attitude_method##S sok3_attitude_rk4##S;                                         \
     extern const sok3_attitude_method##S *const sok3_attitude_methods##S[];                            \
     extern const size_t sok3_nattitude_methods##S;                                                     \
     const sok3_attitude_method##S *sok3_attitude_find##S(const char *name);                            \
@@ -159,7 +151,19 @@ SOK3_ATTITUDE_API(double, );
 SOK3_ATTITUDE_API(long double, _l);
 #ifdef SOK3_HAVE_FLOAT128
 SOK3_ATTITUDE_API(sok3_float128, _q);
+#define SOK3_ATTITUDE_EXTERN_Q_(name) extern const sok3_attitude_method_q sok3_attitude_##name##_q;
+#else
+#define SOK3_ATTITUDE_EXTERN_Q_(name)
 #endif
+
+/* The descriptors, one per line of sok3/methods.def: sok3_attitude_<name>[_l|_q]. */
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels)                                        \
+    extern const sok3_attitude_method sok3_attitude_##name;                                              \
+    extern const sok3_attitude_method_l sok3_attitude_##name##_l;                                        \
+    SOK3_ATTITUDE_EXTERN_Q_(name)
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+#undef SOK3_ATTITUDE_EXTERN_Q_
 
 #ifdef __cplusplus
 }

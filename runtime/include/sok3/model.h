@@ -26,19 +26,18 @@ extern "C" {
 __extension__ typedef __float128 sok3_float128; /* IEEE binary128 (GCC, libquadmath) */
 #endif
 
-/* Bits of sok3_model.methods: the methods a model was generated for. */
+/* Bits of sok3_model.methods: the methods a model was generated for (sok3/methods.def). */
 enum sok3_method_bit {
-    SOK3_METHOD_LEWIS_SIMO = 1u << 0,
-    SOK3_METHOD_MUNTHE_KAAS = 1u << 1,
-    SOK3_METHOD_MRP_HEUN = 1u << 8,
-    SOK3_METHOD_AKW_CAYLEY = 1u << 9,
-    SOK3_METHOD_AKW_EXP = 1u << 10,
-    SOK3_METHOD_BUSS = 1u << 11,
-    SOK3_METHOD_HAIRER = 1u << 12,
-    SOK3_METHOD_BUSS_PAPER = 1u << 13,
-    SOK3_METHOD_HAIRER_PAPER = 1u << 14,
-    SOK3_METHOD_RK4 = 1u << 15
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) SOK3_METHOD_##NAME = 1u << (bit),
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) SOK3_METHOD_##NAME = 1u << (bit),
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+#undef SOK3_ATTITUDE_METHOD
+    SOK3_METHOD_NONE = 0
 };
+
+/* The optional kernels a method needs (the last column of sok3/methods.def). */
+enum sok3_needs_bit { SOK3_NEEDS_OMEGA_DOT = 1u << 0, SOK3_NEEDS_MRP_RATE = 1u << 1 };
 
 /* The descriptor, for a real type R. Fields:
  *   name, description     the scene's ("parametric" for the parametric model)

@@ -98,15 +98,25 @@ extern "C" {
         unsigned method;  /* SOK3_METHOD_* bit the model must have */                           \
         int (*step)(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);       \
     } sok3_stepper##S;                                                                          \
-    extern const sok3_stepper##S sok3_lewis_simo##S;                                            \
-    extern const sok3_stepper##S sok3_munthe_kaas##S;                                           \
     const sok3_stepper##S *sok3_stepper_find##S(const char *name)
 
 SOK3_STEPPER_API(double, );
 SOK3_STEPPER_API(long double, _l);
 #ifdef SOK3_HAVE_FLOAT128
 SOK3_STEPPER_API(sok3_float128, _q);
+#define SOK3_STEPPER_EXTERN_Q_(name) extern const sok3_stepper_q sok3_##name##_q;
+#else
+#define SOK3_STEPPER_EXTERN_Q_(name)
 #endif
+
+/* The descriptors, one per dynamics line of sok3/methods.def: sok3_lewis_simo[_l|_q], ... */
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order)                                             \
+    extern const sok3_stepper sok3_##name;                                                       \
+    extern const sok3_stepper_l sok3_##name##_l;                                                 \
+    SOK3_STEPPER_EXTERN_Q_(name)
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+#undef SOK3_STEPPER_EXTERN_Q_
 
 #ifdef __cplusplus
 }
