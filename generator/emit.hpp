@@ -1,7 +1,8 @@
-// sok3gen: kernels (what each emitted C function computes) and their emission as straight-line
-// C through templates/, with common-subexpression elimination.
+// sok3gen: the kernel catalogue (what each emitted C function computes) and the emission of a
+// model: C through templates/ (the expressions by cprint.hpp) and its audit (audit.hpp).
 #pragma once
 
+#include "cprint.hpp"
 #include "derive.hpp"
 
 #include <map>
@@ -38,17 +39,10 @@ struct kernel {
 };
 
 // The kernels a scene needs for its methods (dynamics and attitude names of scene.hpp); the
-// core (rhs, energy, casimir, omega) always.
+// core (rhs, energy, casimir, omega) always. The stages of ls_newton are the derivation's
+// (newton_stages, update_stages) and den = y4^2 det(1 - X_new^K/2), which next is written over.
 std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::string> &dynamics,
                                 const std::vector<std::string> &attitude);
-
-struct real_type {
-    std::string name;    // "double", "long_double", "float128"
-    std::string c_type;  // double, long double, sok3_float128
-    std::string suffix;  // appended to function names: "", "_l", "_q"
-    std::string model;   // descriptor type: sok3_model, sok3_model_l, sok3_model_q
-};
-const real_type &real_type_named(const std::string &name);
 
 struct op_count {
     long tree = 0;  // + - * / in the expressions as trees (no sharing)
@@ -74,9 +68,6 @@ struct model_info {
 // templates: the contents of templates/*.in by file name.
 emission emit_model(const derivation &d, const derivation &symbolic, const std::vector<certificate> &certs,
                     const model_info &info, const std::map<std::string, std::string> &templates);
-
-// A number printed as a C literal with 40 significant digits and the type's suffix.
-std::string c_literal(const GiNaC::numeric &v, const real_type &t);
 
 extern const char *const generator_version;
 

@@ -1,0 +1,437 @@
+// sok3gen: C expressions from canonical forms (see cprint.hpp).
+#include "cprint.hpp"
+
+#include "digits.hpp"
+
+#include <cln/integer.h>
+#include <cln/integer_io.h>
+#include <cln/rational.h>
+#include <cln/real.h>
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+using namespace GiNaC;
+
+namespace sok3 {
+
+const real_type &real_type_named(const std::string &name)
+{
+    static const real_type types[] = {{"double", "double", "", "sok3_model"},
+                                      {"long_double", "long double", "_l", "sok3_model_l"},
+                                      {"float128", "sok3_float128", "_q", "sok3_model_q"}};
+    for (const real_type &t : types)
+        if (t.name == name) return t;
+    throw std::logic_error("unknown real type " + name);
+}
+
+std::string c_literal(const numeric &v, const real_type &t)
+{
+    // Exact decimal rounding of the rational to 40 significant digits: enough for binary128
+    // (36 needed) and free of double rounding for double and long double.
+    const int digits = 40;
+    if (!v.is_rational()) throw std::logic_error("c_literal: not rational");
+    cln::cl_RA r = cln::the<cln::cl_RA>(v.to_cl_N());
+    std::string sign;
+    if (cln::minusp(r)) {
+        sign = "-";
+        r = -r;
+    }
+    std::string mant;
+    long e = 0;
+    if (cln::zerop(r)) {
+        mant = "00";
+    } else {
+        // e = floor(log10 r): start from the digit counts of numerator and denominator, then fix.
+        const cln::cl_I num = cln::numerator(r), den = cln::denominator(r);
+        e = static_cast<long>(cln::integer_length(num)) - static_cast<long>(cln::integer_length(den));
+        e = static_cast<long>(static_cast<double>(e) * 0.30102999566398120);
+        auto pow10 = [](long k) { return k == 0 ? cln::cl_I(1) : cln::expt_pos(cln::cl_I(10), k); };
+        auto scaled = [&](long ee) -> cln::cl_RA { return ee >= 0 ? r / pow10(ee) : r * pow10(-ee); };
+        while (scaled(e) >= 10) ++e;
+        while (scaled(e) < 1) --e;
+        // m = round(r * 10^(digits-1-e)), ties away from zero
+        cln::cl_RA s = scaled(e) * pow10(digits - 1);
+        cln::cl_I m = cln::floor1(s + cln::cl_RA(1) / 2);
+        if (m >= pow10(digits)) {
+            ++e;
+            m = cln::floor1(scaled(e) * pow10(digits - 1) + cln::cl_RA(1) / 2);
+        }
+        std::ostringstream os;
+        os << m;
+        mant = os.str();
+        // An exactly representable decimal (the rounding changed nothing) loses its trailing
+        // zeros: 5.0e-1, not 5.000...e-1.
+        if (cln::cl_RA(m) == s)
+            while (mant.size() > 2 && mant.back() == '0') mant.pop_back();
+    }
+    std::ostringstream out;
+    const std::string lit_suffix = t.name == "double" ? "" : (t.name == "long_double" ? "L" : "Q");
+    if (t.name == "float128") out << "__extension__ ";
+    out << sign << mant[0] << '.' << mant.substr(1) << 'e' << (e < 0 ? "-" : "+") << (e < 0 ? -e : e) << lit_suffix;
+    return out.str();
+}
+
+namespace {
+
+// A number-valued expression as a rational at 50 digits, beyond every kit type.
+numeric approximation(const ex &v)
+{
+    if (is_a<numeric>(v) && ex_to<numeric>(v).is_rational()) return ex_to<numeric>(v);
+    const digits_guard guard(50);
+    const ex e = evalf(v);
+    if (!is_a<numeric>(e) || !ex_to<numeric>(e).is_real()) throw std::logic_error("a kernel constant is not a real number");
+    return numeric(cln::rational(cln::the<cln::cl_R>(ex_to<numeric>(e).to_cl_N())));
+}
+
+// Integers and 1/2, 1/4: exact in every type, printed as they are (2, 0.5) in every type.
+bool trivial(const ex &v, std::string &text)
+{
+    if (!is_a<numeric>(v)) return false;
+    const numeric a = abs(ex_to<numeric>(v));
+    if (a.is_integer() && a <= 1024) {
+        text = number_text(a);
+        return true;
+    }
+    if (a.is_equal(numeric(1, 2)) || a.is_equal(numeric(1, 4))) {
+        text = a.is_equal(numeric(1, 2)) ? "0.5" : "0.25";
+        return true;
+    }
+    return false;
+}
+
+bool negative(const ex &v) { return approximation(v).is_negative(); }
+
+}  // namespace
+
+std::string c_number(const ex &v, const real_type &t) { return c_literal(approximation(v), t); }
+
+// ---- cse_writer ----
+
+cse_writer::cse_writer(canon &c, const real_type &t) : canon_(c), type_(t) {}
+
+void cse_writer::leaf(const ex &symbol, const std::string &c_name)
+{
+    leaves_[symbol] = c_name;
+    reserved_.insert(c_name);
+}
+
+bool cse_writer::read(const ex &symbol) const
+{
+    auto it = leaves_.find(symbol);
+    return it != leaves_.end() && leaf_read_.count(it->second);
+}
+
+void cse_writer::prefer(const cterm &value, const std::string &name)
+{
+    const cnode *r = canon_.root(value);
+    if (!r || r->constant || r->kind == cnode::leaf || preferred_.count(r) || names_.count(r)) return;
+    if (reserved_.count(name)) throw std::logic_error("two values of a kernel are both named " + name);
+    preferred_[r] = name;
+    reserved_.insert(name);
+}
+
+std::string cse_writer::value(const cterm &t)
+{
+    if (!t.node) return constant(t.coeff);
+    if (t.node->constant) return constant(t.coeff * t.node->value);
+    return ref(canon_.root(t));
+}
+
+// The C text of a positive or negative number-valued v standing alone.
+std::string cse_writer::constant(const ex &v)
+{
+    bool neg = false;
+    const std::string c = coefficient(v, neg);
+    return neg ? "-" + c : c;
+}
+
+// The C text of v as a coefficient: v = (negate ? -1 : 1) * text.
+std::string cse_writer::coefficient(const ex &v, bool &negate)
+{
+    std::string text;
+    negate = negative(v);
+    if (trivial(v, text)) return text;
+    return c_number(negate ? ex(-v) : v, type_);
+}
+
+namespace {
+
+// Whether c * sum costs fewer operations written term by term (c * (a + 2 b) as c a + 2c b) than
+// as a product with the sum: each term with a coefficient +-1 that loses it costs a
+// multiplication, each that gains it saves one. Ties go term by term (a shorter chain).
+bool distributes(const numeric &c, const cnode *sum)
+{
+    long delta = 0;
+    for (const cterm &t : sum->terms) {
+        if (!t.node) continue;
+        const bool unit = t.coeff.is_equal(1) || t.coeff.is_equal(-1);
+        const numeric d = c * t.coeff;
+        const bool unit_after = d.is_equal(1) || d.is_equal(-1);
+        delta += (unit && !unit_after ? 1 : 0) - (!unit && unit_after ? 1 : 0);
+    }
+    return delta <= 1;
+}
+
+}  // namespace
+
+// The node a value is written as: c * sum as a sum term by term when that is cheaper and the
+// sum is not already a temporary (-sum always: it is a negation of that temporary or a sum).
+const cnode *cse_writer::written(const cnode *n) const
+{
+    if (n->kind != cnode::mul || n->factors.size() != 1 || n->factors[0]->kind != cnode::add) return n;
+    const cnode *s = n->factors[0];
+    if (n->coeff.is_equal(-1)) return canon_.negated(s);
+    if (names_.count(s) || !distributes(n->coeff, s)) return n;
+    return canon_.distributed(n->coeff, s);
+}
+
+// The C expression for a node: a leaf, or a temporary (made on first use).
+std::string cse_writer::ref(const cnode *given)
+{
+    if (given->constant) return constant(given->value);
+    if (given->kind == cnode::leaf) {
+        auto it = leaves_.find(given->value);
+        if (it == leaves_.end()) throw std::logic_error("unbound symbol in kernel: " + given->text);
+        leaf_read_.insert(it->second);
+        return it->second;
+    }
+    auto it = names_.find(given);
+    if (it != names_.end()) return it->second;
+    const cnode *n = written(given);
+    it = names_.find(n);
+    if (it != names_.end()) return names_[given] = it->second;
+    std::string code;
+    // A sum whose negation is already a temporary: one negation instead of the sum again.
+    auto neg = n->kind == cnode::add ? names_.find(canon_.negated(n)) : names_.end();
+    if (neg != names_.end()) {
+        code = "-" + neg->second;
+        ++ops_;
+    } else {
+        code = build(n);
+    }
+    auto p = preferred_.find(given);
+    if (p == preferred_.end()) p = preferred_.find(n);
+    const std::string name = p != preferred_.end() ? p->second : "t" + std::to_string(++count_);
+    body_ += "    const " + type_.c_type + " " + name + " = " + code + ";\n";
+    names_[n] = names_[given] = name;
+    return name;
+}
+
+std::string cse_writer::build(const cnode *n)
+{
+    if (n->kind == cnode::add) {
+        std::string out;
+        for (const cterm &t : n->terms) {
+            bool neg = false;
+            std::string term;
+            if (!t.node || t.node->constant) {
+                term = coefficient(t.node ? t.coeff * t.node->value : ex(t.coeff), neg);
+            } else if (t.coeff.is_equal(1) || t.coeff.is_equal(-1)) {
+                neg = t.coeff.is_negative();
+                term = ref(t.node);
+            } else if (t.node->has_reciprocal()) {
+                // the coefficient goes before the reciprocal (see mul)
+                neg = t.coeff.is_negative();
+                term = ref(canon_.scaled(abs(t.coeff), t.node));
+            } else {
+                term = coefficient(t.coeff, neg) + " * " + ref(t.node);
+                ++ops_;
+            }
+            if (out.empty()) {
+                out = neg ? "-" + term : term;
+                if (neg) ++ops_;  // unary minus
+            } else {
+                out += (neg ? " - " : " + ") + term;
+                ++ops_;
+            }
+        }
+        return out;
+    }
+    if (n->kind == cnode::mul) {
+        // the number (coefficient and constant factors), the other factors, the reciprocals
+        ex k = n->coeff;
+        std::vector<const cnode *> consts, other, recip, rest;
+        for (const cnode *f : n->factors) {
+            if (f->constant) {
+                k *= f->value;
+                consts.push_back(f);
+            } else {
+                (f->kind == cnode::power && f->exponent < 0 ? recip : other).push_back(f);
+                rest.push_back(f);
+            }
+        }
+        // A product with a reciprocal: the number and the other factors first, the reciprocal
+        // (usually the last value to be ready) last, so that it ends the chain.
+        if (!recip.empty() && !other.empty()) {
+            ++ops_;
+            std::vector<const cnode *> first = consts;
+            first.insert(first.end(), other.begin(), other.end());
+            return ref(canon_.scaled(n->coeff, canon_.product(first))) + " * " + ref(canon_.product(recip));
+        }
+        if (rest.empty()) throw std::logic_error("a constant product reached the C printer");
+        if (!k.is_equal(1)) {
+            ++ops_;
+            const std::string r = ref(canon_.product(rest));
+            if (k.is_equal(-1)) return "-" + r;
+            bool neg = false;
+            const std::string c = coefficient(k, neg);
+            return (neg ? "-" : "") + c + " * " + r;
+        }
+        std::string out;
+        for (const cnode *f : rest) {
+            if (!out.empty()) {
+                out += " * ";
+                ++ops_;
+            }
+            out += ref(f);
+        }
+        return out;
+    }
+    if (n->kind == cnode::power) {
+        if (n->exponent < 0) {
+            ++ops_;
+            return "1 / " + ref(canon_.power(n->base, -n->exponent));
+        }
+        // binary powering through shared temporaries: b^n = b^(n/2) * b^(n - n/2)
+        ++ops_;
+        return ref(canon_.power(n->base, n->exponent / 2)) + " * " + ref(canon_.power(n->base, n->exponent - n->exponent / 2));
+    }
+    throw std::logic_error("unsupported expression in a kernel: " + n->text);
+}
+
+// ---- operation counts ----
+
+namespace {
+
+long node_ops(const cnode *n)
+{
+    if (!n || n->constant || n->kind == cnode::leaf || n->kind == cnode::opaque) return 0;
+    if (n->kind == cnode::add) {
+        long k = static_cast<long>(n->terms.size()) - 1;
+        for (size_t i = 0; i < n->terms.size(); ++i) {
+            const cterm &t = n->terms[i];
+            const bool scaled = t.node && !t.node->constant && !t.coeff.is_equal(1) && !t.coeff.is_equal(-1);
+            k += (scaled ? 1 : 0) + (i == 0 && t.coeff.is_negative() ? 1 : 0) + node_ops(t.node);
+        }
+        return k;
+    }
+    if (n->kind == cnode::mul) {
+        bool scaled = !n->coeff.is_equal(1);
+        long k = 0, factors = 0;
+        for (const cnode *f : n->factors) {
+            if (f->constant) {
+                scaled = true;
+                continue;
+            }
+            ++factors;
+            k += node_ops(f);
+        }
+        return k + (factors - 1) + (scaled ? 1 : 0);
+    }
+    const long m = n->exponent < 0 ? -n->exponent : n->exponent;
+    return (n->exponent < 0 ? 1 : 0) + (m - 1) + node_ops(n->base);
+}
+
+}  // namespace
+
+long tree_ops(canon &c, const cterm &t) { return t.node && t.node->constant ? 0 : node_ops(c.root(t)); }
+
+// ---- par_block ----
+
+par_block::par_block(canon &c, const lst &params) : canon_(c), params_(params)
+{
+    // A generic rational point (I decreasing, every eps_i != 1): equal values there are
+    // candidates for equal slots, confirmed symbolically.
+    const numeric at[6] = {numeric(13, 11), numeric(9, 10), numeric(7, 12), numeric(3, 17), numeric(-5, 19), numeric(7, 23)};
+    for (size_t i = 0; i < params_.nops() && i < 6; ++i) point_[params_.op(i)] = at[i];
+}
+
+numeric par_block::probe(const ex &v) const
+{
+    try {
+        const ex p = v.subs(point_);
+        if (is_a<numeric>(p)) return ex_to<numeric>(p);
+    } catch (const std::exception &) {
+    }
+    return numeric(0);  // no probe: compared symbolically only when both are zero
+}
+
+ex par_block::operator()(const ex &e)
+{
+    const cterm t = canon_.term(e);
+    return t.node ? t.coeff * hoist(t.node) : ex(t.coeff);
+}
+
+bool par_block::params_only(const cnode *n)
+{
+    if (n->constant) return false;
+    auto it = only_.find(n);
+    if (it != only_.end()) return it->second;
+    bool only = true;
+    if (n->kind == cnode::leaf) {
+        only = false;
+        for (const ex &p : params_)
+            if (p.is_equal(n->value)) only = true;
+    } else if (n->kind == cnode::add) {
+        for (const cterm &t : n->terms) only = only && (!t.node || t.node->constant || params_only(t.node));
+    } else if (n->kind == cnode::mul) {
+        for (const cnode *f : n->factors) only = only && (f->constant || params_only(f));
+    } else if (n->kind == cnode::power) {
+        only = params_only(n->base);
+    } else {
+        only = false;
+    }
+    only_[n] = only;
+    return only;
+}
+
+ex par_block::hoist(const cnode *n)
+{
+    if (n->constant || (n->kind == cnode::leaf && !params_only(n))) return n->value;
+    if (params_only(n)) return make_slot(n->value);
+    if (n->kind == cnode::add) {
+        ex pure = 0, other = 0;
+        for (const cterm &t : n->terms) {
+            if (!t.node || t.node->constant)
+                other += t.node ? t.coeff * t.node->value : ex(t.coeff);
+            else if (params_only(t.node))
+                pure += t.coeff * t.node->value;
+            else
+                other += t.coeff * hoist(t.node);
+        }
+        return (pure.is_zero() ? ex(0) : make_slot(pure)) + other;
+    }
+    if (n->kind == cnode::mul) {
+        ex pure = 1, other = n->coeff;
+        for (const cnode *f : n->factors) {
+            if (f->constant)
+                other *= f->value;
+            else if (params_only(f))
+                pure *= f->value;
+            else
+                other *= hoist(f);
+        }
+        return (pure.is_equal(1) ? ex(1) : make_slot(pure)) * other;
+    }
+    if (n->kind == cnode::power) return pow(hoist(n->base), n->exponent);
+    throw std::logic_error("hoist: unsupported expression " + n->text);
+}
+
+ex par_block::make_slot(const ex &v)
+{
+    const numeric p = probe(v);
+    for (const slot &s : slots_) {
+        if (p.is_equal(s.probe) && normal(v - s.value).is_zero()) return s.symbol;
+        if (p.is_equal(-s.probe) && normal(v + s.value).is_zero()) return -s.symbol;
+    }
+    slot s;
+    s.symbol = symbol("par" + std::to_string(slots_.size()));
+    s.value = normal(v);
+    s.probe = p;
+    slots_.push_back(s);
+    return s.symbol;
+}
+
+}  // namespace sok3

@@ -1,0 +1,97 @@
+// sok3gen: C expressions from canonical forms (canon.hpp): literals, named constants,
+// common-subexpression elimination into straight-line code, operation counts, and the
+// parametric model's bound parameter block.
+#pragma once
+
+#include "canon.hpp"
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace sok3 {
+
+struct real_type {
+    std::string name;    // "double", "long_double", "float128"
+    std::string c_type;  // double, long double, sok3_float128
+    std::string suffix;  // appended to function names: "", "_l", "_q"
+    std::string model;   // descriptor type: sok3_model, sok3_model_l, sok3_model_q
+};
+const real_type &real_type_named(const std::string &name);
+
+// A number printed as a C literal with 40 significant digits and the type's suffix.
+std::string c_literal(const GiNaC::numeric &v, const real_type &t);
+// A number-valued expression (rational, or Pi, sqrt(2), ...; evaluated at 50 digits) as a literal.
+std::string c_number(const GiNaC::ex &v, const real_type &t);
+
+// Straight-line C for the values of one kernel: every distinct non-leaf subexpression becomes one
+// const temporary, computed once, in dependency order (the canonical order of the operands).
+// Temporaries are named t<n> unless prefer() named their value (a stage of the derivation);
+// trivial constants (integers, 1/2, 1/4) are written plainly, the others as 40-digit literals.
+class cse_writer {
+  public:
+    cse_writer(canon &c, const real_type &t);
+
+    // A symbol the code reads (an input, a bound value): its C name.
+    void leaf(const GiNaC::ex &symbol, const std::string &c_name);
+    // The temporary that computes `value` is called `name` (first come, first served).
+    void prefer(const cterm &value, const std::string &name);
+    // The C expression of a value written out whole (a temporary's name, a leaf, a literal).
+    std::string value(const cterm &t);
+    void line(const std::string &s) { body_ += s; }
+
+    std::string body() const { return body_; }
+    long ops() const { return ops_; }
+    bool read(const GiNaC::ex &symbol) const;  // whether the code read that leaf
+
+  private:
+    const cnode *written(const cnode *n) const;
+    std::string ref(const cnode *n);
+    std::string build(const cnode *n);
+    std::string coefficient(const GiNaC::ex &v, bool &negate);
+    std::string constant(const GiNaC::ex &v);
+
+    canon &canon_;
+    const real_type &type_;
+    std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> leaves_;
+    std::set<std::string> leaf_read_;
+    std::map<const cnode *, std::string> names_, preferred_;
+    std::set<std::string> reserved_;
+    std::string body_;
+    long count_ = 0;
+    long ops_ = 0;
+};
+
+// Operations (+ - * /) of a value as a tree (no sharing), counted with the writer's rules.
+long tree_ops(canon &c, const cterm &t);
+
+// The parametric model: every maximal parameter-only subexpression of a kernel becomes one slot
+// of the bound parameter block par[], computed once by the bind kernel (equal values, or
+// opposite ones, share a slot).
+class par_block {
+  public:
+    par_block(canon &c, const GiNaC::lst &params);
+    GiNaC::ex operator()(const GiNaC::ex &e);  // e with its parameter-only parts as slot symbols
+
+    struct slot {
+        GiNaC::symbol symbol;  // what the kernels are written in
+        GiNaC::ex value;       // in the parameters, normalised
+        GiNaC::numeric probe;  // value at a generic rational point (to find equal slots)
+    };
+    const std::vector<slot> &slots() const { return slots_; }
+
+  private:
+    GiNaC::ex hoist(const cnode *n);
+    bool params_only(const cnode *n);
+    GiNaC::ex make_slot(const GiNaC::ex &v);
+    GiNaC::numeric probe(const GiNaC::ex &v) const;
+
+    canon &canon_;
+    GiNaC::lst params_;
+    GiNaC::exmap point_;
+    std::map<const cnode *, bool> only_;
+    std::vector<slot> slots_;
+};
+
+}  // namespace sok3
