@@ -85,6 +85,12 @@ numeric approximation(const ex &v)
     return numeric(cln::rational(cln::the<cln::cl_R>(ex_to<numeric>(e).to_cl_N())));
 }
 
+bool same_value(const ex &a, const ex &b)
+{
+    if (is_a<numeric>(a) && is_a<numeric>(b)) return ex_to<numeric>(a).is_equal(ex_to<numeric>(b));
+    return normal(a - b).is_zero();
+}
+
 // Integers and 1/2, 1/4: exact in every type, printed as they are (2, 0.5) in every type.
 bool trivial(const ex &v, std::string &text)
 {
@@ -109,7 +115,10 @@ std::string c_number(const ex &v, const real_type &t) { return c_literal(approxi
 
 // ---- cse_writer ----
 
-cse_writer::cse_writer(canon &c, const real_type &t) : canon_(c), type_(t) {}
+cse_writer::cse_writer(canon &c, const real_type &t, const std::vector<named_value> &meanings)
+    : canon_(c), type_(t), meanings_(meanings)
+{
+}
 
 void cse_writer::leaf(const ex &symbol, const std::string &c_name)
 {
@@ -123,11 +132,19 @@ bool cse_writer::read(const ex &symbol) const
     return it != leaves_.end() && leaf_read_.count(it->second);
 }
 
+bool cse_writer::taken(const std::string &name) const
+{
+    if (reserved_.count(name)) return true;
+    for (const declared &d : constants_)
+        if (d.name == name) return true;
+    return false;
+}
+
 void cse_writer::prefer(const cterm &value, const std::string &name)
 {
     const cnode *r = canon_.root(value);
     if (!r || r->constant || r->kind == cnode::leaf || preferred_.count(r) || names_.count(r)) return;
-    if (reserved_.count(name)) throw std::logic_error("two values of a kernel are both named " + name);
+    if (taken(name)) throw std::logic_error("two values of a kernel are both named " + name);
     preferred_[r] = name;
     reserved_.insert(name);
 }
@@ -139,6 +156,23 @@ std::string cse_writer::value(const cterm &t)
     return ref(canon_.root(t));
 }
 
+std::string cse_writer::by_value_name(const numeric &approx)
+{
+    // FFTW's names: KP + the integer part + _ + nine decimals (KP559016994 = 0.559016994...).
+    const cln::cl_RA r = cln::the<cln::cl_RA>(approx.to_cl_N());
+    const cln::cl_I n = cln::floor1(r);
+    const cln::cl_I f = cln::floor1((r - n) * cln::cl_I(1000000000));
+    std::ostringstream os;
+    os << "KP";
+    if (!cln::zerop(n)) os << n << '_';
+    char frac[32];
+    std::snprintf(frac, sizeof frac, "%09ld", cln::cl_I_to_long(f));
+    os << frac;
+    std::string name = os.str();
+    for (int k = 2; taken(name); ++k) name = os.str() + "_" + std::to_string(k);
+    return name;
+}
+
 // The C text of a positive or negative number-valued v standing alone.
 std::string cse_writer::constant(const ex &v)
 {
@@ -147,13 +181,53 @@ std::string cse_writer::constant(const ex &v)
     return neg ? "-" + c : c;
 }
 
-// The C text of v as a coefficient: v = (negate ? -1 : 1) * text.
+// The C text of v as a coefficient: v = (negate ? -1 : 1) * text. A constant equal to a named
+// quantity takes its name (with the sign it has); other non-trivial ones are named by value.
 std::string cse_writer::coefficient(const ex &v, bool &negate)
 {
     std::string text;
-    negate = negative(v);
-    if (trivial(v, text)) return text;
-    return c_number(negate ? ex(-v) : v, type_);
+    if (trivial(v, text)) {
+        negate = ex_to<numeric>(v).is_negative();
+        return text;
+    }
+    for (const declared &d : constants_) {
+        if (same_value(d.value, v)) {
+            negate = false;
+            return d.name;
+        }
+        if (same_value(d.value, -v)) {
+            negate = true;
+            return d.name;
+        }
+    }
+    // Not declared yet: a named quantity equal to v or to -v, else by the value of |v|.
+    declared d;
+    for (int s = 1; s >= -1 && d.name.empty(); s -= 2)
+        for (const named_value &m : meanings_)
+            if (same_value(m.value, s * v) && !taken(m.name)) {
+                d.name = m.name;
+                d.value = s * v;
+                break;
+            }
+    if (d.name.empty()) {
+        d.value = negative(v) ? ex(-v) : v;
+        d.name = by_value_name(approximation(d.value));
+    }
+    d.comment = is_a<numeric>(d.value) ? number_text(ex_to<numeric>(d.value)) : canon_.text(d.value);
+    for (const named_value &m : meanings_)
+        if (same_value(m.value, d.value)) d.comment += " = " + m.formula;
+    d.literal = c_number(d.value, type_);
+    constants_.push_back(d);
+    negate = !same_value(d.value, v);
+    return d.name;
+}
+
+std::string cse_writer::constants() const
+{
+    std::string out;
+    for (const declared &d : constants_)
+        out += "    const " + type_.c_type + " " + d.name + " = " + d.literal + "; /* " + d.comment + " */\n";
+    return out;
 }
 
 namespace {

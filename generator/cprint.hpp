@@ -25,13 +25,23 @@ std::string c_literal(const GiNaC::numeric &v, const real_type &t);
 // A number-valued expression (rational, or Pi, sqrt(2), ...; evaluated at 50 digits) as a literal.
 std::string c_number(const GiNaC::ex &v, const real_type &t);
 
+// A quantity the derivation names (MATH 0): a kernel constant equal to it is declared under its
+// name.
+struct named_value {
+    std::string name;     // C identifier: b1, k2, s3, inv_I1, gd1, ...
+    std::string formula;  // what it is, for the comment: "b1 = eb1 a1"
+    GiNaC::ex value;      // its value: exact numbers (a scene) or in I, eps (parametric)
+};
+
 // Straight-line C for the values of one kernel: every distinct non-leaf subexpression becomes one
 // const temporary, computed once, in dependency order (the canonical order of the operands).
 // Temporaries are named t<n> unless prefer() named their value (a stage of the derivation);
-// trivial constants (integers, 1/2, 1/4) are written plainly, the others as 40-digit literals.
+// constants other than trivial ones (integers, 1/2, 1/4) are declared once, by meaning (a
+// named_value equal to them) or by value (KP1_400000000, as FFTW), with the exact value in a
+// comment.
 class cse_writer {
   public:
-    cse_writer(canon &c, const real_type &t);
+    cse_writer(canon &c, const real_type &t, const std::vector<named_value> &meanings);
 
     // A symbol the code reads (an input, a bound value): its C name.
     void leaf(const GiNaC::ex &symbol, const std::string &c_name);
@@ -42,6 +52,7 @@ class cse_writer {
     void line(const std::string &s) { body_ += s; }
 
     std::string body() const { return body_; }
+    std::string constants() const;  // the declarations of the named constants
     long ops() const { return ops_; }
     bool read(const GiNaC::ex &symbol) const;  // whether the code read that leaf
 
@@ -51,13 +62,21 @@ class cse_writer {
     std::string build(const cnode *n);
     std::string coefficient(const GiNaC::ex &v, bool &negate);
     std::string constant(const GiNaC::ex &v);
+    std::string by_value_name(const GiNaC::numeric &approx);
+    bool taken(const std::string &name) const;
 
+    struct declared {
+        std::string name, comment, literal;
+        GiNaC::ex value;
+    };
     canon &canon_;
     const real_type &type_;
+    const std::vector<named_value> &meanings_;
     std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> leaves_;
     std::set<std::string> leaf_read_;
     std::map<const cnode *, std::string> names_, preferred_;
     std::set<std::string> reserved_;
+    std::vector<declared> constants_;
     std::string body_;
     long count_ = 0;
     long ops_ = 0;

@@ -196,6 +196,32 @@ std::string upper(std::string s)
     return s;
 }
 
+// The quantities MATH 0 names, in the order a constant equal to several of them is named by:
+// b_i = eb_i a_i, the diagonals k_i, s_i, g_i of Kmat, S and the Killing metric, a_i, 1/I_i,
+// 1/s_i, I_i, eb_i = 1 - eps_i, eps_i. (g_i is gd<i> in C: g1..g9 are ls_newton's stages.)
+std::vector<named_value> named_values(const derivation &d)
+{
+    std::vector<named_value> v[10];
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const std::string n = std::to_string(i + 1), nj = std::to_string(j + 1), nk = std::to_string(k + 1);
+        const ex eb = 1 - d.gains[i], a = 1 / d.inertia[k] - 1 / d.inertia[j];
+        v[0].push_back({"b" + n, "b" + n + " = eb" + n + " a" + n, eb * a});
+        v[1].push_back({"k" + n, "k" + n + " = eb" + nj + " eb" + nk, d.kmat(i, i)});
+        v[2].push_back({"s" + n, "s" + n + " = I" + n + " eb" + n, d.smat(i, i)});
+        v[3].push_back({"gd" + n, "g" + n + " = k" + nj + " k" + nk, d.killing(i, i)});
+        v[4].push_back({"a" + n, "a" + n + " = 1/I" + nk + " - 1/I" + nj, a});
+        v[5].push_back({"inv_I" + n, "1/I" + n, 1 / d.inertia[i]});
+        v[6].push_back({"inv_s" + n, "1/s" + n, 1 / d.smat(i, i)});
+        v[7].push_back({"I" + n, "I" + n, d.inertia[i]});
+        v[8].push_back({"eb" + n, "eb" + n + " = 1 - eps" + n, eb});
+        v[9].push_back({"eps" + n, "eps" + n, d.gains[i]});
+    }
+    std::vector<named_value> all;
+    for (const auto &group : v) all.insert(all.end(), group.begin(), group.end());
+    return all;
+}
+
 // ---- one model ----
 
 class model_emitter {
@@ -218,6 +244,7 @@ class model_emitter {
     const model_symbols &s_ = model_symbols::get();
     const std::string prefix_;
     canon canon_;
+    std::vector<named_value> meanings_;
     std::unique_ptr<par_block> par_;  // parametric only
     std::vector<kernel> kernels_;     // the catalogue's (parametric: over par[])
     kernel diagonals_, bind_;         // parametric only
@@ -225,7 +252,7 @@ class model_emitter {
 };
 
 model_emitter::model_emitter(const derivation &d, const model_info &info, const std::map<std::string, std::string> &templates)
-    : d_(d), info_(info), templates_(templates), prefix_("sok3_" + info.name + "_"),
+    : d_(d), info_(info), templates_(templates), prefix_("sok3_" + info.name + "_"), meanings_(named_values(d)),
       kernels_(kernels_for(d, info.dynamics, info.attitude)), det_(d.cayley_det)
 {
     if (!info.parametric) return;
@@ -289,7 +316,9 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
 {
     const bool is_bind = &k == &bind_;
     const std::string R = t.c_type;
-    cse_writer w(canon_, t);
+    static const std::vector<named_value> no_meanings;
+    // Parametric constants are plain rationals: the named quantities are par[] slots there.
+    cse_writer w(canon_, t, info_.parametric ? no_meanings : meanings_);
     const std::string params = signature(k, t, w);
     const bool scalar_return = k.outputs.size() == 1 && k.outputs[0].name.empty();
 
@@ -334,6 +363,7 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
     if (!is_bind && !reads_par)
         locals = info_.parametric ? "    (void)par; /* this kernel reads no parameter */\n"
                                   : "    (void)par; /* specialised: the scene's numbers are in the code */\n";
+    locals += w.constants();
     const std::string rtype = (scalar_return || k.uses_det) ? R : "void";
     const std::string fname = prefix_ + k.name + t.suffix;
     kernel_text out;
