@@ -172,7 +172,14 @@ void audit_writer::certificates_and_counts()
         if (it == in_.ops.end()) throw std::logic_error("audit: no operation count for " + k);
         a_ << "| " << in_.prefix << k << " | " << it->second.tree << " | " << it->second.cse << " |\n";
     }
-    if (info_.parametric) a_ << "\nBound parameter block: " << in_.npar << " slots, filled once by " << in_.prefix << "bind.\n";
+    if (!info_.parametric) return;
+    a_ << "\n## Bound parameter block\n\n" << in_.slots.size() << " slots, filled once by " << in_.prefix
+       << "bind from I and eps; a kernel reads a slot into a local of the slot's name.\n\n"
+       << "| slot | name | is | value in I, eps |\n|---|---|---|---|\n";
+    for (size_t i = 0; i < in_.slots.size(); ++i) {
+        const audit_slot &s = in_.slots[i];
+        a_ << "| " << i << " | " << s.index << " | " << (s.formula.empty() ? "-" : s.formula) << " | " << text(s.value) << " |\n";
+    }
 }
 
 }  // namespace

@@ -414,22 +414,57 @@ long tree_ops(canon &c, const cterm &t) { return t.node && t.node->constant ? 0 
 
 // ---- par_block ----
 
-par_block::par_block(canon &c, const lst &params) : canon_(c), params_(params)
+par_block::par_block(canon &c, const lst &params, const std::vector<named_value> &meanings)
+    : canon_(c), params_(params), meanings_(meanings)
 {
-    // A generic rational point (I decreasing, every eps_i != 1): equal values there are
+    // Two generic rational points (I decreasing, every eps_i != 1): equal values there are
     // candidates for equal slots, confirmed symbolically.
-    const numeric at[6] = {numeric(13, 11), numeric(9, 10), numeric(7, 12), numeric(3, 17), numeric(-5, 19), numeric(7, 23)};
-    for (size_t i = 0; i < params_.nops() && i < 6; ++i) point_[params_.op(i)] = at[i];
+    const numeric at[2][6] = {{numeric(13, 11), numeric(9, 10), numeric(7, 12), numeric(3, 17), numeric(-5, 19), numeric(7, 23)},
+                              {numeric(17, 7), numeric(11, 6), numeric(5, 4), numeric(-2, 13), numeric(4, 11), numeric(9, 5)}};
+    for (int k = 0; k < 2; ++k) {
+        for (size_t i = 0; i < params_.nops() && i < 6; ++i) point_[k][params_.op(i)] = at[k][i];
+        for (const named_value &m : meanings_) meaning_probes_[k].push_back(probe(m.value, k));
+    }
 }
 
-numeric par_block::probe(const ex &v) const
+numeric par_block::probe(const ex &v, int point) const
 {
     try {
-        const ex p = v.subs(point_);
+        const ex p = v.subs(point_[point]);
         if (is_a<numeric>(p)) return ex_to<numeric>(p);
     } catch (const std::exception &) {
     }
     return numeric(0);  // no probe: compared symbolically only when both are zero
+}
+
+// v as +-1 times a product of two named values (k2 s2, -b1/I1), or "".
+std::string par_block::describe(const ex &v, const numeric &p) const
+{
+    const numeric p2 = probe(v, 1);
+    const size_t n = meanings_.size();
+    for (size_t a = 0; a < n; ++a)
+        for (size_t b = a; b < n; ++b)
+            for (int sign = 1; sign >= -1; sign -= 2) {
+                const numeric q = sign * meaning_probes_[0][a] * meaning_probes_[0][b];
+                const numeric q2 = sign * meaning_probes_[1][a] * meaning_probes_[1][b];
+                if (q.is_zero() || !p.is_equal(q) || !p2.is_equal(q2)) continue;
+                if (!normal(v - sign * meanings_[a].value * meanings_[b].value).is_zero()) continue;
+                std::string num, den;
+                auto put = [&](const named_value &m, const std::string &power) {
+                    const bool inv = m.math.compare(0, 2, "1/") == 0;
+                    std::string &part = inv ? den : num;
+                    part += (part.empty() ? "" : " ") + (inv ? m.math.substr(2) : m.math) + power;
+                };
+                if (a == b) {
+                    put(meanings_[a], "^2");
+                } else {
+                    put(meanings_[a], "");
+                    put(meanings_[b], "");
+                }
+                const std::string d = den.find(' ') != std::string::npos ? "(" + den + ")" : den;
+                return (sign < 0 ? "-" : "") + (num.empty() ? "1" : num) + (den.empty() ? "" : "/" + d);
+            }
+    return "";
 }
 
 ex par_block::operator()(const ex &e)
@@ -501,11 +536,25 @@ ex par_block::make_slot(const ex &v)
         if (p.is_equal(-s.probe) && normal(v + s.value).is_zero()) return -s.symbol;
     }
     slot s;
-    s.symbol = symbol("par" + std::to_string(slots_.size()));
-    s.value = normal(v);
-    s.probe = p;
+    int sign = 1;
+    for (size_t i = 0; i < meanings_.size() && s.name.empty(); ++i)
+        for (int k = 1; k >= -1; k -= 2)
+            if (p.is_equal(k * meaning_probes_[0][i]) && normal(v - k * meanings_[i].value).is_zero()) {
+                s.name = meanings_[i].name;
+                s.formula = meanings_[i].formula;
+                sign = k;
+                break;
+            }
+    if (s.name.empty()) {
+        s.name = "p" + std::to_string(slots_.size());
+        const std::string d = describe(v, p);
+        if (!d.empty()) s.formula = s.name + " = " + d;
+    }
+    s.symbol = symbol("par_" + s.name);
+    s.value = normal(sign * v);
+    s.probe = sign * p;
     slots_.push_back(s);
-    return s.symbol;
+    return sign * s.symbol;
 }
 
 }  // namespace sok3

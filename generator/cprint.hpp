@@ -25,10 +25,11 @@ std::string c_literal(const GiNaC::numeric &v, const real_type &t);
 // A number-valued expression (rational, or Pi, sqrt(2), ...; evaluated at 50 digits) as a literal.
 std::string c_number(const GiNaC::ex &v, const real_type &t);
 
-// A quantity the derivation names (MATH 0): a kernel constant equal to it is declared under its
-// name.
+// A quantity the derivation names (MATH 0): a kernel constant or a parameter slot equal to it
+// is declared under its name.
 struct named_value {
     std::string name;     // C identifier: b1, k2, s3, inv_I1, gd1, ...
+    std::string math;     // as MATH writes it: b1, k2, s3, 1/I1, g1, ...
     std::string formula;  // what it is, for the comment: "b1 = eb1 a1"
     GiNaC::ex value;      // its value: exact numbers (a scene) or in I, eps (parametric)
 };
@@ -87,14 +88,18 @@ long tree_ops(canon &c, const cterm &t);
 
 // The parametric model: every maximal parameter-only subexpression of a kernel becomes one slot
 // of the bound parameter block par[], computed once by the bind kernel (equal values, or
-// opposite ones, share a slot).
+// opposite ones, share a slot). A slot equal to a
+// named_value (or its negative: the sign goes to the kernel) takes its name; the others are
+// p<slot>, described as a product of two named values where one fits (p18 = k2 s2).
 class par_block {
   public:
-    par_block(canon &c, const GiNaC::lst &params);
+    par_block(canon &c, const GiNaC::lst &params, const std::vector<named_value> &meanings);
     GiNaC::ex operator()(const GiNaC::ex &e);  // e with its parameter-only parts as slot symbols
 
     struct slot {
         GiNaC::symbol symbol;  // what the kernels are written in
+        std::string name;      // C name: b1, p12
+        std::string formula;   // the named_value's formula, a product of two, or ""
         GiNaC::ex value;       // in the parameters, normalised
         GiNaC::numeric probe;  // value at a generic rational point (to find equal slots)
     };
@@ -104,11 +109,14 @@ class par_block {
     GiNaC::ex hoist(const cnode *n);
     bool params_only(const cnode *n);
     GiNaC::ex make_slot(const GiNaC::ex &v);
-    GiNaC::numeric probe(const GiNaC::ex &v) const;
+    GiNaC::numeric probe(const GiNaC::ex &v, int point = 0) const;
+    std::string describe(const GiNaC::ex &v, const GiNaC::numeric &p) const;
 
     canon &canon_;
     GiNaC::lst params_;
-    GiNaC::exmap point_;
+    GiNaC::exmap point_[2];
+    std::vector<named_value> meanings_;
+    std::vector<GiNaC::numeric> meaning_probes_[2];
     std::map<const cnode *, bool> only_;
     std::vector<slot> slots_;
 };

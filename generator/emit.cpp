@@ -206,16 +206,16 @@ std::vector<named_value> named_values(const derivation &d)
         const int j = (i + 1) % 3, k = (i + 2) % 3;
         const std::string n = std::to_string(i + 1), nj = std::to_string(j + 1), nk = std::to_string(k + 1);
         const ex eb = 1 - d.gains[i], a = 1 / d.inertia[k] - 1 / d.inertia[j];
-        v[0].push_back({"b" + n, "b" + n + " = eb" + n + " a" + n, eb * a});
-        v[1].push_back({"k" + n, "k" + n + " = eb" + nj + " eb" + nk, d.kmat(i, i)});
-        v[2].push_back({"s" + n, "s" + n + " = I" + n + " eb" + n, d.smat(i, i)});
-        v[3].push_back({"gd" + n, "g" + n + " = k" + nj + " k" + nk, d.killing(i, i)});
-        v[4].push_back({"a" + n, "a" + n + " = 1/I" + nk + " - 1/I" + nj, a});
-        v[5].push_back({"inv_I" + n, "1/I" + n, 1 / d.inertia[i]});
-        v[6].push_back({"inv_s" + n, "1/s" + n, 1 / d.smat(i, i)});
-        v[7].push_back({"I" + n, "I" + n, d.inertia[i]});
-        v[8].push_back({"eb" + n, "eb" + n + " = 1 - eps" + n, eb});
-        v[9].push_back({"eps" + n, "eps" + n, d.gains[i]});
+        v[0].push_back({"b" + n, "b" + n, "b" + n + " = eb" + n + " a" + n, eb * a});
+        v[1].push_back({"k" + n, "k" + n, "k" + n + " = eb" + nj + " eb" + nk, d.kmat(i, i)});
+        v[2].push_back({"s" + n, "s" + n, "s" + n + " = I" + n + " eb" + n, d.smat(i, i)});
+        v[3].push_back({"gd" + n, "g" + n, "g" + n + " = k" + nj + " k" + nk, d.killing(i, i)});
+        v[4].push_back({"a" + n, "a" + n, "a" + n + " = 1/I" + nk + " - 1/I" + nj, a});
+        v[5].push_back({"inv_I" + n, "1/I" + n, "1/I" + n, 1 / d.inertia[i]});
+        v[6].push_back({"inv_s" + n, "1/s" + n, "1/s" + n, 1 / d.smat(i, i)});
+        v[7].push_back({"I" + n, "I" + n, "I" + n, d.inertia[i]});
+        v[8].push_back({"eb" + n, "eb" + n, "eb" + n + " = 1 - eps" + n, eb});
+        v[9].push_back({"eps" + n, "eps" + n, "eps" + n, d.gains[i]});
     }
     std::vector<named_value> all;
     for (const auto &group : v) all.insert(all.end(), group.begin(), group.end());
@@ -236,6 +236,8 @@ class model_emitter {
     };
     kernel_text emit_kernel(const kernel &k, const real_type &t);
     std::string signature(const kernel &k, const real_type &t, cse_writer &w) const;
+    std::string slot_index(size_t i) const { return "SOK3_" + upper(info_.name) + "_PAR_" + upper(par_->slots()[i].name); }
+    std::string slot_enum();
     std::map<std::string, std::string> descriptor_values(const real_type &t) const;
 
     const derivation &d_;
@@ -257,7 +259,7 @@ model_emitter::model_emitter(const derivation &d, const model_info &info, const 
 {
     if (!info.parametric) return;
     // Hoist the parameter-only subexpressions of every kernel into par[].
-    par_.reset(new par_block(canon_, s_.parameters()));
+    par_.reset(new par_block(canon_, s_.parameters(), meanings_));
     par_block &hoist = *par_;
     for (kernel &k : kernels_)
         for (kernel_output &o : k.outputs) {
@@ -277,7 +279,8 @@ model_emitter::model_emitter(const derivation &d, const model_info &info, const 
     std::vector<ex> slots;
     for (const par_block::slot &sl : hoist.slots()) slots.push_back(sl.value);
     bind_ = {"bind",
-             "Fill the bound parameter block par[] (SOK3_" + upper(info.name) + "_NPAR slots) from I and eps.",
+             "Fill the bound parameter block par[] (SOK3_" + upper(info.name) + "_NPAR slots, named in sok3_" + info.name +
+                 ".h) from I and eps.",
              {}, {{"par", "the parameter-only subexpressions of the kernels", slots}}, false};
 }
 
@@ -295,7 +298,7 @@ std::string model_emitter::signature(const kernel &k, const real_type &t, cse_wr
     } else {
         params = "const " + R + " *par";
         if (par_)
-            for (size_t i = 0; i < par_->slots().size(); ++i) w.leaf(par_->slots()[i].symbol, "par[" + std::to_string(i) + "]");
+            for (const par_block::slot &sl : par_->slots()) w.leaf(sl.symbol, sl.name);
     }
     for (const kernel_input &in : k.inputs) {
         if (in.scalar) {
@@ -308,7 +311,8 @@ std::string model_emitter::signature(const kernel &k, const real_type &t, cse_wr
     }
     for (const kernel_output &o : k.outputs)
         if (!o.name.empty())
-            params += ", " + R + " " + o.name + "[" + std::to_string(o.exprs.size()) + "]";
+            params += ", " + R + " " + o.name + "[" +
+                      (&k == &bind_ ? "SOK3_" + upper(info_.name) + "_NPAR" : std::to_string(o.exprs.size())) + "]";
     return params;
 }
 
@@ -322,12 +326,14 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
     const std::string params = signature(k, t, w);
     const bool scalar_return = k.outputs.size() == 1 && k.outputs[0].name.empty();
 
-    // Names: det, the stages, the values later outputs are written in.
+    // Names: det, the stages, the values later outputs are written in, the slots bind fills.
     auto name_of = [](const ex &sym) { return ex_to<symbol>(sym).get_name(); };
     if (k.uses_det) w.prefer(canon_.term(det_), "det");
     for (const kernel_output &o : k.outputs) {
         for (const auto &st : o.stages) w.prefer(canon_.term(st.second), name_of(st.first));
         for (size_t i = 0; i < o.binds.size(); ++i) w.prefer(canon_.term(o.exprs[i]), name_of(o.binds[i]));
+        if (is_bind)
+            for (size_t i = 0; i < o.exprs.size(); ++i) w.prefer(canon_.term(o.exprs[i]), par_->slots()[i].name);
     }
 
     long tree = 0;
@@ -351,16 +357,17 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
             ret = refs[0];
         else
             for (size_t i = 0; i < refs.size(); ++i)
-                w.line("    " + o.name + "[" + std::to_string(i) + "] = " + refs[i] + ";\n");
+                w.line("    " + o.name + "[" + (is_bind ? slot_index(i) : std::to_string(i)) + "] = " + refs[i] + ";\n");
         for (size_t i = 0; i < o.binds.size(); ++i) w.leaf(o.binds[i], refs[i]);
     }
     if (k.uses_det) ret = "det";
 
-    bool reads_par = false;
-    if (par_)
-        for (const par_block::slot &sl : par_->slots()) reads_par = reads_par || w.read(sl.symbol);
     std::string locals;
-    if (!is_bind && !reads_par)
+    if (par_ && !is_bind)
+        for (size_t i = 0; i < par_->slots().size(); ++i)
+            if (w.read(par_->slots()[i].symbol))
+                locals += "    const " + R + " " + par_->slots()[i].name + " = par[" + slot_index(i) + "];\n";
+    if (!is_bind && locals.empty())
         locals = info_.parametric ? "    (void)par; /* this kernel reads no parameter */\n"
                                   : "    (void)par; /* specialised: the scene's numbers are in the code */\n";
     locals += w.constants();
@@ -379,6 +386,28 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
                                                      {"RETURN", ret.empty() ? "" : "    return " + ret + ";\n"}});
     out.decl = rtype + " " + fname + "(" + params + ");\n";
     return out;
+}
+
+// The parametric header's names of the slots of par[].
+std::string model_emitter::slot_enum()
+{
+    if (!par_) return "";
+    std::string out = "\n/*\n" +
+                      wrap_comment("The slots of par[], filled by " + prefix_ + "bind from I and eps: the quantities MATH 0 "
+                                   "names (eb_i = 1 - eps_i), and p<slot> for the others (every slot's value is in " +
+                                   info_.name + ".audit.md). A kernel reads the slots it needs into locals of their names.",
+                                   "") +
+                      " */\nenum {\n";
+    for (size_t i = 0; i < par_->slots().size(); ++i) {
+        const par_block::slot &sl = par_->slots()[i];
+        std::string what = sl.formula;
+        if (what.empty()) {
+            const std::string v = canon_.text(sl.value);
+            what = v.size() <= 60 ? sl.name + " = " + v : sl.name;
+        }
+        out += "    " + slot_index(i) + " = " + std::to_string(i) + ", /* " + c_comment(what) + " */\n";
+    }
+    return out + "};\n";
 }
 
 std::map<std::string, std::string> model_emitter::descriptor_values(const real_type &t) const
@@ -472,6 +501,7 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
                                                {"NAME_UPPER", upper(info_.name)},
                                                {"GUARD", "SOK3_GENERATED_" + upper(info_.name) + "_H"},
                                                {"NPAR", std::to_string(par_ ? par_->slots().size() : 0)},
+                                               {"PAR_SLOTS", slot_enum()},
                                                {"DECLARATIONS", declarations},
                                                {"DEFINITIONS", definitions},
                                                {"DESCRIPTORS", descriptors}};
@@ -487,7 +517,9 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
     a.prefix = prefix_;
     for (const kernel &k : kernels_) a.kernels.push_back(k.name);
     a.ops = out.ops;
-    a.npar = par_ ? par_->slots().size() : 0;
+    if (par_)
+        for (size_t i = 0; i < par_->slots().size(); ++i)
+            a.slots.push_back({par_->slots()[i].name, slot_index(i), par_->slots()[i].formula, par_->slots()[i].value});
     out.audit = write_audit(a);
     return out;
 }
