@@ -8,6 +8,7 @@
 #include <cln/rational.h>
 #include <cln/real.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -501,16 +502,47 @@ ex par_block::hoist(const cnode *n)
     if (n->constant || (n->kind == cnode::leaf && !params_only(n))) return n->value;
     if (params_only(n)) return make_slot(n->value);
     if (n->kind == cnode::add) {
-        ex pure = 0, other = 0;
+        // Terms collected by their factors other than parameters: sum_j c_j P_j M = c slot(P) M
+        // with c P = sum_j c_j P_j, c the rational content (the number stays in the code, the
+        // slot is a quantity of its own): one slot and one product per distinct M (M = 1: the
+        // parameter-only terms).
+        ex other = 0;
+        std::vector<std::pair<const cnode *, ex>> groups;  // (M or nullptr for 1, sum_j c_j P_j)
         for (const cterm &t : n->terms) {
-            if (!t.node || t.node->constant)
+            if (!t.node || t.node->constant) {
                 other += t.node ? t.coeff * t.node->value : ex(t.coeff);
-            else if (params_only(t.node))
-                pure += t.coeff * t.node->value;
+                continue;
+            }
+            ex p = t.coeff;
+            const cnode *m = nullptr;
+            if (params_only(t.node)) {
+                p *= t.node->value;
+            } else if (t.node->kind == cnode::mul) {
+                std::vector<const cnode *> rest;
+                for (const cnode *f : t.node->factors) {
+                    if (f->constant || params_only(f))
+                        p *= f->value;
+                    else
+                        rest.push_back(f);
+                }
+                m = canon_.product(rest);
+            } else {
+                m = t.node;
+            }
+            auto g = std::find_if(groups.begin(), groups.end(), [&](const std::pair<const cnode *, ex> &u) { return u.first == m; });
+            if (g == groups.end())
+                groups.push_back({m, p});
             else
-                other += t.coeff * hoist(t.node);
+                g->second += p;
         }
-        return (pure.is_zero() ? ex(0) : make_slot(pure)) + other;
+        for (const auto &g : groups) {
+            const ex p = expand(g.second);
+            if (p.is_zero()) continue;
+            const numeric c = p.integer_content();
+            const ex k = is_a<numeric>(p) ? p : c * make_slot(p / c);
+            other += g.first ? k * hoist(g.first) : k;
+        }
+        return other;
     }
     if (n->kind == cnode::mul) {
         ex pure = 1, other = n->coeff;

@@ -86,11 +86,12 @@ class cse_writer {
 // Operations (+ - * /) of a value as a tree (no sharing), counted with the writer's rules.
 long tree_ops(canon &c, const cterm &t);
 
-// The parametric model: every maximal parameter-only subexpression of a kernel becomes one slot
-// of the bound parameter block par[], computed once by the bind kernel (equal values, or
-// opposite ones, share a slot). A slot equal to a
-// named_value (or its negative: the sign goes to the kernel) takes its name; the others are
-// p<slot>, described as a product of two named values where one fits (p18 = k2 s2).
+// The parametric model: every maximal parameter-only subexpression of a kernel (the terms of a
+// sum collected by their other factors, the rational content left in the code) becomes one slot
+// of the bound parameter block par[], computed once by the bind kernel; equal or opposite values
+// share one. A slot equal to a named_value (or its negative: the sign goes to the kernel) takes
+// its name; the others are p<slot>, described as a product of two named values where one fits
+// (p18 = k2 s2).
 class par_block {
   public:
     par_block(canon &c, const GiNaC::lst &params, const std::vector<named_value> &meanings);

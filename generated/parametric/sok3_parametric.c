@@ -403,7 +403,7 @@ double sok3_parametric_ls_residual(const double *par, const double x[3], const d
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x. The temporaries named like the audit's stages (kp1, u1, ..., g1..g9, r1,
  * y1..y4, uy1, ..., den) are those stages.
- * Operations (+ - * /): 489 as a tree, 298 after common-subexpression elimination.
+ * Operations (+ - * /): 360 as a tree, 202 after common-subexpression elimination.
  */
 double sok3_parametric_ls_newton(const double *par, const double x[3], const double pi[3], double dt, double y[4], double next[4])
 {
@@ -419,25 +419,6 @@ double sok3_parametric_ls_newton(const double *par, const double x[3], const dou
     const double p18 = par[SOK3_PARAMETRIC_PAR_P18];
     const double p19 = par[SOK3_PARAMETRIC_PAR_P19];
     const double p20 = par[SOK3_PARAMETRIC_PAR_P20];
-    const double p21 = par[SOK3_PARAMETRIC_PAR_P21];
-    const double p22 = par[SOK3_PARAMETRIC_PAR_P22];
-    const double p23 = par[SOK3_PARAMETRIC_PAR_P23];
-    const double p24 = par[SOK3_PARAMETRIC_PAR_P24];
-    const double p25 = par[SOK3_PARAMETRIC_PAR_P25];
-    const double p26 = par[SOK3_PARAMETRIC_PAR_P26];
-    const double p27 = par[SOK3_PARAMETRIC_PAR_P27];
-    const double p28 = par[SOK3_PARAMETRIC_PAR_P28];
-    const double p29 = par[SOK3_PARAMETRIC_PAR_P29];
-    const double p30 = par[SOK3_PARAMETRIC_PAR_P30];
-    const double p31 = par[SOK3_PARAMETRIC_PAR_P31];
-    const double p32 = par[SOK3_PARAMETRIC_PAR_P32];
-    const double eps1 = par[SOK3_PARAMETRIC_PAR_EPS1];
-    const double p34 = par[SOK3_PARAMETRIC_PAR_P34];
-    const double p35 = par[SOK3_PARAMETRIC_PAR_P35];
-    const double p36 = par[SOK3_PARAMETRIC_PAR_P36];
-    const double eps2 = par[SOK3_PARAMETRIC_PAR_EPS2];
-    const double p38 = par[SOK3_PARAMETRIC_PAR_P38];
-    const double eps3 = par[SOK3_PARAMETRIC_PAR_EPS3];
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const double t1 = x[0] * x[0];
     const double t2 = gd1 * t1;
@@ -581,61 +562,31 @@ double sok3_parametric_ls_newton(const double *par, const double x[3], const dou
     const double t89 = kuy2 * y1;
     const double t90 = kuy1 * y2;
     const double vy3 = t89 - t90;
-    const double t91 = y3 * y3;
-    const double t92 = p21 * t91;
-    const double t93 = y1 * y1;
-    const double t94 = p22 * t93;
-    const double t95 = y2 * y2;
-    const double t96 = p22 * t95;
-    const double t97 = p22 * t91;
-    const double t98 = p23 * t95;
-    const double t99 = p24 * t93;
-    const double t100 = p24 * t95;
-    const double t101 = p24 * t91;
-    const double t102 = p25 * t93;
-    const double t103 = p26 * t93;
-    const double t104 = p27 * t93;
-    const double t105 = p27 * t95;
-    const double t106 = p27 * t91;
-    const double t107 = p28 * t95;
-    const double t108 = p29 * t91;
-    const double t109 = y4 * y4;
-    const double t110 = eps1 * t93;
-    const double t111 = eps1 * t95;
-    const double t112 = eps1 * t91;
-    const double t113 = eps2 * t93;
-    const double t114 = eps2 * t95;
-    const double t115 = eps2 * t91;
-    const double t116 = eps3 * t93;
-    const double t117 = eps3 * t95;
-    const double t118 = eps3 * t91;
-    const double t119 = p30 * t93;
-    const double t120 = p30 * t95;
-    const double t121 = p30 * t91;
-    const double t122 = p31 * t95;
-    const double t123 = p32 * t91;
-    const double t124 = p34 * t93;
-    const double t125 = p35 * t93;
-    const double t126 = p36 * t91;
-    const double t127 = p38 * t95;
-    const double den = 0.25 * t92 + 0.5 * t94 + 0.5 * t96 + 0.25 * t97 + 0.25 * t98 + 0.5 * t99 + 0.25 * t100 + 0.5 * t101 + 0.25 * t102 + 0.25 * t103 + 0.25 * t104 + 0.5 * t105 + 0.5 * t106 + 0.25 * t107 + 0.25 * t108 + 0.25 * t93 + 0.25 * t95 + 0.25 * t91 + t109 - 0.5 * t110 - 0.25 * t111 - 0.25 * t112 - 0.25 * t113 - 0.5 * t114 - 0.25 * t115 - 0.25 * t116 - 0.25 * t117 - 0.5 * t118 - 0.5 * t119 - 0.5 * t120 - 0.5 * t121 - 0.25 * t122 - 0.25 * t123 - 0.25 * t124 - 0.25 * t125 - 0.25 * t126 - 0.25 * t127;
+    const double t91 = y1 * y1;
+    const double t92 = gd1 * t91;
+    const double t93 = y2 * y2;
+    const double t94 = gd2 * t93;
+    const double t95 = y3 * y3;
+    const double t96 = gd3 * t95;
+    const double t97 = y4 * y4;
+    const double den = 0.25 * t92 + 0.25 * t94 + 0.25 * t96 + t97;
     /* C(X_new) pi and y4^2 det(1 - X_new^K/2), X_new = y / y4 */
-    const double t128 = 1 / den;
-    const double t129 = uy1 * y4;
-    const double t130 = t129 - 0.5 * vy1;
-    const double t131 = t130 * t128;
-    const double t132 = pi[0] - t131;
-    const double t133 = uy2 * y4;
-    const double t134 = t133 - 0.5 * vy2;
-    const double t135 = t134 * t128;
-    const double t136 = pi[1] - t135;
-    const double t137 = uy3 * y4;
-    const double t138 = t137 - 0.5 * vy3;
-    const double t139 = t138 * t128;
-    const double t140 = pi[2] - t139;
-    next[0] = t132;
-    next[1] = t136;
-    next[2] = t140;
+    const double t98 = 1 / den;
+    const double t99 = uy1 * y4;
+    const double t100 = t99 - 0.5 * vy1;
+    const double t101 = t100 * t98;
+    const double t102 = pi[0] - t101;
+    const double t103 = uy2 * y4;
+    const double t104 = t103 - 0.5 * vy2;
+    const double t105 = t104 * t98;
+    const double t106 = pi[1] - t105;
+    const double t107 = uy3 * y4;
+    const double t108 = t107 - 0.5 * vy3;
+    const double t109 = t108 * t98;
+    const double t110 = pi[2] - t109;
+    next[0] = t102;
+    next[1] = t106;
+    next[2] = t110;
     next[3] = den;
     return det;
 }
@@ -728,7 +679,7 @@ double sok3_parametric_mk_residual(const double *par, const double x[3], const d
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 166 after common-subexpression elimination.
  */
 double sok3_parametric_mk_jacobian(const double *par, const double x[3], const double pi[3], double dt, double dfdx[9])
 {
@@ -741,9 +692,9 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double gd1 = par[SOK3_PARAMETRIC_PAR_GD1];
     const double gd2 = par[SOK3_PARAMETRIC_PAR_GD2];
     const double gd3 = par[SOK3_PARAMETRIC_PAR_GD3];
-    const double p40 = par[SOK3_PARAMETRIC_PAR_P40];
-    const double p41 = par[SOK3_PARAMETRIC_PAR_P41];
-    const double p42 = par[SOK3_PARAMETRIC_PAR_P42];
+    const double s1 = par[SOK3_PARAMETRIC_PAR_S1];
+    const double s2 = par[SOK3_PARAMETRIC_PAR_S2];
+    const double s3 = par[SOK3_PARAMETRIC_PAR_S3];
     const double KP031250000 = 3.125e-2; /* 1/32 */
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const double t1 = x[0] * x[0];
@@ -790,7 +741,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t40 = t23 - t39;
     const double t41 = dt * t40;
     const double t42 = t41 * t7;
-    const double t43 = t42 - p40;
+    const double t43 = t42 + 32 * s1;
     const double t44 = inv_s1 * t43;
     const double t45 = KP031250000 * t44;
     const double t46 = 4 + t2;
@@ -829,7 +780,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t79 = t76 - t78;
     const double t80 = dt * t79;
     const double t81 = t80 * t7;
-    const double t82 = t81 - p41;
+    const double t82 = t81 - 32 * s2;
     const double t83 = inv_s2 * t82;
     const double t84 = -KP031250000 * t83;
     const double t85 = k1 * t15 * t50;
@@ -863,7 +814,7 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
     const double t113 = t110 - t112;
     const double t114 = dt * t113;
     const double t115 = t114 * t7;
-    const double t116 = t115 - p42;
+    const double t116 = t115 + 32 * s3;
     const double t117 = inv_s3 * t116;
     const double t118 = KP031250000 * t117;
     dfdx[0] = t45;
@@ -885,24 +836,24 @@ double sok3_parametric_mk_jacobian(const double *par, const double x[3], const d
  */
 void sok3_parametric_mk_jacobian0(const double *par, const double pi[3], double dt, double dfdx[9])
 {
-    const double p43 = par[SOK3_PARAMETRIC_PAR_P43];
-    const double p44 = par[SOK3_PARAMETRIC_PAR_P44];
-    const double p45 = par[SOK3_PARAMETRIC_PAR_P45];
-    const double p46 = par[SOK3_PARAMETRIC_PAR_P46];
-    const double p47 = par[SOK3_PARAMETRIC_PAR_P47];
-    const double p48 = par[SOK3_PARAMETRIC_PAR_P48];
+    const double p21 = par[SOK3_PARAMETRIC_PAR_P21];
+    const double p22 = par[SOK3_PARAMETRIC_PAR_P22];
+    const double p23 = par[SOK3_PARAMETRIC_PAR_P23];
+    const double p24 = par[SOK3_PARAMETRIC_PAR_P24];
+    const double p25 = par[SOK3_PARAMETRIC_PAR_P25];
+    const double p26 = par[SOK3_PARAMETRIC_PAR_P26];
     /* DF(0) */
-    const double t1 = dt * p43 * pi[2];
+    const double t1 = dt * p21 * pi[2];
     const double t2 = 0.5 * t1;
-    const double t3 = dt * p44 * pi[1];
+    const double t3 = dt * p22 * pi[1];
     const double t4 = -0.5 * t3;
-    const double t5 = dt * p45 * pi[2];
+    const double t5 = dt * p23 * pi[2];
     const double t6 = -0.5 * t5;
-    const double t7 = dt * p46 * pi[0];
+    const double t7 = dt * p24 * pi[0];
     const double t8 = 0.5 * t7;
-    const double t9 = dt * p47 * pi[1];
+    const double t9 = dt * p25 * pi[1];
     const double t10 = 0.5 * t9;
-    const double t11 = dt * p48 * pi[0];
+    const double t11 = dt * p26 * pi[0];
     const double t12 = -0.5 * t11;
     dfdx[0] = 1;
     dfdx[1] = t2;
@@ -921,14 +872,14 @@ void sok3_parametric_mk_jacobian0(const double *par, const double pi[3], double 
  */
 void sok3_parametric_omega_dot(const double *par, const double pi[3], double domega[3])
 {
-    const double p49 = par[SOK3_PARAMETRIC_PAR_P49];
-    const double p50 = par[SOK3_PARAMETRIC_PAR_P50];
-    const double p51 = par[SOK3_PARAMETRIC_PAR_P51];
+    const double p27 = par[SOK3_PARAMETRIC_PAR_P27];
+    const double p28 = par[SOK3_PARAMETRIC_PAR_P28];
+    const double p29 = par[SOK3_PARAMETRIC_PAR_P29];
     /* Omega_dot */
-    const double t1 = p49 * pi[1] * pi[2];
+    const double t1 = p27 * pi[1] * pi[2];
     const double t2 = -t1;
-    const double t3 = p50 * pi[0] * pi[2];
-    const double t4 = p51 * pi[0] * pi[1];
+    const double t3 = p28 * pi[0] * pi[2];
+    const double t4 = p29 * pi[0] * pi[1];
     const double t5 = -t4;
     domega[0] = t2;
     domega[1] = t3;
@@ -1008,7 +959,7 @@ void sok3_parametric_diagonals(const double *par, double kdiag[3], double sdiag[
 /*
  * Fill the bound parameter block par[] (SOK3_PARAMETRIC_NPAR slots, named in
  * sok3_parametric.h) from I and eps.
- * Operations (+ - * /): 255 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 253 as a tree, 171 after common-subexpression elimination.
  */
 void sok3_parametric_bind(const double inertia[3], const double gains[3], double par[SOK3_PARAMETRIC_NPAR])
 {
@@ -1040,52 +991,58 @@ void sok3_parametric_bind(const double inertia[3], const double gains[3], double
     const double t15 = inertia[2] * gains[2];
     const double s3 = inertia[2] - t15;
     const double inv_s3 = 1 / s3;
-    const double t16 = 1 - gains[1];
-    const double t17 = 1 - gains[2];
-    const double k1 = t16 * t17;
-    const double t18 = 1 - gains[0];
-    const double k2 = t18 * t17;
-    const double k3 = t18 * t16;
-    const double p22 = gains[0] * gains[1];
-    const double p24 = gains[0] * gains[2];
-    const double p26 = gains[0] * gains[0];
-    const double p25 = p26 * gains[1] * gains[2];
-    const double p27 = gains[1] * gains[2];
-    const double p30 = gains[0] * gains[1] * gains[2];
-    const double p34 = p26 * gains[1];
-    const double p35 = p26 * gains[2];
-    const double gd1 = 1 + 2 * p22 + 2 * p24 + p26 + p25 + p27 - 2 * gains[0] - 2 * p30 - p34 - p35 - gains[1] - gains[2];
-    const double p28 = gains[1] * gains[1];
-    const double p23 = gains[0] * p28 * gains[2];
-    const double p31 = gains[0] * p28;
-    const double p38 = p28 * gains[2];
-    const double gd2 = 1 + 2 * p22 + p23 + p24 + 2 * p27 + p28 - gains[0] - 2 * p30 - p31 - 2 * gains[1] - p38 - gains[2];
-    const double p29 = gains[2] * gains[2];
-    const double p21 = gains[0] * gains[1] * p29;
-    const double p32 = gains[0] * p29;
-    const double p36 = gains[1] * p29;
-    const double gd3 = 1 + p22 + p21 + 2 * p24 + 2 * p27 + p29 - gains[0] - 2 * p30 - p32 - gains[1] - p36 - 2 * gains[2];
-    const double t19 = 1 + p24 - gains[0] - gains[2];
-    const double p18 = t19 * s2;
-    const double t20 = 1 + p22 - gains[0] - gains[1];
-    const double p19 = t20 * s3;
-    const double t21 = 1 + p27 - gains[1] - gains[2];
-    const double p20 = t21 * s1;
-    const double p40 = 32 * t13 - 32 * inertia[0];
-    const double p41 = 32 * inertia[1] - 32 * t14;
-    const double p42 = 32 * t15 - 32 * inertia[2];
-    const double p43 = t16 * inv_I1;
-    const double p44 = t17 * inv_I1;
-    const double p45 = t18 * inv_I2;
-    const double p46 = t17 * inv_I2;
-    const double p47 = t18 * inv_I3;
-    const double p48 = t16 * inv_I3;
-    const double t22 = inv_I1 * inv_I2 * inv_I3;
-    const double t23 = -t4;
-    const double p49 = t23 * t22;
-    const double p50 = t8 * t22;
-    const double t24 = -t12;
-    const double p51 = t24 * t22;
+    const double t16 = gains[1] * gains[2];
+    const double k1 = 1 + t16 - gains[1] - gains[2];
+    const double t17 = gains[0] * gains[2];
+    const double k2 = 1 + t17 - gains[0] - gains[2];
+    const double t18 = gains[0] * gains[1];
+    const double k3 = 1 + t18 - gains[0] - gains[1];
+    const double t19 = gains[0] * gains[0];
+    const double t20 = t19 * gains[1] * gains[2];
+    const double t21 = gains[0] * gains[1] * gains[2];
+    const double t22 = t19 * gains[1];
+    const double t23 = t19 * gains[2];
+    const double gd1 = 1 + 2 * t18 + 2 * t17 + t19 + t20 + t16 - 2 * gains[0] - 2 * t21 - t22 - t23 - gains[1] - gains[2];
+    const double t24 = gains[1] * gains[1];
+    const double t25 = gains[0] * t24 * gains[2];
+    const double t26 = gains[0] * t24;
+    const double t27 = t24 * gains[2];
+    const double gd2 = 1 + 2 * t18 + t25 + t17 + 2 * t16 + t24 - gains[0] - 2 * t21 - t26 - 2 * gains[1] - t27 - gains[2];
+    const double t28 = gains[2] * gains[2];
+    const double t29 = gains[0] * gains[1] * t28;
+    const double t30 = gains[0] * t28;
+    const double t31 = gains[1] * t28;
+    const double gd3 = 1 + t18 + t29 + 2 * t17 + 2 * t16 + t28 - gains[0] - 2 * t21 - t30 - gains[1] - t31 - 2 * gains[2];
+    const double t32 = inertia[1] * gains[0] * gains[1];
+    const double t33 = inertia[1] * gains[0] * gains[2];
+    const double t34 = inertia[1] * gains[1] * gains[2];
+    const double t35 = inertia[1] * gains[0] * gains[1] * gains[2];
+    const double p18 = inertia[1] + t32 + t33 + t34 - t3 - t35 - t14 - t10;
+    const double t36 = inertia[2] * gains[0] * gains[1];
+    const double t37 = inertia[2] * gains[0] * gains[2];
+    const double t38 = inertia[2] * gains[1] * gains[2];
+    const double t39 = inertia[2] * gains[0] * gains[1] * gains[2];
+    const double p19 = inertia[2] + t36 + t37 + t38 - t2 - t39 - t7 - t15;
+    const double t40 = inertia[0] * gains[0] * gains[1];
+    const double t41 = inertia[0] * gains[0] * gains[2];
+    const double t42 = inertia[0] * gains[1] * gains[2];
+    const double t43 = inertia[0] * gains[0] * gains[1] * gains[2];
+    const double p20 = inertia[0] + t40 + t41 + t42 - t13 - t43 - t6 - t11;
+    const double t44 = 1 - gains[1];
+    const double p21 = t44 * inv_I1;
+    const double t45 = 1 - gains[2];
+    const double p22 = t45 * inv_I1;
+    const double t46 = 1 - gains[0];
+    const double p23 = t46 * inv_I2;
+    const double p24 = t45 * inv_I2;
+    const double p25 = t46 * inv_I3;
+    const double p26 = t44 * inv_I3;
+    const double t47 = inv_I1 * inv_I2 * inv_I3;
+    const double t48 = -t4;
+    const double p27 = t48 * t47;
+    const double p28 = t8 * t47;
+    const double t49 = -t12;
+    const double p29 = t49 * t47;
     par[SOK3_PARAMETRIC_PAR_B1] = b1;
     par[SOK3_PARAMETRIC_PAR_B2] = b2;
     par[SOK3_PARAMETRIC_PAR_B3] = b3;
@@ -1116,28 +1073,6 @@ void sok3_parametric_bind(const double inertia[3], const double gains[3], double
     par[SOK3_PARAMETRIC_PAR_P27] = p27;
     par[SOK3_PARAMETRIC_PAR_P28] = p28;
     par[SOK3_PARAMETRIC_PAR_P29] = p29;
-    par[SOK3_PARAMETRIC_PAR_P30] = p30;
-    par[SOK3_PARAMETRIC_PAR_P31] = p31;
-    par[SOK3_PARAMETRIC_PAR_P32] = p32;
-    par[SOK3_PARAMETRIC_PAR_EPS1] = gains[0];
-    par[SOK3_PARAMETRIC_PAR_P34] = p34;
-    par[SOK3_PARAMETRIC_PAR_P35] = p35;
-    par[SOK3_PARAMETRIC_PAR_P36] = p36;
-    par[SOK3_PARAMETRIC_PAR_EPS2] = gains[1];
-    par[SOK3_PARAMETRIC_PAR_P38] = p38;
-    par[SOK3_PARAMETRIC_PAR_EPS3] = gains[2];
-    par[SOK3_PARAMETRIC_PAR_P40] = p40;
-    par[SOK3_PARAMETRIC_PAR_P41] = p41;
-    par[SOK3_PARAMETRIC_PAR_P42] = p42;
-    par[SOK3_PARAMETRIC_PAR_P43] = p43;
-    par[SOK3_PARAMETRIC_PAR_P44] = p44;
-    par[SOK3_PARAMETRIC_PAR_P45] = p45;
-    par[SOK3_PARAMETRIC_PAR_P46] = p46;
-    par[SOK3_PARAMETRIC_PAR_P47] = p47;
-    par[SOK3_PARAMETRIC_PAR_P48] = p48;
-    par[SOK3_PARAMETRIC_PAR_P49] = p49;
-    par[SOK3_PARAMETRIC_PAR_P50] = p50;
-    par[SOK3_PARAMETRIC_PAR_P51] = p51;
 }
 
 /*
@@ -1533,7 +1468,7 @@ long double sok3_parametric_ls_residual_l(const long double *par, const long dou
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x. The temporaries named like the audit's stages (kp1, u1, ..., g1..g9, r1,
  * y1..y4, uy1, ..., den) are those stages.
- * Operations (+ - * /): 489 as a tree, 298 after common-subexpression elimination.
+ * Operations (+ - * /): 360 as a tree, 202 after common-subexpression elimination.
  */
 long double sok3_parametric_ls_newton_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double y[4], long double next[4])
 {
@@ -1549,25 +1484,6 @@ long double sok3_parametric_ls_newton_l(const long double *par, const long doubl
     const long double p18 = par[SOK3_PARAMETRIC_PAR_P18];
     const long double p19 = par[SOK3_PARAMETRIC_PAR_P19];
     const long double p20 = par[SOK3_PARAMETRIC_PAR_P20];
-    const long double p21 = par[SOK3_PARAMETRIC_PAR_P21];
-    const long double p22 = par[SOK3_PARAMETRIC_PAR_P22];
-    const long double p23 = par[SOK3_PARAMETRIC_PAR_P23];
-    const long double p24 = par[SOK3_PARAMETRIC_PAR_P24];
-    const long double p25 = par[SOK3_PARAMETRIC_PAR_P25];
-    const long double p26 = par[SOK3_PARAMETRIC_PAR_P26];
-    const long double p27 = par[SOK3_PARAMETRIC_PAR_P27];
-    const long double p28 = par[SOK3_PARAMETRIC_PAR_P28];
-    const long double p29 = par[SOK3_PARAMETRIC_PAR_P29];
-    const long double p30 = par[SOK3_PARAMETRIC_PAR_P30];
-    const long double p31 = par[SOK3_PARAMETRIC_PAR_P31];
-    const long double p32 = par[SOK3_PARAMETRIC_PAR_P32];
-    const long double eps1 = par[SOK3_PARAMETRIC_PAR_EPS1];
-    const long double p34 = par[SOK3_PARAMETRIC_PAR_P34];
-    const long double p35 = par[SOK3_PARAMETRIC_PAR_P35];
-    const long double p36 = par[SOK3_PARAMETRIC_PAR_P36];
-    const long double eps2 = par[SOK3_PARAMETRIC_PAR_EPS2];
-    const long double p38 = par[SOK3_PARAMETRIC_PAR_P38];
-    const long double eps3 = par[SOK3_PARAMETRIC_PAR_EPS3];
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const long double t1 = x[0] * x[0];
     const long double t2 = gd1 * t1;
@@ -1711,61 +1627,31 @@ long double sok3_parametric_ls_newton_l(const long double *par, const long doubl
     const long double t89 = kuy2 * y1;
     const long double t90 = kuy1 * y2;
     const long double vy3 = t89 - t90;
-    const long double t91 = y3 * y3;
-    const long double t92 = p21 * t91;
-    const long double t93 = y1 * y1;
-    const long double t94 = p22 * t93;
-    const long double t95 = y2 * y2;
-    const long double t96 = p22 * t95;
-    const long double t97 = p22 * t91;
-    const long double t98 = p23 * t95;
-    const long double t99 = p24 * t93;
-    const long double t100 = p24 * t95;
-    const long double t101 = p24 * t91;
-    const long double t102 = p25 * t93;
-    const long double t103 = p26 * t93;
-    const long double t104 = p27 * t93;
-    const long double t105 = p27 * t95;
-    const long double t106 = p27 * t91;
-    const long double t107 = p28 * t95;
-    const long double t108 = p29 * t91;
-    const long double t109 = y4 * y4;
-    const long double t110 = eps1 * t93;
-    const long double t111 = eps1 * t95;
-    const long double t112 = eps1 * t91;
-    const long double t113 = eps2 * t93;
-    const long double t114 = eps2 * t95;
-    const long double t115 = eps2 * t91;
-    const long double t116 = eps3 * t93;
-    const long double t117 = eps3 * t95;
-    const long double t118 = eps3 * t91;
-    const long double t119 = p30 * t93;
-    const long double t120 = p30 * t95;
-    const long double t121 = p30 * t91;
-    const long double t122 = p31 * t95;
-    const long double t123 = p32 * t91;
-    const long double t124 = p34 * t93;
-    const long double t125 = p35 * t93;
-    const long double t126 = p36 * t91;
-    const long double t127 = p38 * t95;
-    const long double den = 0.25 * t92 + 0.5 * t94 + 0.5 * t96 + 0.25 * t97 + 0.25 * t98 + 0.5 * t99 + 0.25 * t100 + 0.5 * t101 + 0.25 * t102 + 0.25 * t103 + 0.25 * t104 + 0.5 * t105 + 0.5 * t106 + 0.25 * t107 + 0.25 * t108 + 0.25 * t93 + 0.25 * t95 + 0.25 * t91 + t109 - 0.5 * t110 - 0.25 * t111 - 0.25 * t112 - 0.25 * t113 - 0.5 * t114 - 0.25 * t115 - 0.25 * t116 - 0.25 * t117 - 0.5 * t118 - 0.5 * t119 - 0.5 * t120 - 0.5 * t121 - 0.25 * t122 - 0.25 * t123 - 0.25 * t124 - 0.25 * t125 - 0.25 * t126 - 0.25 * t127;
+    const long double t91 = y1 * y1;
+    const long double t92 = gd1 * t91;
+    const long double t93 = y2 * y2;
+    const long double t94 = gd2 * t93;
+    const long double t95 = y3 * y3;
+    const long double t96 = gd3 * t95;
+    const long double t97 = y4 * y4;
+    const long double den = 0.25 * t92 + 0.25 * t94 + 0.25 * t96 + t97;
     /* C(X_new) pi and y4^2 det(1 - X_new^K/2), X_new = y / y4 */
-    const long double t128 = 1 / den;
-    const long double t129 = uy1 * y4;
-    const long double t130 = t129 - 0.5 * vy1;
-    const long double t131 = t130 * t128;
-    const long double t132 = pi[0] - t131;
-    const long double t133 = uy2 * y4;
-    const long double t134 = t133 - 0.5 * vy2;
-    const long double t135 = t134 * t128;
-    const long double t136 = pi[1] - t135;
-    const long double t137 = uy3 * y4;
-    const long double t138 = t137 - 0.5 * vy3;
-    const long double t139 = t138 * t128;
-    const long double t140 = pi[2] - t139;
-    next[0] = t132;
-    next[1] = t136;
-    next[2] = t140;
+    const long double t98 = 1 / den;
+    const long double t99 = uy1 * y4;
+    const long double t100 = t99 - 0.5 * vy1;
+    const long double t101 = t100 * t98;
+    const long double t102 = pi[0] - t101;
+    const long double t103 = uy2 * y4;
+    const long double t104 = t103 - 0.5 * vy2;
+    const long double t105 = t104 * t98;
+    const long double t106 = pi[1] - t105;
+    const long double t107 = uy3 * y4;
+    const long double t108 = t107 - 0.5 * vy3;
+    const long double t109 = t108 * t98;
+    const long double t110 = pi[2] - t109;
+    next[0] = t102;
+    next[1] = t106;
+    next[2] = t110;
     next[3] = den;
     return det;
 }
@@ -1858,7 +1744,7 @@ long double sok3_parametric_mk_residual_l(const long double *par, const long dou
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 166 after common-subexpression elimination.
  */
 long double sok3_parametric_mk_jacobian_l(const long double *par, const long double x[3], const long double pi[3], long double dt, long double dfdx[9])
 {
@@ -1871,9 +1757,9 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double gd1 = par[SOK3_PARAMETRIC_PAR_GD1];
     const long double gd2 = par[SOK3_PARAMETRIC_PAR_GD2];
     const long double gd3 = par[SOK3_PARAMETRIC_PAR_GD3];
-    const long double p40 = par[SOK3_PARAMETRIC_PAR_P40];
-    const long double p41 = par[SOK3_PARAMETRIC_PAR_P41];
-    const long double p42 = par[SOK3_PARAMETRIC_PAR_P42];
+    const long double s1 = par[SOK3_PARAMETRIC_PAR_S1];
+    const long double s2 = par[SOK3_PARAMETRIC_PAR_S2];
+    const long double s3 = par[SOK3_PARAMETRIC_PAR_S3];
     const long double KP031250000 = 3.125e-2L; /* 1/32 */
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const long double t1 = x[0] * x[0];
@@ -1920,7 +1806,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t40 = t23 - t39;
     const long double t41 = dt * t40;
     const long double t42 = t41 * t7;
-    const long double t43 = t42 - p40;
+    const long double t43 = t42 + 32 * s1;
     const long double t44 = inv_s1 * t43;
     const long double t45 = KP031250000 * t44;
     const long double t46 = 4 + t2;
@@ -1959,7 +1845,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t79 = t76 - t78;
     const long double t80 = dt * t79;
     const long double t81 = t80 * t7;
-    const long double t82 = t81 - p41;
+    const long double t82 = t81 - 32 * s2;
     const long double t83 = inv_s2 * t82;
     const long double t84 = -KP031250000 * t83;
     const long double t85 = k1 * t15 * t50;
@@ -1993,7 +1879,7 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
     const long double t113 = t110 - t112;
     const long double t114 = dt * t113;
     const long double t115 = t114 * t7;
-    const long double t116 = t115 - p42;
+    const long double t116 = t115 + 32 * s3;
     const long double t117 = inv_s3 * t116;
     const long double t118 = KP031250000 * t117;
     dfdx[0] = t45;
@@ -2015,24 +1901,24 @@ long double sok3_parametric_mk_jacobian_l(const long double *par, const long dou
  */
 void sok3_parametric_mk_jacobian0_l(const long double *par, const long double pi[3], long double dt, long double dfdx[9])
 {
-    const long double p43 = par[SOK3_PARAMETRIC_PAR_P43];
-    const long double p44 = par[SOK3_PARAMETRIC_PAR_P44];
-    const long double p45 = par[SOK3_PARAMETRIC_PAR_P45];
-    const long double p46 = par[SOK3_PARAMETRIC_PAR_P46];
-    const long double p47 = par[SOK3_PARAMETRIC_PAR_P47];
-    const long double p48 = par[SOK3_PARAMETRIC_PAR_P48];
+    const long double p21 = par[SOK3_PARAMETRIC_PAR_P21];
+    const long double p22 = par[SOK3_PARAMETRIC_PAR_P22];
+    const long double p23 = par[SOK3_PARAMETRIC_PAR_P23];
+    const long double p24 = par[SOK3_PARAMETRIC_PAR_P24];
+    const long double p25 = par[SOK3_PARAMETRIC_PAR_P25];
+    const long double p26 = par[SOK3_PARAMETRIC_PAR_P26];
     /* DF(0) */
-    const long double t1 = dt * p43 * pi[2];
+    const long double t1 = dt * p21 * pi[2];
     const long double t2 = 0.5 * t1;
-    const long double t3 = dt * p44 * pi[1];
+    const long double t3 = dt * p22 * pi[1];
     const long double t4 = -0.5 * t3;
-    const long double t5 = dt * p45 * pi[2];
+    const long double t5 = dt * p23 * pi[2];
     const long double t6 = -0.5 * t5;
-    const long double t7 = dt * p46 * pi[0];
+    const long double t7 = dt * p24 * pi[0];
     const long double t8 = 0.5 * t7;
-    const long double t9 = dt * p47 * pi[1];
+    const long double t9 = dt * p25 * pi[1];
     const long double t10 = 0.5 * t9;
-    const long double t11 = dt * p48 * pi[0];
+    const long double t11 = dt * p26 * pi[0];
     const long double t12 = -0.5 * t11;
     dfdx[0] = 1;
     dfdx[1] = t2;
@@ -2051,14 +1937,14 @@ void sok3_parametric_mk_jacobian0_l(const long double *par, const long double pi
  */
 void sok3_parametric_omega_dot_l(const long double *par, const long double pi[3], long double domega[3])
 {
-    const long double p49 = par[SOK3_PARAMETRIC_PAR_P49];
-    const long double p50 = par[SOK3_PARAMETRIC_PAR_P50];
-    const long double p51 = par[SOK3_PARAMETRIC_PAR_P51];
+    const long double p27 = par[SOK3_PARAMETRIC_PAR_P27];
+    const long double p28 = par[SOK3_PARAMETRIC_PAR_P28];
+    const long double p29 = par[SOK3_PARAMETRIC_PAR_P29];
     /* Omega_dot */
-    const long double t1 = p49 * pi[1] * pi[2];
+    const long double t1 = p27 * pi[1] * pi[2];
     const long double t2 = -t1;
-    const long double t3 = p50 * pi[0] * pi[2];
-    const long double t4 = p51 * pi[0] * pi[1];
+    const long double t3 = p28 * pi[0] * pi[2];
+    const long double t4 = p29 * pi[0] * pi[1];
     const long double t5 = -t4;
     domega[0] = t2;
     domega[1] = t3;
@@ -2138,7 +2024,7 @@ void sok3_parametric_diagonals_l(const long double *par, long double kdiag[3], l
 /*
  * Fill the bound parameter block par[] (SOK3_PARAMETRIC_NPAR slots, named in
  * sok3_parametric.h) from I and eps.
- * Operations (+ - * /): 255 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 253 as a tree, 171 after common-subexpression elimination.
  */
 void sok3_parametric_bind_l(const long double inertia[3], const long double gains[3], long double par[SOK3_PARAMETRIC_NPAR])
 {
@@ -2170,52 +2056,58 @@ void sok3_parametric_bind_l(const long double inertia[3], const long double gain
     const long double t15 = inertia[2] * gains[2];
     const long double s3 = inertia[2] - t15;
     const long double inv_s3 = 1 / s3;
-    const long double t16 = 1 - gains[1];
-    const long double t17 = 1 - gains[2];
-    const long double k1 = t16 * t17;
-    const long double t18 = 1 - gains[0];
-    const long double k2 = t18 * t17;
-    const long double k3 = t18 * t16;
-    const long double p22 = gains[0] * gains[1];
-    const long double p24 = gains[0] * gains[2];
-    const long double p26 = gains[0] * gains[0];
-    const long double p25 = p26 * gains[1] * gains[2];
-    const long double p27 = gains[1] * gains[2];
-    const long double p30 = gains[0] * gains[1] * gains[2];
-    const long double p34 = p26 * gains[1];
-    const long double p35 = p26 * gains[2];
-    const long double gd1 = 1 + 2 * p22 + 2 * p24 + p26 + p25 + p27 - 2 * gains[0] - 2 * p30 - p34 - p35 - gains[1] - gains[2];
-    const long double p28 = gains[1] * gains[1];
-    const long double p23 = gains[0] * p28 * gains[2];
-    const long double p31 = gains[0] * p28;
-    const long double p38 = p28 * gains[2];
-    const long double gd2 = 1 + 2 * p22 + p23 + p24 + 2 * p27 + p28 - gains[0] - 2 * p30 - p31 - 2 * gains[1] - p38 - gains[2];
-    const long double p29 = gains[2] * gains[2];
-    const long double p21 = gains[0] * gains[1] * p29;
-    const long double p32 = gains[0] * p29;
-    const long double p36 = gains[1] * p29;
-    const long double gd3 = 1 + p22 + p21 + 2 * p24 + 2 * p27 + p29 - gains[0] - 2 * p30 - p32 - gains[1] - p36 - 2 * gains[2];
-    const long double t19 = 1 + p24 - gains[0] - gains[2];
-    const long double p18 = t19 * s2;
-    const long double t20 = 1 + p22 - gains[0] - gains[1];
-    const long double p19 = t20 * s3;
-    const long double t21 = 1 + p27 - gains[1] - gains[2];
-    const long double p20 = t21 * s1;
-    const long double p40 = 32 * t13 - 32 * inertia[0];
-    const long double p41 = 32 * inertia[1] - 32 * t14;
-    const long double p42 = 32 * t15 - 32 * inertia[2];
-    const long double p43 = t16 * inv_I1;
-    const long double p44 = t17 * inv_I1;
-    const long double p45 = t18 * inv_I2;
-    const long double p46 = t17 * inv_I2;
-    const long double p47 = t18 * inv_I3;
-    const long double p48 = t16 * inv_I3;
-    const long double t22 = inv_I1 * inv_I2 * inv_I3;
-    const long double t23 = -t4;
-    const long double p49 = t23 * t22;
-    const long double p50 = t8 * t22;
-    const long double t24 = -t12;
-    const long double p51 = t24 * t22;
+    const long double t16 = gains[1] * gains[2];
+    const long double k1 = 1 + t16 - gains[1] - gains[2];
+    const long double t17 = gains[0] * gains[2];
+    const long double k2 = 1 + t17 - gains[0] - gains[2];
+    const long double t18 = gains[0] * gains[1];
+    const long double k3 = 1 + t18 - gains[0] - gains[1];
+    const long double t19 = gains[0] * gains[0];
+    const long double t20 = t19 * gains[1] * gains[2];
+    const long double t21 = gains[0] * gains[1] * gains[2];
+    const long double t22 = t19 * gains[1];
+    const long double t23 = t19 * gains[2];
+    const long double gd1 = 1 + 2 * t18 + 2 * t17 + t19 + t20 + t16 - 2 * gains[0] - 2 * t21 - t22 - t23 - gains[1] - gains[2];
+    const long double t24 = gains[1] * gains[1];
+    const long double t25 = gains[0] * t24 * gains[2];
+    const long double t26 = gains[0] * t24;
+    const long double t27 = t24 * gains[2];
+    const long double gd2 = 1 + 2 * t18 + t25 + t17 + 2 * t16 + t24 - gains[0] - 2 * t21 - t26 - 2 * gains[1] - t27 - gains[2];
+    const long double t28 = gains[2] * gains[2];
+    const long double t29 = gains[0] * gains[1] * t28;
+    const long double t30 = gains[0] * t28;
+    const long double t31 = gains[1] * t28;
+    const long double gd3 = 1 + t18 + t29 + 2 * t17 + 2 * t16 + t28 - gains[0] - 2 * t21 - t30 - gains[1] - t31 - 2 * gains[2];
+    const long double t32 = inertia[1] * gains[0] * gains[1];
+    const long double t33 = inertia[1] * gains[0] * gains[2];
+    const long double t34 = inertia[1] * gains[1] * gains[2];
+    const long double t35 = inertia[1] * gains[0] * gains[1] * gains[2];
+    const long double p18 = inertia[1] + t32 + t33 + t34 - t3 - t35 - t14 - t10;
+    const long double t36 = inertia[2] * gains[0] * gains[1];
+    const long double t37 = inertia[2] * gains[0] * gains[2];
+    const long double t38 = inertia[2] * gains[1] * gains[2];
+    const long double t39 = inertia[2] * gains[0] * gains[1] * gains[2];
+    const long double p19 = inertia[2] + t36 + t37 + t38 - t2 - t39 - t7 - t15;
+    const long double t40 = inertia[0] * gains[0] * gains[1];
+    const long double t41 = inertia[0] * gains[0] * gains[2];
+    const long double t42 = inertia[0] * gains[1] * gains[2];
+    const long double t43 = inertia[0] * gains[0] * gains[1] * gains[2];
+    const long double p20 = inertia[0] + t40 + t41 + t42 - t13 - t43 - t6 - t11;
+    const long double t44 = 1 - gains[1];
+    const long double p21 = t44 * inv_I1;
+    const long double t45 = 1 - gains[2];
+    const long double p22 = t45 * inv_I1;
+    const long double t46 = 1 - gains[0];
+    const long double p23 = t46 * inv_I2;
+    const long double p24 = t45 * inv_I2;
+    const long double p25 = t46 * inv_I3;
+    const long double p26 = t44 * inv_I3;
+    const long double t47 = inv_I1 * inv_I2 * inv_I3;
+    const long double t48 = -t4;
+    const long double p27 = t48 * t47;
+    const long double p28 = t8 * t47;
+    const long double t49 = -t12;
+    const long double p29 = t49 * t47;
     par[SOK3_PARAMETRIC_PAR_B1] = b1;
     par[SOK3_PARAMETRIC_PAR_B2] = b2;
     par[SOK3_PARAMETRIC_PAR_B3] = b3;
@@ -2246,28 +2138,6 @@ void sok3_parametric_bind_l(const long double inertia[3], const long double gain
     par[SOK3_PARAMETRIC_PAR_P27] = p27;
     par[SOK3_PARAMETRIC_PAR_P28] = p28;
     par[SOK3_PARAMETRIC_PAR_P29] = p29;
-    par[SOK3_PARAMETRIC_PAR_P30] = p30;
-    par[SOK3_PARAMETRIC_PAR_P31] = p31;
-    par[SOK3_PARAMETRIC_PAR_P32] = p32;
-    par[SOK3_PARAMETRIC_PAR_EPS1] = gains[0];
-    par[SOK3_PARAMETRIC_PAR_P34] = p34;
-    par[SOK3_PARAMETRIC_PAR_P35] = p35;
-    par[SOK3_PARAMETRIC_PAR_P36] = p36;
-    par[SOK3_PARAMETRIC_PAR_EPS2] = gains[1];
-    par[SOK3_PARAMETRIC_PAR_P38] = p38;
-    par[SOK3_PARAMETRIC_PAR_EPS3] = gains[2];
-    par[SOK3_PARAMETRIC_PAR_P40] = p40;
-    par[SOK3_PARAMETRIC_PAR_P41] = p41;
-    par[SOK3_PARAMETRIC_PAR_P42] = p42;
-    par[SOK3_PARAMETRIC_PAR_P43] = p43;
-    par[SOK3_PARAMETRIC_PAR_P44] = p44;
-    par[SOK3_PARAMETRIC_PAR_P45] = p45;
-    par[SOK3_PARAMETRIC_PAR_P46] = p46;
-    par[SOK3_PARAMETRIC_PAR_P47] = p47;
-    par[SOK3_PARAMETRIC_PAR_P48] = p48;
-    par[SOK3_PARAMETRIC_PAR_P49] = p49;
-    par[SOK3_PARAMETRIC_PAR_P50] = p50;
-    par[SOK3_PARAMETRIC_PAR_P51] = p51;
 }
 
 #ifdef SOK3_HAVE_FLOAT128
@@ -2664,7 +2534,7 @@ sok3_float128 sok3_parametric_ls_residual_q(const sok3_float128 *par, const sok3
  * accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), the pole monitor of x_new. Returns det(1
  * - X^K/2) at x. The temporaries named like the audit's stages (kp1, u1, ..., g1..g9, r1,
  * y1..y4, uy1, ..., den) are those stages.
- * Operations (+ - * /): 489 as a tree, 298 after common-subexpression elimination.
+ * Operations (+ - * /): 360 as a tree, 202 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_ls_newton_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 y[4], sok3_float128 next[4])
 {
@@ -2680,25 +2550,6 @@ sok3_float128 sok3_parametric_ls_newton_q(const sok3_float128 *par, const sok3_f
     const sok3_float128 p18 = par[SOK3_PARAMETRIC_PAR_P18];
     const sok3_float128 p19 = par[SOK3_PARAMETRIC_PAR_P19];
     const sok3_float128 p20 = par[SOK3_PARAMETRIC_PAR_P20];
-    const sok3_float128 p21 = par[SOK3_PARAMETRIC_PAR_P21];
-    const sok3_float128 p22 = par[SOK3_PARAMETRIC_PAR_P22];
-    const sok3_float128 p23 = par[SOK3_PARAMETRIC_PAR_P23];
-    const sok3_float128 p24 = par[SOK3_PARAMETRIC_PAR_P24];
-    const sok3_float128 p25 = par[SOK3_PARAMETRIC_PAR_P25];
-    const sok3_float128 p26 = par[SOK3_PARAMETRIC_PAR_P26];
-    const sok3_float128 p27 = par[SOK3_PARAMETRIC_PAR_P27];
-    const sok3_float128 p28 = par[SOK3_PARAMETRIC_PAR_P28];
-    const sok3_float128 p29 = par[SOK3_PARAMETRIC_PAR_P29];
-    const sok3_float128 p30 = par[SOK3_PARAMETRIC_PAR_P30];
-    const sok3_float128 p31 = par[SOK3_PARAMETRIC_PAR_P31];
-    const sok3_float128 p32 = par[SOK3_PARAMETRIC_PAR_P32];
-    const sok3_float128 eps1 = par[SOK3_PARAMETRIC_PAR_EPS1];
-    const sok3_float128 p34 = par[SOK3_PARAMETRIC_PAR_P34];
-    const sok3_float128 p35 = par[SOK3_PARAMETRIC_PAR_P35];
-    const sok3_float128 p36 = par[SOK3_PARAMETRIC_PAR_P36];
-    const sok3_float128 eps2 = par[SOK3_PARAMETRIC_PAR_EPS2];
-    const sok3_float128 p38 = par[SOK3_PARAMETRIC_PAR_P38];
-    const sok3_float128 eps3 = par[SOK3_PARAMETRIC_PAR_EPS3];
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const sok3_float128 t1 = x[0] * x[0];
     const sok3_float128 t2 = gd1 * t1;
@@ -2842,61 +2693,31 @@ sok3_float128 sok3_parametric_ls_newton_q(const sok3_float128 *par, const sok3_f
     const sok3_float128 t89 = kuy2 * y1;
     const sok3_float128 t90 = kuy1 * y2;
     const sok3_float128 vy3 = t89 - t90;
-    const sok3_float128 t91 = y3 * y3;
-    const sok3_float128 t92 = p21 * t91;
-    const sok3_float128 t93 = y1 * y1;
-    const sok3_float128 t94 = p22 * t93;
-    const sok3_float128 t95 = y2 * y2;
-    const sok3_float128 t96 = p22 * t95;
-    const sok3_float128 t97 = p22 * t91;
-    const sok3_float128 t98 = p23 * t95;
-    const sok3_float128 t99 = p24 * t93;
-    const sok3_float128 t100 = p24 * t95;
-    const sok3_float128 t101 = p24 * t91;
-    const sok3_float128 t102 = p25 * t93;
-    const sok3_float128 t103 = p26 * t93;
-    const sok3_float128 t104 = p27 * t93;
-    const sok3_float128 t105 = p27 * t95;
-    const sok3_float128 t106 = p27 * t91;
-    const sok3_float128 t107 = p28 * t95;
-    const sok3_float128 t108 = p29 * t91;
-    const sok3_float128 t109 = y4 * y4;
-    const sok3_float128 t110 = eps1 * t93;
-    const sok3_float128 t111 = eps1 * t95;
-    const sok3_float128 t112 = eps1 * t91;
-    const sok3_float128 t113 = eps2 * t93;
-    const sok3_float128 t114 = eps2 * t95;
-    const sok3_float128 t115 = eps2 * t91;
-    const sok3_float128 t116 = eps3 * t93;
-    const sok3_float128 t117 = eps3 * t95;
-    const sok3_float128 t118 = eps3 * t91;
-    const sok3_float128 t119 = p30 * t93;
-    const sok3_float128 t120 = p30 * t95;
-    const sok3_float128 t121 = p30 * t91;
-    const sok3_float128 t122 = p31 * t95;
-    const sok3_float128 t123 = p32 * t91;
-    const sok3_float128 t124 = p34 * t93;
-    const sok3_float128 t125 = p35 * t93;
-    const sok3_float128 t126 = p36 * t91;
-    const sok3_float128 t127 = p38 * t95;
-    const sok3_float128 den = 0.25 * t92 + 0.5 * t94 + 0.5 * t96 + 0.25 * t97 + 0.25 * t98 + 0.5 * t99 + 0.25 * t100 + 0.5 * t101 + 0.25 * t102 + 0.25 * t103 + 0.25 * t104 + 0.5 * t105 + 0.5 * t106 + 0.25 * t107 + 0.25 * t108 + 0.25 * t93 + 0.25 * t95 + 0.25 * t91 + t109 - 0.5 * t110 - 0.25 * t111 - 0.25 * t112 - 0.25 * t113 - 0.5 * t114 - 0.25 * t115 - 0.25 * t116 - 0.25 * t117 - 0.5 * t118 - 0.5 * t119 - 0.5 * t120 - 0.5 * t121 - 0.25 * t122 - 0.25 * t123 - 0.25 * t124 - 0.25 * t125 - 0.25 * t126 - 0.25 * t127;
+    const sok3_float128 t91 = y1 * y1;
+    const sok3_float128 t92 = gd1 * t91;
+    const sok3_float128 t93 = y2 * y2;
+    const sok3_float128 t94 = gd2 * t93;
+    const sok3_float128 t95 = y3 * y3;
+    const sok3_float128 t96 = gd3 * t95;
+    const sok3_float128 t97 = y4 * y4;
+    const sok3_float128 den = 0.25 * t92 + 0.25 * t94 + 0.25 * t96 + t97;
     /* C(X_new) pi and y4^2 det(1 - X_new^K/2), X_new = y / y4 */
-    const sok3_float128 t128 = 1 / den;
-    const sok3_float128 t129 = uy1 * y4;
-    const sok3_float128 t130 = t129 - 0.5 * vy1;
-    const sok3_float128 t131 = t130 * t128;
-    const sok3_float128 t132 = pi[0] - t131;
-    const sok3_float128 t133 = uy2 * y4;
-    const sok3_float128 t134 = t133 - 0.5 * vy2;
-    const sok3_float128 t135 = t134 * t128;
-    const sok3_float128 t136 = pi[1] - t135;
-    const sok3_float128 t137 = uy3 * y4;
-    const sok3_float128 t138 = t137 - 0.5 * vy3;
-    const sok3_float128 t139 = t138 * t128;
-    const sok3_float128 t140 = pi[2] - t139;
-    next[0] = t132;
-    next[1] = t136;
-    next[2] = t140;
+    const sok3_float128 t98 = 1 / den;
+    const sok3_float128 t99 = uy1 * y4;
+    const sok3_float128 t100 = t99 - 0.5 * vy1;
+    const sok3_float128 t101 = t100 * t98;
+    const sok3_float128 t102 = pi[0] - t101;
+    const sok3_float128 t103 = uy2 * y4;
+    const sok3_float128 t104 = t103 - 0.5 * vy2;
+    const sok3_float128 t105 = t104 * t98;
+    const sok3_float128 t106 = pi[1] - t105;
+    const sok3_float128 t107 = uy3 * y4;
+    const sok3_float128 t108 = t107 - 0.5 * vy3;
+    const sok3_float128 t109 = t108 * t98;
+    const sok3_float128 t110 = pi[2] - t109;
+    next[0] = t102;
+    next[1] = t106;
+    next[2] = t110;
     next[3] = den;
     return det;
 }
@@ -2989,7 +2810,7 @@ sok3_float128 sok3_parametric_mk_residual_q(const sok3_float128 *par, const sok3
 
 /*
  * Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).
- * Operations (+ - * /): 789 as a tree, 163 after common-subexpression elimination.
+ * Operations (+ - * /): 789 as a tree, 166 after common-subexpression elimination.
  */
 sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3_float128 x[3], const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 dfdx[9])
 {
@@ -3002,9 +2823,9 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 gd1 = par[SOK3_PARAMETRIC_PAR_GD1];
     const sok3_float128 gd2 = par[SOK3_PARAMETRIC_PAR_GD2];
     const sok3_float128 gd3 = par[SOK3_PARAMETRIC_PAR_GD3];
-    const sok3_float128 p40 = par[SOK3_PARAMETRIC_PAR_P40];
-    const sok3_float128 p41 = par[SOK3_PARAMETRIC_PAR_P41];
-    const sok3_float128 p42 = par[SOK3_PARAMETRIC_PAR_P42];
+    const sok3_float128 s1 = par[SOK3_PARAMETRIC_PAR_S1];
+    const sok3_float128 s2 = par[SOK3_PARAMETRIC_PAR_S2];
+    const sok3_float128 s3 = par[SOK3_PARAMETRIC_PAR_S3];
     const sok3_float128 KP031250000 = __extension__ 3.125e-2Q; /* 1/32 */
     /* det = det(1 - X^K/2) = 1 + x^T g x / 4 (MATH 1, Cayley pole) */
     const sok3_float128 t1 = x[0] * x[0];
@@ -3051,7 +2872,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t40 = t23 - t39;
     const sok3_float128 t41 = dt * t40;
     const sok3_float128 t42 = t41 * t7;
-    const sok3_float128 t43 = t42 - p40;
+    const sok3_float128 t43 = t42 + 32 * s1;
     const sok3_float128 t44 = inv_s1 * t43;
     const sok3_float128 t45 = KP031250000 * t44;
     const sok3_float128 t46 = 4 + t2;
@@ -3090,7 +2911,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t79 = t76 - t78;
     const sok3_float128 t80 = dt * t79;
     const sok3_float128 t81 = t80 * t7;
-    const sok3_float128 t82 = t81 - p41;
+    const sok3_float128 t82 = t81 - 32 * s2;
     const sok3_float128 t83 = inv_s2 * t82;
     const sok3_float128 t84 = -KP031250000 * t83;
     const sok3_float128 t85 = k1 * t15 * t50;
@@ -3124,7 +2945,7 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
     const sok3_float128 t113 = t110 - t112;
     const sok3_float128 t114 = dt * t113;
     const sok3_float128 t115 = t114 * t7;
-    const sok3_float128 t116 = t115 - p42;
+    const sok3_float128 t116 = t115 + 32 * s3;
     const sok3_float128 t117 = inv_s3 * t116;
     const sok3_float128 t118 = KP031250000 * t117;
     dfdx[0] = t45;
@@ -3146,24 +2967,24 @@ sok3_float128 sok3_parametric_mk_jacobian_q(const sok3_float128 *par, const sok3
  */
 void sok3_parametric_mk_jacobian0_q(const sok3_float128 *par, const sok3_float128 pi[3], sok3_float128 dt, sok3_float128 dfdx[9])
 {
-    const sok3_float128 p43 = par[SOK3_PARAMETRIC_PAR_P43];
-    const sok3_float128 p44 = par[SOK3_PARAMETRIC_PAR_P44];
-    const sok3_float128 p45 = par[SOK3_PARAMETRIC_PAR_P45];
-    const sok3_float128 p46 = par[SOK3_PARAMETRIC_PAR_P46];
-    const sok3_float128 p47 = par[SOK3_PARAMETRIC_PAR_P47];
-    const sok3_float128 p48 = par[SOK3_PARAMETRIC_PAR_P48];
+    const sok3_float128 p21 = par[SOK3_PARAMETRIC_PAR_P21];
+    const sok3_float128 p22 = par[SOK3_PARAMETRIC_PAR_P22];
+    const sok3_float128 p23 = par[SOK3_PARAMETRIC_PAR_P23];
+    const sok3_float128 p24 = par[SOK3_PARAMETRIC_PAR_P24];
+    const sok3_float128 p25 = par[SOK3_PARAMETRIC_PAR_P25];
+    const sok3_float128 p26 = par[SOK3_PARAMETRIC_PAR_P26];
     /* DF(0) */
-    const sok3_float128 t1 = dt * p43 * pi[2];
+    const sok3_float128 t1 = dt * p21 * pi[2];
     const sok3_float128 t2 = 0.5 * t1;
-    const sok3_float128 t3 = dt * p44 * pi[1];
+    const sok3_float128 t3 = dt * p22 * pi[1];
     const sok3_float128 t4 = -0.5 * t3;
-    const sok3_float128 t5 = dt * p45 * pi[2];
+    const sok3_float128 t5 = dt * p23 * pi[2];
     const sok3_float128 t6 = -0.5 * t5;
-    const sok3_float128 t7 = dt * p46 * pi[0];
+    const sok3_float128 t7 = dt * p24 * pi[0];
     const sok3_float128 t8 = 0.5 * t7;
-    const sok3_float128 t9 = dt * p47 * pi[1];
+    const sok3_float128 t9 = dt * p25 * pi[1];
     const sok3_float128 t10 = 0.5 * t9;
-    const sok3_float128 t11 = dt * p48 * pi[0];
+    const sok3_float128 t11 = dt * p26 * pi[0];
     const sok3_float128 t12 = -0.5 * t11;
     dfdx[0] = 1;
     dfdx[1] = t2;
@@ -3182,14 +3003,14 @@ void sok3_parametric_mk_jacobian0_q(const sok3_float128 *par, const sok3_float12
  */
 void sok3_parametric_omega_dot_q(const sok3_float128 *par, const sok3_float128 pi[3], sok3_float128 domega[3])
 {
-    const sok3_float128 p49 = par[SOK3_PARAMETRIC_PAR_P49];
-    const sok3_float128 p50 = par[SOK3_PARAMETRIC_PAR_P50];
-    const sok3_float128 p51 = par[SOK3_PARAMETRIC_PAR_P51];
+    const sok3_float128 p27 = par[SOK3_PARAMETRIC_PAR_P27];
+    const sok3_float128 p28 = par[SOK3_PARAMETRIC_PAR_P28];
+    const sok3_float128 p29 = par[SOK3_PARAMETRIC_PAR_P29];
     /* Omega_dot */
-    const sok3_float128 t1 = p49 * pi[1] * pi[2];
+    const sok3_float128 t1 = p27 * pi[1] * pi[2];
     const sok3_float128 t2 = -t1;
-    const sok3_float128 t3 = p50 * pi[0] * pi[2];
-    const sok3_float128 t4 = p51 * pi[0] * pi[1];
+    const sok3_float128 t3 = p28 * pi[0] * pi[2];
+    const sok3_float128 t4 = p29 * pi[0] * pi[1];
     const sok3_float128 t5 = -t4;
     domega[0] = t2;
     domega[1] = t3;
@@ -3269,7 +3090,7 @@ void sok3_parametric_diagonals_q(const sok3_float128 *par, sok3_float128 kdiag[3
 /*
  * Fill the bound parameter block par[] (SOK3_PARAMETRIC_NPAR slots, named in
  * sok3_parametric.h) from I and eps.
- * Operations (+ - * /): 255 as a tree, 138 after common-subexpression elimination.
+ * Operations (+ - * /): 253 as a tree, 171 after common-subexpression elimination.
  */
 void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 gains[3], sok3_float128 par[SOK3_PARAMETRIC_NPAR])
 {
@@ -3301,52 +3122,58 @@ void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 
     const sok3_float128 t15 = inertia[2] * gains[2];
     const sok3_float128 s3 = inertia[2] - t15;
     const sok3_float128 inv_s3 = 1 / s3;
-    const sok3_float128 t16 = 1 - gains[1];
-    const sok3_float128 t17 = 1 - gains[2];
-    const sok3_float128 k1 = t16 * t17;
-    const sok3_float128 t18 = 1 - gains[0];
-    const sok3_float128 k2 = t18 * t17;
-    const sok3_float128 k3 = t18 * t16;
-    const sok3_float128 p22 = gains[0] * gains[1];
-    const sok3_float128 p24 = gains[0] * gains[2];
-    const sok3_float128 p26 = gains[0] * gains[0];
-    const sok3_float128 p25 = p26 * gains[1] * gains[2];
-    const sok3_float128 p27 = gains[1] * gains[2];
-    const sok3_float128 p30 = gains[0] * gains[1] * gains[2];
-    const sok3_float128 p34 = p26 * gains[1];
-    const sok3_float128 p35 = p26 * gains[2];
-    const sok3_float128 gd1 = 1 + 2 * p22 + 2 * p24 + p26 + p25 + p27 - 2 * gains[0] - 2 * p30 - p34 - p35 - gains[1] - gains[2];
-    const sok3_float128 p28 = gains[1] * gains[1];
-    const sok3_float128 p23 = gains[0] * p28 * gains[2];
-    const sok3_float128 p31 = gains[0] * p28;
-    const sok3_float128 p38 = p28 * gains[2];
-    const sok3_float128 gd2 = 1 + 2 * p22 + p23 + p24 + 2 * p27 + p28 - gains[0] - 2 * p30 - p31 - 2 * gains[1] - p38 - gains[2];
-    const sok3_float128 p29 = gains[2] * gains[2];
-    const sok3_float128 p21 = gains[0] * gains[1] * p29;
-    const sok3_float128 p32 = gains[0] * p29;
-    const sok3_float128 p36 = gains[1] * p29;
-    const sok3_float128 gd3 = 1 + p22 + p21 + 2 * p24 + 2 * p27 + p29 - gains[0] - 2 * p30 - p32 - gains[1] - p36 - 2 * gains[2];
-    const sok3_float128 t19 = 1 + p24 - gains[0] - gains[2];
-    const sok3_float128 p18 = t19 * s2;
-    const sok3_float128 t20 = 1 + p22 - gains[0] - gains[1];
-    const sok3_float128 p19 = t20 * s3;
-    const sok3_float128 t21 = 1 + p27 - gains[1] - gains[2];
-    const sok3_float128 p20 = t21 * s1;
-    const sok3_float128 p40 = 32 * t13 - 32 * inertia[0];
-    const sok3_float128 p41 = 32 * inertia[1] - 32 * t14;
-    const sok3_float128 p42 = 32 * t15 - 32 * inertia[2];
-    const sok3_float128 p43 = t16 * inv_I1;
-    const sok3_float128 p44 = t17 * inv_I1;
-    const sok3_float128 p45 = t18 * inv_I2;
-    const sok3_float128 p46 = t17 * inv_I2;
-    const sok3_float128 p47 = t18 * inv_I3;
-    const sok3_float128 p48 = t16 * inv_I3;
-    const sok3_float128 t22 = inv_I1 * inv_I2 * inv_I3;
-    const sok3_float128 t23 = -t4;
-    const sok3_float128 p49 = t23 * t22;
-    const sok3_float128 p50 = t8 * t22;
-    const sok3_float128 t24 = -t12;
-    const sok3_float128 p51 = t24 * t22;
+    const sok3_float128 t16 = gains[1] * gains[2];
+    const sok3_float128 k1 = 1 + t16 - gains[1] - gains[2];
+    const sok3_float128 t17 = gains[0] * gains[2];
+    const sok3_float128 k2 = 1 + t17 - gains[0] - gains[2];
+    const sok3_float128 t18 = gains[0] * gains[1];
+    const sok3_float128 k3 = 1 + t18 - gains[0] - gains[1];
+    const sok3_float128 t19 = gains[0] * gains[0];
+    const sok3_float128 t20 = t19 * gains[1] * gains[2];
+    const sok3_float128 t21 = gains[0] * gains[1] * gains[2];
+    const sok3_float128 t22 = t19 * gains[1];
+    const sok3_float128 t23 = t19 * gains[2];
+    const sok3_float128 gd1 = 1 + 2 * t18 + 2 * t17 + t19 + t20 + t16 - 2 * gains[0] - 2 * t21 - t22 - t23 - gains[1] - gains[2];
+    const sok3_float128 t24 = gains[1] * gains[1];
+    const sok3_float128 t25 = gains[0] * t24 * gains[2];
+    const sok3_float128 t26 = gains[0] * t24;
+    const sok3_float128 t27 = t24 * gains[2];
+    const sok3_float128 gd2 = 1 + 2 * t18 + t25 + t17 + 2 * t16 + t24 - gains[0] - 2 * t21 - t26 - 2 * gains[1] - t27 - gains[2];
+    const sok3_float128 t28 = gains[2] * gains[2];
+    const sok3_float128 t29 = gains[0] * gains[1] * t28;
+    const sok3_float128 t30 = gains[0] * t28;
+    const sok3_float128 t31 = gains[1] * t28;
+    const sok3_float128 gd3 = 1 + t18 + t29 + 2 * t17 + 2 * t16 + t28 - gains[0] - 2 * t21 - t30 - gains[1] - t31 - 2 * gains[2];
+    const sok3_float128 t32 = inertia[1] * gains[0] * gains[1];
+    const sok3_float128 t33 = inertia[1] * gains[0] * gains[2];
+    const sok3_float128 t34 = inertia[1] * gains[1] * gains[2];
+    const sok3_float128 t35 = inertia[1] * gains[0] * gains[1] * gains[2];
+    const sok3_float128 p18 = inertia[1] + t32 + t33 + t34 - t3 - t35 - t14 - t10;
+    const sok3_float128 t36 = inertia[2] * gains[0] * gains[1];
+    const sok3_float128 t37 = inertia[2] * gains[0] * gains[2];
+    const sok3_float128 t38 = inertia[2] * gains[1] * gains[2];
+    const sok3_float128 t39 = inertia[2] * gains[0] * gains[1] * gains[2];
+    const sok3_float128 p19 = inertia[2] + t36 + t37 + t38 - t2 - t39 - t7 - t15;
+    const sok3_float128 t40 = inertia[0] * gains[0] * gains[1];
+    const sok3_float128 t41 = inertia[0] * gains[0] * gains[2];
+    const sok3_float128 t42 = inertia[0] * gains[1] * gains[2];
+    const sok3_float128 t43 = inertia[0] * gains[0] * gains[1] * gains[2];
+    const sok3_float128 p20 = inertia[0] + t40 + t41 + t42 - t13 - t43 - t6 - t11;
+    const sok3_float128 t44 = 1 - gains[1];
+    const sok3_float128 p21 = t44 * inv_I1;
+    const sok3_float128 t45 = 1 - gains[2];
+    const sok3_float128 p22 = t45 * inv_I1;
+    const sok3_float128 t46 = 1 - gains[0];
+    const sok3_float128 p23 = t46 * inv_I2;
+    const sok3_float128 p24 = t45 * inv_I2;
+    const sok3_float128 p25 = t46 * inv_I3;
+    const sok3_float128 p26 = t44 * inv_I3;
+    const sok3_float128 t47 = inv_I1 * inv_I2 * inv_I3;
+    const sok3_float128 t48 = -t4;
+    const sok3_float128 p27 = t48 * t47;
+    const sok3_float128 p28 = t8 * t47;
+    const sok3_float128 t49 = -t12;
+    const sok3_float128 p29 = t49 * t47;
     par[SOK3_PARAMETRIC_PAR_B1] = b1;
     par[SOK3_PARAMETRIC_PAR_B2] = b2;
     par[SOK3_PARAMETRIC_PAR_B3] = b3;
@@ -3377,28 +3204,6 @@ void sok3_parametric_bind_q(const sok3_float128 inertia[3], const sok3_float128 
     par[SOK3_PARAMETRIC_PAR_P27] = p27;
     par[SOK3_PARAMETRIC_PAR_P28] = p28;
     par[SOK3_PARAMETRIC_PAR_P29] = p29;
-    par[SOK3_PARAMETRIC_PAR_P30] = p30;
-    par[SOK3_PARAMETRIC_PAR_P31] = p31;
-    par[SOK3_PARAMETRIC_PAR_P32] = p32;
-    par[SOK3_PARAMETRIC_PAR_EPS1] = gains[0];
-    par[SOK3_PARAMETRIC_PAR_P34] = p34;
-    par[SOK3_PARAMETRIC_PAR_P35] = p35;
-    par[SOK3_PARAMETRIC_PAR_P36] = p36;
-    par[SOK3_PARAMETRIC_PAR_EPS2] = gains[1];
-    par[SOK3_PARAMETRIC_PAR_P38] = p38;
-    par[SOK3_PARAMETRIC_PAR_EPS3] = gains[2];
-    par[SOK3_PARAMETRIC_PAR_P40] = p40;
-    par[SOK3_PARAMETRIC_PAR_P41] = p41;
-    par[SOK3_PARAMETRIC_PAR_P42] = p42;
-    par[SOK3_PARAMETRIC_PAR_P43] = p43;
-    par[SOK3_PARAMETRIC_PAR_P44] = p44;
-    par[SOK3_PARAMETRIC_PAR_P45] = p45;
-    par[SOK3_PARAMETRIC_PAR_P46] = p46;
-    par[SOK3_PARAMETRIC_PAR_P47] = p47;
-    par[SOK3_PARAMETRIC_PAR_P48] = p48;
-    par[SOK3_PARAMETRIC_PAR_P49] = p49;
-    par[SOK3_PARAMETRIC_PAR_P50] = p50;
-    par[SOK3_PARAMETRIC_PAR_P51] = p51;
 }
 
 #endif /* SOK3_HAVE_FLOAT128 */

@@ -11,7 +11,7 @@ extern "C" {
 #endif
 
 /* Slots of the bound parameter block par[] (0: specialised kernels ignore par). */
-#define SOK3_PARAMETRIC_NPAR 52
+#define SOK3_PARAMETRIC_NPAR 30
 
 /*
  * The slots of par[], filled by sok3_parametric_bind from I and eps: the quantities MATH 0
@@ -40,37 +40,15 @@ enum {
     SOK3_PARAMETRIC_PAR_P18 = 18, /* p18 = k2 s2 */
     SOK3_PARAMETRIC_PAR_P19 = 19, /* p19 = k3 s3 */
     SOK3_PARAMETRIC_PAR_P20 = 20, /* p20 = k1 s1 */
-    SOK3_PARAMETRIC_PAR_P21 = 21, /* p21 = eps1*eps2*eps3^2 */
-    SOK3_PARAMETRIC_PAR_P22 = 22, /* p22 = eps1 eps2 */
-    SOK3_PARAMETRIC_PAR_P23 = 23, /* p23 = eps1*eps2^2*eps3 */
-    SOK3_PARAMETRIC_PAR_P24 = 24, /* p24 = eps1 eps3 */
-    SOK3_PARAMETRIC_PAR_P25 = 25, /* p25 = eps1^2*eps2*eps3 */
-    SOK3_PARAMETRIC_PAR_P26 = 26, /* p26 = eps1^2 */
-    SOK3_PARAMETRIC_PAR_P27 = 27, /* p27 = eps2 eps3 */
-    SOK3_PARAMETRIC_PAR_P28 = 28, /* p28 = eps2^2 */
-    SOK3_PARAMETRIC_PAR_P29 = 29, /* p29 = eps3^2 */
-    SOK3_PARAMETRIC_PAR_P30 = 30, /* p30 = eps1*eps2*eps3 */
-    SOK3_PARAMETRIC_PAR_P31 = 31, /* p31 = eps1*eps2^2 */
-    SOK3_PARAMETRIC_PAR_P32 = 32, /* p32 = eps1*eps3^2 */
-    SOK3_PARAMETRIC_PAR_EPS1 = 33, /* eps1 */
-    SOK3_PARAMETRIC_PAR_P34 = 34, /* p34 = eps1^2*eps2 */
-    SOK3_PARAMETRIC_PAR_P35 = 35, /* p35 = eps1^2*eps3 */
-    SOK3_PARAMETRIC_PAR_P36 = 36, /* p36 = eps2*eps3^2 */
-    SOK3_PARAMETRIC_PAR_EPS2 = 37, /* eps2 */
-    SOK3_PARAMETRIC_PAR_P38 = 38, /* p38 = eps2^2*eps3 */
-    SOK3_PARAMETRIC_PAR_EPS3 = 39, /* eps3 */
-    SOK3_PARAMETRIC_PAR_P40 = 40, /* p40 = 32*I1*eps1-32*I1 */
-    SOK3_PARAMETRIC_PAR_P41 = 41, /* p41 = 32*I2-32*I2*eps2 */
-    SOK3_PARAMETRIC_PAR_P42 = 42, /* p42 = 32*I3*eps3-32*I3 */
-    SOK3_PARAMETRIC_PAR_P43 = 43, /* p43 = k3/s1 */
-    SOK3_PARAMETRIC_PAR_P44 = 44, /* p44 = k2/s1 */
-    SOK3_PARAMETRIC_PAR_P45 = 45, /* p45 = k3/s2 */
-    SOK3_PARAMETRIC_PAR_P46 = 46, /* p46 = k1/s2 */
-    SOK3_PARAMETRIC_PAR_P47 = 47, /* p47 = k2/s3 */
-    SOK3_PARAMETRIC_PAR_P48 = 48, /* p48 = k1/s3 */
-    SOK3_PARAMETRIC_PAR_P49 = 49, /* p49 = -b1/I1 */
-    SOK3_PARAMETRIC_PAR_P50 = 50, /* p50 = b2/I2 */
-    SOK3_PARAMETRIC_PAR_P51 = 51, /* p51 = -b3/I3 */
+    SOK3_PARAMETRIC_PAR_P21 = 21, /* p21 = k3/s1 */
+    SOK3_PARAMETRIC_PAR_P22 = 22, /* p22 = k2/s1 */
+    SOK3_PARAMETRIC_PAR_P23 = 23, /* p23 = k3/s2 */
+    SOK3_PARAMETRIC_PAR_P24 = 24, /* p24 = k1/s2 */
+    SOK3_PARAMETRIC_PAR_P25 = 25, /* p25 = k2/s3 */
+    SOK3_PARAMETRIC_PAR_P26 = 26, /* p26 = k1/s3 */
+    SOK3_PARAMETRIC_PAR_P27 = 27, /* p27 = -b1/I1 */
+    SOK3_PARAMETRIC_PAR_P28 = 28, /* p28 = b2/I2 */
+    SOK3_PARAMETRIC_PAR_P29 = 29, /* p29 = -b3/I3 */
 };
 
 /* double */
