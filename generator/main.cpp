@@ -12,7 +12,6 @@
 #include "resolve.hpp"
 #include "scene.hpp"
 
-#include <sys/personality.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -157,9 +156,6 @@ std::string write_all(const std::string &dir, const std::vector<output_file> &fi
 
 int run(int argc, char **argv)
 {
-    // Create the derivation's symbols before anything else: GiNaC orders terms by symbol serial
-    // numbers, so a fixed creation order keeps the generated text identical between runs.
-    (void)sok3::model_symbols::get();
     std::string scene_path, out_dir, template_dir = default_template_dir();
     bool parametric = false, quiet = false, resolve = false;
     for (int i = 1; i < argc; ++i) {
@@ -276,15 +272,6 @@ int run(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
-    // GiNaC seeds the hashes that order the terms of sums and products with the addresses of
-    // its type-info names, so under address-space randomisation the printed order of terms
-    // changes from run to run. Generated files must be identical between runs: run without
-    // randomisation (re-executing once), which makes those addresses, and the output, fixed.
-    const int persona = personality(0xffffffff);
-    if (persona != -1 && !(persona & ADDR_NO_RANDOMIZE) && personality(static_cast<unsigned long>(persona) | ADDR_NO_RANDOMIZE) != -1) {
-        execv("/proc/self/exe", argv);
-        // exec failed: carry on; the regeneration test would then report any difference.
-    }
     try {
         return run(argc, argv);
     } catch (const sok3::scene_error &e) {
