@@ -2,6 +2,7 @@
 #include "emit.hpp"
 
 #include "audit.hpp"
+#include "sok3/model.h"  // SOK3_NEEDS_* of sok3/methods.def
 
 #include <algorithm>
 #include <memory>
@@ -110,8 +111,14 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
                      "corrected, MATH 1).",
                      {pi, dt}, {{"dfdx", "DF(0)", entries(d.mk_df0)}}, false});
     }
-    const bool mrp = contains(attitude, "mrp_heun") || contains(attitude, "rk4");
-    const bool buss = contains(attitude, "buss") || contains(attitude, "buss_paper");
+    // The optional kernels the scene's attitude methods need (sok3/methods.def).
+    unsigned needs = 0;
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+    if (contains(attitude, #name)) needs |= (kernels);
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+    const bool mrp = needs & SOK3_NEEDS_MRP_RATE;
+    const bool buss = needs & SOK3_NEEDS_OMEGA_DOT;
     if (buss)
         k.push_back({"omega_dot", "Omega_dot = I^-1 pi_dot along the forced dynamics (Buss, Algorithm 3 line 4 with (64)).",
                      {pi}, {{"domega", "Omega_dot", entries(d.omega_dot)}}, false});
@@ -431,12 +438,13 @@ std::map<std::string, std::string> model_emitter::descriptor_values(const real_t
         gd[i] = d_.killing(i, i);
     }
     unsigned methods = 0;
-    const char *dyn_bits[] = {"lewis_simo", "munthe_kaas"};
-    const char *att_bits[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper", "rk4"};
-    for (unsigned i = 0; i < 2; ++i)
-        if (contains(info_.dynamics, dyn_bits[i])) methods |= 1u << i;
-    for (unsigned i = 0; i < 8; ++i)
-        if (contains(info_.attitude, att_bits[i])) methods |= 1u << (8 + i);
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) \
+    if (contains(info_.dynamics, #name)) methods |= 1u << (bit);
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+    if (contains(info_.attitude, #name)) methods |= 1u << (bit);
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+#undef SOK3_ATTITUDE_METHOD
     v["TYPE"] = t.model;
     v["SYMBOL"] = "sok3_" + info_.name + t.suffix;
     v["NAME"] = info_.name;
