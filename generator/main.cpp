@@ -95,46 +95,25 @@ std::string fnv1a64(const std::string &data)
     return buf;
 }
 
-// mkdir -p; returns "" or the reason.
-std::string make_folder(const std::string &dir)
+// mkdir -p (create), or without creating anything what mkdir -p would refuse, so that a bad -o
+// fails before the derivation: a component that is not a folder, or a first missing component
+// whose parent is not writable. Returns "" or the reason.
+std::string prepare_folder(const std::string &dir, bool create)
 {
-    std::string partial;
+    std::string partial = !dir.empty() && dir[0] == '/' ? "/" : "", parent = partial.empty() ? "." : "/";
     std::stringstream ss(dir);
     std::string part;
-    if (!dir.empty() && dir[0] == '/') partial = "/";
     while (std::getline(ss, part, '/')) {
         if (part.empty()) continue;
         partial += part;
         struct stat st;
         if (stat(partial.c_str(), &st) == 0) {
             if (!S_ISDIR(st.st_mode)) return "cannot create: " + partial + " is not a folder";
+        } else if (!create) {
+            return access(parent.c_str(), W_OK) == 0 ? "" : std::string("cannot create: ") + std::strerror(errno);
         } else if (mkdir(partial.c_str(), 0777) != 0) {
             return std::string("cannot create: ") + std::strerror(errno);
         }
-        partial += "/";
-    }
-    if (access(dir.c_str(), W_OK) != 0) return std::string("not writable: ") + std::strerror(errno);
-    return "";
-}
-
-// What make_folder would refuse, found without creating anything, so that a bad -o fails before
-// the derivation: a component that exists and is not a folder, or a first missing component whose
-// parent is not writable. Returns "" or the reason, in make_folder's words.
-std::string check_folder(const std::string &dir)
-{
-    std::string partial, parent = dir[0] == '/' ? "/" : ".";
-    std::stringstream ss(dir);
-    std::string part;
-    if (!dir.empty() && dir[0] == '/') partial = "/";
-    while (std::getline(ss, part, '/')) {
-        if (part.empty()) continue;
-        partial += part;
-        struct stat st;
-        if (stat(partial.c_str(), &st) != 0) {
-            if (access(parent.c_str(), W_OK) != 0) return std::string("cannot create: ") + std::strerror(errno);
-            return "";
-        }
-        if (!S_ISDIR(st.st_mode)) return "cannot create: " + partial + " is not a folder";
         parent = partial;
         partial += "/";
     }
@@ -236,7 +215,7 @@ int run(int argc, char **argv)
     sok3::model_info info;
     sok3::scene sc;
     if (!parametric) sc = sok3::load_scene(scene_path);  // bad input fails before any work
-    const std::string unusable = check_folder(out_dir);
+    const std::string unusable = prepare_folder(out_dir, false);
     if (!unusable.empty()) throw usage_error(out_dir + ": output folder: " + unusable);
     sok3::derivation symbolic = sok3::derive();
     sok3::derivation d = symbolic;
@@ -276,7 +255,7 @@ int run(int argc, char **argv)
     info.input_hash = fnv1a64(hashed);
     sok3::emission e = sok3::emit_model(d, symbolic, certs, info, templates);
 
-    const std::string why = make_folder(out_dir);
+    const std::string why = prepare_folder(out_dir, true);
     if (!why.empty()) throw usage_error(out_dir + ": output folder: " + why);
     const std::string werr = write_all(out_dir, {{"sok3_" + info.name + ".h", e.header},
                                                  {"sok3_" + info.name + ".c", e.source},
