@@ -53,7 +53,7 @@ static int SOK3_F(uses_history_)(const SOK3_WS *w, int continues)
 /* The start of the iteration (sok3/stepper.h): with a history of at least `extrapolation` = p
  * accepted x's, their order-p polynomial extrapolation; otherwise `predictor` fixed-point sweeps
  * of the midpoint equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb (no
- * sweep is the paper's dt S^-1 pi_n, its "B = 0" start of (32)). */
+ * sweep is dt S^-1 pi_n; the paper's "B = 0" start of (32) is half that, docs/MATH.md 5). */
 static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], int continues, SOK3_R x[3])
 {
     const int p = w->extrapolation;
