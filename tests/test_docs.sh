@@ -3,8 +3,9 @@
 #
 #   tests/test_docs.sh SOURCE_DIR
 #
-# (a) No file outside docs/ points to the design notes outside the repository (a "../shared"
-#     path or "shared/design").
+# (a) No file outside docs/ points to the design notes kept beside the repository, in the parent
+#     folder's design-notes folder (its name is put together below, so that this file does not
+#     point there itself).
 # (b) Every citation of docs/MATH.md ("MATH 1a", "MATH.md 1c", "MATH.md section 2",
 #     "MATH.md sections 0, 1, 1a", "MATH.md 1a-1b", "MATH.md §1b", also when a comment wraps the
 #     line after "MATH") names sections that are headings of docs/MATH.md ("## 1. ...",
@@ -39,7 +40,8 @@ if [[ ! -f docs/MATH.md ]]; then
     exit 1
 fi
 
-awk -v math=docs/MATH.md '
+outside="sha""red"
+awk -v math=docs/MATH.md -v outside="$outside" '
 BEGIN {
     KEY = "((sections?|§)[ \t]*)?"
     TOK = "[0-9]+[a-z]?"
@@ -82,7 +84,7 @@ FNR == 1 { pend = 0 }
         pend = 0
     }
     # (a) references outside the repository
-    if (FILENAME !~ /^docs\// && match($0, /(\.\.\/shared|shared\/design)[^ \t`"'\''),;]*/))
+    if (FILENAME !~ /^docs\// && match($0, "(\\.\\./" outside "|" outside "/design)[^ \t`\"'\''),;]*"))
         fail(FILENAME, FNR, "citation \"" substr($0, RSTART, RLENGTH) "\" points outside the repository")
 
     rest = $0; off = 0
