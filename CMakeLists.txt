@@ -5,10 +5,16 @@ project(sok3 VERSION 0.1 LANGUAGES C)
 #   -DSOK3_TESTS=ON        Criterion tests (needs Criterion, and GiNaC/CLN/toml++ for the
 #                          generator tests: the 40-digit kernel checks and the regeneration diff)
 #   -DSOK3_REGENERATE=ON   build sok3gen and add the target `regenerate` (rewrites generated/)
-#   -DSOK3_DEVELOPER=ON    warnings are errors (.ci/run and developer builds; never imposed on users)
+#   -DSOK3_DEVELOPER=ON    warnings are errors (developer builds; never imposed on users). Its
+#                          default is the environment's SOK3_DEVELOPER, which .ci/run sets, so
+#                          that CI runs README's test command as it is written.
 option(SOK3_TESTS "Build the Criterion tests" OFF)
 option(SOK3_REGENERATE "Build sok3gen and the regenerate target" OFF)
-option(SOK3_DEVELOPER "Treat warnings as errors" OFF)
+set(developer_default OFF)
+if("$ENV{SOK3_DEVELOPER}" STREQUAL "1")
+  set(developer_default ON)
+endif()
+option(SOK3_DEVELOPER "Treat warnings as errors" ${developer_default})
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
