@@ -319,6 +319,14 @@ static int run_error(const char *what, const char *value, const char *why)
     return 2;
 }
 
+/* "unknown method (one of: a b ...)" for a list of names (static storage: one message at a time). */
+static const char *unknown_method(const char *names)
+{
+    static char why[512];
+    snprintf(why, sizeof why, "unknown method (one of:%s)", names);
+    return why;
+}
+
 static int run(int argc, char **argv)
 {
     const char *scene = NULL, *method = NULL, *attitude = NULL;
@@ -365,18 +373,12 @@ static int run(int argc, char **argv)
     const sok3_stepper *st = NULL;
     if (method) {
         st = sok3_stepper_find(method);
-        if (!st) {
-            fprintf(stderr, "sok3 run: --method %s: unknown method (one of:%s)\n", method, dynamics_names);
-            return 2;
-        }
+        if (!st) return run_error("--method", method, unknown_method(dynamics_names));
     }
     const sok3_attitude_method *am = NULL;
     if (attitude) {
         am = sok3_attitude_find(attitude);
-        if (!am) {
-            fprintf(stderr, "sok3 run: --attitude %s: unknown method (one of:%s)\n", attitude, attitude_names);
-            return 2;
-        }
+        if (!am) return run_error("--attitude", attitude, unknown_method(attitude_names));
     }
     /* A scene file runs on the bound parametric model or on a copy of the specialised one,
      * with the file's initial state and run settings. */

@@ -45,8 +45,8 @@ extern "C" {
  * midpoint equation pb = pi_n + dt/2 rhs(pb) (MATH 1a: the step is the implicit midpoint rule).
  * `predictor` explicit fixed-point sweeps of that equation from pb = pi_n give the start:
  * 0 is dt S^-1 pi_n (first order; the paper's "B = 0" start of (32) is half that, docs/MATH.md
- * 5), 1 the explicit second-order guess dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one order in dt (bench_steppers shows the
- * trade-off between sweeps and Newton iterations).
+ * 5), 1 the explicit second-order guess dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one
+ * order in dt (bench_steppers shows the trade-off between sweeps and Newton iterations).
  *
  * The history predictor: when a step continues the previous one (same model, same dt, and pi
  * bitwise the pi that step returned) and at least `extrapolation` = p steps were taken so, x
