@@ -56,7 +56,7 @@ function(sok3_add_scene target scene)
     set(name "${CMAKE_MATCH_1}")
     set(dir "${CMAKE_CURRENT_BINARY_DIR}/sok3_scenes/${name}")
     add_custom_command(
-      OUTPUT "${dir}/sok3_${name}.h" "${dir}/sok3_${name}.c" "${dir}/${name}.audit.md"
+      OUTPUT "${dir}/sok3_${name}.h" "${dir}/sok3_${name}.c" "${dir}/sok3_${name}_impl.h" "${dir}/${name}.audit.md"
       COMMAND sok3::sok3gen "${scene}" -o "${dir}" --quiet
       DEPENDS "${scene}" "$<TARGET_FILE:sok3::sok3gen>"
       COMMENT "sok3gen: generating the kernels of the scene ${name}"

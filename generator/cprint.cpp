@@ -17,20 +17,9 @@ using namespace GiNaC;
 
 namespace sok3 {
 
-const real_type &real_type_named(const std::string &name)
+std::string c_literal(const numeric &v)
 {
-    static const real_type types[] = {{"double", "double", "", "sok3_model"},
-                                      {"long_double", "long double", "_l", "sok3_model_l"},
-                                      {"float128", "sok3_float128", "_q", "sok3_model_q"}};
-    for (const real_type &t : types)
-        if (t.name == name) return t;
-    throw std::logic_error("unknown real type " + name);
-}
-
-std::string c_literal(const numeric &v, const real_type &t)
-{
-    // Exact decimal rounding of the rational to 40 significant digits: enough for binary128
-    // (36 needed) and free of double rounding for double and long double.
+    // Exact decimal rounding of the rational to 40 significant digits.
     const int digits = 40;
     if (!v.is_rational()) throw std::logic_error("c_literal: not rational");
     cln::cl_RA r = cln::the<cln::cl_RA>(v.to_cl_N());
@@ -68,9 +57,7 @@ std::string c_literal(const numeric &v, const real_type &t)
             while (mant.size() > 2 && mant.back() == '0') mant.pop_back();
     }
     std::ostringstream out;
-    const std::string lit_suffix = t.name == "double" ? "" : (t.name == "long_double" ? "L" : "Q");
-    if (t.name == "float128") out << "__extension__ ";
-    out << sign << mant[0] << '.' << mant.substr(1) << 'e' << (e < 0 ? "-" : "+") << (e < 0 ? -e : e) << lit_suffix;
+    out << sign << "SOK3_K(" << mant[0] << '.' << mant.substr(1) << 'e' << (e < 0 ? "-" : "+") << (e < 0 ? -e : e) << ")";
     return out.str();
 }
 
@@ -112,12 +99,12 @@ bool negative(const ex &v) { return approximation(v).is_negative(); }
 
 }  // namespace
 
-std::string c_number(const ex &v, const real_type &t) { return c_literal(approximation(v), t); }
+std::string c_number(const ex &v) { return c_literal(approximation(v)); }
 
 // ---- cse_writer ----
 
-cse_writer::cse_writer(canon &c, const real_type &t, const std::vector<named_value> &meanings)
-    : canon_(c), type_(t), meanings_(meanings)
+cse_writer::cse_writer(canon &c, const std::vector<named_value> &meanings)
+    : canon_(c), meanings_(meanings)
 {
 }
 
@@ -217,7 +204,7 @@ std::string cse_writer::coefficient(const ex &v, bool &negate)
     d.comment = is_a<numeric>(d.value) ? number_text(ex_to<numeric>(d.value)) : canon_.text(d.value);
     for (const named_value &m : meanings_)
         if (same_value(m.value, d.value)) d.comment += " = " + m.formula;
-    d.literal = c_number(d.value, type_);
+    d.literal = c_number(d.value);
     constants_.push_back(d);
     negate = !same_value(d.value, v);
     return d.name;
@@ -227,7 +214,7 @@ std::string cse_writer::constants() const
 {
     std::string out;
     for (const declared &d : constants_)
-        out += "    const " + type_.c_type + " " + d.name + " = " + d.literal + "; /* " + d.comment + " */\n";
+        out += "    const SOK3_R " + d.name + " = " + d.literal + "; /* " + d.comment + " */\n";
     return out;
 }
 
@@ -289,7 +276,7 @@ std::string cse_writer::ref(const cnode *given)
     auto p = preferred_.find(given);
     if (p == preferred_.end()) p = preferred_.find(n);
     const std::string name = p != preferred_.end() ? p->second : "t" + std::to_string(++count_);
-    body_ += "    const " + type_.c_type + " " + name + " = " + code + ";\n";
+    body_ += "    const SOK3_R " + name + " = " + code + ";\n";
     names_[n] = names_[given] = name;
     return name;
 }

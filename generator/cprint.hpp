@@ -12,18 +12,14 @@
 
 namespace sok3 {
 
-struct real_type {
-    std::string name;    // "double", "long_double", "float128"
-    std::string c_type;  // double, long double, sok3_float128
-    std::string suffix;  // appended to function names: "", "_l", "_q"
-    std::string model;   // descriptor type: sok3_model, sok3_model_l, sok3_model_q
-};
-const real_type &real_type_named(const std::string &name);
+// Kernels are printed once, against the real type SOK3_R of sok3/real.h, and compiled once per
+// type (the generated sok3_<model>.c instantiates sok3_<model>_impl.h).
 
-// A number printed as a C literal with 40 significant digits and the type's suffix.
-std::string c_literal(const GiNaC::numeric &v, const real_type &t);
+// A number printed as a C literal in SOK3_R: SOK3_K(d.ddde+x) with 40 significant digits (enough
+// for binary128, and free of double rounding for double and long double); the sign outside.
+std::string c_literal(const GiNaC::numeric &v);
 // A number-valued expression (rational, or Pi, sqrt(2), ...; evaluated at 50 digits) as a literal.
-std::string c_number(const GiNaC::ex &v, const real_type &t);
+std::string c_number(const GiNaC::ex &v);
 
 // A quantity the derivation names (MATH 0): a kernel constant or a parameter slot equal to it
 // is declared under its name.
@@ -42,7 +38,7 @@ struct named_value {
 // comment.
 class cse_writer {
   public:
-    cse_writer(canon &c, const real_type &t, const std::vector<named_value> &meanings);
+    cse_writer(canon &c, const std::vector<named_value> &meanings);
 
     // A symbol the code reads (an input, a bound value): its C name.
     void leaf(const GiNaC::ex &symbol, const std::string &c_name);
@@ -71,7 +67,6 @@ class cse_writer {
         GiNaC::ex value;
     };
     canon &canon_;
-    const real_type &type_;
     const std::vector<named_value> &meanings_;
     std::map<GiNaC::ex, std::string, GiNaC::ex_is_less> leaves_;
     std::set<std::string> leaf_read_;

@@ -241,11 +241,11 @@ class model_emitter {
         std::string decl, def;
         op_count ops;
     };
-    kernel_text emit_kernel(const kernel &k, const real_type &t);
-    std::string signature(const kernel &k, const real_type &t, cse_writer &w) const;
+    kernel_text emit_kernel(const kernel &k);
+    std::string signature(const kernel &k, cse_writer &w) const;
     std::string slot_index(size_t i) const { return "SOK3_" + upper(info_.name) + "_PAR_" + upper(par_->slots()[i].name); }
     std::string slot_enum();
-    std::map<std::string, std::string> descriptor_values(const real_type &t) const;
+    std::map<std::string, std::string> descriptor_values() const;
 
     const derivation &d_;
     const model_info &info_;
@@ -292,9 +292,9 @@ model_emitter::model_emitter(const derivation &d, const model_info &info, const 
 }
 
 // The kernel's parameter list; registers the C names of the symbols it reads with w.
-std::string model_emitter::signature(const kernel &k, const real_type &t, cse_writer &w) const
+std::string model_emitter::signature(const kernel &k, cse_writer &w) const
 {
-    const std::string R = t.c_type;
+    const std::string R = "SOK3_R";
     std::string params;
     if (&k == &bind_) {
         params = "const " + R + " inertia[3], const " + R + " gains[3]";
@@ -323,14 +323,14 @@ std::string model_emitter::signature(const kernel &k, const real_type &t, cse_wr
     return params;
 }
 
-model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const real_type &t)
+model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k)
 {
     const bool is_bind = &k == &bind_;
-    const std::string R = t.c_type;
+    const std::string R = "SOK3_R";
     static const std::vector<named_value> no_meanings;
     // Parametric constants are plain rationals: the named quantities are par[] slots there.
-    cse_writer w(canon_, t, info_.parametric ? no_meanings : meanings_);
-    const std::string params = signature(k, t, w);
+    cse_writer w(canon_, info_.parametric ? no_meanings : meanings_);
+    const std::string params = signature(k, w);
     const bool scalar_return = k.outputs.size() == 1 && k.outputs[0].name.empty();
 
     // Names: det, the stages, the values later outputs are written in, the slots bind fills.
@@ -379,19 +379,22 @@ model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k, const rea
                                   : "    (void)par; /* specialised: the scene's numbers are in the code */\n";
     locals += w.constants();
     const std::string rtype = (scalar_return || k.uses_det) ? R : "void";
-    const std::string fname = prefix_ + k.name + t.suffix;
+    const std::string fname = prefix_ + k.name;
     kernel_text out;
     out.ops = {tree, w.ops()};
     out.def = fill(tmpl(templates_, "kernel.c.in"), {{"DOC", wrap_comment(k.doc, "")},
                                                      {"TREE_OPS", std::to_string(tree)},
                                                      {"CSE_OPS", std::to_string(w.ops())},
                                                      {"RETURN_TYPE", rtype},
-                                                     {"NAME", fname},
+                                                     {"NAME", "SOK3_F(" + fname + ")"},
                                                      {"PARAMS", params},
                                                      {"LOCALS", locals},
                                                      {"BODY", w.body()},
                                                      {"RETURN", ret.empty() ? "" : "    return " + ret + ";\n"}});
-    out.decl = rtype + " " + fname + "(" + params + ");\n";
+    // The prototype for the header's stamp macro (R, S): SOK3_R is R there, the name ends in S.
+    std::string proto = rtype + " " + fname + "##S(" + params + ")";
+    for (size_t p; (p = proto.find("SOK3_R")) != std::string::npos;) proto.replace(p, 6, "R");
+    out.decl = proto;
     return out;
 }
 
@@ -417,18 +420,18 @@ std::string model_emitter::slot_enum()
     return out + "};\n";
 }
 
-std::map<std::string, std::string> model_emitter::descriptor_values(const real_type &t) const
+std::map<std::string, std::string> model_emitter::descriptor_values() const
 {
     std::map<std::string, std::string> v;
     auto fn = [&](const std::string &k) {
         for (const kernel &kk : kernels_)
-            if (kk.name == k) return prefix_ + k + t.suffix;
+            if (kk.name == k) return "SOK3_F(" + prefix_ + k + ")";
         return std::string("NULL");
     };
     // Exact rationals print exactly; other values at 50 digits, beyond binary128.
     auto arr = [&](const ex *e, int n) {
         std::string o = "{";
-        for (int i = 0; i < n; ++i) o += (i ? ", " : "") + (info_.parametric ? c_literal(0, t) : c_number(e[i], t));
+        for (int i = 0; i < n; ++i) o += (i ? ", " : "") + (info_.parametric ? std::string("0") : c_number(e[i]));
         return o + "}";
     };
     ex kd[3], sd[3], gd[3];
@@ -445,8 +448,8 @@ std::map<std::string, std::string> model_emitter::descriptor_values(const real_t
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
 #undef SOK3_ATTITUDE_METHOD
-    v["TYPE"] = t.model;
-    v["SYMBOL"] = "sok3_" + info_.name + t.suffix;
+    v["TYPE"] = "SOK3_F(sok3_model)";
+    v["SYMBOL"] = "SOK3_F(sok3_" + info_.name + ")";
     v["NAME"] = info_.name;
     v["DESCRIPTION"] = c_string(info_.description);
     v["PARAMETRIC"] = info_.parametric ? "1" : "0";
@@ -459,10 +462,10 @@ std::map<std::string, std::string> model_emitter::descriptor_values(const real_t
     v["GDIAG"] = arr(gd, 3);
     v["PI0"] = arr(info_.pi0, 3);
     v["ATTITUDE0"] = arr(info_.attitude0, 4);
-    v["DT"] = info_.parametric ? c_literal(0, t) : c_number(info_.dt, t);
-    v["T_END"] = info_.parametric ? c_literal(0, t) : c_number(info_.t_end, t);
-    v["BIND"] = info_.parametric ? prefix_ + "bind" + t.suffix : "NULL";
-    v["DIAGONALS"] = info_.parametric ? prefix_ + "diagonals" + t.suffix : "NULL";
+    v["DT"] = info_.parametric ? "0" : c_number(info_.dt);
+    v["T_END"] = info_.parametric ? "0" : c_number(info_.t_end);
+    v["BIND"] = info_.parametric ? "SOK3_F(" + prefix_ + "bind)" : "NULL";
+    v["DIAGONALS"] = info_.parametric ? "SOK3_F(" + prefix_ + "diagonals)" : "NULL";
     for (const char *k : {"rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual", "ls_newton",
                           "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"})
         v["K_" + upper(k)] = fn(k);
@@ -480,25 +483,30 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
         all.push_back(&diagonals_);
         all.push_back(&bind_);
     }
-    std::string declarations, definitions, descriptors;
-    for (const std::string &pname : info_.precision) {
-        const real_type &t = real_type_named(pname);
-        std::string decl, def;
-        for (const kernel *k : all) {
-            const kernel_text kt = emit_kernel(*k, t);
-            decl += kt.decl;
-            def += kt.def;
-            if (t.name == "double") out.ops[k->name] = kt.ops;
-        }
-        std::map<std::string, std::string> v = descriptor_values(t);
-        v["CERTIFICATES"] = cert_lines;
-        const std::string guard_open = t.name == "float128" ? "#ifdef SOK3_HAVE_FLOAT128\n" : "";
-        const std::string guard_close = t.name == "float128" ? "#endif /* SOK3_HAVE_FLOAT128 */\n" : "";
-        decl += "extern const " + t.model + " sok3_" + info_.name + t.suffix + ";\n";
-        declarations += "\n/* " + t.name + " */\n" + guard_open + decl + guard_close;
-        definitions += guard_open + def + guard_close;
-        descriptors += guard_open + fill(tmpl(templates_, "descriptor.c.in"), v) + guard_close;
+    // The kernels once, against SOK3_R (sok3/real.h); the header stamps their prototypes per type.
+    std::string stamp, definitions;
+    for (const kernel *k : all) {
+        const kernel_text kt = emit_kernel(*k);
+        stamp += "    " + kt.decl + "; \\\n";
+        definitions += kt.def;
+        out.ops[k->name] = kt.ops;
     }
+    std::map<std::string, std::string> dv = descriptor_values();
+    dv["CERTIFICATES"] = cert_lines;
+    const std::string api = "SOK3_" + upper(info_.name) + "_API";
+    std::string declarations = "#define " + api + "(R, S) \\\n" + stamp + "    extern const sok3_model##S sok3_" + info_.name + "##S\n";
+    std::string instances;
+    for (const std::string &pname : info_.precision) {
+        const bool quad = pname == "float128";
+        const std::string open = quad ? "#ifdef SOK3_HAVE_FLOAT128\n" : "", close = quad ? "#endif\n" : "";
+        const std::string R = pname == "double" ? "double" : pname == "long_double" ? "long double" : "sok3_float128";
+        const std::string S = pname == "double" ? "" : pname == "long_double" ? "_l" : "_q";
+        const std::string real = pname == "double" ? "DOUBLE" : pname == "long_double" ? "LONG" : "QUAD";
+        declarations += open + api + "(" + R + ", " + S + ");\n" + close;
+        instances += open + "#define SOK3_REAL SOK3_REAL_" + real + "\n#include \"sok3/real.h\"\n#include \"sok3_" + info_.name +
+                     "_impl.h\"\n" + close;
+    }
+    instances += "#include \"sok3/real.h\" /* the end: SOK3_R, SOK3_F, SOK3_K undefined */\n";
 
     const std::string banner = "DO NOT EDIT: generated by " + std::string(generator_version) + " from the scene \"" +
                                info_.name + "\".\n * Command: " + info_.command +
@@ -511,10 +519,12 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
                                                {"NPAR", std::to_string(par_ ? par_->slots().size() : 0)},
                                                {"PAR_SLOTS", slot_enum()},
                                                {"DECLARATIONS", declarations},
+                                               {"INSTANCES", instances},
                                                {"DEFINITIONS", definitions},
-                                               {"DESCRIPTORS", descriptors}};
+                                               {"DESCRIPTORS", fill(tmpl(templates_, "descriptor.c.in"), dv)}};
     out.header = fill(tmpl(templates_, "model.h.in"), v);
     out.source = fill(tmpl(templates_, "model.c.in"), v);
+    out.impl = fill(tmpl(templates_, "model_impl.h.in"), v);
 
     audit_input a;
     a.d = &d_;

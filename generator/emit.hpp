@@ -51,8 +51,8 @@ struct op_count {
 
 // Everything the emitter writes for one model (a scene or the parametric model).
 struct emission {
-    std::string header, source, audit;
-    std::map<std::string, op_count> ops;  // per kernel (double version)
+    std::string header, source, impl, audit;  // sok3_<m>.h, sok3_<m>.c, sok3_<m>_impl.h, <m>.audit.md
+    std::map<std::string, op_count> ops;      // per kernel
 };
 
 struct model_info {

@@ -1,6 +1,6 @@
 // sok3gen: scene file -> certified, specialised C kernels (and the parametric model).
 //
-//   sok3gen SCENE.toml -o DIR       kernels for one scene: DIR/sok3_<name>.{h,c}, DIR/<name>.audit.md
+//   sok3gen SCENE.toml -o DIR       kernels for one scene: DIR/sok3_<name>{.h,.c,_impl.h}, <name>.audit.md
 //   sok3gen --parametric -o DIR     the parametric model (I, eps bound at run time)
 //   sok3gen --resolve SCENE.toml    the validated scene as numbers only, on stdout (resolve.hpp)
 //
@@ -34,7 +34,7 @@ const char *const usage =
     "       sok3gen --parametric -o DIR [--templates DIR]\n"
     "       sok3gen --resolve SCENE.toml\n"
     "Derives the SO_K(3) kernels symbolically (GiNaC), certifies them and writes\n"
-    "DIR/sok3_<name>.h, DIR/sok3_<name>.c and DIR/<name>.audit.md.\n"
+    "DIR/sok3_<name>.h, DIR/sok3_<name>.c, DIR/sok3_<name>_impl.h and DIR/<name>.audit.md.\n"
     "  -o DIR            output folder (created if missing)\n"
     "  --parametric      the parametric model: I and eps are run-time inputs\n"
     "  --resolve         validate the scene and print it as numbers only (hexadecimal\n"
@@ -204,7 +204,7 @@ int run(int argc, char **argv)
     const auto t0 = std::chrono::steady_clock::now();
     std::map<std::string, std::string> templates;
     std::string hashed;
-    for (const char *name : {"descriptor.c.in", "kernel.c.in", "model.c.in", "model.h.in"}) {
+    for (const char *name : {"descriptor.c.in", "kernel.c.in", "model.c.in", "model.h.in", "model_impl.h.in"}) {
         std::string text;
         const std::string p = template_dir + "/" + name;
         if (!read_file(p, text)) throw usage_error(p + ": cannot read template: " + std::strerror(errno));
@@ -259,6 +259,7 @@ int run(int argc, char **argv)
     if (!why.empty()) throw usage_error(out_dir + ": output folder: " + why);
     const std::string werr = write_all(out_dir, {{"sok3_" + info.name + ".h", e.header},
                                                  {"sok3_" + info.name + ".c", e.source},
+                                                 {"sok3_" + info.name + "_impl.h", e.impl},
                                                  {info.name + ".audit.md", e.audit}});
     if (!werr.empty()) throw usage_error(out_dir + ": output folder: " + werr);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -17,7 +17,7 @@ target_include_directories(sok3 PUBLIC
   "$<INSTALL_INTERFACE:include>")
 target_compile_options(sok3 PRIVATE ${SOK3_C_FLAGS})
 target_link_libraries(sok3 PUBLIC m)
-# binary128 (SOK3_HAVE_FLOAT128 of sok3/model.h) takes its libm from libquadmath (runtime/real.h).
+# binary128 (SOK3_HAVE_FLOAT128 of sok3/model.h) takes its libm from libquadmath (runtime/real_math.h).
 include(CheckCSourceCompiles)
 set(CMAKE_REQUIRED_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/include)
 check_c_source_compiles("#include \"sok3/model.h\"

@@ -6,15 +6,15 @@
 #include "sok3/attitude.h"
 
 #define SOK3_REAL SOK3_REAL_DOUBLE
-#include "real.h"
+#include "real_math.h"
 #include "attitude_impl.h"
 
 #define SOK3_REAL SOK3_REAL_LONG
-#include "real.h"
+#include "real_math.h"
 #include "attitude_impl.h"
 
 #ifdef SOK3_HAVE_FLOAT128
 #define SOK3_REAL SOK3_REAL_QUAD
-#include "real.h"
+#include "real_math.h"
 #include "attitude_impl.h"
 #endif

@@ -1,5 +1,5 @@
 /* The attitude methods and the quaternion / MRP algebra of sok3/attitude.h for one real type;
- * included by attitude.c once per type after real.h (SOK3_R, SOK3_F(name), SOK3_MODEL, the libm
+ * included by attitude.c once per type after real_math.h (SOK3_R, SOK3_F(name), SOK3_MODEL, the libm
  * macros SOK3_SQRT, ...). All in one file so that the small algebra routines inline into the
  * steps. */
 

@@ -1,20 +1,20 @@
 /* libsok3: the Lewis-Simo and Munthe-Kaas steppers and their descriptors, instantiated for each
- * real type from steppers_impl.h by real.h (the same code for double, long double and
+ * real type from steppers_impl.h by real_math.h (the same code for double, long double and
  * binary128). */
 #include <string.h>
 
 #include "sok3/stepper.h"
 
 #define SOK3_REAL SOK3_REAL_DOUBLE
-#include "real.h"
+#include "real_math.h"
 #include "steppers_impl.h"
 
 #define SOK3_REAL SOK3_REAL_LONG
-#include "real.h"
+#include "real_math.h"
 #include "steppers_impl.h"
 
 #ifdef SOK3_HAVE_FLOAT128
 #define SOK3_REAL SOK3_REAL_QUAD
-#include "real.h"
+#include "real_math.h"
 #include "steppers_impl.h"
 #endif

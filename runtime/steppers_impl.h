@@ -1,5 +1,5 @@
 /* The Lewis-Simo and Munthe-Kaas steps and their descriptors for one real type; included by
- * steppers.c once per type after real.h (SOK3_R, SOK3_F(name), SOK3_EPS, SOK3_MODEL, SOK3_WS).
+ * steppers.c once per type after real_math.h (SOK3_R, SOK3_F(name), SOK3_EPS, SOK3_MODEL, SOK3_WS).
  * See sok3/stepper.h for the contract. */
 
 /* Finite: x - x is 0 for finite x and NaN for Inf and NaN (valid without -ffast-math, which the

@@ -1,5 +1,5 @@
 /* The trajectory driver and its sinks (sok3/trajectory.h) for one real type; included by
- * trajectory.c once per type after real.h. */
+ * trajectory.c once per type after real_math.h. */
 
 /* Write v[0..n-1] to f with SOK3_DIGITS significant digits (17, 21, 36: each number reads back
  * as itself), comma separated, after a comma when lead; negative on an output error. */

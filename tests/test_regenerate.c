@@ -40,7 +40,7 @@ static int count_entries(const char *dir)
     return n;
 }
 
-/* Generate `scene` into workdir/<scene> and compare the three files with generated/<scene>/. */
+/* Generate `scene` into workdir/<scene> and compare the four files with generated/<scene>/. */
 static void regenerate_and_compare(const char *scene)
 {
     char out[PROC_PATH_LEN], path[PROC_PATH_LEN];
@@ -52,15 +52,15 @@ static void regenerate_and_compare(const char *scene)
     cr_assert_eq(o.status, 0, "sok3gen failed for %s: %s", scene, o.err);
     cr_expect_str_empty(o.out, "--quiet printed: %s", o.out);
     proc_output_free(&o);
-    const char *files[3][2] = {{"sok3_", ".h"}, {"sok3_", ".c"}, {"", ".audit.md"}};
-    for (int i = 0; i < 3; ++i) {
+    const char *files[4][2] = {{"sok3_", ".h"}, {"sok3_", ".c"}, {"sok3_", "_impl.h"}, {"", ".audit.md"}};
+    for (int i = 0; i < 4; ++i) {
         char a[2 * PROC_PATH_LEN], b[2 * PROC_PATH_LEN];
         snprintf(a, sizeof a, "%s/%s%s%s", out, files[i][0], scene, files[i][1]);
         snprintf(b, sizeof b, "%s/generated/%s/%s%s%s", SOK3_SOURCE_DIR, scene, files[i][0], scene, files[i][1]);
         char *ca = read_text(a), *cb = read_text(b);
         cr_expect(strcmp(ca, cb) == 0,
                   "%s differs from the regenerated %s: run `cmake --build build --target regenerate` and commit", b, a);
-        if (i < 2) {
+        if (i < 3) {
             cr_expect(strstr(cb, "DO NOT EDIT") != NULL, "%s: no DO NOT EDIT banner", b);
             cr_expect(strstr(cb, "Inputs hash") != NULL, "%s: no inputs hash in the banner", b);
             cr_expect(strstr(ca, workdir) == NULL, "%s: a machine path leaked into the generated file", a);
@@ -68,7 +68,7 @@ static void regenerate_and_compare(const char *scene)
         free(ca);
         free(cb);
     }
-    cr_expect_eq(count_entries(out), 3, "sok3gen wrote other files than the model's three");
+    cr_expect_eq(count_entries(out), 4, "sok3gen wrote other files than the model's four");
 }
 
 TestSuite(regenerate, .timeout = 300);

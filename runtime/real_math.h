@@ -1,0 +1,51 @@
+/* libsok3 (private): the runtime's per-type template instantiation, sok3/real.h (SOK3_R,
+ * SOK3_F, SOK3_K, SOK3_EPS, SOK3_DIGITS, SOK3_THIS_REAL) plus what only the runtime needs:
+ *
+ *     #define SOK3_REAL SOK3_REAL_DOUBLE      (or SOK3_REAL_LONG, SOK3_REAL_QUAD)
+ *     #include "real_math.h"
+ *     #include "xxx_impl.h"
+ *
+ *   SOK3_MODEL, SOK3_WS   the model descriptor and the stepper workspace of the type
+ *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS
+ *                         libm in the type: sqrt / sqrtl / libquadmath's sqrtq, ... (SUNDIALS'
+ *                         SUNRsqrt), so libsok3 links libquadmath when binary128 exists. */
+#include <math.h>
+
+#include "sok3/model.h"
+
+#ifdef SOK3_HAVE_FLOAT128
+#include <quadmath.h>
+#endif
+
+#undef SOK3_MODEL
+#undef SOK3_WS
+#undef SOK3_SQRT
+#undef SOK3_SIN
+#undef SOK3_COS
+#undef SOK3_ATAN2
+#undef SOK3_FABS
+
+#include "sok3/real.h"
+
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define SOK3_SQRT sqrt
+#define SOK3_SIN sin
+#define SOK3_COS cos
+#define SOK3_ATAN2 atan2
+#define SOK3_FABS fabs
+#elif SOK3_THIS_REAL == SOK3_REAL_LONG
+#define SOK3_SQRT sqrtl
+#define SOK3_SIN sinl
+#define SOK3_COS cosl
+#define SOK3_ATAN2 atan2l
+#define SOK3_FABS fabsl
+#else
+#define SOK3_SQRT sqrtq
+#define SOK3_SIN sinq
+#define SOK3_COS cosq
+#define SOK3_ATAN2 atan2q
+#define SOK3_FABS fabsq
+#endif
+
+#define SOK3_MODEL SOK3_F(sok3_model)
+#define SOK3_WS SOK3_F(sok3_workspace)
