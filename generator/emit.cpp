@@ -25,11 +25,6 @@ std::vector<ex> entries(const matrix &m)
     return v;
 }
 
-kernel_input vec_input(const std::string &name, const symbol *s)
-{
-    return {name, {s[0], s[1], s[2]}, false};
-}
-
 bool contains(const std::vector<std::string> &v, const std::string &s)
 {
     return std::find(v.begin(), v.end(), s) != v.end();
@@ -56,77 +51,165 @@ kernel_output newton_update(const derivation &d)
 
 }  // namespace
 
+const std::vector<kernel_row> &kernel_table()
+{
+#define SOK3_KERNEL_ROW_(name, NAME, kind, ret, params, args, doc) \
+    {#name, #kind, #ret, std::string(#params).substr(1, std::string(#params).size() - 2), doc, SOK3_NEEDS_##NAME},
+    static const std::vector<kernel_row> rows = {SOK3_KERNELS(SOK3_KERNEL_ROW_, SOK3_R)};
+#undef SOK3_KERNEL_ROW_
+    return rows;
+}
+
+const kernel_row &kernel_row_named(const std::string &name)
+{
+    for (const kernel_row &r : kernel_table())
+        if (r.name == name) return r;
+    throw std::logic_error("kernel " + name + " is not in sok3/kernels.def");
+}
+
+std::vector<kernel_param> kernel_params(const kernel_row &row)
+{
+    std::vector<kernel_param> out;
+    std::stringstream ss(row.params);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        std::istringstream words(item);
+        std::vector<std::string> w;
+        for (std::string t; words >> t;) w.push_back(t);
+        kernel_param p;
+        p.is_const = !w.empty() && w[0] == "const";
+        std::string decl = w.empty() ? "" : w.back();
+        if (!decl.empty() && decl[0] == '*') {  // the parameter block: const R *par
+            p.name = decl.substr(1);
+            p.block = true;
+        } else if (decl.find('[') != std::string::npos) {
+            p.name = decl.substr(0, decl.find('['));
+            p.array = true;
+            const std::string n = decl.substr(decl.find('[') + 1, decl.find(']') - decl.find('[') - 1);
+            p.size = n.empty() ? 0 : std::stoul(n);
+        } else {
+            p.name = decl;
+        }
+        if (p.name.empty() || w.size() < 2) throw std::logic_error("sok3/kernels.def: cannot read a parameter of " + row.name);
+        out.push_back(p);
+    }
+    return out;
+}
+
+namespace {
+
+// What the catalogue knows of a kernel beyond sok3/kernels.def: its derivation.
+struct derived {
+    std::string doc;                     // the formula and where it is from
+    std::vector<kernel_output> outputs;  // in the table's order of output parameters ("" = the return value)
+    bool uses_det;
+};
+
+derived derivation_of(const std::string &name, const derivation &d)
+{
+    const model_symbols &s = model_symbols::get();
+    const matrix inv_det_cayley = d.cayley_num.mul_scalar(pow(s.det, -1));
+    if (name == "rhs")
+        return {"Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH 1.",
+                {{"dpi", "pi_dot", entries(d.rhs)}}, false};
+    if (name == "energy") return {"H(pi) = 1/2 pi^T S^-1 pi, eq. (8).", {{"", "H", {d.energy}}}, false};
+    if (name == "casimir") return {"K(pi) = 1/2 pi^T Kmat pi, eq. (7).", {{"", "K", {d.casimir}}}, false};
+    if (name == "omega") return {"Body angular velocity Omega = I^-1 pi.", {{"omega", "Omega", entries(d.omega)}}, false};
+    if (name == "cayley")
+        return {"a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration update "
+                "A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley pole).",
+                {{"a", "cay(X^K)", entries(inv_det_cayley)}}, true};
+    if (name == "coadjoint_cayley")
+        return {"out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed as 2 (1 + "
+                "X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).",
+                {{"out", "C(X) pi", entries(d.coadjoint)}}, true};
+    if (name == "ls_residual")
+        return {"Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its analytic "
+                "Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns det(1 - X^K/2).",
+                {{"f", "F", entries(d.ls_f)}, {"dfdx", "DF", entries(d.ls_df)}}, true};
+    if (name == "ls_newton") {
+        std::vector<ex> ysyms(s.y, s.y + 4);
+        return {"One Lewis-Simo Newton iteration from x (MATH 1a): x_new = x - DF^-1 F, solved as G x_new = r with G = "
+                "D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F (the same iterate, no division) by Cramer's rule; y = "
+                "(adj(G) r, det G) are its homogeneous coordinates, x_new = y[0..2] / y[3]. next = C(X_new) pi over one "
+                "division (the momentum the step commits if x_new is accepted) and next[3] = y[3]^2 det(1 - X_new^K/2), "
+                "the pole monitor of x_new. Returns det(1 - X^K/2) at x. The temporaries named like the audit's stages "
+                "(kp1, u1, ..., g1..g9, r1, y1..y4, uy1, ..., den) are those stages.",
+                {{"y", "y = (adj(G) r, det G)", entries(d.newton_y), ysyms, d.newton_stages}, newton_update(d)},
+                true};
+    }
+    if (name == "mk_residual")
+        return {"Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2 S^-1 (pi + C(X) "
+                "pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).",
+                {{"f", "F_MK", entries(d.mk_f)}}, true};
+    if (name == "mk_jacobian")
+        return {"Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).",
+                {{"dfdx", "dF_MK/dx", entries(d.mk_df)}}, true};
+    if (name == "mk_jacobian0")
+        return {"Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with its sign "
+                "corrected, MATH 1).",
+                {{"dfdx", "DF(0)", entries(d.mk_df0)}}, false};
+    if (name == "omega_dot")
+        return {"Omega_dot = I^-1 pi_dot along the forced dynamics (Buss, Algorithm 3 line 4 with (64)).",
+                {{"domega", "Omega_dot", entries(d.omega_dot)}}, false};
+    if (name == "mrp_rate")
+        return {"s_dot for the MRP s = q/(1 - q4): -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) Omega, the negative of (58) "
+                "(MATH 1c).",
+                {{"sdot", "s_dot", entries(d.mrp_rate)}}, false};
+    throw std::logic_error("the catalogue has no derivation of the kernel " + name);
+}
+
+}  // namespace
+
+kernel make_kernel(const std::string &name, const std::string &doc, std::vector<kernel_output> outputs, bool uses_det)
+{
+    const model_symbols &s = model_symbols::get();
+    const std::map<std::string, std::vector<ex>> symbols = {
+        {"pi", {s.pi[0], s.pi[1], s.pi[2]}},          {"x", {s.x[0], s.x[1], s.x[2]}},
+        {"s", {s.s[0], s.s[1], s.s[2]}},              {"omega", {s.omega[0], s.omega[1], s.omega[2]}},
+        {"inertia", {s.inertia[0], s.inertia[1], s.inertia[2]}}, {"gains", {s.gains[0], s.gains[1], s.gains[2]}},
+        {"dt", {s.dt}}};
+    const kernel_row &row = kernel_row_named(name);
+    kernel k{name, doc, {}, {}, uses_det, row.params};
+    size_t out = 0;
+    for (const kernel_param &p : kernel_params(row)) {
+        if (p.block) continue;
+        if (p.is_const || !p.array) {  // an input: const R name[n] or R name
+            auto it = symbols.find(p.name);
+            if (it == symbols.end() || (p.array && it->second.size() != p.size) || (!p.array && it->second.size() != 1))
+                throw std::logic_error("kernel " + name + ": no input symbols for the parameter " + p.name);
+            k.inputs.push_back({p.name, it->second, !p.array});
+            continue;
+        }
+        if (out >= outputs.size() || outputs[out].name != p.name || (p.size && outputs[out].exprs.size() != p.size))
+            throw std::logic_error("kernel " + name + ": the derivation's outputs do not match sok3/kernels.def at " + p.name);
+        k.outputs.push_back(outputs[out++]);
+    }
+    const bool scalar = out < outputs.size() && outputs[out].name.empty() && outputs[out].exprs.size() == 1;
+    if (scalar) k.outputs.push_back(outputs[out++]);
+    if (out != outputs.size() || (row.ret == "SOK3_R") != (uses_det || scalar))
+        throw std::logic_error("kernel " + name + ": the derivation's outputs or value do not match sok3/kernels.def");
+    return k;
+}
+
 std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::string> &dynamics,
                                 const std::vector<std::string> &attitude)
 {
-    const model_symbols &s = model_symbols::get();
-    const kernel_input pi = vec_input("pi", s.pi), x = vec_input("x", s.x);
-    const kernel_input dt{"dt", {s.dt}, true};
-    const matrix inv_det_cayley = d.cayley_num.mul_scalar(pow(s.det, -1));
-    const matrix &c_pi = d.coadjoint;
-    std::vector<kernel> k;
-    k.push_back({"rhs", "Right-hand side pi_dot = ad*_{S^-1 pi} pi = (Kmat pi) x (S^-1 pi): eq. (5) corrected, MATH 1.",
-                 {pi}, {{"dpi", "pi_dot", entries(d.rhs)}}, false});
-    k.push_back({"energy", "H(pi) = 1/2 pi^T S^-1 pi, eq. (8).", {pi}, {{"", "H", {d.energy}}}, false});
-    k.push_back({"casimir", "K(pi) = 1/2 pi^T Kmat pi, eq. (7).", {pi}, {{"", "K", {d.casimir}}}, false});
-    k.push_back({"omega", "Body angular velocity Omega = I^-1 pi.", {pi}, {{"omega", "Omega", entries(d.omega)}}, false});
-    const bool ls = contains(dynamics, "lewis_simo"), mk = contains(dynamics, "munthe_kaas");
-    if (ls || mk) {
-        k.push_back({"cayley",
-                     "a = cay(X^K) = (1 + X^K/2)(1 - X^K/2)^-1 in SO_K(3), row-major (eq. (21)); the configuration "
-                     "update A_{n+1} = A_n cay(X^K). Returns det(1 - X^K/2) = 1 + x^T g x / 4 (zero on the Cayley pole).",
-                     {x}, {{"a", "cay(X^K)", entries(inv_det_cayley)}}, true});
-        k.push_back({"coadjoint_cayley",
-                     "out = C(X) pi with C(X) = cay(-X^K) = (1 + X^K/2)^-1 (1 - X^K/2) = Ad*_{cay(X^K)}, computed as "
-                     "2 (1 + X^K/2)^-1 pi - pi: the momentum update pi_{n+1} = C(X) pi_n (MATH 1a). Returns det(1 - X^K/2).",
-                     {x, pi}, {{"out", "C(X) pi", entries(c_pi)}}, true});
-    }
-    if (ls)
-        k.push_back({"ls_residual",
-                     "Lewis-Simo residual F(X; pi, dt) = S x - dt/2 (pi + C(X) pi) (eq. (31), MATH 1a) and its analytic "
-                     "Jacobian DF = S - dt/4 (1 + X^K/2)^-1 hat(Kmat (pi + C(X) pi)), row-major. Returns det(1 - X^K/2).",
-                     {x, pi, dt}, {{"f", "F", entries(d.ls_f)}, {"dfdx", "DF", entries(d.ls_df)}}, true});
-    if (ls) {
-        std::vector<ex> ysyms(s.y, s.y + 4);
-        k.push_back({"ls_newton",
-                     "One Lewis-Simo Newton iteration from x (MATH 1a): x_new = x - DF^-1 F, solved as G x_new = r with "
-                     "G = D (1 + X^K/2) DF and r = G x - D (1 + X^K/2) F (the same iterate, no division) by Cramer's rule; "
-                     "y = (adj(G) r, det G) are its homogeneous coordinates, x_new = y[0..2] / y[3]. next = C(X_new) pi over "
-                     "one division (the momentum the step commits if x_new is accepted) and next[3] = y[3]^2 det(1 - "
-                     "X_new^K/2), the pole monitor of x_new. Returns det(1 - X^K/2) at x. The temporaries named like the "
-                     "audit's stages (kp1, u1, ..., g1..g9, r1, y1..y4, uy1, ..., den) are those stages.",
-                     {x, pi, dt},
-                     {{"y", "y = (adj(G) r, det G)", entries(d.newton_y), ysyms, d.newton_stages}, newton_update(d)},
-                     true});
-    }
-    if (mk) {
-        k.push_back({"mk_residual",
-                     "Munthe-Kaas residual (50) with the mean-value discrete gradient (48): F_MK(x) = x - dt/2 S^-1 (pi + "
-                     "C(X) pi) = S^-1 F (MATH 1b). Returns det(1 - X^K/2).",
-                     {x, pi, dt}, {{"f", "F_MK", entries(d.mk_f)}}, true});
-        k.push_back({"mk_jacobian", "Munthe-Kaas Jacobian dF_MK/dx = S^-1 DF, row-major (full Newton). Returns det(1 - X^K/2).",
-                     {x, pi, dt}, {{"dfdx", "dF_MK/dx", entries(d.mk_df)}}, true});
-        k.push_back({"mk_jacobian0",
-                     "Munthe-Kaas DF(0) = 1 - dt/2 S^-1 hat(Kmat pi), row-major (simplified Newton; eq. (52) with its sign "
-                     "corrected, MATH 1).",
-                     {pi, dt}, {{"dfdx", "DF(0)", entries(d.mk_df0)}}, false});
-    }
-    // The optional kernels the scene's attitude methods need (sok3/methods.def).
+    // The kernels the scene's methods call (the kernels column of sok3/methods.def).
     unsigned needs = 0;
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
+    if (contains(dynamics, #name)) needs |= (kernels);
 #define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
     if (contains(attitude, #name)) needs |= (kernels);
 #include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
 #undef SOK3_ATTITUDE_METHOD
-    const bool mrp = needs & SOK3_NEEDS_MRP_RATE;
-    const bool buss = needs & SOK3_NEEDS_OMEGA_DOT;
-    if (buss)
-        k.push_back({"omega_dot", "Omega_dot = I^-1 pi_dot along the forced dynamics (Buss, Algorithm 3 line 4 with (64)).",
-                     {pi}, {{"domega", "Omega_dot", entries(d.omega_dot)}}, false});
-    if (mrp)
-        k.push_back({"mrp_rate",
-                     "s_dot for the MRP s = q/(1 - q4): -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) Omega, the negative of "
-                     "(58) (MATH 1c).",
-                     {vec_input("s", s.s), vec_input("omega", s.omega)}, {{"sdot", "s_dot", entries(d.mrp_rate)}}, false});
+    std::vector<kernel> k;
+    for (const kernel_row &row : kernel_table()) {
+        if (row.kind == "parametric" || (row.kind == "method" && !(needs & row.bit))) continue;
+        derived e = derivation_of(row.name, d);
+        k.push_back(make_kernel(row.name, e.doc, std::move(e.outputs), e.uses_det));
+    }
     return k;
 }
 
@@ -280,47 +363,30 @@ model_emitter::model_emitter(const derivation &d, const model_info &info, const 
         sd.push_back(hoist(d.smat(i, i)));
         gd.push_back(hoist(d.killing(i, i)));
     }
-    diagonals_ = {"diagonals", "Diagonals of Kmat, S and the Killing metric g for the bound parameters.", {},
-                  {{"kdiag", "diag Kmat", kd}, {"sdiag", "diag S", sd}, {"gdiag", "diag g", gd}}, false};
+    diagonals_ = make_kernel("diagonals", "Diagonals of Kmat, S and the Killing metric g for the bound parameters.",
+                             {{"kdiag", "diag Kmat", kd}, {"sdiag", "diag S", sd}, {"gdiag", "diag g", gd}}, false);
     det_ = hoist(d.cayley_det);
     std::vector<ex> slots;
     for (const par_block::slot &sl : hoist.slots()) slots.push_back(sl.value);
-    bind_ = {"bind",
-             "Fill the bound parameter block par[] (SOK3_" + upper(info.name) + "_NPAR slots, named in sok3_" + info.name +
-                 ".h) from I and eps.",
-             {}, {{"par", "the parameter-only subexpressions of the kernels", slots}}, false};
+    bind_ = make_kernel("bind",
+                        "Fill the bound parameter block par[] (SOK3_" + upper(info.name) + "_NPAR slots, named in sok3_" +
+                            info.name + ".h) from I and eps.",
+                        {{"par", "the parameter-only subexpressions of the kernels", slots}}, false);
 }
 
-// The kernel's parameter list; registers the C names of the symbols it reads with w.
+// The kernel's parameter list (sok3/kernels.def's, in SOK3_R); registers the C names of the
+// symbols it reads with w: the par[] slots (parametric) and the inputs' entries.
 std::string model_emitter::signature(const kernel &k, cse_writer &w) const
 {
-    const std::string R = "SOK3_R";
-    std::string params;
-    if (&k == &bind_) {
-        params = "const " + R + " inertia[3], const " + R + " gains[3]";
-        for (int i = 0; i < 3; ++i) {
-            w.leaf(s_.inertia[i], "inertia[" + std::to_string(i) + "]");
-            w.leaf(s_.gains[i], "gains[" + std::to_string(i) + "]");
-        }
-    } else {
-        params = "const " + R + " *par";
-        if (par_)
-            for (const par_block::slot &sl : par_->slots()) w.leaf(sl.symbol, sl.name);
-    }
+    if (par_ && &k != &bind_)
+        for (const par_block::slot &sl : par_->slots()) w.leaf(sl.symbol, sl.name);
     for (const kernel_input &in : k.inputs) {
-        if (in.scalar) {
-            params += ", " + R + " " + in.name;
+        if (in.scalar)
             w.leaf(in.symbols[0], in.name);
-        } else {
-            params += ", const " + R + " " + in.name + "[" + std::to_string(in.symbols.size()) + "]";
+        else
             for (size_t i = 0; i < in.symbols.size(); ++i) w.leaf(in.symbols[i], in.name + "[" + std::to_string(i) + "]");
-        }
     }
-    for (const kernel_output &o : k.outputs)
-        if (!o.name.empty())
-            params += ", " + R + " " + o.name + "[" +
-                      (&k == &bind_ ? "SOK3_" + upper(info_.name) + "_NPAR" : std::to_string(o.exprs.size())) + "]";
-    return params;
+    return k.params;
 }
 
 model_emitter::kernel_text model_emitter::emit_kernel(const kernel &k)
@@ -441,7 +507,7 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
         gd[i] = d_.killing(i, i);
     }
     unsigned methods = 0;
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) \
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
     if (contains(info_.dynamics, #name)) methods |= 1u << (bit);
 #define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
     if (contains(info_.attitude, #name)) methods |= 1u << (bit);
@@ -464,11 +530,14 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
     v["ATTITUDE0"] = arr(info_.attitude0, 4);
     v["DT"] = info_.parametric ? "0" : c_number(info_.dt);
     v["T_END"] = info_.parametric ? "0" : c_number(info_.t_end);
-    v["BIND"] = info_.parametric ? "SOK3_F(" + prefix_ + "bind)" : "NULL";
-    v["DIAGONALS"] = info_.parametric ? "SOK3_F(" + prefix_ + "diagonals)" : "NULL";
-    for (const char *k : {"rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual", "ls_newton",
-                          "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate"})
-        v["K_" + upper(k)] = fn(k);
+    // One field per row of sok3/kernels.def: the kernel, or NULL if the model has none.
+    std::string fields;
+    for (const kernel_row &row : kernel_table()) {
+        const bool parametric_row = row.kind == "parametric";
+        const std::string f = parametric_row ? (info_.parametric ? "SOK3_F(" + prefix_ + row.name + ")" : "NULL") : fn(row.name);
+        fields += "    ." + row.name + " = " + f + ",\n";
+    }
+    v["KERNELS"] = fields;
     return v;
 }
 

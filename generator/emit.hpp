@@ -36,11 +36,35 @@ struct kernel {
     std::vector<kernel_input> inputs;
     std::vector<kernel_output> outputs;
     bool uses_det = false;  // computes the named intermediate det = det(1 - X^K/2) and returns it
+    std::string params;     // the C parameter list of sok3/kernels.def, in SOK3_R
 };
 
-// The kernels a scene needs for its methods (dynamics and attitude names of scene.hpp); the
-// core (rhs, energy, casimir, omega) always. The stages of ls_newton are the derivation's
-// (newton_stages, update_stages) and den = y4^2 det(1 - X_new^K/2), which next is written over.
+// A row of sok3/kernels.def (the one table of kernels), its text as written there.
+struct kernel_row {
+    std::string name, kind, ret, params, doc;  // kind: core, method, parametric; ret: SOK3_R or void
+    unsigned bit;                              // SOK3_NEEDS_<NAME>
+};
+const std::vector<kernel_row> &kernel_table();
+const kernel_row &kernel_row_named(const std::string &name);  // throws std::logic_error if absent
+
+// A parameter of a row: the block (const R *par), an input (const R name[n], R name) or an output
+// (R name[n]; size 0 for name[]).
+struct kernel_param {
+    std::string name;
+    bool block = false, is_const = false, array = false;
+    size_t size = 0;
+};
+std::vector<kernel_param> kernel_params(const kernel_row &row);
+
+// The kernel `name` of the table with the derivation's outputs (in the table's order of output
+// parameters; a last output named "" is the return value), its inputs bound to the generator's
+// symbols by parameter name. Throws std::logic_error where the derivation and the table differ.
+kernel make_kernel(const std::string &name, const std::string &doc, std::vector<kernel_output> outputs, bool uses_det);
+
+// The kernels a scene needs for its methods (dynamics and attitude names of scene.hpp: the
+// kernels columns of sok3/methods.def); the core ones (kind core) always. The stages of ls_newton
+// are the derivation's (newton_stages, update_stages) and den = y4^2 det(1 - X_new^K/2), which
+// next is written over.
 std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::string> &dynamics,
                                 const std::vector<std::string> &attitude);
 

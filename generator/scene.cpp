@@ -25,7 +25,7 @@ namespace sok3 {
 
 // The method names, from the runtime's table (runtime/include/sok3/methods.def).
 const std::vector<std::string> dynamics_names = {
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) #name,
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) #name,
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
 };

@@ -140,12 +140,20 @@ SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3
 
 /* ---- the common part of every step ---- */
 
-#ifndef SOK3_ATTITUDE_NEEDS_DEFINED
-#define SOK3_ATTITUDE_NEEDS_DEFINED
-/* What a step checks the model and state for: the kernels of sok3/methods.def's last column,
- * rhs, and a finite s. */
-enum needs { NEED_MRP_RATE = SOK3_NEEDS_MRP_RATE, NEED_OMEGA_DOT = SOK3_NEEDS_OMEGA_DOT, NEED_RHS = 1u << 8, NEED_S = 1u << 9 };
-#endif
+/* The kernels each method calls: the last column of sok3/methods.def, as needs_<name>. */
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) static const unsigned SOK3_F(needs_##name) = (kernels);
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+
+/* Whether m has every kernel of the SOK3_NEEDS_* bits in needs (sok3/kernels.def). */
+static int SOK3_F(has_kernels_)(const SOK3_MODEL *m, unsigned needs)
+{
+#define SOK3_HAS_KERNEL_(name, NAME, kind, ret, params, args, doc) \
+    if ((needs & SOK3_NEEDS_##NAME) && !m->name) return 0;
+    SOK3_KERNELS(SOK3_HAS_KERNEL_, SOK3_R)
+#undef SOK3_HAS_KERNEL_
+    return 1;
+}
 
 void SOK3_F(sok3_attitude_workspace_init)(SOK3_F(sok3_attitude_workspace) *w)
 {
@@ -177,23 +185,21 @@ int SOK3_F(sok3_attitude_init)(SOK3_F(sok3_attitude_state) *st, const SOK3_R q0[
     return SOK3_OK;
 }
 
-/* Arguments, kernels and settings; the unit quaternion; for the MRP methods the s of the state
- * (finite, |s| <= 1 + unit_tol, the attitude of q) and *sign with q = sign quat_from_mrp(s);
- * finally dt and the momenta. */
+/* Arguments, the kernels `needs` (needs_<method>) and settings; the unit quaternion; for the MRP
+ * methods (sign != NULL) the s of the state (finite, |s| <= 1 + unit_tol, the attitude of q) and
+ * *sign with q = sign quat_from_mrp(s); finally dt and the momenta. */
 static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                           const SOK3_R pi_n[3], const SOK3_R pi_np1[3], const SOK3_F(sok3_attitude_state) *st,
                           unsigned needs, int *sign)
 {
     if (!m || !w || !pi_n || !pi_np1 || !st) return SOK3_EINVAL;
-    if (!m->omega || ((needs & NEED_MRP_RATE) && !m->mrp_rate) || ((needs & NEED_OMEGA_DOT) && !m->omega_dot) ||
-        ((needs & NEED_RHS) && !m->rhs))
-        return SOK3_EINVAL;
+    if (!SOK3_F(has_kernels_)(m, needs)) return SOK3_EINVAL;
     if (m->parametric && !m->par) return SOK3_EINVAL;
     if (!(w->tol > 0) || w->max_iter < 1 || !(w->unit_tol > 0 && w->unit_tol < 1)) return SOK3_EINVAL;
     const SOK3_R *q = st->q;
     const SOK3_R n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     if (!(SOK3_FABS(n2 - 1) <= 2 * w->unit_tol)) return SOK3_EINVAL; /* | |q| - 1 | <~ unit_tol; NaN fails */
-    if (needs & NEED_S) {
+    if (sign) {
         SOK3_R qs[4];
         if (!SOK3_F(finite_n)(st->s, 3) || !(SOK3_F(dot3)(st->s, st->s) <= 1 + 2 * w->unit_tol)) return SOK3_EINVAL;
         SOK3_F(sok3_quat_from_mrp)(st->s, qs);
@@ -265,7 +271,7 @@ static int SOK3_F(mrp_rate_)(const SOK3_MODEL *m, const SOK3_R s[3], const SOK3_
 static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                  const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_S, &sign);
+    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_mrp_heun), &sign);
     SOK3_R om0[3], om1[3], k1[3], k2[3], sp[3], s1[3];
     if (rc) return SOK3_F(fail_)(w, rc);
     if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1))) return SOK3_F(fail_)(w, rc);
@@ -282,7 +288,7 @@ static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_works
 static int SOK3_F(rk4_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                             const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, NEED_MRP_RATE | NEED_RHS | NEED_S, &sign);
+    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_rk4), &sign);
     SOK3_R om0[3], om1[3], omm[3], d0[3], d1[3], pim[3], k1[3], k2[3], k3[3], k4[3], y[3], s1[3];
     const SOK3_R *s = st->s;
     if (rc) return SOK3_F(fail_)(w, rc);
@@ -318,7 +324,7 @@ static int SOK3_F(omega_mid_)(const SOK3_MODEL *m, const SOK3_R pi_n[3], const S
 static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                    const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_cayley), NULL);
     SOK3_R om[3], x[3], r[4], q[4];
     if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
     for (int i = 0; i < 3; ++i) x[i] = dt / 2 * om[i];
@@ -330,7 +336,7 @@ static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_wor
 static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                 const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_exp), NULL);
     SOK3_R om[3], x[3], r[4], q[4];
     if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
     for (int i = 0; i < 3; ++i) x[i] = dt * om[i];
@@ -350,9 +356,9 @@ static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_worksp
  * more accurate on the paper's scene: error 6.4e-3 against 6.3e-2 without the term at dt = 2^-3.) */
 
 static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+                         const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper, unsigned needs)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, paper ? 0 : NEED_OMEGA_DOT, NULL);
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, needs, NULL);
     SOK3_R om[3], omd[3], c[3], x[3], r[4], q[4];
     if (rc || (rc = SOK3_F(omega_)(m, pi_n, om))) return SOK3_F(fail_)(w, rc);
     if (paper) { /* line 4 as printed: I^-1 (Pi x I^-1 Pi), the torque left out */
@@ -372,13 +378,13 @@ static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w
 static int SOK3_F(buss_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                              const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 0);
+    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_buss));
 }
 
 static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                    const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 1);
+    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_buss_paper));
 }
 
 /* ---- Method IV: Hairer's symmetric projection (Algorithm 4) ----
@@ -398,9 +404,9 @@ static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_wor
  * (Its solution is phi/|phi|.)
  * The paper's (67) evaluates f at t_n at both ends: Omega_{n+1} replaced by Omega_n. */
 static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
-                           const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper)
+                           const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper, unsigned needs)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, 0, NULL);
+    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, needs, NULL);
     SOK3_R om0[3], om1[3], a[4], b[4], phi[4], y[4], mu = 0;
     const SOK3_R *q = st->q;
     if (rc || (rc = SOK3_F(omega_)(m, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(m, pi_np1, om1))))
@@ -454,13 +460,13 @@ static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) 
 static int SOK3_F(hairer_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 0);
+    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_hairer));
 }
 
 static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                      const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1);
+    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_hairer_paper));
 }
 
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */

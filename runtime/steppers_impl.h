@@ -376,7 +376,7 @@ static int SOK3_F(munthe_kaas_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt,
     return SOK3_F(sok3_mk_step)(m, w, dt, pi, a);
 }
 
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) \
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
     const SOK3_F(sok3_stepper) SOK3_F(sok3_##name) = {#name, order, SOK3_METHOD_##NAME, SOK3_F(name##_step_)};
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
@@ -384,7 +384,7 @@ static int SOK3_F(munthe_kaas_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt,
 const SOK3_F(sok3_stepper) *SOK3_F(sok3_stepper_find)(const char *name)
 {
     if (!name) return NULL;
-#define SOK3_DYNAMICS_METHOD(name_, NAME, bit, order) \
+#define SOK3_DYNAMICS_METHOD(name_, NAME, bit, order, kernels) \
     if (strcmp(name, #name_) == 0) return &SOK3_F(sok3_##name_);
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD

@@ -85,7 +85,7 @@ static int info(const sok3_model *m)
 }
 
 /* The method names, from sok3/methods.def: " lewis_simo munthe_kaas", ... */
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) " " #name
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) " " #name
 static const char dynamics_names[] =
 #include "sok3/methods.def"
     ;

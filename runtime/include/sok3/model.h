@@ -28,7 +28,7 @@ __extension__ typedef __float128 sok3_float128; /* IEEE binary128 (GCC, libquadm
 
 /* Bits of sok3_model.methods: the methods a model was generated for (sok3/methods.def). */
 enum sok3_method_bit {
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) SOK3_METHOD_##NAME = 1u << (bit),
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) SOK3_METHOD_##NAME = 1u << (bit),
 #define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) SOK3_METHOD_##NAME = 1u << (bit),
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
@@ -36,8 +36,16 @@ enum sok3_method_bit {
     SOK3_METHOD_NONE = 0
 };
 
-/* The optional kernels a method needs (the last column of sok3/methods.def). */
-enum sok3_needs_bit { SOK3_NEEDS_OMEGA_DOT = 1u << 0, SOK3_NEEDS_MRP_RATE = 1u << 1 };
+#include "sok3/kernels.def"
+
+/* SOK3_KERNEL_<NAME>: a kernel's index in sok3/kernels.def; SOK3_NEEDS_<NAME>: its bit, in the
+ * kernels column of sok3/methods.def. */
+#define SOK3_KERNEL_INDEX_(name, NAME, kind, ret, params, args, doc) SOK3_KERNEL_##NAME,
+enum sok3_kernel { SOK3_KERNELS(SOK3_KERNEL_INDEX_, double) SOK3_KERNEL_COUNT };
+#undef SOK3_KERNEL_INDEX_
+#define SOK3_KERNEL_BIT_(name, NAME, kind, ret, params, args, doc) SOK3_NEEDS_##NAME = 1u << SOK3_KERNEL_##NAME,
+enum sok3_needs_bit { SOK3_KERNELS(SOK3_KERNEL_BIT_, double) SOK3_NEEDS_NONE = 0 };
+#undef SOK3_KERNEL_BIT_
 
 /* The descriptor, for a real type R. Fields:
  *   name, description     the scene's ("parametric" for the parametric model)
@@ -47,22 +55,9 @@ enum sok3_needs_bit { SOK3_NEEDS_OMEGA_DOT = 1u << 0, SOK3_NEEDS_MRP_RATE = 1u <
  *   inertia, gains        I and eps of the scene; kdiag, sdiag, gdiag: diagonals of Kmat, S, g
  *   pi0, attitude0, dt, t_end  the scene's initial state and run settings
  *   (parametric models: all zero; a bound copy gets them from bind/diagonals and the caller)
- * Kernels (see each generated definition for the formula and its source):
- *   rhs(par, pi, dpi)                       dpi = (Kmat pi) x (S^-1 pi)
- *   energy(par, pi), casimir(par, pi)       H (8), K (7)
- *   omega(par, pi, omega)                   I^-1 pi
- *   cayley(par, x, a)                       a = cay(X^K); returns det
- *   coadjoint_cayley(par, x, pi, out)       out = cay(-X^K) pi; returns det
- *   ls_residual(par, x, pi, dt, f, dfdx)    Lewis-Simo F and DF; returns det
- *   ls_newton(par, x, pi, dt, y, next)      one Lewis-Simo Newton iteration: x_new = y[0..2]/y[3],
- *                                           next[0..2] = cay(-X_new^K) pi, next[3] = y[3]^2 det at
- *                                           x_new; returns det at x
- *   mk_residual(par, x, pi, dt, f)          Munthe-Kaas F_MK; returns det
- *   mk_jacobian(par, x, pi, dt, dfdx)       dF_MK/dx; returns det
- *   mk_jacobian0(par, pi, dt, dfdx)         DF_MK(0)
- *   omega_dot(par, pi, domega)              I^-1 rhs
- *   mrp_rate(par, s, omega, sdot)           rate of s = q/(1 - q4)
- */
+ * then one pointer per kernel of sok3/kernels.def (NULL: a kernel the model was not generated
+ * with). */
+#define SOK3_KERNEL_POINTER_(name, NAME, kind, ret, params, args, doc) ret(*name) params;
 #define SOK3_MODEL_STRUCT(R, TAG)                                                   \
     struct TAG {                                                                    \
         const char *name;                                                           \
@@ -74,24 +69,7 @@ enum sok3_needs_bit { SOK3_NEEDS_OMEGA_DOT = 1u << 0, SOK3_NEEDS_MRP_RATE = 1u <
         unsigned methods;                                                           \
         R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];                       \
         R pi0[3], attitude0[4], dt, t_end;                                          \
-        void (*bind)(const R inertia[3], const R gains[3], R par[]);                \
-        void (*diagonals)(const R *par, R kdiag[3], R sdiag[3], R gdiag[3]);        \
-        void (*rhs)(const R *par, const R pi[3], R dpi[3]);                         \
-        R (*energy)(const R *par, const R pi[3]);                                   \
-        R (*casimir)(const R *par, const R pi[3]);                                  \
-        void (*omega)(const R *par, const R pi[3], R omega[3]);                     \
-        R (*cayley)(const R *par, const R x[3], R a[9]);                            \
-        R (*coadjoint_cayley)(const R *par, const R x[3], const R pi[3], R out[3]); \
-        R (*ls_residual)(const R *par, const R x[3], const R pi[3], R dt, R f[3],   \
-                         R dfdx[9]);                                                \
-        R (*ls_newton)(const R *par, const R x[3], const R pi[3], R dt, R y[4],     \
-                       R next[4]);                                                  \
-        R (*mk_residual)(const R *par, const R x[3], const R pi[3], R dt, R f[3]);  \
-        R (*mk_jacobian)(const R *par, const R x[3], const R pi[3], R dt,           \
-                         R dfdx[9]);                                                \
-        void (*mk_jacobian0)(const R *par, const R pi[3], R dt, R dfdx[9]);         \
-        void (*omega_dot)(const R *par, const R pi[3], R domega[3]);                \
-        void (*mrp_rate)(const R *par, const R s[3], const R omega[3], R sdot[3]);  \
+        SOK3_KERNELS(SOK3_KERNEL_POINTER_, R)                                       \
     }
 
 typedef SOK3_MODEL_STRUCT(double, sok3_model) sok3_model;

@@ -110,7 +110,7 @@ SOK3_STEPPER_API(sok3_float128, _q);
 #endif
 
 /* The descriptors, one per dynamics line of sok3/methods.def: sok3_lewis_simo[_l|_q], ... */
-#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order)                                             \
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels)                                             \
     extern const sok3_stepper sok3_##name;                                                       \
     extern const sok3_stepper_l sok3_##name##_l;                                                 \
     SOK3_STEPPER_EXTERN_Q_(name)
