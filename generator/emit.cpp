@@ -113,7 +113,7 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
     }
     // The optional kernels the scene's attitude methods need (sok3/methods.def).
     unsigned needs = 0;
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     if (contains(attitude, #name)) needs |= (kernels);
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
@@ -440,7 +440,7 @@ std::map<std::string, std::string> model_emitter::descriptor_values(const real_t
     unsigned methods = 0;
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) \
     if (contains(info_.dynamics, #name)) methods |= 1u << (bit);
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     if (contains(info_.attitude, #name)) methods |= 1u << (bit);
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD

@@ -30,7 +30,7 @@ const std::vector<std::string> dynamics_names = {
 #undef SOK3_DYNAMICS_METHOD
 };
 const std::vector<std::string> attitude_names = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) #name,
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) #name,
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 };

@@ -465,13 +465,13 @@ static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_w
 
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
 
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_##name) = {#name, order, SOK3_METHOD_##NAME, mrp, SOK3_F(name##_step)};
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 
 const SOK3_F(sok3_attitude_method) *const SOK3_F(sok3_attitude_methods)[] = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) &SOK3_F(sok3_attitude_##name),
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) &SOK3_F(sok3_attitude_##name),
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 };

@@ -90,14 +90,14 @@ static const char dynamics_names[] =
 #include "sok3/methods.def"
     ;
 #undef SOK3_DYNAMICS_METHOD
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) " " #name
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) " " #name
 static const char attitude_names[] =
 #include "sok3/methods.def"
     ;
 #undef SOK3_ATTITUDE_METHOD
 #define MRP_0(name) ""
 #define MRP_1(name) " " name
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) MRP_##mrp(#name)
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) MRP_##mrp(#name)
 static const char mrp_names[] =
 #include "sok3/methods.def"
     ;

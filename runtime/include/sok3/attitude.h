@@ -157,7 +157,7 @@ SOK3_ATTITUDE_API(sok3_float128, _q);
 #endif
 
 /* The descriptors, one per line of sok3/methods.def: sok3_attitude_<name>[_l|_q]. */
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels)                                        \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper)             \
     extern const sok3_attitude_method sok3_attitude_##name;                                              \
     extern const sok3_attitude_method_l sok3_attitude_##name##_l;                                        \
     SOK3_ATTITUDE_EXTERN_Q_(name)

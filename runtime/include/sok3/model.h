@@ -29,7 +29,7 @@ __extension__ typedef __float128 sok3_float128; /* IEEE binary128 (GCC, libquadm
 /* Bits of sok3_model.methods: the methods a model was generated for (sok3/methods.def). */
 enum sok3_method_bit {
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order) SOK3_METHOD_##NAME = 1u << (bit),
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) SOK3_METHOD_##NAME = 1u << (bit),
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) SOK3_METHOD_##NAME = 1u << (bit),
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
 #undef SOK3_ATTITUDE_METHOD
