@@ -116,7 +116,7 @@ typedef struct paper_ctx {
         double std_vs_exact;
         att_result att[NATT][NTAB];
     } t1;
-    struct {                  /* Fig. 6: point B by rk4, mrp_heun */
+    struct {                  /* Fig. 6: point B by the standard, the kit's Heun (sec7.c) */
         double b_s[2][3], b_phi[2];
         unsigned long b_switches;
     } f6;

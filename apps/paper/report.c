@@ -119,10 +119,26 @@ static void vars_fig1234(const paper_ctx *c, tpl *t)
 
 /* ---- Table 1, Fig. 5 ---- */
 
+/* The name of the kit's attitude method with that Table 1 row and part in the paper (methods.def's
+ * table1 and paper columns), as the text `key`; left unset (rendering fails) if there is none. */
+static void tpl_method(tpl *t, const char *key, int row, int part)
+{
+    const sok3_attitude_method *am = paper_method(row, part);
+    if (am) tpl_text(t, key, am->name);
+}
+
 static void vars_table1(const paper_ctx *c, tpl *t)
 {
     const int ntab = c->t1.ntab;
     tpl_double(t, "std_vs_exact", c->t1.std_vs_exact);
+    tpl_method(t, "heun_name", SOK3_TABLE1_HEUN, SOK3_PAPER_KIT);
+    tpl_method(t, "akw_name", SOK3_TABLE1_AKW, SOK3_PAPER_KIT);
+    tpl_method(t, "akw_variant_name", SOK3_TABLE1_AKW, SOK3_PAPER_VARIANT);
+    tpl_method(t, "buss_name", SOK3_TABLE1_BUSS, SOK3_PAPER_KIT);
+    tpl_method(t, "buss_literal_name", SOK3_TABLE1_BUSS, SOK3_PAPER_LITERAL);
+    tpl_method(t, "hairer_name", SOK3_TABLE1_HAIRER, SOK3_PAPER_KIT);
+    tpl_method(t, "hairer_literal_name", SOK3_TABLE1_HAIRER, SOK3_PAPER_LITERAL);
+    tpl_method(t, "standard_name", SOK3_TABLE1_NONE, SOK3_PAPER_STANDARD);
     rows r;
     if (rows_open(&r))
         for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
@@ -156,48 +172,54 @@ static void vars_table1(const paper_ctx *c, tpl *t)
             }
         }
     rows_set(&r, t, "table1_rows");
-    /* the measured orders quoted in the paragraph */
-    double o_akw = NAN, o_heun = NAN, o_buss = NAN, o_bussp = NAN, o_hair = NAN, o_hairp = NAN;
-    double ns[3][2] = {{NAN, NAN}, {NAN, NAN}, {NAN, NAN}}; /* akw_exp, mrp_heun, hairer: coarsest, finest */
-    size_t buss_k = 0, akw_k = 0;
-    double speed_lo = INFINITY, speed_hi = 0;            /* paper CPU / ours */
-    double ratio[2][2] = {{INFINITY, 0}, {INFINITY, 0}}; /* ours / paper error: Heun, AKW (61) */
+    /* per Table 1 row (methods.def's table1 and paper columns): the kit's method (its index kit[row];
+     * the measured order o[0][row], ns/step at the coarsest and finest dt, ours / paper error) and
+     * the paper's literal algorithm (its order o[1][row]) */
+    enum { HEUN = SOK3_TABLE1_HEUN, AKW = SOK3_TABLE1_AKW, BUSS = SOK3_TABLE1_BUSS, HAIRER = SOK3_TABLE1_HAIRER };
+    double o[2][SOK3_TABLE1_NROWS], ns[SOK3_TABLE1_NROWS][2], ratio[SOK3_TABLE1_NROWS][2];
+    size_t kit[SOK3_TABLE1_NROWS];
+    int have[SOK3_TABLE1_NROWS];
+    for (int row = 0; row < SOK3_TABLE1_NROWS; ++row) {
+        o[0][row] = o[1][row] = ns[row][0] = ns[row][1] = NAN;
+        ratio[row][0] = INFINITY, ratio[row][1] = 0;
+        kit[row] = 0, have[row] = 0;
+    }
+    double speed_lo = INFINITY, speed_hi = 0; /* paper CPU / ours */
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const char *name = sok3_attitude_methods[k]->name;
         const att_result *a = c->t1.att[k];
-        const double o = paper_order(a[0].err_std, a[1].err_std, 3);
-        const int which = !strcmp(name, "akw_exp") ? 0 : !strcmp(name, "mrp_heun") ? 1 : !strcmp(name, "hairer") ? 2 : -1;
-        if (which >= 0) ns[which][0] = a[0].ns_per_step, ns[which][1] = a[ntab - 1].ns_per_step;
-        if (!strcmp(name, "akw_exp")) o_akw = o, akw_k = k;
-        if (!strcmp(name, "buss")) o_buss = o, buss_k = k;
-        if (!strcmp(name, "mrp_heun")) o_heun = o;
-        if (!strcmp(name, "buss_paper")) o_bussp = o;
-        if (!strcmp(name, "hairer")) o_hair = o;
-        if (!strcmp(name, "hairer_paper")) o_hairp = o;
-        const int row = paper_row(name);
-        for (int j = 0; j < ntab && row >= 0; ++j) {
+        const int row = paper_row(name), part = paper_part(name);
+        if (row < 0) continue;
+        const double ord = paper_order(a[0].err_std, a[1].err_std, 3);
+        if (part == SOK3_PAPER_LITERAL) o[1][row] = ord;
+        if (part == SOK3_PAPER_KIT) {
+            o[0][row] = ord, kit[row] = k, have[row] = 1;
+            ns[row][0] = a[0].ns_per_step, ns[row][1] = a[ntab - 1].ns_per_step;
+        }
+        for (int j = 0; j < ntab; ++j) {
             const double sp = paper_cpu[row][j] / a[j].cpu;
             if (sp < speed_lo) speed_lo = sp;
             if (sp > speed_hi) speed_hi = sp;
-            if (which == 0 || which == 1) {
+            if (part == SOK3_PAPER_KIT) {
                 const double q = a[j].err_std / paper_err[row][j];
-                if (q < ratio[which][0]) ratio[which][0] = q;
-                if (q > ratio[which][1]) ratio[which][1] = q;
+                if (q < ratio[row][0]) ratio[row][0] = q;
+                if (q > ratio[row][1]) ratio[row][1] = q;
             }
         }
     }
-    /* per step: is akw_exp the cheapest of the kit's counterparts of the paper's other rows at every
-     * dt, is hairer the dearest at the coarsest; and how often AKW is the cheapest in the paper */
+    /* per step: is AKW the cheapest of the kit's counterparts of the paper's other rows at every
+     * dt, is Hairer the dearest at the coarsest; and how often AKW is the cheapest in the paper */
     int akw_cheapest = 1, hairer_dearest = 1, paper_akw_n = 0;
     for (int j = 0; j < ntab; ++j) {
         int paper_cheapest = 1;
         for (int row = 0; row < SOK3_TABLE1_NROWS; ++row)
-            if (row != 1 && paper_cpu[row][j] < paper_cpu[1][j]) paper_cheapest = 0; /* NAN: not given */
+            if (row != AKW && paper_cpu[row][j] < paper_cpu[AKW][j]) paper_cheapest = 0; /* NAN: not given */
         paper_akw_n += paper_cheapest;
         for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
             const int row = paper_row(sok3_attitude_methods[k]->name);
-            if (row >= 0 && row != 1 && c->t1.att[k][j].ns_per_step < c->t1.att[akw_k][j].ns_per_step) akw_cheapest = 0;
-            if (row >= 0 && j == 0 && c->t1.att[k][0].ns_per_step > ns[2][0]) hairer_dearest = 0;
+            if (row >= 0 && row != AKW && c->t1.att[k][j].ns_per_step < c->t1.att[kit[AKW]][j].ns_per_step)
+                akw_cheapest = 0;
+            if (row >= 0 && j == 0 && c->t1.att[k][0].ns_per_step > ns[HAIRER][0]) hairer_dearest = 0;
         }
     }
     tpl_bool(t, "akw_cheapest", akw_cheapest);
@@ -206,45 +228,47 @@ static void vars_table1(const paper_ctx *c, tpl *t)
     tpl_long(t, "ntab", ntab);
     tpl_long(t, "e_tab_fine", paper_tab_exps[ntab - 1]);
     tpl_bool(t, "hairer_dearest_coarse", hairer_dearest);
-    for (size_t k = 0; k < sok3_nattitude_methods; ++k)
-        if (!strcmp(sok3_attitude_methods[k]->name, "hairer")) {
-            const att_result *a = c->t1.att[k];
-            tpl_double(t, "hairer_it_coarse", a[0].iter_per_step);
-            tpl_double(t, "hairer_it_fine", a[ntab - 1].iter_per_step);
-            tpl_bool(t, "hairer_fewer_iterations", a[ntab - 1].iter_per_step < a[0].iter_per_step);
-        }
-    const double hairer_heun = ns[2][1] / ns[1][1];
+    if (have[HAIRER]) {
+        const att_result *a = c->t1.att[kit[HAIRER]];
+        tpl_double(t, "hairer_it_coarse", a[0].iter_per_step);
+        tpl_double(t, "hairer_it_fine", a[ntab - 1].iter_per_step);
+        tpl_bool(t, "hairer_fewer_iterations", a[ntab - 1].iter_per_step < a[0].iter_per_step);
+    }
+    const double hairer_heun = ns[HAIRER][1] / ns[HEUN][1];
     tpl_double(t, "hairer_heun_fine", hairer_heun);
     tpl_bool(t, "hairer_like_heun_fine", hairer_heun > 2.0 / 3 && hairer_heun < 1.5);
-    tpl_double(t, "paper_hairer_heun", paper_cpu[3][ntab - 1] / paper_cpu[0][ntab - 1]);
-    tpl_double(t, "o_heun", o_heun);
-    tpl_bool(t, "variants_first_order", o_bussp > 0.8 && o_bussp < 1.3 && o_hairp > 0.8 && o_hairp < 1.3);
-    tpl_bool(t, "corrected_second_order", o_buss > 1.8 && o_buss < 2.3 && o_hair > 1.8 && o_hair < 2.3);
-    tpl_bool(t, "heun_akw_second_order", o_heun > 1.8 && o_heun < 2.3 && o_akw > 1.8 && o_akw < 2.3);
-    tpl_bool(t, "same_magnitudes", ratio[0][0] >= 0.1 && ratio[1][0] >= 0.1 && ratio[0][1] <= 10 && ratio[1][1] <= 10);
-    const att_result *akw = c->t1.att[akw_k], *buss = c->t1.att[buss_k];
-    /* both of order 2: akw_exp reaches buss's error with sqrt(gain) times the steps */
+    tpl_double(t, "paper_hairer_heun", paper_cpu[HAIRER][ntab - 1] / paper_cpu[HEUN][ntab - 1]);
+    tpl_double(t, "o_heun", o[0][HEUN]);
+    tpl_bool(t, "variants_first_order",
+             o[1][BUSS] > 0.8 && o[1][BUSS] < 1.3 && o[1][HAIRER] > 0.8 && o[1][HAIRER] < 1.3);
+    tpl_bool(t, "corrected_second_order",
+             o[0][BUSS] > 1.8 && o[0][BUSS] < 2.3 && o[0][HAIRER] > 1.8 && o[0][HAIRER] < 2.3);
+    tpl_bool(t, "heun_akw_second_order", o[0][HEUN] > 1.8 && o[0][HEUN] < 2.3 && o[0][AKW] > 1.8 && o[0][AKW] < 2.3);
+    tpl_bool(t, "same_magnitudes",
+             ratio[AKW][0] >= 0.1 && ratio[HEUN][0] >= 0.1 && ratio[AKW][1] <= 10 && ratio[HEUN][1] <= 10);
+    const att_result *akw = c->t1.att[kit[AKW]], *buss = c->t1.att[kit[BUSS]];
+    /* both of order 2: the kit's AKW reaches its Buss's error with sqrt(gain) times the steps */
     const double gain = akw[2].err_std / buss[2].err_std, cost = buss[2].cpu / akw[2].cpu;
     tpl_double(t, "buss_steps", sqrt(gain));
     tpl_bool(t, "buss_more_efficient", cost < sqrt(gain));
-    tpl_double(t, "o_buss_paper", o_bussp);
-    tpl_double(t, "o_hairer_paper", o_hairp);
-    tpl_double(t, "o_buss", o_buss);
-    tpl_double(t, "o_hairer", o_hair);
-    tpl_double(t, "o_akw", o_akw);
-    tpl_double(t, "heun_ratio_lo", ratio[1][0]);
-    tpl_double(t, "heun_ratio_hi", ratio[1][1]);
-    tpl_double(t, "akw_ratio_lo", ratio[0][0]);
-    tpl_double(t, "akw_ratio_hi", ratio[0][1]);
+    tpl_double(t, "o_buss_literal", o[1][BUSS]);
+    tpl_double(t, "o_hairer_literal", o[1][HAIRER]);
+    tpl_double(t, "o_buss", o[0][BUSS]);
+    tpl_double(t, "o_hairer", o[0][HAIRER]);
+    tpl_double(t, "o_akw", o[0][AKW]);
+    tpl_double(t, "heun_ratio_lo", ratio[HEUN][0]);
+    tpl_double(t, "heun_ratio_hi", ratio[HEUN][1]);
+    tpl_double(t, "akw_ratio_lo", ratio[AKW][0]);
+    tpl_double(t, "akw_ratio_hi", ratio[AKW][1]);
     tpl_double(t, "speed_lo", speed_lo);
     tpl_double(t, "speed_hi", speed_hi);
-    tpl_double(t, "akw_ns_fine", ns[0][1]);
+    tpl_double(t, "akw_ns_fine", ns[AKW][1]);
     tpl_double(t, "buss_gain", gain);
     tpl_double(t, "buss_cost", cost);
-    tpl_double(t, "hairer_ns_coarse", ns[2][0]);
-    tpl_double(t, "heun_ns_coarse", ns[1][0]);
-    tpl_double(t, "hairer_ns_fine", ns[2][1]);
-    tpl_double(t, "heun_ns_fine", ns[1][1]);
+    tpl_double(t, "hairer_ns_coarse", ns[HAIRER][0]);
+    tpl_double(t, "heun_ns_coarse", ns[HEUN][0]);
+    tpl_double(t, "hairer_ns_fine", ns[HAIRER][1]);
+    tpl_double(t, "heun_ns_fine", ns[HEUN][1]);
 }
 
 /* ---- Fig. 6, section 7, Fig. 7 ---- */
@@ -254,7 +278,7 @@ static void vars_sec7(const paper_ctx *c, tpl *t)
     tpl_ldouble(t, "period", c->period);
     tpl_long(t, "switches", (long)c->f6.b_switches);
     tpl_long(t, "e6", E6);
-    static const char *const b_names[2][4] = {{"b_rk4_1", "b_rk4_2", "b_rk4_3", "phi_rk4"},
+    static const char *const b_names[2][4] = {{"b_std_1", "b_std_2", "b_std_3", "phi_std"},
                                               {"b_heun_1", "b_heun_2", "b_heun_3", "phi_heun"}};
     for (int k = 0; k < 2; ++k) {
         for (int i = 0; i < 3; ++i) tpl_double(t, b_names[k][i], c->f6.b_s[k][i]);

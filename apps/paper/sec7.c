@@ -9,6 +9,7 @@
 
 #include "paper_impl.h"
 #include "scenes.h"
+#include "table1.h"
 
 const double paper_b[3] = {0, -0.085, -0.337}, paper_phi = 4.944;
 /* the exact constants of the scene (scenes/stabilized_s7.toml) */
@@ -26,7 +27,13 @@ int paper_fig6(paper_ctx *c)
 {
     const sok3_model *model = c->model;
     const double dt = (double)(c->period / N6);
-    const sok3_attitude_method *am[2] = {&sok3_attitude_rk4, &sok3_attitude_mrp_heun};
+    /* the paper's standard and the kit's Heun (methods.def's paper and table1 columns) */
+    const sok3_attitude_method *am[2] = {paper_method(SOK3_TABLE1_NONE, SOK3_PAPER_STANDARD),
+                                         paper_method(SOK3_TABLE1_HEUN, SOK3_PAPER_KIT)};
+    if (!am[0] || !am[1]) {
+        fprintf(stderr, "sok3 paper: fig6: sok3/methods.def has no standard or no Heun\n");
+        return 0;
+    }
     FILE *f = paper_open_out(c, "fig6.csv");
     if (!f) return 0;
     fprintf(f, "t,s1,s2,s3,phi\n");
@@ -60,10 +67,10 @@ int paper_fig6(paper_ctx *c)
     double (*b_s)[3] = c->f6.b_s;
     paper_progress("fig6: point B is %.4f from the paper's, phi %.4f from 4.944", paper_dist_d(b_s[0], paper_b),
                    fabs(c->f6.b_phi[0] - paper_phi));
-    paper_progress("fig6: period %.6Lf; point B s = (%.4f, %.4f, %.4f), phi = %.4f (rk4); (%.4f, %.4f, %.4f), %.4f "
-                   "(mrp_heun)",
-                   c->period, b_s[0][0], b_s[0][1], b_s[0][2], c->f6.b_phi[0], b_s[1][0], b_s[1][1], b_s[1][2],
-                   c->f6.b_phi[1]);
+    paper_progress("fig6: period %.6Lf; point B s = (%.4f, %.4f, %.4f), phi = %.4f (%s); (%.4f, %.4f, %.4f), %.4f "
+                   "(%s)",
+                   c->period, b_s[0][0], b_s[0][1], b_s[0][2], c->f6.b_phi[0], am[0]->name, b_s[1][0], b_s[1][1],
+                   b_s[1][2], c->f6.b_phi[1], am[1]->name);
     return paper_close_out(c, f, "fig6.csv");
 }
 

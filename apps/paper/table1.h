@@ -1,8 +1,9 @@
-/* The paper's Table 1 and the experiment behind it, shared by `sok3 paper` (table1.c) and
- * bench/bench_attitude.c.
+/* The paper's Table 1 and the experiment behind it, shared by `sok3 paper` (table1.c, report.c,
+ * sec7.c) and bench/bench_attitude.c.
  *
  * The published table: CPU time in s on the paper's 450 MHz Pentium and global error (69) at
- * dt = 2^-3, 2^-6, 2^-9, 2^-12, rows Heun, AKW, Buss, Hairer; NAN: not given.
+ * dt = 2^-3, 2^-6, 2^-9, 2^-12, rows Heun, AKW, Buss, Hairer; NAN: not given. Which kit method
+ * stands for which row is in sok3/methods.def (its table1 and paper columns).
  *
  * The experiment (table1_runs.c): an attitude method on the paper's scene over [0, 30] from the
  * scene's attitude0 and pi0 at dt = 2^-e, driven as in the paper by Pi from Lewis-Simo at 2^-12
@@ -33,14 +34,49 @@ static const double paper_err[4][SOK3_TABLE1_NDT] = {{NAN, 0.0026, 4.1345e-5, 7.
                                                      {0.1198, 0.0123, 0.0015, 1.8883e-4}};
 static const char *const paper_rows[4] = {"Heun", "AKW", "Buss", "Hairer"};
 
-/* The paper's row for a kit attitude method (-1: none). */
+/* The names of the table1 and paper columns of sok3/methods.def: a kit attitude method's row of
+ * Table 1 (an index of the arrays above) and its part in the paper. */
+enum { SOK3_TABLE1_NONE = -1, SOK3_TABLE1_HEUN, SOK3_TABLE1_AKW, SOK3_TABLE1_BUSS, SOK3_TABLE1_HAIRER };
+enum { SOK3_PAPER_KIT, SOK3_PAPER_LITERAL, SOK3_PAPER_VARIANT, SOK3_PAPER_STANDARD };
+
+static const struct paper_method {
+    const char *name;
+    int row, part;
+} paper_methods[] = {
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, table1, paper},
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
+
+/* A kit attitude method's line of methods.def (NULL: none). */
+static inline const struct paper_method *paper_method_of(const char *name)
+{
+    for (size_t k = 0; k < sizeof paper_methods / sizeof paper_methods[0]; ++k)
+        if (!strcmp(paper_methods[k].name, name)) return &paper_methods[k];
+    return NULL;
+}
+
+/* The paper's row for a kit attitude method (SOK3_TABLE1_NONE: none). */
 static inline int paper_row(const char *name)
 {
-    if (!strcmp(name, "mrp_heun")) return 0;
-    if (!strcmp(name, "akw_exp") || !strcmp(name, "akw_cayley")) return 1;
-    if (!strcmp(name, "buss") || !strcmp(name, "buss_paper")) return 2;
-    if (!strcmp(name, "hairer") || !strcmp(name, "hairer_paper")) return 3;
-    return -1;
+    const struct paper_method *p = paper_method_of(name);
+    return p ? p->row : SOK3_TABLE1_NONE;
+}
+
+/* Its part in the paper (SOK3_PAPER_*; -1: not a kit attitude method). */
+static inline int paper_part(const char *name)
+{
+    const struct paper_method *p = paper_method_of(name);
+    return p ? p->part : -1;
+}
+
+/* The kit's attitude method with that row and part (the first in methods.def; NULL: none). */
+static inline const sok3_attitude_method *paper_method(int row, int part)
+{
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k)
+        if (paper_row(sok3_attitude_methods[k]->name) == row && paper_part(sok3_attitude_methods[k]->name) == part)
+            return sok3_attitude_methods[k];
+    return NULL;
 }
 
 /* am at dt = 2^-e (3 <= e <= 12) over [0, 30]. Pi from pi (t = k 2^-12, sampled every 2^(12-e))
