@@ -4,7 +4,7 @@
  *     rows, every PNG non-empty with the PNG signature, REPORT.md mentioning every figure, Table 1
  *     and the sections in its title, with every template tag filled; no temporary directory left;
  *     the observed orders within bounds (LS and MK order 2 against the exact solution, the
- *     attitude methods order 2, the paper's Buss and Hairer order 1);
+ *     attitude methods their order in sok3/methods.def: 2, the paper's Buss and Hairer 1, rk4 4);
  *     fig_wp.csv with a row per kit method and dt and, built with SOK3_HAVE_GSL, the GSL peers
  *     (rk4 and rk4imp of order 4, rk8pd more accurate at tighter tolerances); table_drift.csv: LS,
  *     MK and rk4imp keep H and K to 1e-10 over T = 10^3, GSL's rk4 drifts more than LS;
@@ -179,33 +179,37 @@ Test(paper, quick_run_writes_everything, .init = workdir_make, .fini = workdir_r
         free(c.text);
     }
 
-    /* Table 1: 8 methods x 3 step sizes; orders per dt / 8 */
+    /* Table 1: every attitude method of sok3/methods.def x 3 step sizes; the order per dt / 8 against
+       the paper's standard that of the method's order column (rk4's 4: it converges to itself) */
+    static const struct {
+        const char *name;
+        int order;
+    } attitude[] = {
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, order},
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+    };
+    const int nattitude = (int)(sizeof attitude / sizeof attitude[0]);
     csv_read(&c, out, "table1.csv",
              "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e,"
              "paper_row,paper_cpu_s,paper_err,paper_order");
-    cr_assert_eq(c.n, 24);
-    static const char *const second[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer"};
-    static const char *const first[] = {"buss_paper", "hairer_paper"};
+    cr_assert_eq(c.n, 3 * nattitude);
     int checked = 0;
     for (int i = 0; i < c.n; ++i) {
         const double o = field(c.lines[i], 6);
         if (i % 3 == 0) continue;
-        for (size_t k = 0; k < 5; ++k)
-            if (field_is(c.lines[i], second[k])) {
-                cr_assert(o > 1.8 && o < 2.3, "order 2 expected: %s", c.lines[i]);
-                ++checked;
-            }
-        for (size_t k = 0; k < 2; ++k)
-            if (field_is(c.lines[i], first[k])) {
-                cr_assert(o > 0.8 && o < 1.3, "order 1 expected: %s", c.lines[i]);
+        for (int k = 0; k < nattitude; ++k)
+            if (field_is(c.lines[i], attitude[k].name)) {
+                cr_assert(o > attitude[k].order - 0.2 && o < attitude[k].order + 0.3, "order %d expected: %s",
+                          attitude[k].order, c.lines[i]);
                 ++checked;
             }
     }
-    cr_assert_eq(checked, 14);
+    cr_assert_eq(checked, 2 * nattitude);
     free(c.text);
     csv_read(&c, out, "fig5.csv",
              "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e");
-    cr_assert_eq(c.n, 24);
+    cr_assert_eq(c.n, 3 * nattitude);
     free(c.text);
 
     /* Fig. 6: point B (the last row, t = T) within 0.002 of the paper's s, phi within 0.002 of 4.944 */
