@@ -174,7 +174,38 @@ static void expect_valid(const char *toml)
                       "attitude = " v "\n" RUN
 #define WITH_RUN(lines) NAME BODY CONTROL INITIAL "[run]\n" lines
 
-static const char paper_s4[] =
+/* The attitude methods, from the runtime's table (runtime/include/sok3/methods.def). */
+static const char *const attitude_methods[] = {
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) #name,
+#include "../runtime/include/sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
+enum { NATTITUDE = sizeof attitude_methods / sizeof attitude_methods[0] };
+
+/* snprintf into buf, which must hold the whole text. */
+static void format(char *buf, size_t size, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    const int n = vsnprintf(buf, size, fmt, ap);
+    va_end(ap);
+    cr_assert(n >= 0 && (size_t)n < size, "text too long for %zu bytes: %s", size, fmt);
+}
+
+/* The attitude methods in their order, each between `quote`s, joined by ", ". */
+static const char *attitude_list(char *buf, size_t size, const char *quote)
+{
+    size_t len = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < NATTITUDE; ++k) {
+        format(buf + len, size - len, "%s%s%s%s", k ? ", " : "", quote, attitude_methods[k], quote);
+        len += strlen(buf + len);
+    }
+    return buf;
+}
+
+/* paper_s4 with every attitude method. */
+static const char paper_s4_head[] =
     "name = \"paper_s4\"\n"
     "description = \"Paper sections 4 and 6: torque on the minor axis\"\n"
     "\n"
@@ -191,16 +222,23 @@ static const char paper_s4[] =
     "[run]\n"
     "dt = \"1/8\"\n"
     "t_end = 30\n"
-    "dynamics = [\"lewis_simo\", \"munthe_kaas\"]\n"
-    "attitude = [\"mrp_heun\", \"akw_cayley\", \"akw_exp\", \"buss\", \"hairer\", "
-    "\"buss_paper\", \"hairer_paper\", \"rk4\"]\n";
+    "dynamics = [\"lewis_simo\", \"munthe_kaas\"]\n";
+
+static const char *paper_s4(void)
+{
+    static char text[4096];
+    char list[1024];
+    if (!text[0])
+        format(text, sizeof text, "%sattitude = [%s]\n", paper_s4_head, attitude_list(list, sizeof list, "\""));
+    return text;
+}
 
 /* ------------------------------------------------------------------------------------ */
 /* A good scene                                                                         */
 
 Test(scene_errors, accepts_paper_s4_and_writes_files)
 {
-    expect_success(paper_s4);
+    expect_success(paper_s4());
 }
 
 Test(scene_errors, accepts_a_quaternion_within_1e_12_of_unit_length)
@@ -666,9 +704,12 @@ Test(scene_errors, rejects_an_unknown_dynamics_method)
 
 Test(scene_errors, rejects_an_unknown_attitude_method)
 {
-    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"akw_cayley\", \"akw\"]\n"),
-                 ": run.attitude[1]: unknown method \"akw\", expected one of: mrp_heun, "
-                 "akw_cayley, akw_exp, buss, hairer, buss_paper, hairer_paper, rk4");
+    char toml[1024], tail[1024], list[1024];
+    format(toml, sizeof toml, WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"%s\", \"akw\"]\n"),
+           attitude_methods[0]);
+    format(tail, sizeof tail, ": run.attitude[1]: unknown method \"akw\", expected one of: %s",
+           attitude_list(list, sizeof list, ""));
+    expect_error(toml, tail);
 }
 
 Test(scene_errors, rejects_an_unknown_precision)
@@ -680,8 +721,11 @@ Test(scene_errors, rejects_an_unknown_precision)
 
 Test(scene_errors, rejects_a_duplicate_attitude_method)
 {
-    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"akw_cayley\", \"akw_cayley\"]\n"),
-                 ": run.attitude[1]: duplicate method \"akw_cayley\"");
+    char toml[1024], tail[256];
+    format(toml, sizeof toml, WITH_RUN("dt = \"1/8\"\nt_end = 30\nattitude = [\"%s\", \"%s\"]\n"),
+           attitude_methods[0], attitude_methods[0]);
+    format(tail, sizeof tail, ": run.attitude[1]: duplicate method \"%s\"", attitude_methods[0]);
+    expect_error(toml, tail);
 }
 
 Test(scene_errors, rejects_a_duplicate_dynamics_method)
@@ -728,7 +772,7 @@ Test(scene_errors, rejects_an_output_folder_that_cannot_be_created)
 {
     struct workdir w;
     workdir_open(&w);
-    write_text(w.scene, paper_s4);
+    write_text(w.scene, paper_s4());
     char blocker[PATH_MAX_LEN];
     join(blocker, w.dir, "blocker");
     write_text(blocker, "");
