@@ -134,6 +134,18 @@ static char *replace(const char *src, const char *from, const char *to)
 
 #define PAPER_S4_TOML SOK3_SOURCE_DIR "/scenes/paper_s4.toml"
 
+/* The attitude methods (all of which paper_s4 lists) and whether each integrates the MRP s, from
+   the runtime's table (runtime/include/sok3/methods.def). */
+static const struct {
+    const char *name;
+    int mrp;
+} attitude_methods[] = {
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, mrp},
+#include "../runtime/include/sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
+enum { NATTITUDE = sizeof attitude_methods / sizeof attitude_methods[0] };
+
 /* ------------------------------------------------------------------------------------ */
 /* list, info, --help                                                                   */
 
@@ -446,9 +458,13 @@ Test(cli, a_resolved_scene_runs_as_its_scene_file, .init = workdir_make, .fini =
 {
     char resolved[PROC_PATH_LEN];
     write_resolved(resolved, PAPER_S4_TOML);
-    const char *const variants[][3] = {{"--every", "8", NULL}, {"--method", "munthe_kaas", NULL},
-                                       {"--attitude", "buss", NULL}};
-    for (int i = 0; i < 3; ++i) {
+    /* and --attitude with every method: the optional kernels they need come along */
+    const char *variants[2 + NATTITUDE][3] = {{"--every", "8", NULL}, {"--method", "munthe_kaas", NULL}};
+    for (int k = 0; k < NATTITUDE; ++k) {
+        variants[2 + k][0] = "--attitude";
+        variants[2 + k][1] = attitude_methods[k].name;
+    }
+    for (int i = 0; i < 2 + NATTITUDE; ++i) {
         struct proc_output a = sok3("run", PAPER_S4_TOML, variants[i][0], variants[i][1], NULL);
         struct proc_output b = sok3("run", resolved, variants[i][0], variants[i][1], NULL);
         struct proc_output c = sok3("run", "paper_s4", variants[i][0], variants[i][1], NULL);
@@ -572,15 +588,15 @@ static void expect_attitude_columns(const char *method, int mrp)
 
 Test(cli, run_with_an_attitude_method_appends_the_quaternion, .init = workdir_make, .fini = workdir_remove)
 {
-    const char *const quaternion_methods[] = {"akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper"};
-    for (int i = 0; i < 6; ++i) expect_attitude_columns(quaternion_methods[i], 0);
-    expect_attitude_columns("mrp_heun", 1);
-    expect_attitude_columns("rk4", 1);
+    for (int k = 0; k < NATTITUDE; ++k)
+        expect_attitude_columns(attitude_methods[k].name, attitude_methods[k].mrp);
 }
 
 Test(cli, attitude_errors_are_status_2, .init = workdir_make, .fini = workdir_remove)
 {
     expect_usage_error(sok3("run", "paper_s4", "--attitude", "euler", NULL), "unknown attitude method");
-    expect_usage_error(sok3("run", "stabilized_s7", "--attitude", "buss", NULL), "attitude method the scene lacks");
+    for (int k = 0; k < NATTITUDE; ++k) /* stabilized_s7 lists no attitude method */
+        expect_usage_error(sok3("run", "stabilized_s7", "--attitude", attitude_methods[k].name, NULL),
+                           "attitude method the scene lacks");
     expect_usage_error(sok3("run", "paper_s4", "--attitude", NULL), "missing attitude value");
 }
