@@ -199,7 +199,7 @@ std::vector<kernel> kernels_for(const derivation &d, const std::vector<std::stri
     unsigned needs = 0;
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
     if (contains(dynamics, #name)) needs |= (kernels);
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     if (contains(attitude, #name)) needs |= (kernels);
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
@@ -509,7 +509,7 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
     unsigned methods = 0;
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
     if (contains(info_.dynamics, #name)) methods |= 1u << (bit);
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     if (contains(info_.attitude, #name)) methods |= 1u << (bit);
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD

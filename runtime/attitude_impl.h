@@ -141,7 +141,7 @@ SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3
 /* ---- the common part of every step ---- */
 
 /* The kernels each method calls: the last column of sok3/methods.def, as needs_<name>. */
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) static const unsigned SOK3_F(needs_##name) = (kernels);
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) static const unsigned SOK3_F(needs_##name) = (kernels);
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 
@@ -471,13 +471,13 @@ static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_w
 
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
 
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) \
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
     const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_##name) = {#name, order, SOK3_METHOD_##NAME, mrp, SOK3_F(name##_step)};
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 
 const SOK3_F(sok3_attitude_method) *const SOK3_F(sok3_attitude_methods)[] = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels) &SOK3_F(sok3_attitude_##name),
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) &SOK3_F(sok3_attitude_##name),
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 };
