@@ -12,10 +12,13 @@ target_compile_options(sok3gen PRIVATE ${SOK3_CXX_FLAGS})
 target_compile_definitions(sok3gen PRIVATE SOK3_TEMPLATE_DIR="${PROJECT_SOURCE_DIR}/templates")
 
 # `cmake --build build --target regenerate`: rewrite generated/ from scenes/ and templates/
-# (the demo scenes are listed once, in apps/sok3/CMakeLists.txt).
+# (the demo models and scenes are listed once, in CMakeLists.txt).
 set(regen_commands "")
-foreach(s IN LISTS SOK3_SCENES)
-  list(APPEND regen_commands COMMAND sok3gen ${PROJECT_SOURCE_DIR}/scenes/${s}.toml -o ${PROJECT_SOURCE_DIR}/generated/${s})
+foreach(m IN LISTS SOK3_MODELS)
+  set(files ${SOK3_MODEL_SCENES_${m}})
+  list(TRANSFORM files PREPEND ${PROJECT_SOURCE_DIR}/scenes/)
+  list(TRANSFORM files APPEND .toml)
+  list(APPEND regen_commands COMMAND sok3gen ${files} -o ${PROJECT_SOURCE_DIR}/generated/${m})
 endforeach()
 add_custom_target(regenerate ${regen_commands}
   COMMAND sok3gen --parametric -o ${PROJECT_SOURCE_DIR}/generated/parametric

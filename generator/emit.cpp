@@ -329,6 +329,7 @@ class model_emitter {
     std::string slot_index(size_t i) const { return "SOK3_" + upper(info_.name) + "_PAR_" + upper(par_->slots()[i].name); }
     std::string slot_enum();
     std::map<std::string, std::string> descriptor_values() const;
+    std::string scene_descriptors(std::string &declarations) const;
 
     const derivation &d_;
     const model_info &info_;
@@ -337,6 +338,7 @@ class model_emitter {
     const std::string prefix_;
     canon canon_;
     std::vector<named_value> meanings_;
+    std::map<std::string, op_count> ops_;  // per kernel, once emitted
     std::unique_ptr<par_block> par_;  // parametric only
     std::vector<kernel> kernels_;     // the catalogue's (parametric: over par[])
     kernel diagonals_, bind_;         // parametric only
@@ -514,11 +516,7 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
 #undef SOK3_ATTITUDE_METHOD
-    v["TYPE"] = "SOK3_F(sok3_model)";
-    v["SYMBOL"] = "SOK3_F(sok3_" + info_.name + ")";
     v["NAME"] = info_.name;
-    v["DESCRIPTION"] = c_string(info_.description);
-    v["PARAMETRIC"] = info_.parametric ? "1" : "0";
     v["NPAR"] = "SOK3_" + upper(info_.name) + "_NPAR";
     v["METHODS"] = std::to_string(methods) + "u";
     v["INERTIA"] = arr(d_.inertia, 3);
@@ -526,10 +524,6 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
     v["KDIAG"] = arr(kd, 3);
     v["SDIAG"] = arr(sd, 3);
     v["GDIAG"] = arr(gd, 3);
-    v["PI0"] = arr(info_.pi0, 3);
-    v["ATTITUDE0"] = arr(info_.attitude0, 4);
-    v["DT"] = info_.parametric ? "0" : c_number(info_.dt);
-    v["T_END"] = info_.parametric ? "0" : c_number(info_.t_end);
     // One field per row of sok3/kernels.def: the kernel, or NULL if the model has none.
     std::string fields;
     for (const kernel_row &row : kernel_table()) {
@@ -538,7 +532,43 @@ std::map<std::string, std::string> model_emitter::descriptor_values() const
         fields += "    ." + row.name + " = " + f + ",\n";
     }
     v["KERNELS"] = fields;
+    std::string ops;
+    for (const kernel_row &row : kernel_table()) {
+        auto it = ops_.find(row.name);
+        if (it == ops_.end()) continue;
+        std::string name = row.name;
+        ops += std::string(ops.empty() ? "" : ", ") + "[SOK3_KERNEL_" + upper(name) + "] = " + std::to_string(it->second.cse);
+    }
+    v["OPS"] = ops;
     return v;
+}
+
+// The system of a specialised model and its scenes (templates system.c.in, scene.c.in); their
+// prototype lines for the header's stamp macro go to declarations.
+std::string model_emitter::scene_descriptors(std::string &declarations) const
+{
+    if (info_.parametric) return "";
+    const std::map<std::string, std::string> dv = descriptor_values();
+    std::string out = fill(tmpl(templates_, "system.c.in"), dv);
+    declarations += "    extern const sok3_system##S sok3_" + info_.name + "_system##S; \\\n";
+    auto arr = [](const ex *e, int n) {
+        std::string o = "{";
+        for (int i = 0; i < n; ++i) o += (i ? ", " : "") + c_number(e[i]);
+        return o + "}";
+    };
+    for (const scene_info &sc : info_.scenes) {
+        std::map<std::string, std::string> v = dv;
+        v["SCENE"] = sc.name;
+        v["SCENE_FILE"] = sc.file;
+        v["DESCRIPTION"] = c_string(sc.description);
+        v["PI0"] = arr(sc.pi0, 3);
+        v["ATTITUDE0"] = arr(sc.attitude0, 4);
+        v["DT"] = c_number(sc.dt);
+        v["T_END"] = c_number(sc.t_end);
+        out += fill(tmpl(templates_, "scene.c.in"), v);
+        declarations += "    extern const sok3_scene##S sok3_scene_" + sc.name + "##S; \\\n";
+    }
+    return out;
 }
 
 emission model_emitter::run(const derivation &symbolic, const std::vector<certificate> &certs)
@@ -560,10 +590,14 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
         definitions += kt.def;
         out.ops[k->name] = kt.ops;
     }
+    ops_ = out.ops;
     std::map<std::string, std::string> dv = descriptor_values();
     dv["CERTIFICATES"] = cert_lines;
+    std::string scene_decls;
+    const std::string descriptors = fill(tmpl(templates_, "descriptor.c.in"), dv) + scene_descriptors(scene_decls);
     const std::string api = "SOK3_" + upper(info_.name) + "_API";
-    std::string declarations = "#define " + api + "(R, S) \\\n" + stamp + "    extern const sok3_model##S sok3_" + info_.name + "##S\n";
+    std::string declarations = "#define " + api + "(R, S) \\\n" + stamp + scene_decls + "    extern const sok3_model##S sok3_" +
+                               info_.name + "##S\n";
     std::string instances;
     for (const std::string &pname : info_.precision) {
         const bool quad = pname == "float128";
@@ -590,7 +624,7 @@ emission model_emitter::run(const derivation &symbolic, const std::vector<certif
                                                {"DECLARATIONS", declarations},
                                                {"INSTANCES", instances},
                                                {"DEFINITIONS", definitions},
-                                               {"DESCRIPTORS", fill(tmpl(templates_, "descriptor.c.in"), dv)}};
+                                               {"DESCRIPTORS", descriptors}};
     out.header = fill(tmpl(templates_, "model.h.in"), v);
     out.source = fill(tmpl(templates_, "model.c.in"), v);
     out.impl = fill(tmpl(templates_, "model_impl.h.in"), v);

@@ -79,14 +79,19 @@ struct emission {
     std::map<std::string, op_count> ops;      // per kernel
 };
 
+// A scene of the model: its descriptor sok3_scene_<name> (exact values).
+struct scene_info {
+    std::string name, description, file;  // file: the scene file's name
+    GiNaC::ex pi0[3], attitude0[4], dt, t_end;
+};
+
 struct model_info {
-    std::string name, description;
+    std::string name, description;  // description: the parametric model's only
     bool parametric = false;
     std::string command;     // the generator command, for the banner
     std::string input_hash;  // hex hash of the inputs (scene text, templates, generator version)
-    std::vector<std::string> dynamics, attitude, precision;
-    // Scene values (specialised only), exact:
-    GiNaC::ex pi0[3], attitude0[4], dt, t_end;
+    std::vector<std::string> dynamics, attitude, precision;  // the union over the scenes
+    std::vector<scene_info> scenes;                          // specialised only
 };
 
 // templates: the contents of templates/*.in by file name.

@@ -1,6 +1,8 @@
 // sok3gen: scene file -> certified, specialised C kernels (and the parametric model).
 //
-//   sok3gen SCENE.toml -o DIR       kernels for one scene: DIR/sok3_<name>{.h,.c,_impl.h}, <name>.audit.md
+//   sok3gen SCENE.toml... -o DIR    the model of the scenes (one body and gains; the scenes' `model`
+//                                   key, default their name) and their scene descriptors:
+//                                   DIR/sok3_<model>{.h,.c,_impl.h}, DIR/<model>.audit.md
 //   sok3gen --parametric -o DIR     the parametric model (I, eps bound at run time)
 //   sok3gen --resolve SCENE.toml    the validated scene as numbers only, on stdout (resolve.hpp)
 //
@@ -20,6 +22,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
@@ -30,11 +33,12 @@
 namespace {
 
 const char *const usage =
-    "usage: sok3gen SCENE.toml -o DIR [--templates DIR]\n"
+    "usage: sok3gen SCENE.toml... -o DIR [--templates DIR]\n"
     "       sok3gen --parametric -o DIR [--templates DIR]\n"
     "       sok3gen --resolve SCENE.toml\n"
-    "Derives the SO_K(3) kernels symbolically (GiNaC), certifies them and writes\n"
-    "DIR/sok3_<name>.h, DIR/sok3_<name>.c, DIR/sok3_<name>_impl.h and DIR/<name>.audit.md.\n"
+    "Derives the SO_K(3) kernels symbolically (GiNaC), certifies them and writes the model\n"
+    "of the scenes (they must name one model: one body and gains) with their scene\n"
+    "descriptors: DIR/sok3_<model>.h, .c, _impl.h and DIR/<model>.audit.md.\n"
     "  -o DIR            output folder (created if missing)\n"
     "  --parametric      the parametric model: I and eps are run-time inputs\n"
     "  --resolve         validate the scene and print it as numbers only (hexadecimal\n"
@@ -158,9 +162,31 @@ std::string write_all(const std::string &dir, const std::vector<output_file> &fi
     return "";
 }
 
+// The scenes of one sok3gen run name one model, so they must have one body and gains.
+void check_one_model(const std::vector<sok3::scene> &scenes)
+{
+    for (const sok3::scene &sc : scenes) {
+        const sok3::scene &a = scenes[0];
+        if (sc.model != a.model)
+            throw usage_error(sc.path + ": model \"" + sc.model + "\" is not " + a.path + "'s \"" + a.model +
+                              "\" (one run writes one model)");
+        for (int i = 0; i < 3; ++i) {
+            if (!GiNaC::normal(sc.inertia[i] - a.inertia[i]).is_zero())
+                throw usage_error(sc.path + ": body.inertia differs from " + a.path + "'s, and both name the model \"" +
+                                  a.model + "\"");
+            if (!GiNaC::normal(sc.gains[i] - a.gains[i]).is_zero())
+                throw usage_error(sc.path + ": control.gains differs from " + a.path + "'s, and both name the model \"" +
+                                  a.model + "\"");
+        }
+        for (const sok3::scene &b : scenes)
+            if (&b != &sc && b.name == sc.name) throw usage_error(sc.path + ": the scene \"" + sc.name + "\" is given twice");
+    }
+}
+
 int run(int argc, char **argv)
 {
-    std::string scene_path, out_dir, template_dir = default_template_dir();
+    std::vector<std::string> scene_paths;
+    std::string out_dir, template_dir = default_template_dir();
     bool parametric = false, quiet = false, resolve = false;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -181,30 +207,28 @@ int run(int argc, char **argv)
             quiet = true;
         } else if (!a.empty() && a[0] == '-') {
             throw usage_error(a + ": unknown option");
-        } else if (scene_path.empty()) {
-            scene_path = a;
         } else {
-            throw usage_error(a + ": more than one scene file");
+            scene_paths.push_back(a);
         }
     }
     if (resolve) {
         if (parametric || !out_dir.empty()) throw usage_error("--resolve takes a scene file only (no -o, no --parametric)");
-        if (scene_path.empty()) throw usage_error("--resolve: a scene file is required");
-        const sok3::scene sc = sok3::load_scene(scene_path);
-        const std::string text = sok3::resolved_scene(sc, "sok3gen --resolve " + basename_of(scene_path));
+        if (scene_paths.size() != 1) throw usage_error("--resolve takes one scene file");
+        const sok3::scene sc = sok3::load_scene(scene_paths[0]);
+        const std::string text = sok3::resolved_scene(sc, "sok3gen --resolve " + basename_of(scene_paths[0]));
         std::fwrite(text.data(), 1, text.size(), stdout);
         if (std::fflush(stdout) != 0 || std::ferror(stdout))
             throw usage_error(std::string("standard output: ") + std::strerror(errno));
         return 0;
     }
     if (out_dir.empty()) throw usage_error("-o DIR is required");
-    if (parametric == !scene_path.empty())
+    if (parametric == !scene_paths.empty())
         throw usage_error(parametric ? "--parametric takes no scene file" : "a scene file (or --parametric) is required");
 
     const auto t0 = std::chrono::steady_clock::now();
     std::map<std::string, std::string> templates;
     std::string hashed;
-    for (const char *name : {"descriptor.c.in", "kernel.c.in", "model.c.in", "model.h.in", "model_impl.h.in"}) {
+    for (const char *name : {"descriptor.c.in", "kernel.c.in", "model.c.in", "model.h.in", "model_impl.h.in", "scene.c.in", "system.c.in"}) {
         std::string text;
         const std::string p = template_dir + "/" + name;
         if (!read_file(p, text)) throw usage_error(p + ": cannot read template: " + std::strerror(errno));
@@ -213,8 +237,9 @@ int run(int argc, char **argv)
     }
 
     sok3::model_info info;
-    sok3::scene sc;
-    if (!parametric) sc = sok3::load_scene(scene_path);  // bad input fails before any work
+    std::vector<sok3::scene> scenes;
+    for (const std::string &p : scene_paths) scenes.push_back(sok3::load_scene(p));  // bad input fails before any work
+    check_one_model(scenes);
     const std::string unusable = prepare_folder(out_dir, false);
     if (!unusable.empty()) throw usage_error(out_dir + ": output folder: " + unusable);
     sok3::derivation symbolic = sok3::derive();
@@ -230,18 +255,32 @@ int run(int argc, char **argv)
         info.precision = sok3::precision_names;
         hashed += "parametric";
     } else {
-        info.name = sc.name;
-        info.description = sc.description;
-        info.command = "sok3gen " + basename_of(scene_path) + " -o " + basename_of(out_dir);
-        info.dynamics = sc.dynamics;
-        info.attitude = sc.attitude;
-        info.precision = sc.precision;
-        for (int i = 0; i < 3; ++i) info.pi0[i] = sc.pi0[i];
-        for (int i = 0; i < 4; ++i) info.attitude0[i] = sc.attitude0[i];
-        info.dt = sc.dt;
-        info.t_end = sc.t_end;
-        hashed += sc.text;
-        d = sok3::specialise(symbolic, sc.inertia, sc.gains);
+        const sok3::scene &first = scenes[0];
+        info.name = first.model;
+        info.command = "sok3gen";
+        for (const sok3::scene &sc : scenes) {
+            info.command += " " + basename_of(sc.path);
+            hashed += sc.text;
+            sok3::scene_info si{sc.name, sc.description, basename_of(sc.path), {}, {}, sc.dt, sc.t_end};
+            for (int i = 0; i < 3; ++i) si.pi0[i] = sc.pi0[i];
+            for (int i = 0; i < 4; ++i) si.attitude0[i] = sc.attitude0[i];
+            info.scenes.push_back(si);
+        }
+        info.command += " -o " + basename_of(out_dir);
+        // The model serves every method and type one of its scenes asks for, in the tables' order.
+        auto add_all = [&](const std::vector<std::string> &names, std::vector<std::string> sok3::scene::*field,
+                           std::vector<std::string> &to) {
+            for (const std::string &n : names)
+                for (const sok3::scene &sc : scenes)
+                    if (std::find((sc.*field).begin(), (sc.*field).end(), n) != (sc.*field).end()) {
+                        to.push_back(n);
+                        break;
+                    }
+        };
+        add_all(sok3::dynamics_names, &sok3::scene::dynamics, info.dynamics);
+        add_all(sok3::attitude_names, &sok3::scene::attitude, info.attitude);
+        add_all(sok3::precision_names, &sok3::scene::precision, info.precision);
+        d = sok3::specialise(symbolic, first.inertia, first.gains);
         std::vector<sok3::certificate> sc_certs = sok3::certify(d);
         for (size_t i = 0; i < certs.size(); ++i) certs[i].passed = certs[i].passed && sc_certs[i].passed;
     }

@@ -454,6 +454,7 @@ void reject_unknown_keys(const std::string &path, const toml::table &root)
 {
     static const std::map<std::string, std::vector<std::string>> allowed = {
         {"name", {}},
+        {"model", {}},
         {"description", {}},
         {"body", {"inertia"}},
         {"control", {"gains"}},
@@ -513,6 +514,14 @@ scene load_scene(const std::string &path)
         if (!is_c_identifier(s.name)) r.fail("name", quote(s.name) + " is not a C identifier");
         if (s.name == "parametric")
             r.fail("name", quote(s.name) + " is reserved for the parametric model");
+        s.model = s.name;
+        if (const toml::node *m = root.get("model")) {
+            if (!m->is_string()) r.fail("model", "expected a string");
+            s.model = m->as_string()->get();
+            if (!is_c_identifier(s.model)) r.fail("model", quote(s.model) + " is not a C identifier");
+            if (s.model == "parametric")
+                r.fail("model", quote(s.model) + " is reserved for the parametric model");
+        }
         const toml::node *d = root.get("description");
         if (d != nullptr) {
             if (!d->is_string()) r.fail("description", "expected a string");

@@ -28,7 +28,9 @@ extern const std::vector<std::string> precision_names;  // double, long_double, 
 struct scene {
     std::string path;         // as given on the command line (used in messages only)
     std::string text;         // the file's bytes (hashed into the banner)
-    std::string name;         // a C identifier
+    std::string name;         // a C identifier: the scene descriptor sok3_scene_<name>
+    std::string model;        // the generated model it uses (default: name); scenes that share
+                              // one must have the same body and gains (sok3gen checks)
     std::string description;  // may be empty
     GiNaC::ex inertia[3];     // I1 > I2 > I3 > 0, I_i + I_j >= I_k
     GiNaC::ex gains[3];       // eps_i of eq. (4); eps_i != 1

@@ -188,13 +188,13 @@ int SOK3_F(sok3_attitude_init)(SOK3_F(sok3_attitude_state) *st, const SOK3_R q0[
 /* Arguments, the kernels `needs` (needs_<method>) and settings; the unit quaternion; for the MRP
  * methods (sign != NULL) the s of the state (finite, |s| <= 1 + unit_tol, the attitude of q) and
  * *sign with q = sign quat_from_mrp(s); finally dt and the momenta. */
-static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(check_)(const SOK3_SYSTEM *sys, const SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                           const SOK3_R pi_n[3], const SOK3_R pi_np1[3], const SOK3_F(sok3_attitude_state) *st,
                           unsigned needs, int *sign)
 {
-    if (!m || !w || !pi_n || !pi_np1 || !st) return SOK3_EINVAL;
-    if (!SOK3_F(has_kernels_)(m, needs)) return SOK3_EINVAL;
-    if (m->parametric && !m->par) return SOK3_EINVAL;
+    if (!sys || !w || !pi_n || !pi_np1 || !st) return SOK3_EINVAL;
+    if (!SOK3_F(has_kernels_)(sys->model, needs)) return SOK3_EINVAL;
+    if (sys->model->npar && !sys->par) return SOK3_EINVAL;
     if (!(w->tol > 0) || w->max_iter < 1 || !(w->unit_tol > 0 && w->unit_tol < 1)) return SOK3_EINVAL;
     const SOK3_R *q = st->q;
     const SOK3_R n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
@@ -210,9 +210,9 @@ static int SOK3_F(check_)(const SOK3_MODEL *m, const SOK3_F(sok3_attitude_worksp
     return SOK3_OK;
 }
 
-static int SOK3_F(omega_)(const SOK3_MODEL *m, const SOK3_R pi[3], SOK3_R om[3])
+static int SOK3_F(omega_)(const SOK3_SYSTEM *sys, const SOK3_R pi[3], SOK3_R om[3])
 {
-    m->omega(m->par, pi, om);
+    sys->model->omega(sys->par, pi, om);
     return SOK3_F(finite_n)(om, 3) ? SOK3_OK : SOK3_ENONFINITE;
 }
 
@@ -262,22 +262,22 @@ static int SOK3_F(commit_s_)(SOK3_F(sok3_attitude_workspace) *w, SOK3_F(sok3_att
 
 /* ---- Method I: MRP ---- */
 
-static int SOK3_F(mrp_rate_)(const SOK3_MODEL *m, const SOK3_R s[3], const SOK3_R om[3], SOK3_R sdot[3])
+static int SOK3_F(mrp_rate_)(const SOK3_SYSTEM *sys, const SOK3_R s[3], const SOK3_R om[3], SOK3_R sdot[3])
 {
-    m->mrp_rate(m->par, s, om, sdot);
+    sys->model->mrp_rate(sys->par, s, om, sdot);
     return SOK3_F(finite_n)(sdot, 3);
 }
 
-static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(mrp_heun_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                  const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_mrp_heun), &sign);
+    int sign = 1, rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, SOK3_F(needs_mrp_heun), &sign);
     SOK3_R om0[3], om1[3], k1[3], k2[3], sp[3], s1[3];
     if (rc) return SOK3_F(fail_)(w, rc);
-    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1))) return SOK3_F(fail_)(w, rc);
-    if (!SOK3_F(mrp_rate_)(m, st->s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if ((rc = SOK3_F(omega_)(sys, pi_n, om0)) || (rc = SOK3_F(omega_)(sys, pi_np1, om1))) return SOK3_F(fail_)(w, rc);
+    if (!SOK3_F(mrp_rate_)(sys, st->s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) sp[i] = st->s[i] + dt * k1[i];
-    if (!SOK3_F(mrp_rate_)(m, sp, om1, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (!SOK3_F(mrp_rate_)(sys, sp, om1, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) s1[i] = st->s[i] + dt / 2 * (k1[i] + k2[i]);
     return SOK3_F(commit_s_)(w, st, s1, sign);
 }
@@ -285,60 +285,60 @@ static int SOK3_F(mrp_heun_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_works
 /* RK4 on s_dot = B(s) Omega(t). Omega(t_n + dt/2) = I^-1 Pi_m with Pi_m the cubic Hermite
  * interpolant at the midpoint, (Pi_n + Pi_{n+1})/2 + dt/8 (Pi_dot_n - Pi_dot_{n+1}): its error
  * is O(dt^4), so the stages keep the method's order 4 (the linear interpolant would cut it to 2). */
-static int SOK3_F(rk4_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+static int SOK3_F(rk4_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                             const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int sign = 1, rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_rk4), &sign);
+    int sign = 1, rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, SOK3_F(needs_rk4), &sign);
     SOK3_R om0[3], om1[3], omm[3], d0[3], d1[3], pim[3], k1[3], k2[3], k3[3], k4[3], y[3], s1[3];
     const SOK3_R *s = st->s;
     if (rc) return SOK3_F(fail_)(w, rc);
-    m->rhs(m->par, pi_n, d0);
-    m->rhs(m->par, pi_np1, d1);
+    sys->model->rhs(sys->par, pi_n, d0);
+    sys->model->rhs(sys->par, pi_np1, d1);
     for (int i = 0; i < 3; ++i) pim[i] = (pi_n[i] + pi_np1[i]) / 2 + dt / 8 * (d0[i] - d1[i]);
     if (!SOK3_F(finite_n)(pim, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
-    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1)) ||
-        (rc = SOK3_F(omega_)(m, pim, omm)))
+    if ((rc = SOK3_F(omega_)(sys, pi_n, om0)) || (rc = SOK3_F(omega_)(sys, pi_np1, om1)) ||
+        (rc = SOK3_F(omega_)(sys, pim, omm)))
         return SOK3_F(fail_)(w, rc);
-    if (!SOK3_F(mrp_rate_)(m, s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (!SOK3_F(mrp_rate_)(sys, s, om0, k1)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) y[i] = s[i] + dt / 2 * k1[i];
-    if (!SOK3_F(mrp_rate_)(m, y, omm, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (!SOK3_F(mrp_rate_)(sys, y, omm, k2)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) y[i] = s[i] + dt / 2 * k2[i];
-    if (!SOK3_F(mrp_rate_)(m, y, omm, k3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (!SOK3_F(mrp_rate_)(sys, y, omm, k3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) y[i] = s[i] + dt * k3[i];
-    if (!SOK3_F(mrp_rate_)(m, y, om1, k4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
+    if (!SOK3_F(mrp_rate_)(sys, y, om1, k4)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     for (int i = 0; i < 3; ++i) s1[i] = s[i] + dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     return SOK3_F(commit_s_)(w, st, s1, sign);
 }
 
 /* ---- Method II: Austin-Krishnaprasad-Wang ---- */
 
-static int SOK3_F(omega_mid_)(const SOK3_MODEL *m, const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_R om[3])
+static int SOK3_F(omega_mid_)(const SOK3_SYSTEM *sys, const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_R om[3])
 {
     SOK3_R om0[3], om1[3];
     int rc;
-    if ((rc = SOK3_F(omega_)(m, pi_n, om0)) || (rc = SOK3_F(omega_)(m, pi_np1, om1))) return rc;
+    if ((rc = SOK3_F(omega_)(sys, pi_n, om0)) || (rc = SOK3_F(omega_)(sys, pi_np1, om1))) return rc;
     for (int i = 0; i < 3; ++i) om[i] = (om0[i] + om1[i]) / 2;
     return SOK3_OK;
 }
 
-static int SOK3_F(akw_cayley_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(akw_cayley_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                    const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_cayley), NULL);
+    int rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_cayley), NULL);
     SOK3_R om[3], x[3], r[4], q[4];
-    if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
+    if (rc || (rc = SOK3_F(omega_mid_)(sys, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
     for (int i = 0; i < 3; ++i) x[i] = dt / 2 * om[i];
     SOK3_F(sok3_quat_from_cayley)(x, r);
     SOK3_F(sok3_quat_mul)(st->q, r, q);
     return SOK3_F(commit_q_)(w, st, q, 0);
 }
 
-static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(akw_exp_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                 const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_exp), NULL);
+    int rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, SOK3_F(needs_akw_exp), NULL);
     SOK3_R om[3], x[3], r[4], q[4];
-    if (rc || (rc = SOK3_F(omega_mid_)(m, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
+    if (rc || (rc = SOK3_F(omega_mid_)(sys, pi_n, pi_np1, om))) return SOK3_F(fail_)(w, rc);
     for (int i = 0; i < 3; ++i) x[i] = dt * om[i];
     SOK3_F(sok3_quat_from_rotvec)(x, r);
     SOK3_F(sok3_quat_mul)(st->q, r, q);
@@ -355,17 +355,17 @@ static int SOK3_F(akw_exp_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_worksp
  * dt^3/6 Omega_ddot beside it; the two truncations differ at third order only, and Buss's is the
  * more accurate on the paper's scene: error 6.4e-3 against 6.3e-2 without the term at dt = 2^-3.) */
 
-static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+static int SOK3_F(buss_)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                          const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper, unsigned needs)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, needs, NULL);
+    int rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, needs, NULL);
     SOK3_R om[3], omd[3], c[3], x[3], r[4], q[4];
-    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om))) return SOK3_F(fail_)(w, rc);
+    if (rc || (rc = SOK3_F(omega_)(sys, pi_n, om))) return SOK3_F(fail_)(w, rc);
     if (paper) { /* line 4 as printed: I^-1 (Pi x I^-1 Pi), the torque left out */
         SOK3_F(cross3)(pi_n, om, c);
-        m->omega(m->par, c, omd);
+        sys->model->omega(sys->par, c, omd);
     } else {
-        m->omega_dot(m->par, pi_n, omd);
+        sys->model->omega_dot(sys->par, pi_n, omd);
     }
     if (!SOK3_F(finite_n)(omd, 3)) return SOK3_F(fail_)(w, SOK3_ENONFINITE);
     SOK3_F(cross3)(omd, om, c);
@@ -375,16 +375,16 @@ static int SOK3_F(buss_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w
     return SOK3_F(commit_q_)(w, st, q, 0);
 }
 
-static int SOK3_F(buss_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+static int SOK3_F(buss_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                              const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_buss));
+    return SOK3_F(buss_)(sys, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_buss));
 }
 
-static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(buss_paper_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                    const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(buss_)(m, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_buss_paper));
+    return SOK3_F(buss_)(sys, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_buss_paper));
 }
 
 /* ---- Method IV: Hairer's symmetric projection (Algorithm 4) ----
@@ -403,13 +403,13 @@ static int SOK3_F(buss_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_wor
  *   dmu = (2 q_n.F1 - F2) / (8 |q_n|^2),   dy = -F1 + 4 q_n dmu.
  * (Its solution is phi/|phi|.)
  * The paper's (67) evaluates f at t_n at both ends: Omega_{n+1} replaced by Omega_n. */
-static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
+static int SOK3_F(hairer_)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                            const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st, int paper, unsigned needs)
 {
-    int rc = SOK3_F(check_)(m, w, dt, pi_n, pi_np1, st, needs, NULL);
+    int rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, needs, NULL);
     SOK3_R om0[3], om1[3], a[4], b[4], phi[4], y[4], mu = 0;
     const SOK3_R *q = st->q;
-    if (rc || (rc = SOK3_F(omega_)(m, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(m, pi_np1, om1))))
+    if (rc || (rc = SOK3_F(omega_)(sys, pi_n, om0)) || (!paper && (rc = SOK3_F(omega_)(sys, pi_np1, om1))))
         return SOK3_F(fail_)(w, rc);
     if (paper) memcpy(om1, om0, sizeof om1);
     const SOK3_R fb = 1 / (1 + dt * dt / 16 * SOK3_F(dot3)(om1, om1));
@@ -457,16 +457,16 @@ static int SOK3_F(hairer_)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) 
     return SOK3_F(commit_q_)(w, st, y, it);
 }
 
-static int SOK3_F(hairer_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(hairer_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_hairer));
+    return SOK3_F(hairer_)(sys, w, dt, pi_n, pi_np1, st, 0, SOK3_F(needs_hairer));
 }
 
-static int SOK3_F(hairer_paper_step)(const SOK3_MODEL *m, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+static int SOK3_F(hairer_paper_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
                                      const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
-    return SOK3_F(hairer_)(m, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_hairer_paper));
+    return SOK3_F(hairer_)(sys, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_hairer_paper));
 }
 
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
@@ -492,12 +492,12 @@ const SOK3_F(sok3_attitude_method) *SOK3_F(sok3_attitude_find)(const char *name)
     return NULL;
 }
 
-int SOK3_F(sok3_attitude_step)(const SOK3_F(sok3_attitude_method) *am, const SOK3_MODEL *m,
+int SOK3_F(sok3_attitude_step)(const SOK3_F(sok3_attitude_method) *am, const SOK3_SYSTEM *sys,
                                SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt, const SOK3_R pi_n[3],
                                const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
 {
     if (!am || !am->step) return SOK3_F(fail_)(w, SOK3_EINVAL);
-    return am->step(m, w, dt, pi_n, pi_np1, st);
+    return am->step(sys, w, dt, pi_n, pi_np1, st);
 }
 
 #undef FINITE

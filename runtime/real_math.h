@@ -5,7 +5,7 @@
  *     #include "real_math.h"
  *     #include "xxx_impl.h"
  *
- *   SOK3_MODEL, SOK3_WS   the model descriptor and the stepper workspace of the type
+ *   SOK3_MODEL, SOK3_SYSTEM, SOK3_WS   the model, the system and the stepper workspace of the type
  *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS
  *                         libm in the type: sqrt / sqrtl / libquadmath's sqrtq, ... (SUNDIALS'
  *                         SUNRsqrt), so libsok3 links libquadmath when binary128 exists. */
@@ -18,6 +18,7 @@
 #endif
 
 #undef SOK3_MODEL
+#undef SOK3_SYSTEM
 #undef SOK3_WS
 #undef SOK3_SQRT
 #undef SOK3_SIN
@@ -48,4 +49,5 @@
 #endif
 
 #define SOK3_MODEL SOK3_F(sok3_model)
+#define SOK3_SYSTEM SOK3_F(sok3_system)
 #define SOK3_WS SOK3_F(sok3_workspace)

@@ -38,9 +38,9 @@ static int SOK3_F(solve3_)(const SOK3_R j[9], const SOK3_R f[3], SOK3_R d[3])
 
 /* Does this step continue the workspace's history (sok3/stepper.h)? Exact comparisons: a
  * trajectory fed back its own output continues; anything else starts afresh. */
-static int SOK3_F(continues_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
+static int SOK3_F(continues_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
 {
-    return w->history_len > 0 && w->history_model == (const void *)m && w->history_dt == dt &&
+    return w->history_len > 0 && w->history_model == (const void *)sys && w->history_dt == dt &&
            w->history_pi[0] == pi[0] && w->history_pi[1] == pi[1] && w->history_pi[2] == pi[2];
 }
 
@@ -54,7 +54,7 @@ static int SOK3_F(uses_history_)(const SOK3_WS *w, int continues)
  * accepted x's, their order-p polynomial extrapolation; otherwise `predictor` fixed-point sweeps
  * of the midpoint equation pb = pi_n + dt/2 rhs(pb) from pb = pi_n, then x = dt S^-1 pb (no
  * sweep is dt S^-1 pi_n; the paper's "B = 0" start of (32) is half that, docs/MATH.md 5). */
-static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], int continues, SOK3_R x[3])
+static inline void SOK3_F(predict_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], int continues, SOK3_R x[3])
 {
     const int p = w->extrapolation;
     if (SOK3_F(uses_history_)(w, continues)) {
@@ -87,10 +87,10 @@ static inline void SOK3_F(predict_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_
     SOK3_R mid[3] = {pi[0], pi[1], pi[2]};
     for (int k = 0; k < w->predictor; ++k) {
         SOK3_R r[3];
-        m->rhs(m->par, mid, r);
+        sys->model->rhs(sys->par, mid, r);
         for (int i = 0; i < 3; ++i) mid[i] = pi[i] + dt / 2 * r[i];
     }
-    for (int i = 0; i < 3; ++i) x[i] = dt * mid[i] / m->sdiag[i];
+    for (int i = 0; i < 3; ++i) x[i] = dt * mid[i] / sys->sdiag[i];
 }
 
 /* The step's tolerances and the constants of the Newton bound (sok3/stepper.h), computed once
@@ -102,16 +102,16 @@ typedef struct {
     SOK3_R xscale, xtol, target, k, gamma, k1, k2;
 } SOK3_F(step_scales_);
 
-static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
+static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
 {
     SOK3_F(step_scales_) c;
     SOK3_R xscale = 0, pin = 0, sigma = 0, k = 0, gamma = 0;
     UNROLL3 for (int i = 0; i < 3; ++i) {
-        const SOK3_R si = 1 / SOK3_F(abs_)(m->sdiag[i]);
+        const SOK3_R si = 1 / SOK3_F(abs_)(sys->sdiag[i]);
         const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * si;
         const SOK3_R ap = SOK3_F(abs_)(pi[i]);
-        const SOK3_R ak = SOK3_F(abs_)(m->kdiag[i]);
-        const SOK3_R ag = SOK3_F(abs_)(m->gdiag[i]) / 4;
+        const SOK3_R ak = SOK3_F(abs_)(sys->kdiag[i]);
+        const SOK3_R ag = SOK3_F(abs_)(sys->gdiag[i]) / 4;
         xscale = v > xscale ? v : xscale;
         pin = ap > pin ? ap : pin;
         sigma = si > sigma ? si : sigma;
@@ -144,11 +144,11 @@ static inline int SOK3_F(newton_bound_accepts_)(const SOK3_F(step_scales_) *c, S
     return c->k2 > 0 && dlo > 0 && 2 * p >= dlo * dlo && lhs <= rhs && lhs * n <= c->target * rhs;
 }
 
-static int SOK3_F(check_args_)(const SOK3_MODEL *m, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
+static int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
 {
-    if (!m || !w || !pi) return SOK3_EINVAL;
-    if (!m->rhs || !m->coadjoint_cayley || (a && !m->cayley)) return SOK3_EINVAL;
-    if (m->parametric && !m->par) return SOK3_EINVAL;
+    if (!sys || !w || !pi) return SOK3_EINVAL;
+    if (!sys->model->rhs || !sys->model->coadjoint_cayley || (a && !sys->model->cayley)) return SOK3_EINVAL;
+    if (sys->model->npar && !sys->par) return SOK3_EINVAL;
     if (!(w->tol > 0) || w->max_iter < 1 || w->predictor < 0 || w->predictor > 64) return SOK3_EINVAL;
     if (w->extrapolation < 0 || w->extrapolation > 6 || w->history_len < 0 || w->history_len > 6 || w->history_head < 0 ||
         w->history_head > 5)
@@ -170,7 +170,7 @@ static int SOK3_F(check_det_)(SOK3_R det)
 /* Given the converged x and next = C(X) pi_n with its pole monitor (from ls_newton; NULL: computed
  * here by coadjoint_cayley): pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
  * state and the predictor history only when everything is finite. */
-static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
+static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
                                   SOK3_R *a, int iterations, int continues)
 {
     SOK3_R out[3], anew[9];
@@ -181,13 +181,13 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
             out[i] = next[i];
         }
     } else {
-        rc = SOK3_F(check_det_)(m->coadjoint_cayley(m->par, x, pi, out));
+        rc = SOK3_F(check_det_)(sys->model->coadjoint_cayley(sys->par, x, pi, out));
     }
     if (rc) return rc;
     if (!SOK3_F(finite3_)(out)) return SOK3_ENONFINITE;
     if (a) {
         SOK3_R c[9];
-        rc = SOK3_F(check_det_)(m->cayley(m->par, x, c));
+        rc = SOK3_F(check_det_)(sys->model->cayley(sys->par, x, c));
         if (rc) return rc;
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
@@ -211,7 +211,7 @@ static inline int SOK3_F(commit_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, co
     w->history_head = head;
     if (w->history_len < 6) w->history_len += 1;
     w->history_dt = dt;
-    w->history_model = (const void *)m;
+    w->history_model = (const void *)sys;
     w->steps += 1;
     w->iterations += (unsigned long)iterations;
     w->last_iterations = iterations;
@@ -231,39 +231,39 @@ enum newton_kind {
 /* The Newton iteration shared by both methods. Lewis-Simo runs on
  * the fused ls_newton kernel when the model has it (one call per iteration: the new iterate and
  * the momentum it commits), else on ls_residual with the 3x3 solve: the same iteration. */
-static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, enum newton_kind kind)
+static int SOK3_F(newton_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, enum newton_kind kind)
 {
-    int rc = SOK3_F(check_args_)(m, w, dt, pi, a);
-    if (rc == SOK3_OK && kind == NEWTON_LS && !m->ls_newton && !m->ls_residual) rc = SOK3_EINVAL;
-    if (rc == SOK3_OK && kind == NEWTON_MK_SIMPLIFIED && (!m->mk_residual || !m->mk_jacobian0)) rc = SOK3_EINVAL;
-    if (rc == SOK3_OK && kind == NEWTON_MK_FULL && (!m->mk_residual || !m->mk_jacobian)) rc = SOK3_EINVAL;
+    int rc = SOK3_F(check_args_)(sys, w, dt, pi, a);
+    if (rc == SOK3_OK && kind == NEWTON_LS && !sys->model->ls_newton && !sys->model->ls_residual) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == NEWTON_MK_SIMPLIFIED && (!sys->model->mk_residual || !sys->model->mk_jacobian0)) rc = SOK3_EINVAL;
+    if (rc == SOK3_OK && kind == NEWTON_MK_FULL && (!sys->model->mk_residual || !sys->model->mk_jacobian)) rc = SOK3_EINVAL;
     if (rc) {
         if (w) w->failures += 1;
         return rc;
     }
-    const int fused = kind == NEWTON_LS && m->ls_newton;
+    const int fused = kind == NEWTON_LS && sys->model->ls_newton;
     SOK3_R x[3], f[3], jac[9], dx[3], y[4], next[4];
-    const int continues = SOK3_F(continues_)(m, w, dt, pi);
-    const SOK3_F(step_scales_) c = SOK3_F(step_scales_of_)(m, w, dt, pi);
-    if (kind == NEWTON_MK_SIMPLIFIED) m->mk_jacobian0(m->par, pi, dt, jac);
+    const int continues = SOK3_F(continues_)(sys, w, dt, pi);
+    const SOK3_F(step_scales_) c = SOK3_F(step_scales_of_)(sys, w, dt, pi);
+    if (kind == NEWTON_MK_SIMPLIFIED) sys->model->mk_jacobian0(sys->par, pi, dt, jac);
     int it = 0;
     /* From the history when the step continues; if that start fails (it crossed the Cayley pole,
      * or Newton did not converge from it), once more from the sweeps: the history only speeds
      * the step up and never makes it fail. */
     for (int from_history = continues; from_history >= 0; --from_history) {
-        SOK3_F(predict_)(m, w, dt, pi, from_history, x);
+        SOK3_F(predict_)(sys, w, dt, pi, from_history, x);
         rc = SOK3_ENOCONV;
         SOK3_R n_prev = 0;
         for (int k = 1; k <= w->max_iter; ++k) {
             ++it;
             SOK3_R det;
             if (fused) {
-                det = m->ls_newton(m->par, x, pi, dt, y, next);
+                det = sys->model->ls_newton(sys->par, x, pi, dt, y, next);
             } else if (kind == NEWTON_LS) {
-                det = m->ls_residual(m->par, x, pi, dt, f, jac);
+                det = sys->model->ls_residual(sys->par, x, pi, dt, f, jac);
             } else {
-                det = m->mk_residual(m->par, x, pi, dt, f);
-                if (kind == NEWTON_MK_FULL && SOK3_F(check_det_)(det) == SOK3_OK) m->mk_jacobian(m->par, x, pi, dt, jac);
+                det = sys->model->mk_residual(sys->par, x, pi, dt, f);
+                if (kind == NEWTON_MK_FULL && SOK3_F(check_det_)(det) == SOK3_OK) sys->model->mk_jacobian(sys->par, x, pi, dt, jac);
             }
             int d = SOK3_F(check_det_)(det);
             if (d) {
@@ -329,7 +329,7 @@ static int SOK3_F(newton_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3
         if (rc != SOK3_ESINGULAR && rc != SOK3_ENOCONV) break;
         if (!from_history || !SOK3_F(uses_history_)(w, from_history)) break;
     }
-    if (rc == SOK3_OK) rc = SOK3_F(commit_)(m, w, dt, x, fused ? next : NULL, pi, a, it, continues);
+    if (rc == SOK3_OK) rc = SOK3_F(commit_)(sys, w, dt, x, fused ? next : NULL, pi, a, it, continues);
     if (rc) w->failures += 1;
     return rc;
 }
@@ -355,27 +355,17 @@ void SOK3_F(sok3_workspace_init)(SOK3_WS *w)
     w->history_model = NULL;
 }
 
-int SOK3_F(sok3_ls_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
+static int SOK3_F(lewis_simo_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
 {
-    return SOK3_F(newton_step_)(m, w, dt, pi, a, NEWTON_LS);
+    return SOK3_F(newton_step_)(sys, w, dt, pi, a, NEWTON_LS);
 }
 
-int SOK3_F(sok3_mk_step)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
+static int SOK3_F(munthe_kaas_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
 {
-    return SOK3_F(newton_step_)(m, w, dt, pi, a, w && w->full_newton ? NEWTON_MK_FULL : NEWTON_MK_SIMPLIFIED);
+    return SOK3_F(newton_step_)(sys, w, dt, pi, a, w && w->full_newton ? NEWTON_MK_FULL : NEWTON_MK_SIMPLIFIED);
 }
 
 /* The descriptors, from sok3/methods.def: each dynamics method's step is <name>_step_. */
-static int SOK3_F(lewis_simo_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
-{
-    return SOK3_F(sok3_ls_step)(m, w, dt, pi, a);
-}
-
-static int SOK3_F(munthe_kaas_step_)(const SOK3_MODEL *m, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
-{
-    return SOK3_F(sok3_mk_step)(m, w, dt, pi, a);
-}
-
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
     const SOK3_F(sok3_stepper) SOK3_F(sok3_##name) = {#name, order, SOK3_METHOD_##NAME, SOK3_F(name##_step_)};
 #include "sok3/methods.def"

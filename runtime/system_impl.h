@@ -1,22 +1,5 @@
-/* libsok3 (private): sok3_system_init and sok3_system_bind in SOK3_R, included by system.c once
+/* libsok3 (private): sok3_system_bind in SOK3_R, included by system.c once
  * per type after real_math.h. */
-
-int SOK3_F(sok3_system_init)(SOK3_SYSTEM *sys, const SOK3_MODEL *m)
-{
-    if (!sys || !m || m->npar != 0) return SOK3_EINVAL;
-    SOK3_SYSTEM s;
-    s.model = m;
-    s.par = NULL;
-    for (int i = 0; i < 3; ++i) {
-        s.inertia[i] = m->inertia[i];
-        s.gains[i] = m->gains[i];
-        s.kdiag[i] = m->kdiag[i];
-        s.sdiag[i] = m->sdiag[i];
-        s.gdiag[i] = m->gdiag[i];
-    }
-    *sys = s;
-    return SOK3_OK;
-}
 
 int SOK3_F(sok3_system_bind)(SOK3_SYSTEM *sys, const SOK3_MODEL *m, const SOK3_R inertia[3], const SOK3_R gains[3],
                              SOK3_R *par, size_t npar)

@@ -63,7 +63,7 @@ SOK3_F(sok3_sink) SOK3_F(sok3_memory_sink_make)(SOK3_F(sok3_memory_sink) *s, SOK
     return k;
 }
 
-static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3_R t, const SOK3_R pi[3],
+static int SOK3_F(emit)(const SOK3_SYSTEM *sys, const SOK3_F(sok3_sink) *sink, SOK3_R t, const SOK3_R pi[3],
                         const SOK3_F(sok3_attitude_method) *am, const SOK3_F(sok3_attitude_state) *att)
 {
     if (!sink) return SOK3_OK;
@@ -71,8 +71,8 @@ static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3
     memset(&r, 0, sizeof r);
     r.t = t;
     memcpy(r.pi, pi, sizeof r.pi);
-    r.energy = m->energy(m->par, pi);
-    r.casimir = m->casimir(m->par, pi);
+    r.energy = sys->model->energy(sys->par, pi);
+    r.casimir = sys->model->casimir(sys->par, pi);
     if (am && att) {
         r.has_attitude = 1;
         memcpy(r.q, att->q, sizeof r.q);
@@ -83,23 +83,23 @@ static int SOK3_F(emit)(const SOK3_MODEL *m, const SOK3_F(sok3_sink) *sink, SOK3
 }
 
 /* The driver: a (configuration) may be given only without an attitude method. */
-static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
+static int SOK3_F(drive)(const SOK3_SYSTEM *sys, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
                          const SOK3_F(sok3_attitude_method) *am, SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt,
                          long nsteps, long every, SOK3_R pi[3], SOK3_R a[9], SOK3_F(sok3_attitude_state) *att,
                          const SOK3_F(sok3_sink) *sink, long *done)
 {
     if (done) *done = 0;
-    if (!m || !stepper || !w || !pi || nsteps < 0 || every < 1 || (sink && !sink->write)) return SOK3_EINVAL;
+    if (!sys || !stepper || !w || !pi || nsteps < 0 || every < 1 || (sink && !sink->write)) return SOK3_EINVAL;
     if (am && (!aw || !att || a)) return SOK3_EINVAL;
-    int rc = SOK3_F(emit)(m, sink, 0, pi, am, att);
+    int rc = SOK3_F(emit)(sys, sink, 0, pi, am, att);
     if (rc) return rc;
     for (long n = 1; n <= nsteps; ++n) {
         SOK3_R before[3];
         memcpy(before, pi, sizeof before);
-        rc = stepper->step(m, w, dt, pi, a);
+        rc = stepper->step(sys, w, dt, pi, a);
         if (rc) return rc;
         if (am) {
-            rc = am->step(m, aw, dt, before, pi, att);
+            rc = am->step(sys, aw, dt, before, pi, att);
             if (rc) {
                 memcpy(pi, before, sizeof before); /* both at t = (n - 1) dt */
                 return rc;
@@ -107,26 +107,26 @@ static int SOK3_F(drive)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *steppe
         }
         if (done) *done = n;
         if (n % every == 0 || n == nsteps) {
-            rc = SOK3_F(emit)(m, sink, (SOK3_R)n * dt, pi, am, att);
+            rc = SOK3_F(emit)(sys, sink, (SOK3_R)n * dt, pi, am, att);
             if (rc) return rc;
         }
     }
     return SOK3_OK;
 }
 
-int SOK3_F(sok3_trajectory)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
+int SOK3_F(sok3_trajectory)(const SOK3_SYSTEM *sys, const SOK3_F(sok3_stepper) *stepper, SOK3_F(sok3_workspace) *w,
                             SOK3_R dt, long nsteps, long every, SOK3_R pi[3], SOK3_R a[9],
                             const SOK3_F(sok3_sink) *sink, long *done)
 {
-    return SOK3_F(drive)(m, stepper, w, NULL, NULL, dt, nsteps, every, pi, a, NULL, sink, done);
+    return SOK3_F(drive)(sys, stepper, w, NULL, NULL, dt, nsteps, every, pi, a, NULL, sink, done);
 }
 
-int SOK3_F(sok3_trajectory_attitude)(const SOK3_MODEL *m, const SOK3_F(sok3_stepper) *stepper,
+int SOK3_F(sok3_trajectory_attitude)(const SOK3_SYSTEM *sys, const SOK3_F(sok3_stepper) *stepper,
                                      SOK3_F(sok3_workspace) *w, const SOK3_F(sok3_attitude_method) *am,
                                      SOK3_F(sok3_attitude_workspace) *aw, SOK3_R dt, long nsteps, long every,
                                      SOK3_R pi[3], SOK3_F(sok3_attitude_state) *att, const SOK3_F(sok3_sink) *sink,
                                      long *done)
 {
     if (!am) return SOK3_EINVAL;
-    return SOK3_F(drive)(m, stepper, w, am, aw, dt, nsteps, every, pi, NULL, att, sink, done);
+    return SOK3_F(drive)(sys, stepper, w, am, aw, dt, nsteps, every, pi, NULL, att, sink, done);
 }

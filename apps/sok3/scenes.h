@@ -1,6 +1,7 @@
 /* The demo scenes compiled into the sok3 command, the paper application, the tests and the
- * benchmarks (scenes/NAME.toml, generated/NAME/). Not part of libsok3: an application uses the
- * descriptor of its own scene (sok3_<name>, from sok3_add_scene) directly. */
+ * benchmarks (scenes/NAME.toml; their models in generated/MODEL/). Not part of libsok3: an
+ * application uses the descriptors of its own scenes (sok3_scene_<name>, sok3_<model>_system,
+ * from sok3_add_scene) directly. */
 #ifndef SOK3_APPS_SCENES_H
 #define SOK3_APPS_SCENES_H
 
@@ -12,12 +13,12 @@
 extern "C" {
 #endif
 
-/* The compiled-in scenes (double descriptors), in the order of apps/sok3/CMakeLists.txt. */
-extern const sok3_model *const sok3_scenes[];
+/* The compiled-in scenes (double descriptors), in the order of SOK3_SCENES (CMakeLists.txt). */
+extern const sok3_scene *const sok3_scenes[];
 extern const size_t sok3_nscenes;
 
 /* The compiled-in scene called name, or NULL (also for a NULL name). */
-const sok3_model *sok3_scene_find(const char *name);
+const sok3_scene *sok3_scene_find(const char *name);
 
 #ifdef __cplusplus
 }

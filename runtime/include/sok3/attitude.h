@@ -121,7 +121,7 @@ extern "C" {
     } sok3_attitude_workspace##S;                                                                      \
     void sok3_attitude_workspace_init##S(sok3_attitude_workspace##S *w);                               \
     int sok3_attitude_init##S(sok3_attitude_state##S *st, const R q0[4]);                              \
-    typedef int (*sok3_attitude_step_fn##S)(const sok3_model##S *m, sok3_attitude_workspace##S *w,     \
+    typedef int (*sok3_attitude_step_fn##S)(const sok3_system##S *sys, sok3_attitude_workspace##S *w,     \
                                             R dt, const R pi_n[3], const R pi_np1[3],                  \
                                             sok3_attitude_state##S *st);                               \
     typedef struct sok3_attitude_method##S {                                                           \
@@ -134,7 +134,7 @@ extern "C" {
     extern const sok3_attitude_method##S *const sok3_attitude_methods##S[];                            \
     extern const size_t sok3_nattitude_methods##S;                                                     \
     const sok3_attitude_method##S *sok3_attitude_find##S(const char *name);                            \
-    int sok3_attitude_step##S(const sok3_attitude_method##S *am, const sok3_model##S *m,               \
+    int sok3_attitude_step##S(const sok3_attitude_method##S *am, const sok3_system##S *sys,               \
                               sok3_attitude_workspace##S *w, R dt, const R pi_n[3],                    \
                               const R pi_np1[3], sok3_attitude_state##S *st);                          \
     void sok3_quat_mul##S(const R p[4], const R q[4], R out[4]);                                       \

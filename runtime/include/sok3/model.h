@@ -1,16 +1,19 @@
-/* sok3: the contract between generated kernels and the runtime.
+/* sok3: the contract between generated kernels and the runtime: three types, GSL's type and
+ * instance apart (gsl_odeiv2_step_type / gsl_odeiv2_system).
  *
- * Every scene (and the parametric model) is one constant descriptor per real type, with pointers
- * to its generated kernels; a kernel the scene did not ask for is NULL. Kernels are straight-line
- * C: no allocation, no printing, no branches, no library calls. Their first argument `par` is
- * the bound parameter block: specialised kernels ignore it (the scene's numbers are compiled in),
- * parametric kernels read the `npar` slots filled by `bind` from I and eps.
+ *   sok3_model   const, generated: one per body and gains (a specialised model, sok3_<model>)
+ *                or the parametric model (sok3_parametric, I and eps bound at run time); its
+ *                constants, kernels (sok3/kernels.def), operation counts and certificates.
+ *   sok3_system  what the steppers and attitude methods integrate: a model bound to its body
+ *                and parameters. Generated for a specialised model (sok3_<model>_system, par
+ *                NULL); made by sok3_system_bind (sok3/sok3.h) for the parametric one.
+ *   sok3_scene   const, generated: a system, an initial state, run settings and a description
+ *                (sok3_scene_<scene>); scenes with one body and gains share one model.
  *
- * Conventions (MATH.md): pi is the body angular momentum, x the algebra coordinates of the
- * Cayley argument X = x^K = hat(x) Kmat, matrices are row-major 3x3, quaternions scalar last.
- * Kernels that involve the Cayley map return det(1 - X^K/2) = 1 + x^T g x / 4, which vanishes on
- * the Cayley pole (indefinite K only); their other outputs are then not finite, so the caller
- * tests the returned value first.
+ * Kernels are straight-line C: no allocation, no printing, no branches, no library calls. Their
+ * first argument `par` is the system's parameter block: specialised kernels ignore it (the
+ * model's numbers are compiled in), parametric kernels read the `npar` slots bind filled. Each
+ * type exists for double, long double (_l) and binary128 (_q, under SOK3_HAVE_FLOAT128).
  */
 #ifndef SOK3_MODEL_H
 #define SOK3_MODEL_H
@@ -47,35 +50,44 @@ enum sok3_kernel { SOK3_KERNELS(SOK3_KERNEL_INDEX_, double) SOK3_KERNEL_COUNT };
 enum sok3_needs_bit { SOK3_KERNELS(SOK3_KERNEL_BIT_, double) SOK3_NEEDS_NONE = 0 };
 #undef SOK3_KERNEL_BIT_
 
-/* The descriptor, for a real type R. Fields:
- *   name, description     the scene's ("parametric" for the parametric model)
- *   certificates          the identities checked at generation time, "name: pass" per line
- *   parametric, npar, par  parametric models need par (npar slots) filled by bind
- *   methods               SOK3_METHOD_* bits
- *   inertia, gains        I and eps of the scene; kdiag, sdiag, gdiag: diagonals of Kmat, S, g
- *   pi0, attitude0, dt, t_end  the scene's initial state and run settings
- *   (parametric models: all zero; a bound copy gets them from bind/diagonals and the caller)
+/* The types for a real type R, suffix S ("", _l, _q). sok3_model's fields:
+ *   name            the model's (sok3_<name>; "parametric" for the parametric model)
+ *   certificates    the identities checked at generation time, "name: pass" per line
+ *   npar            slots of the parameter block (0: specialised, the numbers are compiled in)
+ *   methods         the SOK3_METHOD_* bits of the methods the model was generated for
+ *   ops             + - * / of each kernel after common-subexpression elimination, indexed by
+ *                   SOK3_KERNEL_*; 0 for a kernel the model lacks
  * then one pointer per kernel of sok3/kernels.def (NULL: a kernel the model was not generated
- * with). */
+ * with). sok3_system: the model, par (NULL for a specialised model), and the body: I, eps and
+ * the diagonals kdiag, sdiag, gdiag of Kmat, S and the Killing metric g. sok3_scene: name,
+ * description, the system, the initial momentum pi0 and attitude attitude0 (unit quaternion,
+ * scalar last), the step dt and the end t_end. */
 #define SOK3_KERNEL_POINTER_(name, NAME, kind, ret, params, args, doc) ret(*name) params;
-#define SOK3_MODEL_STRUCT(R, TAG)                                                   \
-    struct TAG {                                                                    \
+#define SOK3_MODEL_API(R, S)                                                        \
+    typedef struct sok3_model##S {                                                  \
+        const char *name;                                                           \
+        const char *certificates;                                                   \
+        size_t npar;                                                                \
+        unsigned methods;                                                           \
+        unsigned ops[SOK3_KERNEL_COUNT];                                            \
+        SOK3_KERNELS(SOK3_KERNEL_POINTER_, R)                                       \
+    } sok3_model##S;                                                                \
+    typedef struct sok3_system##S {                                                 \
+        const sok3_model##S *model;                                                 \
+        const R *par;                                                               \
+        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];                       \
+    } sok3_system##S;                                                               \
+    typedef struct sok3_scene##S {                                                  \
         const char *name;                                                           \
         const char *description;                                                    \
-        const char *certificates;                                                   \
-        int parametric;                                                             \
-        size_t npar;                                                                \
-        const R *par;                                                               \
-        unsigned methods;                                                           \
-        R inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];                       \
+        const sok3_system##S *system;                                               \
         R pi0[3], attitude0[4], dt, t_end;                                          \
-        SOK3_KERNELS(SOK3_KERNEL_POINTER_, R)                                       \
-    }
+    } sok3_scene##S
 
-typedef SOK3_MODEL_STRUCT(double, sok3_model) sok3_model;
-typedef SOK3_MODEL_STRUCT(long double, sok3_model_l) sok3_model_l;
+SOK3_MODEL_API(double, );
+SOK3_MODEL_API(long double, _l);
 #ifdef SOK3_HAVE_FLOAT128
-typedef SOK3_MODEL_STRUCT(sok3_float128, sok3_model_q) sok3_model_q;
+SOK3_MODEL_API(sok3_float128, _q);
 #endif
 
 #ifdef __cplusplus

@@ -90,13 +90,11 @@ extern "C" {
         const void *history_model;                                                              \
     } sok3_workspace##S;                                                                        \
     void sok3_workspace_init##S(sok3_workspace##S *w);                                          \
-    int sok3_ls_step##S(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);   \
-    int sok3_mk_step##S(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);   \
     typedef struct sok3_stepper##S {                                                            \
         const char *name; /* "lewis_simo", "munthe_kaas" */                                     \
         int order;        /* 2 */                                                               \
         unsigned method;  /* SOK3_METHOD_* bit the model must have */                           \
-        int (*step)(const sok3_model##S *m, sok3_workspace##S *w, R dt, R pi[3], R a[9]);       \
+        int (*step)(const sok3_system##S *sys, sok3_workspace##S *w, R dt, R pi[3], R a[9]);       \
     } sok3_stepper##S;                                                                          \
     const sok3_stepper##S *sok3_stepper_find##S(const char *name)
 

@@ -81,10 +81,10 @@ extern "C" {
         size_t count;                                                                                 \
     } sok3_memory_sink##S;                                                                            \
     sok3_sink##S sok3_memory_sink_make##S(sok3_memory_sink##S *s, sok3_row##S *rows, size_t capacity); \
-    int sok3_trajectory##S(const sok3_model##S *m, const sok3_stepper##S *stepper, sok3_workspace##S *w, \
+    int sok3_trajectory##S(const sok3_system##S *sys, const sok3_stepper##S *stepper, sok3_workspace##S *w, \
                            R dt, long nsteps, long every, R pi[3], R a[9], const sok3_sink##S *sink,  \
                            long *done);                                                               \
-    int sok3_trajectory_attitude##S(const sok3_model##S *m, const sok3_stepper##S *stepper,           \
+    int sok3_trajectory_attitude##S(const sok3_system##S *sys, const sok3_stepper##S *stepper,           \
                                     sok3_workspace##S *w, const sok3_attitude_method##S *am,          \
                                     sok3_attitude_workspace##S *aw, R dt, long nsteps, long every,    \
                                     R pi[3], sok3_attitude_state##S *att, const sok3_sink##S *sink,   \
