@@ -47,7 +47,7 @@ typedef struct result {
 
 /* One method at dt = 2^-e: timed batches on the stored Pi, then the errors (untimed) against the
  * standards std = {ref_q, std_q}. */
-static result measure(const sok3_attitude_method *am, const sok3_model *m, int e, int repeats, double (*pi_fine)[3],
+static result measure(const sok3_attitude_method *am, const sok3_scene *m, int e, int repeats, double (*pi_fine)[3],
                       double (*const std[2])[4])
 {
     result r = {1, 0, 0, 0, {0, 0, 0}};
@@ -84,7 +84,7 @@ int main(int argc, char **argv)
         return 2;
     for (int k = 0; k < NREF; ++k) memcpy(ref_q[k], &ref_rows[k][3], sizeof ref_q[k]);
     const int repeats = args.repeats;
-    const sok3_model *m = sok3_scene_find("paper_s4");
+    const sok3_scene *m = sok3_scene_find("paper_s4");
     double (*pi_fine)[3] = malloc(sizeof *pi_fine * (NFINE + 1)); /* Lewis-Simo at 2^-12: t = k 2^-12 */
     if (!m || !pi_fine) {
         fprintf(stderr, "bench_attitude: cannot set up paper_s4\n");
@@ -96,7 +96,7 @@ int main(int argc, char **argv)
         memcpy(pi_fine[0], m->pi0, sizeof pi_fine[0]);
         for (long k = 1; k <= NFINE; ++k) {
             memcpy(pi_fine[k], pi_fine[k - 1], sizeof pi_fine[k]);
-            if (sok3_ls_step(m, &ws, ldexp(1.0, -EFINE), pi_fine[k], NULL)) {
+            if (sok3_lewis_simo.step(m->system, &ws, ldexp(1.0, -EFINE), pi_fine[k], NULL)) {
                 fprintf(stderr, "bench_attitude: Lewis-Simo failed at step %ld\n", k);
                 return 1;
             }

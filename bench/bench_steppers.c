@@ -136,7 +136,8 @@ static const char *const kind_names[] = {"lewis_simo specialised",
 /* One whole run over [0, 30], the unit that is timed: the steps and, every 1/8, the error (53). */
 typedef struct run {
     enum kind kind;
-    const sok3_model *m;
+    const sok3_system *sys;
+    const double *pi0;
     const generic_body *gb;
     double (*ref)[3];
     double dt;
@@ -147,11 +148,11 @@ typedef struct run {
 static int run_once(void *ctx)
 {
     run *r = ctx;
-    const sok3_model *m = r->m;
+    const sok3_system *sys = r->sys;
     sok3_workspace w;
     sok3_workspace_init(&w);
     if (r->kind == LS_NOHISTORY) w.extrapolation = 0;
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+    double pi[3] = {r->pi0[0], r->pi0[1], r->pi0[2]}, err = 0;
     int generic_iters = 0;
     for (long s = 1; s <= r->n; ++s) {
         int rc;
@@ -159,9 +160,9 @@ static int run_once(void *ctx)
         case LS_SPEC:
         case LS_RESIDUAL:
         case LS_NOHISTORY:
-        case LS_PAR: rc = sok3_ls_step(m, &w, r->dt, pi, NULL); break;
+        case LS_PAR: rc = sok3_lewis_simo.step(sys, &w, r->dt, pi, NULL); break;
         case MK_SPEC:
-        case MK_PAR: rc = sok3_mk_step(m, &w, r->dt, pi, NULL); break;
+        case MK_PAR: rc = sok3_munthe_kaas.step(sys, &w, r->dt, pi, NULL); break;
         default: rc = generic_ls_step(r->gb, r->dt, pi, w.tol, w.max_iter, &generic_iters) ? SOK3_OK : SOK3_ENOCONV;
         }
         if (rc) return 0;
@@ -178,18 +179,21 @@ static int run_once(void *ctx)
     return 1;
 }
 
-static result measure(enum kind k, const sok3_model *m, double (*ref)[3], double dt, int repeats)
+static result measure(enum kind k, const sok3_system *sys, const double pi0[3], double (*ref)[3], double dt,
+                      int repeats)
 {
     result res = {0, 0, 0, 1};
     generic_body gb;
     for (int i = 0; i < 3; ++i) {
-        gb.k[i] = m->kdiag[i];
-        gb.s[i] = m->sdiag[i];
+        gb.k[i] = sys->kdiag[i];
+        gb.s[i] = sys->sdiag[i];
     }
-    sok3_model residual_path = *m;
-    residual_path.ls_newton = NULL; /* the stepper falls back to ls_residual and a 3x3 solve */
-    run r = {k, k == LS_RESIDUAL ? &residual_path : m, &gb, ref, dt, (long)(30 / dt + 0.5), (long)(0.125 / dt + 0.5),
-             0, 0};
+    sok3_model residual_model = *sys->model;
+    residual_model.ls_newton = NULL; /* the stepper falls back to ls_residual and a 3x3 solve */
+    sok3_system residual_path = *sys;
+    residual_path.model = &residual_model;
+    run r = {k, k == LS_RESIDUAL ? &residual_path : sys, pi0, &gb, ref, dt, (long)(30 / dt + 0.5),
+             (long)(0.125 / dt + 0.5), 0, 0};
     double seconds;
     if (!sok3_bench_measure(run_once, &r, repeats, &seconds)) {
         res.ok = 0;
@@ -209,20 +213,20 @@ int main(int argc, char **argv)
     if (!sok3_bench_read_reference("bench_steppers", args.reference, NREF, 3, "t,pi1,pi2,pi3,...", &ref[0][0])) return 2;
     const char *reference = args.reference;
     const int repeats = args.repeats;
-    const sok3_model *spec = sok3_scene_find("paper_s4");
-    sok3_model par;
+    const sok3_scene *spec = sok3_scene_find("paper_s4");
+    sok3_system par;
     double parblock[SOK3_PARAMETRIC_NPAR];
-    if (!spec || sok3_model_bind(&par, spec->inertia, spec->gains, parblock, SOK3_PARAMETRIC_NPAR) != SOK3_OK) {
+    if (!spec || sok3_system_bind(&par, &sok3_parametric, spec->system->inertia, spec->system->gains, parblock,
+                                  SOK3_PARAMETRIC_NPAR) != SOK3_OK) {
         fprintf(stderr, "bench_steppers: cannot set up paper_s4\n");
         return 1;
     }
-    memcpy(par.pi0, spec->pi0, sizeof par.pi0);
     printf("paper_s4, T = 30, error (53) against the reference %s; median of %d batches\n\n", reference, repeats);
     printf("%-34s %8s %12s %10s %12s\n", "method", "dt", "ns/step", "iter/step", "error");
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
         for (int k = 0; k < NKINDS; ++k) {
-            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec, ref, dt, repeats);
+            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec->system, spec->pi0, ref, dt, repeats);
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
             else

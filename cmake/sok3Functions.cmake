@@ -1,16 +1,19 @@
 # sok3_add_scene(<target> <scene.toml> [GENERATED_DIR <dir>])
 #
-# Compiles the kernels of a scene into <target> and links it to sok3::sok3.
-#   - The scene's name (the output files are sok3_<name>.{h,c}) comes from `sok3gen --resolve` at
-#     configure time (a bad scene stops the configuration with the generator's message); editing
-#     the file re-runs the configuration.
-#   - Without GENERATED_DIR: at build time `sok3gen <scene> -o <binary dir>/sok3_scenes/<name>`
+# Compiles the model of a scene (its kernels, the model's system and the scene's descriptor) into
+# <target> and links it to sok3::sok3.
+#   - The scene's model (the output files are sok3_<model>.h, .c and _impl.h; <model> is the
+#     scene's key `model`, by default its name) comes from `sok3gen --resolve` at configure time (a
+#     bad scene stops the configuration with the generator's message); editing the file re-runs
+#     the configuration.
+#   - Without GENERATED_DIR: at build time `sok3gen <scene> -o <binary dir>/sok3_scenes/<model>`
 #     (needs sok3::sok3gen, i.e. an install built with SOK3_REGENERATE or SOK3_TESTS); the kernels
 #     are regenerated whenever the scene file or sok3gen changes.
 #   - With GENERATED_DIR <dir> (a folder sok3gen wrote before, for machines without GiNaC):
-#     <dir>/sok3_<name>.c, the one model there, is compiled as it is and sok3gen is not needed.
-# In both cases the folder of sok3_<name>.h is added to <target>'s include path (PRIVATE), so
-# the application writes #include "sok3_<name>.h" and uses the descriptor sok3_<name>.
+#     <dir>/sok3_<model>.c, the one model there, is compiled as it is and sok3gen is not needed.
+# In both cases the folder of sok3_<model>.h is added to <target>'s include path (PRIVATE), so
+# the application writes #include "sok3_<model>.h" and uses the descriptors sok3_scene_<name>,
+# sok3_<model>_system and sok3_<model>.
 function(sok3_add_scene target scene)
   cmake_parse_arguments(PARSE_ARGV 2 ARG "" "GENERATED_DIR" "")
   if(ARG_UNPARSED_ARGUMENTS)
@@ -43,7 +46,7 @@ function(sok3_add_scene target scene)
       message(FATAL_ERROR "sok3_add_scene: sok3::sok3gen is not installed (build sok3 with "
         "-DSOK3_REGENERATE=ON, or pass GENERATED_DIR <folder written by sok3gen>)")
     endif()
-    # The scene's name, from the generator (the one scene reader): bad files fail here with its
+    # The scene's model, from the generator (the one scene reader): bad files fail here with its
     # one-line message.
     get_target_property(sok3gen sok3::sok3gen LOCATION)
     execute_process(COMMAND "${sok3gen}" --resolve "${scene}" OUTPUT_VARIABLE resolved ERROR_VARIABLE why
@@ -52,14 +55,14 @@ function(sok3_add_scene target scene)
       string(STRIP "${why}" why)
       message(FATAL_ERROR "sok3_add_scene: ${why}")
     endif()
-    string(REGEX MATCH "\nname = ([A-Za-z_][A-Za-z0-9_]*)\n" line "${resolved}")
+    string(REGEX MATCH "\nmodel = ([A-Za-z_][A-Za-z0-9_]*)\n" line "${resolved}")
     set(name "${CMAKE_MATCH_1}")
     set(dir "${CMAKE_CURRENT_BINARY_DIR}/sok3_scenes/${name}")
     add_custom_command(
       OUTPUT "${dir}/sok3_${name}.h" "${dir}/sok3_${name}.c" "${dir}/sok3_${name}_impl.h" "${dir}/${name}.audit.md"
       COMMAND sok3::sok3gen "${scene}" -o "${dir}" --quiet
       DEPENDS "${scene}" "$<TARGET_FILE:sok3::sok3gen>"
-      COMMENT "sok3gen: generating the kernels of the scene ${name}"
+      COMMENT "sok3gen: generating the kernels of the model ${name}"
       VERBATIM)
   endif()
   target_sources(${target} PRIVATE "${dir}/sok3_${name}.c" "${dir}/sok3_${name}.h")

@@ -79,6 +79,7 @@ std::string resolved_scene(const scene &sc, const std::string &command)
     s += "# Numbers: C99 hexadecimal floats, each the double nearest the scene's exact value.\n";
     s += "format = 1\n";
     s += "name = " + sc.name + "\n";
+    s += "model = " + sc.model + "\n";
     s += "description = " + escaped(sc.description) + "\n";
     s += "inertia = " + hex_list(sc.inertia, 3, at + "body.inertia") + "\n";
     s += "gains = " + hex_list(sc.gains, 3, at + "control.gains") + "\n";

@@ -12,16 +12,17 @@ const sok3_stepper *const paper_steppers[2] = {&sok3_lewis_simo, &sok3_munthe_ka
 /* One run at dt = 2^-e; with check, the errors and the iterations into r. */
 static int dyn_run(const paper_ctx *c, const sok3_stepper *st, int e, int check, dyn_result *r)
 {
-    const sok3_model *model = c->model;
+    const sok3_scene *sc = c->scene;
+    const sok3_system *sys = sc->system;
     const double dt = ldexp(1.0, -e);
     const long n = 30L << e;
     sok3_workspace w;
     sok3_workspace_init(&w);
-    double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
     double err = 0, err13 = 0;
     const long stride = e <= EFINE ? 1L << (EFINE - e) : 0;
     for (long s = 1; s <= n; ++s) {
-        if (st->step(model, &w, dt, pi, NULL)) return 0;
+        if (st->step(sys, &w, dt, pi, NULL)) return 0;
         if (check) {
             const double a = paper_dist_l(pi, c->exact[s * stride]), b = paper_dist_d(pi, c->ls13[s * stride]);
             if (a > err) err = a;

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "paper_impl.h"
-#include "sok3_stabilized_s7.h"
+#include "sok3_paper_s4.h" /* the model of stabilized_s7 */
 
 const char *const paper_prec_names[3] = {"double", "long_double", "float128"};
 const int paper_delta_eps[3] = {0, -10, -100};
@@ -64,7 +64,7 @@ int paper_fig89(paper_ctx *c)
             sok3_workspace_init(&w);
             memcpy(traj89[0][0][d], pi, sizeof pi);
             for (long s = 1; s <= n89; ++s) {
-                if (sok3_ls_step(&sok3_stabilized_s7, &w, 0.1, pi, NULL)) goto failed;
+                if (sok3_lewis_simo.step(sok3_scene_stabilized_s7.system, &w, 0.1, pi, NULL)) goto failed;
                 const long double q[3] = {pi[0], pi[1], pi[2]};
                 track(r, paper_l_of(c, q), pi, &ls, &s2, &s3);
                 memcpy(traj89[s][0][d], pi, sizeof pi);
@@ -83,7 +83,7 @@ int paper_fig89(paper_ctx *c)
             w.tol = 1e-18L;
             for (int i = 0; i < 3; ++i) traj89[0][1][d][i] = (double)pi[i];
             for (long s = 1; s <= n89; ++s) {
-                if (sok3_ls_step_l(&sok3_stabilized_s7_l, &w, 0.1L, pi, NULL)) goto failed;
+                if (sok3_lewis_simo_l.step(sok3_scene_stabilized_s7_l.system, &w, 0.1L, pi, NULL)) goto failed;
                 const double pd[3] = {(double)pi[0], (double)pi[1], (double)pi[2]};
                 track(r, paper_l_of(c, pi), pd, &ls, &s2, &s3);
                 memcpy(traj89[s][1][d], pd, sizeof pd);
@@ -112,7 +112,7 @@ int paper_fig89(paper_ctx *c)
             w.tol = (sok3_float128)1e-30L;
             for (int i = 0; i < 3; ++i) traj89[0][2][d][i] = (double)pi[i];
             for (long s = 1; s <= n89; ++s) {
-                if (sok3_ls_step_q(&sok3_stabilized_s7_q, &w, (sok3_float128)1 / 10, pi, NULL)) goto failed;
+                if (sok3_lewis_simo_q.step(sok3_scene_stabilized_s7_q.system, &w, (sok3_float128)1 / 10, pi, NULL)) goto failed;
                 const double pd[3] = {(double)pi[0], (double)pi[1], (double)pi[2]};
                 const sok3_float128 lq = L_Q(pi);
                 /* track in long double from the binary128 value (its sign is exact) */

@@ -15,8 +15,8 @@ void paper_gsl_errors_off(void) { gsl_set_error_handler_off(); }
 static int gsl_rhs(double t, const double y[], double dydt[], void *params)
 {
     (void)t;
-    const sok3_model *model = params;
-    model->rhs(model->par, y, dydt);
+    const sok3_system *sys = params;
+    sys->model->rhs(sys->par, y, dydt);
     return GSL_SUCCESS;
 }
 
@@ -25,13 +25,13 @@ static int gsl_rhs(double t, const double y[], double dydt[], void *params)
 static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void *params)
 {
     (void)t;
-    const sok3_model *model = params;
+    const sok3_system *sys = params;
     for (int j = 0; j < 3; ++j) {
         double yp[3] = {y[0], y[1], y[2]}, ym[3] = {y[0], y[1], y[2]}, fp[3], fm[3];
         yp[j] += 1;
         ym[j] -= 1;
-        model->rhs(model->par, yp, fp);
-        model->rhs(model->par, ym, fm);
+        sys->model->rhs(sys->par, yp, fp);
+        sys->model->rhs(sys->par, ym, fm);
         for (int i = 0; i < 3; ++i) dfdy[3 * i + j] = (fp[i] - fm[i]) / 2;
         dfdt[j] = 0;
     }
@@ -48,14 +48,15 @@ int paper_peer_run(const paper_ctx *c, int kind, int e, double tol, double t_end
 {
     static const gsl_odeiv2_step_type *const *types[NPEER] = {&gsl_odeiv2_step_rk4, &gsl_odeiv2_step_rk4imp,
                                                                &gsl_odeiv2_step_rk8pd};
-    const sok3_model *model = c->model;
-    gsl_odeiv2_system sys = {gsl_rhs, gsl_jac, 3, (void *)model};
+    const sok3_scene *sc = c->scene;
+    const sok3_system *sys = sc->system;
+    gsl_odeiv2_system gsys = {gsl_rhs, gsl_jac, 3, (void *)sys};
     const double dt = kind < 2 ? ldexp(1.0, -e) : 0.125;
     const double eps = kind == 0 ? 1e-6 : kind == 1 ? 1e-14 : tol;
-    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&sys, *types[kind], dt, eps, eps);
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(&gsys, *types[kind], dt, eps, eps);
     if (!d) return 0;
-    double y[3] = {model->pi0[0], model->pi0[1], model->pi0[2]}, yerr[3], t = 0;
-    const double h0 = model->energy(model->par, y), c0 = model->casimir(model->par, y);
+    double y[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]}, yerr[3], t = 0;
+    const double h0 = sys->model->energy(sys->par, y), c0 = sys->model->casimir(sys->par, y);
     int ok = 1;
     if (err) *err = 0;
     if (dh) *dh = *dk = 0;
@@ -64,13 +65,13 @@ int paper_peer_run(const paper_ctx *c, int kind, int e, double tol, double t_end
         for (long s = 1; s <= n && ok; ++s) {
             /* the stepper itself: the driver's fixed-step call would reject a step whose error
              * estimate exceeds the control's tolerance */
-            if (gsl_odeiv2_step_apply(d->s, t, dt, y, yerr, NULL, NULL, &sys) != GSL_SUCCESS) ok = 0;
+            if (gsl_odeiv2_step_apply(d->s, t, dt, y, yerr, NULL, NULL, &gsys) != GSL_SUCCESS) ok = 0;
             t = (double)s * dt;
             if (mode == 1) {
                 const double a = paper_dist_l(y, c->exact[s * stride]);
                 if (!(a <= *err)) *err = a;
             } else if (mode == 2 && s % per8 == 0) {
-                paper_hk_track(model, y, h0, c0, dh, dk);
+                paper_hk_track(sys, y, h0, c0, dh, dk);
             }
         }
     } else {
@@ -82,7 +83,7 @@ int paper_peer_run(const paper_ctx *c, int kind, int e, double tol, double t_end
                 const double a = paper_dist_l(y, c->exact[k << EFINE]);
                 if (!(a <= *err)) *err = a;
             } else if (mode == 2) {
-                paper_hk_track(model, y, h0, c0, dh, dk);
+                paper_hk_track(sys, y, h0, c0, dh, dk);
             }
         }
     }

@@ -168,18 +168,19 @@ int paper_run_program(const char *dir, char *const argv[], int quiet)
 
 static int setup(paper_ctx *c)
 {
-    c->model = sok3_scene_find("paper_s4");
-    if (!c->model) {
+    c->scene = sok3_scene_find("paper_s4");
+    if (!c->scene) {
         fprintf(stderr, "sok3 paper: the scene paper_s4 is not compiled in\n");
         return 0;
     }
-    const sok3_model *model = c->model;
+    const sok3_scene *sc = c->scene;
+    const sok3_system *sys = sc->system;
     /* The scene's exact values (scenes/paper_s4.toml) in long double; they round to the model's. */
     const long double inertia[3] = {1, 7.0L / 10, 2.0L / 5}, gains[3] = {0, 0, 5},
                       pi0[3] = {0, 2 * cosl(0.3L), 2 * sinl(0.3L)};
     for (int i = 0; i < 3; ++i)
-        if ((double)inertia[i] != model->inertia[i] || (double)gains[i] != model->gains[i] ||
-            (double)pi0[i] != model->pi0[i]) {
+        if ((double)inertia[i] != sys->inertia[i] || (double)gains[i] != sys->gains[i] ||
+            (double)pi0[i] != sc->pi0[i]) {
             fprintf(stderr, "sok3 paper: paper_s4 is not the paper's scene\n");
             return 0;
         }
@@ -206,13 +207,13 @@ static int setup(paper_ctx *c)
     paper_progress("the paper's standards: Lewis-Simo at 2^-13 and at 2^-12");
     sok3_workspace w;
     sok3_workspace_init(&w);
-    double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
     memcpy(c->ls13[0], pi, sizeof pi);
     memcpy(c->pi_fine[0], pi, sizeof pi);
     c->std13_bias = 0;
     for (long k = 1; k <= NFINE; ++k) {
         for (int h = 0; h < 2; ++h)
-            if (sok3_ls_step(model, &w, ldexp(1.0, -(EFINE + 1)), pi, NULL)) {
+            if (sok3_lewis_simo.step(sys, &w, ldexp(1.0, -(EFINE + 1)), pi, NULL)) {
                 fprintf(stderr, "sok3 paper: Lewis-Simo at 2^-13 failed\n");
                 return 0;
             }
@@ -220,7 +221,7 @@ static int setup(paper_ctx *c)
         const double d = paper_dist_l(pi, c->exact[k]);
         if (d > c->std13_bias) c->std13_bias = d;
         memcpy(c->pi_fine[k], c->pi_fine[k - 1], sizeof pi);
-        if (sok3_ls_step(model, &w, ldexp(1.0, -EFINE), c->pi_fine[k], NULL)) {
+        if (sok3_lewis_simo.step(sys, &w, ldexp(1.0, -EFINE), c->pi_fine[k], NULL)) {
             fprintf(stderr, "sok3 paper: Lewis-Simo at 2^-12 failed\n");
             return 0;
         }

@@ -87,7 +87,7 @@ typedef struct paper_ctx {
     char written[MAXOUT][64];
     int nwritten;
     /* section 4's references (main.c) */
-    const sok3_model *model;  /* paper_s4 */
+    const sok3_scene *scene;  /* paper_s4 */
     long double (*exact)[3];  /* the elliptic solution at t = k 2^-12 */
     double (*ls13)[3];        /* Lewis-Simo at 2^-13, at t = k 2^-12 (the paper's standard) */
     double (*pi_fine)[3];     /* Lewis-Simo at 2^-12 (the paper's Pi for section 6) */
@@ -121,7 +121,7 @@ typedef struct paper_ctx {
         unsigned long b_switches;
     } f6;
     struct {                  /* section 7 and Fig. 7 */
-        const sok3_model *model7, *free_body;
+        const sok3_scene *scene7, *free_body; /* stabilized_s7, free_body */
         long double a[3], eb[3], alpha_s, tan_s;
         double alpha_bisect, sep_dev, sep_plane_dev, lam2[2], stay[2];
         double M_sep, lam_sep;
@@ -189,9 +189,10 @@ static inline double paper_order(double coarse, double fine, double ratio_log2)
 }
 
 /* |H/H0 - 1| and |K/K0 - 1| into their maxima (a NaN sticks). */
-static inline void paper_hk_track(const sok3_model *m, const double pi[3], double h0, double c0, double *dh, double *dk)
+static inline void paper_hk_track(const sok3_system *sys, const double pi[3], double h0, double c0, double *dh,
+                                  double *dk)
 {
-    const double a = fabs(m->energy(m->par, pi) / h0 - 1), b = fabs(m->casimir(m->par, pi) / c0 - 1);
+    const double a = fabs(sys->model->energy(sys->par, pi) / h0 - 1), b = fabs(sys->model->casimir(sys->par, pi) / c0 - 1);
     if (!(a <= *dh)) *dh = a;
     if (!(b <= *dk)) *dk = b;
 }

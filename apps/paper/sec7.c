@@ -25,7 +25,8 @@ static double mrp_angle(const double s[3])
 
 int paper_fig6(paper_ctx *c)
 {
-    const sok3_model *model = c->model;
+    const sok3_scene *sc = c->scene;
+    const sok3_system *sys = sc->system;
     const double dt = (double)(c->period / N6);
     /* the paper's standard and the kit's Heun (methods.def's paper and table1 columns) */
     const sok3_attitude_method *am[2] = {paper_method(SOK3_TABLE1_NONE, SOK3_PAPER_STANDARD),
@@ -43,13 +44,13 @@ int paper_fig6(paper_ctx *c)
         sok3_attitude_workspace w;
         sok3_attitude_workspace_init(&w);
         sok3_attitude_state st;
-        sok3_attitude_init(&st, model->attitude0);
-        double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+        sok3_attitude_init(&st, sc->attitude0);
+        double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
         unsigned long sw = 0;
         if (!k) fprintf(f, "0,%.10f,%.10f,%.10f,%.10f\n", st.s[0], st.s[1], st.s[2], mrp_angle(st.s));
         for (long s = 1; s <= N6; ++s) {
             double next[3] = {pi[0], pi[1], pi[2]};
-            if (sok3_ls_step(model, &ws, dt, next, NULL) || am[k]->step(model, &w, dt, pi, next, &st)) {
+            if (sok3_lewis_simo.step(sys, &ws, dt, next, NULL) || am[k]->step(sys, &w, dt, pi, next, &st)) {
                 fclose(f);
                 fprintf(stderr, "sok3 paper: fig6: %s failed at step %ld\n", am[k]->name, s);
                 return 0;
@@ -84,13 +85,13 @@ long double paper_l_of(const paper_ctx *c, const long double p[3])
 
 /* The LS orbit (dt = 0.01, t <= 60) from (0, 2 cos al, 2 sin al): +1 if Pi3 changes sign first
  * (orbit about Pi2), -1 if Pi2 does (about Pi3), 0 neither. */
-static int orbit_side(const sok3_model *model7, double al)
+static int orbit_side(const sok3_system *model7, double al)
 {
     sok3_workspace w;
     sok3_workspace_init(&w);
     double pi[3] = {0, 2 * cos(al), 2 * sin(al)};
     for (int s = 0; s < 6000; ++s) {
-        if (sok3_ls_step(model7, &w, 0.01, pi, NULL)) return 0;
+        if (sok3_lewis_simo.step(model7, &w, 0.01, pi, NULL)) return 0;
         if (pi[2] < 0) return 1;
         if (pi[1] < 0) return -1;
     }
@@ -100,12 +101,13 @@ static int orbit_side(const sok3_model *model7, double al)
 int paper_sec7(paper_ctx *c)
 {
     const long double *I7 = paper_I7, *G7 = paper_G7;
-    const sok3_model *model7 = c->s7.model7 = sok3_scene_find("stabilized_s7");
-    const sok3_model *free_body = c->s7.free_body = sok3_scene_find("free_body");
-    if (!model7 || !free_body) {
+    const sok3_scene *scene7 = c->s7.scene7 = sok3_scene_find("stabilized_s7");
+    const sok3_scene *scene0 = c->s7.free_body = sok3_scene_find("free_body");
+    if (!scene7 || !scene0) {
         fprintf(stderr, "sok3 paper: the scenes stabilized_s7 and free_body must be compiled in\n");
         return 0;
     }
+    const sok3_system *model7 = scene7->system, *free_body = scene0->system;
     for (int i = 0; i < 3; ++i)
         if ((double)I7[i] != model7->inertia[i] || (double)G7[i] != model7->gains[i] ||
             (double)I7[i] != free_body->inertia[i] || free_body->gains[i] != 0) {
@@ -141,7 +143,7 @@ int paper_sec7(paper_ctx *c)
     double pi[3] = {0, 2 * ca, 2 * sa};
     c->s7.sep_dev = c->s7.sep_plane_dev = 0;
     for (int s = 1; s <= 8 << 10; ++s) {
-        if (sok3_ls_step(model7, &w, ldexp(1.0, -10), pi, NULL)) return 0;
+        if (sok3_lewis_simo.step(model7, &w, ldexp(1.0, -10), pi, NULL)) return 0;
         const double t = ldexp(s, -10), ch = 1 / cosh(lam_sep * t);
         const double q[3] = {M_sep * tanh(lam_sep * t), 2 * ca * ch, 2 * sa * ch};
         const double d = paper_dist_d(pi, q);
@@ -151,7 +153,7 @@ int paper_sec7(paper_ctx *c)
     }
     /* stability of Pi2: lambda^2 of the Pi1-Pi3 block at (0, 2, 0) by central differences, and
      * the largest distance from the Pi2 axis of the LS orbit from (0.01, 2, 0.01) on [0, 50] */
-    const sok3_model *ms[2] = {model7, free_body};
+    const sok3_system *ms[2] = {model7, free_body};
     for (int k = 0; k < 2; ++k) {
         double jac[3][3];
         const double h = 1e-6;
@@ -159,8 +161,8 @@ int paper_sec7(paper_ctx *c)
             double p[3] = {0, 2, 0}, m[3] = {0, 2, 0}, fp[3], fm[3];
             p[j] += h;
             m[j] -= h;
-            ms[k]->rhs(ms[k]->par, p, fp);
-            ms[k]->rhs(ms[k]->par, m, fm);
+            ms[k]->model->rhs(ms[k]->par, p, fp);
+            ms[k]->model->rhs(ms[k]->par, m, fm);
             for (int i = 0; i < 3; ++i) jac[i][j] = (fp[i] - fm[i]) / (2 * h);
         }
         c->s7.lam2[k] = jac[0][2] * jac[2][0];
@@ -168,7 +170,7 @@ int paper_sec7(paper_ctx *c)
         double p[3] = {0.01, 2, 0.01};
         c->s7.stay[k] = 0;
         for (int s = 0; s < 500; ++s) {
-            if (sok3_ls_step(ms[k], &w, 0.1, p, NULL)) return 0;
+            if (sok3_lewis_simo.step(ms[k], &w, 0.1, p, NULL)) return 0;
             const double d = hypot(p[0], p[2]);
             if (d > c->s7.stay[k]) c->s7.stay[k] = d;
         }
@@ -184,7 +186,7 @@ int paper_sec7(paper_ctx *c)
 
 int paper_fig7(paper_ctx *c)
 {
-    const sok3_model *model7 = c->s7.model7;
+    const sok3_system *model7 = c->s7.scene7->system;
     const long double *a7 = c->s7.a, *eb7 = c->s7.eb;
     double *beta7 = c->s7.beta7;
     beta7[0] = 0;
@@ -202,12 +204,12 @@ int paper_fig7(paper_ctx *c)
             double pi[3] = {2 * sin(al) * cos(b), 2 * cos(al), 2 * sin(al) * sin(b)};
             const long double p0[3] = {pi[0], pi[1], pi[2]};
             const long double l0 = paper_l_of(c, p0);
-            const double h0 = model7->energy(model7->par, pi), c0 = model7->casimir(model7->par, pi);
+            const double h0 = model7->model->energy(model7->par, pi), c0 = model7->model->casimir(model7->par, pi);
             sok3_workspace w;
             sok3_workspace_init(&w);
             fprintf(f, "%d,%d,0,%.10f,%.10f,%.10f\n", m, n, pi[0], pi[1], pi[2]);
             for (int s = 1; s <= N7; ++s) {
-                if (sok3_ls_step(model7, &w, 0.1, pi, NULL)) {
+                if (sok3_lewis_simo.step(model7, &w, 0.1, pi, NULL)) {
                     fclose(f);
                     fprintf(stderr, "sok3 paper: fig7: LS failed (meridian %d, n = %d)\n", m, n);
                     return 0;
@@ -216,8 +218,8 @@ int paper_fig7(paper_ctx *c)
                 const long double p[3] = {pi[0], pi[1], pi[2]};
                 const double dl = (double)(fabsl(paper_l_of(c, p) - l0) / lscale);
                 if (dl > c->s7.l7_drift) c->s7.l7_drift = dl;
-                const double dh = fabs(model7->energy(model7->par, pi) - h0) / fmax(fabs(h0), 1e-300);
-                const double dk = fabs(model7->casimir(model7->par, pi) - c0) / fmax(fabs(c0), 1e-300);
+                const double dh = fabs(model7->model->energy(model7->par, pi) - h0) / fmax(fabs(h0), 1e-300);
+                const double dk = fabs(model7->model->casimir(model7->par, pi) - c0) / fmax(fabs(c0), 1e-300);
                 if (dh > c->s7.h7_drift) c->s7.h7_drift = dh;
                 if (dk > c->s7.k7_drift) c->s7.k7_drift = dk;
                 const double dn = fabs(sqrt(pi[0] * pi[0] + pi[1] * pi[1] + pi[2] * pi[2]) - 2);

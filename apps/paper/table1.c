@@ -46,7 +46,7 @@ static int write_csv(paper_ctx *c)
 
 int paper_table1(paper_ctx *c)
 {
-    const sok3_model *model = c->model;
+    const sok3_scene *sc = c->scene;
     c->t1.ntab = c->quick ? 3 : 4;
     if (sok3_nattitude_methods > NATT) {
         fprintf(stderr, "sok3 paper: table1: more than %d attitude methods\n", NATT);
@@ -54,8 +54,8 @@ int paper_table1(paper_ctx *c)
     }
     double err[2];
     double (*const none[2])[4] = {NULL, NULL}, (*const std[2])[4] = {c->t1.std_q, c->t1.ex_q};
-    if (!sok3_table1_run(model, &sok3_attitude_rk4, EFINE, c->pi_fine, none, c->t1.std_q, err, NULL) ||
-        !sok3_table1_run(model, &sok3_attitude_rk4, EFINE, c->pi_exact, none, c->t1.ex_q, err, NULL)) {
+    if (!sok3_table1_run(sc, &sok3_attitude_rk4, EFINE, c->pi_fine, none, c->t1.std_q, err, NULL) ||
+        !sok3_table1_run(sc, &sok3_attitude_rk4, EFINE, c->pi_exact, none, c->t1.ex_q, err, NULL)) {
         fprintf(stderr, "sok3 paper: table1: the RK4 standards failed\n");
         return 0;
     }
@@ -72,11 +72,11 @@ int paper_table1(paper_ctx *c)
         for (int j = 0; j < c->t1.ntab; ++j) {
             const int e = paper_tab_exps[j];
             att_result *r = &c->t1.att[k][j];
-            r->ok = sok3_table1_time(model, am, e, c->pi_fine, c->repeats, &r->cpu) &&
-                    sok3_table1_run(model, am, e, c->pi_fine, std, NULL, err, &r->iter_per_step);
+            r->ok = sok3_table1_time(sc, am, e, c->pi_fine, c->repeats, &r->cpu) &&
+                    sok3_table1_run(sc, am, e, c->pi_fine, std, NULL, err, &r->iter_per_step);
             r->err_std = err[0];
             r->err_exact = err[1];
-            if (r->ok) r->ok = sok3_table1_run(model, am, e, NULL, std, NULL, err, NULL);
+            if (r->ok) r->ok = sok3_table1_run(sc, am, e, NULL, std, NULL, err, NULL);
             r->err_e2e = err[1];
             if (!r->ok) {
                 fprintf(stderr, "sok3 paper: table1: %s at dt = 2^-%d failed\n", am->name, e);

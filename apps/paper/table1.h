@@ -84,12 +84,12 @@ static inline const sok3_attitude_method *paper_method(int row, int part)
  * (NULL: none, error 0) into err[0], err[1], and the attitude into out[k] (if out is not NULL).
  * The method's Newton iterations per step into *iterations (if not NULL). Returns 0 if a step
  * fails. */
-int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi)[3],
+int sok3_table1_run(const sok3_scene *sc, const sok3_attitude_method *am, int e, double (*pi)[3],
                     double (*const std[2])[4], double (*out)[4], double err[2], double *iterations);
 
 /* The CPU time [s] of the attitude steps alone of one such run on the stored pi: the median over
  * `batches` batches (bench/harness.h). Returns 0 if a step fails. */
-int sok3_table1_time(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi)[3], int batches,
+int sok3_table1_time(const sok3_scene *sc, const sok3_attitude_method *am, int e, double (*pi)[3], int batches,
                      double *seconds);
 
 #endif /* SOK3_PAPER_TABLE1_H */

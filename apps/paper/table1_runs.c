@@ -5,7 +5,7 @@
 #include "harness.h"
 #include "sok3/stepper.h"
 
-int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi_src)[3],
+int sok3_table1_run(const sok3_scene *sc, const sok3_attitude_method *am, int e, double (*pi_src)[3],
                     double (*const std[2])[4], double (*out)[4], double err[2], double *iterations)
 {
     const double dt = ldexp(1.0, -e);
@@ -15,8 +15,8 @@ int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, 
     sok3_workspace ws;
     sok3_workspace_init(&ws);
     sok3_attitude_state st;
-    sok3_attitude_init(&st, m->attitude0);
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    sok3_attitude_init(&st, sc->attitude0);
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
     err[0] = err[1] = 0;
     if (out) memcpy(out[0], st.q, sizeof out[0]);
     for (long s = 1; s <= n; ++s) {
@@ -26,9 +26,9 @@ int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, 
             memcpy(next, pi_src[s * stride], sizeof next);
         } else {
             memcpy(next, pi, sizeof next);
-            if (sok3_ls_step(m, &ws, dt, next, NULL)) return 0;
+            if (sok3_lewis_simo.step(sc->system, &ws, dt, next, NULL)) return 0;
         }
-        if (am->step(m, &w, dt, pi, next, &st)) return 0;
+        if (am->step(sc->system, &w, dt, pi, next, &st)) return 0;
         memcpy(pi, next, sizeof pi);
         if (s % every == 0) {
             for (int k = 0; k < 2; ++k)
@@ -44,7 +44,7 @@ int sok3_table1_run(const sok3_model *m, const sok3_attitude_method *am, int e, 
 }
 
 typedef struct timed_run {
-    const sok3_model *m;
+    const sok3_scene *sc;
     const sok3_attitude_method *am;
     double dt;
     long n, stride;
@@ -58,15 +58,15 @@ static int attitude_steps(void *ctx)
     sok3_attitude_workspace w;
     sok3_attitude_workspace_init(&w);
     sok3_attitude_state st;
-    sok3_attitude_init(&st, r->m->attitude0);
+    sok3_attitude_init(&st, r->sc->attitude0);
     for (long s = 0; s < r->n; ++s)
-        if (r->am->step(r->m, &w, r->dt, r->pi[s * r->stride], r->pi[(s + 1) * r->stride], &st)) return 0;
+        if (r->am->step(r->sc->system, &w, r->dt, r->pi[s * r->stride], r->pi[(s + 1) * r->stride], &st)) return 0;
     return 1;
 }
 
-int sok3_table1_time(const sok3_model *m, const sok3_attitude_method *am, int e, double (*pi)[3], int batches,
+int sok3_table1_time(const sok3_scene *sc, const sok3_attitude_method *am, int e, double (*pi)[3], int batches,
                      double *seconds)
 {
-    timed_run r = {m, am, ldexp(1.0, -e), 30L << e, 1L << (SOK3_TABLE1_EFINE - e), pi};
+    timed_run r = {sc, am, ldexp(1.0, -e), 30L << e, 1L << (SOK3_TABLE1_EFINE - e), pi};
     return sok3_bench_measure(attitude_steps, &r, batches, seconds);
 }

@@ -13,8 +13,9 @@ const double paper_drift_tol = 1e-10;
 /* The kit's long runs at dt = 1/8 for the drift table. */
 static int kit_drift(paper_ctx *c)
 {
-    const sok3_model *model = c->model;
-    const double h0 = model->energy(model->par, model->pi0), c0 = model->casimir(model->par, model->pi0);
+    const sok3_scene *sc = c->scene;
+    const sok3_system *sys = sc->system;
+    const double h0 = sys->model->energy(sys->par, sc->pi0), c0 = sys->model->casimir(sys->par, sc->pi0);
     for (int k = 0; k < 2; ++k) {
         drift_result *r = &c->wp.drift[c->wp.ndrift++];
         r->name = paper_steppers[k]->name;
@@ -24,14 +25,14 @@ static int kit_drift(paper_ctx *c)
         r->dh = r->dk = 0;
         sok3_workspace w;
         sok3_workspace_init(&w);
-        double pi[3] = {model->pi0[0], model->pi0[1], model->pi0[2]};
+        double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
         const double t0 = sok3_bench_cpu_now();
         for (unsigned long s = 1; s <= r->steps; ++s) {
-            if (paper_steppers[k]->step(model, &w, r->dt, pi, NULL)) {
+            if (paper_steppers[k]->step(sys, &w, r->dt, pi, NULL)) {
                 fprintf(stderr, "sok3 paper: drift: %s failed at step %lu\n", r->name, s);
                 return 0;
             }
-            paper_hk_track(model, pi, h0, c0, &r->dh, &r->dk);
+            paper_hk_track(sys, pi, h0, c0, &r->dh, &r->dk);
         }
         r->cpu = sok3_bench_cpu_now() - t0;
     }

@@ -56,23 +56,27 @@ static void print_diag(const char *label, const double d[3])
     printf("%-8s diag(%.17g, %.17g, %.17g)\n", label, d[0], d[1], d[2]);
 }
 
-static int info(const sok3_model *m)
+static int info(const sok3_scene *sc)
 {
-    printf("scene    %s\n", m->name);
-    if (m->description[0]) printf("         %s\n", m->description);
-    printf("I        (%.17g, %.17g, %.17g)\n", m->inertia[0], m->inertia[1], m->inertia[2]);
-    printf("eps      (%.17g, %.17g, %.17g)\n", m->gains[0], m->gains[1], m->gains[2]);
-    print_diag("Kmat", m->kdiag);
-    print_diag("S", m->sdiag);
-    print_diag("g", m->gdiag);
+    const sok3_system *sys = sc->system;
+    const sok3_model *m = sys->model;
+    printf("scene    %s\n", sc->name);
+    if (sc->description[0]) printf("         %s\n", sc->description);
+    printf("model    %s\n", m->name);
+    printf("I        (%.17g, %.17g, %.17g)\n", sys->inertia[0], sys->inertia[1], sys->inertia[2]);
+    printf("eps      (%.17g, %.17g, %.17g)\n", sys->gains[0], sys->gains[1], sys->gains[2]);
+    print_diag("Kmat", sys->kdiag);
+    print_diag("S", sys->sdiag);
+    print_diag("g", sys->gdiag);
     /* C^k_ij = eps_ijk k_k (MATH.md 1, (14)); the generator certified this form. */
-    printf("C^k_ij   C^3_12 = -C^3_21 = %.17g, C^1_23 = -C^1_32 = %.17g, C^2_31 = -C^2_13 = %.17g\n", m->kdiag[2],
-           m->kdiag[0], m->kdiag[1]);
-    printf("pi0      (%.17g, %.17g, %.17g)\n", m->pi0[0], m->pi0[1], m->pi0[2]);
-    printf("H(pi0)   %.17g\n", m->energy(m->par, m->pi0));
-    printf("K(pi0)   %.17g\n", m->casimir(m->par, m->pi0));
-    printf("q0       (%.17g, %.17g, %.17g, %.17g)\n", m->attitude0[0], m->attitude0[1], m->attitude0[2], m->attitude0[3]);
-    printf("dt       %.17g\nt_end    %.17g\n", m->dt, m->t_end);
+    printf("C^k_ij   C^3_12 = -C^3_21 = %.17g, C^1_23 = -C^1_32 = %.17g, C^2_31 = -C^2_13 = %.17g\n", sys->kdiag[2],
+           sys->kdiag[0], sys->kdiag[1]);
+    printf("pi0      (%.17g, %.17g, %.17g)\n", sc->pi0[0], sc->pi0[1], sc->pi0[2]);
+    printf("H(pi0)   %.17g\n", m->energy(sys->par, sc->pi0));
+    printf("K(pi0)   %.17g\n", m->casimir(sys->par, sc->pi0));
+    printf("q0       (%.17g, %.17g, %.17g, %.17g)\n", sc->attitude0[0], sc->attitude0[1], sc->attitude0[2],
+           sc->attitude0[3]);
+    printf("dt       %.17g\nt_end    %.17g\n", sc->dt, sc->t_end);
     printf("certificates (checked symbolically by sok3gen):\n");
     const char *c = m->certificates;
     while (*c) {
@@ -273,30 +277,32 @@ static int read_scene_file(const char *who, const char *path, resolved_scene *rs
     return 0;
 }
 
-/* A scene file as a model: the compiled-in scene's own kernels when the file names one with the
- * same inertia and gains and they have the methods asked for (want), else the parametric model
- * bound to the file's body and gains. *available: the methods the kernels have. */
-static int model_of_file(const char *who, const char *path, unsigned want, sok3_model *local, double *par,
-                         unsigned *available, unsigned *first_dynamics, long long *steps)
+/* A scene file as a scene: on the compiled-in scene's own system when the file names one with
+ * the same inertia and gains whose model has the methods asked for (want), else on the
+ * parametric model bound to the file's body and gains (*sys, par). *available: the methods the
+ * model's kernels serve. */
+static int scene_of_file(const char *who, const char *path, unsigned want, sok3_scene *local, sok3_system *sys,
+                         double *par, unsigned *available, unsigned *first_dynamics, long long *steps)
 {
     resolved_scene file;
     int rc = read_scene_file(who, path, &file);
     if (rc) return rc;
-    const sok3_model *spec = sok3_scene_find(file.name);
+    const sok3_scene *spec = sok3_scene_find(file.name);
     if (!(want & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS))) want |= file.first_dynamics;
-    int same = spec != NULL && (spec->methods & want) == want;
-    for (int i = 0; same && i < 3; ++i) same = spec->inertia[i] == file.inertia[i] && spec->gains[i] == file.gains[i];
+    int same = spec != NULL && (spec->system->model->methods & want) == want;
+    for (int i = 0; same && i < 3; ++i)
+        same = spec->system->inertia[i] == file.inertia[i] && spec->system->gains[i] == file.gains[i];
     if (same) {
-        *local = *spec;
-        *available = spec->methods;
+        local->system = spec->system;
+        *available = spec->system->model->methods;
     } else {
-        rc = sok3_model_bind(local, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
+        rc = sok3_system_bind(sys, &sok3_parametric, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
         if (rc != SOK3_OK) {
             fprintf(stderr, "%s: body.inertia, control.gains: outside the parametric model once rounded to double: %s\n",
                     path, sok3_strerror(rc));
             return 2;
         }
-        local->methods = file.methods;
+        local->system = sys;
         *available = sok3_parametric.methods;
     }
     static char name[sizeof file.name], description[sizeof file.description];
@@ -368,7 +374,7 @@ static int run(int argc, char **argv)
     if (!scene) {
         return run_usage(stderr);
     }
-    const sok3_model *m = sok3_scene_find(scene);
+    const sok3_scene *m = sok3_scene_find(scene);
     if (!m && !is_scene_file(scene)) return run_error("scene", scene, "not a compiled-in scene (see sok3 list)");
     const sok3_stepper *st = NULL;
     if (method) {
@@ -380,18 +386,19 @@ static int run(int argc, char **argv)
         am = sok3_attitude_find(attitude);
         if (!am) return run_error("--attitude", attitude, unknown_method(attitude_names));
     }
-    /* A scene file runs on the bound parametric model or on a copy of the specialised one,
-     * with the file's initial state and run settings. */
-    sok3_model local;
+    /* A scene file runs on the bound parametric model or on the specialised system, with the
+     * file's initial state and run settings. */
+    sok3_scene local;
+    sok3_system bound;
     double par[SOK3_PARAMETRIC_NPAR];
     unsigned available; /* the methods whose kernels the model has */
     long long file_steps = 0;
     if (m) {
-        available = m->methods;
-        if (!st) st = (m->methods & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
+        available = m->system->model->methods;
+        if (!st) st = (available & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
     } else {
         unsigned first = 0;
-        int rc = model_of_file("sok3 run", scene, (st ? st->method : 0) | (am ? am->method : 0), &local, par,
+        int rc = scene_of_file("sok3 run", scene, (st ? st->method : 0) | (am ? am->method : 0), &local, &bound, par,
                                &available, &first, &file_steps);
         if (rc) return rc;
         if (!st) st = first == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
@@ -435,9 +442,9 @@ static int run(int argc, char **argv)
             fprintf(stderr, "sok3 run: %s: initial attitude: %s\n", m->name, sok3_strerror(rc));
             return 2;
         }
-        rc = sok3_trajectory_attitude(m, st, &w, am, &aw, dt, (long)nsteps, every, pi, &att, &sink, &done);
+        rc = sok3_trajectory_attitude(m->system, st, &w, am, &aw, dt, (long)nsteps, every, pi, &att, &sink, &done);
     } else {
-        rc = sok3_trajectory(m, st, &w, dt, (long)nsteps, every, pi, NULL, &sink, &done);
+        rc = sok3_trajectory(m->system, st, &w, dt, (long)nsteps, every, pi, NULL, &sink, &done);
     }
     if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
@@ -469,8 +476,9 @@ int main(int argc, char **argv)
             fprintf(stderr, "sok3 info: expected one SCENE argument: a compiled-in scene (see sok3 list) or a scene file\n");
             return 2;
         }
-        const sok3_model *m = sok3_scene_find(argv[2]);
-        sok3_model local;
+        const sok3_scene *m = sok3_scene_find(argv[2]);
+        sok3_scene local;
+        sok3_system bound;
         double par[SOK3_PARAMETRIC_NPAR];
         if (!m) {
             if (!is_scene_file(argv[2])) {
@@ -479,7 +487,7 @@ int main(int argc, char **argv)
             }
             unsigned available, first;
             long long steps;
-            int rc = model_of_file("sok3 info", argv[2], 0, &local, par, &available, &first, &steps);
+            int rc = scene_of_file("sok3 info", argv[2], 0, &local, &bound, par, &available, &first, &steps);
             if (rc) return rc;
             m = &local;
         }

@@ -11,9 +11,9 @@
 #include "sok3/attitude.h"
 #include "sok3/stepper.h"
 
-enum { KEY_FORMAT, KEY_NAME, KEY_DESCRIPTION, KEY_INERTIA, KEY_GAINS, KEY_PI0, KEY_ATTITUDE0, KEY_DT, KEY_T_END,
+enum { KEY_FORMAT, KEY_NAME, KEY_MODEL, KEY_DESCRIPTION, KEY_INERTIA, KEY_GAINS, KEY_PI0, KEY_ATTITUDE0, KEY_DT, KEY_T_END,
        KEY_STEPS, KEY_DYNAMICS, KEY_ATTITUDE, KEY_PRECISION, NKEYS };
-static const char *const keys[NKEYS] = {"format", "name", "description", "inertia", "gains", "pi0", "attitude0",
+static const char *const keys[NKEYS] = {"format", "name", "model", "description", "inertia", "gains", "pi0", "attitude0",
                                         "dt", "t_end", "steps", "dynamics", "attitude", "precision"};
 
 /* n finite numbers separated by blanks, nothing else. */
@@ -93,11 +93,12 @@ int resolved_scene_parse(const char *text, const char *path, resolved_scene *out
             why = "given twice";
         } else if (k == KEY_FORMAT) {
             if (strcmp(v, "1") != 0) why = "unknown format (this sok3 reads format 1)";
-        } else if (k == KEY_NAME) {
+        } else if (k == KEY_NAME || k == KEY_MODEL) {
+            char *dst = k == KEY_NAME ? out->name : out->model;
             if (!*v || strlen(v) >= sizeof out->name || strspn(v, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_0123456789") != strlen(v))
                 why = "expected a C identifier of at most 127 characters";
             else
-                strcpy(out->name, v);
+                strcpy(dst, v);
         } else if (k == KEY_DESCRIPTION) {
             if (!unescape(v, out->description, sizeof out->description)) why = "bad escape or longer than 511 bytes";
         } else if (k == KEY_STEPS) {

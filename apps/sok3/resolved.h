@@ -9,6 +9,7 @@
 
 typedef struct resolved_scene {
     char name[128];
+    char model[128]; /* the scene's model (its body and gains' generated kernels) */
     char description[512];
     double inertia[3], gains[3], pi0[3], attitude0[4], dt, t_end;
     long long steps;         /* t_end / dt exactly; 0 when that is not a whole number */
