@@ -165,8 +165,8 @@ std::string write_all(const std::string &dir, const std::vector<output_file> &fi
 // The scenes of one sok3gen run name one model, so they must have one body and gains.
 void check_one_model(const std::vector<sok3::scene> &scenes)
 {
-    for (const sok3::scene &sc : scenes) {
-        const sok3::scene &a = scenes[0];
+    for (size_t k = 0; k < scenes.size(); ++k) {
+        const sok3::scene &sc = scenes[k], &a = scenes[0];
         if (sc.model != a.model)
             throw usage_error(sc.path + ": model \"" + sc.model + "\" is not " + a.path + "'s \"" + a.model +
                               "\" (one run writes one model)");
@@ -178,8 +178,8 @@ void check_one_model(const std::vector<sok3::scene> &scenes)
                 throw usage_error(sc.path + ": control.gains differs from " + a.path + "'s, and both name the model \"" +
                                   a.model + "\"");
         }
-        for (const sok3::scene &b : scenes)
-            if (&b != &sc && b.name == sc.name) throw usage_error(sc.path + ": the scene \"" + sc.name + "\" is given twice");
+        for (size_t j = 0; j < k; ++j)
+            if (scenes[j].name == sc.name) throw usage_error(sc.path + ": the scene \"" + sc.name + "\" is given twice");
     }
 }
 

@@ -660,6 +660,87 @@ Test(scene_errors, rejects_the_reserved_name_parametric)
                  ": name: \"parametric\" is reserved for the parametric model");
 }
 
+Test(scene_errors, rejects_a_model_that_is_not_a_c_identifier_or_is_reserved)
+{
+    expect_error(NAME "model = \"s 4\"\n" BODY CONTROL INITIAL RUN, ": model: \"s 4\" is not a C identifier");
+    expect_error(NAME "model = 4\n" BODY CONTROL INITIAL RUN, ": model: expected a string");
+    expect_error(NAME "model = \"parametric\"\n" BODY CONTROL INITIAL RUN,
+                 ": model: \"parametric\" is reserved for the parametric model");
+}
+
+/* Two scene files in one run: the model of both, written once with a descriptor per scene; or,
+ * when they cannot share it, one line naming the second file, status 2 and nothing written. */
+static int run_two(struct workdir *w, const char *a, const char *b, char **err)
+{
+    char pa[PROC_PATH_LEN], pb[PROC_PATH_LEN];
+    workdir_path(pa, "a.toml");
+    workdir_path(pb, "b.toml");
+    write_text(pa, a);
+    write_text(pb, b);
+    struct proc_output o = proc_runl(SOK3GEN_PATH, pa, pb, "-o", w->out, "--quiet", NULL);
+    free(o.out);
+    *err = o.err;
+    return o.status;
+}
+
+/* tail: the message after "sok3gen: <b.toml>", with %s (if any) for <a.toml> */
+static void expect_two_refused(const char *a, const char *b, const char *tail)
+{
+    struct workdir w;
+    workdir_open(&w);
+    char *err, pa[PROC_PATH_LEN], pb[PROC_PATH_LEN], rest[2 * PROC_PATH_LEN], expected[4 * PROC_PATH_LEN];
+    const int status = run_two(&w, a, b, &err);
+    workdir_path(pa, "a.toml");
+    workdir_path(pb, "b.toml");
+    const char *at = strstr(tail, "%s");
+    if (at)
+        snprintf(rest, sizeof rest, "%.*s%s%s", (int)(at - tail), tail, pa, at + 2);
+    else
+        snprintf(rest, sizeof rest, "%s", tail);
+    snprintf(expected, sizeof expected, "sok3gen: %s%s\n", pb, rest);
+    cr_expect_eq(status, 2, "exit status %d, expected 2; stderr: %s", status, err);
+    cr_expect_str_eq(err, expected);
+    cr_expect(absent_or_empty(w.out), "%s was written", w.out);
+    free(err);
+    workdir_close(&w);
+}
+
+Test(scene_errors, two_scenes_of_one_body_share_one_model)
+{
+    struct workdir w;
+    workdir_open(&w);
+    char *err, path[PROC_PATH_LEN];
+    const int status = run_two(&w, "name = \"m\"\n" BODY CONTROL INITIAL RUN,
+                               "name = \"second\"\nmodel = \"m\"\n" BODY CONTROL INITIAL
+                               "[run]\ndt = \"1/10\"\nt_end = 7\nattitude = [\"buss\"]\n",
+                               &err);
+    cr_assert_eq(status, 0, "sok3gen failed: %s", err);
+    free(err);
+    cr_expect_eq(count_entries(w.out), 4, "one model: four files");
+    workdir_path(path, "out/sok3_m_impl.h");
+    char *impl = read_text(path);
+    cr_expect(strstr(impl, "SOK3_F(sok3_scene_m) = {") && strstr(impl, "SOK3_F(sok3_scene_second) = {"),
+              "a descriptor per scene");
+    cr_expect(strstr(impl, ".omega_dot = SOK3_F(sok3_m_omega_dot)") != NULL, "the kernels of both scenes' methods");
+    cr_expect(strstr(impl, ".dt = SOK3_K(1.0e-1)") && strstr(impl, ".dt = SOK3_K(1.25e-1)"), "each scene its dt");
+    free(impl);
+    workdir_close(&w);
+}
+
+Test(scene_errors, rejects_two_scenes_that_cannot_share_a_model)
+{
+    expect_two_refused("name = \"m\"\n" BODY CONTROL INITIAL RUN, "name = \"n\"\n" BODY CONTROL INITIAL RUN,
+                       ": model \"n\" is not %s's \"m\" (one run writes one model)");
+    expect_two_refused("name = \"m\"\n" BODY CONTROL INITIAL RUN,
+                       "name = \"n\"\nmodel = \"m\"\n[body]\ninertia = [\"1\", \"7/10\", \"1/2\"]\n" CONTROL INITIAL RUN,
+                       ": body.inertia differs from %s's, and both name the model \"m\"");
+    expect_two_refused("name = \"m\"\n" BODY CONTROL INITIAL RUN,
+                       "name = \"n\"\nmodel = \"m\"\n" BODY "[control]\ngains = [\"0\", \"0\", \"4\"]\n" INITIAL RUN,
+                       ": control.gains differs from %s's, and both name the model \"m\"");
+    expect_two_refused("name = \"m\"\n" BODY CONTROL INITIAL RUN, "name = \"m\"\n" BODY CONTROL INITIAL RUN,
+                       ": the scene \"m\" is given twice");
+}
+
 /* ------------------------------------------------------------------------------------ */
 /* Initial attitude                                                                     */
 
