@@ -40,7 +40,7 @@ static int SOK3_F(solve3_)(const SOK3_R j[9], const SOK3_R f[3], SOK3_R d[3])
  * trajectory fed back its own output continues; anything else starts afresh. */
 static int SOK3_F(continues_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
 {
-    return w->history_len > 0 && w->history_model == (const void *)sys && w->history_dt == dt &&
+    return w->history_len > 0 && w->history_system == (const void *)sys && w->history_dt == dt &&
            w->history_pi[0] == pi[0] && w->history_pi[1] == pi[1] && w->history_pi[2] == pi[2];
 }
 
@@ -211,7 +211,7 @@ static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt,
     w->history_head = head;
     if (w->history_len < 6) w->history_len += 1;
     w->history_dt = dt;
-    w->history_model = (const void *)sys;
+    w->history_system = (const void *)sys;
     w->steps += 1;
     w->iterations += (unsigned long)iterations;
     w->last_iterations = iterations;
@@ -352,7 +352,7 @@ void SOK3_F(sok3_workspace_init)(SOK3_WS *w)
     w->history_len = 0;
     w->history_head = 0;
     w->history_dt = 0;
-    w->history_model = NULL;
+    w->history_system = NULL;
 }
 
 static int SOK3_F(lewis_simo_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])

@@ -9,27 +9,11 @@
  * set") are the same attitude. |s| <= 1 iff q4 <= 0.
  *
  * A step advances the attitude over [t_n, t_n + dt] given the momenta Pi_n and Pi_{n+1} of the
- * dynamics step (for example sok3_ls_step with the same dt); a method takes what it needs from
- * them through the model's kernels:
- *   mrp_heun      Method I: Heun (explicit trapezoid) on s_dot = B(s) Omega (the model's mrp_rate,
- *                 sign corrected), predictor with Omega_n, corrector with Omega_{n+1}; order 2
- *   akw_cayley    Method II, (59) in the AKW convention cay(X) = (1 + X)(1 - X)^-1,
- *                 X = dt/2 hat(Omega_{n+1/2}), Omega_{n+1/2} = (Omega_n + Omega_{n+1})/2: its
- *                 quaternion is (dt/2 Omega_{n+1/2}, 1) / sqrt(1 + dt^2/4 |Omega_{n+1/2}|^2); order 2
- *   akw_exp       Method II with (61): the quaternion of exp(dt hat(Omega_{n+1/2})); order 2
- *   buss          Method III (Algorithm 3) with Omega_dot = I^-1 (Pi x I^-1 Pi + N), the model's
- *                 omega_dot: X = dt (Omega_n + dt/2 Omega_dot_n + dt^2/12 Omega_dot_n x Omega_n),
- *                 q_{n+1} = q_n (x) quat(exp(hat X)); order 2
- *   buss_paper    the same with the paper's line 4, which omits the torque:
- *                 Omega_dot = I^-1 (Pi x I^-1 Pi); order 1 when eps != 0 (the paper's Table 1)
- *   hairer        Method IV: Hairer's symmetric projection onto S^3 around the trapezoidal rule
- *                 for q_dot = 1/2 q (x) (Omega(t), 0) with Omega_n at t_n and Omega_{n+1} at
- *                 t_{n+1}, solved by the simplified Newton method with the Jacobian (68); order 2
- *   hairer_paper  the literal (67): f evaluated with Omega_n at both ends; order 1
- *   rk4           classical RK4 on the MRP equation, Omega(t_n + dt/2) from the cubic Hermite
- *                 interpolant of Pi (values and rhs at both ends); order 4 in the attitude
- * The MRP methods (mrp_heun, rk4) integrate s and switch to the shadow set s -> -s/|s|^2 after any
- * step that leaves |s| > 1; the others integrate q.
+ * dynamics step (for example sok3_lewis_simo.step with the same dt); a method takes what it
+ * needs from them through the model's kernels;
+ * the methods and what each computes are listed in sok3/methods.def. The MRP methods (column mrp)
+ * integrate s and switch to the shadow set s -> -s/|s|^2 after any step that leaves |s| > 1; the
+ * others integrate q.
  *
  * The state holds both q and s; after every successful step of any method they describe the same
  * attitude: s is the MRP of q or of -q, with |s| <= 1, and q is continuous in time (a shadow switch
@@ -37,8 +21,8 @@
  *
  * Contract of every step function (as the steppers'):
  *   - no allocation, no printing, no exit;
- *   - SOK3_EINVAL: a NULL argument, a model without a kernel the method needs (omega always;
- *     mrp_rate for the MRP methods; omega_dot for buss; rhs for rk4), bad workspace settings, a
+ *   - SOK3_EINVAL: a NULL argument, a model without a kernel the method needs (the kernels
+ *     column of sok3/methods.def), a parametric model without par, bad workspace settings, a
  *     quaternion that is not a unit quaternion to within w->unit_tol (zero, NaN, Inf included), for
  *     the MRP methods an s that is not finite, not in |s| <= 1 + unit_tol or not the attitude of q;
  *   - SOK3_ENONFINITE: a non-finite dt, Pi_n or Pi_{n+1}, Omega (or Omega_dot) or result;
@@ -76,12 +60,11 @@ extern "C" {
  * to t_n + dt, given the momenta pi_n at t_n and pi_np1 at t_n + dt. In/out: *st.
  *
  * sok3_attitude_method: the method descriptors (GSL style), a method's one public name; step with
- * am->step(...) or sok3_attitude_step(am, ...): sok3_attitude_mrp_heun, _akw_cayley, _akw_exp,
- * _buss, _buss_paper, _hairer, _hairer_paper, _rk4; all of them, in that order, in
- * sok3_attitude_methods[sok3_nattitude_methods].
+ * am->step(...) or sok3_attitude_step(am, ...): sok3_attitude_<name>, one per attitude line of
+ * sok3/methods.def; all of them, in that order, in sok3_attitude_methods[sok3_nattitude_methods].
  * sok3_attitude_find(name): the method called name (as in a scene's run.attitude), or NULL (also
  * for a NULL name).
- * sok3_attitude_step(am, m, w, dt, pi_n, pi_np1, st): am->step(m, w, dt, pi_n, pi_np1, st);
+ * sok3_attitude_step(am, sys, w, dt, pi_n, pi_np1, st): am->step(sys, w, dt, pi_n, pi_np1, st);
  * SOK3_EINVAL (and nothing else happens) if am is NULL.
  *
  * Quaternion and MRP algebra (no checks; outputs may alias inputs):
@@ -125,8 +108,8 @@ extern "C" {
                                             R dt, const R pi_n[3], const R pi_np1[3],                  \
                                             sok3_attitude_state##S *st);                               \
     typedef struct sok3_attitude_method##S {                                                           \
-        const char *name; /* "mrp_heun", "akw_cayley", ... as in a scene's run.attitude */             \
-        int order;        /* 2; 1 for buss_paper and hairer_paper; 4 for rk4 */                        \
+        const char *name; /* as in sok3/methods.def and a scene's run.attitude */                     \
+        int order;        /* the order of accuracy (sok3/methods.def) */                               \
         unsigned method;  /* the SOK3_METHOD_* bit of the scene's run.attitude */                      \
         int mrp;          /* 1: integrates s (shadow switching), 0: integrates q */                    \
         sok3_attitude_step_fn##S step;                                                                 \

@@ -37,7 +37,7 @@ extern "C" {
 
 /* The API, for a real type R with the name suffix S (none: double, _l: long double, _q:
  * binary128), stamped for each type below by SOK3_STEPPER_API(R, S); the names here are the
- * double ones (sok3_workspace, sok3_ls_step, sok3_lewis_simo; sok3_workspace_l, ...).
+ * double ones (sok3_workspace, sok3_lewis_simo; sok3_workspace_l, ...).
  *
  * sok3_workspace: Newton settings and counts.
  *
@@ -48,7 +48,7 @@ extern "C" {
  * 5), 1 the explicit second-order guess dt S^-1 (pi_n + dt/2 rhs(pi_n)); each sweep gains one
  * order in dt (bench_steppers shows the trade-off between sweeps and Newton iterations).
  *
- * The history predictor: when a step continues the previous one (same model, same dt, and pi
+ * The history predictor: when a step continues the previous one (same system, same dt, and pi
  * bitwise the pi that step returned) and at least `extrapolation` = p steps were taken so, x
  * starts from the polynomial extrapolation of the last p accepted x's (order p in dt:
  * sum_j (-1)^(j+1) binom(p, j) x_{n+1-j}); otherwise from the sweeps above. x is smooth along a
@@ -63,15 +63,14 @@ extern "C" {
  * to its round-off), zero counts, empty history; w must not be NULL. A workspace may be reused
  * across steps and trajectories; its counts add up.
  *
- * sok3_ls_step, sok3_mk_step(m, w, dt, pi, a): one step of size dt (dt may be negative: the step
- * is symmetric). In/out: pi[3]; a[9] the configuration, or NULL not to propagate it.
- * Needs the model's ls_newton or ls_residual (resp. mk_residual, mk_jacobian0 / mk_jacobian),
- * coadjoint_cayley, rhs, and cayley when a != NULL. Lewis-Simo uses the fused ls_newton kernel
- * when the model has one, else ls_residual and a 3x3 solve (the same iteration).
- *
- * sok3_stepper: the stepper descriptors (GSL style), for drivers and tables: sok3_lewis_simo,
- * sok3_munthe_kaas. sok3_stepper_find(name): the stepper called name ("lewis_simo",
- * "munthe_kaas"), or NULL (also for a NULL name). */
+ * sok3_stepper: the stepper descriptors (GSL style), one per dynamics line of sok3/methods.def:
+ * sok3_lewis_simo, sok3_munthe_kaas. stepper->step(sys, w, dt, pi, a): one step of size dt of the
+ * system sys (dt may be negative: the step is symmetric). In/out: pi[3]; a[9] the configuration,
+ * or NULL not to propagate it. Needs the model's ls_newton or ls_residual (resp. mk_residual,
+ * mk_jacobian0 / mk_jacobian), coadjoint_cayley, rhs, and cayley when a != NULL; a parametric
+ * model needs its par. Lewis-Simo uses the fused ls_newton kernel when the model has one, else
+ * ls_residual and a 3x3 solve (the same iteration). sok3_stepper_find(name): the stepper called
+ * name, or NULL (also for a NULL name). */
 #define SOK3_STEPPER_API(R, S)                                                                  \
     typedef struct sok3_workspace##S {                                                          \
         R tol;                  /* convergence tolerance, see above (default 1e-14) */          \
@@ -87,7 +86,7 @@ extern "C" {
         R history[6][3];                                                                        \
         int history_len, history_head;                                                          \
         R history_pi[3], history_dt; /* the state and dt the next step continues from */        \
-        const void *history_model;                                                              \
+        const void *history_system;                                                              \
     } sok3_workspace##S;                                                                        \
     void sok3_workspace_init##S(sok3_workspace##S *w);                                          \
     typedef struct sok3_stepper##S {                                                            \
