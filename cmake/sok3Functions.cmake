@@ -1,16 +1,19 @@
 # sok3_add_scene(<target> <scene.toml> [GENERATED_DIR <dir>])
 #
-# Compiles the kernels of a scene into <target> and links it to sok3::sok3.
-#   - The scene's name (the output files are sok3_<name>.{h,c}) comes from `sok3gen --resolve` at
-#     configure time (a bad scene stops the configuration with the generator's message); editing
-#     the file re-runs the configuration.
+# Compiles the kernels of a scene's model into <target> and links it to sok3::sok3.
+#   - The scene's name (the output files are sok3_<name>.{h,c}, sok3_<name>_impl.h and
+#     <name>.audit.md, named after the scene's model: the scene must be its own model, without a
+#     key `model` naming another) comes from `sok3gen --resolve` at configure time (a bad scene
+#     stops the configuration with the generator's message); editing the file re-runs the
+#     configuration.
 #   - Without GENERATED_DIR: at build time `sok3gen <scene> -o <binary dir>/sok3_scenes/<name>`
 #     (needs sok3::sok3gen, i.e. an install built with SOK3_REGENERATE or SOK3_TESTS); the kernels
 #     are regenerated whenever the scene file or sok3gen changes.
 #   - With GENERATED_DIR <dir> (a folder sok3gen wrote before, for machines without GiNaC):
 #     <dir>/sok3_<name>.c, the one model there, is compiled as it is and sok3gen is not needed.
 # In both cases the folder of sok3_<name>.h is added to <target>'s include path (PRIVATE), so
-# the application writes #include "sok3_<name>.h" and uses the descriptor sok3_<name>.
+# the application writes #include "sok3_<name>.h" and uses the scene sok3_scene_<name>, its system
+# sok3_<name>_system (what the steppers integrate) or the model sok3_<name> (the kernels).
 function(sok3_add_scene target scene)
   cmake_parse_arguments(PARSE_ARGV 2 ARG "" "GENERATED_DIR" "")
   if(ARG_UNPARSED_ARGUMENTS)

@@ -9,11 +9,13 @@
 
 #include <cln/real.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,11 +35,58 @@ extern "C" {
 
 namespace {
 
-const sok3_model *paper()
+// The scene paper_s4 and its system (the specialised model paper_s4 bound to its body).
+const sok3_scene *paper_s4()
 {
-    const sok3_model *m = sok3_scene_find("paper_s4");
-    cr_assert_not_null(m, "paper_s4 not compiled in");
-    return m;
+    const sok3_scene *sc = sok3_scene_find("paper_s4");
+    cr_assert_not_null(sc, "paper_s4 not compiled in");
+    return sc;
+}
+
+const sok3_system *paper() { return paper_s4()->system; }
+
+// The columns of sok3/methods.def, one row per attitude method in the table's order, with the
+// method's descriptor: what the tests below know of a method besides its behaviour.
+struct method_row {
+    const char *name;
+    const sok3_attitude_method *am;
+    unsigned method, bit;
+    int order, mrp;
+    unsigned kernels;
+    int symmetric;
+};
+
+const method_row method_rows[] = {
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
+    {#name, &sok3_attitude_##name, SOK3_METHOD_##NAME, bit, order, mrp, kernels, symmetric},
+#include "sok3/methods.def"
+#undef SOK3_ATTITUDE_METHOD
+};
+
+const method_row &row_of(const sok3_attitude_method *am)
+{
+    for (const method_row &r : method_rows)
+        if (r.am == am) return r;
+    cr_assert_fail("%s: not in sok3/methods.def", am->name);
+    return method_rows[0];
+}
+
+// The SOK3_NEEDS_* bits of the kernels m has (sok3/kernels.def).
+unsigned kernels_of(const sok3_model &m)
+{
+    unsigned k = 0;
+#define SOK3_TEST_HAS_KERNEL_(name, NAME, kind, ret, params, args, doc) \
+    if (m.name) k |= SOK3_NEEDS_##NAME;
+    SOK3_KERNELS(SOK3_TEST_HAS_KERNEL_, double)
+#undef SOK3_TEST_HAS_KERNEL_
+    return k;
+}
+
+// Whether sys's model has every kernel method am calls.
+bool runs_on(const sok3_attitude_method *am, const sok3_system *sys)
+{
+    const unsigned need = row_of(am).kernels;
+    return (kernels_of(*sys->model) & need) == need;
 }
 
 sok3::scene paper_scene() { return sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/paper_s4.toml"); }
@@ -107,12 +156,13 @@ double max_abs_diff(const double *a, const double *b, int n)
 enum class momentum { lewis_simo, exact };
 
 // Error (69) of method `am` at step dt on [0, 30] from the scene's attitude (the identity). The
-// momenta Pi_n, Pi_{n+1} driving the attitude come either from sok3_ls_step at the same dt (the
+// momenta Pi_n, Pi_{n+1} driving the attitude come either from Lewis-Simo at the same dt (the
 // paper's setting: the total error includes the dynamics' second-order error) or from the
 // reference (exact to double: the error is the attitude method's alone).
 double error69(const sok3_attitude_method *am, int e, momentum src)
 {
-    const sok3_model *m = paper();
+    const sok3_scene *sc = paper_s4();
+    const sok3_system *sys = sc->system;
     const reference_grid &ref = reference();
     const double dt = std::ldexp(1.0, -e);
     const long every = k_fine >> e, n = 30L << e;
@@ -121,17 +171,17 @@ double error69(const sok3_attitude_method *am, int e, momentum src)
     sok3_attitude_workspace w;
     sok3_attitude_workspace_init(&w);
     sok3_attitude_state st;
-    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+    cr_assert_eq(sok3_attitude_init(&st, sc->attitude0), SOK3_OK);
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]}, err = 0;
     for (long s = 1; s <= n; ++s) {
         double next[3];
         if (src == momentum::lewis_simo) {
             std::memcpy(next, pi, sizeof next);
-            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
+            cr_assert_eq(sok3_lewis_simo.step(sys, &ws, dt, next, nullptr), SOK3_OK);
         } else {
             std::memcpy(next, ref.pi[static_cast<size_t>(s * every)].data(), sizeof next);
         }
-        const int rc = sok3_attitude_step(am, m, &w, dt, pi, next, &st);
+        const int rc = sok3_attitude_step(am, sys, &w, dt, pi, next, &st);
         cr_assert_eq(rc, SOK3_OK, "%s: step %ld at dt 2^-%d: %s", am->name, s, e, sok3_strerror(rc));
         std::memcpy(pi, next, sizeof pi);
         err = std::fmax(err, sok3_quat_distance(st.q, ref.q[static_cast<size_t>(s * every)].data()));
@@ -140,10 +190,9 @@ double error69(const sok3_attitude_method *am, int e, momentum src)
 }
 
 // Observed orders log2(e(dt) / e(dt/2)) for dt = 2^-lo .. 2^-hi, each within tol of `order`.
-void expect_order(const char *name, momentum src, int lo, int hi, double order, double tol)
+void expect_order(const sok3_attitude_method *am, momentum src, int lo, int hi, double order, double tol)
 {
-    const sok3_attitude_method *am = sok3_attitude_find(name);
-    cr_assert_not_null(am, "%s", name);
+    const char *name = am->name;
     std::vector<double> errs;
     for (int e = lo; e <= hi; ++e) errs.push_back(error69(am, e, src));
     for (size_t i = 0; i + 1 < errs.size(); ++i) {
@@ -156,9 +205,6 @@ void expect_order(const char *name, momentum src, int lo, int hi, double order, 
     std::fprintf(stderr, "  %-13s %-10s dt 2^-%d: error (69) %.4e\n", name, src == momentum::exact ? "exact Pi" : "LS Pi",
                  hi, errs.back());
 }
-
-const char *const second_order[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer"};
-const char *const paper_variants[] = {"buss_paper", "hairer_paper"};
 
 void hat(const double x[3], double h[9])
 {
@@ -193,7 +239,8 @@ TestSuite(attitude_errors, .timeout = 60);
 // every step (and their q, computed from s, is unit to round-off too).
 Test(attitude_norms, quaternion_methods_hold_the_unit_norm_and_mrp_stays_in_the_unit_ball_over_ten_thousand_steps)
 {
-    const sok3_model *m = paper();
+    const sok3_scene *sc = paper_s4();
+    const sok3_system *sys = sc->system;
     const double dt = 0.125;
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const sok3_attitude_method *am = sok3_attitude_methods[k];
@@ -202,12 +249,12 @@ Test(attitude_norms, quaternion_methods_hold_the_unit_norm_and_mrp_stays_in_the_
         sok3_attitude_workspace w;
         sok3_attitude_workspace_init(&w);
         sok3_attitude_state st;
-        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, dn = 0, smax = 0;
+        cr_assert_eq(sok3_attitude_init(&st, sc->attitude0), SOK3_OK);
+        double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]}, dn = 0, smax = 0;
         for (int s = 0; s < 10000; ++s) {
             double next[3] = {pi[0], pi[1], pi[2]};
-            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
-            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK, "%s step %d", am->name, s);
+            cr_assert_eq(sok3_lewis_simo.step(sys, &ws, dt, next, nullptr), SOK3_OK);
+            cr_assert_eq(sok3_attitude_step(am, sys, &w, dt, pi, next, &st), SOK3_OK, "%s step %d", am->name, s);
             std::memcpy(pi, next, sizeof pi);
             dn = std::fmax(dn, std::fabs(norm4(st.q) - 1));
             smax = std::fmax(smax, std::sqrt(st.s[0] * st.s[0] + st.s[1] * st.s[1] + st.s[2] * st.s[2]));
@@ -227,35 +274,34 @@ Test(attitude_norms, quaternion_methods_hold_the_unit_norm_and_mrp_stays_in_the_
 // with the exact momentum (the reference's Pi_n and Pi_{n+1}, rounded to double) and the
 // end-to-end order with Lewis-Simo at the same dt.
 
-Test(attitude_order, the_corrected_methods_are_second_order_with_the_exact_momentum)
-{
-    for (const char *name : second_order) expect_order(name, momentum::exact, 4, 8, 2, 0.1);
-}
-
-Test(attitude_order, the_corrected_methods_are_second_order_driven_by_lewis_simo)
-{
-    for (const char *name : second_order) expect_order(name, momentum::lewis_simo, 4, 8, 2, 0.1);
-}
-
+// Every method's order is its column of sok3/methods.def: 2 for the corrected methods, 1 for the
+// paper's literal Buss and Hairer, 4 for RK4 (MATH.md 1c).
+//
 // The paper's own Table 1 shows first order for Buss and Hairer: its Buss leaves the torque out
-// of Omega_dot (line 4), its Hairer evaluates f at t_n at both ends of the trapezoid (67).
-// Driven by Lewis-Simo the error is C1 dt + C2 dt^2 with the dynamics' C2 large: the observed
-// order comes down to 1 from above (1.29 and 1.41 between 2^-4 and 2^-5), so the end-to-end
-// check starts at 2^-6.
-Test(attitude_order, the_paper_variants_of_buss_and_hairer_are_first_order)
+// of Omega_dot (line 4), its Hairer evaluates f at t_n at both ends of the trapezoid (67). A
+// first-order error C1 dt comes with a C2 dt^2 of its own and, driven by Lewis-Simo, of the
+// dynamics, C2 large: its observed order is checked within 0.2, and end to end it comes down to 1
+// from above (1.29 and 1.41 between 2^-4 and 2^-5), so that check starts at 2^-6.
+//
+// RK4 with Omega at the midpoint from the Hermite interpolant of the exact Pi is fourth order in
+// the attitude; driven by Lewis-Simo its error is that of the dynamics, second order: end to end a
+// method shows the lower of its order and the stepper's.
+
+static double order_tolerance(const sok3_attitude_method *am) { return am->order == 1 ? 0.2 : 0.1; }
+
+Test(attitude_order, every_method_has_its_tables_order_with_the_exact_momentum)
 {
-    for (const char *name : paper_variants) {
-        expect_order(name, momentum::exact, 4, 8, 1, 0.2);
-        expect_order(name, momentum::lewis_simo, 6, 8, 1, 0.2);
+    for (const method_row &r : method_rows) {
+        cr_assert_eq(r.am->order, r.order, "%s", r.name);
+        expect_order(r.am, momentum::exact, 4, 8, r.order, order_tolerance(r.am));
     }
 }
 
-// RK4 with Omega at the midpoint from the Hermite interpolant of the exact Pi is fourth order in
-// the attitude; driven by Lewis-Simo its error is that of the dynamics, second order.
-Test(attitude_order, rk4_is_fourth_order_with_the_exact_momentum_and_second_order_driven_by_lewis_simo)
+Test(attitude_order, driven_by_lewis_simo_every_method_has_the_lower_of_its_order_and_the_steppers)
 {
-    expect_order("rk4", momentum::exact, 4, 8, 4, 0.1);
-    expect_order("rk4", momentum::lewis_simo, 4, 8, 2, 0.1);
+    for (const method_row &r : method_rows)
+        expect_order(r.am, momentum::lewis_simo, r.order == 1 ? 6 : 4, 8, std::min(r.order, sok3_lewis_simo.order),
+                     order_tolerance(r.am));
 }
 
 // ---- shadow switching ----
@@ -266,23 +312,29 @@ Test(attitude_order, rk4_is_fourth_order_with_the_exact_momentum_and_second_orde
 // momentum, so that the error printed is the method's.
 Test(attitude_shadow, switching_keeps_the_rotation_matrix_continuous)
 {
-    const sok3_model *m = paper();
+    const sok3_scene *sc = paper_s4();
+    const sok3_system *sys = sc->system;
     const reference_grid &ref = reference();
     const int e = 6;
     const double dt = std::ldexp(1.0, -e);
-    for (const char *name : {"mrp_heun", "rk4"}) {
-        const sok3_attitude_method *am = sok3_attitude_find(name);
+    int nmrp = 0;
+    for (const method_row &r : method_rows) {
+        if (!r.mrp) continue;
+        ++nmrp;
+        const sok3_attitude_method *am = r.am;
+        const char *name = r.name;
+        cr_assert_eq(am->mrp, 1, "%s", name);
         sok3_attitude_workspace w;
         sok3_attitude_workspace_init(&w);
         sok3_attitude_state st;
-        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, worst_ratio = 0, err = 0;
+        cr_assert_eq(sok3_attitude_init(&st, sc->attitude0), SOK3_OK);
+        double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]}, worst_ratio = 0, err = 0;
         unsigned long seen = 0;
         for (long s = 1; s <= (30L << e); ++s) {
             double next[3], r0[9], r1[9], q0s[4], q1s[4];
             std::memcpy(next, ref.pi[static_cast<size_t>(s << (8 - e))].data(), sizeof next);
             const sok3_attitude_state before = st;
-            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK);
+            cr_assert_eq(sok3_attitude_step(am, sys, &w, dt, pi, next, &st), SOK3_OK);
             err = std::fmax(err, sok3_quat_distance(st.q, ref.q[static_cast<size_t>(s << (8 - e))].data()));
             sok3_quat_from_mrp(before.s, q0s);
             sok3_quat_from_mrp(st.s, q1s);
@@ -292,7 +344,7 @@ Test(attitude_shadow, switching_keeps_the_rotation_matrix_continuous)
             // R(q_n) (R(r) - 1) has entries at most |R(r) - 1|_2 = 2 sin(angle/2) <= angle:
             // the bound is three times dt |Omega_n|.
             double om[3];
-            m->omega(nullptr, pi, om);
+            sys->model->omega(sys->par, pi, om);
             const double bound = 3 * dt * std::sqrt(om[0] * om[0] + om[1] * om[1] + om[2] * om[2]);
             const double dr = max_abs_diff(r0, r1, 9);
             if (w.switches > seen) {
@@ -323,6 +375,7 @@ Test(attitude_shadow, switching_keeps_the_rotation_matrix_continuous)
         cr_expect(worst_ratio <= 1, "%s: R(q) jumped (max |dR| / bound = %.3g)", name, worst_ratio);
         cr_expect(err < (am->order == 4 ? 1e-6 : 4e-3), "%s: error %.3g", name, err); /* about 3x below */
     }
+    cr_expect_gt(nmrp, 0, "no MRP method in sok3/methods.def");
 }
 
 // The algebra behind it, on seeded random s with |s| > 1: the shadow is an involution onto |s| < 1,
@@ -380,7 +433,8 @@ Test(attitude_fig6, one_period_from_the_identity_reaches_the_papers_point_b)
         cr_expect(std::fabs(phi - 4.944) < 5e-4, "%s: phi = %.5f", who, phi);
     };
     check("reference", qr);
-    const sok3_model *m = paper();
+    const sok3_scene *ps = paper_s4();
+    const sok3_system *sys = ps->system;
     const int n = 2048;
     const double dt = T / n;
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
@@ -391,16 +445,16 @@ Test(attitude_fig6, one_period_from_the_identity_reaches_the_papers_point_b)
         sok3_attitude_workspace w;
         sok3_attitude_workspace_init(&w);
         sok3_attitude_state st;
-        cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-        double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+        cr_assert_eq(sok3_attitude_init(&st, ps->attitude0), SOK3_OK);
+        double pi[3] = {ps->pi0[0], ps->pi0[1], ps->pi0[2]};
         for (int s = 0; s < n; ++s) {
             double next[3] = {pi[0], pi[1], pi[2]};
-            cr_assert_eq(sok3_ls_step(m, &ws, dt, next, nullptr), SOK3_OK);
-            cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi, next, &st), SOK3_OK);
+            cr_assert_eq(sok3_lewis_simo.step(sys, &ws, dt, next, nullptr), SOK3_OK);
+            cr_assert_eq(sok3_attitude_step(am, sys, &w, dt, pi, next, &st), SOK3_OK);
             std::memcpy(pi, next, sizeof pi);
         }
         // Pi has come back (to the Lewis-Simo error at this dt).
-        cr_expect(max_abs_diff(pi, m->pi0, 3) < 1e-4, "%s: Pi(T) - Pi0 = %.3g", am->name, max_abs_diff(pi, m->pi0, 3));
+        cr_expect(max_abs_diff(pi, ps->pi0, 3) < 1e-4, "%s: Pi(T) - Pi0 = %.3g", am->name, max_abs_diff(pi, ps->pi0, 3));
         cr_expect(sok3_quat_distance(st.q, qr) < 1e-4, "%s: d(q(T), q_ref(T)) = %.3g", am->name,
                   sok3_quat_distance(st.q, qr));
         check(am->name, st.q);
@@ -418,7 +472,7 @@ Test(attitude_fig6, one_period_from_the_identity_reaches_the_papers_point_b)
 // on both sides of the Taylor branch of quat_from_rotvec.
 Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     uint64_t g = 12345;
     for (int k = 0; k < 400; ++k) {
         const double scale = k < 200 ? 0.3 : 3; /* Taylor branch and trigonometric branch */
@@ -432,8 +486,8 @@ Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
         for (double &v : q) v /= nq;
         const double dt = scale * (0.5 + 0.5 * next(g));
         double om0[3], om1[3], om[3];
-        m->omega(nullptr, pi0, om0);
-        m->omega(nullptr, pi1, om1);
+        m->model->omega(m->par, pi0, om0);
+        m->model->omega(m->par, pi1, om1);
         for (int i = 0; i < 3; ++i) om[i] = (om0[i] + om1[i]) / 2;
         double rq[9];
         sok3_quat_to_matrix(q, rq);
@@ -514,13 +568,13 @@ Test(attitude_steps, akw_steps_are_the_cayley_and_exponential_rotations)
 // differs from it when there is (eps3 = 5).
 Test(attitude_steps, buss_paper_is_buss_without_the_torque)
 {
-    const sok3_model *spec = paper();
+    const sok3_system *spec = paper();
     const double none[3] = {0, 0, 0};
     std::vector<double> par(sok3_parametric.npar);
-    sok3_model free;
-    cr_assert_eq(sok3_model_bind(&free, spec->inertia, none, par.data(), par.size()), SOK3_OK);
+    sok3_system free;
+    cr_assert_eq(sok3_system_bind(&free, &sok3_parametric, spec->inertia, none, par.data(), par.size()), SOK3_OK);
     const double pi0[3] = {0.3, -1.2, 0.7}, pi1[3] = {0.31, -1.19, 0.72}, q0[4] = {0.1, -0.2, 0.3, 0.9};
-    for (const sok3_model *m : {static_cast<const sok3_model *>(&free), spec}) {
+    for (const sok3_system *m : {static_cast<const sok3_system *>(&free), spec}) {
         sok3_attitude_workspace w;
         sok3_attitude_workspace_init(&w);
         sok3_attitude_state a, b;
@@ -541,7 +595,7 @@ Test(attitude_steps, buss_paper_is_buss_without_the_torque)
 // quaternion product) normalised, the exact solution of the projection equations for linear f.
 Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     uint64_t g = 777;
     for (int k = 0; k < 200; ++k) {
         double pi0[3], pi1[3], q[4];
@@ -555,8 +609,8 @@ Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
         const double dt = 0.075 * (1 + next(g)); /* dt |Omega| < 0.75: Newton contracts */
         for (int paper_variant = 0; paper_variant < 2; ++paper_variant) {
             double om0[3], om1[3];
-            m->omega(nullptr, pi0, om0);
-            m->omega(nullptr, paper_variant ? pi0 : pi1, om1);
+            m->model->omega(m->par, pi0, om0);
+            m->model->omega(m->par, paper_variant ? pi0 : pi1, om1);
             // q_dot = 1/2 Q(q) Omega, Q = [[q4,-q3,q2],[q3,q4,-q1],[-q2,q1,q4],[-q1,-q2,-q3]], is
             // linear in q: q_dot = M(Omega) q with M the 4x4 matrix below.
             auto mat = [](const double o[3], double M[16]) {
@@ -617,12 +671,14 @@ Test(attitude_steps, hairer_is_the_projected_trapezoidal_rule)
     }
 }
 
-// akw_cayley, akw_exp and hairer are symmetric: the step for -dt with the momenta swapped undoes
-// the step (to round-off); Heun, Buss and RK4 are not.
+// The methods symmetric in sok3/methods.def (AKW's two and Hairer's): the step for -dt with the
+// momenta swapped undoes the step (to round-off); the others (Heun, Buss, RK4, the paper's
+// literal forms) do not.
 Test(attitude_steps, the_symmetric_methods_are_reversible)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     const double pi0[3] = {0.3, 1.7, 0.6}, pi1[3] = {0.45, 1.68, 0.55}, q0[4] = {0.5, -0.5, 0.5, -0.5}, dt = 0.125;
+    int nsymmetric = 0, nother = 0;
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const sok3_attitude_method *am = sok3_attitude_methods[k];
         sok3_attitude_workspace w;
@@ -633,20 +689,22 @@ Test(attitude_steps, the_symmetric_methods_are_reversible)
         cr_assert_eq(sok3_attitude_step(am, m, &w, dt, pi0, pi1, &st), SOK3_OK);
         cr_assert_eq(sok3_attitude_step(am, m, &w, -dt, pi1, pi0, &st), SOK3_OK);
         const double d = sok3_quat_distance(st.q, start.q);
-        const bool symmetric = !std::strcmp(am->name, "akw_cayley") || !std::strcmp(am->name, "akw_exp") ||
-                               !std::strcmp(am->name, "hairer");
-        if (symmetric)
+        if (row_of(am).symmetric) {
+            ++nsymmetric;
             cr_expect(d < 1e-15, "%s: back and forth misses by %.3g", am->name, d);
-        else
+        } else {
+            ++nother;
             cr_expect(d > 1e-9, "%s: unexpectedly reversible (%.3g)", am->name, d);
+        }
     }
+    cr_expect(nsymmetric > 0 && nother > 0, "%d symmetric methods, %d others", nsymmetric, nother);
 }
 
 // The model's mrp_rate is the rate of s = q/(1 - q4) under q_dot = 1/2 q (x) (Omega, 0): by the
 // chain rule s_dot = q_dot/(1 - q4) + q q4_dot/(1 - q4)^2 (the sign is the negative of (58)).
 Test(attitude_steps, the_mrp_rate_kernel_is_the_quaternion_kinematics)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     uint64_t g = 4242;
     for (int k = 0; k < 500; ++k) {
         double s[3], om[3], q[4], qd[4], sdot[3], want[3];
@@ -659,25 +717,33 @@ Test(attitude_steps, the_mrp_rate_kernel_is_the_quaternion_kinematics)
         sok3_quat_mul(q, w4, qd);
         for (double &v : qd) v /= 2;
         for (int i = 0; i < 3; ++i) want[i] = qd[i] / (1 - q[3]) + q[i] * qd[3] / ((1 - q[3]) * (1 - q[3]));
-        m->mrp_rate(nullptr, s, om, sdot);
+        m->model->mrp_rate(m->par, s, om, sdot);
         cr_expect(max_abs_diff(sdot, want, 3) < 1e-14, "mrp_rate off by %.3g", max_abs_diff(sdot, want, 3));
     }
 }
 
+// The descriptors are the lines of sok3/methods.def, in its order: each found under its name, with
+// its bit, order and mrp columns; paper_s4 (whose scene lists every method) has them all.
 Test(attitude_steps, every_method_is_in_the_table_under_its_scene_name)
 {
-    const char *const names[] = {"mrp_heun", "akw_cayley", "akw_exp", "buss", "hairer", "buss_paper", "hairer_paper", "rk4"};
-    const unsigned bits[] = {SOK3_METHOD_MRP_HEUN, SOK3_METHOD_AKW_CAYLEY,  SOK3_METHOD_AKW_EXP,      SOK3_METHOD_BUSS,
-                             SOK3_METHOD_HAIRER,   SOK3_METHOD_BUSS_PAPER, SOK3_METHOD_HAIRER_PAPER, SOK3_METHOD_RK4};
-    const int orders[] = {2, 2, 2, 2, 2, 1, 1, 4};
-    cr_assert_eq(sok3_nattitude_methods, 8u);
-    for (int i = 0; i < 8; ++i) {
-        const sok3_attitude_method *am = sok3_attitude_find(names[i]);
-        cr_assert_not_null(am, "%s", names[i]);
-        cr_expect_str_eq(am->name, names[i]);
-        cr_expect_eq(am->method, bits[i], "%s", names[i]);
-        cr_expect_eq(am->order, orders[i], "%s", names[i]);
-        cr_expect(paper()->methods & am->method, "paper_s4 lacks %s", names[i]);
+    const size_t n = sizeof method_rows / sizeof method_rows[0];
+    cr_assert_eq(sok3_nattitude_methods, n);
+    unsigned seen = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const method_row &r = method_rows[i];
+        const sok3_attitude_method *am = sok3_attitude_find(r.name);
+        cr_assert_eq(am, r.am, "%s", r.name);
+        cr_assert_eq(sok3_attitude_methods[i], r.am, "%s: not at %zu in sok3_attitude_methods", r.name, i);
+        cr_expect_str_eq(am->name, r.name);
+        cr_expect_eq(am->method, r.method, "%s", r.name);
+        cr_expect_eq(am->method, 1u << r.bit, "%s", r.name);
+        cr_expect(r.bit >= 8, "%s: bit %u is a dynamics bit", r.name, r.bit);
+        cr_expect_eq(am->order, r.order, "%s", r.name);
+        cr_expect_eq(am->mrp, r.mrp, "%s", r.name);
+        cr_expect_eq(seen & am->method, 0u, "%s: bit %u twice", r.name, r.bit);
+        seen |= am->method;
+        cr_expect(r.kernels & SOK3_NEEDS_OMEGA, "%s: every method needs omega", r.name);
+        cr_expect(paper()->model->methods & am->method, "paper_s4 lacks %s", r.name);
     }
     cr_expect_null(sok3_attitude_find("akw"));
     cr_expect_null(sok3_attitude_find(nullptr));
@@ -687,13 +753,20 @@ Test(attitude_steps, every_method_is_in_the_table_under_its_scene_name)
 
 namespace {
 
-// Every method, the call's code, and the state and workspace counts (but failures) unchanged.
-void expect_failure(const sok3_model *m, sok3_attitude_workspace *w, double dt, const double *pi0, const double *pi1,
-                    sok3_attitude_state *st, int want, const char *what, const char *only = nullptr)
+using method_filter = std::function<bool(const method_row &)>;
+
+bool is_mrp(const method_row &r) { return r.mrp != 0; }
+
+// Every method (or those `only` selects by their columns), the call's code, and the state and
+// workspace counts (but failures) unchanged. Returns the number of methods tried.
+int expect_failure(const sok3_system *m, sok3_attitude_workspace *w, double dt, const double *pi0, const double *pi1,
+                   sok3_attitude_state *st, int want, const char *what, const method_filter &only = nullptr)
 {
+    int tried = 0;
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const sok3_attitude_method *am = sok3_attitude_methods[k];
-        if (only && std::strcmp(only, am->name)) continue;
+        if (only && !only(row_of(am))) continue;
+        ++tried;
         sok3_attitude_state before;
         if (st) std::memcpy(&before, st, sizeof before);
         sok3_attitude_workspace wbefore;
@@ -707,18 +780,38 @@ void expect_failure(const sok3_model *m, sok3_attitude_workspace *w, double dt, 
             cr_expect(std::memcmp(&wbefore, w, sizeof wbefore) == 0, "%s, %s: workspace changed", what, am->name);
         }
     }
+    cr_expect_gt(tried, 0, "%s: no method selected", what);
+    return tried;
+}
+
+// Every method `only` selects succeeds from (a copy of) *st.
+void expect_success(const sok3_system *m, double dt, const double *pi0, const double *pi1, const sok3_attitude_state *st,
+                    const char *what, const method_filter &only)
+{
+    int tried = 0;
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
+        const sok3_attitude_method *am = sok3_attitude_methods[k];
+        if (!only(row_of(am))) continue;
+        ++tried;
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state t = *st;
+        const int rc = sok3_attitude_step(am, m, &w, dt, pi0, pi1, &t);
+        cr_expect_eq(rc, SOK3_OK, "%s, %s: got %d (%s)", what, am->name, rc, sok3_strerror(rc));
+    }
+    cr_expect_gt(tried, 0, "%s: no method selected", what);
 }
 
 }  // namespace
 
 Test(attitude_errors, bad_quaternions_are_refused_with_the_state_unchanged)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.2, 1.9, 0.55};
     sok3_attitude_workspace w;
     sok3_attitude_workspace_init(&w);
     sok3_attitude_state st;
-    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
+    cr_assert_eq(sok3_attitude_init(&st, paper_s4()->attitude0), SOK3_OK);
     st.q[0] = st.q[1] = st.q[2] = st.q[3] = 0;
     expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "zero quaternion");
     st.q[3] = std::nan("");
@@ -742,20 +835,19 @@ Test(attitude_errors, bad_quaternions_are_refused_with_the_state_unchanged)
     // the MRP methods also refuse an s that is not the attitude of q, or outside |s| <= 1
     cr_assert_eq(sok3_attitude_init(&st, two), SOK3_OK);
     st.s[1] = 0.5;
-    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "mrp_heun");
-    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", "rk4");
-    cr_expect_eq(sok3_attitude_akw_exp.step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK, "the quaternion methods ignore s");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "s inconsistent with q", is_mrp);
+    expect_success(m, 0.125, pi0, pi1, &st, "the quaternion methods ignore s", std::not_fn(is_mrp));
     const double q2[4] = {0, 0, 0, -1};
     cr_assert_eq(sok3_attitude_init(&st, q2), SOK3_OK);
     st.s[2] = 1.5; /* the shadow of (0, 0, -1/1.5) is not q2 anyway; and |s| > 1 */
-    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "|s| > 1", "mrp_heun");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "|s| > 1", is_mrp);
     st.s[2] = std::nan("");
-    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NaN s", "rk4");
+    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NaN s", is_mrp);
 }
 
 Test(attitude_errors, non_finite_momenta_and_steps_are_refused_with_the_state_unchanged)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     const double good[3] = {0.1, 1.9, 0.6}, nan3[3] = {0.1, std::nan(""), 0.6}, inf3[3] = {INFINITY, 1.9, 0.6},
                  huge[3] = {1e300, 1e300, 1e300};
     sok3_attitude_workspace w;
@@ -770,47 +862,61 @@ Test(attitude_errors, non_finite_momenta_and_steps_are_refused_with_the_state_un
     expect_failure(m, &w, std::nan(""), good, good, &st, SOK3_ENONFINITE, "NaN dt");
     expect_failure(m, &w, INFINITY, good, good, &st, SOK3_ENONFINITE, "infinite dt");
     // finite input whose Omega, rates or result overflow
-    for (const char *name : {"mrp_heun", "akw_cayley", "akw_exp", "buss", "buss_paper", "rk4"})
-        expect_failure(m, &w, 1e300, huge, huge, &st, SOK3_ENONFINITE, "overflow", name);
+    expect_failure(m, &w, 1e300, huge, huge, &st, SOK3_ENONFINITE, "overflow");
 }
 
 Test(attitude_errors, null_arguments_missing_kernels_and_bad_settings_are_refused)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.2, 1.9, 0.55};
     sok3_attitude_workspace w;
     sok3_attitude_workspace_init(&w);
     sok3_attitude_state st;
-    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-    expect_failure(nullptr, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NULL model");
+    cr_assert_eq(sok3_attitude_init(&st, paper_s4()->attitude0), SOK3_OK);
+    expect_failure(nullptr, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NULL system");
     expect_failure(m, nullptr, 0.125, pi0, pi1, &st, SOK3_EINVAL, "NULL workspace");
     expect_failure(m, &w, 0.125, nullptr, pi1, &st, SOK3_EINVAL, "NULL pi_n");
     expect_failure(m, &w, 0.125, pi0, nullptr, &st, SOK3_EINVAL, "NULL pi_np1");
     expect_failure(m, &w, 0.125, pi0, pi1, nullptr, SOK3_EINVAL, "NULL state");
     cr_expect_eq(sok3_attitude_step(nullptr, m, &w, 0.125, pi0, pi1, &st), SOK3_EINVAL);
 
-    sok3_model c = *m;
-    c.omega = nullptr;
-    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no omega kernel");
-    c = *m;
-    c.mrp_rate = nullptr;
-    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no mrp_rate kernel", "mrp_heun");
-    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no mrp_rate kernel", "rk4");
-    c = *m;
-    c.omega_dot = nullptr;
-    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no omega_dot kernel", "buss");
-    cr_expect_eq(sok3_attitude_buss_paper.step(&c, &w, 0.125, pi0, pi1, &st), SOK3_OK, "buss_paper needs no omega_dot");
-    c = *m;
-    c.rhs = nullptr;
-    expect_failure(&c, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no rhs kernel", "rk4");
-    // a scene generated without the MRP kernels still runs the quaternion methods
-    const sok3_model *fb = sok3_scene_find("free_body");
+    // A model without a kernel: every method that calls it (its kernels column) refuses, every
+    // other method runs (so none calls a kernel its column omits).
+    int stripped = 0;
+#define SOK3_TEST_STRIP_KERNEL_(name, NAME, kind, ret, params, args, doc)                                     \
+    if (m->model->name) {                                                                                      \
+        sok3_model c = *m->model;                                                                              \
+        c.name = nullptr;                                                                                      \
+        sok3_system cs = *m;                                                                                   \
+        cs.model = &c;                                                                                         \
+        const auto needs = [](const method_row &r) { return (r.kernels & SOK3_NEEDS_##NAME) != 0; };          \
+        bool any = false;                                                                                      \
+        for (const method_row &r : method_rows) any = any || needs(r);                                         \
+        if (any) {                                                                                             \
+            expect_failure(&cs, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "no " #name " kernel", needs);          \
+            ++stripped;                                                                                        \
+        }                                                                                                      \
+        if (!std::all_of(std::begin(method_rows), std::end(method_rows), needs))                               \
+            expect_success(&cs, 0.125, pi0, pi1, &st, "without " #name, std::not_fn(needs));                   \
+    }
+    SOK3_KERNELS(SOK3_TEST_STRIP_KERNEL_, double)
+#undef SOK3_TEST_STRIP_KERNEL_
+    unsigned needed = 0;
+    for (const method_row &r : method_rows) needed |= r.kernels;
+    cr_expect_eq(stripped, __builtin_popcount(needed), "%d of the kernels the methods need stripped", stripped);
+    // a scene generated without some method's kernels (free_body lists no MRP method) still runs
+    // the methods whose kernels it has, and refuses the others
+    const sok3_scene *fb = sok3_scene_find("free_body");
     cr_assert_not_null(fb);
-    expect_failure(fb, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "free_body has no mrp_rate", "mrp_heun");
-    cr_expect_eq(sok3_attitude_akw_cayley.step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
-    cr_expect_eq(sok3_attitude_hairer.step(fb, &w, 0.125, pi0, pi1, &st), SOK3_OK);
+    const auto on_free_body = [fb](const method_row &r) { return runs_on(r.am, fb->system); };
+    expect_failure(fb->system, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "free_body lacks the kernels",
+                   std::not_fn(on_free_body));
+    expect_success(fb->system, 0.125, pi0, pi1, &st, "free_body", on_free_body);
     // an unbound parametric model
-    expect_failure(&sok3_parametric, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unbound parametric model");
+    sok3_system unbound = *m;
+    unbound.model = &sok3_parametric;
+    unbound.par = nullptr;
+    expect_failure(&unbound, &w, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unbound parametric model");
 
     sok3_attitude_workspace bad = w;
     bad.tol = 0;
@@ -826,19 +932,33 @@ Test(attitude_errors, null_arguments_missing_kernels_and_bad_settings_are_refuse
     expect_failure(m, &bad, 0.125, pi0, pi1, &st, SOK3_EINVAL, "unit_tol = 0");
 }
 
-// Hairer's simplified Newton converges linearly; with one iteration allowed it cannot reach the
-// tolerance: SOK3_ENOCONV, the state unchanged, and the default limit is enough.
-Test(attitude_errors, hairer_reports_no_convergence_with_the_state_unchanged)
+// The iterative methods (Hairer's: simplified Newton, which converges linearly): a method that
+// takes more than one iteration at the default settings cannot reach the tolerance with one
+// allowed: SOK3_ENOCONV, the state unchanged; the others do not iterate and run with any limit.
+Test(attitude_errors, the_iterative_methods_report_no_convergence_with_the_state_unchanged)
 {
-    const sok3_model *m = paper();
+    const sok3_system *m = paper();
     const double pi0[3] = {0.1, 1.9, 0.6}, pi1[3] = {0.3, 1.85, 0.5};
-    sok3_attitude_workspace w;
-    sok3_attitude_workspace_init(&w);
     sok3_attitude_state st;
-    cr_assert_eq(sok3_attitude_init(&st, m->attitude0), SOK3_OK);
-    w.max_iter = 1;
-    expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_ENOCONV, "one Newton iteration", "hairer");
-    sok3_attitude_workspace_init(&w);
-    cr_expect_eq(sok3_attitude_hairer.step(m, &w, 0.125, pi0, pi1, &st), SOK3_OK);
-    std::fprintf(stderr, "  hairer at dt = 1/8: %d Newton iterations\n", w.last_iterations);
+    cr_assert_eq(sok3_attitude_init(&st, paper_s4()->attitude0), SOK3_OK);
+    int iterative = 0;
+    for (const method_row &r : method_rows) {
+        sok3_attitude_workspace w;
+        sok3_attitude_workspace_init(&w);
+        sok3_attitude_state t = st;
+        cr_assert_eq(r.am->step(m, &w, 0.125, pi0, pi1, &t), SOK3_OK, "%s", r.name);
+        const int iterations = w.last_iterations;
+        std::fprintf(stderr, "  %-13s at dt = 1/8: %d Newton iterations\n", r.name, iterations);
+        sok3_attitude_workspace_init(&w);
+        w.max_iter = 1;
+        if (iterations > 1) {
+            ++iterative;
+            expect_failure(m, &w, 0.125, pi0, pi1, &st, SOK3_ENOCONV, "one Newton iteration",
+                           [&r](const method_row &x) { return &x == &r; });
+        } else {
+            t = st;
+            cr_expect_eq(r.am->step(m, &w, 0.125, pi0, pi1, &t), SOK3_OK, "%s with max_iter = 1", r.name);
+        }
+    }
+    cr_expect_gt(iterative, 0, "no method iterates");
 }

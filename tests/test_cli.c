@@ -360,7 +360,8 @@ Test(cli, a_renamed_paper_s4_agrees_with_the_specialised_kernels, .init = workdi
 
 Test(cli, a_scene_file_may_use_a_method_it_does_not_list, .init = workdir_make, .fini = workdir_remove)
 {
-    /* stabilized_s7's kernels have no Munthe-Kaas residual: its file runs on the parametric model */
+    /* stabilized_s7's file lists only lewis_simo (its model paper_s4, shared with paper_s4, has
+     * munthe_kaas's kernels too) */
     struct proc_output o =
         sok3("run", SOK3_SOURCE_DIR "/scenes/stabilized_s7.toml", "--method", "munthe_kaas", "--t-end", "1", NULL);
     cr_expect_eq(o.status, 0, "stderr: %s", o.err);

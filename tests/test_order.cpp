@@ -42,17 +42,17 @@ reference_grid reference_for(const std::string &scene, int n_out)
     return g;
 }
 
-using step_fn = int (*)(const sok3_model *, sok3_workspace *, double, double *, double *);
-
-double error53(const sok3_model *m, step_fn step, int full, double dt, const reference_grid &ref)
+// The error (53) of stepper st on system sys from pi0 at step dt.
+double error53(const sok3_system *sys, const double pi0[3], const sok3_stepper *st, int full, double dt,
+               const reference_grid &ref)
 {
     sok3_workspace w;
     sok3_workspace_init(&w);
     w.full_newton = full;
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]}, err = 0;
+    double pi[3] = {pi0[0], pi0[1], pi0[2]}, err = 0;
     const long every = std::lround(0.125 / dt), n = every * static_cast<long>(ref.pi.size() - 1);
     for (long s = 1; s <= n; ++s) {
-        cr_assert_eq(step(m, &w, dt, pi, nullptr), SOK3_OK, "step %ld failed at dt %g", s, dt);
+        cr_assert_eq(st->step(sys, &w, dt, pi, nullptr), SOK3_OK, "step %ld failed at dt %g", s, dt);
         if (s % every == 0) {
             const std::array<double, 3> &r = ref.pi[static_cast<size_t>(s / every)];
             err = std::fmax(err, std::sqrt((pi[0] - r[0]) * (pi[0] - r[0]) + (pi[1] - r[1]) * (pi[1] - r[1]) +
@@ -62,10 +62,11 @@ double error53(const sok3_model *m, step_fn step, int full, double dt, const ref
     return err;
 }
 
-void expect_order_two(const char *label, const sok3_model *m, step_fn step, int full, const reference_grid &ref)
+void expect_order_two(const char *label, const sok3_system *sys, const double pi0[3], const sok3_stepper *st, int full,
+                      const reference_grid &ref)
 {
     std::vector<double> errs;
-    for (int e = 5; e <= 9; ++e) errs.push_back(error53(m, step, full, std::ldexp(1.0, -e), ref));
+    for (int e = 5; e <= 9; ++e) errs.push_back(error53(sys, pi0, st, full, std::ldexp(1.0, -e), ref));
     for (size_t i = 0; i + 1 < errs.size(); ++i) {
         const double p = std::log2(errs[i] / errs[i + 1]);
         std::fprintf(stderr, "  %-34s dt 2^-%zu: error %.4e, observed order %.4f\n", label, i + 5, errs[i], p);
@@ -75,6 +76,13 @@ void expect_order_two(const char *label, const sok3_model *m, step_fn step, int 
     std::fprintf(stderr, "  %-34s dt 2^-9: error %.4e\n", label, errs.back());
 }
 
+const sok3_scene *scene(const char *name)
+{
+    const sok3_scene *sc = sok3_scene_find(name);
+    cr_assert_not_null(sc, "%s not compiled in", name);
+    return sc;
+}
+
 }  // namespace
 
 TestSuite(order, .timeout = 300);
@@ -82,32 +90,34 @@ TestSuite(order, .timeout = 300);
 Test(order, lewis_simo_is_second_order_on_the_paper_scene)
 {
     const reference_grid ref = reference_for("paper_s4", 240);  // [0, 30]
-    expect_order_two("paper_s4 lewis_simo", sok3_scene_find("paper_s4"), sok3_ls_step, 0, ref);
+    const sok3_scene *sc = scene("paper_s4");
+    expect_order_two("paper_s4 lewis_simo", sc->system, sc->pi0, &sok3_lewis_simo, 0, ref);
 }
 
 Test(order, munthe_kaas_is_second_order_on_the_paper_scene)
 {
     const reference_grid ref = reference_for("paper_s4", 240);
-    expect_order_two("paper_s4 munthe_kaas simplified", sok3_scene_find("paper_s4"), sok3_mk_step, 0, ref);
-    expect_order_two("paper_s4 munthe_kaas full", sok3_scene_find("paper_s4"), sok3_mk_step, 1, ref);
+    const sok3_scene *sc = scene("paper_s4");
+    expect_order_two("paper_s4 munthe_kaas simplified", sc->system, sc->pi0, &sok3_munthe_kaas, 0, ref);
+    expect_order_two("paper_s4 munthe_kaas full", sc->system, sc->pi0, &sok3_munthe_kaas, 1, ref);
 }
 
 Test(order, lewis_simo_is_second_order_for_every_scene)
 {
     for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const sok3_model *m = sok3_scenes[i];
-        const reference_grid ref = reference_for(m->name, 80);  // [0, 10]
-        expect_order_two((std::string(m->name) + " lewis_simo").c_str(), m, sok3_ls_step, 0, ref);
+        const sok3_scene *sc = sok3_scenes[i];
+        const reference_grid ref = reference_for(sc->name, 80);  // [0, 10]
+        expect_order_two((std::string(sc->name) + " lewis_simo").c_str(), sc->system, sc->pi0, &sok3_lewis_simo, 0, ref);
     }
 }
 
 Test(order, parametric_lewis_simo_is_second_order)
 {
-    const sok3_model *spec = sok3_scene_find("three_gains");
-    sok3_model m;
+    const sok3_scene *spec = scene("three_gains");
+    sok3_system sys;
     std::vector<double> par(sok3_parametric.npar);
-    cr_assert_eq(sok3_model_bind(&m, spec->inertia, spec->gains, par.data(), par.size()), SOK3_OK);
-    for (int i = 0; i < 3; ++i) m.pi0[i] = spec->pi0[i];
+    cr_assert_eq(sok3_system_bind(&sys, &sok3_parametric, spec->system->inertia, spec->system->gains, par.data(), par.size()),
+                 SOK3_OK);
     const reference_grid ref = reference_for("three_gains", 80);
-    expect_order_two("three_gains parametric lewis_simo", &m, sok3_ls_step, 0, ref);
+    expect_order_two("three_gains parametric lewis_simo", &sys, spec->pi0, &sok3_lewis_simo, 0, ref);
 }

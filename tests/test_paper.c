@@ -228,9 +228,9 @@ Test(paper, quick_run_writes_everything, .init = workdir_make, .fini = workdir_r
     free(c.text);
 
     /* Fig. 7: L = I1/2 (a2 Pi3^2 - eb3 a3 Pi2^2) conserved along every orbit (relative to its scale) */
-    const sok3_model *m7 = sok3_scene_find("stabilized_s7");
-    cr_assert_not_null(m7);
-    const double *in = m7->inertia, *g = m7->gains;
+    const sok3_scene *s7 = sok3_scene_find("stabilized_s7");
+    cr_assert_not_null(s7);
+    const double *in = s7->system->inertia, *g = s7->system->gains;
     const double a[3] = {1 / in[2] - 1 / in[1], 1 / in[0] - 1 / in[2], 1 / in[1] - 1 / in[0]}, eb3 = 1 - g[2];
     {
         char p7[PATH_LEN];

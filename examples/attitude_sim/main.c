@@ -1,8 +1,9 @@
 /* attitude_sim: integrate the spacecraft scene (spacecraft.toml) with the Lewis-Simo stepper and
  * reconstruct its attitude, writing the history as CSV.
  *
- *   attitude_sim [OUT.csv [METHOD]]     OUT.csv default stdout; METHOD default akw_cayley
- *                                        (any of the scene's run.attitude methods)
+ *   attitude_sim [OUT.csv [METHOD]]     OUT.csv default stdout; METHOD any of the scene's
+ *                                        run.attitude methods, default the first of them in the
+ *                                        order of sok3_attitude_methods[] (sok3/methods.def)
  *
  * Columns: t,pi1,pi2,pi3,H,K,q1,q2,q3,q4 (and s1,s2,s3 for the MRP methods).
  * Exit status: 0 success; 1 a failed step (the reason is printed); 2 bad arguments or output. */
@@ -15,15 +16,24 @@
 #include "sok3/trajectory.h"
 #include "sok3_spacecraft.h" /* generated at build time by sok3_add_scene */
 
+/* The first attitude method, in the table's order, the model was generated for; NULL if none. */
+static const sok3_attitude_method *first_method(const sok3_model *m)
+{
+    for (size_t k = 0; k < sok3_nattitude_methods; ++k)
+        if (m->methods & sok3_attitude_methods[k]->method) return sok3_attitude_methods[k];
+    return NULL;
+}
+
 int main(int argc, char **argv)
 {
-    const sok3_model *m = &sok3_spacecraft;
+    /* The scene: its system (the model sok3_spacecraft bound to its body), initial state and run. */
+    const sok3_scene *sc = &sok3_scene_spacecraft;
+    const sok3_system *sys = sc->system;
     const char *out_path = argc > 1 ? argv[1] : "-";
-    const char *method = argc > 2 ? argv[2] : "akw_cayley";
-    const sok3_attitude_method *am = sok3_attitude_find(method);
-    if (argc > 3 || !am || !(m->methods & am->method)) {
-        fprintf(stderr, "usage: attitude_sim [OUT.csv [METHOD]]: %s: not an attitude method of the scene %s\n", method,
-                m->name);
+    const sok3_attitude_method *am = argc > 2 ? sok3_attitude_find(argv[2]) : first_method(sys->model);
+    if (argc > 3 || !am || !(sys->model->methods & am->method)) {
+        fprintf(stderr, "usage: attitude_sim [OUT.csv [METHOD]]: %s: not an attitude method of the scene %s\n",
+                argc > 2 ? argv[2] : "(default)", sc->name);
         return 2;
     }
     FILE *out = strcmp(out_path, "-") == 0 ? stdout : fopen(out_path, "w");
@@ -32,31 +42,31 @@ int main(int argc, char **argv)
         return 2;
     }
 
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
     sok3_attitude_state att;
     sok3_workspace w;
     sok3_attitude_workspace aw;
     sok3_workspace_init(&w);
     sok3_attitude_workspace_init(&aw);
-    int rc = sok3_attitude_init(&att, m->attitude0);
+    int rc = sok3_attitude_init(&att, sc->attitude0);
     if (rc) {
         fprintf(stderr, "attitude_sim: initial attitude: %s\n", sok3_strerror(rc));
         return 1;
     }
-    const long nsteps = (long)(m->t_end / m->dt + 0.5);
+    const long nsteps = (long)(sc->t_end / sc->dt + 0.5);
 
     sok3_csv_sink csv;
     sok3_sink sink = sok3_csv_sink_make(&csv, out);
     long done = 0;
-    rc = sok3_trajectory_attitude(m, &sok3_lewis_simo, &w, am, &aw, m->dt, nsteps, 1, pi, &att, &sink, &done);
+    rc = sok3_trajectory_attitude(sys, &sok3_lewis_simo, &w, am, &aw, sc->dt, nsteps, 1, pi, &att, &sink, &done);
     if (out != stdout && fclose(out) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
         fprintf(stderr, "attitude_sim: %s + %s: step %ld of %ld (t = %g) failed: %s\n", sok3_lewis_simo.name, am->name,
-                done + 1, nsteps, (double)done * m->dt, sok3_strerror(rc));
+                done + 1, nsteps, (double)done * sc->dt, sok3_strerror(rc));
         return 1;
     }
-    fprintf(stderr, "attitude_sim: %s, %s + %s: %ld steps of %g, %lu Newton iterations; |q| - 1 = %.1e\n", m->name,
-            sok3_lewis_simo.name, am->name, nsteps, m->dt, w.iterations,
+    fprintf(stderr, "attitude_sim: %s, %s + %s: %ld steps of %g, %lu Newton iterations; |q| - 1 = %.1e\n", sc->name,
+            sok3_lewis_simo.name, am->name, nsteps, sc->dt, w.iterations,
             att.q[0] * att.q[0] + att.q[1] * att.q[1] + att.q[2] * att.q[2] + att.q[3] * att.q[3] - 1);
     return 0;
 }

@@ -1,5 +1,5 @@
-/* Embedded use of sok3: the generated kernels of one scene (generated/paper_s4) and a Lewis-Simo
- * step written here with them alone. No libsok3, no CMake, no GiNaC, no allocation; only
+/* Embedded use of sok3: the generated kernels of one model (generated/paper_s4, with its system
+ * and the scene paper_s4) and a Lewis-Simo step written here with them alone. No libsok3, no CMake, no GiNaC, no allocation; only
  * <math.h> (fabs) and <stdio.h> for the report. Build and run (README.md in this folder):
  *
  *   cc -std=c11 -O2 -ffp-contract=off -I../../runtime/include -I../../generated/paper_s4 \
@@ -18,10 +18,10 @@
  * next[3]. Returns 0, or -1 (Cayley pole, singular Jacobian, no convergence) with pi unchanged. */
 static int ls_step(double dt, double pi[3])
 {
-    const sok3_model *m = &sok3_paper_s4;
+    const sok3_system *sys = &sok3_paper_s4_system; /* the model bound to its body: S's diagonal */
     double x[3], y[4], next[4], scale = 0;
     for (int i = 0; i < 3; ++i) {
-        x[i] = dt * pi[i] / m->sdiag[i];
+        x[i] = dt * pi[i] / sys->sdiag[i];
         if (fabs(x[i]) > scale) scale = fabs(x[i]);
     }
     for (int it = 0; it < 50; ++it) {
@@ -45,17 +45,17 @@ static int ls_step(double dt, double pi[3])
 
 int main(void)
 {
-    const sok3_model *m = &sok3_paper_s4;
-    double pi[3] = {m->pi0[0], m->pi0[1], m->pi0[2]};
+    const sok3_scene *sc = &sok3_scene_paper_s4; /* the initial state and run of the scene paper_s4 */
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
     const double h0 = sok3_paper_s4_energy(NULL, pi), k0 = sok3_paper_s4_casimir(NULL, pi);
     const long nsteps = 240; /* t = 0 .. 30 with dt = 1/8, the scene's run */
     for (long n = 1; n <= nsteps; ++n)
-        if (ls_step(m->dt, pi) != 0) {
+        if (ls_step(sc->dt, pi) != 0) {
             fprintf(stderr, "embedded: step %ld failed\n", n);
             return 1;
         }
     const double dh = fabs(sok3_paper_s4_energy(NULL, pi) / h0 - 1), dk = fabs(sok3_paper_s4_casimir(NULL, pi) / k0 - 1);
-    printf("%s: %ld Lewis-Simo steps of %g: pi = (%.17g, %.17g, %.17g), |dH/H| = %.1e, |dK/K| = %.1e\n", m->name,
-           nsteps, m->dt, pi[0], pi[1], pi[2], dh, dk);
+    printf("%s: %ld Lewis-Simo steps of %g: pi = (%.17g, %.17g, %.17g), |dH/H| = %.1e, |dK/K| = %.1e\n", sc->name,
+           nsteps, sc->dt, pi[0], pi[1], pi[2], dh, dk);
     return dh <= 1e-12 && dk <= 1e-12 ? 0 : 1;
 }
