@@ -1,9 +1,10 @@
 /* The generated kernels against the identities of MATH.md sections 0, 1, 1a, 1b, 1c.
  *
- * Every compiled-in scene (the sok3_scenes table), the parametric model bound to each scene's
- * inertia and gains, and the long double / float128 descriptors are wrapped in a "view": the
- * kernels are called in their own type R, and every reference quantity is computed in a wider
- * type W (float128 when available, else long double) from the descriptor's fields. Inputs are
+ * The system of every compiled-in scene (the sok3_scenes table), the parametric model bound to
+ * each scene's inertia and gains, and the long double / float128 systems are wrapped in a
+ * "view": the kernels (every point kernel of sok3/kernels.def) are called in their own type R,
+ * and every reference quantity is computed in a wider type W (float128 when available, else
+ * long double) from the system's fields. Inputs are
  * seeded pseudo-random points (tests/rng.h, fixed seed): x in [-1,1]^3 with |det| >= 0.1 where
  * det is the value the Cayley kernel returns (away from the Cayley pole of indefinite K),
  * pi in [-2,2]^3, dt in [1/64, 1/4], MRP s in [-1,1]^3 and omega in [-4,4]^3, all on the grid
@@ -34,7 +35,7 @@
 #include "sok3/sok3.h"
 #include "scenes.h"
 #include "sok3_parametric.h"
-#include "sok3_stabilized_s7.h"
+#include "sok3_paper_s4.h"
 
 /* ------------------------------------------------------------------------------------ */
 /* Types                                                                                */
@@ -58,26 +59,37 @@ static double rtype_u(int t)
     }
 }
 
-enum kern {
-    K_RHS, K_ENERGY, K_CASIMIR, K_OMEGA, K_CAYLEY, K_COADJ, K_LS, K_MKRES, K_MKJAC, K_MKJAC0,
-    K_OMEGADOT, K_MRP, K_NEWTON, K_N
-};
-static const char *const kern_name[K_N] = {
-    "rhs", "energy", "casimir", "omega", "cayley", "coadjoint_cayley", "ls_residual",
-    "mk_residual", "mk_jacobian", "mk_jacobian0", "omega_dot", "mrp_rate", "ls_newton"};
+/* The kernels are those of sok3/kernels.def: kernel k is the row SOK3_KERNEL_<NAME>, its bit
+ * KB(k) = SOK3_NEEDS_<NAME>, its name the row's `name`. The point kernels (kinds core and method)
+ * are the ones kat() calls at a point; the parametric kind (bind, diagonals) makes a binding and
+ * is checked by the parametric suite. */
 #define KB(k) (1u << (k))
+#define KERNEL_NAME_(name, NAME, kind, ret, params, args, doc) [SOK3_KERNEL_##NAME] = #name,
+static const char *const kern_name[SOK3_KERNEL_COUNT] = {SOK3_KERNELS(KERNEL_NAME_, double)};
+#undef KERNEL_NAME_
+enum { KIND_core, KIND_method, KIND_parametric }; /* the kind column */
+#define KIND_BIT_(NAME, kind, want) (KIND_##kind == KIND_##want ? SOK3_NEEDS_##NAME : 0u)
+#define CORE_BIT_(name, NAME, kind, ret, params, args, doc) | KIND_BIT_(NAME, kind, core)
+#define METHOD_BIT_(name, NAME, kind, ret, params, args, doc) | KIND_BIT_(NAME, kind, method)
+#define PARAMETRIC_BIT_(name, NAME, kind, ret, params, args, doc) | KIND_BIT_(NAME, kind, parametric)
+static const unsigned core_kernels = 0u SOK3_KERNELS(CORE_BIT_, double);
+static const unsigned point_kernels = 0u SOK3_KERNELS(CORE_BIT_, double) SOK3_KERNELS(METHOD_BIT_, double);
+static const unsigned parametric_kernels = 0u SOK3_KERNELS(PARAMETRIC_BIT_, double);
+#undef CORE_BIT_
+#undef METHOD_BIT_
+#undef PARAMETRIC_BIT_
 
 enum { NPTS = 1000, MAXSCENES = 16, MAXVIEWS = 4 * MAXSCENES + 8 };
 
-/* A descriptor of any real type, with its fields widened to W. */
+/* A system of any real type, with its fields widened to W. */
 struct view {
     char name[80];
     int type;           /* enum rtype */
-    const void *m;      /* const sok3_model{,_l,_q} * */
-    int parametric;     /* descriptor's flag */
+    const void *sys;    /* const sok3_system{,_l,_q} * */
+    int parametric;     /* the model has a parameter block (npar > 0) */
     int extra;          /* a second binding only used for pair comparisons */
     unsigned methods;
-    unsigned has;       /* KB(k) iff kernel k is non-NULL */
+    unsigned has;       /* KB(k) iff the model's kernel k is non-NULL (every row of kernels.def) */
     double u;           /* unit round-off of the kernel type */
     W inertia[3], gains[3], kdiag[3], sdiag[3], gdiag[3];
 };
@@ -163,12 +175,18 @@ static void inv3(const W a[9], W r[9])
 }
 
 /* ------------------------------------------------------------------------------------ */
-/* The three descriptor types                                                           */
+/* The three system types                                                               */
 
-/* The sizes of kernel k's output arrays (0: none; energy and casimir return their value). */
-static const int kout[K_N][2] = {[K_RHS] = {3, 0},   [K_OMEGA] = {3, 0}, [K_CAYLEY] = {9, 0}, [K_COADJ] = {3, 0},
-                                  [K_LS] = {3, 9},    [K_MKRES] = {3, 0}, [K_MKJAC] = {9, 0},  [K_MKJAC0] = {9, 0},
-                                  [K_OMEGADOT] = {3, 0}, [K_MRP] = {3, 0}, [K_NEWTON] = {4, 4}};
+/* The sizes of kernel k's output arrays, its last arguments (kernels.def: outputs come last);
+ * 0: none (energy and casimir return their value). Written here: the params column declares
+ * them, but C cannot read a declaration back. */
+static const int kout[SOK3_KERNEL_COUNT][2] = {
+    [SOK3_KERNEL_RHS] = {3, 0},         [SOK3_KERNEL_OMEGA] = {3, 0},
+    [SOK3_KERNEL_CAYLEY] = {9, 0},      [SOK3_KERNEL_COADJOINT_CAYLEY] = {3, 0},
+    [SOK3_KERNEL_LS_RESIDUAL] = {3, 9}, [SOK3_KERNEL_LS_NEWTON] = {4, 4},
+    [SOK3_KERNEL_MK_RESIDUAL] = {3, 0}, [SOK3_KERNEL_MK_JACOBIAN] = {9, 0},
+    [SOK3_KERNEL_MK_JACOBIAN0] = {9, 0}, [SOK3_KERNEL_OMEGA_DOT] = {3, 0},
+    [SOK3_KERNEL_MRP_RATE] = {3, 0}};
 
 static struct view views[MAXVIEWS];
 static size_t nviews;
@@ -181,74 +199,96 @@ static struct view *view_new(void)
     return v;
 }
 
-/* The descriptor structs of the three real types differ, so what touches their fields is written
- * once here and instantiated per type (SUF: d, l, q):
+/* One case of kcall per point kernel, from its row of sok3/kernels.def, expanded with R = kr_
+ * (the kernel type) so that the ret column reads kr_ or void: the kernel called with its args
+ * column on locals named as its parameters, its value kept if it returns one (det, H or K), and
+ * its outputs, the last kout-many args, taken from the args as pointers (in a block where dt, the
+ * one scalar argument, is hidden: it is no output). The parametric rows get no case. */
+#define KARGS_(...) __VA_ARGS__
+#define KRET_kr_(call) r_ = (call)
+#define KRET_void(call) (call)
+#define KVOID_kr_ 0
+#define KVOID_void 1 /* a void kernel has outputs: its kout entry must say so */
+#define KCALL_(name, NAME, kind, ret, params, args, doc) KCALL_##kind(name, NAME, ret, args)
+#define KCALL_parametric(name, NAME, ret, args)
+#define KCALL_method(name, NAME, ret, args) KCALL_core(name, NAME, ret, args)
+#define KCALL_core(name, NAME, ret, args)                                                            \
+    case SOK3_KERNEL_##NAME: {                                                                       \
+        KRET_##ret(m->name args);                                                                    \
+        {                                                                                            \
+            const void *const dt = NULL, *const slot_[] = {KARGS_ args};                             \
+            const size_t n_ = sizeof slot_ / sizeof slot_[0];                                        \
+            (void)dt;                                                                                \
+            cr_assert(n_ > (size_t)nout_ && (nout_ > 0 || !KVOID_##ret),                              \
+                      "%s: %d outputs of %zu arguments", #name, nout_, n_);                          \
+            for (int j = 0; j < nout_; ++j) res_[j] = slot_[n_ - (size_t)nout_ + (size_t)j];         \
+        }                                                                                            \
+        break;                                                                                       \
+    }
+#define KHAS_(name, NAME, kind, ret, params, args, doc) | ((unsigned)!!m->name << SOK3_KERNEL_##NAME)
+
+/* The system structs of the three real types differ, so what touches their fields is written
+ * once here and instantiated per type (SUF: d, l, q; S: the API's suffix "", _l, _q):
  *   kcall_SUF   calls kernel k with the inputs converted to R and its outputs widened to W (it
  *               returns the kernel's value: det, H or K; 0 for the void kernels);
- *   view_SUF    a new view of a descriptor;
+ *   view_SUF    a new view of a system;
  *   bind_SUF    the parametric model bound to inertia and gains in slot i of a static pool. */
-#define DEFINE_TYPE(SUF, R, MT, RT, PARAMETRIC, BIND)                                                    \
-    static W kcall_##SUF(const struct view *v, int k, const W x[3], const W pi[3], W dt, const W s[3],   \
-                         const W w[3], W *o1, W *o2)                                                     \
-    {                                                                                                    \
-        const MT *m = v->m;                                                                              \
-        R x_[3], p_[3], s_[3], w_[3], a_[9], b_[9], r_ = 0, dt_ = (R)dt;                                 \
-        for (int i = 0; i < 3; ++i) x_[i] = (R)x[i], p_[i] = (R)pi[i], s_[i] = (R)s[i], w_[i] = (R)w[i]; \
-        switch (k) {                                                                                     \
-        case K_RHS: m->rhs(m->par, p_, a_); break;                                                       \
-        case K_ENERGY: r_ = m->energy(m->par, p_); break;                                                \
-        case K_CASIMIR: r_ = m->casimir(m->par, p_); break;                                              \
-        case K_OMEGA: m->omega(m->par, p_, a_); break;                                                   \
-        case K_CAYLEY: r_ = m->cayley(m->par, x_, a_); break;                                            \
-        case K_COADJ: r_ = m->coadjoint_cayley(m->par, x_, p_, a_); break;                               \
-        case K_LS: r_ = m->ls_residual(m->par, x_, p_, dt_, a_, b_); break;                              \
-        case K_MKRES: r_ = m->mk_residual(m->par, x_, p_, dt_, a_); break;                               \
-        case K_MKJAC: r_ = m->mk_jacobian(m->par, x_, p_, dt_, a_); break;                               \
-        case K_MKJAC0: m->mk_jacobian0(m->par, p_, dt_, a_); break;                                      \
-        case K_OMEGADOT: m->omega_dot(m->par, p_, a_); break;                                            \
-        case K_MRP: m->mrp_rate(m->par, s_, w_, a_); break;                                              \
-        case K_NEWTON: r_ = m->ls_newton(m->par, x_, p_, dt_, a_, b_); break;                            \
-        default: cr_assert_fail("unknown kernel %d", k);                                                 \
-        }                                                                                                \
-        for (int i = 0; i < kout[k][0]; ++i) o1[i] = a_[i];                                              \
-        for (int i = 0; i < kout[k][1]; ++i) o2[i] = b_[i];                                              \
-        return r_;                                                                                       \
-    }                                                                                                    \
-    static struct view *view_##SUF(const MT *mp, int extra, const char *name)                            \
-    {                                                                                                    \
-        struct view *v = view_new();                                                                     \
-        snprintf(v->name, sizeof v->name, "%s", name);                                                   \
-        v->type = RT, v->m = mp, v->parametric = mp->parametric, v->extra = extra;                       \
-        v->methods = mp->methods, v->u = rtype_u(RT);                                                    \
-        const int fns[K_N] = {                                                                           \
-            [K_RHS] = !!mp->rhs, [K_ENERGY] = !!mp->energy, [K_CASIMIR] = !!mp->casimir,                 \
-            [K_OMEGA] = !!mp->omega, [K_CAYLEY] = !!mp->cayley, [K_COADJ] = !!mp->coadjoint_cayley,      \
-            [K_LS] = !!mp->ls_residual, [K_MKRES] = !!mp->mk_residual, [K_MKJAC] = !!mp->mk_jacobian,    \
-            [K_MKJAC0] = !!mp->mk_jacobian0, [K_OMEGADOT] = !!mp->omega_dot,                             \
-            [K_MRP] = !!mp->mrp_rate, [K_NEWTON] = !!mp->ls_newton};                                     \
-        for (int k = 0; k < K_N; ++k) v->has |= fns[k] ? KB(k) : 0u;                                     \
-        for (int i = 0; i < 3; ++i) {                                                                    \
-            v->inertia[i] = mp->inertia[i], v->gains[i] = mp->gains[i], v->kdiag[i] = mp->kdiag[i];      \
-            v->sdiag[i] = mp->sdiag[i], v->gdiag[i] = mp->gdiag[i];                                      \
-        }                                                                                                \
-        return v;                                                                                        \
-    }                                                                                                    \
-    static MT bound_##SUF[MAXSCENES + 1];                                                                \
-    static R par_##SUF[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];                                             \
-    static const MT *bind_##SUF(size_t i, const R inertia[3], const R gains[3])                          \
-    {                                                                                                    \
-        int rc = BIND(&bound_##SUF[i], inertia, gains, par_##SUF[i], PARAMETRIC.npar);                   \
-        cr_assert_eq(rc, SOK3_OK, "bind (" #R ") %zu: %s", i, sok3_strerror(rc));                        \
-        return &bound_##SUF[i];                                                                          \
+#define DEFINE_TYPE(SUF, R, RT, S)                                                                   \
+    static W kcall_##SUF(const struct view *v, int k, const W xw[3], const W piw[3], W dtw,          \
+                         const W sw[3], const W ww[3], W *o1, W *o2)                                 \
+    {                                                                                                \
+        typedef R kr_;                                                                               \
+        const sok3_system##S *sys = v->sys;                                                          \
+        const sok3_model##S *m = sys->model;                                                         \
+        /* the kernels' parameters (kernels.def), inputs then outputs (omega is both) */             \
+        const kr_ *const par = sys->par;                                                             \
+        kr_ x[3], pi[3], s[3], omega[9], dt = (kr_)dtw;                                              \
+        kr_ dpi[9], a[9], out[9], f[9], dfdx[9], y[9], next[9], domega[9], sdot[9];                  \
+        kr_ r_ = 0;                                                                                  \
+        const void *res_[2] = {NULL, NULL};                                                          \
+        const int nout_ = (kout[k][0] > 0) + (kout[k][1] > 0);                                       \
+        for (int i = 0; i < 3; ++i)                                                                  \
+            x[i] = (kr_)xw[i], pi[i] = (kr_)piw[i], s[i] = (kr_)sw[i], omega[i] = (kr_)ww[i];        \
+        switch (k) {                                                                                 \
+            SOK3_KERNELS(KCALL_, kr_)                                                                \
+        default: cr_assert_fail("kernel %d (%s) is no point kernel", k, kern_name[k]);               \
+        }                                                                                            \
+        for (int i = 0; i < kout[k][0]; ++i) o1[i] = ((const kr_ *)res_[0])[i];                      \
+        for (int i = 0; i < kout[k][1]; ++i) o2[i] = ((const kr_ *)res_[1])[i];                      \
+        return r_;                                                                                   \
+    }                                                                                                \
+    static struct view *view_##SUF(const sok3_system##S *sp, int extra, const char *name)            \
+    {                                                                                                \
+        const sok3_model##S *m = sp->model;                                                          \
+        struct view *v = view_new();                                                                 \
+        snprintf(v->name, sizeof v->name, "%s", name);                                               \
+        v->type = RT, v->sys = sp, v->parametric = m->npar > 0, v->extra = extra;                    \
+        v->methods = m->methods, v->u = rtype_u(RT);                                                 \
+        v->has = 0u SOK3_KERNELS(KHAS_, R);                                                          \
+        for (int i = 0; i < 3; ++i) {                                                                \
+            v->inertia[i] = sp->inertia[i], v->gains[i] = sp->gains[i], v->kdiag[i] = sp->kdiag[i];  \
+            v->sdiag[i] = sp->sdiag[i], v->gdiag[i] = sp->gdiag[i];                                  \
+        }                                                                                            \
+        return v;                                                                                    \
+    }                                                                                                \
+    static sok3_system##S bound_##SUF[MAXSCENES + 1];                                                \
+    static R par_##SUF[MAXSCENES + 1][SOK3_PARAMETRIC_NPAR];                                         \
+    static const sok3_system##S *bind_##SUF(size_t i, const R inertia[3], const R gains[3])          \
+    {                                                                                                \
+        int rc = sok3_system_bind##S(&bound_##SUF[i], &sok3_parametric##S, inertia, gains,           \
+                                     par_##SUF[i], sok3_parametric##S.npar);                          \
+        cr_assert_eq(rc, SOK3_OK, "bind (" #R ") %zu: %s", i, sok3_strerror(rc));                    \
+        return &bound_##SUF[i];                                                                      \
     }
 
-DEFINE_TYPE(d, double, sok3_model, RT_D, sok3_parametric, sok3_model_bind)
-DEFINE_TYPE(l, long double, sok3_model_l, RT_L, sok3_parametric_l, sok3_model_bind_l)
+DEFINE_TYPE(d, double, RT_D, )
+DEFINE_TYPE(l, long double, RT_L, _l)
 #ifdef SOK3_HAVE_FLOAT128
-DEFINE_TYPE(q, sok3_float128, sok3_model_q, RT_Q, sok3_parametric_q, sok3_model_bind_q)
+DEFINE_TYPE(q, sok3_float128, RT_Q, _q)
 #endif
 
 static int has(const struct view *v, int k) { return (v->has & KB(k)) != 0; }
+static int point_kernel(int k) { return (point_kernels & KB(k)) != 0; }
 
 /* Kernel k of the view at (x, pi, dt, s, w) (NULL: zeros), in the view's own type. */
 static W kat(const struct view *v, int k, const W x[3], const W pi[3], W dt, const W s[3], const W w[3], W *o1,
@@ -276,38 +316,42 @@ static size_t iv_stab_d, iv_stab_l, iv_stab_l_par, iv_stab_q, iv_stab_q_par;
 
 static size_t view_index(const struct view *v) { return (size_t)(v - views); }
 
-/* Each scene in double, the parametric model bound to its I and eps in every type, the
- * long double / float128 stabilized_s7 and (extra, for the pair comparisons only) the parametric
- * model bound to their I and eps. Pool slot MAXSCENES holds the latter bindings. */
+/* Each scene's system in double (named after the scene: stabilized_s7 is a scene of the model
+ * paper_s4), the parametric model bound to its I and eps in every type, the long double /
+ * float128 system of the scene stabilized_s7 and (extra, for the pair comparisons only) the
+ * parametric model bound to their I and eps. Pool slot MAXSCENES holds the latter bindings. */
 static void views_build(void)
 {
     if (nviews) return;
     cr_assert(sok3_nscenes > 0 && sok3_nscenes <= MAXSCENES, "sok3_nscenes = %zu", sok3_nscenes);
     char name[80];
+    int stab = 0;
     for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const sok3_model *s = sok3_scenes[i];
-        cr_assert_not_null(s);
-        iv_scene[i] = view_index(view_d(s, 0, s->name));
-        if (strcmp(s->name, "stabilized_s7") == 0) iv_stab_d = iv_scene[i];
-        snprintf(name, sizeof name, "parametric[%s]", s->name);
+        const sok3_scene *sc = sok3_scenes[i];
+        cr_assert_not_null(sc);
+        const sok3_system *s = sc->system;
+        cr_assert_not_null(s, "%s: no system", sc->name);
+        iv_scene[i] = view_index(view_d(s, 0, sc->name));
+        if (strcmp(sc->name, "stabilized_s7") == 0) iv_stab_d = iv_scene[i], stab = 1;
+        snprintf(name, sizeof name, "parametric[%s]", sc->name);
         iv_par_d[i] = view_index(view_d(bind_d(i, s->inertia, s->gains), 0, name));
         long double il[3], gl[3];
         for (int j = 0; j < 3; ++j) il[j] = s->inertia[j], gl[j] = s->gains[j];
-        snprintf(name, sizeof name, "parametric_l[%s]", s->name);
+        snprintf(name, sizeof name, "parametric_l[%s]", sc->name);
         iv_par_l[i] = view_index(view_l(bind_l(i, il, gl), 0, name));
 #ifdef SOK3_HAVE_FLOAT128
         sok3_float128 iq[3], gq[3];
         for (int j = 0; j < 3; ++j) iq[j] = s->inertia[j], gq[j] = s->gains[j];
-        snprintf(name, sizeof name, "parametric_q[%s]", s->name);
+        snprintf(name, sizeof name, "parametric_q[%s]", sc->name);
         iv_par_q[i] = view_index(view_q(bind_q(i, iq, gq), 0, name));
 #endif
     }
-    cr_assert(strcmp(views[iv_stab_d].name, "stabilized_s7") == 0, "stabilized_s7 is not compiled in");
-    const sok3_model_l *sl = &sok3_stabilized_s7_l;
+    cr_assert(stab, "stabilized_s7 is not compiled in");
+    const sok3_system_l *sl = sok3_scene_stabilized_s7_l.system;
     iv_stab_l = view_index(view_l(sl, 0, "stabilized_s7_l"));
     iv_stab_l_par = view_index(view_l(bind_l(MAXSCENES, sl->inertia, sl->gains), 1, "parametric_l[stabilized_s7_l]"));
 #ifdef SOK3_HAVE_FLOAT128
-    const sok3_model_q *sq = &sok3_stabilized_s7_q;
+    const sok3_system_q *sq = sok3_scene_stabilized_s7_q.system;
     iv_stab_q = view_index(view_q(sq, 0, "stabilized_s7_q"));
     iv_stab_q_par = view_index(view_q(bind_q(MAXSCENES, sq->inertia, sq->gains), 1, "parametric_q[stabilized_s7_q]"));
 #else
@@ -357,9 +401,9 @@ static void sample(const struct view *v, uint64_t *rng, struct point *p)
     int tries = 0;
     for (;;) {
         for (int i = 0; i < 3; ++i) p->x[i] = uniform(rng, -1, 1);
-        if (has(v, K_CAYLEY)) {
+        if (has(v, SOK3_KERNEL_CAYLEY)) {
             W a[9];
-            p->det = kat(v, K_CAYLEY, p->x, NULL, 0, NULL, NULL, a, NULL);
+            p->det = kat(v, SOK3_KERNEL_CAYLEY, p->x, NULL, 0, NULL, NULL, a, NULL);
         } else {
             p->det = pole_poly(v, p->x);
         }
@@ -550,16 +594,16 @@ struct newton_ref {
 static int newton_reference(const struct view *v, const struct point *p, struct newton_ref *r)
 {
     W f[3], jac[9], jinv[9], dx[3], a[9];
-    kp(v, K_LS, p, f, jac);
+    kp(v, SOK3_KERNEL_LS_RESIDUAL, p, f, jac);
     inv3(jac, jinv);
     matvec3(jinv, f, dx);
     for (int i = 0; i < 3; ++i) r->xnew[i] = p->x[i] - dx[i];
     const W kappa = maxabs(jac, 9) * maxabs(jinv, 9);
     if (!(kappa < 1e6)) return 0; /* a (nearly) singular Newton matrix: nothing to compare */
     r->xscale = cond_of(v, p) * kappa * (maxabs(p->x, 3) + maxabs(dx, 3));
-    r->detnew = kat(v, K_CAYLEY, r->xnew, NULL, 0, NULL, NULL, a, NULL);
+    r->detnew = kat(v, SOK3_KERNEL_CAYLEY, r->xnew, NULL, 0, NULL, NULL, a, NULL);
     r->near_pole = wabs(r->detnew) < (W)0.1 * pole_abs(v, r->xnew);
-    kat(v, K_COADJ, r->xnew, p->pi, 0, NULL, NULL, r->next, NULL);
+    kat(v, SOK3_KERNEL_COADJOINT_CAYLEY, r->xnew, p->pi, 0, NULL, NULL, r->next, NULL);
     const W cn = pole_abs(v, r->xnew) / wabs(r->detnew);
     /* d C(X) pi / dx ~ cond |K| |pi| (1 + |A|): the update inherits x_new's error through it */
     r->nscale = cn * (1 + maxabs(a, 9)) * maxabs(p->pi, 3) * (1 + maxabs(v->kdiag, 3) * r->xscale);
@@ -650,7 +694,7 @@ struct identity {
 static void so_k_group(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9], ka[9], res[9], kk = maxabs(v->kdiag, 3), fro = 0;
-    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) ka[3 * i + j] = v->kdiag[i] * a[3 * i + j];
     for (int i = 0; i < 3; ++i)
@@ -665,7 +709,7 @@ static void so_k_group(struct run *r, const struct view *v, const struct point *
 static void det_one(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9];
-    kp(v, K_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
     ck(&r->c[0], wabs(det3(a) - 1), cond_of(v, p) * perm3abs(a), p);
 }
 
@@ -683,8 +727,8 @@ static void pole_polynomial(struct run *r, const struct view *v, const struct po
 static void coadjoint_inverts(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9], out[3], res[3];
-    kp(v, K_CAYLEY, p, a, NULL);
-    kp(v, K_COADJ, p, out, NULL);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_COADJOINT_CAYLEY, p, out, NULL);
     matvec3(a, out, res);
     for (int i = 0; i < 3; ++i) res[i] -= p->pi[i];
     ck(&r->c[0], maxabs(res, 3), cond_of(v, p) * (maxabs(a, 9) * maxabs(out, 3) + maxabs(p->pi, 3)), p);
@@ -695,7 +739,7 @@ static void coadjoint_inverts(struct run *r, const struct view *v, const struct 
 static void coadjoint_casimir(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], ko[3], kpi[3];
-    kp(v, K_COADJ, p, out, NULL);
+    kp(v, SOK3_KERNEL_COADJOINT_CAYLEY, p, out, NULL);
     kmat_times(v, out, ko);
     kmat_times(v, p->pi, kpi);
     W err = wabs(dot3(out, ko) - dot3(p->pi, kpi)) / 2;
@@ -708,7 +752,7 @@ static void coadjoint_casimir(struct run *r, const struct view *v, const struct 
 static void coadjoint_fixed_point(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], d[3], sc = 0;
-    kp(v, K_COADJ, p, out, NULL);
+    kp(v, SOK3_KERNEL_COADJOINT_CAYLEY, p, out, NULL);
     for (int i = 0; i < 3; ++i) {
         d[i] = out[i] - p->pi[i];
         sc += wabs(p->x[i]) * (wabs(out[i]) + wabs(p->pi[i]));
@@ -722,22 +766,23 @@ static void coadjoint_fixed_point(struct run *r, const struct view *v, const str
 static void ls_definition(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9], cp[3], f[3], j[9], ref[3];
-    kp(v, K_CAYLEY, p, a, NULL);
-    kp(v, K_COADJ, p, cp, NULL);
-    kp(v, K_LS, p, f, j);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_COADJOINT_CAYLEY, p, cp, NULL);
+    kp(v, SOK3_KERNEL_LS_RESIDUAL, p, f, j);
     for (int i = 0; i < 3; ++i) ref[i] = v->sdiag[i] * p->x[i] - p->dt / 2 * (p->pi[i] + cp[i]);
     W sc = maxabs(v->sdiag, 3) * maxabs(p->x, 3) + p->dt * maxabs(p->pi, 3) * (1 + maxabs(a, 9));
     ck(&r->c[0], maxdiff(f, ref, 3), cond_of(v, p) * sc, p);
 }
 
-/* The analytic Jacobian of ls_residual (arg K_LS) or mk_jacobian (arg K_MKJAC) against
- * difference quotients of its residual (tolerance: fd_tol). */
+/* The analytic Jacobian of ls_residual (arg SOK3_KERNEL_LS_RESIDUAL) or mk_jacobian (arg SOK3_KERNEL_MK_JACOBIAN)
+ * against difference quotients of its residual (tolerance: fd_tol). */
 static void jacobian_fd(struct run *r, const struct view *v, const struct point *p)
 {
     W f[3], jac[9], fd[9];
-    if (r->id->arg == K_LS) kp(v, K_LS, p, f, jac);
-    else kp(v, K_MKJAC, p, jac, NULL);
-    fd_jacobian(v, r->id->arg == K_LS ? K_LS : K_MKRES, p, p->x, fd);
+    if (r->id->arg == SOK3_KERNEL_LS_RESIDUAL) kp(v, SOK3_KERNEL_LS_RESIDUAL, p, f, jac);
+    else kp(v, SOK3_KERNEL_MK_JACOBIAN, p, jac, NULL);
+    fd_jacobian(v, r->id->arg == SOK3_KERNEL_LS_RESIDUAL ? SOK3_KERNEL_LS_RESIDUAL : SOK3_KERNEL_MK_RESIDUAL, p, p->x,
+                fd);
     ck(&r->c[0], maxdiff(jac, fd, 9), wmax(1, maxabs(jac, 9)), p);
 }
 
@@ -747,9 +792,9 @@ static void jacobian_fd(struct run *r, const struct view *v, const struct point 
 static void ls_jacobian_closed_form(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9], cp[3], f[3], jac[9], hx[9], mp[9], minv[9], sum[3], ks[3], hk[9], t[9], ref[9];
-    kp(v, K_CAYLEY, p, a, NULL);
-    kp(v, K_COADJ, p, cp, NULL);
-    kp(v, K_LS, p, f, jac);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_COADJOINT_CAYLEY, p, cp, NULL);
+    kp(v, SOK3_KERNEL_LS_RESIDUAL, p, f, jac);
     hat3(p->x, hx);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) mp[3 * i + j] = (i == j ? 1 : 0) + hx[3 * i + j] * v->kdiag[j] / 2;
@@ -775,7 +820,7 @@ static void newton_iteration(struct run *r, const struct view *v, const struct p
         return;
     }
     W y[4], next[4], xnew[3];
-    const W det = kp(v, K_NEWTON, p, y, next);
+    const W det = kp(v, SOK3_KERNEL_LS_NEWTON, p, y, next);
     for (int i = 0; i < 3; ++i) xnew[i] = y[i] / y[3];
     ck(&r->c[0], wmax(maxdiff(xnew, nr.xnew, 3) / nr.xscale, wabs(det - p->det) / pole_abs(v, p->x)), 1, p);
     if (nr.near_pole) {
@@ -796,9 +841,9 @@ static void newton_skipped(struct run *r, const struct view *v)
 static void mk_residual_is_s_inverse_ls(struct run *r, const struct view *v, const struct point *p)
 {
     W a[9], fl[3], jl[9], fm[3], ref[3], sinv = 0;
-    kp(v, K_CAYLEY, p, a, NULL);
-    kp(v, K_LS, p, fl, jl);
-    kp(v, K_MKRES, p, fm, NULL);
+    kp(v, SOK3_KERNEL_CAYLEY, p, a, NULL);
+    kp(v, SOK3_KERNEL_LS_RESIDUAL, p, fl, jl);
+    kp(v, SOK3_KERNEL_MK_RESIDUAL, p, fm, NULL);
     for (int i = 0; i < 3; ++i) {
         ref[i] = fl[i] / v->sdiag[i];
         sinv = wmax(sinv, 1 / wabs(v->sdiag[i]));
@@ -812,8 +857,8 @@ static void mk_residual_is_s_inverse_ls(struct run *r, const struct view *v, con
 static void mk_jacobian_is_s_inverse_ls(struct run *r, const struct view *v, const struct point *p)
 {
     W fl[3], jl[9], jm[9], ref[9];
-    kp(v, K_LS, p, fl, jl);
-    kp(v, K_MKJAC, p, jm, NULL);
+    kp(v, SOK3_KERNEL_LS_RESIDUAL, p, fl, jl);
+    kp(v, SOK3_KERNEL_MK_JACOBIAN, p, jm, NULL);
     for (int i = 0; i < 9; ++i) ref[i] = jl[i] / v->sdiag[i / 3];
     W cd = cond_of(v, p);
     ck(&r->c[0], maxdiff(jm, ref, 9), cd * cd * (1 + maxabs(ref, 9)), p);
@@ -824,8 +869,8 @@ static void mk_jacobian_is_s_inverse_ls(struct run *r, const struct view *v, con
 static void mk_jacobian0_at_zero(struct run *r, const struct view *v, const struct point *p)
 {
     W j0[9], j[9];
-    kp(v, K_MKJAC0, p, j0, NULL);
-    W d = kat(v, K_MKJAC, NULL, p->pi, p->dt, NULL, NULL, j, NULL);
+    kp(v, SOK3_KERNEL_MK_JACOBIAN0, p, j0, NULL);
+    W d = kat(v, SOK3_KERNEL_MK_JACOBIAN, NULL, p->pi, p->dt, NULL, NULL, j, NULL);
     ck(&r->c[1], wabs(d - 1), 1, p);
     ck(&r->c[0], maxdiff(j0, j, 9), 1 + maxabs(j, 9), p);
 }
@@ -835,7 +880,7 @@ static void mk_jacobian0_at_zero(struct run *r, const struct view *v, const stru
 static void mk_jacobian0_eq52(struct run *r, const struct view *v, const struct point *p)
 {
     W j0[9], ref[9], t;
-    kp(v, K_MKJAC0, p, j0, NULL);
+    kp(v, SOK3_KERNEL_MK_JACOBIAN0, p, j0, NULL);
     eq52(v, p, -1, ref, &t);
     ck(&r->c[0], maxdiff(j0, ref, 9), 1 + t, p);
 }
@@ -849,8 +894,8 @@ static void printed_eq52(struct run *r, const struct view *v, const struct point
 {
     static const W zero[3] = {0, 0, 0};
     W j0[9], fd[9], printed[9], t;
-    kp(v, K_MKJAC0, p, j0, NULL);
-    fd_jacobian(v, K_MKRES, p, zero, fd);
+    kp(v, SOK3_KERNEL_MK_JACOBIAN0, p, j0, NULL);
+    fd_jacobian(v, SOK3_KERNEL_MK_RESIDUAL, p, zero, fd);
     ck(&r->c[0], maxdiff(j0, fd, 9), wmax(1, maxabs(j0, 9)), p);
     eq52(v, p, +1, printed, &t);
     if (t > (W)1e-6) {
@@ -875,7 +920,7 @@ static void erratum_everywhere(struct run *r, const struct view *v)
 static void rhs_forced_euler(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], ref[3], sc[3];
-    kp(v, K_RHS, p, out, NULL);
+    kp(v, SOK3_KERNEL_RHS, p, out, NULL);
     forced_euler(v, p->pi, ref, sc);
     for (int i = 0; i < 3; ++i) ck(&r->c[0], wabs(out[i] - ref[i]), sc[i], p);
 }
@@ -885,7 +930,7 @@ static void rhs_forced_euler(struct run *r, const struct view *v, const struct p
 static void rhs_conserves(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], gh[3], gk[3], sh = 0, sk = 0;
-    kp(v, K_RHS, p, out, NULL);
+    kp(v, SOK3_KERNEL_RHS, p, out, NULL);
     for (int i = 0; i < 3; ++i) {
         gh[i] = p->pi[i] / v->sdiag[i];
         gk[i] = v->kdiag[i] * p->pi[i];
@@ -905,7 +950,7 @@ static int forced_body(const struct view *v) { return !free_body(v); }
 static void printed_eq5(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], w[3], printed[3];
-    kp(v, K_RHS, p, out, NULL);
+    kp(v, SOK3_KERNEL_RHS, p, out, NULL);
     for (int i = 0; i < 3; ++i) w[i] = p->pi[i] / v->sdiag[i];
     cross3(p->pi, w, printed);
     if (!free_body(v)) {
@@ -932,7 +977,7 @@ static void energy_formula(struct run *r, const struct view *v, const struct poi
 {
     W ref = 0;
     for (int i = 0; i < 3; ++i) ref += p->pi[i] * p->pi[i] / v->sdiag[i];
-    ck(&r->c[0], wabs(kp(v, K_ENERGY, p, NULL, NULL) - ref / 2), energy_abs(v, p->pi), p);
+    ck(&r->c[0], wabs(kp(v, SOK3_KERNEL_ENERGY, p, NULL, NULL) - ref / 2), energy_abs(v, p->pi), p);
 }
 
 /* K = 1/2 pi^T Kmat pi from kdiag: relative to 1/2 sum |k_i| pi_i^2, C = 8. */
@@ -940,7 +985,7 @@ static void casimir_formula(struct run *r, const struct view *v, const struct po
 {
     W ref = 0;
     for (int i = 0; i < 3; ++i) ref += v->kdiag[i] * p->pi[i] * p->pi[i];
-    ck(&r->c[0], wabs(kp(v, K_CASIMIR, p, NULL, NULL) - ref / 2), casimir_abs(v, p->pi), p);
+    ck(&r->c[0], wabs(kp(v, SOK3_KERNEL_CASIMIR, p, NULL, NULL) - ref / 2), casimir_abs(v, p->pi), p);
 }
 
 /* omega = pi / I: one rounded product (the kernel multiplies by a rounded 1/I): relative to
@@ -948,7 +993,7 @@ static void casimir_formula(struct run *r, const struct view *v, const struct po
 static void omega_formula(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3];
-    kp(v, K_OMEGA, p, out, NULL);
+    kp(v, SOK3_KERNEL_OMEGA, p, out, NULL);
     for (int i = 0; i < 3; ++i)
         ck(&r->c[0], wabs(out[i] - p->pi[i] / v->inertia[i]), wabs(p->pi[i] / v->inertia[i]), p);
 }
@@ -958,8 +1003,8 @@ static void omega_formula(struct run *r, const struct view *v, const struct poin
 static void omega_dot_formula(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], rh[3];
-    kp(v, K_OMEGADOT, p, out, NULL);
-    kp(v, K_RHS, p, rh, NULL);
+    kp(v, SOK3_KERNEL_OMEGA_DOT, p, out, NULL);
+    kp(v, SOK3_KERNEL_RHS, p, rh, NULL);
     for (int i = 0; i < 3; ++i) ck(&r->c[0], wabs(out[i] - rh[i] / v->inertia[i]), wabs(rh[i] / v->inertia[i]), p);
 }
 
@@ -968,7 +1013,7 @@ static void omega_dot_formula(struct run *r, const struct view *v, const struct 
 static void mrp_formula_check(struct run *r, const struct view *v, const struct point *p)
 {
     W out[3], ref[3];
-    kp(v, K_MRP, p, out, NULL);
+    kp(v, SOK3_KERNEL_MRP_RATE, p, out, NULL);
     mrp_formula(p->s, p->w, ref);
     ck(&r->c[0], maxdiff(out, ref, 3), maxabs(p->w, 3) * (1 + dot3(p->s, p->s)), p);
 }
@@ -994,7 +1039,7 @@ static void mrp_kinematics(struct run *r, const struct view *v, const struct poi
 {
     const W h = (W)ldexp(1.0, -16);
     W out[3], s1[3], sm1[3], s2[3], sm2[3], fd[3], printed[3];
-    kp(v, K_MRP, p, out, NULL);
+    kp(v, SOK3_KERNEL_MRP_RATE, p, out, NULL);
     mrp_along(p->s, p->w, h, s1);
     mrp_along(p->s, p->w, -h, sm1);
     mrp_along(p->s, p->w, 2 * h, s2);
@@ -1010,71 +1055,73 @@ static void mrp_kinematics(struct run *r, const struct view *v, const struct poi
     }
 }
 
-#define ALSO(k) (KB(K_CAYLEY) | KB(k))
+#define ALSO(NAME) (SOK3_NEEDS_CAYLEY | SOK3_NEEDS_##NAME)
 static const struct identity identities[] = {
-    {"cayley::maps_into_the_so_k_group", {"cayley: A^T Kmat A = Kmat"}, KB(K_CAYLEY), 0, NULL, {32}, NULL, 0,
+    {"cayley::maps_into_the_so_k_group", {"cayley: A^T Kmat A = Kmat"}, SOK3_NEEDS_CAYLEY, 0, NULL, {32}, NULL, 0,
      so_k_group, NULL},
-    {"cayley::has_determinant_one", {"cayley: det A = 1"}, KB(K_CAYLEY), 0, NULL, {32}, NULL, 0, det_one, NULL},
-    {"cayley::kernels_return_the_pole_polynomial", {"cayley returns 1 + x^T g x / 4"}, KB(K_CAYLEY), 0, NULL, {8},
-     NULL, K_CAYLEY, pole_polynomial, NULL},
-    {"cayley::kernels_return_the_pole_polynomial", {"coadjoint_cayley returns 1 + x^T g x / 4"}, ALSO(K_COADJ), 0,
-     NULL, {8}, NULL, K_COADJ, pole_polynomial, NULL},
-    {"cayley::kernels_return_the_pole_polynomial", {"ls_residual returns 1 + x^T g x / 4"}, ALSO(K_LS), 0, NULL, {8},
-     NULL, K_LS, pole_polynomial, NULL},
-    {"cayley::kernels_return_the_pole_polynomial", {"mk_residual returns 1 + x^T g x / 4"}, ALSO(K_MKRES), 0, NULL,
-     {8}, NULL, K_MKRES, pole_polynomial, NULL},
-    {"cayley::kernels_return_the_pole_polynomial", {"mk_jacobian returns 1 + x^T g x / 4"}, ALSO(K_MKJAC), 0, NULL,
-     {8}, NULL, K_MKJAC, pole_polynomial, NULL},
-    {"coadjoint_cayley::inverts_the_cayley_matrix", {"coadjoint_cayley: cay(X^K) out = pi"}, KB(K_COADJ),
-     KB(K_CAYLEY), NULL, {64}, NULL, 0, coadjoint_inverts, NULL},
-    {"coadjoint_cayley::conserves_the_casimir", {"coadjoint_cayley: K(C(X) pi) = K(pi)"}, KB(K_COADJ), 0, NULL, {32},
-     NULL, 0, coadjoint_casimir, NULL},
+    {"cayley::has_determinant_one", {"cayley: det A = 1"}, SOK3_NEEDS_CAYLEY, 0, NULL, {32}, NULL, 0, det_one, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"cayley returns 1 + x^T g x / 4"}, SOK3_NEEDS_CAYLEY, 0, NULL, {8},
+     NULL, SOK3_KERNEL_CAYLEY, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"coadjoint_cayley returns 1 + x^T g x / 4"}, ALSO(COADJOINT_CAYLEY),
+     0, NULL, {8}, NULL, SOK3_KERNEL_COADJOINT_CAYLEY, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"ls_residual returns 1 + x^T g x / 4"}, ALSO(LS_RESIDUAL), 0, NULL,
+     {8}, NULL, SOK3_KERNEL_LS_RESIDUAL, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"mk_residual returns 1 + x^T g x / 4"}, ALSO(MK_RESIDUAL), 0, NULL,
+     {8}, NULL, SOK3_KERNEL_MK_RESIDUAL, pole_polynomial, NULL},
+    {"cayley::kernels_return_the_pole_polynomial", {"mk_jacobian returns 1 + x^T g x / 4"}, ALSO(MK_JACOBIAN), 0, NULL,
+     {8}, NULL, SOK3_KERNEL_MK_JACOBIAN, pole_polynomial, NULL},
+    {"coadjoint_cayley::inverts_the_cayley_matrix", {"coadjoint_cayley: cay(X^K) out = pi"},
+     SOK3_NEEDS_COADJOINT_CAYLEY, SOK3_NEEDS_CAYLEY, NULL, {64}, NULL, 0, coadjoint_inverts, NULL},
+    {"coadjoint_cayley::conserves_the_casimir", {"coadjoint_cayley: K(C(X) pi) = K(pi)"}, SOK3_NEEDS_COADJOINT_CAYLEY,
+     0, NULL, {32}, NULL, 0, coadjoint_casimir, NULL},
     {"coadjoint_cayley::satisfies_the_fixed_point_identity", {"coadjoint_cayley: (C(X) pi - pi) . x = 0"},
-     KB(K_COADJ), 0, NULL, {32}, NULL, 0, coadjoint_fixed_point, NULL},
-    {"ls_residual::equals_its_definition", {"ls_residual: F = S x - dt/2 (pi + C(X) pi)"}, KB(K_LS),
-     KB(K_CAYLEY) | KB(K_COADJ), NULL, {32}, NULL, 0, ls_definition, NULL},
-    {"ls_residual::jacobian_matches_difference_quotients", {"ls_residual: DF = difference quotients of F"}, KB(K_LS),
-     0, NULL, {0}, fd_tol, K_LS, jacobian_fd, NULL},
+     SOK3_NEEDS_COADJOINT_CAYLEY, 0, NULL, {32}, NULL, 0, coadjoint_fixed_point, NULL},
+    {"ls_residual::equals_its_definition", {"ls_residual: F = S x - dt/2 (pi + C(X) pi)"}, SOK3_NEEDS_LS_RESIDUAL,
+     SOK3_NEEDS_CAYLEY | SOK3_NEEDS_COADJOINT_CAYLEY, NULL, {32}, NULL, 0, ls_definition, NULL},
+    {"ls_residual::jacobian_matches_difference_quotients", {"ls_residual: DF = difference quotients of F"},
+     SOK3_NEEDS_LS_RESIDUAL, 0, NULL, {0}, fd_tol, SOK3_KERNEL_LS_RESIDUAL, jacobian_fd, NULL},
     {"ls_residual::jacobian_matches_the_closed_form", {"ls_residual: DF = S - dt/4 (1 + X^K/2)^-1 hat(K (pi + C pi))"},
-     KB(K_LS), KB(K_CAYLEY) | KB(K_COADJ), NULL, {32}, NULL, 0, ls_jacobian_closed_form, NULL},
+     SOK3_NEEDS_LS_RESIDUAL, SOK3_NEEDS_CAYLEY | SOK3_NEEDS_COADJOINT_CAYLEY, NULL, {32}, NULL, 0,
+     ls_jacobian_closed_form, NULL},
     {"ls_residual::ls_newton_is_one_newton_iteration",
      {"ls_newton: x_new = y / y4 = x - DF^-1 F", "ls_newton: next = C(X_new) pi",
       "ls_newton: next[3] = y4^2 det(1 - X_new^K/2)"},
-     KB(K_NEWTON), KB(K_LS) | KB(K_CAYLEY) | KB(K_COADJ), NULL, {32, 32, 32}, NULL, 0, newton_iteration,
-     newton_skipped},
-    {"munthe_kaas::residual_is_s_inverse_times_the_ls_residual", {"mk_residual = S^-1 ls_residual"}, KB(K_MKRES),
-     KB(K_LS) | KB(K_CAYLEY), NULL, {32}, NULL, 0, mk_residual_is_s_inverse_ls, NULL},
+     SOK3_NEEDS_LS_NEWTON, SOK3_NEEDS_LS_RESIDUAL | SOK3_NEEDS_CAYLEY | SOK3_NEEDS_COADJOINT_CAYLEY, NULL, {32, 32, 32},
+     NULL, 0, newton_iteration, newton_skipped},
+    {"munthe_kaas::residual_is_s_inverse_times_the_ls_residual", {"mk_residual = S^-1 ls_residual"},
+     SOK3_NEEDS_MK_RESIDUAL, SOK3_NEEDS_LS_RESIDUAL | SOK3_NEEDS_CAYLEY, NULL, {32}, NULL, 0,
+     mk_residual_is_s_inverse_ls, NULL},
     {"munthe_kaas::jacobian_is_s_inverse_times_the_ls_jacobian", {"mk_jacobian = S^-1 ls_residual's DF"},
-     KB(K_MKJAC), KB(K_LS), NULL, {32}, NULL, 0, mk_jacobian_is_s_inverse_ls, NULL},
+     SOK3_NEEDS_MK_JACOBIAN, SOK3_NEEDS_LS_RESIDUAL, NULL, {32}, NULL, 0, mk_jacobian_is_s_inverse_ls, NULL},
     {"munthe_kaas::jacobian_matches_difference_quotients", {"mk_jacobian: difference quotients of F_MK"},
-     KB(K_MKJAC), KB(K_MKRES), NULL, {0}, fd_tol, K_MKJAC, jacobian_fd, NULL},
+     SOK3_NEEDS_MK_JACOBIAN, SOK3_NEEDS_MK_RESIDUAL, NULL, {0}, fd_tol, SOK3_KERNEL_MK_JACOBIAN, jacobian_fd, NULL},
     {"munthe_kaas::jacobian0_is_the_jacobian_at_zero",
-     {"mk_jacobian0 = mk_jacobian at x = 0", "mk_jacobian returns det = 1 at x = 0"}, KB(K_MKJAC0), KB(K_MKJAC), NULL,
-     {16, 0}, NULL, 0, mk_jacobian0_at_zero, NULL},
-    {"munthe_kaas::jacobian0_is_the_corrected_eq52", {"mk_jacobian0 = 1 - dt/2 S^-1 hat(Kmat pi)"}, KB(K_MKJAC0), 0,
-     NULL, {16}, NULL, 0, mk_jacobian0_eq52, NULL},
+     {"mk_jacobian0 = mk_jacobian at x = 0", "mk_jacobian returns det = 1 at x = 0"}, SOK3_NEEDS_MK_JACOBIAN0,
+     SOK3_NEEDS_MK_JACOBIAN, NULL, {16, 0}, NULL, 0, mk_jacobian0_at_zero, NULL},
+    {"munthe_kaas::jacobian0_is_the_corrected_eq52", {"mk_jacobian0 = 1 - dt/2 S^-1 hat(Kmat pi)"},
+     SOK3_NEEDS_MK_JACOBIAN0, 0, NULL, {16}, NULL, 0, mk_jacobian0_eq52, NULL},
     {"munthe_kaas::printed_eq52_sign_is_not_the_derivative", {"mk_jacobian0 = difference quotients of F_MK at 0"},
-     KB(K_MKJAC0) | KB(K_MKRES), 0, NULL, {0}, fd_tol, 0, printed_eq52, erratum_everywhere},
-    {"rhs::is_the_forced_euler_equations", {"rhs = forced Euler (2)+(4)"}, KB(K_RHS), 0, NULL, {8}, NULL, 0,
+     SOK3_NEEDS_MK_JACOBIAN0 | SOK3_NEEDS_MK_RESIDUAL, 0, NULL, {0}, fd_tol, 0, printed_eq52, erratum_everywhere},
+    {"rhs::is_the_forced_euler_equations", {"rhs = forced Euler (2)+(4)"}, SOK3_NEEDS_RHS, 0, NULL, {8}, NULL, 0,
      rhs_forced_euler, NULL},
     {"rhs::conserves_energy_and_casimir", {"rhs: dH/dt = grad H . rhs = 0", "rhs: dK/dt = grad K . rhs = 0"},
-     KB(K_RHS), 0, NULL, {8, 8}, NULL, 0, rhs_conserves, NULL},
-    {"rhs::printed_eq5_holds_only_without_gains", {"rhs = printed (5) Pi x S^-1 Pi when eps = 0"}, KB(K_RHS), 0,
+     SOK3_NEEDS_RHS, 0, NULL, {8, 8}, NULL, 0, rhs_conserves, NULL},
+    {"rhs::printed_eq5_holds_only_without_gains", {"rhs = printed (5) Pi x S^-1 Pi when eps = 0"}, SOK3_NEEDS_RHS, 0,
      free_body, {8}, NULL, 0, printed_eq5, NULL},
-    {"rhs::printed_eq5_holds_only_without_gains", {NULL}, KB(K_RHS), 0, forced_body, {0}, NULL, 0, printed_eq5,
+    {"rhs::printed_eq5_holds_only_without_gains", {NULL}, SOK3_NEEDS_RHS, 0, forced_body, {0}, NULL, 0, printed_eq5,
      printed_eq5_differs},
-    {"integrals::energy_is_half_pi_s_inverse_pi", {"energy = 1/2 pi^T S^-1 pi"}, KB(K_ENERGY), 0, NULL, {8}, NULL, 0,
-     energy_formula, NULL},
-    {"integrals::casimir_is_half_pi_kmat_pi", {"casimir = 1/2 pi^T Kmat pi"}, KB(K_CASIMIR), 0, NULL, {8}, NULL, 0,
+    {"integrals::energy_is_half_pi_s_inverse_pi", {"energy = 1/2 pi^T S^-1 pi"}, SOK3_NEEDS_ENERGY, 0, NULL, {8}, NULL,
+     0, energy_formula, NULL},
+    {"integrals::casimir_is_half_pi_kmat_pi", {"casimir = 1/2 pi^T Kmat pi"}, SOK3_NEEDS_CASIMIR, 0, NULL, {8}, NULL, 0,
      casimir_formula, NULL},
-    {"attitude::omega_is_pi_over_inertia", {"omega = pi / I"}, KB(K_OMEGA), 0, NULL, {8}, NULL, 0, omega_formula,
+    {"attitude::omega_is_pi_over_inertia", {"omega = pi / I"}, SOK3_NEEDS_OMEGA, 0, NULL, {8}, NULL, 0, omega_formula,
      NULL},
-    {"attitude::omega_dot_is_rhs_over_inertia", {"omega_dot = rhs / I"}, KB(K_OMEGADOT), KB(K_RHS), NULL, {16}, NULL,
-     0, omega_dot_formula, NULL},
+    {"attitude::omega_dot_is_rhs_over_inertia", {"omega_dot = rhs / I"}, SOK3_NEEDS_OMEGA_DOT, SOK3_NEEDS_RHS, NULL,
+     {16}, NULL, 0, omega_dot_formula, NULL},
     {"attitude::mrp_rate_is_the_corrected_eq58", {"mrp_rate = -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega"},
-     KB(K_MRP), 0, NULL, {16}, NULL, 0, mrp_formula_check, NULL},
+     SOK3_NEEDS_MRP_RATE, 0, NULL, {16}, NULL, 0, mrp_formula_check, NULL},
     {"attitude::mrp_rate_is_the_rate_of_the_quaternion_kinematics",
-     {"mrp_rate = d/dt s along q_dot = 1/2 q (x) (omega, 0)"}, KB(K_MRP), 0, NULL, {0}, mrp_kinematics_tol, 0,
+     {"mrp_rate = d/dt s along q_dot = 1/2 q (x) (omega, 0)"}, SOK3_NEEDS_MRP_RATE, 0, NULL, {0}, mrp_kinematics_tol, 0,
      mrp_kinematics, erratum_everywhere},
 };
 #undef ALSO
@@ -1106,7 +1153,7 @@ static void run_test(const char *test)
             active[i] = selects(id, v);
             if (!active[i]) continue;
             ++nv[i];
-            for (int k = 0; k < K_N; ++k)
+            for (int k = 0; k < SOK3_KERNEL_COUNT; ++k)
                 if (id->needs & KB(k)) {
                     cr_expect(has(v, k), "%s: %s needs %s, which it lacks", v->name, id->what[0] ? id->what[0] : test,
                               kern_name[k]);
@@ -1192,12 +1239,12 @@ IDENTITY_TEST(attitude, mrp_rate_is_the_rate_of_the_quaternion_kinematics)
  *   ls_newton: newton_reference's scales. */
 static void compare_models(const struct view *a, const struct view *b, double tol, const char *label)
 {
-    struct check c[K_N];
-    char what[K_N][96];
-    for (int k = 0; k < K_N; ++k) {
+    struct check c[SOK3_KERNEL_COUNT];
+    char what[SOK3_KERNEL_COUNT][96];
+    for (int k = 0; k < SOK3_KERNEL_COUNT; ++k) {
         snprintf(what[k], sizeof what[k], "%s: %s", label, kern_name[k]);
         ck_begin(&c[k], what[k], a, tol);
-        if (has(a, k))
+        if (point_kernel(k) && has(a, k))
             cr_expect(has(b, k), "%s: %s has %s but %s does not", label, a->name, kern_name[k], b->name);
     }
     uint64_t rng = SEED;
@@ -1207,36 +1254,36 @@ static void compare_models(const struct view *a, const struct view *b, double to
         struct point p;
         sample(a, &rng, &p);
         W cd = cond_of(a, &p), absA = 0;
-        if (has(a, K_CAYLEY) && has(b, K_CAYLEY)) { /* first: the others' scales use |A| */
+        if (has(a, SOK3_KERNEL_CAYLEY) && has(b, SOK3_KERNEL_CAYLEY)) { /* first: the others' scales use |A| */
             W A[9], Ab[9];
-            W da = kp(a, K_CAYLEY, &p, A, NULL), db = kp(b, K_CAYLEY, &p, Ab, NULL);
+            W da = kp(a, SOK3_KERNEL_CAYLEY, &p, A, NULL), db = kp(b, SOK3_KERNEL_CAYLEY, &p, Ab, NULL);
             absA = maxabs(A, 9);
-            ck(&c[K_CAYLEY], wmax(maxdiff(A, Ab, 9) / (cd * absA), wabs(da - db) / pole_abs(a, p.x)), 1, &p);
+            ck(&c[SOK3_KERNEL_CAYLEY], wmax(maxdiff(A, Ab, 9) / (cd * absA), wabs(da - db) / pole_abs(a, p.x)), 1, &p);
         }
-        for (int k = 0; k < K_N; ++k) {
-            if (!has(a, k) || !has(b, k) || k == K_CAYLEY) continue;
+        for (int k = 0; k < SOK3_KERNEL_COUNT; ++k) {
+            if (!point_kernel(k) || !has(a, k) || !has(b, k) || k == SOK3_KERNEL_CAYLEY) continue;
             W oa[9], ob[9], fa[9], fb[9], err = 0, sc = 1;
             const W ra = kp(a, k, &p, oa, fa), rb = kp(b, k, &p, ob, fb);
             switch (k) {
-            case K_RHS:
-            case K_OMEGA:
-            case K_OMEGADOT: err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3); break;
-            case K_MRP: err = maxdiff(oa, ob, 3), sc = maxabs(p.w, 3) * (1 + dot3(p.s, p.s)); break;
-            case K_ENERGY: err = wabs(ra - rb), sc = energy_abs(a, p.pi); break;
-            case K_CASIMIR: err = wabs(ra - rb), sc = casimir_abs(a, p.pi); break;
-            case K_COADJ: err = maxdiff(oa, ob, 3), sc = cd * (1 + absA) * maxabs(p.pi, 3); break;
-            case K_LS: { /* oa: F, fa: DF */
+            case SOK3_KERNEL_RHS:
+            case SOK3_KERNEL_OMEGA:
+            case SOK3_KERNEL_OMEGA_DOT: err = maxdiff(oa, ob, 3), sc = maxabs(oa, 3); break;
+            case SOK3_KERNEL_MRP_RATE: err = maxdiff(oa, ob, 3), sc = maxabs(p.w, 3) * (1 + dot3(p.s, p.s)); break;
+            case SOK3_KERNEL_ENERGY: err = wabs(ra - rb), sc = energy_abs(a, p.pi); break;
+            case SOK3_KERNEL_CASIMIR: err = wabs(ra - rb), sc = casimir_abs(a, p.pi); break;
+            case SOK3_KERNEL_COADJOINT_CAYLEY: err = maxdiff(oa, ob, 3), sc = cd * (1 + absA) * maxabs(p.pi, 3); break;
+            case SOK3_KERNEL_LS_RESIDUAL: { /* oa: F, fa: DF */
                 W sf = cd * (maxabs(a->sdiag, 3) * maxabs(p.x, 3) + p.dt * maxabs(p.pi, 3) * (1 + absA));
                 W sj = cd * cd * (maxabs(a->sdiag, 3) + maxabs(fa, 9));
                 err = wmax(maxdiff(oa, ob, 3) / sf, maxdiff(fa, fb, 9) / sj);
                 break;
             }
-            case K_MKRES:
+            case SOK3_KERNEL_MK_RESIDUAL:
                 err = maxdiff(oa, ob, 3), sc = cd * (maxabs(p.x, 3) + p.dt * sinv * maxabs(p.pi, 3) * (1 + absA));
                 break;
-            case K_MKJAC: err = maxdiff(oa, ob, 9), sc = cd * cd * (1 + maxabs(oa, 9)); break;
-            case K_MKJAC0: err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9); break;
-            case K_NEWTON: { /* oa: y, fa: next */
+            case SOK3_KERNEL_MK_JACOBIAN: err = maxdiff(oa, ob, 9), sc = cd * cd * (1 + maxabs(oa, 9)); break;
+            case SOK3_KERNEL_MK_JACOBIAN0: err = maxdiff(oa, ob, 9), sc = 1 + maxabs(oa, 9); break;
+            case SOK3_KERNEL_LS_NEWTON: { /* oa: y, fa: next */
                 struct newton_ref na, nb;
                 if (!newton_reference(a, &p, &na) || !newton_reference(b, &p, &nb)) break;
                 W xa[3], xb[3];
@@ -1245,14 +1292,14 @@ static void compare_models(const struct view *a, const struct view *b, double to
                 if (!na.near_pole) err = wmax(err, maxdiff(fa, fb, 3) / na.nscale);
                 break;
             }
-            default: break;
+            default: cr_assert_fail("%s: no scale for the kernel %s", label, kern_name[k]);
             }
             ck(&c[k], err, sc, &p);
         }
     }
     int compared = 0;
-    for (int k = 0; k < K_N; ++k)
-        if (has(a, k) && has(b, k)) ck_end(&c[k]), ++compared;
+    for (int k = 0; k < SOK3_KERNEL_COUNT; ++k)
+        if (point_kernel(k) && has(a, k) && has(b, k)) ck_end(&c[k]), ++compared;
     cr_expect(compared >= 4, "%s: only %d kernels compared", label, compared);
 }
 
@@ -1280,7 +1327,7 @@ Test(parametric, matches_every_specialised_kernel)
     summary_print();
 }
 
-/* The bound descriptor carries the scene's I and eps exactly and its kdiag, sdiag, gdiag equal
+/* The bound system carries the scene's I and eps exactly and its kdiag, sdiag, gdiag equal
  * the scene's to a few round-offs (products of up to four rounded factors: rtol 8 u). */
 #define EXPECT_DIAGONALS(S, B, U, LABEL)                                                                  \
     do {                                                                                                  \
@@ -1306,32 +1353,41 @@ Test(parametric, bound_diagonals_match_the_scene)
 {
     views_build();
     for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const sok3_model *s = sok3_scenes[i], *b = &bound_d[i];
-        cr_expect_eq(b->par, par_d[i], "%s: bound par", s->name);
-        cr_expect_eq(b->parametric, 1);
-        EXPECT_DIAGONALS(s, b, DBL_EPSILON / 2, s->name);
+        const char *name = sok3_scenes[i]->name;
+        const sok3_system *s = sok3_scenes[i]->system, *b = &bound_d[i];
+        cr_expect_eq(b->par, par_d[i], "%s: bound par", name);
+        cr_expect_eq(b->model, &sok3_parametric, "%s: bound model", name);
+        EXPECT_DIAGONALS(s, b, DBL_EPSILON / 2, name);
     }
-    EXPECT_DIAGONALS(&sok3_stabilized_s7_l, &bound_l[MAXSCENES], (double)(LDBL_EPSILON / 2), "stabilized_s7_l");
+    EXPECT_DIAGONALS(sok3_scene_stabilized_s7_l.system, &bound_l[MAXSCENES], (double)(LDBL_EPSILON / 2),
+                     "stabilized_s7_l");
 #ifdef SOK3_HAVE_FLOAT128
-    EXPECT_DIAGONALS(&sok3_stabilized_s7_q, &bound_q[MAXSCENES], 0x1p-113, "stabilized_s7_q");
+    EXPECT_DIAGONALS(sok3_scene_stabilized_s7_q.system, &bound_q[MAXSCENES], 0x1p-113, "stabilized_s7_q");
 #endif
 }
 
-/* sok3_model_bind on bad input: the right code, and *m and par untouched. */
-static void expect_bind_error(int want, const double inertia[3], const double gains[3], size_t npar, int null_m,
-                              int null_par, const char *what)
+/* sok3_system_bind of the model m (sok3_parametric unless given) on bad input: the right code,
+ * and *sys and par untouched. */
+static void expect_bind_error_of(int want, const sok3_model *m, const double inertia[3], const double gains[3],
+                                 size_t npar, int null_sys, int null_par, const char *what)
 {
-    sok3_model m, m0;
+    sok3_system sys, sys0;
     double par[SOK3_PARAMETRIC_NPAR + 1], par0[SOK3_PARAMETRIC_NPAR + 1];
-    memset(&m, 0xA5, sizeof m);
-    memcpy(&m0, &m, sizeof m);
+    memset(&sys, 0xA5, sizeof sys);
+    memcpy(&sys0, &sys, sizeof sys);
     for (size_t i = 0; i < SOK3_PARAMETRIC_NPAR + 1; ++i) par[i] = -1234.5 - (double)i;
     memcpy(par0, par, sizeof par);
-    int rc = sok3_model_bind(null_m ? NULL : &m, inertia, gains, null_par ? NULL : par, npar);
-    cr_expect_eq(rc, want, "%s: sok3_model_bind returned %d (%s), expected %d (%s)", what, rc, sok3_strerror(rc), want,
+    int rc = sok3_system_bind(null_sys ? NULL : &sys, m, inertia, gains, null_par ? NULL : par, npar);
+    cr_expect_eq(rc, want, "%s: sok3_system_bind returned %d (%s), expected %d (%s)", what, rc, sok3_strerror(rc), want,
                  sok3_strerror(want));
-    cr_expect(memcmp(&m, &m0, sizeof m) == 0, "%s: *m was modified on error", what);
+    cr_expect(memcmp(&sys, &sys0, sizeof sys) == 0, "%s: *sys was modified on error", what);
     cr_expect(memcmp(par, par0, sizeof par) == 0, "%s: par was modified on error", what);
+}
+
+static void expect_bind_error(int want, const double inertia[3], const double gains[3], size_t npar, int null_sys,
+                              int null_par, const char *what)
+{
+    expect_bind_error_of(want, &sok3_parametric, inertia, gains, npar, null_sys, null_par, what);
 }
 
 static const double body[3] = {1, 0.7, 0.4};
@@ -1340,15 +1396,17 @@ enum { NP = SOK3_PARAMETRIC_NPAR };
 
 Test(parametric, bind_accepts_a_valid_body)
 {
-    sok3_model m;
+    sok3_system sys;
     double par[NP];
     cr_assert_eq(sok3_parametric.npar, (size_t)NP, "SOK3_PARAMETRIC_NPAR %d != sok3_parametric.npar %zu", NP,
                  sok3_parametric.npar);
-    int rc = sok3_model_bind(&m, body, gains0, par, NP);
+    int rc = sok3_system_bind(&sys, &sok3_parametric, body, gains0, par, NP);
     cr_assert_eq(rc, SOK3_OK, "%s", sok3_strerror(rc));
-    cr_expect_eq(m.par, par);
-    cr_expect(m.dt == 0 && m.t_end == 0 && m.pi0[1] == 0 && m.attitude0[3] == 0, "scene fields not zero");
-    sok3_expect_close(m.sdiag[2], 0.4 * (1 - 5), 4 * DBL_EPSILON, 0, "bound sdiag[2]");
+    cr_expect_eq(sys.par, par);
+    cr_expect_eq(sys.model, &sok3_parametric);
+    for (int i = 0; i < 3; ++i)
+        cr_expect(sys.inertia[i] == body[i] && sys.gains[i] == gains0[i], "inertia/gains %d not copied", i);
+    sok3_expect_close(sys.sdiag[2], 0.4 * (1 - 5), 4 * DBL_EPSILON, 0, "bound sdiag[2]");
 }
 
 Test(parametric, bind_rejects_inertia_not_decreasing)
@@ -1402,10 +1460,13 @@ Test(parametric, bind_rejects_a_small_parameter_block)
 
 Test(parametric, bind_rejects_null_pointers)
 {
-    expect_bind_error(SOK3_EINVAL, body, gains0, NP, 1, 0, "m = NULL");
+    expect_bind_error(SOK3_EINVAL, body, gains0, NP, 1, 0, "sys = NULL");
+    expect_bind_error_of(SOK3_EINVAL, NULL, body, gains0, NP, 0, 0, "m = NULL");
     expect_bind_error(SOK3_EINVAL, NULL, gains0, NP, 0, 0, "inertia = NULL");
     expect_bind_error(SOK3_EINVAL, body, NULL, NP, 0, 0, "gains = NULL");
     expect_bind_error(SOK3_EINVAL, body, gains0, NP, 0, 1, "par = NULL");
+    /* a specialised model: its bind and diagonals are NULL */
+    expect_bind_error_of(SOK3_EINVAL, &sok3_paper_s4, body, gains0, NP, 0, 0, "m = sok3_paper_s4");
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -1455,9 +1516,9 @@ Test(precision, descriptor_fields_match_their_kernels)
         for (int i = 0; i < 3; ++i) {
             W e[3] = {0, 0, 0}, om[3];
             e[i] = 1;
-            W s = 1 / (2 * kat(v, K_ENERGY, NULL, e, 0, NULL, NULL, NULL, NULL));
-            W k = 2 * kat(v, K_CASIMIR, NULL, e, 0, NULL, NULL, NULL, NULL);
-            kat(v, K_OMEGA, NULL, e, 0, NULL, NULL, om, NULL);
+            W s = 1 / (2 * kat(v, SOK3_KERNEL_ENERGY, NULL, e, 0, NULL, NULL, NULL, NULL));
+            W k = 2 * kat(v, SOK3_KERNEL_CASIMIR, NULL, e, 0, NULL, NULL, NULL, NULL);
+            kat(v, SOK3_KERNEL_OMEGA, NULL, e, 0, NULL, NULL, om, NULL);
             W inert = 1 / om[i];
             W g = v->kdiag[(i + 1) % 3] * v->kdiag[(i + 2) % 3];
             W eps = 1 - s / inert;
@@ -1483,39 +1544,63 @@ Test(precision, descriptor_fields_match_their_kernels)
 
 TestSuite(descriptors, .timeout = 60);
 
+/* The kernels a model of the methods m must have and no others: the core kind (kernels.def)
+ * and the test's own reading of what each method calls (checked against methods.def's kernels
+ * column below). */
 static unsigned expected_kernels(unsigned m)
 {
-    unsigned e = KB(K_RHS) | KB(K_ENERGY) | KB(K_CASIMIR) | KB(K_OMEGA);
-    if (m & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS)) e |= KB(K_CAYLEY) | KB(K_COADJ);
-    if (m & SOK3_METHOD_LEWIS_SIMO) e |= KB(K_LS) | KB(K_NEWTON);
-    if (m & SOK3_METHOD_MUNTHE_KAAS) e |= KB(K_MKRES) | KB(K_MKJAC) | KB(K_MKJAC0);
-    if (m & (SOK3_METHOD_MRP_HEUN | SOK3_METHOD_RK4)) e |= KB(K_MRP);
-    if (m & (SOK3_METHOD_BUSS | SOK3_METHOD_BUSS_PAPER)) e |= KB(K_OMEGADOT);
+    unsigned e = core_kernels;
+    if (m & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS)) e |= SOK3_NEEDS_CAYLEY | SOK3_NEEDS_COADJOINT_CAYLEY;
+    if (m & SOK3_METHOD_LEWIS_SIMO) e |= SOK3_NEEDS_LS_RESIDUAL | SOK3_NEEDS_LS_NEWTON;
+    if (m & SOK3_METHOD_MUNTHE_KAAS) e |= SOK3_NEEDS_MK_RESIDUAL | SOK3_NEEDS_MK_JACOBIAN | SOK3_NEEDS_MK_JACOBIAN0;
+    if (m & (SOK3_METHOD_MRP_HEUN | SOK3_METHOD_RK4)) e |= SOK3_NEEDS_MRP_RATE;
+    if (m & SOK3_METHOD_BUSS) e |= SOK3_NEEDS_OMEGA_DOT; /* buss_paper: omega of Pi x I^-1 Pi, no omega_dot */
     return e;
 }
 
 static void kernel_list(unsigned bits, char *buf, size_t n)
 {
     buf[0] = '\0';
-    for (int k = 0; k < K_N; ++k)
+    for (int k = 0; k < SOK3_KERNEL_COUNT; ++k)
         if (bits & KB(k)) {
             size_t l = strlen(buf);
             snprintf(buf + l, n - l, "%s%s", l ? " " : "", kern_name[k]);
         }
 }
 
+/* The methods of sok3/methods.def: name, bit and the kernels each calls. */
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) {#name, SOK3_METHOD_##NAME, kernels},
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
+    {#name, SOK3_METHOD_##NAME, kernels},
+static const struct {
+    const char *name;
+    unsigned bit, kernels;
+} methods_def[] = {
+#include "sok3/methods.def"
+};
+#undef SOK3_DYNAMICS_METHOD
+#undef SOK3_ATTITUDE_METHOD
+
 Test(descriptors, have_exactly_the_kernels_their_methods_imply)
 {
     views_build();
-    const unsigned known = SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS | SOK3_METHOD_MRP_HEUN |
-                           SOK3_METHOD_AKW_CAYLEY | SOK3_METHOD_AKW_EXP | SOK3_METHOD_BUSS | SOK3_METHOD_HAIRER |
-                           SOK3_METHOD_BUSS_PAPER | SOK3_METHOD_HAIRER_PAPER | SOK3_METHOD_RK4;
+    unsigned known = 0;
+    for (size_t i = 0; i < sizeof methods_def / sizeof methods_def[0]; ++i) {
+        known |= methods_def[i].bit;
+        const unsigned def = core_kernels | methods_def[i].kernels, test = expected_kernels(methods_def[i].bit);
+        char def_s[256], test_s[256];
+        kernel_list(def, def_s, sizeof def_s);
+        kernel_list(test, test_s, sizeof test_s);
+        cr_expect_eq(def, test, "%s: methods.def lists [%s] (with the core kernels), the test expects [%s]",
+                     methods_def[i].name, def_s, test_s);
+    }
     int nv = 0;
     for (size_t iv = 0; iv < nviews; ++iv) {
         const struct view *v = &views[iv];
         if (v->extra) continue;
         ++nv;
-        unsigned want = expected_kernels(v->methods);
+        /* a parametric model also has the kernels that bind it (the parametric kind) */
+        unsigned want = expected_kernels(v->methods) | (v->parametric ? parametric_kernels : 0u);
         char got_s[256], want_s[256];
         kernel_list(v->has, got_s, sizeof got_s);
         kernel_list(want, want_s, sizeof want_s);
@@ -1528,21 +1613,21 @@ Test(descriptors, have_exactly_the_kernels_their_methods_imply)
     cr_expect(nv > 0);
     /* the specialised ones carry no parameter block; the parametric ones have bind and diagonals */
     for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const sok3_model *s = sok3_scenes[i];
-        cr_expect(s->parametric == 0 && s->npar == 0 && s->par == NULL && s->bind == NULL && s->diagonals == NULL,
-                  "%s: a specialised descriptor with parametric fields", s->name);
+        const sok3_system *s = sok3_scenes[i]->system;
+        cr_expect(s->model->npar == 0 && s->par == NULL && s->model->bind == NULL && s->model->diagonals == NULL,
+                  "%s: a specialised system with parametric fields", sok3_scenes[i]->name);
     }
-    cr_expect(sok3_parametric.parametric == 1 && sok3_parametric.npar == NP && sok3_parametric.par == NULL &&
-                  sok3_parametric.bind != NULL && sok3_parametric.diagonals != NULL,
+    cr_expect(sok3_parametric.npar == NP && sok3_parametric.bind != NULL && sok3_parametric.diagonals != NULL,
               "sok3_parametric's parametric fields");
     cr_expect(sok3_parametric_l.npar == NP && sok3_parametric_l.bind != NULL && sok3_parametric_l.diagonals != NULL);
-    cr_expect(sok3_stabilized_s7_l.parametric == 0 && sok3_stabilized_s7_l.bind == NULL);
+    const sok3_system_l *sl = sok3_scene_stabilized_s7_l.system;
+    cr_expect(sl->model->npar == 0 && sl->par == NULL && sl->model->bind == NULL);
 }
 
 Test(descriptors, scene_find_returns_each_compiled_in_scene)
 {
     for (size_t i = 0; i < sok3_nscenes; ++i) {
-        const sok3_model *s = sok3_scenes[i];
+        const sok3_scene *s = sok3_scenes[i];
         cr_expect_eq(sok3_scene_find(s->name), s, "sok3_scene_find(\"%s\")", s->name);
         for (size_t j = 0; j < i; ++j)
             cr_expect(strcmp(sok3_scenes[j]->name, s->name) != 0, "scene name %s appears twice", s->name);

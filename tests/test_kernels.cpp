@@ -4,9 +4,10 @@
 // derivation (generator/derive.cpp: derive() once, specialise() to the scene; kernels_for in
 // emit.cpp), evaluates them at 1000 seeded random points exactly in rational arithmetic and rounds
 // the result to 40 digits (the reference). Against that one reference per point it compares the
-// compiled C kernels of every real type the scene was generated for (run.precision in
-// scenes/<scene>.toml) and, for paper_s4, three_gains and definite_k, the parametric kernels
-// bound to the scene's I and eps. The error of a kernel output is normwise: max_j |c_j - ref_j| /
+// compiled C kernels of the scene's system in every real type the scene was generated for
+// (run.precision in scenes/<scene>.toml) and, for paper_s4, three_gains and definite_k, the
+// parametric kernels bound to the scene's I and eps. The C kernels are called from their rows of
+// sok3/kernels.def (call). The error of a kernel output is normwise: max_j |c_j - ref_j| /
 // max_j mag_j over the entries of one output array, mag_j its round-off scale (absolute_form);
 // the bound is 100 u of the kernel's type. One line per scene on stderr ("[kernels] ...") gives
 // the points, each descriptor's worst error in units of u and the time.
@@ -27,9 +28,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "derive.hpp"
@@ -41,7 +44,7 @@ extern "C" {
 #include "sok3/sok3.h"
 #include "scenes.h"
 #include "sok3_parametric.h"
-#include "sok3_stabilized_s7.h"
+#include "sok3_paper_s4.h"
 }
 
 using namespace GiNaC;
@@ -194,7 +197,8 @@ private:
 // One kernel output: the nodes of its entries in the exact and the magnitude program.
 struct output_nodes {
     std::vector<int> exact, mag;
-    bool late = false;  // written in an earlier output's values (kernel_output::binds)
+    bool late = false;   // written in an earlier output's values (kernel_output::binds)
+    bool value = false;  // the kernel's return value (an output without a parameter name)
 };
 
 struct kernel_nodes {
@@ -250,6 +254,7 @@ void compile(scene_case &c)
             }
             output_nodes on;
             on.late = bound;
+            on.value = o.name.empty();
             for (const ex &e : o.exprs) {
                 on.exact.push_back(c.exact.compile(e));
                 on.mag.push_back(c.mag.compile(absolute_form(expand(e))));
@@ -312,52 +317,96 @@ struct outputs {
     std::vector<std::vector<double>> approx;
 };
 
-// Calls the C kernel `name` of a descriptor of any real type.
-template <class M, class R>
-std::vector<std::vector<R>> call(const M *m, const std::string &name, const point &p)
+// What a kernel call gives: its output arrays (the parameters of type R *, in order) and, for a
+// kernel that returns one, its value.
+template <class R>
+struct kernel_result {
+    std::vector<const R *> arrays;
+    bool has_value = false;
+    R value = 0;
+};
+
+template <class R, class P, class A>
+void note_output(std::vector<const R *> &arrays, A &a)
 {
-    R x[3], pi[3], s[3], w[3], dt = static_cast<R>(p.dt);
+    if constexpr (std::is_same<P, R *>::value) arrays.push_back(a);
+}
+
+// Calls f with the arguments a... and notes the ones f writes (its R * parameters).
+template <class R, class Ret, class... P, class... A>
+kernel_result<R> invoke(Ret (*f)(P...), A &...a)
+{
+    static_assert(sizeof...(P) == sizeof...(A), "the args column names every parameter");
+    kernel_result<R> r;
+    if constexpr (std::is_void<Ret>::value) {
+        f(a...);
+    } else {
+        r.value = f(a...);
+        r.has_value = true;
+    }
+    (note_output<R, P>(r.arrays, a), ...);
+    return r;
+}
+
+// One call per point kernel of sok3/kernels.def (kinds core and method): the row's args column on
+// the locals of call() named as its parameters. The parametric rows (bind, diagonals) bind the
+// parametric model; they are not evaluated at a point.
+#define KARGS_(...) __VA_ARGS__
+#define KCALL_core(name, args) \
+    if (kernel == #name) return invoke<R>(sys->model->name, KARGS_ args);
+#define KCALL_method(name, args) KCALL_core(name, args)
+#define KCALL_parametric(name, args)
+#define KCALL_(name, NAME, kind, ret, params, args, doc) KCALL_##kind(name, args)
+#define KHAS_(name, NAME, kind, ret, params, args, doc) \
+    if (kernel == #name) return sys->model->name != nullptr;
+
+// Calls the C kernel kn of a system of any real type. Its outputs, in the order of kn's (the
+// generator's, which follow the table's output parameters), are the output arrays the call wrote,
+// each of the size kn gives, and the return value where kn lists it.
+template <class S, class R>
+std::vector<std::vector<R>> call(const S *sys, const kernel_nodes &kn, const point &p)
+{
+    // The kernels' parameters (sok3/kernels.def): inputs, then one buffer per output (omega is
+    // both); the outputs start as NaN, so that an entry a kernel does not write fails.
+    const R *par = sys->par, nan = static_cast<R>(NAN);
+    R x[3], pi[3], s[3], omega[9], dt = static_cast<R>(p.dt);
+    R dpi[9], a[9], out[9], f[9], dfdx[9], y[9], next[9], domega[9], sdot[9];
+    for (R *o : {omega, dpi, a, out, f, dfdx, y, next, domega, sdot})
+        for (int i = 0; i < 9; ++i) o[i] = nan;
     for (int i = 0; i < 3; ++i) {
         x[i] = static_cast<R>(p.x[i]);
         pi[i] = static_cast<R>(p.pi[i]);
         s[i] = static_cast<R>(p.s[i]);
-        w[i] = static_cast<R>(p.omega[i]);
+        omega[i] = static_cast<R>(p.omega[i]);
     }
-    R a[9], b[9];
-    const R *par = m->par;
-    if (name == "rhs") return m->rhs(par, pi, a), std::vector<std::vector<R>>{{a, a + 3}};
-    if (name == "energy") return {{m->energy(par, pi)}};
-    if (name == "casimir") return {{m->casimir(par, pi)}};
-    if (name == "omega") return m->omega(par, pi, a), std::vector<std::vector<R>>{{a, a + 3}};
-    if (name == "cayley") return m->cayley(par, x, a), std::vector<std::vector<R>>{{a, a + 9}};
-    if (name == "coadjoint_cayley") return m->coadjoint_cayley(par, x, pi, a), std::vector<std::vector<R>>{{a, a + 3}};
-    if (name == "ls_residual") return m->ls_residual(par, x, pi, dt, a, b), std::vector<std::vector<R>>{{a, a + 3}, {b, b + 9}};
-    if (name == "ls_newton") return m->ls_newton(par, x, pi, dt, a, b), std::vector<std::vector<R>>{{a, a + 4}, {b, b + 4}};
-    if (name == "mk_residual") return m->mk_residual(par, x, pi, dt, a), std::vector<std::vector<R>>{{a, a + 3}};
-    if (name == "mk_jacobian") return m->mk_jacobian(par, x, pi, dt, a), std::vector<std::vector<R>>{{a, a + 9}};
-    if (name == "mk_jacobian0") return m->mk_jacobian0(par, pi, dt, a), std::vector<std::vector<R>>{{a, a + 9}};
-    if (name == "omega_dot") return m->omega_dot(par, pi, a), std::vector<std::vector<R>>{{a, a + 3}};
-    if (name == "mrp_rate") return m->mrp_rate(par, s, w, a), std::vector<std::vector<R>>{{a, a + 3}};
-    cr_assert_fail("no adapter for kernel %s", name.c_str());
-    return {};
+    const std::string &kernel = kn.name;
+    const kernel_result<R> r = [&]() -> kernel_result<R> {
+        SOK3_KERNELS(KCALL_, R)
+        cr_assert_fail("%s: no point kernel of sok3/kernels.def", kernel.c_str());
+        return {};
+    }();
+    std::vector<std::vector<R>> v;
+    size_t n = 0;
+    for (const output_nodes &o : kn.outputs) {
+        if (o.value) {
+            cr_assert(r.has_value && o.exact.size() == 1, "%s: the generator lists a value it does not return",
+                      kernel.c_str());
+            v.push_back({r.value});
+        } else {
+            cr_assert(n < r.arrays.size(), "%s: the generator lists more output arrays than it has", kernel.c_str());
+            v.emplace_back(r.arrays[n], r.arrays[n] + o.exact.size());
+            ++n;
+        }
+    }
+    cr_assert_eq(n, r.arrays.size(), "%s: %zu output arrays, the generator lists %zu", kernel.c_str(), r.arrays.size(),
+                 n);
+    return v;
 }
 
-template <class M>
-bool has_kernel(const M *m, const std::string &name)
+template <class S>
+bool has_kernel(const S *sys, const std::string &kernel)
 {
-    if (name == "rhs") return m->rhs;
-    if (name == "energy") return m->energy;
-    if (name == "casimir") return m->casimir;
-    if (name == "omega") return m->omega;
-    if (name == "cayley") return m->cayley;
-    if (name == "coadjoint_cayley") return m->coadjoint_cayley;
-    if (name == "ls_residual") return m->ls_residual;
-    if (name == "ls_newton") return m->ls_newton;
-    if (name == "mk_residual") return m->mk_residual;
-    if (name == "mk_jacobian") return m->mk_jacobian;
-    if (name == "mk_jacobian0") return m->mk_jacobian0;
-    if (name == "omega_dot") return m->omega_dot;
-    if (name == "mrp_rate") return m->mrp_rate;
+    SOK3_KERNELS(KHAS_, double)
     return false;
 }
 
@@ -366,29 +415,29 @@ bool has_kernel(const M *m, const std::string &name)
 // is off by far more).
 const int kBoundU = 100;
 
-// A descriptor of one real type, behind one interface: its name, unit roundoff and kernels.
+// A system of one real type, behind one interface: its name, unit roundoff and kernels.
 struct descriptor {
     std::string label;
     double u;
     virtual ~descriptor() = default;
     virtual bool has(const std::string &kernel) const = 0;
-    virtual outputs call(const std::string &kernel, const point &p) const = 0;
+    virtual outputs call(const kernel_nodes &kn, const point &p) const = 0;
     virtual bool near_pole(const std::vector<double> &y) const = 0;
 };
 
-template <class M, class R>
+template <class S, class R>
 struct typed_descriptor : descriptor {
-    const M *m;
-    typed_descriptor(std::string l, double unit, const M *model) : m(model)
+    const S *sys;
+    typed_descriptor(std::string l, double unit, const S *system) : sys(system)
     {
         label = std::move(l);
         u = unit;
     }
-    bool has(const std::string &kernel) const override { return has_kernel(m, kernel); }
-    outputs call(const std::string &kernel, const point &p) const override
+    bool has(const std::string &kernel) const override { return has_kernel(sys, kernel); }
+    outputs call(const kernel_nodes &kn, const point &p) const override
     {
         outputs o;
-        for (const std::vector<R> &v : ::call<M, R>(m, kernel, p)) {
+        for (const std::vector<R> &v : ::call<S, R>(sys, kn, p)) {
             o.exact.emplace_back();
             o.approx.emplace_back();
             for (R r : v) {
@@ -404,7 +453,7 @@ struct typed_descriptor : descriptor {
     {
         double den = y[3] * y[3], mag = den;
         for (int i = 0; i < 3; ++i) {
-            const double t = static_cast<double>(m->gdiag[i]) / 4 * y[i] * y[i];
+            const double t = static_cast<double>(sys->gdiag[i]) / 4 * y[i] * y[i];
             den += t;
             mag += std::fabs(t);
         }
@@ -485,7 +534,7 @@ std::vector<std::vector<worst_case>> measure(const scene_case &c, const std::vec
         for (size_t d = 0; d < ds.size(); ++d)
             for (size_t k = 0; k < c.kn.size(); ++k) {
                 const kernel_nodes &kn = c.kn[k];
-                const outputs out = ds[d]->call(kn.name, p);
+                const outputs out = ds[d]->call(kn, p);
                 cr_assert_eq(out.exact.size(), kn.outputs.size());
                 bool skip_late = false;
                 for (size_t o = 0; o < kn.outputs.size(); ++o) {
@@ -548,22 +597,36 @@ void print_line(const scene_case &c, const std::vector<std::unique_ptr<descripto
     std::fputs((line + buf).c_str(), stderr);
 }
 
-template <class M, class R>
-std::unique_ptr<descriptor> make(const std::string &label, double u, const M *m)
+template <class S, class R>
+std::unique_ptr<descriptor> make(const std::string &label, double u, const S *sys)
 {
-    cr_assert(m != nullptr, "%s: no descriptor", label.c_str());
-    return std::unique_ptr<descriptor>(new typed_descriptor<M, R>(label, u, m));
+    cr_assert(sys != nullptr, "%s: no system", label.c_str());
+    return std::unique_ptr<descriptor>(new typed_descriptor<S, R>(label, u, sys));
 }
 
-// The descriptors of the types beyond double that the test has compiled in, by scene.
-const sok3_model_l *long_double_descriptor(const std::string &name)
+// The system of the scene `name` in double (the demo table), or in a type beyond double among the
+// scenes of that type the test has compiled in (the model paper_s4's); nullptr if there is none.
+const sok3_system *double_system(const std::string &name)
 {
-    return name == "stabilized_s7" ? &sok3_stabilized_s7_l : nullptr;
+    const sok3_scene *sc = sok3_scene_find(name.c_str());
+    return sc ? sc->system : nullptr;
+}
+template <class Scene>
+auto system_of(const std::string &name, std::initializer_list<const Scene *> scenes)
+    -> decltype(scenes.begin()[0]->system)
+{
+    for (const Scene *sc : scenes)
+        if (name == sc->name) return sc->system;
+    return nullptr;
+}
+const sok3_system_l *long_double_system(const std::string &name)
+{
+    return system_of(name, {&sok3_scene_paper_s4_l, &sok3_scene_stabilized_s7_l});
 }
 #ifdef SOK3_HAVE_FLOAT128
-const sok3_model_q *float128_descriptor(const std::string &name)
+const sok3_system_q *float128_system(const std::string &name)
 {
-    return name == "stabilized_s7" ? &sok3_stabilized_s7_q : nullptr;
+    return system_of(name, {&sok3_scene_paper_s4_q, &sok3_scene_stabilized_s7_q});
 }
 #endif
 
@@ -576,30 +639,31 @@ void check_scene(const std::string &name, bool with_parametric)
     std::vector<std::unique_ptr<descriptor>> ds;
     for (const std::string &t : c->sc.precision) {
         if (t == "double") {
-            const sok3_model *m = sok3_scene_find(name.c_str());
-            cr_assert(m, "scene %s not compiled in", name.c_str());
-            ds.push_back(make<sok3_model, double>("double", 0x1p-53, m));
+            const sok3_system *sys = double_system(name);
+            cr_assert(sys, "scene %s not compiled in", name.c_str());
+            ds.push_back(make<sok3_system, double>("double", 0x1p-53, sys));
         } else if (t == "long_double") {
-            const sok3_model_l *m = long_double_descriptor(name);
-            cr_assert(m, "%s is generated for long double: its descriptor is not in the test", name.c_str());
-            ds.push_back(make<sok3_model_l, long double>("long double", LDBL_EPSILON / 2, m));
+            const sok3_system_l *sys = long_double_system(name);
+            cr_assert(sys, "%s is generated for long double: its system is not in the test", name.c_str());
+            ds.push_back(make<sok3_system_l, long double>("long double", LDBL_EPSILON / 2, sys));
         } else if (t == "float128") {
 #ifdef SOK3_HAVE_FLOAT128
-            const sok3_model_q *m = float128_descriptor(name);
-            cr_assert(m, "%s is generated for float128: its descriptor is not in the test", name.c_str());
-            ds.push_back(make<sok3_model_q, sok3_float128>("float128", 0x1p-113, m));
+            const sok3_system_q *sys = float128_system(name);
+            cr_assert(sys, "%s is generated for float128: its system is not in the test", name.c_str());
+            ds.push_back(make<sok3_system_q, sok3_float128>("float128", 0x1p-113, sys));
 #endif
         } else {
             cr_assert_fail("%s: unknown precision %s", name.c_str(), t.c_str());
         }
     }
-    sok3_model bound;
+    sok3_system bound;
     std::vector<double> par(sok3_parametric.npar);
     if (with_parametric) {
-        const sok3_model *spec = sok3_scene_find(name.c_str());
+        const sok3_system *spec = double_system(name);
         cr_assert(spec);
-        cr_assert_eq(sok3_model_bind(&bound, spec->inertia, spec->gains, par.data(), par.size()), SOK3_OK);
-        ds.push_back(make<sok3_model, double>("parametric", 0x1p-53, &bound));
+        cr_assert_eq(sok3_system_bind(&bound, &sok3_parametric, spec->inertia, spec->gains, par.data(), par.size()),
+                     SOK3_OK);
+        ds.push_back(make<sok3_system, double>("parametric", 0x1p-53, &bound));
     }
     const std::vector<std::vector<worst_case>> w = measure(*c, ds);
     print_line(*c, ds, w, seconds_since(t0));
@@ -638,7 +702,7 @@ Test(kernels, a_reference_with_i2_off_by_a_thousand_roundoffs_fails_the_check)
     const std::vector<sok3::kernel> ok =
         sok3::kernels_for(sok3::specialise(symbolic(), sc.inertia, sc.gains), sc.dynamics, sc.attitude);
     std::vector<std::unique_ptr<descriptor>> ds;
-    ds.push_back(make<sok3_model, double>("double", 0x1p-53, sok3_scene_find("paper_s4")));
+    ds.push_back(make<sok3_system, double>("double", 0x1p-53, double_system("paper_s4")));
     const std::vector<std::vector<worst_case>> w = measure(*c, ds);
     cr_assert_eq(ok.size(), c->ks.size());
     int caught = 0, independent = 0;
