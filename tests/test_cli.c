@@ -249,7 +249,8 @@ Test(cli, every_usage_error_is_status_2_with_one_line, .init = workdir_make, .fi
     expect_usage_error(sok3("run", "paper_s4", "--dt", "-1", NULL), "--dt -1");
     expect_usage_error(sok3("run", "paper_s4", "--dt", "1/8", "--t-end", "1/3", NULL), "--t-end not a multiple of dt");
     expect_usage_error(sok3("run", "paper_s4", "--method", "euler", NULL), "unknown method");
-    expect_usage_error(sok3("run", "stabilized_s7", "--method", "munthe_kaas", NULL), "method the scene lacks");
+    expect_usage_error(sok3("run", "three_gains", "--attitude", attitude_methods[0].name, NULL),
+                       "method the scene's model lacks");
     expect_usage_error(sok3("run", "no_such_scene", NULL), "unknown scene");
     expect_usage_error(sok3("run", "paper_s4", "--every", "0", NULL), "--every 0");
     expect_usage_error(sok3("run", "paper_s4", "--max-iter", "0", NULL), "--max-iter 0");
@@ -368,6 +369,11 @@ Test(cli, a_scene_file_may_use_a_method_it_does_not_list, .init = workdir_make, 
     struct csv c = parse_csv(o.out);
     cr_expect_eq(c.n, 11);
     csv_free(&c);
+    /* and so does the compiled-in scene, on the same kernels: the same rows */
+    struct proc_output b = sok3("run", "stabilized_s7", "--method", "munthe_kaas", "--t-end", "1", NULL);
+    cr_expect_eq(b.status, 0, "stderr: %s", b.err);
+    cr_expect_str_eq(b.out, o.out);
+    proc_output_free(&b);
     proc_output_free(&o);
 
     char path[PROC_PATH_LEN];
@@ -509,16 +515,17 @@ static void expect_resolved_error(const char *from, const char *to, const char *
 Test(cli, a_damaged_resolved_scene_is_refused, .init = workdir_make, .fini = workdir_remove)
 {
     expect_resolved_error("dt = 0x1p-3\n", "", ": dt: missing (the file is not complete: write it again with sok3gen --resolve)");
-    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3 7\n", ":10: dt: expected finite numbers");
-    expect_resolved_error("dt = 0x1p-3\n", "dt = -0x1p-3\n", ":10: dt: expected a positive number");
-    expect_resolved_error("dt = 0x1p-3\n", "dt = inf\n", ":10: dt: expected finite numbers");
-    expect_resolved_error("gains = 0x0p+0 0x0p+0 0x1.4p+2\n", "gains = 0x0p+0 0x0p+0\n", ":7: gains: expected finite numbers");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3 7\n", ":11: dt: expected finite numbers");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = -0x1p-3\n", ":11: dt: expected a positive number");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = inf\n", ":11: dt: expected finite numbers");
+    expect_resolved_error("gains = 0x0p+0 0x0p+0 0x1.4p+2\n", "gains = 0x0p+0 0x0p+0\n", ":8: gains: expected finite numbers");
     expect_resolved_error("format = 1\n", "format = 2\n", ":3: format: unknown format (this sok3 reads format 1)");
-    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3\ndt = 0x1p-3\n", ":11: dt: given twice");
-    expect_resolved_error("dt = 0x1p-3\n", "dt: 0x1p-3\n", ":10: expected KEY = VALUE");
-    expect_resolved_error("dt = 0x1p-3\n", "mass = 1\n", ":10: mass: unknown key");
-    expect_resolved_error("dynamics = lewis_simo", "dynamics = lewis", ":13: dynamics: unknown method name");
+    expect_resolved_error("dt = 0x1p-3\n", "dt = 0x1p-3\ndt = 0x1p-3\n", ":12: dt: given twice");
+    expect_resolved_error("dt = 0x1p-3\n", "dt: 0x1p-3\n", ":11: expected KEY = VALUE");
+    expect_resolved_error("dt = 0x1p-3\n", "mass = 1\n", ":11: mass: unknown key");
+    expect_resolved_error("dynamics = lewis_simo", "dynamics = lewis", ":14: dynamics: unknown method name");
     expect_resolved_error("name = paper_s4", "name = paper s4", ":4: name: expected a C identifier of at most 127 characters");
+    expect_resolved_error("model = paper_s4", "model = paper s4", ":5: model: expected a C identifier of at most 127 characters");
 }
 
 Test(cli, without_the_generator_a_scene_file_gets_a_clear_message, .init = workdir_make, .fini = workdir_remove)
@@ -596,8 +603,8 @@ Test(cli, run_with_an_attitude_method_appends_the_quaternion, .init = workdir_ma
 Test(cli, attitude_errors_are_status_2, .init = workdir_make, .fini = workdir_remove)
 {
     expect_usage_error(sok3("run", "paper_s4", "--attitude", "euler", NULL), "unknown attitude method");
-    for (int k = 0; k < NATTITUDE; ++k) /* stabilized_s7 lists no attitude method */
-        expect_usage_error(sok3("run", "stabilized_s7", "--attitude", attitude_methods[k].name, NULL),
-                           "attitude method the scene lacks");
+    for (int k = 0; k < NATTITUDE; ++k) /* three_gains (its own model) lists no attitude method */
+        expect_usage_error(sok3("run", "three_gains", "--attitude", attitude_methods[k].name, NULL),
+                           "attitude method the scene's model lacks");
     expect_usage_error(sok3("run", "paper_s4", "--attitude", NULL), "missing attitude value");
 }

@@ -126,8 +126,8 @@ Test(regenerate, generated_code_compiles_with_strict_warnings, .init = workdir_m
     for (int i = 0; i < n; ++i)
         for (int o = 0; o < 2; ++o) {
             char src[PROC_PATH_LEN], inc[PROC_PATH_LEN], obj[PROC_PATH_LEN];
-            snprintf(src, sizeof src, "%s/generated/%s/sok3_%s.c", SOK3_SOURCE_DIR, models[i].name, models[i].name);
-            snprintf(inc, sizeof inc, "-I%s/generated/%s", SOK3_SOURCE_DIR, models[i].name);
+            snprintf(src, sizeof src, "%s/generated/%.63s/sok3_%.63s.c", SOK3_SOURCE_DIR, models[i].name, models[i].name);
+            snprintf(inc, sizeof inc, "-I%s/generated/%.63s", SOK3_SOURCE_DIR, models[i].name);
             workdir_path(obj, "x.o");
             const char *argv[] = {SOK3_C_COMPILER, "-std=c11", o ? "-O2" : "-O0", "-Wall", "-Wextra", "-Wpedantic",
                                   "-Wconversion", "-Wdouble-promotion", "-Werror", "-ffp-contract=off", inc_rt, inc,

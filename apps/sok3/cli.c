@@ -404,9 +404,9 @@ static int run(int argc, char **argv)
         if (!st) st = first == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
         m = &local;
     }
-    if (!(available & st->method)) return run_error("--method", st->name, "the scene was not generated for this method");
+    if (!(available & st->method)) return run_error("--method", st->name, "the scene's model was not generated for this method");
     if (am && !(available & am->method))
-        return run_error("--attitude", am->name, "the scene was not generated for this method");
+        return run_error("--attitude", am->name, "the scene's model was not generated for this method");
     long long nsteps;
     if (file_steps && file_steps <= 1000000000000LL && isnan(dt) && isnan(t_end)) {
         nsteps = file_steps; /* t_end / dt, exactly (sok3gen --resolve) */
