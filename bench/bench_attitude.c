@@ -12,9 +12,9 @@
  *   err(LS dt) the 40-digit reference, the attitude driven by Lewis-Simo at the step's own dt:
  *              end to end, dynamics and attitude (second order for every method but the paper's
  *              first-order variants).
- * The paper's Table 1 (MATLAB, 450 MHz Pentium) is printed beside ours: its Heun is mrp_heun, its
- * AKW quaternion (61) is akw_exp, and its Buss and Hairer rows are first order, like buss_paper
- * and hairer_paper (MATH.md 1c). "order" is log2 of the error ratio per halving of dt, from the
+ * The paper's Table 1 (MATLAB, 450 MHz Pentium) is printed beside ours: each of its rows beside
+ * the kit's methods of that row (the table1 and paper columns of sok3/methods.def); its Buss and
+ * Hairer rows are first order, like the literal variants (MATH.md 1c). "order" is log2 of the error ratio per halving of dt, from the
  * previous row (dt * 8).
  *
  * Times: CPU time per run, the median of N batches of runs (bench/harness.h); the run itself is the
@@ -106,7 +106,8 @@ int main(int argc, char **argv)
     {
         double err[2];
         double (*const ref_only[2])[4] = {ref_q, NULL};
-        if (!sok3_table1_run(m, &sok3_attitude_rk4, EFINE, pi_fine, ref_only, std_q, err, NULL)) {
+        const sok3_attitude_method *standard = paper_method(SOK3_TABLE1_NONE, SOK3_PAPER_STANDARD);
+        if (!standard || !sok3_table1_run(m, standard, EFINE, pi_fine, ref_only, std_q, err, NULL)) {
             fprintf(stderr, "bench_attitude: the RK4 standard failed\n");
             return 1;
         }

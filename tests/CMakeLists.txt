@@ -83,7 +83,7 @@ target_include_directories(sok3_o0 PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include
   ${SOK3_CLI_INCLUDES} ${SOK3_PAPER_INCLUDES})
 target_compile_options(sok3_o0 PRIVATE -O0 -ffp-contract=off)  # after the build type's -O3: the last -O wins
 target_link_libraries(sok3_o0 PRIVATE m $<$<BOOL:${SOK3_HAVE_FLOAT128}>:quadmath>)
-sok3_add_test(test_reproducible LABEL fast DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
+sok3_add_test(test_reproducible LABEL fast LIBS sok3 DEFS ${cli_path} SOK3_CLI_O0_PATH="$<TARGET_FILE:sok3_o0>"
   DEPENDS sok3_cli sok3_o0)
 
 # Install into a temporary prefix; build and run examples/attitude_sim against it (the installed

@@ -13,13 +13,17 @@ TestSuite(reproducible, .timeout = 300);
 
 Test(reproducible, trajectories_are_identical_at_o0_and_as_built, .init = workdir_make, .fini = workdir_remove)
 {
+    /* every attitude method of sok3/methods.def, then the dynamics alone */
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
+    {"run", "paper_s4", "--attitude", #name, "--t-end", "10", "--every", "8"},
     static const char *const cases[][9] = {
+#include "sok3/methods.def"
         {"run", "paper_s4", "--dt", "1/64", "--every", "64"},
         {"run", "paper_s4", "--method", "munthe_kaas", "--every", "8"},
-        {"run", "paper_s4", "--attitude", "hairer", "--every", "8"},
         {"run", "three_gains", "--t-end", "20"},
         {"run", "stabilized_s7", "--t-end", "100", "--every", "100"},
     };
+#undef SOK3_ATTITUDE_METHOD
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         const char *argv[2][12];
         for (int b = 0; b < 2; ++b) {

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "paper_impl.h"
+#include "table1.h"
 
 int paper_plots(paper_ctx *c)
 {
@@ -72,7 +73,7 @@ int paper_plots(paper_ctx *c)
     fputs("plot ", f);
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const char *name = sok3_attitude_methods[k]->name;
-        if (!strcmp(name, "rk4")) continue;
+        if (paper_part(name) == SOK3_PAPER_STANDARD) continue;
         fprintf(f, "%s'fig5.csv' every ::1 using 4:(sel(1,'%s',$6)) with linespoints lw 2 title '%s' noenhanced",
                 k ? ", \\\n     " : "", name, name);
     }

@@ -54,8 +54,9 @@ int paper_table1(paper_ctx *c)
     }
     double err[2];
     double (*const none[2])[4] = {NULL, NULL}, (*const std[2])[4] = {c->t1.std_q, c->t1.ex_q};
-    if (!sok3_table1_run(sc, &sok3_attitude_rk4, EFINE, c->pi_fine, none, c->t1.std_q, err, NULL) ||
-        !sok3_table1_run(sc, &sok3_attitude_rk4, EFINE, c->pi_exact, none, c->t1.ex_q, err, NULL)) {
+    const sok3_attitude_method *standard = paper_method(SOK3_TABLE1_NONE, SOK3_PAPER_STANDARD);
+    if (!standard || !sok3_table1_run(sc, standard, EFINE, c->pi_fine, none, c->t1.std_q, err, NULL) ||
+        !sok3_table1_run(sc, standard, EFINE, c->pi_exact, none, c->t1.ex_q, err, NULL)) {
         fprintf(stderr, "sok3 paper: table1: the RK4 standards failed\n");
         return 0;
     }
