@@ -3,7 +3,7 @@
  * real.h. */
 #include <string.h>
 
-#include "sok3/attitude.h"
+#include "sok3/sok3.h" /* sok3/attitude.h, sok3_model_kernels */
 
 #define SOK3_REAL SOK3_REAL_DOUBLE
 #include "real_math.h"

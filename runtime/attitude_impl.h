@@ -148,11 +148,7 @@ SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3
 /* Whether m has every kernel of the SOK3_NEEDS_* bits in needs (sok3/kernels.def). */
 static int SOK3_F(has_kernels_)(const SOK3_MODEL *m, unsigned needs)
 {
-#define SOK3_HAS_KERNEL_(name, NAME, kind, ret, params, args, doc) \
-    if ((needs & SOK3_NEEDS_##NAME) && !m->name) return 0;
-    SOK3_KERNELS(SOK3_HAS_KERNEL_, SOK3_R)
-#undef SOK3_HAS_KERNEL_
-    return 1;
+    return (SOK3_F(sok3_model_kernels)(m) & needs) == needs;
 }
 
 void SOK3_F(sok3_attitude_workspace_init)(SOK3_F(sok3_attitude_workspace) *w)
@@ -472,7 +468,8 @@ static int SOK3_F(hairer_paper_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitud
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
 
 #define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
-    const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_##name) = {#name, order, SOK3_METHOD_##NAME, mrp, SOK3_F(name##_step)};
+    const SOK3_F(sok3_attitude_method) SOK3_F(sok3_attitude_##name) = {#name,      order, SOK3_METHOD_##NAME, mrp, \
+                                                                       SOK3_F(name##_step), (kernels), symmetric};
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 

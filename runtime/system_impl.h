@@ -1,5 +1,16 @@
-/* libsok3 (private): sok3_system_bind in SOK3_R, included by system.c once
+/* libsok3 (private): sok3_model_kernels and sok3_system_bind in SOK3_R, included by system.c once
  * per type after real_math.h. */
+
+unsigned SOK3_F(sok3_model_kernels)(const SOK3_MODEL *m)
+{
+    unsigned k = 0;
+    if (!m) return 0;
+#define SOK3_KERNEL_BIT_(name, NAME, kind, ret, params, args, doc) \
+    if (m->name) k |= SOK3_NEEDS_##NAME;
+    SOK3_KERNELS(SOK3_KERNEL_BIT_, SOK3_R)
+#undef SOK3_KERNEL_BIT_
+    return k;
+}
 
 int SOK3_F(sok3_system_bind)(SOK3_SYSTEM *sys, const SOK3_MODEL *m, const SOK3_R inertia[3], const SOK3_R gains[3],
                              SOK3_R *par, size_t npar)

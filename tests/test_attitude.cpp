@@ -71,22 +71,11 @@ const method_row &row_of(const sok3_attitude_method *am)
     return method_rows[0];
 }
 
-// The SOK3_NEEDS_* bits of the kernels m has (sok3/kernels.def).
-unsigned kernels_of(const sok3_model &m)
-{
-    unsigned k = 0;
-#define SOK3_TEST_HAS_KERNEL_(name, NAME, kind, ret, params, args, doc) \
-    if (m.name) k |= SOK3_NEEDS_##NAME;
-    SOK3_KERNELS(SOK3_TEST_HAS_KERNEL_, double)
-#undef SOK3_TEST_HAS_KERNEL_
-    return k;
-}
-
 // Whether sys's model has every kernel method am calls.
 bool runs_on(const sok3_attitude_method *am, const sok3_system *sys)
 {
     const unsigned need = row_of(am).kernels;
-    return (kernels_of(*sys->model) & need) == need;
+    return (sok3_model_kernels(sys->model) & need) == need;
 }
 
 sok3::scene paper_scene() { return sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/paper_s4.toml"); }
@@ -740,6 +729,8 @@ Test(attitude_steps, every_method_is_in_the_table_under_its_scene_name)
         cr_expect(r.bit >= 8, "%s: bit %u is a dynamics bit", r.name, r.bit);
         cr_expect_eq(am->order, r.order, "%s", r.name);
         cr_expect_eq(am->mrp, r.mrp, "%s", r.name);
+        cr_expect_eq(am->kernels, r.kernels, "%s", r.name);
+        cr_expect_eq(am->symmetric, r.symmetric, "%s", r.name);
         cr_expect_eq(seen & am->method, 0u, "%s: bit %u twice", r.name, r.bit);
         seen |= am->method;
         cr_expect(r.kernels & SOK3_NEEDS_OMEGA, "%s: every method needs omega", r.name);

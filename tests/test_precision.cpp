@@ -78,40 +78,6 @@ SOK3_TEST_API(quad, _q, (quad)std::ldexp(1.0, -112))
 
 template <class R> R absr(R x) { return x < 0 ? -x : x; }
 
-// The columns of sok3/methods.def this test reads besides the descriptors' (order, mrp): the
-// kernels a method calls and whether it is symmetric, found by the method's bit.
-struct method_row {
-    unsigned method;
-    unsigned kernels;
-    int symmetric;
-};
-
-const method_row method_rows[] = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
-    {SOK3_METHOD_##NAME, kernels, symmetric},
-#include "sok3/methods.def"
-#undef SOK3_ATTITUDE_METHOD
-};
-
-const method_row &row_of(unsigned method)
-{
-    for (const method_row &r : method_rows)
-        if (r.method == method) return r;
-    cr_assert_fail("method bit %#x: not in sok3/methods.def", method);
-    return method_rows[0];
-}
-
-// The SOK3_NEEDS_* bits of the kernels model m has (sok3/kernels.def).
-template <class M> unsigned kernels_of(const M &m)
-{
-    unsigned k = 0;
-#define SOK3_TEST_HAS_KERNEL_(name, NAME, kind, ret, params, args, doc) \
-    if (m.name) k |= SOK3_NEEDS_##NAME;
-    SOK3_KERNELS(SOK3_TEST_HAS_KERNEL_, double)
-#undef SOK3_TEST_HAS_KERNEL_
-    return k;
-}
-
 // The methods under test, as indices into sok3_attitude_methods[] (the same in every type):
 // every attitude method whose kernels the parametric model has, in every type.
 const std::vector<size_t> &methods_tested()
@@ -119,9 +85,10 @@ const std::vector<size_t> &methods_tested()
     static std::vector<size_t> ks;
     if (!ks.empty()) return ks;
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
-        const unsigned need = row_of(sok3_attitude_methods[k]->method).kernels;
-        const bool d = (kernels_of(sok3_parametric) & need) == need, l = (kernels_of(sok3_parametric_l) & need) == need,
-                   q = (kernels_of(sok3_parametric_q) & need) == need;
+        const unsigned need = sok3_attitude_methods[k]->kernels;
+        const bool d = (sok3_model_kernels(&sok3_parametric) & need) == need,
+                   l = (sok3_model_kernels_l(&sok3_parametric_l) & need) == need,
+                   q = (sok3_model_kernels_q(&sok3_parametric_q) & need) == need;
         cr_assert(d == l && d == q, "%s: the parametric model's kernels differ between the types",
                   sok3_attitude_methods[k]->name);
         if (d) ks.push_back(k);
@@ -261,7 +228,7 @@ template <class R> const study<R> &measure(size_t k)
         t[e - e_lo].push_back(s.y[e]);
     }
     s.romberg_best = NAN;
-    if (row_of(sok3_attitude_methods[k]->method).symmetric) {
+    if (sok3_attitude_methods[k]->symmetric) {
         s.romberg_best = s.err[e_hi];
         for (int j = 1; j < n; ++j) {
             const R f = (R)1 / (R)((1L << (2 * j)) - 1);
@@ -344,7 +311,7 @@ Test(precision, romberg_below_double_round_off)
 {
     int symmetric = 0;
     for (size_t k : methods_tested()) {
-        if (!row_of(sok3_attitude_methods[k]->method).symmetric) continue;
+        if (!sok3_attitude_methods[k]->symmetric) continue;
         ++symmetric;
         const double d = measure<double>(k).romberg_best, l = measure<long double>(k).romberg_best,
                      q = measure<quad>(k).romberg_best;
@@ -443,11 +410,11 @@ Test(precision, descriptors)
     cr_assert_eq(sok3_stepper_find_q("munthe_kaas"), &sok3_munthe_kaas_q);
     cr_assert_eq(sok3_nattitude_methods_l, sok3_nattitude_methods);
     cr_assert_eq(sok3_nattitude_methods_q, sok3_nattitude_methods);
-    cr_assert_eq(sok3_nattitude_methods, sizeof method_rows / sizeof method_rows[0]);
     for (size_t k = 0; k < sok3_nattitude_methods; ++k) {
         const char *name = sok3_attitude_methods[k]->name;
         cr_assert_null(sok3_stepper_find_q(name), "%s: an attitude method found as a stepper", name);
-        cr_assert_eq(sok3_attitude_methods[k]->method, method_rows[k].method, "%s", name);
+        cr_assert_eq(sok3_attitude_methods_l[k]->kernels, sok3_attitude_methods[k]->kernels);
+        cr_assert_eq(sok3_attitude_methods_q[k]->symmetric, sok3_attitude_methods[k]->symmetric);
         cr_assert_eq(sok3_attitude_methods_l[k]->mrp, sok3_attitude_methods[k]->mrp);
         cr_assert_eq(sok3_attitude_methods_q[k]->mrp, sok3_attitude_methods[k]->mrp);
         cr_assert_eq(sok3_attitude_find_l(name), sok3_attitude_methods_l[k]);

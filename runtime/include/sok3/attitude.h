@@ -113,6 +113,9 @@ extern "C" {
         unsigned method;  /* the SOK3_METHOD_* bit of the scene's run.attitude */                      \
         int mrp;          /* 1: integrates s (shadow switching), 0: integrates q */                    \
         sok3_attitude_step_fn##S step;                                                                 \
+        unsigned kernels; /* SOK3_NEEDS_* of the kernels it calls: a model runs it iff             */ \
+                          /* (sok3_model_kernels(m) & kernels) == kernels (sok3/sok3.h)            */ \
+        int symmetric;    /* 1: the step for -dt with the momenta swapped undoes it */                 \
     } sok3_attitude_method##S;                                                                         \
     extern const sok3_attitude_method##S *const sok3_attitude_methods##S[];                            \
     extern const size_t sok3_nattitude_methods##S;                                                     \

@@ -14,6 +14,15 @@
 extern "C" {
 #endif
 
+/* The SOK3_NEEDS_* bits (sok3/kernels.def) of the kernels m has (0 for NULL): a method whose
+ * kernels column (sok3/methods.def; sok3_attitude_method.kernels) is k runs on m iff
+ * (sok3_model_kernels(m) & k) == k. */
+unsigned sok3_model_kernels(const sok3_model *m);
+unsigned sok3_model_kernels_l(const sok3_model_l *m);
+#ifdef SOK3_HAVE_FLOAT128
+unsigned sok3_model_kernels_q(const sok3_model_q *m);
+#endif
+
 /* The system of a specialised model is generated (sok3_<model>_system). A system of the
  * parametric model m bound to a body and gains.
  * In:  m with bind and diagonals (sok3_parametric), inertia (I1 > I2 > I3 > 0, I_i + I_j >= I_k),
