@@ -44,8 +44,8 @@ std::vector<certificate> certify(const derivation &d)
     const model_symbols &s = model_symbols::get();
     std::vector<certificate> out;
     auto last = std::chrono::steady_clock::now();
-    auto add = [&](const char *name, const char *statement, const char *source, bool ok) {
-        out.push_back({name, statement, source, ok});
+    auto add = [&](const char *name, const char *statement, const char *source, bool ok, const std::string &note = "") {
+        out.push_back({name, statement, source, ok, note});
         auto now = std::chrono::steady_clock::now();
         if (getenv("SOK3_CERT_TIMES")) fprintf(stderr, "%s %.3f\n", name, std::chrono::duration<double>(now - last).count());
         last = now;
@@ -239,6 +239,176 @@ std::vector<certificate> certify(const derivation &d)
         add("mrp_rate_from_quaternion_kinematics",
             "d/dt q/(1 - q4) under q_dot = 1/2 q (x) (omega, 0) equals -1/2 (1/2 (1 - s.s) 1 - hat(s) + s s^T) omega",
             "(57), (58) negated, MATH 1c", ok);
+    }
+
+    {
+        // The exact flow, MATH 2b (exact.hpp). A scene is checked in its own case; the parametric
+        // model for every odd index o and both signs sigma = sgn b_o (|b_i| = sigma_i b_i), the
+        // identities it needs at run time whatever the case.
+        const exact_flow &f = d.flow;
+        const exact_symbols &e = exact_symbols::get();
+        const bool run_time = f.kind == exact_flow::run_time;
+        auto Z = [&](const ex &v) { return exact_zero(v, f.b_values); };
+        std::vector<exact_form> forms;
+        for (const exact_form &fm : f.forms) {
+            forms.push_back(at_sign(fm, 1));
+            if (run_time) forms.push_back(at_sign(fm, -1));
+        }
+        const std::string na = f.kind == exact_flow::blow_up || f.kind == exact_flow::degenerate
+                                   ? std::string("not applicable to this scene, case ") + exact_case_name(f.kind) +
+                                         ": the symbolic model's check stands"
+                                   : "";
+        const ex a[3] = {1 / d.inertia[2] - 1 / d.inertia[1], 1 / d.inertia[0] - 1 / d.inertia[2], 1 / d.inertia[1] - 1 / d.inertia[0]};
+        const ex eb[3] = {1 - d.gains[0], 1 - d.gains[1], 1 - d.gains[2]};
+
+        ok = true;
+        for (unsigned i = 0; i < 3; ++i)
+            ok = ok && Z(d.rhs(i, 0) - f.b[i] * pi((i + 1) % 3, 0) * pi((i + 2) % 3, 0)) && Z(f.b[i] - eb[i] * a[i]);
+        add("exact_flow_rhs_is_b_pi_pi", "rhs_i = b_i pi_j pi_k (i, j, k cyclic) with b_i = eb_i a_i", "MATH 0, MATH 2b", ok);
+
+        // The classification: the sign pattern, |b_i| and the definitions of A and B.
+        ok = true;
+        auto form_is_defined = [&](const exact_form &fm) {
+            const unsigned o = fm.o, p = fm.p, q = fm.q;
+            bool r = o < 3 && p < q && q < 3 && o != p && o != q && (fm.sigma.is_equal(1) || fm.sigma.is_equal(-1));
+            if (!r) return false;
+            for (unsigned i = 0; i < 3; ++i) r = r && Z(fm.absb[i] - (i == o ? fm.sigma : -fm.sigma) * f.b[i]);
+            r = r && Z(fm.absprod - fm.absb[0] * fm.absb[1] * fm.absb[2]);
+            const ex vo = pi(o, 0) * pi(o, 0) / fm.absb[o];
+            return r && Z(fm.a_of_pi - vo - pi(p, 0) * pi(p, 0) / fm.absb[p]) &&
+                   Z(fm.b_of_pi - vo - pi(q, 0) * pi(q, 0) / fm.absb[q]);
+        };
+        for (const exact_form &fm : forms) ok = ok && form_is_defined(fm);
+        if (run_time) {
+            ok = ok && forms.size() == 6;
+            for (unsigned k = 0; k < forms.size(); ++k) ok = ok && forms[k].o == k / 2;
+        } else {
+            int sg[3] = {0, 0, 0};
+            std::vector<unsigned> zero;
+            for (unsigned i = 0; i < 3; ++i) {
+                if (!is_a<numeric>(f.b[i]) || !is_a<numeric>(f.sigma)) {
+                    ok = false;
+                    break;
+                }
+                sg[i] = ex_to<numeric>(f.b[i]).csgn();
+                ok = ok && Z(f.absb[i] - sg[i] * f.b[i]);
+                if (sg[i] == 0) zero.push_back(i);
+            }
+            ok = ok && Z(f.absprod - f.absb[0] * f.absb[1] * f.absb[2]);
+            if (f.kind == exact_flow::bounded) {
+                ok = ok && forms.size() == 1 && zero.empty() && f.sigma.is_equal(forms[0].sigma);
+                if (ok) ok = sg[forms[0].o] == ex_to<numeric>(f.sigma).to_int() && sg[forms[0].p] == -sg[forms[0].o] &&
+                             sg[forms[0].q] == -sg[forms[0].o];
+            } else if (f.kind == exact_flow::blow_up) {
+                ok = ok && forms.empty() && zero.empty() && sg[0] == sg[1] && sg[1] == sg[2] && f.sigma.is_equal(sg[0]);
+            } else {
+                ok = ok && forms.empty() && !zero.empty() && zero == f.zero;
+            }
+        }
+        add("exact_flow_case_is_sign_pattern",
+            "the case is the sign pattern of b: (a) mixed, o the index whose sign is held once, p < q the other two, sigma = sgn b_o; "
+            "(b) one sign; (c) some b_i = 0; abs(b_i) = sigma_i b_i, A = pi_o^2/abs(b_o) + pi_p^2/abs(b_p), B = pi_o^2/abs(b_o) + pi_q^2/abs(b_q)",
+            "MATH 2b", ok, run_time ? "parametric: o = 1, 2, 3 and sigma = +-1; the case is chosen at run time from I and eps" : "");
+
+        ok = true;
+        for (const exact_form &fm : forms)
+            ok = ok && Z(d.energy - fm.map(0, 0) * fm.a_of_pi - fm.map(0, 1) * fm.b_of_pi) &&
+                 Z(d.casimir - fm.map(1, 0) * fm.a_of_pi - fm.map(1, 1) * fm.b_of_pi);
+        add("exact_flow_map_is_h_k", "H(pi) = h_A A(pi) + h_B B(pi) and K(pi) = k_A A(pi) + k_B B(pi) for every pi: the map (A, B) -> (H, K)",
+            "MATH 2b", ok, na);
+
+        ok = true;
+        for (const exact_form &fm : forms) {
+            const unsigned p = fm.p, q = fm.q;
+            const ex e123 = eb[0] * eb[1] * eb[2];
+            ok = ok && Z(2 * fm.map(0, 0) + fm.sigma * f.b[p] / d.smat(p, p)) &&
+                 Z(2 * fm.map(0, 1) + fm.sigma * f.b[q] / d.smat(q, q)) &&
+                 Z(2 * fm.map(1, 0) + fm.sigma * e123 * a[p]) && Z(2 * fm.map(1, 1) + fm.sigma * e123 * a[q]);
+        }
+        add("exact_flow_map_is_formula", "2H = -sigma (b_p/S_p A + b_q/S_q B), 2K = -sigma eb1 eb2 eb3 (a_p A + a_q B)", "MATH 2b", ok, na);
+
+        ok = true;
+        for (const exact_form &fm : forms) {
+            const matrix id2 = ex_to<matrix>(unit_matrix(2));
+            const matrix r = fm.inverse.mul(fm.map).sub(id2);
+            for (unsigned i = 0; i < 4; ++i) ok = ok && Z(r(i / 2, i % 2));
+            const ex dp = pi(fm.p, 0) * pi(fm.p, 0) / fm.absb[fm.p] - pi(fm.q, 0) * pi(fm.q, 0) / fm.absb[fm.q];
+            ok = ok && Z(fm.sep_h * d.energy + fm.sep_k * d.casimir - fm.a_of_pi + fm.b_of_pi) && Z(fm.a_of_pi - fm.b_of_pi - dp);
+        }
+        add("exact_flow_map_inverse",
+            "the inverse map (H, K) -> (A, B) inverts it, and D = A - B = pi_p^2/abs(b_p) - pi_q^2/abs(b_q) = d_H H + d_K K", "MATH 2b", ok, na);
+
+        ok = true;
+        for (const exact_form &fm : forms) {
+            // (-1)^o (o counted from 1) = a_o / (1/I_p - 1/I_q)
+            const unsigned o = fm.o, p = fm.p, q = fm.q;
+            const ex e123 = eb[0] * eb[1] * eb[2], c = 2 * fm.sigma * (o % 2 ? 1 : -1);
+            ok = ok && Z(a[o] - (o % 2 ? 1 : -1) * (1 / d.inertia[p] - 1 / d.inertia[q])) && Z(fm.inverse(0, 0) + c / (a[o] * a[p])) &&
+                 Z(fm.inverse(0, 1) - c / (e123 * a[o] * a[p] * d.inertia[q])) && Z(fm.inverse(1, 0) - c / (a[o] * a[q])) &&
+                 Z(fm.inverse(1, 1) + c / (e123 * a[o] * a[q] * d.inertia[p])) &&
+                 Z(fm.sep_h - c * e123 / (eb[o] * f.b[p] * f.b[q])) && Z(fm.sep_k + c / (eb[o] * f.b[p] * f.b[q] * d.inertia[o]));
+        }
+        add("exact_flow_inverse_is_formula",
+            "A = 2 sigma (-1)^o (K/I_q - E H)/(E a_o a_p), B = 2 sigma (-1)^o (E H - K/I_p)/(E a_o a_q), "
+            "D = 2 sigma (-1)^o (E I_o H - K)/(eb_o b_p b_q I_o), E = eb1 eb2 eb3, (-1)^o a_o = 1/I_p - 1/I_q",
+            "MATH 2b", ok, na);
+
+        ok = true;
+        for (const exact_form &fm : forms) {
+            const jacobi_form &jp = fm.pos, &jn = fm.neg;
+            const ex A = e.A, B = e.B;
+            ok = ok && jp.sn == fm.o && jp.cn == fm.q && jp.dn == fm.p && jn.sn == fm.o && jn.cn == fm.p && jn.dn == fm.q;
+            for (int k = 0; k < 2 && ok; ++k) {
+                const jacobi_form &j = k ? jn : jp;
+                const ex x = k ? B : A, y = k ? A : B;  // (A, B) for D > 0, swapped for D < 0
+                ok = Z(j.m - y / x) && Z(j.mc - (x - y) / x) && Z(j.m + j.mc - 1) &&
+                     Z(j.lambda2 - fm.absprod * x) && Z(j.delta2 - fm.absb[j.dn] * x) &&
+                     Z(j.gamma2 - fm.absb[j.cn] * y) && Z(j.alpha_factor - f.b[fm.o]) &&
+                     Z(j.alpha_factor * j.alpha_factor * j.delta2 * j.gamma2 / j.lambda2 - fm.absb[fm.o] * y);
+            }
+        }
+        add("exact_flow_modulus",
+            "D > 0: m = B/A, mc = D/A, lambda^2 = abs(b1 b2 b3) A, delta^2 = abs(b_p) A, gamma^2 = abs(b_q) B, alpha = b_o delta gamma / lambda, "
+            "alpha^2 = abs(b_o) B; D < 0: the same with p <-> q and A <-> B (m = A/B, mc = -D/B)",
+            "MATH 2b", ok, na);
+
+        // The closed form against the model's rhs, in the symbols sn, cn, dn and delta, gamma,
+        // lambda of known squares (jacobi_reduce), d/dt = lambda d/du.
+        auto solves = [&](const jacobi_form &j) {
+            const matrix P = jacobi_pi(j), dP = jacobi_pi_du(j);
+            exmap at;
+            for (unsigned i = 0; i < 3; ++i) at[s.pi[i]] = P(i, 0);
+            for (unsigned i = 0; i < 3; ++i)
+                if (!jacobi_zero(e.lambda * dP(i, 0) - d.rhs(i, 0).subs(at), j, f.b_values)) return false;
+            return true;
+        };
+        ok = true;
+        for (const exact_form &fm : forms) ok = ok && solves(fm.pos);
+        add("exact_flow_solves_ode",
+            "D > 0: Pi = (alpha sn, gamma cn, delta dn) on the axes (o, q, p), u = lambda t + u0, solves Pi_dot = rhs(Pi) "
+            "(sn' = cn dn, cn' = -sn dn, dn' = -m sn cn)",
+            "MATH 2b", ok, na);
+        ok = true;
+        for (const exact_form &fm : forms) ok = ok && solves(fm.neg);
+        add("exact_flow_swapped_solves_ode", "D < 0: Pi = (alpha sn, gamma cn, delta dn) on the axes (o, p, q), A <-> B, solves Pi_dot = rhs(Pi)",
+            "MATH 2b", ok, na);
+
+        auto conserves = [&](const exact_form &fm, const jacobi_form &j) {
+            const matrix P = jacobi_pi(j), dP = jacobi_pi_du(j);
+            exmap at;
+            for (unsigned i = 0; i < 3; ++i) at[s.pi[i]] = P(i, 0);
+            const matrix gh = ex_to<matrix>(gradient(d.energy, s.pi).subs(at)), gk = ex_to<matrix>(gradient(d.casimir, s.pi).subs(at));
+            auto zero = [&](const ex &v) { return jacobi_zero(v, j, f.b_values); };
+            return zero(dot(gh, dP)) && zero(dot(gk, dP)) && zero(fm.a_of_pi.subs(at) - e.A) && zero(fm.b_of_pi.subs(at) - e.B) &&
+                   zero(d.energy.subs(at) - fm.map(0, 0) * e.A - fm.map(0, 1) * e.B) &&
+                   zero(d.casimir.subs(at) - fm.map(1, 0) * e.A - fm.map(1, 1) * e.B);
+        };
+        ok = true;
+        for (const exact_form &fm : forms) ok = ok && conserves(fm, fm.pos) && conserves(fm, fm.neg);
+        add("exact_flow_conserves_h_k",
+            "on both closed forms dH/du = dK/du = 0, A(Pi(u)) = A, B(Pi(u)) = B, and H, K equal the map's values "
+            "(with sn^2 + cn^2 = 1, dn^2 + m sn^2 = 1)",
+            "MATH 2b", ok, na);
     }
     return out;
 }

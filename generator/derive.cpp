@@ -339,6 +339,7 @@ derivation derive()
     d.plus_adj = tidy(adjugate(plus));
     d.cminus_num = tidy(d.plus_adj.mul(minus));
     assemble(d);
+    d.flow = derive_exact_flow(d);
     return d;
 }
 
@@ -379,6 +380,7 @@ derivation specialise(const derivation &p, const ex inertia[3], const ex gains[3
     d.cminus_num = subm(p.cminus_num);
     d.plus_adj = subm(p.plus_adj);
     assemble(d);
+    d.flow = derive_exact_flow(d);
     return d;
 }
 

@@ -9,6 +9,8 @@
 
 #include <ginac/ginac.h>
 
+#include "exact.hpp"
+
 #include <string>
 #include <vector>
 
@@ -79,6 +81,7 @@ struct derivation {
     GiNaC::matrix omega{3, 1};       // I^-1 pi
     GiNaC::matrix omega_dot{3, 1};   // I^-1 rhs(pi)
     GiNaC::matrix mrp_rate{3, 1};    // s_dot for s = q/(1 - q4), MATH 1c
+    exact_flow flow;                 // the exact flow classified, MATH 2b (exact.hpp)
 
     GiNaC::ex full(const GiNaC::ex &e) const;  // e with D replaced by cayley_det
 };
@@ -93,6 +96,7 @@ struct certificate {
     std::string statement;  // what is checked, in words and formulas
     std::string source;     // MATH.md / paper reference
     bool passed;
+    std::string note = {};  // a scene's check that does not apply ("case b: ..."), for the audit
 };
 
 // Checks every identity symbolically; never throws for a failed identity (passed = false).

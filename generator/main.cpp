@@ -282,7 +282,12 @@ int run(int argc, char **argv)
         add_all(sok3::precision_names, &sok3::scene::precision, info.precision);
         d = sok3::specialise(symbolic, first.inertia, first.gains);
         std::vector<sok3::certificate> sc_certs = sok3::certify(d);
-        for (size_t i = 0; i < certs.size(); ++i) certs[i].passed = certs[i].passed && sc_certs[i].passed;
+        if (sc_certs.size() != certs.size()) throw std::logic_error("the scene's certificates are not the symbolic model's");
+        for (size_t i = 0; i < certs.size(); ++i) {
+            if (sc_certs[i].name != certs[i].name) throw std::logic_error("certificate " + certs[i].name + ": not the scene's");
+            certs[i].passed = certs[i].passed && sc_certs[i].passed;
+            certs[i].note = sc_certs[i].note;  // the scene's (a check that does not apply to its case)
+        }
     }
     for (const sok3::certificate &c : certs)
         if (!c.passed) {

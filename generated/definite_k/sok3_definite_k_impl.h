@@ -746,7 +746,17 @@ const SOK3_F(sok3_model) SOK3_F(sok3_definite_k) = {
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"
         "mk_jacobian0_is_corrected_52: pass\n"
-        "mrp_rate_from_quaternion_kinematics: pass\n",
+        "mrp_rate_from_quaternion_kinematics: pass\n"
+        "exact_flow_rhs_is_b_pi_pi: pass\n"
+        "exact_flow_case_is_sign_pattern: pass\n"
+        "exact_flow_map_is_h_k: pass\n"
+        "exact_flow_map_is_formula: pass\n"
+        "exact_flow_map_inverse: pass\n"
+        "exact_flow_inverse_is_formula: pass\n"
+        "exact_flow_modulus: pass\n"
+        "exact_flow_solves_ode: pass\n"
+        "exact_flow_swapped_solves_ode: pass\n"
+        "exact_flow_conserves_h_k: pass\n",
     .npar = SOK3_DEFINITE_K_NPAR,
     .methods = 4611u,
     .ops = {[SOK3_KERNEL_RHS] = 6, [SOK3_KERNEL_ENERGY] = 8, [SOK3_KERNEL_CASIMIR] = 6, [SOK3_KERNEL_OMEGA] = 2, [SOK3_KERNEL_CAYLEY] = 46, [SOK3_KERNEL_COADJOINT_CAYLEY] = 48, [SOK3_KERNEL_LS_RESIDUAL] = 126, [SOK3_KERNEL_LS_NEWTON] = 174, [SOK3_KERNEL_MK_RESIDUAL] = 60, [SOK3_KERNEL_MK_JACOBIAN] = 113, [SOK3_KERNEL_MK_JACOBIAN0] = 9},

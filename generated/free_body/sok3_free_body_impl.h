@@ -747,7 +747,17 @@ const SOK3_F(sok3_model) SOK3_F(sok3_free_body) = {
         "mk_residual_is_sinv_ls_residual: pass\n"
         "mk_jacobian_is_derivative: pass\n"
         "mk_jacobian0_is_corrected_52: pass\n"
-        "mrp_rate_from_quaternion_kinematics: pass\n",
+        "mrp_rate_from_quaternion_kinematics: pass\n"
+        "exact_flow_rhs_is_b_pi_pi: pass\n"
+        "exact_flow_case_is_sign_pattern: pass\n"
+        "exact_flow_map_is_h_k: pass\n"
+        "exact_flow_map_is_formula: pass\n"
+        "exact_flow_map_inverse: pass\n"
+        "exact_flow_inverse_is_formula: pass\n"
+        "exact_flow_modulus: pass\n"
+        "exact_flow_solves_ode: pass\n"
+        "exact_flow_swapped_solves_ode: pass\n"
+        "exact_flow_conserves_h_k: pass\n",
     .npar = SOK3_FREE_BODY_NPAR,
     .methods = 515u,
     .ops = {[SOK3_KERNEL_RHS] = 6, [SOK3_KERNEL_ENERGY] = 8, [SOK3_KERNEL_CASIMIR] = 8, [SOK3_KERNEL_OMEGA] = 2, [SOK3_KERNEL_CAYLEY] = 46, [SOK3_KERNEL_COADJOINT_CAYLEY] = 52, [SOK3_KERNEL_LS_RESIDUAL] = 132, [SOK3_KERNEL_LS_NEWTON] = 172, [SOK3_KERNEL_MK_RESIDUAL] = 61, [SOK3_KERNEL_MK_JACOBIAN] = 118, [SOK3_KERNEL_MK_JACOBIAN0] = 9},
