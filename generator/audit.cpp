@@ -3,6 +3,7 @@
 
 #include "canon.hpp"
 
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -52,6 +53,8 @@ class audit_writer {
     void scene_table();
     void derived_quantities();
     std::string newton_stages(const derivation &dd, bool eb_form);
+    void exact_flow_section();
+    std::string exact_form_text(const exact_form &f, bool parametric);
     void certificates_and_counts();
 
     const audit_input &in_;
@@ -75,6 +78,7 @@ std::string audit_writer::write()
        << "(sums: positive terms first), and the stages of ls_newton are the C's temporaries of the same names.\n\n";
     if (!info_.parametric) scene_table();
     derived_quantities();
+    exact_flow_section();
     certificates_and_counts();
     return a_.str();
 }
@@ -163,13 +167,113 @@ void audit_writer::derived_quantities()
     section("MRP rate s_dot (negative of (58))", rows(symbolic.mrp_rate), rows(d.mrp_rate));
 }
 
+// One case (a) form: A, B, the map, its inverse, D and the closed forms (MATH 2b). Parametric:
+// in sigma, b1, b2, b3 (the map) and in I, eb (the inverse and D), factored.
+std::string audit_writer::exact_form_text(const exact_form &f, bool parametric)
+{
+    const exact_symbols &e = exact_symbols::get();
+    const exact_flow &flow = in_.d->flow;
+    auto show = [&](const ex &v) { return text(parametric ? fac(v) : v); };
+    auto show_values = [&](const ex &v) { return text(parametric ? fac(v.subs(flow.b_values)) : v); };
+    auto idx = [](unsigned i) { return std::to_string(i + 1); };
+    const std::string o = idx(f.o), p = idx(f.p), q = idx(f.q);
+    std::ostringstream t;
+    t << "o = " << o << ", p = " << p << ", q = " << q << "; sigma = sgn b" << o << (parametric ? "" : " = " + text(f.sigma)) << "\n";
+    t << "|b| = (" << show(f.absb[0]) << ", " << show(f.absb[1]) << ", " << show(f.absb[2]) << ")\n";
+    t << "|b1 b2 b3| = " << show(f.absprod) << "\n";
+    t << "A = pi" << o << "^2/|b" << o << "| + pi" << p << "^2/|b" << p << "| = " << show(f.a_of_pi) << "\n";
+    t << "B = pi" << o << "^2/|b" << o << "| + pi" << q << "^2/|b" << q << "| = " << show(f.b_of_pi) << "\n";
+    t << "D = A - B = " << show(f.a_of_pi - f.b_of_pi) << "\n\n";
+    t << "(H, K) = map (A, B):\n";
+    t << "  H = " << show(f.map(0, 0) * e.A + f.map(0, 1) * e.B) << "\n";
+    t << "  K = " << show(f.map(1, 0) * e.A + f.map(1, 1) * e.B) << "\n";
+    const symbol H("H"), K("K");
+    t << "(A, B) = inverse (H, K):\n";
+    t << "  A = " << show_values(f.inverse(0, 0) * H + f.inverse(0, 1) * K) << "\n";
+    t << "  B = " << show_values(f.inverse(1, 0) * H + f.inverse(1, 1) * K) << "\n";
+    t << "  D = A - B = " << show_values(f.sep_h * H + f.sep_k * K) << "\n\n";
+    for (int k = 0; k < 2; ++k) {
+        const jacobi_form &j = k ? f.neg : f.pos;
+        t << (k ? "D < 0 (orbits about axis " + q + ", p <-> q and A <-> B):\n" : "D > 0 (orbits about axis " + p + "):\n");
+        t << "  pi" << idx(j.sn) << " = alpha sn(u|m), pi" << idx(j.cn) << " = gamma cn(u|m), pi" << idx(j.dn)
+          << " = delta dn(u|m), u = lambda t + u0\n";
+        t << "  m = " << show(j.m) << ", mc = " << show(j.mc) << "\n";
+        t << "  lambda^2 = " << show(j.lambda2) << ", delta^2 = " << show(j.delta2) << ", gamma^2 = " << show(j.gamma2) << "\n";
+        t << "  alpha = " << show(j.alpha_factor) << " delta gamma / lambda\n";
+    }
+    return t.str();
+}
+
+// An exact constant to 12 significant digits (for reading only; the exact value is printed too).
+std::string approx(const ex &v)
+{
+    const ex n = v.evalf();
+    if (!is_a<numeric>(n)) throw std::logic_error("audit: not a number: " + canon().text(v));
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.12g", ex_to<numeric>(n).to_double());
+    return buf;
+}
+
+void audit_writer::exact_flow_section()
+{
+    const exact_flow &f = in_.d->flow;
+    a_ << "## Exact flow\n\n"
+       << "The momentum's exact flow classified (MATH 2b): pi_i' = b_i pi_j pi_k with b_i = eb_i a_i. Case (a), mixed signs:\n"
+       << "bounded orbits, o the index whose sign is held once, p < q the other two, sigma = sgn b_o, and the closed form\n"
+       << "in Jacobi functions; (b) one sign: every orbit off the axes blows up in finite time; (c) some b_i = 0.\n\n";
+    auto list = [&](const ex *v) { return text(v[0]) + ", " + text(v[1]) + ", " + text(v[2]); };
+    if (f.kind == exact_flow::run_time) {
+        a_ << "The case depends on I and eps: the parametric model classifies at run time. The forms below hold for\n"
+           << "each o with sigma = sgn b_o; the map is written in b1, b2, b3 (b_i = eb_i a_i), the inverse in I and eb.\n\n";
+        for (const exact_form &fm : f.forms) a_ << "### o = " << fm.o + 1 << "\n\n```\n" << exact_form_text(fm, true) << "```\n\n";
+    } else {
+        a_ << "```\nb = (" << list(f.b) << ")\n";
+        if (f.kind == exact_flow::bounded) {
+            const exact_form &fm = f.forms[0];
+            a_ << "case a: mixed signs, bounded orbits\n" << exact_form_text(fm, false);
+            const model_symbols &s = model_symbols::get();
+            for (const scene_info &sc : info_.scenes) {
+                const exmap at{{s.pi[0], sc.pi0[0]}, {s.pi[1], sc.pi0[1]}, {s.pi[2], sc.pi0[2]}};
+                const ex A = expand(fm.a_of_pi.subs(at)), B = expand(fm.b_of_pi.subs(at)), D = expand(A - B);
+                // The sign of D (pi0 may hold exact non-rational constants such as cos(3/10)).
+                const ex Dn = D.evalf();
+                if (!is_a<numeric>(Dn)) throw std::logic_error("audit: D(pi0) is not a number");
+                const int sg = normal(D).is_zero() ? 0 : ex_to<numeric>(Dn).csgn();
+                const unsigned axis = sg > 0 ? fm.p : fm.q;
+                a_ << "\nscene " << sc.name << ": pi0 = (" << list(sc.pi0) << "):\n  A = " << text(A) << ", B = " << text(B)
+                   << "\n  D = " << text(D) << " = " << approx(Dn);
+                if (sg == 0)
+                    a_ << ": the separatrix (m = 1)\n";
+                else
+                    a_ << (sg > 0 ? " > 0" : " < 0") << ": an orbit about axis " << axis + 1
+                       << ", m = " << approx(sg > 0 ? B / A : A / B) << ", mc = " << approx(sg > 0 ? D / A : -D / B) << "\n";
+            }
+        } else if (f.kind == exact_flow::blow_up) {
+            a_ << "case b: all b_i of one sign (sigma = " << text(f.sigma) << "): every orbit off the axes blows up in finite time\n"
+               << "|b| = (" << list(f.absb) << "), |b1 b2 b3| = " << text(f.absprod) << "\n";
+        } else {
+            std::string z;
+            for (unsigned i : f.zero) z += (z.empty() ? "b" : ", b") + std::to_string(i + 1);
+            a_ << "case c: " << z << " = 0: pi_i is constant where b_i = 0 and the others rotate or boost at a constant rate\n"
+               << "|b| = (" << list(f.absb) << ")\n";
+        }
+        a_ << "```\n\n";
+    }
+    a_ << "| certificate | result |\n|---|---|\n";
+    for (const certificate &c : *in_.certs)
+        if (c.name.compare(0, 11, "exact_flow_") == 0)
+            a_ << "| " << c.name << " | " << (c.passed ? "pass" : "FAIL") << (c.note.empty() ? "" : " (" + c.note + ")") << " |\n";
+    a_ << "\n";
+}
+
 void audit_writer::certificates_and_counts()
 {
     a_ << "## Certificates\n\nEach identity is checked exactly (rational normal form or polynomial expansion)";
     a_ << (info_.parametric ? " in the symbols I_i, eps_i.\n\n" : " for the symbolic derivation and again for this scene's numbers.\n\n");
     a_ << "| certificate | statement | source | result |\n|---|---|---|---|\n";
     for (const certificate &c : *in_.certs)
-        a_ << "| " << c.name << " | " << c.statement << " | " << c.source << " | " << (c.passed ? "pass" : "FAIL") << " |\n";
+        a_ << "| " << c.name << " | " << c.statement << " | " << c.source << " | " << (c.passed ? "pass" : "FAIL")
+           << (c.note.empty() ? "" : " (" + c.note + ")") << " |\n";
     a_ << "\n## Kernels emitted\n\n| kernel | operations as a tree | after CSE |\n|---|---|---|\n";
     for (const std::string &k : in_.kernels) {
         auto it = in_.ops.find(k);
