@@ -199,7 +199,9 @@ std::string audit_writer::exact_form_text(const exact_form &f, bool parametric)
           << " = delta dn(u|m), u = lambda t + u0\n";
         t << "  m = " << show(j.m) << ", mc = " << show(j.mc) << "\n";
         t << "  lambda^2 = " << show(j.lambda2) << ", delta^2 = " << show(j.delta2) << ", gamma^2 = " << show(j.gamma2) << "\n";
-        t << "  alpha = " << show(j.alpha_factor) << " delta gamma / lambda\n";
+        if (!(j.alpha_factor - (parametric ? ex(exact_symbols::get().b[f.o]) : flow.b[f.o])).is_zero())
+            throw std::logic_error("audit: alpha is not b_o delta gamma / lambda");  // exact_flow_modulus
+        t << "  alpha = b" << o << " delta gamma / lambda\n";
     }
     return t.str();
 }
@@ -236,16 +238,17 @@ void audit_writer::exact_flow_section()
                 const exmap at{{s.pi[0], sc.pi0[0]}, {s.pi[1], sc.pi0[1]}, {s.pi[2], sc.pi0[2]}};
                 const ex A = expand(fm.a_of_pi.subs(at)), B = expand(fm.b_of_pi.subs(at)), D = expand(A - B);
                 // The sign of D (pi0 may hold exact non-rational constants such as cos(3/10)).
-                const ex Dn = D.evalf();
-                if (!is_a<numeric>(Dn)) throw std::logic_error("audit: D(pi0) is not a number");
-                const int sg = normal(D).is_zero() ? 0 : ex_to<numeric>(Dn).csgn();
+                int sg = 0;
+                const bool decided = exact_sign(D, sg);
                 const unsigned axis = sg > 0 ? fm.p : fm.q;
                 a_ << "\nscene " << sc.name << ": pi0 = (" << list(sc.pi0) << "):\n  A = " << text(A) << ", B = " << text(B)
-                   << "\n  D = " << text(D) << " = " << approx(Dn);
-                if (sg == 0)
+                   << "\n  D = " << text(D);
+                if (!decided)
+                    a_ << ": |D| < 1e-40, on or next to the separatrix (its sign is not decided)\n";
+                else if (sg == 0)
                     a_ << ": the separatrix (m = 1)\n";
                 else
-                    a_ << (sg > 0 ? " > 0" : " < 0") << ": an orbit about axis " << axis + 1
+                    a_ << " = " << approx(D) << (sg > 0 ? " > 0" : " < 0") << ": an orbit about axis " << axis + 1
                        << ", m = " << approx(sg > 0 ? B / A : A / B) << ", mc = " << approx(sg > 0 ? D / A : -D / B) << "\n";
             }
         } else if (f.kind == exact_flow::blow_up) {

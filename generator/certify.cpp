@@ -286,19 +286,18 @@ std::vector<certificate> certify(const derivation &d)
             int sg[3] = {0, 0, 0};
             std::vector<unsigned> zero;
             for (unsigned i = 0; i < 3; ++i) {
-                if (!is_a<numeric>(f.b[i]) || !is_a<numeric>(f.sigma)) {
+                if (!exact_sign(f.b[i], sg[i])) {
                     ok = false;
                     break;
                 }
-                sg[i] = ex_to<numeric>(f.b[i]).csgn();
                 ok = ok && Z(f.absb[i] - sg[i] * f.b[i]);
                 if (sg[i] == 0) zero.push_back(i);
             }
             ok = ok && Z(f.absprod - f.absb[0] * f.absb[1] * f.absb[2]);
             if (f.kind == exact_flow::bounded) {
                 ok = ok && forms.size() == 1 && zero.empty() && f.sigma.is_equal(forms[0].sigma);
-                if (ok) ok = sg[forms[0].o] == ex_to<numeric>(f.sigma).to_int() && sg[forms[0].p] == -sg[forms[0].o] &&
-                             sg[forms[0].q] == -sg[forms[0].o];
+                if (ok)
+                    ok = f.sigma.is_equal(sg[forms[0].o]) && sg[forms[0].p] == -sg[forms[0].o] && sg[forms[0].q] == -sg[forms[0].o];
             } else if (f.kind == exact_flow::blow_up) {
                 ok = ok && forms.empty() && zero.empty() && sg[0] == sg[1] && sg[1] == sg[2] && f.sigma.is_equal(sg[0]);
             } else {

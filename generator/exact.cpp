@@ -4,6 +4,7 @@
 #include "derive.hpp"
 
 #include <stdexcept>
+#include <string>
 
 using namespace GiNaC;
 
@@ -26,6 +27,23 @@ const char *exact_case_name(exact_flow::kind_t k)
     case exact_flow::run_time: break;
     }
     return "parametric";
+}
+
+bool exact_sign(const ex &c, int &sign)
+{
+    if (normal(c).is_zero()) {
+        sign = 0;
+        return true;
+    }
+    const long digits = Digits;
+    Digits = 60;
+    const ex v = c.evalf();
+    Digits = digits;
+    if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) return false;
+    const numeric &n = ex_to<numeric>(v);
+    if (abs(n) < numeric(1, 10).power(40)) return false;
+    sign = n.csgn();
+    return true;
 }
 
 namespace {
@@ -133,7 +151,7 @@ exact_flow derive_exact_flow(const derivation &d)
         const ex pj = s.pi[(i + 1) % 3], pk = s.pi[(i + 2) % 3];
         f.b[i] = normal(expand(d.rhs(i, 0)).coeff(pj, 1).coeff(pk, 1));
     }
-    if (!is_a<numeric>(d.inertia[0])) {
+    if (is_a<symbol>(d.inertia[0])) {
         // In the symbols b_i: the forms stay short, and their identities are checked in b before
         // b is replaced by its value in I, eps.
         const exact_symbols &e = exact_symbols::get();
@@ -145,12 +163,11 @@ exact_flow derive_exact_flow(const derivation &d)
     }
     int sign[3];
     for (unsigned i = 0; i < 3; ++i) {
-        if (!is_a<numeric>(f.b[i])) throw std::logic_error("exact flow: b_i of a scene is not a number");
-        sign[i] = ex_to<numeric>(f.b[i]).csgn();
-        f.absb[i] = abs(ex_to<numeric>(f.b[i]));
+        if (!exact_sign(f.b[i], sign[i])) throw std::logic_error("exact flow: cannot decide the sign of b" + std::to_string(i + 1));
+        f.absb[i] = normal(sign[i] * f.b[i]);
         if (sign[i] == 0) f.zero.push_back(i);
     }
-    f.absprod = abs(ex_to<numeric>(f.b[0] * f.b[1] * f.b[2]));
+    f.absprod = normal(f.absb[0] * f.absb[1] * f.absb[2]);
     if (!f.zero.empty()) {
         f.kind = exact_flow::degenerate;
         f.sigma = 0;

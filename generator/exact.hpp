@@ -76,6 +76,11 @@ bool jacobi_zero(const GiNaC::ex &e, const jacobi_form &j, const GiNaC::exmap &v
 // The same test without the reduction (e free of sn, cn, dn, lambda, delta, gamma).
 bool exact_zero(const GiNaC::ex &e, const GiNaC::exmap &values);
 
-const char *exact_case_name(exact_flow::kind_t k);  // "a", "b", "c", "parametric"
+const char *exact_case_name(exact_flow::kind_t k);
+
+// The sign (-1, 0, 1) of an exact real constant (a scene's numbers may hold sqrt(2), Pi, cos(3/10)):
+// 0 when it normalises to zero, else the sign of its value to 60 digits. False when c is not a
+// real constant or its value is too close to zero to decide.
+bool exact_sign(const GiNaC::ex &c, int &sign);  // "a", "b", "c", "parametric"
 
 }  // namespace sok3
