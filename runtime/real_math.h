@@ -6,7 +6,8 @@
  *     #include "xxx_impl.h"
  *
  *   SOK3_MODEL, SOK3_SYSTEM, SOK3_WS   the model, the system and the stepper workspace of the type
- *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS
+ *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS, SOK3_TANH, SOK3_COSH, SOK3_FMOD,
+ *   SOK3_FLOOR
  *                         libm in the type: sqrt / sqrtl / libquadmath's sqrtq, ... (SUNDIALS'
  *                         SUNRsqrt), so libsok3 links libquadmath when binary128 exists. */
 #include <math.h>
@@ -25,6 +26,10 @@
 #undef SOK3_COS
 #undef SOK3_ATAN2
 #undef SOK3_FABS
+#undef SOK3_TANH
+#undef SOK3_COSH
+#undef SOK3_FMOD
+#undef SOK3_FLOOR
 
 #include "sok3/real.h"
 
@@ -34,18 +39,30 @@
 #define SOK3_COS cos
 #define SOK3_ATAN2 atan2
 #define SOK3_FABS fabs
+#define SOK3_TANH tanh
+#define SOK3_COSH cosh
+#define SOK3_FMOD fmod
+#define SOK3_FLOOR floor
 #elif SOK3_THIS_REAL == SOK3_REAL_LONG
 #define SOK3_SQRT sqrtl
 #define SOK3_SIN sinl
 #define SOK3_COS cosl
 #define SOK3_ATAN2 atan2l
 #define SOK3_FABS fabsl
+#define SOK3_TANH tanhl
+#define SOK3_COSH coshl
+#define SOK3_FMOD fmodl
+#define SOK3_FLOOR floorl
 #else
 #define SOK3_SQRT sqrtq
 #define SOK3_SIN sinq
 #define SOK3_COS cosq
 #define SOK3_ATAN2 atan2q
 #define SOK3_FABS fabsq
+#define SOK3_TANH tanhq
+#define SOK3_COSH coshq
+#define SOK3_FMOD fmodq
+#define SOK3_FLOOR floorq
 #endif
 
 #define SOK3_MODEL SOK3_F(sok3_model)
