@@ -1,12 +1,13 @@
-# libsok3: the runtime (model binding, status, steppers, attitude, trajectory and sinks) and the
-# parametric model (generated/parametric). No printing except through a sink the caller made, no
-# process control, no scene parsing, no optional dependencies: the same archive for every build.
+# libsok3: the runtime (model binding, status, steppers, attitude, trajectory and sinks, elliptic
+# functions) and the parametric model (generated/parametric). No printing except through a sink the
+# caller made, no process control, no scene parsing, no optional dependencies: the same archive for
+# every build.
 add_library(sok3_parametric OBJECT ${PROJECT_SOURCE_DIR}/generated/parametric/sok3_parametric.c)
 target_include_directories(sok3_parametric PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${PROJECT_SOURCE_DIR}/generated/parametric)
 target_compile_options(sok3_parametric PRIVATE ${SOK3_GENERATED_FLAGS})
 
-set(sources system.c status.c steppers.c attitude.c trajectory.c)
+set(sources system.c status.c steppers.c attitude.c trajectory.c elliptic.c)
 add_library(sok3 STATIC ${sources} $<TARGET_OBJECTS:sok3_parametric>)
 # For test_reproducible, which compiles the same sources at -O0.
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -26,7 +26,7 @@ step "install into $prefix"
 log=$tmp/install.log
 "$cmake" --install "$build" --prefix "$prefix" >"$log" 2>&1 || fail "cmake --install"
 for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/stepper.h include/sok3/attitude.h \
-         include/sok3/trajectory.h include/sok3/status.h include/sok3/real.h include/sok3/methods.def \
+         include/sok3/trajectory.h include/sok3/elliptic.h include/sok3/status.h include/sok3/real.h include/sok3/methods.def \
          include/sok3/kernels.def include/sok3_parametric.h \
          bin/sok3 bin/sok3gen share/sok3/templates/model.h.in share/sok3/templates/model.c.in \
          share/sok3/templates/model_impl.h.in share/sok3/templates/kernel.c.in share/sok3/templates/descriptor.c.in \
@@ -36,7 +36,7 @@ for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/ste
     [ -f "$prefix/$f" ] || fail "not installed: $f"
 done
 "$prefix/bin/sok3" list | grep -qx paper_s4 || fail "installed sok3 list"
-for f in include/sok3/scene_file.h include/sok3/elliptic.h include/sok3/generated; do
+for f in include/sok3/scene_file.h include/sok3/generated; do
     [ -e "$prefix/$f" ] && fail "installed, but not part of libsok3: $f"
 done
 # the undefined symbols only (not the member names: system.c.o is libsok3's, not system(3))

@@ -6,8 +6,8 @@
  *   lam = d sqrt(-b1 b3), al = b1 d g / lam, m = b2 g^2 / (b3 d^2).
  * sn, cn, dn by the arithmetic-geometric mean (descending Landen transformation, A&S 16.4), with
  * the imaginary-modulus transformation for m < 0 (A&S 16.10). No allocation, no printing. */
-#ifndef SOK3_ELLIPTIC_H
-#define SOK3_ELLIPTIC_H
+#ifndef SOK3_PAPER_ELLIPTIC_H
+#define SOK3_PAPER_ELLIPTIC_H
 
 #ifdef __cplusplus
 extern "C" {
@@ -37,4 +37,4 @@ void sok3_elliptic_pi(const sok3_elliptic_orbit *o, long double t, long double p
 }
 #endif
 
-#endif /* SOK3_ELLIPTIC_H */
+#endif /* SOK3_PAPER_ELLIPTIC_H */

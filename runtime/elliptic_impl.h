@@ -1,0 +1,209 @@
+/* Jacobi elliptic functions and elliptic integrals of the first kind for one real type (MATH 2a);
+ * included by elliptic.c once per type after real_math.h. See sok3/elliptic.h for the contract. */
+
+/* Finite: x - x is 0 for finite x and NaN for Inf and NaN (as in steppers_impl.h). */
+#define FINITE(x) ((x) - (x) == 0)
+#define PI_ SOK3_K(3.141592653589793238462643383279502884197)
+#define NAN_ ((SOK3_R)NAN)
+#define INF_ ((SOK3_R)INFINITY)
+
+/* Iteration bounds, far above what any argument of the type needs (MATH 2a). */
+#define AGM_MAX 64
+#define HALVINGS_MAX 64
+#define DUPLICATIONS_MAX 100
+
+/* The series of sc(z|m) is summed at z <= SC_RANGE with the terms j = 1..SC_TERMS (the table
+ * below has P_1..P_10): the first term left out is below u/4 (MATH 2a). */
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define SC_TERMS 7
+#define SC_RANGE ((SOK3_R)1 / 8)
+#elif SOK3_THIS_REAL == SOK3_REAL_LONG
+#define SC_TERMS 8
+#define SC_RANGE ((SOK3_R)1 / 8)
+#else
+#define SC_TERMS 10
+#define SC_RANGE ((SOK3_R)1 / 32)
+#endif
+
+/* K for 0 < mc <= 1 by the AGM (DLMF 19.8.5), and *kc = sqrt(mc). With d = a - b, s = a + b,
+ * K = pi/s (1 + (d/s)^2/4 + 9 (d/s)^4/64 + ...) (one more AGM step and the series of K at small
+ * parameter), so (d/s)^4 <= u ends the iteration (MATH 2a). */
+static SOK3_R SOK3_F(agm_k_)(SOK3_R mc, SOK3_R *kc)
+{
+    SOK3_R a = 1, b = SOK3_SQRT(mc);
+    *kc = b;
+    for (int i = 0; i < AGM_MAX; ++i) {
+        const SOK3_R d = a - b, s = a + b, d2 = d * d, s2 = s * s;
+        if (!(d2 * d2 > SOK3_EPS / 2 * s2 * s2)) return PI_ * (s2 + d2 / 4) / (s2 * s);
+        b = SOK3_SQRT(a * b);
+        a = s / 2;
+    }
+    return PI_ / (a + b);
+}
+
+/* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, with
+ * the integer polynomials P_j of T'' = (1 + mc) T + 2 mc T^3 (MATH 2a); row j of the table holds
+ * the coefficients of mc^0..mc^j (palindromic). */
+static SOK3_R SOK3_F(sc_series_)(SOK3_R z, SOK3_R mc)
+{
+    static const SOK3_R p_coef[] = {
+        1, 1,                                                                   /* P_1 */
+        1, 14, 1,                                                               /* P_2 */
+        1, 135, 135, 1,                                                         /* P_3 */
+        1, 1228, 5478, 1228, 1,                                                 /* P_4 */
+        1, 11069, 165826, 165826, 11069, 1,                                     /* P_5 */
+        1, 99642, 4494351, 13180268, 4494351, 99642, 1,                         /* P_6 */
+        1, 896803, 116294673, 834687179, 834687179, 116294673, 896803, 1,       /* P_7 */
+        1, 8071256, 2949965020, 47152124264, 109645021894, 47152124264, 2949965020, 8071256, 1,
+        1, 72641337, 74197080276, 2504055894564, 11966116940238, 11966116940238, 2504055894564,
+        74197080276, 72641337, 1,
+        1, 653772070, 1859539731885, 128453495887560, 1171517154238290, 2347836365864484,
+        1171517154238290, 128453495887560, 1859539731885, 653772070, 1,
+    };
+    /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */
+    static const SOK3_R ratio[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,
+                                   (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272,
+                                   (SOK3_R)1 / 342, (SOK3_R)1 / 420};
+    SOK3_R p[SC_TERMS + 1];
+    const SOK3_R *row = p_coef;
+    for (int j = 1; j <= SC_TERMS; ++j) {
+        SOK3_R v = row[j];
+        for (int i = j - 1; i >= 0; --i) v = v * mc + row[i];
+        p[j] = v;
+        row += j + 1;
+    }
+    const SOK3_R z2 = z * z;
+    SOK3_R sum = p[SC_TERMS];
+    for (int j = SC_TERMS; j >= 2; --j) sum = p[j - 1] + z2 * ratio[j - 1] * sum;
+    return z * (1 + z2 * ratio[0] * sum);
+}
+
+/* sc(x|m) for 0 <= x <= K/2 (the pole is at K): the series at x / 2^n <= SC_RANGE, then n
+ * duplications sc(2z) = 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4), T = sc(z) (DLMF 22.6.4-5
+ * divided): sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */
+static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc)
+{
+    int n = 0;
+    while (x > SC_RANGE && n < HALVINGS_MAX) {
+        x /= 2;
+        ++n;
+    }
+    SOK3_R t = SOK3_F(sc_series_)(x, mc);
+    for (int i = 0; i < n; ++i) {
+        const SOK3_R t2 = t * t;
+        t = 2 * t * SOK3_SQRT((1 + t2) * (1 + mc * t2)) / (1 - mc * t2 * t2);
+    }
+    return t;
+}
+
+void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
+{
+    if (!(mc >= 0 && mc <= 1) || !FINITE(u)) {
+        *sn = *cn = *dn = NAN_;
+        return;
+    }
+    if (mc == 0) {
+        *sn = SOK3_TANH(u);
+        *cn = *dn = 1 / SOK3_COSH(u);
+        return;
+    }
+    if (mc == 1) {
+        *sn = SOK3_SIN(u);
+        *cn = SOK3_COS(u);
+        *dn = 1;
+        return;
+    }
+    /* To x in [0, K]; exact operations for the computed K (fmod, Sterbenz), MATH 2a. Below pi/4 <= K/2
+     * no reduction is needed, nor K. */
+    SOK3_R x = SOK3_FABS(u), k = 0, kc = 0;
+    int neg = u < 0, flip = 0;
+    if (!(x <= PI_ / 4)) {
+        k = SOK3_F(agm_k_)(mc, &kc);
+        x = SOK3_FMOD(x, 4 * k);
+        if (x > 2 * k) { /* sn(4K - x) = -sn x */
+            x = 4 * k - x;
+            neg = !neg;
+        }
+        if (x > k) { /* cn(2K - x) = -cn x */
+            x = 2 * k - x;
+            flip = 1;
+        }
+    }
+    SOK3_R s, c, d;
+    if (k == 0 || x <= k / 2) {
+        const SOK3_R t = SOK3_F(sc_)(x, mc), t2 = t * t;
+        c = 1 / SOK3_SQRT(1 + t2);
+        s = t * c;
+        d = SOK3_SQRT((1 + mc * t2) / (1 + t2));
+    } else { /* sn(K - v) = cd v, cn(K - v) = k' sd v, dn(K - v) = k' nd v (DLMF Table 22.4.3) */
+        const SOK3_R t = SOK3_F(sc_)(k - x, mc), t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
+        s = r;
+        c = kc * t * r;
+        d = kc * SOK3_SQRT((1 + t2) / (1 + mc * t2));
+    }
+    *sn = neg ? -s : s;
+    *cn = flip ? -c : c;
+    *dn = d;
+}
+
+SOK3_R SOK3_F(sok3_ellipk)(SOK3_R mc)
+{
+    if (!(mc >= 0 && mc <= 1)) return NAN_;
+    if (mc == 0) return INF_;
+    SOK3_R kc;
+    return SOK3_F(agm_k_)(mc, &kc);
+}
+
+/* Carlson's duplication (DLMF 19.36.1; Carlson 1995). After n steps X, Y, Z = (A_0 - x_0, ...) /
+ * (4^n A_n) are at most e = Q / (4^n A_n), and the series to 7th order leaves less than
+ * 0.2 e^8 / (1 - e) (MATH 2a): stop at e^8 <= u. */
+SOK3_R SOK3_F(sok3_carlson_rf)(SOK3_R x, SOK3_R y, SOK3_R z)
+{
+    if (!(x >= 0 && y >= 0 && z >= 0) || !FINITE(x) || !FINITE(y) || !FINITE(z)) return NAN_;
+    if ((x == 0) + (y == 0) + (z == 0) >= 2) return INF_;
+    const SOK3_R a0 = (x + y + z) / 3, dx = a0 - x, dy = a0 - y, dz = a0 - z;
+    SOK3_R q = SOK3_FABS(dx), a = a0, f = 1;
+    if (SOK3_FABS(dy) > q) q = SOK3_FABS(dy);
+    if (SOK3_FABS(dz) > q) q = SOK3_FABS(dz);
+    for (int n = 0; n < DUPLICATIONS_MAX; ++n) {
+        const SOK3_R e = q * f / a, e2 = e * e, e4 = e2 * e2;
+        if (!(e4 * e4 > SOK3_EPS / 2)) break;
+        const SOK3_R sx = SOK3_SQRT(x), sy = SOK3_SQRT(y), sz = SOK3_SQRT(z);
+        const SOK3_R lam = sx * (sy + sz) + sy * sz;
+        a = (a + lam) / 4;
+        x = (x + lam) / 4;
+        y = (y + lam) / 4;
+        z = (z + lam) / 4;
+        f /= 4;
+    }
+    const SOK3_R X = dx * f / a, Y = dy * f / a, Z = -(X + Y);
+    const SOK3_R e2 = X * Y - Z * Z, e3 = X * Y * Z;
+    const SOK3_R p = e2 * (-(SOK3_R)1 / 10 + e2 * ((SOK3_R)1 / 24 - (SOK3_R)5 / 208 * e2)) +
+                     e3 * ((SOK3_R)1 / 14 + e2 * (-(SOK3_R)3 / 44 + e2 / 16) + (SOK3_R)3 / 104 * e3);
+    return (1 + p) / SOK3_SQRT(a);
+}
+
+SOK3_R SOK3_F(sok3_ellipf)(SOK3_R phi, SOK3_R mc)
+{
+    if (!(mc >= 0 && mc <= 1) || !FINITE(phi)) return NAN_;
+    if (mc == 1) return phi;
+    const SOK3_R s = SOK3_SIN(phi), c = SOK3_COS(phi);
+    /* phi = n pi + phi_r: n nearest phi / pi, with the parity that makes cos(phi_r) = (-1)^n c >= 0
+     * (at a half-integer phi / pi rounding may pick the wrong neighbour) */
+    const SOK3_R q = phi / PI_;
+    SOK3_R n = SOK3_FLOOR(q + (SOK3_R)1 / 2);
+    if ((SOK3_FMOD(n, 2) != 0) != (c < 0)) n += q > n ? 1 : -1;
+    const SOK3_R sr = SOK3_FMOD(n, 2) != 0 ? -s : s, c2 = c * c;
+    const SOK3_R fr = sr * SOK3_F(sok3_carlson_rf)(c2, c2 + mc * s * s, 1); /* DLMF 19.25.5 */
+    return n == 0 ? fr : 2 * n * SOK3_F(sok3_ellipk)(mc) + fr; /* +-Inf for mc = 0 */
+}
+
+#undef FINITE
+#undef PI_
+#undef NAN_
+#undef INF_
+#undef AGM_MAX
+#undef HALVINGS_MAX
+#undef DUPLICATIONS_MAX
+#undef SC_TERMS
+#undef SC_RANGE
