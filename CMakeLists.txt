@@ -97,5 +97,9 @@ install(FILES cmake/sok3Config.cmake cmake/sok3Functions.cmake ${CMAKE_BINARY_DI
   DESTINATION ${SOK3_CMAKE_DIR})
 file(RELATIVE_PATH SOK3_PC_UP /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)  # relocatable: prefix from pcfiledir
 string(REGEX REPLACE "/$" "" SOK3_PC_UP "${SOK3_PC_UP}")
+set(SOK3_PC_LIBS "-lm")  # libsok3's own dependencies: libm, and libquadmath with binary128
+if(SOK3_HAVE_FLOAT128)
+  set(SOK3_PC_LIBS "-lquadmath -lm")
+endif()
 configure_file(cmake/sok3.pc.in ${CMAKE_BINARY_DIR}/sok3.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/sok3.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -124,14 +124,16 @@ typedef struct result {
     int ok;
 } result;
 
-enum kind { LS_SPEC, LS_RESIDUAL, LS_NOHISTORY, MK_SPEC, LS_PAR, MK_PAR, LS_GENERIC, NKINDS };
+enum kind { LS_SPEC, LS_RESIDUAL, LS_NOHISTORY, MK_SPEC, LS_PAR, MK_PAR, LS_GENERIC, EXACT_SPEC, EXACT_PAR, NKINDS };
 static const char *const kind_names[] = {"lewis_simo specialised",
                                          "  ls_residual + solve, no ls_newton",
                                          "  no history predictor",
                                          "munthe_kaas specialised",
                                          "lewis_simo parametric",
                                          "munthe_kaas parametric",
-                                         "lewis_simo generic (FD Jacobian)"};
+                                         "lewis_simo generic (FD Jacobian)",
+                                         "exact_flow specialised",
+                                         "exact_flow parametric"};
 
 /* One whole run over [0, 30], the unit that is timed: the steps and, every 1/8, the error (53). */
 typedef struct run {
@@ -163,6 +165,8 @@ static int run_once(void *ctx)
         case LS_PAR: rc = sok3_lewis_simo.step(sys, &w, r->dt, pi, NULL); break;
         case MK_SPEC:
         case MK_PAR: rc = sok3_munthe_kaas.step(sys, &w, r->dt, pi, NULL); break;
+        case EXACT_SPEC:
+        case EXACT_PAR: rc = sok3_exact_flow.step(sys, &w, r->dt, pi, NULL); break;
         default: rc = generic_ls_step(r->gb, r->dt, pi, w.tol, w.max_iter, &generic_iters) ? SOK3_OK : SOK3_ENOCONV;
         }
         if (rc) return 0;
@@ -226,7 +230,7 @@ int main(int argc, char **argv)
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
         for (int k = 0; k < NKINDS; ++k) {
-            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR ? &par : spec->system, spec->pi0, ref, dt, repeats);
+            result r = measure((enum kind)k, k == LS_PAR || k == MK_PAR || k == EXACT_PAR ? &par : spec->system, spec->pi0, ref, dt, repeats);
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
             else

@@ -7,7 +7,7 @@ target_include_directories(sok3_parametric PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
   ${PROJECT_SOURCE_DIR}/generated/parametric)
 target_compile_options(sok3_parametric PRIVATE ${SOK3_GENERATED_FLAGS})
 
-set(sources system.c status.c steppers.c attitude.c trajectory.c elliptic.c)
+set(sources system.c status.c elliptic.c steppers.c attitude.c trajectory.c)
 add_library(sok3 STATIC ${sources} $<TARGET_OBJECTS:sok3_parametric>)
 # For test_reproducible, which compiles the same sources at -O0.
 list(TRANSFORM sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -6,7 +6,7 @@
  *     #include "xxx_impl.h"
  *
  *   SOK3_MODEL, SOK3_SYSTEM, SOK3_WS   the model, the system and the stepper workspace of the type
- *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS, SOK3_TANH, SOK3_COSH, SOK3_FMOD,
+ *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS, SOK3_TANH, SOK3_COSH, SOK3_SINH, SOK3_FMOD,
  *   SOK3_FLOOR
  *                         libm in the type: sqrt / sqrtl / libquadmath's sqrtq, ... (SUNDIALS'
  *                         SUNRsqrt), so libsok3 links libquadmath when binary128 exists. */
@@ -28,6 +28,7 @@
 #undef SOK3_FABS
 #undef SOK3_TANH
 #undef SOK3_COSH
+#undef SOK3_SINH
 #undef SOK3_FMOD
 #undef SOK3_FLOOR
 
@@ -41,6 +42,7 @@
 #define SOK3_FABS fabs
 #define SOK3_TANH tanh
 #define SOK3_COSH cosh
+#define SOK3_SINH sinh
 #define SOK3_FMOD fmod
 #define SOK3_FLOOR floor
 #elif SOK3_THIS_REAL == SOK3_REAL_LONG
@@ -51,6 +53,7 @@
 #define SOK3_FABS fabsl
 #define SOK3_TANH tanhl
 #define SOK3_COSH coshl
+#define SOK3_SINH sinhl
 #define SOK3_FMOD fmodl
 #define SOK3_FLOOR floorl
 #else
@@ -61,6 +64,7 @@
 #define SOK3_FABS fabsq
 #define SOK3_TANH tanhq
 #define SOK3_COSH coshq
+#define SOK3_SINH sinhq
 #define SOK3_FMOD fmodq
 #define SOK3_FLOOR floorq
 #endif

@@ -11,6 +11,7 @@ const char *sok3_strerror(int status)
     case SOK3_ENOCONV: return "Newton iteration did not converge";
     case SOK3_ENONFINITE: return "non-finite value";
     case SOK3_ESINK: return "the output sink refused a row";
+    case SOK3_EBLOWUP: return "the solution blows up in finite time";
     default: return "unknown status";
     }
 }

@@ -1,20 +1,24 @@
-/* libsok3: the Lewis-Simo and Munthe-Kaas steppers and their descriptors, instantiated for each
+/* libsok3: the Lewis-Simo, Munthe-Kaas and exact-flow steppers and their descriptors, instantiated for each
  * real type from steppers_impl.h by real_math.h (the same code for double, long double and
  * binary128). */
 #include <string.h>
 
+#include "sok3/elliptic.h" /* the exact flow's sn, cn, dn */
 #include "sok3/stepper.h"
 
 #define SOK3_REAL SOK3_REAL_DOUBLE
 #include "real_math.h"
+#include "exact_impl.h"
 #include "steppers_impl.h"
 
 #define SOK3_REAL SOK3_REAL_LONG
 #include "real_math.h"
+#include "exact_impl.h"
 #include "steppers_impl.h"
 
 #ifdef SOK3_HAVE_FLOAT128
 #define SOK3_REAL SOK3_REAL_QUAD
 #include "real_math.h"
+#include "exact_impl.h"
 #include "steppers_impl.h"
 #endif

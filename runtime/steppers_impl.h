@@ -353,6 +353,9 @@ void SOK3_F(sok3_workspace_init)(SOK3_WS *w)
     w->history_head = 0;
     w->history_dt = 0;
     w->history_system = NULL;
+    w->exact_resync = 64;
+    w->exact_system = NULL;
+    w->exact_n = 0;
 }
 
 static int SOK3_F(lewis_simo_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R a[9])
@@ -367,7 +370,7 @@ static int SOK3_F(munthe_kaas_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R 
 
 /* The descriptors, from sok3/methods.def: each dynamics method's step is <name>_step_. */
 #define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) \
-    const SOK3_F(sok3_stepper) SOK3_F(sok3_##name) = {#name, order, SOK3_METHOD_##NAME, SOK3_F(name##_step_)};
+    const SOK3_F(sok3_stepper) SOK3_F(sok3_##name) = {#name, order, SOK3_METHOD_##NAME, SOK3_F(name##_step_), (kernels)};
 #include "sok3/methods.def"
 #undef SOK3_DYNAMICS_METHOD
 

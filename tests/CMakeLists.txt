@@ -53,10 +53,11 @@ foreach(m IN LISTS SOK3_MODELS)
   string(APPEND demo_models "${m}:${s}|")
 endforeach()
 string(REGEX REPLACE "[|]$" "" demo_models "${demo_models}")
-sok3_add_test(test_cli        LABEL fast DEFS ${cli_path} ${sok3gen_path} SOK3_DEMO_SCENES="${demo_scenes}"
+sok3_add_test(test_cli        LABEL fast LIBS sok3 DEFS ${cli_path} ${sok3gen_path} SOK3_DEMO_SCENES="${demo_scenes}"
   DEPENDS sok3_cli sok3gen)
 # 40-digit kernel checks, references, whole programs (slow)
 sok3_add_test(test_kernels    LABEL slow LIBS sok3gen_lib sok3_scenes sok3)
+sok3_add_test(test_exact      LABEL slow LIBS sok3ref_lib sok3gen_lib sok3_scenes sok3)
 # The 40-digit reference trajectory of paper_s4 on t = k/256, 0 <= t <= 30, computed once per ctest
 # run by sok3ref (a fixture) for every test of test_attitude instead of once in each test process.
 set(attitude_reference ${CMAKE_CURRENT_BINARY_DIR}/paper_s4_reference_256.csv)

@@ -17,6 +17,7 @@
 #include <criterion/criterion.h>
 
 #include "proc.h"
+#include "sok3/model.h" /* SOK3_NEEDS_* */
 
 #include <errno.h>
 #include <fcntl.h>
@@ -134,17 +135,27 @@ static char *replace(const char *src, const char *from, const char *to)
 
 #define PAPER_S4_TOML SOK3_SOURCE_DIR "/scenes/paper_s4.toml"
 
-/* The attitude methods (all of which paper_s4 lists) and whether each integrates the MRP s, from
-   the runtime's table (runtime/include/sok3/methods.def). */
+/* The attitude methods (all of which paper_s4 lists), whether each integrates the MRP s and the
+   kernels it calls, from the runtime's table (sok3/methods.def; SOK3_NEEDS_* of sok3/model.h). */
 static const struct {
     const char *name;
     int mrp;
+    unsigned kernels;
 } attitude_methods[] = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, mrp},
-#include "../runtime/include/sok3/methods.def"
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, mrp, kernels},
+#include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 };
 enum { NATTITUDE = sizeof attitude_methods / sizeof attitude_methods[0] };
+
+/* The first attitude method that calls a kernel of `kernels`. */
+static const char *method_needing(unsigned kernels)
+{
+    for (int k = 0; k < NATTITUDE; ++k)
+        if (attitude_methods[k].kernels & kernels) return attitude_methods[k].name;
+    cr_assert_fail("no attitude method calls kernels %#x", kernels);
+    return NULL;
+}
 
 /* ------------------------------------------------------------------------------------ */
 /* list, info, --help                                                                   */
@@ -249,7 +260,7 @@ Test(cli, every_usage_error_is_status_2_with_one_line, .init = workdir_make, .fi
     expect_usage_error(sok3("run", "paper_s4", "--dt", "-1", NULL), "--dt -1");
     expect_usage_error(sok3("run", "paper_s4", "--dt", "1/8", "--t-end", "1/3", NULL), "--t-end not a multiple of dt");
     expect_usage_error(sok3("run", "paper_s4", "--method", "euler", NULL), "unknown method");
-    expect_usage_error(sok3("run", "three_gains", "--attitude", attitude_methods[0].name, NULL),
+    expect_usage_error(sok3("run", "three_gains", "--attitude", method_needing(SOK3_NEEDS_MRP_RATE), NULL),
                        "method the scene's model lacks");
     expect_usage_error(sok3("run", "no_such_scene", NULL), "unknown scene");
     expect_usage_error(sok3("run", "paper_s4", "--every", "0", NULL), "--every 0");
@@ -307,6 +318,40 @@ static void write_variant(char *path, const char *name, const char *from, const 
     if (text != named) free(text);
     free(named);
     free(src);
+}
+
+/* The exact flow from the command line: rows of the closed form, H and K to round-off. */
+Test(cli, the_exact_flow_runs_every_scene_of_bounded_orbits, .init = workdir_make, .fini = workdir_remove)
+{
+    struct proc_output o = sok3("run", "paper_s4", "--method", "exact_flow", "--t-end", "30", NULL);
+    cr_assert_eq(o.status, 0, "stderr: %s", o.err);
+    struct csv c = parse_csv(o.out);
+    cr_expect_eq(c.n, 241);
+    proc_output_free(&o);
+    csv_free(&c);
+    struct proc_output f = sok3("run", SOK3_SOURCE_DIR "/scenes/three_gains.toml", "--method", "exact_flow", NULL);
+    cr_expect_eq(f.status, 0, "a scene file on its own model: %s", f.err);
+    proc_output_free(&f);
+}
+
+/* A body whose every orbit blows up (eps2 = 2: all b_i > 0): Lewis-Simo fails near t* and says
+ * when the solution ends, as does the exact flow, at once; status 1 either way. */
+Test(cli, a_blowup_scene_says_when_the_solution_ends, .init = workdir_make, .fini = workdir_remove)
+{
+    char path[PROC_PATH_LEN];
+    write_variant(path, "name = \"blowup\"", "gains = [\"0\", \"0\", \"5\"]", "gains = [\"0\", \"2\", \"0\"]");
+    struct proc_output info = sok3("info", path, NULL);
+    cr_assert_eq(info.status, 0, "%s", info.err);
+    cr_expect(strstr(info.out, "orbit    blow-up in finite time at t = ") != NULL, "sok3 info: %s", info.out);
+    proc_output_free(&info);
+    const char *methods[] = {"lewis_simo", "exact_flow"};
+    for (int k = 0; k < 2; ++k) {
+        struct proc_output o = sok3("run", path, "--method", methods[k], NULL);
+        cr_expect_eq(o.status, 1, "%s: status %d", methods[k], o.status);
+        cr_expect(is_one_line(o.err) && strstr(o.err, "blows up") && strstr(o.err, " at t = "),
+                  "%s: %s", methods[k], o.err);
+        proc_output_free(&o);
+    }
 }
 
 Test(cli, another_body_runs_on_the_parametric_model, .init = workdir_make, .fini = workdir_remove)
@@ -603,8 +648,20 @@ Test(cli, run_with_an_attitude_method_appends_the_quaternion, .init = workdir_ma
 Test(cli, attitude_errors_are_status_2, .init = workdir_make, .fini = workdir_remove)
 {
     expect_usage_error(sok3("run", "paper_s4", "--attitude", "euler", NULL), "unknown attitude method");
-    for (int k = 0; k < NATTITUDE; ++k) /* three_gains (its own model) lists no attitude method */
-        expect_usage_error(sok3("run", "three_gains", "--attitude", attitude_methods[k].name, NULL),
-                           "attitude method the scene's model lacks");
+    /* three_gains (its own model) lists no attitude method: its model has the core kernels and the
+     * dynamics', so a method runs on it exactly when it needs neither mrp_rate nor omega_dot */
+    int refused = 0, ran = 0;
+    for (int k = 0; k < NATTITUDE; ++k) {
+        struct proc_output o = sok3("run", "three_gains", "--attitude", attitude_methods[k].name, "--t-end", "1", NULL);
+        if (attitude_methods[k].kernels & (SOK3_NEEDS_MRP_RATE | SOK3_NEEDS_OMEGA_DOT)) {
+            expect_usage_error(o, "attitude method the scene's model lacks");
+            ++refused;
+        } else {
+            cr_expect_eq(o.status, 0, "%s on three_gains: %s", attitude_methods[k].name, o.err);
+            proc_output_free(&o);
+            ++ran;
+        }
+    }
+    cr_expect(refused > 0 && ran > 0, "%d refused, %d ran", refused, ran);
     expect_usage_error(sok3("run", "paper_s4", "--attitude", NULL), "missing attitude value");
 }

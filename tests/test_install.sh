@@ -26,8 +26,8 @@ step "install into $prefix"
 log=$tmp/install.log
 "$cmake" --install "$build" --prefix "$prefix" >"$log" 2>&1 || fail "cmake --install"
 for f in lib/libsok3.a include/sok3/sok3.h include/sok3/model.h include/sok3/stepper.h include/sok3/attitude.h \
-         include/sok3/trajectory.h include/sok3/elliptic.h include/sok3/status.h include/sok3/real.h include/sok3/methods.def \
-         include/sok3/kernels.def include/sok3_parametric.h \
+         include/sok3/trajectory.h include/sok3/status.h include/sok3/real.h include/sok3/methods.def \
+         include/sok3/kernels.def include/sok3/exact.h include/sok3/elliptic.h include/sok3_parametric.h \
          bin/sok3 bin/sok3gen share/sok3/templates/model.h.in share/sok3/templates/model.c.in \
          share/sok3/templates/model_impl.h.in share/sok3/templates/kernel.c.in share/sok3/templates/descriptor.c.in \
          share/sok3/templates/system.c.in share/sok3/templates/scene.c.in \

@@ -182,6 +182,13 @@ static const char *const attitude_methods[] = {
 };
 enum { NATTITUDE = sizeof attitude_methods / sizeof attitude_methods[0] };
 
+/* The dynamics methods, from the same table, as the generator lists them: "a, b, c". */
+static const char dynamics_list[] = ""
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit, order, kernels) ", " #name
+#include "../runtime/include/sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+    ;
+
 /* snprintf into buf, which must hold the whole text. */
 static void format(char *buf, size_t size, const char *fmt, ...)
 {
@@ -778,9 +785,9 @@ Test(scene_errors, rejects_a_zero_t_end)
 
 Test(scene_errors, rejects_an_unknown_dynamics_method)
 {
-    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\ndynamics = [\"lewis\"]\n"),
-                 ": run.dynamics[0]: unknown method \"lewis\", expected one of: lewis_simo, "
-                 "munthe_kaas");
+    char tail[512];
+    format(tail, sizeof tail, ": run.dynamics[0]: unknown method \"lewis\", expected one of: %s", dynamics_list + 2);
+    expect_error(WITH_RUN("dt = \"1/8\"\nt_end = 30\ndynamics = [\"lewis\"]\n"), tail);
 }
 
 Test(scene_errors, rejects_an_unknown_attitude_method)

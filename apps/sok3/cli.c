@@ -77,6 +77,20 @@ static int info(const sok3_scene *sc)
     printf("q0       (%.17g, %.17g, %.17g, %.17g)\n", sc->attitude0[0], sc->attitude0[1], sc->attitude0[2],
            sc->attitude0[3]);
     printf("dt       %.17g\nt_end    %.17g\n", sc->dt, sc->t_end);
+    /* the exact flow through pi0 (sok3/exact.h) */
+    static const char *const kinds[] = {"equilibrium", "elliptic", "separatrix", "degenerate (some b_i = 0)",
+                                        "blow-up in finite time"};
+    sok3_exact_orbit orbit;
+    const int orc = sok3_exact_orbit_init(&orbit, sys, sc->pi0);
+    if (orc == SOK3_OK || orc == SOK3_EBLOWUP) {
+        printf("orbit    %s", kinds[orbit.kind]);
+        if (orbit.kind == SOK3_ORBIT_ELLIPTIC)
+            printf(" about axis %d (odd axis %d), m = %.17g, mc = %.17g, period %.17g, condition A/D = %.3g", orbit.p + 1,
+                   orbit.o + 1, orbit.m, orbit.mc, orbit.period, orbit.condition);
+        if (orbit.kind == SOK3_ORBIT_BLOWUP)
+            printf(" at t = %.17g (backward: -%.17g)", orbit.t_blowup, orbit.t_blowup_back);
+        printf("\n");
+    }
     printf("certificates (checked symbolically by sok3gen):\n");
     const char *c = m->certificates;
     while (*c) {
@@ -277,24 +291,34 @@ static int read_scene_file(const char *who, const char *path, resolved_scene *rs
     return 0;
 }
 
+/* The stepper of a SOK3_METHOD_* bit (sok3/methods.def), or NULL. */
+static const sok3_stepper *stepper_of_bit(unsigned bit)
+{
+#define SOK3_DYNAMICS_METHOD(name, NAME, bit_, order, kernels) \
+    if (bit == SOK3_METHOD_##NAME) return &sok3_##name;
+#include "sok3/methods.def"
+#undef SOK3_DYNAMICS_METHOD
+    return NULL;
+}
+
 /* A scene file as a scene: on the compiled-in scene's own system when the file names one with
- * the same inertia and gains whose model has the methods asked for (want), else on the
- * parametric model bound to the file's body and gains (*sys, par). *available: the methods the
- * model's kernels serve. */
-static int scene_of_file(const char *who, const char *path, unsigned want, sok3_scene *local, sok3_system *sys,
-                         double *par, unsigned *available, unsigned *first_dynamics, long long *steps)
+ * the same inertia and gains whose model has the kernels asked for (want: SOK3_NEEDS_* of the
+ * methods; with no stepper asked for, also those of the file's first dynamics method), else on
+ * the parametric model bound to the file's body and gains (*sys, par). */
+static int scene_of_file(const char *who, const char *path, unsigned want, int stepper_given, sok3_scene *local,
+                         sok3_system *sys, double *par, unsigned *first_dynamics, long long *steps)
 {
     resolved_scene file;
     int rc = read_scene_file(who, path, &file);
     if (rc) return rc;
     const sok3_scene *spec = sok3_scene_find(file.name);
-    if (!(want & (SOK3_METHOD_LEWIS_SIMO | SOK3_METHOD_MUNTHE_KAAS))) want |= file.first_dynamics;
-    int same = spec != NULL && (spec->system->model->methods & want) == want;
+    const sok3_stepper *first = stepper_of_bit(file.first_dynamics);
+    if (!stepper_given && first) want |= first->kernels;
+    int same = spec != NULL && (sok3_model_kernels(spec->system->model) & want) == want;
     for (int i = 0; same && i < 3; ++i)
         same = spec->system->inertia[i] == file.inertia[i] && spec->system->gains[i] == file.gains[i];
     if (same) {
         local->system = spec->system;
-        *available = spec->system->model->methods;
     } else {
         rc = sok3_system_bind(sys, &sok3_parametric, file.inertia, file.gains, par, SOK3_PARAMETRIC_NPAR);
         if (rc != SOK3_OK) {
@@ -303,7 +327,6 @@ static int scene_of_file(const char *who, const char *path, unsigned want, sok3_
             return 2;
         }
         local->system = sys;
-        *available = sok3_parametric.methods;
     }
     static char name[sizeof file.name], description[sizeof file.description];
     memcpy(name, file.name, sizeof name);
@@ -391,22 +414,23 @@ static int run(int argc, char **argv)
     sok3_scene local;
     sok3_system bound;
     double par[SOK3_PARAMETRIC_NPAR];
-    unsigned available; /* the methods whose kernels the model has */
     long long file_steps = 0;
     if (m) {
-        available = m->system->model->methods;
-        if (!st) st = (available & SOK3_METHOD_LEWIS_SIMO) ? &sok3_lewis_simo : &sok3_munthe_kaas;
+        const unsigned k = sok3_model_kernels(m->system->model);
+        if (!st) st = (k & sok3_lewis_simo.kernels) == sok3_lewis_simo.kernels ? &sok3_lewis_simo : &sok3_munthe_kaas;
     } else {
         unsigned first = 0;
-        int rc = scene_of_file("sok3 run", scene, (st ? st->method : 0) | (am ? am->method : 0), &local, &bound, par,
-                               &available, &first, &file_steps);
+        int rc = scene_of_file("sok3 run", scene, (st ? st->kernels : 0) | (am ? am->kernels : 0), st != NULL, &local,
+                               &bound, par, &first, &file_steps);
         if (rc) return rc;
-        if (!st) st = first == SOK3_METHOD_MUNTHE_KAAS ? &sok3_munthe_kaas : &sok3_lewis_simo;
+        if (!st) st = stepper_of_bit(first) ? stepper_of_bit(first) : &sok3_lewis_simo;
         m = &local;
     }
-    if (!(available & st->method)) return run_error("--method", st->name, "the scene's model was not generated for this method");
-    if (am && !(available & am->method))
-        return run_error("--attitude", am->name, "the scene's model was not generated for this method");
+    const unsigned available = sok3_model_kernels(m->system->model); /* SOK3_NEEDS_* of its kernels */
+    if ((available & st->kernels) != st->kernels)
+        return run_error("--method", st->name, "the scene's model lacks this method's kernels");
+    if (am && (available & am->kernels) != am->kernels)
+        return run_error("--attitude", am->name, "the scene's model lacks this method's kernels");
     long long nsteps;
     if (file_steps && file_steps <= 1000000000000LL && isnan(dt) && isnan(t_end)) {
         nsteps = file_steps; /* t_end / dt, exactly (sok3gen --resolve) */
@@ -448,9 +472,15 @@ static int run(int argc, char **argv)
     }
     if (fflush(stdout) != 0 && rc == SOK3_OK) rc = SOK3_ESINK;
     if (rc) {
+        /* The closed form says whether the solution itself ends: then no dt helps. */
+        sok3_exact_orbit orbit;
+        char blowup[96] = "";
+        if (sok3_exact_orbit_init(&orbit, m->system, m->pi0) == SOK3_EBLOWUP)
+            snprintf(blowup, sizeof blowup, "%s at t = %.17g (sok3/exact.h)",
+                     rc == SOK3_EBLOWUP ? "" : "; the solution blows up", dt > 0 ? orbit.t_blowup : -orbit.t_blowup_back);
         fprintf(stderr, "sok3 run: %s%s%s: step %ld failed at t = %.17g: %s%s\n", st->name, am ? " + " : "",
                 am ? am->name : "", done + 1, (double)done * dt, sok3_strerror(rc),
-                sok3_status_recoverable(rc) ? " (a smaller --dt may succeed)" : "");
+                blowup[0] ? blowup : sok3_status_recoverable(rc) ? " (a smaller --dt may succeed)" : "");
         return 1;
     }
     return 0;
@@ -485,9 +515,9 @@ int main(int argc, char **argv)
                 fprintf(stderr, "sok3 info: %s: not a compiled-in scene (see sok3 list) nor a scene file\n", argv[2]);
                 return 2;
             }
-            unsigned available, first;
+            unsigned first;
             long long steps;
-            int rc = scene_of_file("sok3 info", argv[2], 0, &local, &bound, par, &available, &first, &steps);
+            int rc = scene_of_file("sok3 info", argv[2], 0, 0, &local, &bound, par, &first, &steps);
             if (rc) return rc;
             m = &local;
         }

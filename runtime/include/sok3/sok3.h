@@ -6,6 +6,7 @@
 
 #include "sok3/attitude.h"
 #include "sok3/elliptic.h"
+#include "sok3/exact.h"
 #include "sok3/model.h"
 #include "sok3/status.h"
 #include "sok3/stepper.h"

@@ -13,7 +13,8 @@ typedef enum sok3_status {
     SOK3_ESINGULAR = 3,  /* Cayley pole: det(1 - X^K/2) vanished or changed sign (recoverable) */
     SOK3_ENOCONV = 4,    /* Newton did not converge (recoverable) */
     SOK3_ENONFINITE = 5, /* non-finite input or result */
-    SOK3_ESINK = 6       /* an output sink refused a row (buffer full, write error) */
+    SOK3_ESINK = 6,      /* an output sink refused a row (buffer full, write error) */
+    SOK3_EBLOWUP = 7     /* the solution blows up in finite time (sok3/exact.h says when) */
 } sok3_status;
 
 /* A short, constant description of a status code ("Cayley pole", ...). */

@@ -28,6 +28,7 @@
 #ifndef SOK3_STEPPER_H
 #define SOK3_STEPPER_H
 
+#include "sok3/exact.h"
 #include "sok3/model.h"
 #include "sok3/status.h"
 
@@ -59,12 +60,14 @@ extern "C" {
  * step fail. 0 turns it off.
  *
  * sok3_workspace_init(w): *w = default settings (tol 1e-14, max_iter 50, full_newton 0,
- * predictor 1, extrapolation 6; the same in every type: set tol near the type's epsilon to solve
+ * predictor 1, extrapolation 6, exact_resync 64; the same in every type: set tol near the type's epsilon to solve
  * to its round-off), zero counts, empty history; w must not be NULL. A workspace may be reused
  * across steps and trajectories; its counts add up.
  *
  * sok3_stepper: the stepper descriptors (GSL style), one per dynamics line of sok3/methods.def:
- * sok3_lewis_simo, sok3_munthe_kaas. stepper->step(sys, w, dt, pi, a): one step of size dt of the
+ * sok3_lewis_simo, sok3_munthe_kaas, sok3_exact_flow. The exact flow (sok3/exact.h) steps the
+ * closed form: its error is round-off times the orbit's conditioning, and it refuses an orbit that
+ * blows up in finite time (SOK3_EBLOWUP) and a != NULL (SOK3_EINVAL). stepper->step(sys, w, dt, pi, a): one step of size dt of the
  * system sys (dt may be negative: the step is symmetric). In/out: pi[3]; a[9] the configuration,
  * or NULL not to propagate it. Needs the model's ls_newton or ls_residual (resp. mk_residual,
  * mk_jacobian0 / mk_jacobian), coadjoint_cayley, rhs, and cayley when a != NULL; a parametric
@@ -78,6 +81,7 @@ extern "C" {
         int full_newton;        /* Munthe-Kaas: 1 full Newton, 0 simplified (default 0) */      \
         int predictor;          /* start sweeps, see above (default 1) */                      \
         int extrapolation;      /* history predictor order 0..6, see above (default 6) */      \
+        int exact_resync;       /* exact flow: direct evaluation every N steps (64; 0 never) */ \
         unsigned long steps;    /* successful steps */                                          \
         unsigned long iterations; /* Newton iterations of the successful steps */               \
         unsigned long failures; /* failed calls */                                              \
@@ -86,14 +90,23 @@ extern "C" {
         R history[6][3];                                                                        \
         int history_len, history_head;                                                          \
         R history_pi[3], history_dt; /* the state and dt the next step continues from */        \
-        const void *history_system;                                                              \
+        const void *history_system;                                                             \
+        /* the exact flow's state (read-only): the orbit, sn/cn/dn of lambda dt, the stepped    */ \
+        /* sn/cn/dn, the steps since set-up, and the system, dt and pi the next step continues */ \
+        sok3_exact_orbit##S exact_orbit;                                                        \
+        R exact_step[3], exact_state[3];                                                        \
+        long exact_n;                                                                           \
+        int exact_left;         /* steps to the next direct evaluation (0: none) */             \
+        const void *exact_system;                                                               \
+        R exact_dt, exact_pi[3];                                                                \
     } sok3_workspace##S;                                                                        \
     void sok3_workspace_init##S(sok3_workspace##S *w);                                          \
     typedef struct sok3_stepper##S {                                                            \
-        const char *name; /* "lewis_simo", "munthe_kaas" */                                     \
-        int order;        /* 2 */                                                               \
-        unsigned method;  /* SOK3_METHOD_* bit the model must have */                           \
-        int (*step)(const sok3_system##S *sys, sok3_workspace##S *w, R dt, R pi[3], R a[9]);       \
+        const char *name; /* as in sok3/methods.def */                                          \
+        int order;        /* the order of accuracy; 0: exact (the exact flow) */                \
+        unsigned method;  /* its SOK3_METHOD_* bit */                                           \
+        int (*step)(const sok3_system##S *sys, sok3_workspace##S *w, R dt, R pi[3], R a[9]);    \
+        unsigned kernels; /* SOK3_NEEDS_* of the kernels it calls (sok3_model_kernels) */       \
     } sok3_stepper##S;                                                                          \
     const sok3_stepper##S *sok3_stepper_find##S(const char *name)
 

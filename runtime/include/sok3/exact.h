@@ -1,0 +1,81 @@
+/* sok3: the exact flow of the momentum (docs/MATH.md 2b): Pi(t) in closed form, evaluated at any
+ * t or stepped by the addition theorems of sn, cn, dn (the stepper sok3_exact_flow, sok3/stepper.h).
+ *
+ * The dynamics Pi_i' = b_i Pi_j Pi_k (b_i = eb_i a_i) keeps w_i - w_j, w_i = Pi_i^2 / |b_i| up to
+ * the signs of b. By the signs of b (read from the system's I and eps, so the parametric model
+ * classifies at run time):
+ *   - mixed signs, b_o of the sign the other two lack: with p the axis of the larger of w_p, w_q
+ *     (the orbit's axis) and q the other, A = w_o + w_p, B = w_o + w_q, D = w_p - w_q >= 0 (the one
+ *     difference; D = 0 is the separatrix), m = B/A, mc = D/A (formed directly, never 1 - m),
+ *     lambda = sqrt(|b1 b2 b3| A):
+ *       Pi_o = alpha sn(u|m), Pi_q = gamma cn(u|m), Pi_p = delta dn(u|m), u = lambda t + u0,
+ *       delta = sgn(Pi_p) sqrt(|b_p| A), gamma = sqrt(|b_q| B), alpha = b_o delta gamma / lambda,
+ *       u0 = F(atan2(Pi_o/alpha, Pi_q/gamma) | m); period 4 K(m) / lambda (infinite on D = 0);
+ *   - some b_i = 0: Pi_i = P is constant and (Pi_j, Pi_k) rotates (mu = b_j b_k P^2 < 0), grows
+ *     hyperbolically (mu > 0) or linearly (mu = 0): (Pi_j, Pi_k)(t) = c(t) (Pi_j, Pi_k)(0) +
+ *     s(t) P (b_j Pi_k, b_k Pi_j)(0) with c = cos(sqrt(-mu) t), s = sin(sqrt(-mu) t)/sqrt(-mu), ...;
+ *   - all b of one sign: every orbit off the coordinate axes blows up in finite time,
+ *     t* = R_F(w1, w2, w3) / sqrt(|b1 b2 b3|) when W = w_i - w_i(0) grows (Pi1 Pi2 Pi3 of the sign of
+ *     b), (2 R_F(w - w_min) - R_F(w)) / sqrt(|b1 b2 b3|) when it first falls to its minimum;
+ *   - two or three components zero: an equilibrium.
+ *
+ * The API, for a real type R with the name suffix S (none: double, _l, _q), stamped below:
+ *
+ * sok3_exact_orbit: the orbit through a momentum, set by sok3_exact_orbit_init; fields read-only.
+ *
+ * sok3_exact_orbit_init(o, sys, pi0): classify and set up the orbit of sys through pi0.
+ *   Errors: SOK3_EINVAL (NULL), SOK3_ENONFINITE (pi0 not finite), SOK3_EBLOWUP: the orbit blows up
+ *   in finite time (o->kind SOK3_ORBIT_BLOWUP and o->t_blowup, o->t_blowup_back are set; the
+ *   rest of *o is unspecified); *o is otherwise set on SOK3_OK only.
+ * sok3_exact_orbit_at(o, t, pi): pi = Pi(t), by one evaluation of sn, cn, dn (any t).
+ *
+ * Accuracy: the closed form is exact; its evaluation is accurate to a few ulps of each component
+ * times the problem's own conditioning: o->condition = A / D (1 far from the separatrix; the
+ * factor by which a relative perturbation of Pi0 is amplified in mc), infinite on it. */
+#ifndef SOK3_EXACT_H
+#define SOK3_EXACT_H
+
+#include "sok3/model.h"
+#include "sok3/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* sok3_exact_orbit.kind */
+enum sok3_orbit_kind {
+    SOK3_ORBIT_EQUILIBRIUM = 0, /* Pi(t) = Pi0 */
+    SOK3_ORBIT_ELLIPTIC = 1,    /* mixed signs of b, D > 0: periodic */
+    SOK3_ORBIT_SEPARATRIX = 2,  /* mixed signs, D = 0: tends to the equilibrium on axis o */
+    SOK3_ORBIT_DEGENERATE = 3,  /* some b_i = 0: trigonometric, hyperbolic or linear */
+    SOK3_ORBIT_BLOWUP = 4       /* all b of one sign: blows up at t_blowup (and at -t_blowup_back) */
+};
+
+#define SOK3_EXACT_API(R, S)                                                                          \
+    typedef struct sok3_exact_orbit##S {                                                              \
+        int kind;               /* enum sok3_orbit_kind */                                            \
+        int o, p, q;            /* axes 0..2: elliptic/separatrix as above; degenerate: o = i, the  */ \
+                                /* b_i = 0 axis, p, q = j, k                                         */ \
+        R b[3];                 /* b_i = eb_i a_i of the system */                                    \
+        R A, B, D, m, mc;       /* elliptic / separatrix */                                           \
+        R lambda, u0;           /* u = lambda t + u0 */                                               \
+        R alpha, gamma, delta;  /* Pi_o = alpha sn, Pi_q = gamma cn, Pi_p = delta dn */               \
+        R period;               /* of Pi(t); infinite if not periodic */                              \
+        R condition;            /* A / D (elliptic), infinite on the separatrix, 1 otherwise */       \
+        R t_blowup, t_blowup_back; /* blow-up times forward and backward; infinite if none */         \
+        R pi0[3], mu;           /* degenerate and equilibrium: the start and mu = b_p b_q Pi_o^2 */   \
+    } sok3_exact_orbit##S;                                                                            \
+    int sok3_exact_orbit_init##S(sok3_exact_orbit##S *o, const sok3_system##S *sys, const R pi0[3]);  \
+    void sok3_exact_orbit_at##S(const sok3_exact_orbit##S *o, R t, R pi[3])
+
+SOK3_EXACT_API(double, );
+SOK3_EXACT_API(long double, _l);
+#ifdef SOK3_HAVE_FLOAT128
+SOK3_EXACT_API(sok3_float128, _q);
+#endif
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SOK3_EXACT_H */

@@ -1,0 +1,333 @@
+// The exact flow of the momentum (sok3/exact.h, sok3_exact_flow) against the 40-digit Taylor
+// reference (reference/taylor.hpp, which shares nothing with it), on every compiled-in scene, on
+// random bodies of every sign pattern of b, across the separatrix, and over long runs; the
+// blow-up time against an exact value; the step's contract.
+//
+// Errors are normwise, max_i |Pi_i - ref_i| / |ref|, against the reference of the exact scene
+// (the system's constants are its values rounded once), and the bounds say where they come from.
+#include <criterion/criterion.h>
+
+#include <cln/float.h>
+#include <cln/real.h>
+#include <cln/real_io.h>
+
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rng.h"
+#include "scene.hpp"
+#include "taylor.hpp"
+
+extern "C" {
+#include "scenes.h"
+#include "sok3/sok3.h"
+#include "sok3_paper_s4.h" /* the model of stabilized_s7, in every type */
+#include "sok3_parametric.h"
+}
+
+using GiNaC::ex;
+using GiNaC::numeric;
+
+namespace {
+
+double to_double(const cln::cl_F &x) { return cln::double_approx(x); }
+
+// The reference Pi at the times t_k = k * dt (k = 0..n), exact rationals throughout.
+std::vector<std::array<double, 3>> reference(const ex inertia[3], const ex gains[3], const ex pi0[3], const numeric &dt,
+                                             int n)
+{
+    const ex q0[4] = {0, 0, 0, 1};
+    std::vector<cln::cl_RA> times;
+    for (int k = 0; k <= n; ++k) times.push_back(cln::the<cln::cl_RA>((dt * k).to_cl_N()));
+    std::vector<std::array<double, 3>> out;
+    for (const sok3ref::state &s : sok3ref::integrate(inertia, gains, pi0, q0, times, 40))
+        out.push_back({to_double(s.pi[0]), to_double(s.pi[1]), to_double(s.pi[2])});
+    return out;
+}
+
+double norm_error(const double a[3], const std::array<double, 3> &r)
+{
+    const double scale = std::fmax(std::fabs(r[0]), std::fmax(std::fabs(r[1]), std::fabs(r[2])));
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e = std::fmax(e, std::fabs(a[i] - r[i]));
+    return e / scale;
+}
+
+numeric exact_of(double v) { return numeric(cln::rational(cln::cl_DF(v))); }
+
+// n exact-flow steps of size dt from pi on sys; the worst error against ref (n + 1 rows).
+double run_against(const sok3_system *sys, const double pi0[3], double dt, const std::vector<std::array<double, 3>> &ref,
+                   int resync = 64)
+{
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.exact_resync = resync;
+    double pi[3] = {pi0[0], pi0[1], pi0[2]}, worst = norm_error(pi, ref[0]);
+    for (size_t k = 1; k < ref.size(); ++k) {
+        cr_assert_eq(sok3_exact_flow.step(sys, &w, dt, pi, nullptr), SOK3_OK, "step %zu", k);
+        worst = std::fmax(worst, norm_error(pi, ref[k]));
+    }
+    cr_expect_eq(w.steps, ref.size() - 1);
+    return worst;
+}
+
+}  // namespace
+
+TestSuite(exact, .timeout = 120);
+
+// Every compiled-in scene whose orbit does not blow up, over 240 of its own steps (paper_s4: dt =
+// 1/8 to t = 30): the stepped flow is the closed form to round-off. The bound 4e-14 is the issue's
+// 2e-14 target with a factor 2: the b_i are rounded once and the phase error grows as eps lambda t.
+Test(exact, every_scene_matches_the_taylor_reference)
+{
+    for (size_t s = 0; s < sok3_nscenes; ++s) {
+        const sok3_scene *sc = sok3_scenes[s];
+        sok3_exact_orbit o;
+        const int rc = sok3_exact_orbit_init(&o, sc->system, sc->pi0);
+        if (rc == SOK3_EBLOWUP) continue;
+        cr_assert_eq(rc, SOK3_OK, "%s: %s", sc->name, sok3_strerror(rc));
+        const sok3::scene file = sok3::load_scene(std::string(SOK3_SOURCE_DIR) + "/scenes/" + sc->name + ".toml");
+        const numeric dt = GiNaC::ex_to<numeric>(file.dt);
+        const int n = 240;
+        const std::vector<std::array<double, 3>> ref = reference(file.inertia, file.gains, file.pi0, dt, n);
+        const double err = run_against(sc->system, sc->pi0, sc->dt, ref);
+        std::fprintf(stderr, "[exact] %-14s orbit kind %d, condition %.3g: worst error %.2e over %d steps of %g\n",
+                     sc->name, o.kind, o.condition, err, n, sc->dt);
+        cr_expect(err <= 4e-14, "%s: error %.3g against the reference", sc->name, err);
+    }
+}
+
+// Random bodies and gains of every sign pattern (mixed signs of b: bounded; all of one sign:
+// blow-up, checked below) on the parametric model; 20 steps of 1/16 from a random Pi0. Bodies are
+// exact rationals (the reference takes them exactly); the parametric system rounds them once.
+Test(exact, random_bodies_match_the_reference)
+{
+    uint64_t g = 0x9e3779b97f4a7c15u;
+    int elliptic = 0, blowups = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 64; ++trial) {
+        const int i3 = 2 + (int)(sok3_rng_next(&g) % 5), i2 = i3 + 1 + (int)(sok3_rng_next(&g) % 4);
+        const int i1 = i2 + 1 + (int)(sok3_rng_next(&g) % (unsigned)i3); /* I1 <= I2 + I3 */
+        const ex inertia[3] = {numeric(i1, 4), numeric(i2, 4), numeric(i3, 4)};
+        const ex gains[3] = {numeric((int)(sok3_rng_next(&g) % 9) - 4, 2), numeric((int)(sok3_rng_next(&g) % 9) - 4, 2),
+                             numeric((int)(sok3_rng_next(&g) % 9) - 4, 2)};
+        bool unit = false;
+        for (const ex &e : gains) unit = unit || e == 1;
+        if (unit) continue;
+        double I[3], eps[3], pi0[3], par[SOK3_PARAMETRIC_NPAR];
+        ex pi_ex[3];
+        for (int i = 0; i < 3; ++i) {
+            I[i] = GiNaC::ex_to<numeric>(inertia[i]).to_double();
+            eps[i] = GiNaC::ex_to<numeric>(gains[i]).to_double();
+            pi0[i] = sok3_rng_uniform(&g, -1.5, 1.5);
+            pi_ex[i] = exact_of(pi0[i]);
+        }
+        sok3_system sys;
+        cr_assert_eq(sok3_system_bind(&sys, &sok3_parametric, I, eps, par, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+        sok3_exact_orbit o;
+        const int rc = sok3_exact_orbit_init(&o, &sys, pi0);
+        if (rc == SOK3_EBLOWUP) {
+            ++blowups;
+            continue;
+        }
+        cr_assert_eq(rc, SOK3_OK);
+        cr_expect(o.kind == SOK3_ORBIT_ELLIPTIC, "trial %d: kind %d", trial, o.kind);
+        ++elliptic;
+        const std::vector<std::array<double, 3>> ref = reference(inertia, gains, pi_ex, numeric(1, 16), 20);
+        const double err = run_against(&sys, pi0, 1.0 / 16, ref);
+        worst = std::fmax(worst, err);
+        cr_expect(err <= 1e-13 * o.condition, "trial %d: error %.3g (condition %.3g)", trial, err, o.condition);
+    }
+    std::fprintf(stderr, "[exact] random bodies: %d elliptic (worst error %.2e), %d blow-up\n", elliptic, worst, blowups);
+    cr_expect(elliptic >= 8 && blowups >= 2, "the draws covered %d elliptic and %d blow-up orbits", elliptic, blowups);
+}
+
+// Both sides of the separatrix of paper_s4 (orbits about Pi2 and about Pi3 meet where D = 0):
+// Pi0 = (0, 2 cos al, 2 sin al) with al = alpha_s (1 +- r), r from 1e-1 to 1e-12. The error is
+// compared with the problem's own conditioning: the change of the reference under a relative
+// change of 2^-52 of Pi0 (the two 40-digit runs), plus round-off.
+Test(exact, separatrix_sweep_within_the_conditioning)
+{
+    const sok3_system *sys = sok3_scene_find("paper_s4")->system;
+    const ex inertia[3] = {1, numeric(7, 10), numeric(2, 5)}, gains[3] = {0, 0, 5};
+    // tan^2 alpha_s = eb3 a3 / a2 (MATH.md 1d): a2 = 1 - 5/2 = -3/2, a3 = 10/7 - 1 = 3/7, eb3 = -4
+    const double alpha_s = std::atan(std::sqrt((-4.0 * 3.0 / 7.0) / -1.5));
+    double worst_ratio = 0;
+    int sides[2] = {0, 0};
+    for (int e = 1; e <= 12; e += 1)
+        for (int side = -1; side <= 1; side += 2) {
+            const double al = alpha_s * (1 + side * std::pow(10.0, -e));
+            const double pi0[3] = {0, 2 * std::cos(al), 2 * std::sin(al)};
+            sok3_exact_orbit o;
+            cr_assert_eq(sok3_exact_orbit_init(&o, sys, pi0), SOK3_OK);
+            ++sides[o.p == 1 ? 0 : 1];
+            const ex p0[3] = {0, exact_of(pi0[1]), exact_of(pi0[2])};
+            const ex p1[3] = {0, exact_of(pi0[1]) * (1 + numeric(1, 1L << 52)), exact_of(pi0[2])};
+            const int n = 40;
+            const auto ref = reference(inertia, gains, p0, numeric(1, 4), n);
+            const auto moved = reference(inertia, gains, p1, numeric(1, 4), n);
+            double cond = 0;
+            for (int k = 0; k <= n; ++k) {
+                const double a[3] = {moved[k][0], moved[k][1], moved[k][2]};
+                cond = std::fmax(cond, norm_error(a, ref[k]));
+            }
+            const double err = run_against(sys, pi0, 0.25, ref);
+            const double ratio = err / (cond + 4 * DBL_EPSILON);
+            worst_ratio = std::fmax(worst_ratio, ratio);
+            cr_expect(ratio <= 16, "r = 1e-%d side %d: error %.3g, 1-ulp change of the solution %.3g", e, side, err, cond);
+        }
+    std::fprintf(stderr, "[exact] separatrix sweep r = 1e-1 .. 1e-12, both sides (%d about Pi2, %d about Pi3): "
+                         "worst error / conditioning = %.2f\n", sides[0], sides[1], worst_ratio);
+    cr_expect(sides[0] > 0 && sides[1] > 0, "both sides of the separatrix");
+}
+
+// 1e5 steps of 1/8 on paper_s4 without re-synchronisation (exact_resync = 0): the renormalised
+// recurrence keeps H and K to round-off. (Without the renormalisation sn^2 + cn^2 - 1 grows from
+// 3e-15 to 2.6 in 1000 steps, EXACT_FLOW.md 3: this test fails then.)
+Test(exact, renormalised_recurrence_keeps_h_and_k)
+{
+    const sok3_scene *sc = sok3_scene_find("paper_s4");
+    const sok3_system *sys = sc->system;
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    w.exact_resync = 0;
+    double pi[3] = {sc->pi0[0], sc->pi0[1], sc->pi0[2]};
+    const double h0 = sys->model->energy(sys->par, pi), k0 = sys->model->casimir(sys->par, pi);
+    double dh = 0, dk = 0;
+    for (long n = 0; n < 100000; ++n) {
+        cr_assert_eq(sok3_exact_flow.step(sys, &w, 0.125, pi, nullptr), SOK3_OK);
+        dh = std::fmax(dh, std::fabs(sys->model->energy(sys->par, pi) / h0 - 1));
+        dk = std::fmax(dk, std::fabs(sys->model->casimir(sys->par, pi) / k0 - 1));
+    }
+    std::fprintf(stderr, "[exact] 1e5 steps of 1/8, no resync: max |dH/H| %.2e, |dK/K| %.2e\n", dh, dk);
+    cr_expect(dh <= 2e-15 && dk <= 2e-15, "drift dH %.3g, dK %.3g", dh, dk);
+    // and the stepped state equals the closed form evaluated at t = 12500 within the phase error
+    // eps lambda t (about 1e-11 here)
+    sok3_exact_orbit o;
+    cr_assert_eq(sok3_exact_orbit_init(&o, sys, sc->pi0), SOK3_OK);
+    double direct[3];
+    sok3_exact_orbit_at(&o, 12500.0, direct);
+    double e = 0;
+    for (int i = 0; i < 3; ++i) e = std::fmax(e, std::fabs(direct[i] - pi[i]));
+    cr_expect(e <= 64 * DBL_EPSILON * o.lambda * 12500.0, "stepped vs direct at t = 12500: %.3g", e);
+}
+
+// A body of paper_s4 with eps2 = 2 (eb2 = -1): every b_i > 0, and the orbit blows up. With the
+// symmetric start where w1 = w2 = w3 the dynamics reduce to v' = 2 sqrt(|b1 b2 b3|) v^{3/2} for v =
+// w_i: t* = 1 / sqrt(|b1 b2 b3| w) exactly. The Taylor reference reaches 0.999 t* and not 1.001 t*.
+Test(exact, blowup_time_is_exact_and_refused)
+{
+    const double I[3] = {1, 0.7, 0.4}, eps[3] = {0, 2, 0};
+    double par[SOK3_PARAMETRIC_NPAR], b[3];
+    sok3_system sys;
+    cr_assert_eq(sok3_system_bind(&sys, &sok3_parametric, I, eps, par, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+    const double one[3] = {1, 1, 1};
+    sys.model->rhs(sys.par, one, b);
+    cr_assert(b[0] > 0 && b[1] > 0 && b[2] > 0, "b = (%g, %g, %g)", b[0], b[1], b[2]);
+    const double pi0[3] = {std::sqrt(b[0]), std::sqrt(b[1]), std::sqrt(b[2])}; /* w_i = 1 */
+    sok3_exact_orbit o;
+    cr_assert_eq(sok3_exact_orbit_init(&o, &sys, pi0), SOK3_EBLOWUP);
+    cr_expect_eq(o.kind, SOK3_ORBIT_BLOWUP);
+    const double t_star = 1 / std::sqrt(b[0] * b[1] * b[2]);
+    cr_expect(std::fabs(o.t_blowup / t_star - 1) <= 8 * DBL_EPSILON, "t* = %.17g, exact %.17g", o.t_blowup, t_star);
+    // backward: W first falls to its minimum (a Pi_i through zero), so the backward time is longer
+    cr_expect(o.t_blowup_back > t_star, "backward %.17g", o.t_blowup_back);
+    // the step refuses, leaving everything as it was
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {pi0[0], pi0[1], pi0[2]};
+    cr_expect_eq(sok3_exact_flow.step(&sys, &w, 0.01, pi, nullptr), SOK3_EBLOWUP);
+    cr_expect(pi[0] == pi0[0] && pi[1] == pi0[1] && pi[2] == pi0[2]);
+    cr_expect_eq(w.steps, 0u);
+    cr_expect_eq(w.failures, 1u);
+    // the Taylor reference of the exact body (the doubles above, exactly) agrees on t*
+    const ex inertia[3] = {1, exact_of(0.7), exact_of(0.4)}, gains[3] = {0, 2, 0};
+    const ex p0[3] = {exact_of(pi0[0]), exact_of(pi0[1]), exact_of(pi0[2])}, q0[4] = {0, 0, 0, 1};
+    const numeric before = exact_of(0.999 * t_star), after = exact_of(1.001 * t_star);
+    sok3ref::integrate(inertia, gains, p0, q0, {cln::the<cln::cl_RA>(before.to_cl_N())}, 20);
+    bool threw = false;
+    try {
+        sok3ref::integrate(inertia, gains, p0, q0, {cln::the<cln::cl_RA>(after.to_cl_N())}, 20);
+    } catch (const std::runtime_error &) {
+        threw = true;
+    }
+    cr_expect(threw, "the reference integrated past 1.001 t*");
+}
+
+// The contract: bad arguments and non-finite input fail with the state unchanged.
+Test(exact, bad_arguments_leave_the_state)
+{
+    const sok3_system *sys = sok3_scene_find("paper_s4")->system;
+    sok3_workspace w;
+    sok3_workspace_init(&w);
+    double pi[3] = {0.1, 1.9, 0.6}, a[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    cr_expect_eq(sok3_exact_flow.step(sys, &w, 0.1, pi, a), SOK3_EINVAL, "no SO_K(3) configuration");
+    cr_expect_eq(sok3_exact_flow.step(nullptr, &w, 0.1, pi, nullptr), SOK3_EINVAL);
+    cr_expect_eq(sok3_exact_flow.step(sys, nullptr, 0.1, pi, nullptr), SOK3_EINVAL);
+    cr_expect_eq(sok3_exact_flow.step(sys, &w, NAN, pi, nullptr), SOK3_ENONFINITE);
+    double bad[3] = {0.1, INFINITY, 0.6};
+    cr_expect_eq(sok3_exact_flow.step(sys, &w, 0.1, bad, nullptr), SOK3_ENONFINITE);
+    cr_expect(pi[0] == 0.1 && pi[1] == 1.9 && pi[2] == 0.6 && std::isinf(bad[1]));
+    cr_expect_eq(w.steps, 0u);
+    cr_expect_eq(w.failures, 4u); /* the call without a workspace counts nowhere */
+    // an equilibrium stays put; dt < 0 runs the flow backwards
+    double eq[3] = {0, 1.5, 0};
+    cr_expect_eq(sok3_exact_flow.step(sys, &w, 0.1, eq, nullptr), SOK3_OK);
+    cr_expect(eq[0] == 0 && eq[1] == 1.5 && eq[2] == 0);
+    double fwd[3] = {0.1, 1.9, 0.6};
+    sok3_workspace_init(&w);
+    for (int k = 0; k < 100; ++k) cr_assert_eq(sok3_exact_flow.step(sys, &w, 0.1, fwd, nullptr), SOK3_OK);
+    sok3_workspace_init(&w);
+    for (int k = 0; k < 100; ++k) cr_assert_eq(sok3_exact_flow.step(sys, &w, -0.1, fwd, nullptr), SOK3_OK);
+    cr_expect(std::fabs(fwd[0] - 0.1) + std::fabs(fwd[1] - 1.9) + std::fabs(fwd[2] - 0.6) <= 1e-13, "back to the start");
+}
+
+// The same flow in long double and binary128 on paper_s4 (stabilized_s7's Pi0, the model in all
+// three types), against the reference at t = 30, to the type's round-off times lambda t.
+Test(exact, every_precision)
+{
+    const ex inertia[3] = {1, numeric(7, 10), numeric(2, 5)}, gains[3] = {0, 0, 5};
+    const ex pi0[3] = {0, numeric(8, 5), numeric(6, 5)}, q0[4] = {0, 0, 0, 1};
+    const sok3ref::state ref = sok3ref::integrate(inertia, gains, pi0, q0, {cln::cl_RA(30)}, 40)[0];
+    {
+        sok3_workspace_l w;
+        sok3_workspace_init_l(&w);
+        long double pi[3] = {0, 1.6L, 1.2L};
+        for (int k = 0; k < 300; ++k)
+            cr_assert_eq(sok3_exact_flow_l.step(sok3_scene_stabilized_s7_l.system, &w, 0.1L, pi, nullptr), SOK3_OK);
+        long double e = 0;
+        for (int i = 0; i < 3; ++i) {
+            std::ostringstream os;
+            os << ref.pi[i];
+            std::string s = os.str();
+            for (char &c : s)
+                if (c == 'L') c = 'e';
+            e = std::fmax(e, std::fabs(pi[i] - std::strtold(s.c_str(), nullptr)));
+        }
+        std::fprintf(stderr, "[exact] long double: error at t = 30 %.2Le\n", e);
+        cr_expect(e <= 1e-16L, "long double: %.3Lg", e);
+    }
+#ifdef SOK3_HAVE_FLOAT128
+    {
+        sok3_workspace_q w;
+        sok3_workspace_init_q(&w);
+        sok3_float128 pi[3] = {0, (sok3_float128)8 / 5, (sok3_float128)6 / 5};
+        for (int k = 0; k < 300; ++k)
+            cr_assert_eq(sok3_exact_flow_q.step(sok3_scene_stabilized_s7_q.system, &w, (sok3_float128)1 / 10, pi, nullptr),
+                         SOK3_OK);
+        double e = 0;
+        for (int i = 0; i < 3; ++i) {
+            const cln::cl_F diff = ref.pi[i] - cln::cl_float(cln::rational(cln::cl_DF((double)pi[i])), cln::float_format(40)) -
+                                   cln::cl_float(cln::rational(cln::cl_DF((double)(pi[i] - (sok3_float128)(double)pi[i]))),
+                                                 cln::float_format(40));
+            e = std::fmax(e, std::fabs(to_double(diff)));
+        }
+        std::fprintf(stderr, "[exact] binary128: error at t = 30 %.2e\n", e);
+        cr_expect(e <= 1e-28, "binary128: %.3g", e);
+    }
+#endif
+}
