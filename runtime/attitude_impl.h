@@ -465,6 +465,36 @@ static int SOK3_F(hairer_paper_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitud
     return SOK3_F(hairer_)(sys, w, dt, pi_n, pi_np1, st, 1, SOK3_F(needs_hairer_paper));
 }
 
+/* ---- Magnus-4 driven by the exact momentum (docs/MATH.md 2c; EXACT_FLOW.md 4) ----
+ *
+ * q' = 1/2 q (x) (Omega(t), 0) with Omega = I^-1 Pi(t) and Pi(t) the exact flow from Pi_n (the
+ * step's Pi_{n+1} is not used: the method needs Pi inside the step). At the Gauss nodes
+ * t_n + (1/2 -+ sqrt(3)/6) dt, w1, w2 = Omega there:
+ *   theta = dt/2 (w1 + w2) + sqrt(3)/12 dt^2 (w1 x w2),   q_{n+1} = q_n (x) quat(exp(hat theta)).
+ * For this right-multiplied equation (A' = A hat(Omega)) the commutator term has the sign opposite
+ * to the textbook left-multiplied series; with the other sign the order drops to 2 (the tests
+ * check the order). An orbit that blows up fails with SOK3_EBLOWUP. */
+static int SOK3_F(magnus4_step)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_workspace) *w, SOK3_R dt,
+                                const SOK3_R pi_n[3], const SOK3_R pi_np1[3], SOK3_F(sok3_attitude_state) *st)
+{
+    int rc = SOK3_F(check_)(sys, w, dt, pi_n, pi_np1, st, SOK3_F(needs_magnus4), NULL);
+    if (rc) return SOK3_F(fail_)(w, rc);
+    SOK3_F(sok3_exact_orbit) orbit;
+    rc = SOK3_F(sok3_exact_orbit_init)(&orbit, sys, pi_n);
+    if (rc) return SOK3_F(fail_)(w, rc);
+    const SOK3_R r3 = SOK3_K(1.732050807568877293527446341505872366943e+0); /* sqrt(3) */
+    const SOK3_R c1 = (3 - r3) / 6, c2 = (3 + r3) / 6;
+    SOK3_R p1[3], p2[3], w1[3], w2[3], x[3], th[3], r[4], q[4];
+    SOK3_F(sok3_exact_orbit_at)(&orbit, c1 * dt, p1);
+    SOK3_F(sok3_exact_orbit_at)(&orbit, c2 * dt, p2);
+    if ((rc = SOK3_F(omega_)(sys, p1, w1)) || (rc = SOK3_F(omega_)(sys, p2, w2))) return SOK3_F(fail_)(w, rc);
+    SOK3_F(cross3)(w1, w2, x);
+    for (int i = 0; i < 3; ++i) th[i] = dt / 2 * (w1[i] + w2[i]) + r3 / 12 * dt * dt * x[i];
+    SOK3_F(sok3_quat_from_rotvec)(th, r);
+    SOK3_F(sok3_quat_mul)(st->q, r, q);
+    return SOK3_F(commit_q_)(w, st, q, 0);
+}
+
 /* ---- descriptors, from sok3/methods.def: each method's step is <name>_step ---- */
 
 #define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \

@@ -18,6 +18,7 @@
 #include <criterion/criterion.h>
 
 #include "proc.h"
+#include "table1.h" /* SOK3_PAPER_* of the paper column */
 
 #include <dirent.h>
 #include <math.h>
@@ -180,12 +181,17 @@ Test(paper, quick_run_writes_everything, .init = workdir_make, .fini = workdir_r
     }
 
     /* Table 1: every attitude method of sok3/methods.def x 3 step sizes; the order per dt / 8 against
-       the paper's standard that of the method's order column (rk4's 4: it converges to itself) */
+       the paper's standard that of the method's order column (rk4's 4: it converges to itself). A
+       method beyond the paper (SOK3_PAPER_BEYOND: magnus4, which takes Pi inside the step from the
+       exact flow through each given Pi_n) is floored there by the standard's own momentum error (LS
+       at 2^-12): its row is written, and its order is test_attitude's, against the 40-digit
+       reference. */
     static const struct {
         const char *name;
-        int order;
+        int order, beyond;
     } attitude[] = {
-#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) {#name, order},
+#define SOK3_ATTITUDE_METHOD(name, NAME, bit, order, mrp, kernels, symmetric, table1, paper) \
+    {#name, order, (paper) == SOK3_PAPER_BEYOND},
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
     };
@@ -194,18 +200,19 @@ Test(paper, quick_run_writes_everything, .init = workdir_make, .fini = workdir_r
              "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e,"
              "paper_row,paper_cpu_s,paper_err,paper_order");
     cr_assert_eq(c.n, 3 * nattitude);
-    int checked = 0;
+    int checked = 0, beyond = 0;
+    for (int k = 0; k < nattitude; ++k) beyond += attitude[k].beyond;
     for (int i = 0; i < c.n; ++i) {
         const double o = field(c.lines[i], 6);
         if (i % 3 == 0) continue;
         for (int k = 0; k < nattitude; ++k)
-            if (field_is(c.lines[i], attitude[k].name)) {
+            if (field_is(c.lines[i], attitude[k].name) && !attitude[k].beyond) {
                 cr_assert(o > attitude[k].order - 0.2 && o < attitude[k].order + 0.3, "order %d expected: %s",
                           attitude[k].order, c.lines[i]);
                 ++checked;
             }
     }
-    cr_assert_eq(checked, 2 * nattitude);
+    cr_assert_eq(checked, 2 * (nattitude - beyond));
     free(c.text);
     csv_read(&c, out, "fig5.csv",
              "method,dt_exp,dt,cpu_s,ns_per_step,err_std,order_std,err_exact,order_exact,err_e2e,order_e2e");

@@ -37,7 +37,7 @@ static const char *const paper_rows[4] = {"Heun", "AKW", "Buss", "Hairer"};
 /* The names of the table1 and paper columns of sok3/methods.def: a kit attitude method's row of
  * Table 1 (an index of the arrays above) and its part in the paper. */
 enum { SOK3_TABLE1_NONE = -1, SOK3_TABLE1_HEUN, SOK3_TABLE1_AKW, SOK3_TABLE1_BUSS, SOK3_TABLE1_HAIRER };
-enum { SOK3_PAPER_KIT, SOK3_PAPER_LITERAL, SOK3_PAPER_VARIANT, SOK3_PAPER_STANDARD };
+enum { SOK3_PAPER_KIT, SOK3_PAPER_LITERAL, SOK3_PAPER_VARIANT, SOK3_PAPER_STANDARD, SOK3_PAPER_BEYOND };
 
 static const struct paper_method {
     const char *name;
