@@ -31,6 +31,7 @@
 #include <quadmath.h>
 
 #include "elliptic.hpp"
+#include "from_cln.hpp"
 #include "rng.h"
 
 extern "C" {
@@ -104,19 +105,6 @@ template <class R> cl_RA exact(R x)
 
 template <class R> cl_F big(R x) { return cln::cl_float(exact(x), fmt); }
 cl_F big(const cl_RA &x) { return cln::cl_float(x, fmt); }
-
-// x in R, correctly rounded from its decimal form (CLN prints 1.25L-3 for a long float).
-template <class R> R from_cln(const cl_F &x)
-{
-    std::ostringstream os;
-    os << x;
-    std::string s = os.str();
-    for (char &c : s)
-        if (c == 'L' || c == 'd' || c == 'f' || c == 's') c = 'e';
-    if constexpr (std::is_same<R, quad>::value) return strtoflt128(s.c_str(), nullptr);
-    else if constexpr (std::is_same<R, long double>::value) return std::strtold(s.c_str(), nullptr);
-    else return std::strtod(s.c_str(), nullptr);
-}
 
 double dbl(const cl_F &x) { return cln::double_approx(x); }
 

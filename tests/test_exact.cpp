@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "from_cln.hpp"
 #include "rng.h"
 #include "scene.hpp"
 #include "taylor.hpp"
@@ -300,14 +301,7 @@ Test(exact, every_precision)
         for (int k = 0; k < 300; ++k)
             cr_assert_eq(sok3_exact_flow_l.step(sok3_scene_stabilized_s7_l.system, &w, 0.1L, pi, nullptr), SOK3_OK);
         long double e = 0;
-        for (int i = 0; i < 3; ++i) {
-            std::ostringstream os;
-            os << ref.pi[i];
-            std::string s = os.str();
-            for (char &c : s)
-                if (c == 'L') c = 'e';
-            e = std::fmax(e, std::fabs(pi[i] - std::strtold(s.c_str(), nullptr)));
-        }
+        for (int i = 0; i < 3; ++i) e = std::fmax(e, std::fabs(pi[i] - from_cln<long double>(ref.pi[i])));
         std::fprintf(stderr, "[exact] long double: error at t = 30 %.2Le\n", e);
         cr_expect(e <= 1e-16L, "long double: %.3Lg", e);
     }
@@ -320,12 +314,7 @@ Test(exact, every_precision)
             cr_assert_eq(sok3_exact_flow_q.step(sok3_scene_stabilized_s7_q.system, &w, (sok3_float128)1 / 10, pi, nullptr),
                          SOK3_OK);
         double e = 0;
-        for (int i = 0; i < 3; ++i) {
-            const cln::cl_F diff = ref.pi[i] - cln::cl_float(cln::rational(cln::cl_DF((double)pi[i])), cln::float_format(40)) -
-                                   cln::cl_float(cln::rational(cln::cl_DF((double)(pi[i] - (sok3_float128)(double)pi[i]))),
-                                                 cln::float_format(40));
-            e = std::fmax(e, std::fabs(to_double(diff)));
-        }
+        for (int i = 0; i < 3; ++i) e = std::fmax(e, (double)fabsq(pi[i] - from_cln<sok3_float128>(ref.pi[i])));
         std::fprintf(stderr, "[exact] binary128: error at t = 30 %.2e\n", e);
         cr_expect(e <= 1e-28, "binary128: %.3g", e);
     }

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "from_cln.hpp"
 #include "taylor.hpp"
 
 #include <quadmath.h>
@@ -99,19 +100,6 @@ const std::vector<size_t> &methods_tested()
 
 // The order a method shows driven by Lewis-Simo: its own, or the stepper's when that is lower.
 int expected_order(size_t k) { return std::min(sok3_attitude_methods[k]->order, sok3_lewis_simo.order); }
-
-// x in R, correctly rounded from its decimal form (CLN prints 1.25L-3 for a long float).
-template <class R> R from_cln(const cln::cl_F &x)
-{
-    std::ostringstream os;
-    os << x;
-    std::string s = os.str();
-    for (char &c : s)
-        if (c == 'L' || c == 'd' || c == 'f' || c == 's') c = 'e';
-    if constexpr (std::is_same<R, quad>::value) return strtoflt128(s.c_str(), nullptr);
-    else if constexpr (std::is_same<R, long double>::value) return std::strtold(s.c_str(), nullptr);
-    else return std::strtod(s.c_str(), nullptr);
-}
 
 // The scene: the paper's body and gains (paper_s4: I = (1, 7/10, 2/5), eps = (0, 0, 5)) from
 // stabilized_s7's Pi(0) = (0, 8/5, 6/5) and the identity attitude, to t = 2 (exact rationals, so
