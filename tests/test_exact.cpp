@@ -9,12 +9,10 @@
 
 #include <cln/float.h>
 #include <cln/real.h>
-#include <cln/real_io.h>
 
+#include <array>
 #include <cfloat>
 #include <cmath>
-#include <cstring>
-#include <sstream>
 #include <string>
 #include <vector>
 
