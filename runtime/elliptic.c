@@ -2,6 +2,8 @@
  * MATH.md 2a), instantiated for each real type from elliptic_impl.h by real_math.h. */
 #include "sok3/elliptic.h"
 
+#include <string.h>
+
 #define SOK3_REAL SOK3_REAL_DOUBLE
 #include "real_math.h"
 #include "elliptic_impl.h"

@@ -41,10 +41,10 @@ static SOK3_R SOK3_F(agm_k_)(SOK3_R mc, SOK3_R *kc)
     return PI_ / (a + b);
 }
 
-/* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, with
- * the integer polynomials P_j of T'' = (1 + mc) T + 2 mc T^3 (MATH 2a); row j of the table holds
- * the coefficients of mc^0..mc^j (palindromic). */
-static SOK3_R SOK3_F(sc_series_)(SOK3_R z, SOK3_R mc)
+/* The values P_j(mc), j = 1..SC_TERMS, of the integer polynomials P_j of T'' = (1 + mc) T +
+ * 2 mc T^3 (MATH 2a) into p[1..SC_TERMS]: the part of the series of sc(z|m) that depends on mc
+ * alone. Row j of the table holds the coefficients of mc^0..mc^j (palindromic). */
+static void SOK3_F(sc_polys_)(SOK3_R mc, SOK3_R p[SC_TERMS + 1])
 {
     static const SOK3_R p_coef[] = {
         1, 1,                                                                   /* P_1 */
@@ -60,18 +60,24 @@ static SOK3_R SOK3_F(sc_series_)(SOK3_R z, SOK3_R mc)
         1, 653772070, 1859539731885, 128453495887560, 1171517154238290, 2347836365864484,
         1171517154238290, 128453495887560, 1859539731885, 653772070, 1,
     };
-    /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */
-    static const SOK3_R ratio[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,
-                                   (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272,
-                                   (SOK3_R)1 / 342, (SOK3_R)1 / 420};
-    SOK3_R p[SC_TERMS + 1];
     const SOK3_R *row = p_coef;
+    p[0] = 0; /* unused */
     for (int j = 1; j <= SC_TERMS; ++j) {
         SOK3_R v = row[j];
         for (int i = j - 1; i >= 0; --i) v = v * mc + row[i];
         p[j] = v;
         row += j + 1;
     }
+}
+
+/* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, p from
+ * sc_polys_. */
+static SOK3_R SOK3_F(sc_series_)(SOK3_R z, const SOK3_R p[SC_TERMS + 1])
+{
+    /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */
+    static const SOK3_R ratio[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,
+                                   (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272,
+                                   (SOK3_R)1 / 342, (SOK3_R)1 / 420};
     const SOK3_R z2 = z * z;
     SOK3_R sum = p[SC_TERMS];
     for (int j = SC_TERMS; j >= 2; --j) sum = p[j - 1] + z2 * ratio[j - 1] * sum;
@@ -81,14 +87,14 @@ static SOK3_R SOK3_F(sc_series_)(SOK3_R z, SOK3_R mc)
 /* sc(x|m) for 0 <= x <= K/2 (the pole is at K): the series at x / 2^n <= SC_RANGE, then n
  * duplications sc(2z) = 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4), T = sc(z) (DLMF 22.6.4-5
  * divided): sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */
-static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc)
+static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc, const SOK3_R p[SC_TERMS + 1])
 {
     int n = 0;
     while (x > SC_RANGE && n < HALVINGS_MAX) {
         x /= 2;
         ++n;
     }
-    SOK3_R t = SOK3_F(sc_series_)(x, mc);
+    SOK3_R t = SOK3_F(sc_series_)(x, p);
     for (int i = 0; i < n; ++i) {
         const SOK3_R t2 = t * t;
         t = 2 * t * SOK3_SQRT((1 + t2) * (1 + mc * t2)) / (1 - mc * t2 * t2);
@@ -96,8 +102,11 @@ static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc)
     return t;
 }
 
-void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
+/* sn, cn, dn(u | jp->mc), jp from sok3_jacobi_par_init or from sok3_jacobi (then jp->k = 0: K is
+ * computed here if the reduction needs it; K >= pi/2, so a known K takes the same branches). */
+static void SOK3_F(jacobi_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) *jp, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
 {
+    const SOK3_R mc = jp->mc;
     if (!(mc >= 0 && mc <= 1) || !FINITE(u)) {
         *sn = *cn = *dn = NAN_;
         return;
@@ -118,7 +127,9 @@ void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn
     SOK3_R x = SOK3_FABS(u), k = 0, kc = 0;
     int neg = u < 0, flip = 0;
     if (!(x <= PI_ / 4)) {
-        k = SOK3_F(agm_k_)(mc, &kc);
+        k = jp->k;
+        kc = jp->kc;
+        if (k == 0) k = SOK3_F(agm_k_)(mc, &kc);
         x = SOK3_FMOD(x, 4 * k);
         if (x > 2 * k) { /* sn(4K - x) = -sn x */
             x = 4 * k - x;
@@ -131,12 +142,12 @@ void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn
     }
     SOK3_R s, c, d;
     if (k == 0 || x <= k / 2) {
-        const SOK3_R t = SOK3_F(sc_)(x, mc), t2 = t * t;
+        const SOK3_R t = SOK3_F(sc_)(x, mc, jp->poly), t2 = t * t;
         c = 1 / SOK3_SQRT(1 + t2);
         s = t * c;
         d = SOK3_SQRT((1 + mc * t2) / (1 + t2));
     } else { /* sn(K - v) = cd v, cn(K - v) = k' sd v, dn(K - v) = k' nd v (DLMF Table 22.4.3) */
-        const SOK3_R t = SOK3_F(sc_)(k - x, mc), t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
+        const SOK3_R t = SOK3_F(sc_)(k - x, mc, jp->poly), t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
         s = r;
         c = kc * t * r;
         d = kc * SOK3_SQRT((1 + t2) / (1 + mc * t2));
@@ -144,6 +155,33 @@ void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn
     *sn = neg ? -s : s;
     *cn = flip ? -c : c;
     *dn = d;
+}
+
+_Static_assert(sizeof(((SOK3_F(sok3_jacobi_par) *)0)->poly) >= (SC_TERMS + 1) * sizeof(SOK3_R),
+               "sok3_jacobi_par.poly holds P_0..P_SC_TERMS");
+
+void SOK3_F(sok3_jacobi_par_init)(SOK3_F(sok3_jacobi_par) * jp, SOK3_R mc)
+{
+    memset(jp, 0, sizeof *jp);
+    jp->mc = mc;
+    jp->k = SOK3_F(sok3_ellipk)(mc);
+    if (!(mc > 0 && mc < 1)) return; /* the closed forms (mc = 0, 1) or NaN: nothing more */
+    jp->kc = SOK3_SQRT(mc);          /* agm_k_'s k' */
+    SOK3_F(sc_polys_)(mc, jp->poly);
+}
+
+void SOK3_F(sok3_jacobi_at)(SOK3_R u, const SOK3_F(sok3_jacobi_par) * jp, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
+{
+    SOK3_F(jacobi_)(u, jp, sn, cn, dn);
+}
+
+void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
+{
+    SOK3_F(sok3_jacobi_par) jp;
+    memset(&jp, 0, sizeof jp);
+    jp.mc = mc;
+    if (mc > 0 && mc < 1) SOK3_F(sc_polys_)(mc, jp.poly);
+    SOK3_F(jacobi_)(u, &jp, sn, cn, dn);
 }
 
 SOK3_R SOK3_F(sok3_ellipk)(SOK3_R mc)

@@ -13,19 +13,23 @@
 #endif
 #endif
 
-/* (s, c, d) at u + v from (s, c, d) at u and (S, C, E) at v, on an orbit of parameter m, mc. */
+/* (s, c, d) at u + v from (s, c, d) at u and (S, C, E) at v, on an orbit of parameter m, mc.
+ * The products of the orbit's and the stride's constants (m S^2, C E, S E) come first, so that a
+ * loop over points with one stride computes them once: 20 operations, one division and one
+ * square root per point. */
 SOK3_LANE_INLINE void SOK3_F(exact_add_lane_)(SOK3_R m, SOK3_R mc, SOK3_R S, SOK3_R C, SOK3_R E, SOK3_R *s, SOK3_R *c,
                                            SOK3_R *d)
 {
     const SOK3_R s0 = *s, c0 = *c, d0 = *d;
-    const SOK3_R r = 1 / (1 - m * s0 * s0 * S * S); /* one division for both */
-    SOK3_R s1 = (s0 * C * E + S * c0 * d0) * r, c1 = (c0 * C - s0 * S * d0 * E) * r;
+    const SOK3_R mss = m * (S * S), ce = C * E, se = S * E;
+    const SOK3_R r = 1 / (1 - mss * (s0 * s0)); /* one division for both */
+    SOK3_R s1 = (s0 * ce + S * (c0 * d0)) * r, c1 = (c0 * C - se * (s0 * d0)) * r;
     const SOK3_R g = (3 - (s1 * s1 + c1 * c1)) / 2;
     s1 *= g;
     c1 *= g;
     *s = s1;
     *c = c1;
-    *d = SOK3_SQRT(mc + m * c1 * c1);
+    *d = SOK3_SQRT(mc + m * (c1 * c1));
 }
 
 /* The same from at[] into out[] on orbit orb (m, mc). */

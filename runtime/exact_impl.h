@@ -81,9 +81,10 @@ int SOK3_F(sok3_exact_orbit_init)(SOK3_F(sok3_exact_orbit) *o, const SOK3_SYSTEM
     r.gamma = SOK3_SQRT(SOK3_FABS(r.b[r.q]) * r.B);
     r.alpha = r.b[r.o] * r.delta * r.gamma / r.lambda;
     r.u0 = SOK3_F(sok3_ellipf)(SOK3_ATAN2(pi0[r.o] / r.alpha, pi0[r.q] / r.gamma), r.mc);
+    SOK3_F(sok3_jacobi_par_init)(&r.jp, r.mc);
     if (r.D > 0) {
         r.kind = SOK3_ORBIT_ELLIPTIC;
-        r.period = 4 * SOK3_F(sok3_ellipk)(r.mc) / r.lambda;
+        r.period = 4 * r.jp.k / r.lambda;
         r.condition = r.A / r.D;
     } else {
         r.kind = SOK3_ORBIT_SEPARATRIX;
@@ -99,7 +100,7 @@ void SOK3_F(sok3_exact_orbit_at)(const SOK3_F(sok3_exact_orbit) *o, SOK3_R t, SO
     case SOK3_ORBIT_ELLIPTIC:
     case SOK3_ORBIT_SEPARATRIX: {
         SOK3_R s, c, d;
-        SOK3_F(sok3_jacobi)(o->lambda * t + o->u0, o->mc, &s, &c, &d);
+        SOK3_F(sok3_jacobi_at)(o->lambda * t + o->u0, &o->jp, &s, &c, &d);
         pi[o->o] = o->alpha * s;
         pi[o->q] = o->gamma * c;
         pi[o->p] = o->delta * d;
@@ -149,8 +150,8 @@ int SOK3_F(sok3_exact_cursor_init)(SOK3_F(sok3_exact_cursor) * c, const SOK3_SYS
     const SOK3_F(sok3_exact_orbit) *orb = &r.orbit;
     r.dt = dt;
     if (orb->kind == SOK3_ORBIT_ELLIPTIC || orb->kind == SOK3_ORBIT_SEPARATRIX) {
-        SOK3_F(sok3_jacobi)(orb->lambda * dt, orb->mc, &r.step[0], &r.step[1], &r.step[2]);
-        SOK3_F(sok3_jacobi)(SOK3_EXACT_CHAINS * (orb->lambda * dt), orb->mc, &r.stride[0], &r.stride[1], &r.stride[2]);
+        SOK3_F(sok3_jacobi_at)(orb->lambda * dt, &orb->jp, &r.step[0], &r.step[1], &r.step[2]);
+        SOK3_F(sok3_jacobi_at)(SOK3_EXACT_CHAINS * (orb->lambda * dt), &orb->jp, &r.stride[0], &r.stride[1], &r.stride[2]);
         /* point 0 from pi0 itself (not from u0): the first point is pi0 exactly; points -1, -2, ...
          * (the other chains' starts) by the addition theorem with -lambda dt (sn odd, cn, dn even) */
         SOK3_R v[3] = {pi0[orb->o] / orb->alpha, pi0[orb->q] / orb->gamma, pi0[orb->p] / orb->delta};
@@ -178,7 +179,7 @@ static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SO
         return;
     }
     if (direct) {
-        SOK3_F(sok3_jacobi)(orb->u0 + (SOK3_R)n * (orb->lambda * c->dt), orb->mc, &state[0], &state[1], &state[2]);
+        SOK3_F(sok3_jacobi_at)(orb->u0 + (SOK3_R)n * (orb->lambda * c->dt), &orb->jp, &state[0], &state[1], &state[2]);
     } else {
         const int l = LANE_(n);
         const SOK3_R at[3] = {c->chain[0][l], c->chain[1][l], c->chain[2][l]};
@@ -296,34 +297,55 @@ int SOK3_F(sok3_exact_batch_init)(SOK3_F(sok3_exact_batch) * b, const SOK3_SYSTE
     return SOK3_OK;
 }
 
-/* One block of SOK3_EXACT_CHAINS points of every lane: chain j of lane l moved by lane l's stride
- * (exact_add_lane_, so the same bits as the lane's cursor), and Pi written lane-minor: component i
- * of lane l is alpha s, gamma c or delta d as i is the lane's o, q or p (a select, so the lanes stay
- * vectors). restrict: the arrays do not overlap, which lets GCC vectorise; one clone per vector
- * width, chosen at run time. */
-SOK3_BATCH_CLONES static void SOK3_F(batch_block_)(const SOK3_R (*restrict in)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
-                                                   SOK3_R (*restrict out)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
-                                                   const SOK3_R (*restrict k)[SOK3_BATCH_LANES],
-                                                   const int (*restrict axis)[SOK3_BATCH_LANES],
-                                                   SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], int *restrict fine)
+/* The lanes' constants of batch_blocks_: the orbit's m, mc, the stride's S, C, E, and alpha,
+ * gamma, delta; and which of them each component of Pi takes (ax[i][l]: 0 alpha s, 1 gamma c,
+ * 2 delta d, as i is the lane's o, q or p), a real so that the select is one vector blend. */
+typedef struct {
+    SOK3_R k[8][SOK3_BATCH_LANES];
+    SOK3_R ax[3][SOK3_BATCH_LANES];
+} SOK3_F(batch_consts_);
+
+/* Up to `blocks` blocks of SOK3_EXACT_CHAINS points of every lane: chain j of lane l moved by
+ * lane l's stride (exact_add_lane_, so the same bits as the lane's cursor) and Pi written
+ * lane-minor, block after block while every lane's points are finite. sn, cn, dn stay within
+ * [-1.5, 1.5] after the renormalisation, so Pi is finite when they are. Returns the number of
+ * blocks done; when it is less than `blocks`, the next block had a lane with a non-finite point:
+ * its rows are written, fine[l] says which lanes' were finite, and sc holds those lanes' chains
+ * after the block and the others' at its start. restrict: the arrays do not overlap, which lets GCC vectorise; one clone per
+ * vector width, chosen at run time. */
+SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
+                                                    const SOK3_F(batch_consts_) *restrict kc,
+                                                    SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
+                                                    int *restrict fine)
 {
-    /* in, out: s, c, d of the chains; k: m, mc, S, C, E, alpha, gamma, delta; axis: o, q. sn, cn,
-     * dn stay within [-1.5, 1.5] after the renormalisation, so Pi is finite when they are: fine[l]
-     * says all of lane l's were */
-    SOK3_R sum[SOK3_BATCH_LANES];
-    for (int l = 0; l < SOK3_BATCH_LANES; ++l) sum[l] = 0;
-    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            SOK3_R s = in[0][j][l], c = in[1][j][l], d = in[2][j][l];
-            SOK3_F(exact_add_lane_)(k[0][l], k[1][l], k[2][l], k[3][l], k[4][l], &s, &c, &d);
-            out[0][j][l] = s;
-            out[1][j][l] = c;
-            out[2][j][l] = d;
-            sum[l] += s + c + d;
-            const SOK3_R po = k[5][l] * s, pq = k[6][l] * c, pp = k[7][l] * d;
-            for (int i = 0; i < 3; ++i) pi[j][i][l] = axis[0][l] == i ? po : axis[1][l] == i ? pq : pp;
+    SOK3_R nx[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
+        SOK3_R sum[SOK3_BATCH_LANES];
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) sum[l] = 0;
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+            for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+                SOK3_R s = sc[0][j][l], c = sc[1][j][l], d = sc[2][j][l];
+                SOK3_F(exact_add_lane_)(kc->k[0][l], kc->k[1][l], kc->k[2][l], kc->k[3][l], kc->k[4][l], &s, &c, &d);
+                nx[0][j][l] = s;
+                nx[1][j][l] = c;
+                nx[2][j][l] = d;
+                sum[l] += s + c + d;
+                const SOK3_R po = kc->k[5][l] * s, pq = kc->k[6][l] * c, pp = kc->k[7][l] * d;
+                for (int i = 0; i < 3; ++i) pi[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+            }
+        int all = 1;
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) all &= sum[l] - sum[l] == 0;
+        if (!all) { /* the finite lanes move on; the others keep the block's start */
+            for (int l = 0; l < SOK3_BATCH_LANES; ++l) fine[l] = sum[l] - sum[l] == 0;
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+                    for (int l = 0; l < SOK3_BATCH_LANES; ++l)
+                        if (fine[l]) sc[i][j][l] = nx[i][j][l];
+            return b;
         }
-    for (int l = 0; l < SOK3_BATCH_LANES; ++l) fine[l] = sum[l] - sum[l] == 0;
+        memcpy(sc, nx, sizeof nx);
+    }
+    return blocks;
 }
 
 int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK3_R (*pi)[3][SOK3_BATCH_LANES])
@@ -355,75 +377,79 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
         }
         /* the vectors: the lanes' constants and chains side by side (a left-out lane gets harmless
          * ones and its results are dropped) */
-        SOK3_R kc[8][SOK3_BATCH_LANES];
-        int axis[2][SOK3_BATCH_LANES];
-        /* the chains (s, c, d), double-buffered: a block reads one and writes the other, which
-         * keeps the last good chains for a lane that fails in it */
-        SOK3_R buf[2][3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
-        int cur = 0;
+        SOK3_F(batch_consts_) kc;
+        SOK3_R sc[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
             const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
             const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
-            kc[0][l] = vec[l] ? o->m : 0;
-            kc[1][l] = vec[l] ? o->mc : 1;
-            kc[2][l] = vec[l] ? cu->stride[0] : 0;
-            kc[3][l] = vec[l] ? cu->stride[1] : 1;
-            kc[4][l] = vec[l] ? cu->stride[2] : 1;
-            kc[5][l] = vec[l] ? o->alpha : 1;
-            kc[6][l] = vec[l] ? o->gamma : 1;
-            kc[7][l] = vec[l] ? o->delta : 1;
-            axis[0][l] = vec[l] ? o->o : 0;
-            axis[1][l] = vec[l] ? o->q : 1;
+            kc.k[0][l] = vec[l] ? o->m : 0;
+            kc.k[1][l] = vec[l] ? o->mc : 1;
+            kc.k[2][l] = vec[l] ? cu->stride[0] : 0;
+            kc.k[3][l] = vec[l] ? cu->stride[1] : 1;
+            kc.k[4][l] = vec[l] ? cu->stride[2] : 1;
+            kc.k[5][l] = vec[l] ? o->alpha : 1;
+            kc.k[6][l] = vec[l] ? o->gamma : 1;
+            kc.k[7][l] = vec[l] ? o->delta : 1;
+            for (int i = 0; i < 3; ++i) kc.ax[i][l] = !vec[l] || i == o->o ? 0 : i == o->q ? 1 : 2;
             for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-                buf[0][0][j][l] = vec[l] ? cu->chain[0][j] : 0;
-                buf[0][1][j][l] = vec[l] ? cu->chain[1][j] : 1;
-                buf[0][2][j][l] = vec[l] ? cu->chain[2][j] : 1;
+                sc[0][j][l] = vec[l] ? cu->chain[0][j] : 0;
+                sc[1][j][l] = vec[l] ? cu->chain[1][j] : 1;
+                sc[2][j][l] = vec[l] ? cu->chain[2][j] : 1;
             }
         }
         int left = L->left;
         long blocks = 0;
         while (nsteps - k >= SOK3_EXACT_CHAINS && !(left > 0 && left <= SOK3_EXACT_CHAINS)) {
-            int fine[SOK3_BATCH_LANES], all = 1;
-            SOK3_F(batch_block_)((const SOK3_R(*)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES])buf[cur], buf[1 - cur],
-                                 (const SOK3_R(*)[SOK3_BATCH_LANES])kc, (const int(*)[SOK3_BATCH_LANES])axis, pi + k, fine);
-            for (int l = 0; l < SOK3_BATCH_LANES; ++l) all &= fine[l] | !vec[l];
-            for (int l = 0; !all && l < SOK3_BATCH_LANES; ++l) {
-                if (!vec[l] || fine[l]) continue;
-                /* the lane's cursor back at the block's start, off the vectors: it steps the block's
-                 * points itself below, the good ones before the failing point too, and stops there */
+            /* the blocks before the next re-synchronising one (or the end) */
+            long run = (nsteps - k) / SOK3_EXACT_CHAINS;
+            if (left > 0 && (left - 1) / SOK3_EXACT_CHAINS < run) run = (left - 1) / SOK3_EXACT_CHAINS;
+            int fine[SOK3_BATCH_LANES], from[SOK3_BATCH_LANES];
+            const long k0 = k, done = SOK3_F(batch_blocks_)(sc, &kc, pi + k, run, fine);
+            const int failed = done < run; /* then block `done` had a lane with a non-finite point */
+            k += done * SOK3_EXACT_CHAINS;
+            b->n += done * SOK3_EXACT_CHAINS;
+            blocks += done;
+            if (left > 0) left -= (int)done * SOK3_EXACT_CHAINS;
+            for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+                from[l] = vec[l] ? (int)(k - k0) : 0; /* where its rows are not the vectors' */
+                if (!failed || !vec[l] || fine[l]) continue;
+                /* the lane's cursor back at the failing block's start, off the vectors: it steps the
+                 * block's points itself below, the good ones before the failing point too, and
+                 * stops there */
                 SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
                 for (int i = 0; i < 3; ++i)
-                    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) cu->chain[i][j] = buf[cur][i][j][l];
+                    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) cu->chain[i][j] = sc[i][j][l];
                 if (blocks)
                     for (int i = 0; i < 3; ++i) cu->pi[i] = pi[k - 1][i][l];
                 cu->n = b->n;
                 cu->left = left;
                 vec[l] = 0;
             }
-            cur = 1 - cur;
+            if (failed) {
+                k += SOK3_EXACT_CHAINS;
+                b->n += SOK3_EXACT_CHAINS;
+                ++blocks;
+                if (left > SOK3_EXACT_CHAINS) left -= SOK3_EXACT_CHAINS;
+            }
             for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
                 if (vec[l]) continue;
-                /* not on the vectors: its own cursor (a degenerate orbit, a lane that failed in this
-                 * block), or rows of NaN */
-                for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+                /* not on the vectors: its own cursor (a degenerate orbit, a lane that failed in the
+                 * last block), or rows of NaN */
+                for (long r = k0 + from[l]; r < k; ++r) {
                     SOK3_R p[3] = {nan, nan, nan};
                     if (b->status[l] == SOK3_OK) /* a degenerate orbit */
                         b->status[l] = SOK3_F(sok3_exact_cursor_next)(&b->lane[l], p);
                     if (b->status[l] != SOK3_OK) p[0] = p[1] = p[2] = nan;
-                    for (int i = 0; i < 3; ++i) pi[k + j][i][l] = p[i];
+                    for (int i = 0; i < 3; ++i) pi[r][i][l] = p[i];
                 }
             }
-            k += SOK3_EXACT_CHAINS;
-            b->n += SOK3_EXACT_CHAINS;
-            ++blocks;
-            if (left > SOK3_EXACT_CHAINS) left -= SOK3_EXACT_CHAINS;
         }
         /* the cursors follow the lanes still on the vectors */
         for (int l = 0; l < SOK3_BATCH_LANES; ++l)
             if (vec[l] && blocks) {
                 SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
                 for (int i = 0; i < 3; ++i)
-                    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) cu->chain[i][j] = buf[cur][i][j][l];
+                    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) cu->chain[i][j] = sc[i][j][l];
                 for (int i = 0; i < 3; ++i) cu->pi[i] = pi[k - 1][i][l];
                 cu->n = b->n;
                 cu->left = left;

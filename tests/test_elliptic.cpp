@@ -58,6 +58,9 @@ template <class R> struct api;
         static R max() { return MAX; }                                                              \
         static R denorm_min() { return TRUE_MIN; }                                                  \
         static void jacobi(R x, R mc, R *s, R *c, R *d) { sok3_jacobi##S(x, mc, s, c, d); }       \
+        typedef sok3_jacobi_par##S par;                                                             \
+        static void par_init(par *jp, R mc) { sok3_jacobi_par_init##S(jp, mc); }                    \
+        static void jacobi_at(R x, const par *jp, R *s, R *c, R *d) { sok3_jacobi_at##S(x, jp, s, c, d); } \
         static R k(R mc) { return sok3_ellipk##S(mc); }                                             \
         static R f(R phi, R mc) { return sok3_ellipf##S(phi, mc); }                                 \
         static R rf(R x, R y, R z) { return sok3_carlson_rf##S(x, y, z); }                          \
@@ -384,7 +387,47 @@ template <class R> void limits()
                   "%s: R_F with %g is not NaN", t, (double)v);
 }
 
+// sok3_jacobi_at on sok3_jacobi_par_init(mc) against sok3_jacobi(u, mc): the same values, zeros
+// of the same sign (all the bits of a value; long double's padding aside), or both NaN, over parameters from the closed forms through the separatrix to invalid ones, arguments of
+// every reduction branch, huge, tiny, negative and non-finite; and its k is sok3_ellipk(mc).
+template <class R> void prepared()
+{
+    const char *t = api<R>::name();
+    const R nan = (R)NAN, inf = (R)INFINITY;
+    std::vector<R> mcs = {0, 1, api<R>::denorm_min(), (R)1e-300, (R)1e-12, (R)0.5, 1 - api<R>::u(), nan, (R)-0.25, (R)1.5, inf};
+    std::vector<R> us = {0, (R)-0.0, api<R>::denorm_min(), (R)0.1, (R)0.78, (R)0.8, (R)1.7, (R)-3.3, (R)7, (R)40, (R)-1e4,
+                         (R)1e30, api<R>::max(), nan, inf, -inf};
+    uint64_t seed = 0x5e11a0f0;
+    for (int i = 0; i < 64; ++i) mcs.push_back((R)std::pow(10.0, sok3_rng_uniform(&seed, -15, 0)));
+    for (int i = 0; i < 64; ++i) us.push_back((R)sok3_rng_uniform(&seed, -60, 60));
+    int n = 0;
+    for (R mc : mcs) {
+        typename api<R>::par jp;
+        api<R>::par_init(&jp, mc);
+        const R k = api<R>::k(mc);
+        cr_expect(jp.k == k || (isnan_(jp.k) && isnan_(k)), "%s: sok3_jacobi_par_init(%g).k != K", t, (double)mc);
+        for (R u : us) {
+            R s0, c0, d0, s1, c1, d1;
+            api<R>::jacobi(u, mc, &s0, &c0, &d0);
+            api<R>::jacobi_at(u, &jp, &s1, &c1, &d1);
+            const R a[3] = {s0, c0, d0}, b[3] = {s1, c1, d1};
+            for (int j = 0; j < 3; ++j)
+                cr_expect((a[j] == b[j] && (a[j] != 0 || (1 / a[j] > 0) == (1 / b[j] > 0))) || (isnan_(a[j]) && isnan_(b[j])),
+                          "%s: sok3_jacobi_at(%g, mc = %g) differs from sok3_jacobi in value %d", t, (double)u, (double)mc, j);
+            ++n;
+        }
+    }
+    cr_expect(n == (int)(mcs.size() * us.size()));
+}
+
 }  // namespace
+
+Test(elliptic, jacobi_at_a_prepared_parameter_gives_the_bits_of_jacobi)
+{
+    prepared<double>();
+    prepared<long double>();
+    prepared<quad>();
+}
 
 Test(elliptic, double_is_within_its_error_bounds) { check_type<double>(0x5e11a001); }
 

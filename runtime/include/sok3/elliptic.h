@@ -29,6 +29,11 @@ extern "C" {
  * beyond the first period the error is that of u (1 + d), |d| <= K's relative error (a few e):
  * an absolute phase error growing like |u|. |sn|, |cn| <= 1 for every finite u.
  *
+ * sok3_jacobi_par_init(&jp, mc), sok3_jacobi_at(u, &jp, &sn, &cn, &dn): the same, bit for bit, as
+ * sok3_jacobi(u, mc, ...), with what depends on mc alone (K, k', the series' polynomials in mc)
+ * computed once by sok3_jacobi_par_init: for many arguments on one parameter (the exact flow's orbits).
+ * The fields of sok3_jacobi_par are the evaluation's own; read only mc and k = sok3_ellipk(mc).
+ *
  * sok3_ellipk(mc): K(m) = pi / (2 AGM(1, k')) for 0 < mc <= 1; +Inf for mc = 0.
  *
  * sok3_ellipf(phi, mc): F(phi|m) for finite phi and 0 <= mc <= 1: on phi = n pi + phi_r with
@@ -39,7 +44,13 @@ extern "C" {
  * sok3_carlson_rf(x, y, z): Carlson's R_F(x, y, z) for finite x, y, z >= 0 with at most one of
  * them zero (+Inf for two or three zeros), by duplication. */
 #define SOK3_ELLIPTIC_API(R, S)                                \
+    typedef struct sok3_jacobi_par##S {                        \
+        R mc, k, kc;                                           \
+        R poly[11];                                            \
+    } sok3_jacobi_par##S;                                      \
     void sok3_jacobi##S(R u, R mc, R *sn, R *cn, R *dn);       \
+    void sok3_jacobi_par_init##S(sok3_jacobi_par##S *jp, R mc);\
+    void sok3_jacobi_at##S(R u, const sok3_jacobi_par##S *jp, R *sn, R *cn, R *dn); \
     R sok3_ellipk##S(R mc);                                    \
     R sok3_ellipf##S(R phi, R mc);                             \
     R sok3_carlson_rf##S(R x, R y, R z)

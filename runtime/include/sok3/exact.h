@@ -72,6 +72,7 @@
 #ifndef SOK3_EXACT_H
 #define SOK3_EXACT_H
 
+#include "sok3/elliptic.h"
 #include "sok3/model.h"
 #include "sok3/status.h"
 
@@ -108,6 +109,7 @@ enum sok3_orbit_kind {
         R condition;            /* A / D (elliptic), infinite on the separatrix, 1 otherwise */       \
         R t_blowup, t_blowup_back; /* blow-up times forward and backward; infinite if none */         \
         R pi0[3], mu;           /* degenerate and equilibrium: the start and mu = b_p b_q Pi_o^2 */   \
+        sok3_jacobi_par##S jp;  /* elliptic / separatrix: of mc (sok3_jacobi_par_init) */          \
     } sok3_exact_orbit##S;                                                                            \
     int sok3_exact_orbit_init##S(sok3_exact_orbit##S *o, const sok3_system##S *sys, const R pi0[3]);  \
     void sok3_exact_orbit_at##S(const sok3_exact_orbit##S *o, R t, R pi[3]);                          \
