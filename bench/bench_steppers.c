@@ -7,6 +7,10 @@
  *     (sok3_lewis_simo_batch_step: 8 trajectories per call on the batched kernels, per trajectory),
  *   - a plain generic Lewis-Simo (3x3 matrices, LU solves, finite-difference Jacobian) as the
  *     baseline a user would write without the generator.
+ * Then the batched exact flow by its parts (sok3_exact_batch, 8 lanes of paper_s4 at dt = 1/8): the
+ * set-up per lane, a whole T = 30 run per trajectory-step (set-up included: what `sok3 ensemble`
+ * does per sample), and the walk alone over long runs (the same batch walked on, 256 points per
+ * call into one cache-sized buffer), with the default re-synchronisation and without it.
  * Times: CPU time per step, the median of N batches of whole runs (bench/harness.h; a batch lasts at
  * least 2 ms, its size set by one warm-up run).
  * Usage: bench_steppers --reference FILE [--repeats N]   (N batches, default 31)
@@ -266,6 +270,55 @@ static int run_once(void *ctx)
     return 1;
 }
 
+/* ---- the batched exact flow by its parts ---- */
+
+enum { PART_ROWS = 256 };
+
+typedef struct part_run {
+    const sok3_system *sys8[SOK3_BATCH_LANES];
+    double pi0[SOK3_BATCH_LANES][3];
+    double dt;
+    int resync;
+    long n;      /* points per call; 0: set-up only */
+    int walk_on; /* 1: walk the same batch on (set up once), else set up in every call */
+    sok3_exact_batch b;
+    double rows[PART_ROWS][3][SOK3_BATCH_LANES];
+} part_run;
+
+static int part_once(void *ctx)
+{
+    part_run *r = ctx;
+    if (!r->walk_on &&
+        sok3_exact_batch_init(&r->b, r->sys8, (const double(*)[3])r->pi0, SOK3_BATCH_LANES, r->dt, r->resync))
+        return 0;
+    for (long k = 0; k < r->n; k += PART_ROWS) {
+        const long m = r->n - k < PART_ROWS ? r->n - k : PART_ROWS;
+        if (sok3_exact_batch_walk(&r->b, m, r->rows)) return 0;
+    }
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l)
+        if (r->b.status[l] || (r->n && !(r->rows[0][0][l] - r->rows[0][0][l] == 0))) return 0;
+    return 1;
+}
+
+/* ns per lane (n = 0) or per lane-step; a negative number if it fails */
+static double part_ns(const sok3_scene *spec, long n, int walk_on, int resync, int repeats)
+{
+    static part_run r;
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        r.sys8[l] = spec->system;
+        for (int i = 0; i < 3; ++i) r.pi0[l][i] = spec->pi0[i] * (1 + 1e-3 * l);
+    }
+    r.dt = 0.125;
+    r.resync = resync;
+    r.n = n;
+    r.walk_on = walk_on;
+    if (walk_on && sok3_exact_batch_init(&r.b, r.sys8, (const double(*)[3])r.pi0, SOK3_BATCH_LANES, r.dt, resync))
+        return -1;
+    double seconds;
+    if (!sok3_bench_measure(part_once, &r, repeats, &seconds)) return -1;
+    return seconds * 1e9 / SOK3_BATCH_LANES / (double)(n ? n : 1);
+}
+
 static result measure(enum kind k, const sok3_system *sys, const double pi0[3], double (*ref)[3], double dt,
                       int repeats)
 {
@@ -333,6 +386,24 @@ int main(int argc, char **argv)
                        r.error);
         }
         printf("\n");
+    }
+    printf("the batched exact flow by its parts: 8 lanes of paper_s4, dt = 1/8; median of %d batches\n", repeats);
+    const struct {
+        const char *what;
+        long n;
+        int walk_on, resync;
+    } parts[] = {
+        {"set-up (sok3_exact_batch_init), ns per lane", 0, 0, SOK3_EXACT_RESYNC},
+        {"T = 30 (240 points), set-up included", 240, 0, SOK3_EXACT_RESYNC},
+        {"the walk alone, resync 64 (the default)", 8 * PART_ROWS, 1, SOK3_EXACT_RESYNC},
+        {"the walk alone, resync 0 (never)", 8 * PART_ROWS, 1, 0},
+    };
+    for (size_t i = 0; i < sizeof parts / sizeof parts[0]; ++i) {
+        const double ns = part_ns(spec, parts[i].n, parts[i].walk_on, parts[i].resync, repeats);
+        if (ns < 0)
+            printf("  %-50s %12s\n", parts[i].what, "failed");
+        else
+            printf("  %-50s %12.1f%s\n", parts[i].what, ns, parts[i].n ? " ns per trajectory-step" : "");
     }
     return 0;
 }

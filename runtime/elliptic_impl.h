@@ -9,21 +9,9 @@
 
 /* Iteration bounds, far above what any argument of the type needs (MATH 2a). */
 #define AGM_MAX 64
-#define HALVINGS_MAX 64
 #define DUPLICATIONS_MAX 100
 
-/* The series of sc(z|m) is summed at z <= SC_RANGE with the terms j = 1..SC_TERMS (the table
- * below has P_1..P_10): the first term left out is below u/4 (MATH 2a). */
-#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
-#define SC_TERMS 7
-#define SC_RANGE ((SOK3_R)1 / 8)
-#elif SOK3_THIS_REAL == SOK3_REAL_LONG
-#define SC_TERMS 8
-#define SC_RANGE ((SOK3_R)1 / 8)
-#else
-#define SC_TERMS 10
-#define SC_RANGE ((SOK3_R)1 / 32)
-#endif
+#include "jacobi_impl.h" /* SC_TERMS, sc's pieces, the reduction */
 
 /* K for 0 < mc <= 1 by the AGM (DLMF 19.8.5), and *kc = sqrt(mc). With d = a - b, s = a + b,
  * K = pi/s (1 + (d/s)^2/4 + 9 (d/s)^4/64 + ...) (one more AGM step and the series of K at small
@@ -70,23 +58,8 @@ static void SOK3_F(sc_polys_)(SOK3_R mc, SOK3_R p[SC_TERMS + 1])
     }
 }
 
-/* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, p from
- * sc_polys_. */
-static SOK3_R SOK3_F(sc_series_)(SOK3_R z, const SOK3_R p[SC_TERMS + 1])
-{
-    /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */
-    static const SOK3_R ratio[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,
-                                   (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272,
-                                   (SOK3_R)1 / 342, (SOK3_R)1 / 420};
-    const SOK3_R z2 = z * z;
-    SOK3_R sum = p[SC_TERMS];
-    for (int j = SC_TERMS; j >= 2; --j) sum = p[j - 1] + z2 * ratio[j - 1] * sum;
-    return z * (1 + z2 * ratio[0] * sum);
-}
-
 /* sc(x|m) for 0 <= x <= K/2 (the pole is at K): the series at x / 2^n <= SC_RANGE, then n
- * duplications sc(2z) = 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4), T = sc(z) (DLMF 22.6.4-5
- * divided): sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */
+ * duplications (sc_double_). */
 static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc, const SOK3_R p[SC_TERMS + 1])
 {
     int n = 0;
@@ -94,16 +67,14 @@ static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc, const SOK3_R p[SC_TERMS + 1])
         x /= 2;
         ++n;
     }
-    SOK3_R t = SOK3_F(sc_series_)(x, p);
-    for (int i = 0; i < n; ++i) {
-        const SOK3_R t2 = t * t;
-        t = 2 * t * SOK3_SQRT((1 + t2) * (1 + mc * t2)) / (1 - mc * t2 * t2);
-    }
-    return t;
+#define P_(j) p[j]
+    SOK3_SC_SERIES_(x, P_);
+#undef P_
+    for (int i = 0; i < n; ++i) x = SOK3_F(sc_double_)(x, mc);
+    return x;
 }
 
-/* sn, cn, dn(u | jp->mc), jp from sok3_jacobi_par_init or from sok3_jacobi (then jp->k = 0: K is
- * computed here if the reduction needs it; K >= pi/2, so a known K takes the same branches). */
+/* sn, cn, dn(u | jp->mc), jp from sok3_jacobi_par_init. */
 static void SOK3_F(jacobi_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) *jp, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
 {
     const SOK3_R mc = jp->mc;
@@ -122,43 +93,18 @@ static void SOK3_F(jacobi_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) *jp, SOK3_R 
         *dn = 1;
         return;
     }
-    /* To x in [0, K]; exact operations for the computed K (fmod, Sterbenz), MATH 2a. Below pi/4 <= K/2
-     * no reduction is needed, nor K. */
-    SOK3_R x = SOK3_FABS(u), k = 0, kc = 0;
-    int neg = u < 0, flip = 0;
-    if (!(x <= PI_ / 4)) {
-        k = jp->k;
-        kc = jp->kc;
-        if (k == 0) k = SOK3_F(agm_k_)(mc, &kc);
-        x = SOK3_FMOD(x, 4 * k);
-        if (x > 2 * k) { /* sn(4K - x) = -sn x */
-            x = 4 * k - x;
-            neg = !neg;
-        }
-        if (x > k) { /* cn(2K - x) = -cn x */
-            x = 2 * k - x;
-            flip = 1;
-        }
-    }
-    SOK3_R s, c, d;
-    if (k == 0 || x <= k / 2) {
-        const SOK3_R t = SOK3_F(sc_)(x, mc, jp->poly), t2 = t * t;
-        c = 1 / SOK3_SQRT(1 + t2);
-        s = t * c;
-        d = SOK3_SQRT((1 + mc * t2) / (1 + t2));
-    } else { /* sn(K - v) = cd v, cn(K - v) = k' sd v, dn(K - v) = k' nd v (DLMF Table 22.4.3) */
-        const SOK3_R t = SOK3_F(sc_)(k - x, mc, jp->poly), t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
-        s = r;
-        c = kc * t * r;
-        d = kc * SOK3_SQRT((1 + t2) / (1 + mc * t2));
-    }
+    SOK3_R z, s, c, d;
+    int far, neg, flip;
+    SOK3_F(jacobi_reduce_)(u, jp, &z, &far, &neg, &flip);
+    const SOK3_R t = SOK3_F(sc_)(z, mc, jp->poly);
+    if (far)
+        SOK3_F(jacobi_far_)(t, mc, jp->kc, &s, &c, &d);
+    else
+        SOK3_F(jacobi_near_)(t, mc, &s, &c, &d);
     *sn = neg ? -s : s;
     *cn = flip ? -c : c;
     *dn = d;
 }
-
-_Static_assert(sizeof(((SOK3_F(sok3_jacobi_par) *)0)->poly) >= (SC_TERMS + 1) * sizeof(SOK3_R),
-               "sok3_jacobi_par.poly holds P_0..P_SC_TERMS");
 
 void SOK3_F(sok3_jacobi_par_init)(SOK3_F(sok3_jacobi_par) * jp, SOK3_R mc)
 {
@@ -178,9 +124,7 @@ void SOK3_F(sok3_jacobi_at)(SOK3_R u, const SOK3_F(sok3_jacobi_par) * jp, SOK3_R
 void SOK3_F(sok3_jacobi)(SOK3_R u, SOK3_R mc, SOK3_R *sn, SOK3_R *cn, SOK3_R *dn)
 {
     SOK3_F(sok3_jacobi_par) jp;
-    memset(&jp, 0, sizeof jp);
-    jp.mc = mc;
-    if (mc > 0 && mc < 1) SOK3_F(sc_polys_)(mc, jp.poly);
+    SOK3_F(sok3_jacobi_par_init)(&jp, mc);
     SOK3_F(jacobi_)(u, &jp, sn, cn, dn);
 }
 
@@ -242,6 +186,7 @@ SOK3_R SOK3_F(sok3_ellipf)(SOK3_R phi, SOK3_R mc)
 #undef INF_
 #undef AGM_MAX
 #undef HALVINGS_MAX
+#undef SOK3_SC_SERIES_
 #undef DUPLICATIONS_MAX
 #undef SC_TERMS
 #undef SC_RANGE

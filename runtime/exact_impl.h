@@ -2,6 +2,10 @@
  * stepper, included by steppers.c once per type after real_math.h, before steppers_impl.h (whose
  * descriptor table names exact_flow_step_). */
 
+#include "jacobi_impl.h" /* the batch's re-synchronisation: sok3_jacobi_at's pieces */
+
+static inline int SOK3_F(sok3_exact_finite_)(SOK3_R x) { return x - x == 0; }
+
 /* b_i of the system, read off the model's own rhs at Pi = (1, 1, 1): Pi_dot_i = b_i. The
  * generated constants are the exact b_i rounded once (specialised) or the bound slots
  * (parametric), better than b_i formed again from I and eps. */
@@ -168,6 +172,14 @@ int SOK3_F(sok3_exact_cursor_init)(SOK3_F(sok3_exact_cursor) * c, const SOK3_SYS
     return SOK3_OK;
 }
 
+/* Pi from sn, cn, dn on an elliptic or separatrix orbit. */
+static inline void SOK3_F(orbit_pi_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R state[3], SOK3_R out[3])
+{
+    out[orb->o] = orb->alpha * state[0];
+    out[orb->q] = orb->gamma * state[1];
+    out[orb->p] = orb->delta * state[2];
+}
+
 /* Point n into state and out: from point n - SOK3_EXACT_CHAINS by the stride (exact_add_), or
  * evaluated directly at u0 + n lambda dt; the other kinds are evaluated at n dt. */
 static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SOK3_R state[3], long n, int direct,
@@ -185,9 +197,24 @@ static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SO
         const SOK3_R at[3] = {c->chain[0][l], c->chain[1][l], c->chain[2][l]};
         SOK3_F(exact_add_)(orb, at, c->stride, state);
     }
-    out[orb->o] = orb->alpha * state[0];
-    out[orb->q] = orb->gamma * state[1];
-    out[orb->p] = orb->delta * state[2];
+    SOK3_F(orbit_pi_)(orb, state, out);
+}
+
+/* Point n (state, out) taken by the cursor, and Pi into pi; SOK3_ENONFINITE, nothing taken, if
+ * Pi is not finite (one test for the three: a NaN or an infinity in any makes the sum's
+ * difference NaN). */
+static inline int SOK3_F(cursor_take_)(SOK3_F(sok3_exact_cursor) * c, const SOK3_R state[3], const SOK3_R out[3],
+                                       long n, SOK3_R pi[3])
+{
+    const SOK3_R sum = out[0] + out[1] + out[2];
+    if (!(sum - sum == 0)) return SOK3_ENONFINITE;
+    if (c->orbit.kind == SOK3_ORBIT_ELLIPTIC || c->orbit.kind == SOK3_ORBIT_SEPARATRIX)
+        for (int i = 0; i < 3; ++i) c->chain[i][LANE_(n)] = state[i];
+    memcpy(c->pi, out, 3 * sizeof *out);
+    memcpy(pi, out, 3 * sizeof *out);
+    c->n = n;
+    c->left = c->left > 1 ? c->left - 1 : SOK3_EXACT_CHAINS * c->resync;
+    return SOK3_OK;
 }
 
 /* Re-synchronisation: the countdown runs over SOK3_EXACT_CHAINS resync points; its last
@@ -198,18 +225,8 @@ int SOK3_F(sok3_exact_cursor_next)(SOK3_F(sok3_exact_cursor) * c, SOK3_R pi[3])
 {
     SOK3_R state[3], out[3];
     const long n = c->n + 1;
-    const int left = c->left, direct = left > 0 && left <= SOK3_EXACT_CHAINS;
-    SOK3_F(exact_advance_)(c, state, n, direct, out);
-    /* one test for the three: a NaN or an infinity in any makes the sum's difference NaN */
-    const SOK3_R sum = out[0] + out[1] + out[2];
-    if (!(sum - sum == 0)) return SOK3_ENONFINITE;
-    if (c->orbit.kind == SOK3_ORBIT_ELLIPTIC || c->orbit.kind == SOK3_ORBIT_SEPARATRIX)
-        for (int i = 0; i < 3; ++i) c->chain[i][LANE_(n)] = state[i];
-    memcpy(c->pi, out, sizeof out);
-    memcpy(pi, out, sizeof out);
-    c->n = n;
-    c->left = left > 1 ? left - 1 : SOK3_EXACT_CHAINS * c->resync;
-    return SOK3_OK;
+    SOK3_F(exact_advance_)(c, state, n, c->left > 0 && c->left <= SOK3_EXACT_CHAINS, out);
+    return SOK3_F(cursor_take_)(c, state, out, n, pi);
 }
 
 /* sok3_exact_cursor_next over the points, a whole block of SOK3_EXACT_CHAINS points (one per
@@ -348,6 +365,110 @@ SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_E
     return blocks;
 }
 
+/* sn, cn, dn (before the signs of the reduction) of SOK3_EXACT_CHAINS points of every lane at
+ * once: z, far from jacobi_reduce_, the lane's mc, k' and P_j(mc) (poly[j][l]); sok3_jacobi_at's
+ * pieces in its order, a lane's halvings and duplications counted lane by lane and the branch
+ * selected, so every point has its scalar bits. */
+SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R (*restrict z)[SOK3_BATCH_LANES],
+                                                    const int (*restrict far)[SOK3_BATCH_LANES],
+                                                    const SOK3_R *restrict mc, const SOK3_R *restrict kc,
+                                                    const SOK3_R (*restrict poly)[SOK3_BATCH_LANES],
+                                                    SOK3_R (*restrict out)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES])
+{
+    SOK3_R x[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    int n[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], nmax = 0;
+    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            x[j][l] = z[j][l];
+            n[j][l] = 0;
+        }
+    for (int h = 0; h < HALVINGS_MAX; ++h) { /* sc_'s halvings */
+        int any = 0;
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+            for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+                const int a = x[j][l] > SC_RANGE;
+                x[j][l] = a ? x[j][l] / 2 : x[j][l];
+                n[j][l] += a;
+                any |= a;
+            }
+        if (!any) break;
+    }
+    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            nmax = n[j][l] > nmax ? n[j][l] : nmax;
+            SOK3_R v = x[j][l];
+#define P_(i) poly[i][l]
+            SOK3_SC_SERIES_(v, P_);
+#undef P_
+            x[j][l] = v;
+        }
+    for (int i = 0; i < nmax; ++i) /* its duplications */
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+            for (int l = 0; l < SOK3_BATCH_LANES; ++l)
+                x[j][l] = i < n[j][l] ? SOK3_F(sc_double_)(x[j][l], mc[l]) : x[j][l];
+    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            SOK3_R s0, c0, d0, s1, c1, d1;
+            SOK3_F(jacobi_near_)(x[j][l], mc[l], &s0, &c0, &d0);
+            SOK3_F(jacobi_far_)(x[j][l], mc[l], kc[l], &s1, &c1, &d1);
+            out[0][j][l] = far[j][l] ? s1 : s0;
+            out[1][j][l] = far[j][l] ? c1 : c0;
+            out[2][j][l] = far[j][l] ? d1 : d0;
+        }
+}
+
+/* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS, evaluated directly) of every
+ * lane, into rows: the elliptic lanes on the vectors (vec, at the lead's point and countdown)
+ * evaluated together by jacobi_lanes_, each point then taken by its cursor as
+ * sok3_exact_cursor_next takes it; every other lane point by point by its cursor (or NaN). */
+static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES], int left,
+                                  SOK3_R (*rows)[3][SOK3_BATCH_LANES])
+{
+    const SOK3_R nan = (SOK3_R)NAN;
+    SOK3_R z[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], mc[SOK3_BATCH_LANES], kc[SOK3_BATCH_LANES];
+    SOK3_R poly[SC_TERMS + 1][SOK3_BATCH_LANES], out[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    int far[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], neg[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    int flip[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], lane[SOK3_BATCH_LANES];
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
+        const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
+        lane[l] = vec[l] && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1 && cu->n == b->n && cu->left == left;
+        for (int j = 0; j < SOK3_EXACT_CHAINS && lane[l]; ++j)
+            lane[l] = SOK3_F(sok3_exact_finite_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt));
+        mc[l] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2; /* a left-out lane: harmless numbers, dropped */
+        kc[l] = lane[l] ? o->jp.kc : 1;
+        for (int i = 0; i <= SC_TERMS; ++i) poly[i][l] = lane[l] ? o->jp.poly[i] : 1;
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            z[j][l] = 0;
+            far[j][l] = neg[j][l] = flip[j][l] = 0;
+            if (lane[l])
+                SOK3_F(jacobi_reduce_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt), &o->jp, &z[j][l], &far[j][l],
+                                       &neg[j][l], &flip[j][l]);
+        }
+    }
+    SOK3_F(jacobi_lanes_)((const SOK3_R(*)[SOK3_BATCH_LANES])z, (const int(*)[SOK3_BATCH_LANES])far, mc, kc,
+                          (const SOK3_R(*)[SOK3_BATCH_LANES])poly, out);
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            SOK3_R p[3] = {nan, nan, nan};
+            if (b->status[l] == SOK3_OK) {
+                if (lane[l]) {
+                    const SOK3_R state[3] = {neg[j][l] ? -out[0][j][l] : out[0][j][l],
+                                             flip[j][l] ? -out[1][j][l] : out[1][j][l], out[2][j][l]};
+                    SOK3_R o3[3];
+                    SOK3_F(orbit_pi_)(&cu->orbit, state, o3);
+                    b->status[l] = SOK3_F(cursor_take_)(cu, state, o3, cu->n + 1, p);
+                } else {
+                    b->status[l] = SOK3_F(sok3_exact_cursor_next)(cu, p);
+                }
+            }
+            if (b->status[l] != SOK3_OK) p[0] = p[1] = p[2] = nan;
+            for (int i = 0; i < 3; ++i) rows[j][i][l] = p[i];
+        }
+    }
+}
+
 int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK3_R (*pi)[3][SOK3_BATCH_LANES])
 {
     if (!b || nsteps < 0 || (nsteps && !pi)) return SOK3_EINVAL;
@@ -362,8 +483,15 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
             if (vec[l] && lead < 0) lead = l;
         }
         const SOK3_F(sok3_exact_cursor) *L = lead >= 0 ? &b->lane[lead] : NULL;
-        const int aligned = L && LANE_(b->n + 1) == 0 && nsteps - k >= SOK3_EXACT_CHAINS &&
-                            !(L->left > 0 && L->left <= SOK3_EXACT_CHAINS);
+        const int whole = L && LANE_(b->n + 1) == 0 && nsteps - k >= SOK3_EXACT_CHAINS;
+        if (whole && L->left > 0 && L->left <= SOK3_EXACT_CHAINS) { /* a re-synchronising block */
+            SOK3_F(batch_resync_)(b, vec, L->left, pi + k);
+            k += SOK3_EXACT_CHAINS;
+            b->n += SOK3_EXACT_CHAINS;
+            lead = -1;
+            continue;
+        }
+        const int aligned = whole;
         if (!aligned) { /* one point of every lane by its cursor */
             for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
                 SOK3_R p[3] = {nan, nan, nan};

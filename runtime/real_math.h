@@ -7,7 +7,7 @@
  *
  *   SOK3_MODEL, SOK3_SYSTEM, SOK3_WS   the model, the system and the stepper workspace of the type
  *   SOK3_SQRT, SOK3_SIN, SOK3_COS, SOK3_ATAN2, SOK3_FABS, SOK3_TANH, SOK3_COSH, SOK3_SINH, SOK3_FMOD,
- *   SOK3_FLOOR
+ *   SOK3_FLOOR, SOK3_FMA
  *                         libm in the type: sqrt / sqrtl / libquadmath's sqrtq, ... (SUNDIALS'
  *                         SUNRsqrt), so libsok3 links libquadmath when binary128 exists. */
 #include <math.h>
@@ -31,6 +31,7 @@
 #undef SOK3_SINH
 #undef SOK3_FMOD
 #undef SOK3_FLOOR
+#undef SOK3_FMA
 
 #include "sok3/real.h"
 
@@ -45,6 +46,7 @@
 #define SOK3_SINH sinh
 #define SOK3_FMOD fmod
 #define SOK3_FLOOR floor
+#define SOK3_FMA fma
 #elif SOK3_THIS_REAL == SOK3_REAL_LONG
 #define SOK3_SQRT sqrtl
 #define SOK3_SIN sinl
@@ -56,6 +58,7 @@
 #define SOK3_SINH sinhl
 #define SOK3_FMOD fmodl
 #define SOK3_FLOOR floorl
+#define SOK3_FMA fmal
 #else
 #define SOK3_SQRT sqrtq
 #define SOK3_SIN sinq
@@ -67,6 +70,7 @@
 #define SOK3_SINH sinhq
 #define SOK3_FMOD fmodq
 #define SOK3_FLOOR floorq
+#define SOK3_FMA fmaq
 #endif
 
 #define SOK3_MODEL SOK3_F(sok3_model)

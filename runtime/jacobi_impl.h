@@ -1,0 +1,110 @@
+/* libsok3 (private): the pieces of sn, cn, dn(u | m) by the series of sc and its duplication
+ * (MATH 2a), written once for the scalar evaluation (elliptic_impl.h: sok3_jacobi,
+ * sok3_jacobi_at) and the exact-flow batch's re-synchronisation (exact_impl.h: every lane's
+ * points at once, the same bits). Included per type after real_math.h; the includer #undefs
+ * SC_TERMS, SC_RANGE and HALVINGS_MAX when done. */
+
+/* The per-lane helpers that a lane loop calls: inlined always, or the loop does not vectorise. */
+#ifndef SOK3_LANE_INLINE
+#if defined(__GNUC__)
+#define SOK3_LANE_INLINE static inline __attribute__((always_inline))
+#else
+#define SOK3_LANE_INLINE static inline
+#endif
+#endif
+
+/* The series of sc(z|m) is summed at z <= SC_RANGE with the terms j = 1..SC_TERMS (elliptic_impl.h's
+ * table has P_1..P_10): the first term left out is below u/4 (MATH 2a). */
+#undef SC_TERMS
+#undef SC_RANGE
+#undef HALVINGS_MAX
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define SC_TERMS 7
+#define SC_RANGE ((SOK3_R)1 / 8)
+#elif SOK3_THIS_REAL == SOK3_REAL_LONG
+#define SC_TERMS 8
+#define SC_RANGE ((SOK3_R)1 / 8)
+#else
+#define SC_TERMS 10
+#define SC_RANGE ((SOK3_R)1 / 32)
+#endif
+#define HALVINGS_MAX 64 /* far above what any argument of the type needs (MATH 2a) */
+
+/* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, p[j] =
+ * P_j(mc) (sok3_jacobi_par_init); pj(j) reads P_j, so that the batch reads its lane's. */
+#define SOK3_SC_SERIES_(z, pj)                                                                              \
+    do {                                                                                                  \
+        /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */                                                \
+        static const SOK3_R ratio_[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,  \
+                                        (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272, \
+                                        (SOK3_R)1 / 342, (SOK3_R)1 / 420};                                 \
+        const SOK3_R z2_ = (z) * (z);                                                                     \
+        SOK3_R sum_ = pj(SC_TERMS);                                                                       \
+        for (int j_ = SC_TERMS; j_ >= 2; --j_) sum_ = pj(j_ - 1) + z2_ * ratio_[j_ - 1] * sum_;           \
+        (z) = (z) * (1 + z2_ * ratio_[0] * sum_);                                                         \
+    } while (0)
+
+/* sc(2z) from T = sc(z): 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4) (DLMF 22.6.4-5 divided):
+ * sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */
+SOK3_LANE_INLINE SOK3_R SOK3_F(sc_double_)(SOK3_R t, SOK3_R mc)
+{
+    const SOK3_R t2 = t * t;
+    return 2 * t * SOK3_SQRT((1 + t2) * (1 + mc * t2)) / (1 - mc * t2 * t2);
+}
+
+/* x mod y for finite x >= 0 and y > 0: the exact remainder, so fmod's bits. With q =
+ * floor(x / y) the rounded quotient is the true integer part n or n + 1 (rounding is monotone), and
+ * x - q y, a multiple of y's last place below 2y in magnitude, is exact in one fma; for n + 1 it
+ * is in [-y, 0), and adding y is exact too. Quotients beyond the type's integers go to fmod, which
+ * is slow there (glibc's takes ~50 ns at x / y ~ 1e4). */
+static inline SOK3_R SOK3_F(reduce_mod_)(SOK3_R x, SOK3_R y)
+{
+    const SOK3_R q = SOK3_FLOOR(x / y);
+    if (!(q < 1 / SOK3_EPS)) return SOK3_FMOD(x, y);
+    const SOK3_R r = SOK3_FMA(-q, y, x);
+    return r < 0 ? r + y : r;
+}
+
+/* u to the argument z of sc: x = |u| reduced to [0, K] by exact operations for the computed K
+ * (reduce_mod_, Sterbenz; MATH 2a), below pi/4 <= K/2 not at all (and K unused, k = 0); then z = x
+ * (far = 0) or K - x (far = 1, x > K/2). neg, flip: sn and cn change sign. For 0 < mc < 1 and
+ * finite u. */
+static inline void SOK3_F(jacobi_reduce_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) * jp, SOK3_R *z, int *far, int *neg,
+                                          int *flip)
+{
+    SOK3_R x = SOK3_FABS(u), k = 0;
+    *neg = u < 0;
+    *flip = 0;
+    if (!(x <= SOK3_K(3.141592653589793238462643383279502884197) / 4)) {
+        k = jp->k;
+        x = SOK3_F(reduce_mod_)(x, 4 * k);
+        if (x > 2 * k) { /* sn(4K - x) = -sn x */
+            x = 4 * k - x;
+            *neg = !*neg;
+        }
+        if (x > k) { /* cn(2K - x) = -cn x */
+            x = 2 * k - x;
+            *flip = 1;
+        }
+    }
+    *far = !(k == 0 || x <= k / 2);
+    *z = *far ? k - x : x;
+}
+
+/* sn, cn, dn from t = sc(z): z = x (near) or z = K - x (far: sn(K - v) = cd v, cn(K - v) = k' sd v,
+ * dn(K - v) = k' nd v, DLMF Table 22.4.3); kc = k'. */
+SOK3_LANE_INLINE void SOK3_F(jacobi_near_)(SOK3_R t, SOK3_R mc, SOK3_R *s, SOK3_R *c, SOK3_R *d)
+{
+    const SOK3_R t2 = t * t;
+    *c = 1 / SOK3_SQRT(1 + t2);
+    *s = t * *c;
+    *d = SOK3_SQRT((1 + mc * t2) / (1 + t2));
+}
+
+SOK3_LANE_INLINE void SOK3_F(jacobi_far_)(SOK3_R t, SOK3_R mc, SOK3_R kc, SOK3_R *s, SOK3_R *c, SOK3_R *d)
+{
+    const SOK3_R t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
+    *s = r;
+    *c = kc * t * r;
+    *d = kc * SOK3_SQRT((1 + t2) / (1 + mc * t2));
+}
