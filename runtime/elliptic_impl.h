@@ -62,14 +62,12 @@ static void SOK3_F(sc_polys_)(SOK3_R mc, SOK3_R p[SC_TERMS + 1])
  * duplications (sc_double_). */
 static SOK3_R SOK3_F(sc_)(SOK3_R x, SOK3_R mc, const SOK3_R p[SC_TERMS + 1])
 {
-    int n = 0;
-    while (x > SC_RANGE && n < HALVINGS_MAX) {
-        x /= 2;
-        ++n;
-    }
-#define P_(j) p[j]
-    SOK3_SC_SERIES_(x, P_);
-#undef P_
+    int n;
+    x = SOK3_F(sc_halve_)(x, &n);
+    const SOK3_R x2 = x * x;
+    SOK3_R sum = p[SC_TERMS];
+    for (int j = SC_TERMS; j >= 2; --j) sum = SOK3_F(sc_term_)(sum, p[j - 1], x2, j);
+    x = SOK3_F(sc_last_)(sum, x, x2);
     for (int i = 0; i < n; ++i) x = SOK3_F(sc_double_)(x, mc);
     return x;
 }
@@ -186,7 +184,6 @@ SOK3_R SOK3_F(sok3_ellipf)(SOK3_R phi, SOK3_R mc)
 #undef INF_
 #undef AGM_MAX
 #undef HALVINGS_MAX
-#undef SOK3_SC_SERIES_
 #undef DUPLICATIONS_MAX
 #undef SC_TERMS
 #undef SC_RANGE

@@ -316,26 +316,24 @@ int SOK3_F(sok3_exact_batch_init)(SOK3_F(sok3_exact_batch) * b, const SOK3_SYSTE
 
 /* The lanes' constants of batch_blocks_: the orbit's m, mc, the stride's S, C, E, and alpha,
  * gamma, delta; and which of them each component of Pi takes (ax[i][l]: 0 alpha s, 1 gamma c,
- * 2 delta d, as i is the lane's o, q or p), a real so that the select is one vector blend. */
+ * 2 delta d, as i is the lane's o, q or p), a real so that the select is one vector blend. When
+ * every lane on the vectors has the same axes (an ensemble's usual case), uniform = 1 and o, q, p
+ * are theirs: the components are stored without a select, which costs about as much as the step. */
 typedef struct {
     SOK3_R k[8][SOK3_BATCH_LANES];
     SOK3_R ax[3][SOK3_BATCH_LANES];
+    int uniform, o, q, p;
 } SOK3_F(batch_consts_);
 
-/* Up to `blocks` blocks of SOK3_EXACT_CHAINS points of every lane: chain j of lane l moved by
- * lane l's stride (exact_add_lane_, so the same bits as the lane's cursor) and Pi written
- * lane-minor, block after block while every lane's points are finite. sn, cn, dn stay within
- * [-1.5, 1.5] after the renormalisation, so Pi is finite when they are. Returns the number of
- * blocks done; when it is less than `blocks`, the next block had a lane with a non-finite point:
- * its rows are written, fine[l] says which lanes' were finite, and sc holds those lanes' chains
- * after the block and the others' at its start. restrict: the arrays do not overlap, which lets GCC vectorise; one clone per
- * vector width, chosen at run time. */
-SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
-                                                    const SOK3_F(batch_consts_) *restrict kc,
-                                                    SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
-                                                    int *restrict fine)
+/* batch_blocks_'s loop, for one way of writing Pi (uniform: a constant, so that each way is its
+ * own loop). */
+SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
+                                                 const SOK3_F(batch_consts_) *restrict kc,
+                                                 SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
+                                                 int *restrict fine, const int uniform)
 {
     SOK3_R nx[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    const int o = kc->o, q = kc->q, p = kc->p;
     for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
         SOK3_R sum[SOK3_BATCH_LANES];
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) sum[l] = 0;
@@ -348,7 +346,13 @@ SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_E
                 nx[2][j][l] = d;
                 sum[l] += s + c + d;
                 const SOK3_R po = kc->k[5][l] * s, pq = kc->k[6][l] * c, pp = kc->k[7][l] * d;
-                for (int i = 0; i < 3; ++i) pi[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+                if (uniform) {
+                    pi[j][o][l] = po;
+                    pi[j][q][l] = pq;
+                    pi[j][p][l] = pp;
+                } else {
+                    for (int i = 0; i < 3; ++i) pi[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+                }
             }
         int all = 1;
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) all &= sum[l] - sum[l] == 0;
@@ -365,56 +369,56 @@ SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_E
     return blocks;
 }
 
-/* sn, cn, dn (before the signs of the reduction) of SOK3_EXACT_CHAINS points of every lane at
- * once: z, far from jacobi_reduce_, the lane's mc, k' and P_j(mc) (poly[j][l]); sok3_jacobi_at's
- * pieces in its order, a lane's halvings and duplications counted lane by lane and the branch
- * selected, so every point has its scalar bits. */
-SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R (*restrict z)[SOK3_BATCH_LANES],
-                                                    const int (*restrict far)[SOK3_BATCH_LANES],
-                                                    const SOK3_R *restrict mc, const SOK3_R *restrict kc,
-                                                    const SOK3_R (*restrict poly)[SOK3_BATCH_LANES],
-                                                    SOK3_R (*restrict out)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES])
+/* Up to `blocks` blocks of SOK3_EXACT_CHAINS points of every lane: chain j of lane l moved by
+ * lane l's stride (exact_add_lane_, so the same bits as the lane's cursor) and Pi written
+ * lane-minor, block after block while every lane's points are finite. sn, cn, dn stay within
+ * [-1.5, 1.5] after the renormalisation, so Pi is finite when they are. Returns the number of
+ * blocks done; when it is less than `blocks`, the next block had a lane with a non-finite point:
+ * its rows are written, fine[l] says which lanes' were finite, and sc holds those lanes' chains
+ * after the block and the others' at its start. restrict: the arrays do not overlap, which lets
+ * GCC vectorise; one clone per vector width, chosen at run time. */
+SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
+                                                    const SOK3_F(batch_consts_) *restrict kc,
+                                                    SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
+                                                    int *restrict fine)
 {
-    SOK3_R x[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
-    int n[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], nmax = 0;
-    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            x[j][l] = z[j][l];
-            n[j][l] = 0;
-        }
-    for (int h = 0; h < HALVINGS_MAX; ++h) { /* sc_'s halvings */
-        int any = 0;
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-            for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-                const int a = x[j][l] > SC_RANGE;
-                x[j][l] = a ? x[j][l] / 2 : x[j][l];
-                n[j][l] += a;
-                any |= a;
-            }
-        if (!any) break;
+    return kc->uniform ? SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 1)
+                       : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0);
+}
+
+/* sn, cn, dn (before the signs of the reduction) of SOK3_EXACT_CHAINS points of every lane at
+ * once: x, n from sc_halve_ of jacobi_reduce_'s z, far from jacobi_reduce_ (0 or 1), the lane's mc,
+ * k' and P_j(mc) (poly[j][l]); sok3_jacobi_at's pieces in its order, a lane's duplications
+ * counted lane by lane and the branch selected, so every point has its scalar bits. Every array
+ * is of reals, one vector wide (n, far: small integers, exact). */
+#define JL_ (SOK3_EXACT_CHAINS * SOK3_BATCH_LANES)
+SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict xh, const SOK3_R *restrict n,
+                                                    const SOK3_R *restrict far, const SOK3_R *restrict mc,
+                                                    const SOK3_R *restrict kc, const SOK3_R (*restrict poly)[JL_],
+                                                    SOK3_R (*restrict out)[JL_])
+{
+    /* point i = j SOK3_BATCH_LANES + l flat, the lane's numbers repeated per chain: loops GCC
+     * vectorises as loops (nested lane loops it unrolls first, and then does not) */
+    SOK3_R x[JL_], x2[JL_], sum[JL_], nmax = 0;
+    for (int i = 0; i < JL_; ++i) {
+        nmax = n[i] > nmax ? n[i] : nmax;
+        x[i] = xh[i];
+        x2[i] = x[i] * x[i];
+        sum[i] = poly[SC_TERMS][i];
     }
-    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            nmax = n[j][l] > nmax ? n[j][l] : nmax;
-            SOK3_R v = x[j][l];
-#define P_(i) poly[i][l]
-            SOK3_SC_SERIES_(v, P_);
-#undef P_
-            x[j][l] = v;
-        }
-    for (int i = 0; i < nmax; ++i) /* its duplications */
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-            for (int l = 0; l < SOK3_BATCH_LANES; ++l)
-                x[j][l] = i < n[j][l] ? SOK3_F(sc_double_)(x[j][l], mc[l]) : x[j][l];
-    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            SOK3_R s0, c0, d0, s1, c1, d1;
-            SOK3_F(jacobi_near_)(x[j][l], mc[l], &s0, &c0, &d0);
-            SOK3_F(jacobi_far_)(x[j][l], mc[l], kc[l], &s1, &c1, &d1);
-            out[0][j][l] = far[j][l] ? s1 : s0;
-            out[1][j][l] = far[j][l] ? c1 : c0;
-            out[2][j][l] = far[j][l] ? d1 : d0;
-        }
+    for (int t = SC_TERMS; t >= 2; --t) /* its series */
+        for (int i = 0; i < JL_; ++i) sum[i] = SOK3_F(sc_term_)(sum[i], poly[t - 1][i], x2[i], t);
+    for (int i = 0; i < JL_; ++i) x[i] = SOK3_F(sc_last_)(sum[i], x[i], x2[i]);
+    for (int h = 0; h < nmax; ++h) /* its duplications */
+        for (int i = 0; i < JL_; ++i) x[i] = h < n[i] ? SOK3_F(sc_double_)(x[i], mc[i]) : x[i];
+    for (int i = 0; i < JL_; ++i) {
+        SOK3_R s0, c0, d0, s1, c1, d1;
+        SOK3_F(jacobi_near_)(x[i], mc[i], &s0, &c0, &d0);
+        SOK3_F(jacobi_far_)(x[i], mc[i], kc[i], &s1, &c1, &d1);
+        out[0][i] = far[i] != 0 ? s1 : s0;
+        out[1][i] = far[i] != 0 ? c1 : c0;
+        out[2][i] = far[i] != 0 ? d1 : d0;
+    }
 }
 
 /* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS, evaluated directly) of every
@@ -425,9 +429,8 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
                                   SOK3_R (*rows)[3][SOK3_BATCH_LANES])
 {
     const SOK3_R nan = (SOK3_R)NAN;
-    SOK3_R z[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], mc[SOK3_BATCH_LANES], kc[SOK3_BATCH_LANES];
-    SOK3_R poly[SC_TERMS + 1][SOK3_BATCH_LANES], out[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
-    int far[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], neg[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
+    SOK3_R xh[JL_], nh[JL_], farr[JL_], mc[JL_], kc[JL_], poly[SC_TERMS + 1][JL_], out[3][JL_];
+    int far, neg[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
     int flip[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], lane[SOK3_BATCH_LANES];
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
@@ -435,27 +438,34 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
         lane[l] = vec[l] && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1 && cu->n == b->n && cu->left == left;
         for (int j = 0; j < SOK3_EXACT_CHAINS && lane[l]; ++j)
             lane[l] = SOK3_F(sok3_exact_finite_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt));
-        mc[l] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2; /* a left-out lane: harmless numbers, dropped */
-        kc[l] = lane[l] ? o->jp.kc : 1;
-        for (int i = 0; i <= SC_TERMS; ++i) poly[i][l] = lane[l] ? o->jp.poly[i] : 1;
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            z[j][l] = 0;
-            far[j][l] = neg[j][l] = flip[j][l] = 0;
-            if (lane[l])
-                SOK3_F(jacobi_reduce_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt), &o->jp, &z[j][l], &far[j][l],
+            const int f = j * SOK3_BATCH_LANES + l; /* the flat point of jacobi_lanes_ */
+            mc[f] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2; /* a left-out lane: harmless numbers, dropped */
+            kc[f] = lane[l] ? o->jp.kc : 1;
+            for (int i = 0; i <= SC_TERMS; ++i) poly[i][f] = lane[l] ? o->jp.poly[i] : 1;
+            SOK3_R z = 0;
+            int n = 0;
+            far = neg[j][l] = flip[j][l] = 0;
+            if (lane[l]) {
+                SOK3_F(jacobi_reduce_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt), &o->jp, &z, &far,
                                        &neg[j][l], &flip[j][l]);
+                z = SOK3_F(sc_halve_)(z, &n);
+            }
+            xh[f] = z;
+            nh[f] = (SOK3_R)n;
+            farr[f] = (SOK3_R)far;
         }
     }
-    SOK3_F(jacobi_lanes_)((const SOK3_R(*)[SOK3_BATCH_LANES])z, (const int(*)[SOK3_BATCH_LANES])far, mc, kc,
-                          (const SOK3_R(*)[SOK3_BATCH_LANES])poly, out);
+    SOK3_F(jacobi_lanes_)(xh, nh, farr, mc, kc, (const SOK3_R(*)[JL_])poly, out);
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             SOK3_R p[3] = {nan, nan, nan};
             if (b->status[l] == SOK3_OK) {
                 if (lane[l]) {
-                    const SOK3_R state[3] = {neg[j][l] ? -out[0][j][l] : out[0][j][l],
-                                             flip[j][l] ? -out[1][j][l] : out[1][j][l], out[2][j][l]};
+                    const int f = j * SOK3_BATCH_LANES + l;
+                    const SOK3_R state[3] = {neg[j][l] ? -out[0][f] : out[0][f], flip[j][l] ? -out[1][f] : out[1][f],
+                                             out[2][f]};
                     SOK3_R o3[3];
                     SOK3_F(orbit_pi_)(&cu->orbit, state, o3);
                     b->status[l] = SOK3_F(cursor_take_)(cu, state, o3, cu->n + 1, p);
@@ -468,6 +478,8 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
         }
     }
 }
+
+#undef JL_
 
 int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK3_R (*pi)[3][SOK3_BATCH_LANES])
 {
@@ -505,7 +517,7 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
         }
         /* the vectors: the lanes' constants and chains side by side (a left-out lane gets harmless
          * ones and its results are dropped) */
-        SOK3_F(batch_consts_) kc;
+        SOK3_F(batch_consts_) kc = {.uniform = -1, .o = 0, .q = 1, .p = 2};
         SOK3_R sc[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
             const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
@@ -519,6 +531,14 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
             kc.k[6][l] = vec[l] ? o->gamma : 1;
             kc.k[7][l] = vec[l] ? o->delta : 1;
             for (int i = 0; i < 3; ++i) kc.ax[i][l] = !vec[l] || i == o->o ? 0 : i == o->q ? 1 : 2;
+            if (vec[l] && kc.uniform < 0) { /* the first lane on the vectors sets the axes */
+                kc.uniform = 1;
+                kc.o = o->o;
+                kc.q = o->q;
+                kc.p = o->p;
+            } else if (vec[l] && (o->o != kc.o || o->q != kc.q)) {
+                kc.uniform = 0;
+            }
             for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
                 sc[0][j][l] = vec[l] ? cu->chain[0][j] : 0;
                 sc[1][j][l] = vec[l] ? cu->chain[1][j] : 1;

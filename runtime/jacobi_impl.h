@@ -31,18 +31,33 @@
 #define HALVINGS_MAX 64 /* far above what any argument of the type needs (MATH 2a) */
 
 /* sc(z|m) for 0 <= z <= SC_RANGE by its Maclaurin series sum P_j(mc) z^(2j+1) / (2j+1)!, p[j] =
- * P_j(mc) (sok3_jacobi_par_init); pj(j) reads P_j, so that the batch reads its lane's. */
-#define SOK3_SC_SERIES_(z, pj)                                                                              \
-    do {                                                                                                  \
-        /* 1/((2j)(2j+1)), j = 1..10: (2j-1)! / (2j+1)! */                                                \
-        static const SOK3_R ratio_[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,  \
-                                        (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272, \
-                                        (SOK3_R)1 / 342, (SOK3_R)1 / 420};                                 \
-        const SOK3_R z2_ = (z) * (z);                                                                     \
-        SOK3_R sum_ = pj(SC_TERMS);                                                                       \
-        for (int j_ = SC_TERMS; j_ >= 2; --j_) sum_ = pj(j_ - 1) + z2_ * ratio_[j_ - 1] * sum_;           \
-        (z) = (z) * (1 + z2_ * ratio_[0] * sum_);                                                         \
-    } while (0)
+ * P_j(mc) (sok3_jacobi_par_init), by Horner's rule in z^2: sum = P_SC_TERMS, then
+ * sum = sc_term_(sum, P_(j-1), z^2, j) for j = SC_TERMS .. 2, and sc = sc_last_(sum, z, z^2); in
+ * these pieces so that the batch runs the rule over lanes. 1/((2j)(2j+1)) = (2j-1)! / (2j+1)!. */
+static const SOK3_R SOK3_F(sc_ratio_)[] = {(SOK3_R)1 / 6,   (SOK3_R)1 / 20,  (SOK3_R)1 / 42,  (SOK3_R)1 / 72,
+                                          (SOK3_R)1 / 110, (SOK3_R)1 / 156, (SOK3_R)1 / 210, (SOK3_R)1 / 272,
+                                          (SOK3_R)1 / 342, (SOK3_R)1 / 420};
+
+SOK3_LANE_INLINE SOK3_R SOK3_F(sc_term_)(SOK3_R sum, SOK3_R pj1, SOK3_R z2, int j)
+{
+    return pj1 + z2 * SOK3_F(sc_ratio_)[j - 1] * sum;
+}
+
+SOK3_LANE_INLINE SOK3_R SOK3_F(sc_last_)(SOK3_R sum, SOK3_R z, SOK3_R z2)
+{
+    return z * (1 + z2 * SOK3_F(sc_ratio_)[0] * sum);
+}
+
+/* x / 2^n <= SC_RANGE for the least n (at most HALVINGS_MAX): sc_'s start, also the batch's. */
+static inline SOK3_R SOK3_F(sc_halve_)(SOK3_R x, int *n)
+{
+    *n = 0;
+    while (x > SC_RANGE && *n < HALVINGS_MAX) {
+        x /= 2;
+        ++*n;
+    }
+    return x;
+}
 
 /* sc(2z) from T = sc(z): 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4) (DLMF 22.6.4-5 divided):
  * sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */

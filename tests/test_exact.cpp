@@ -531,6 +531,12 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
     std::fprintf(stderr, "[exact] batch: %d elliptic lanes, %d refused (blow-up), 1 degenerate: every lane equals its cursor\n",
                  elliptic, blowups);
     cr_expect(elliptic >= 3 && blowups >= 1, "the draws covered %d elliptic lanes and %d blow-ups", elliptic, blowups);
+    // lanes with different axes: the batch's select of Pi's components, not only its uniform path
+    int axes = 0;
+    for (int l = 0; l < 7; ++l)
+        if (b.status[l] == SOK3_OK && b.lane[l].orbit.kind == SOK3_ORBIT_ELLIPTIC)
+            axes |= 1 << (3 * b.lane[l].orbit.o + b.lane[l].orbit.q);
+    cr_expect(__builtin_popcount(static_cast<unsigned>(axes)) >= 2, "the elliptic lanes share one set of axes");
 }
 
 // A lane that fails on the vectors (white box: one of its chains is made NaN, as an overflow
