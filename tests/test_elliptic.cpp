@@ -51,7 +51,7 @@ const cln::float_format_t fmt = cln::float_format(70);
 
 // The API of one type.
 template <class R> struct api;
-#define SOK3_TEST_API(R, S, NAME, EPS, MAX, TRUE_MIN, SIN, COS, SQRT, TANH, COSH)                  \
+#define SOK3_TEST_API(R, S, NAME, EPS, MAX, TRUE_MIN, SIN, COS, SQRT, TANH, COSH, FMOD)            \
     template <> struct api<R> {                                                                     \
         static const char *name() { return NAME; }                                                  \
         static R u() { return (EPS) / 2; }                                                          \
@@ -69,10 +69,11 @@ template <class R> struct api;
         static R sqrt(R x) { return SQRT(x); }                                                      \
         static R tanh(R x) { return TANH(x); }                                                      \
         static R cosh(R x) { return COSH(x); }                                                      \
+        static R fmod(R x, R y) { return FMOD(x, y); }                                              \
     };
-SOK3_TEST_API(double, , "double", DBL_EPSILON, DBL_MAX, DBL_TRUE_MIN, std::sin, std::cos, std::sqrt, std::tanh, std::cosh)
-SOK3_TEST_API(long double, _l, "long double", LDBL_EPSILON, LDBL_MAX, LDBL_TRUE_MIN, sinl, cosl, sqrtl, tanhl, coshl)
-SOK3_TEST_API(quad, _q, "binary128", (quad)std::ldexp(1.0, -112), ldexpq(2 - ldexpq(1, -112), 16383), ldexpq(1, -16494), sinq, cosq, sqrtq, tanhq, coshq)
+SOK3_TEST_API(double, , "double", DBL_EPSILON, DBL_MAX, DBL_TRUE_MIN, std::sin, std::cos, std::sqrt, std::tanh, std::cosh, std::fmod)
+SOK3_TEST_API(long double, _l, "long double", LDBL_EPSILON, LDBL_MAX, LDBL_TRUE_MIN, sinl, cosl, sqrtl, tanhl, coshl, fmodl)
+SOK3_TEST_API(quad, _q, "binary128", (quad)std::ldexp(1.0, -112), ldexpq(2 - ldexpq(1, -112), 16383), ldexpq(1, -16494), sinq, cosq, sqrtq, tanhq, coshq, fmodq)
 
 template <class R> bool isnan_(R x) { return x != x; }
 template <class R> bool isinf_(R x) { return x - x != 0 && x == x; }
@@ -418,11 +419,27 @@ template <class R> void prepared()
         }
     }
     cr_expect(n == (int)(mcs.size() * us.size()));
+    // The reduction modulo 4K is exact, libm's fmod's value: sn, cn, dn at u > 0 are those at
+    // fmod(u, 4K) bit for bit (below 4K nothing more is reduced), for u from one period to far
+    // beyond the fma's integer quotients.
+    int m = 0;
+    for (int i = 0; i < 400; ++i) {
+        const R mc = (R)std::pow(10.0, sok3_rng_uniform(&seed, -12, -0.01));
+        const R u = (R)std::pow(10.0, sok3_rng_uniform(&seed, 0.5, i % 4 == 0 ? 30 : 7));
+        R a[3], b[3];
+        api<R>::jacobi(u, mc, &a[0], &a[1], &a[2]);
+        api<R>::jacobi(api<R>::fmod(u, 4 * api<R>::k(mc)), mc, &b[0], &b[1], &b[2]);
+        for (int j = 0; j < 3; ++j)
+            cr_expect(a[j] == b[j] && (a[j] != 0 || (1 / a[j] > 0) == (1 / b[j] > 0)),
+                      "%s: jacobi(%g, mc = %g) value %d differs from that at fmod(u, 4K)", t, (double)u, (double)mc, j);
+        ++m;
+    }
+    cr_expect(m == 400);
 }
 
 }  // namespace
 
-Test(elliptic, jacobi_at_a_prepared_parameter_gives_the_bits_of_jacobi)
+Test(elliptic, jacobi_at_a_prepared_parameter_gives_the_bits_of_jacobi_and_reduces_as_fmod)
 {
     prepared<double>();
     prepared<long double>();
