@@ -375,10 +375,12 @@ int main(int argc, char **argv)
     }
     printf("paper_s4, T = 30, error (53) against the reference %s; median of %d batches\n\n", reference, repeats);
     printf("%-34s %8s %12s %10s %12s\n", "method", "dt", "ns/step", "iter/step", "error");
+    double ls_batch6 = -1; /* the batched Lewis-Simo at dt = 2^-6, for the targets */
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
         for (int k = 0; k < NKINDS; ++k) {
             result r = measure((enum kind)k, k == LS_PAR || k == LS_BATCH || k == MK_PAR || k == EXACT_PAR ? &par : spec->system, spec->pi0, ref, dt, repeats);
+            if (k == LS_BATCH && e == 6 && r.ok) ls_batch6 = r.ns_per_step;
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
             else
@@ -398,12 +400,19 @@ int main(int argc, char **argv)
         {"the walk alone, resync 64 (the default)", 8 * PART_ROWS, 1, SOK3_EXACT_RESYNC},
         {"the walk alone, resync 0 (never)", 8 * PART_ROWS, 1, 0},
     };
+    double part[sizeof parts / sizeof parts[0]];
     for (size_t i = 0; i < sizeof parts / sizeof parts[0]; ++i) {
-        const double ns = part_ns(spec, parts[i].n, parts[i].walk_on, parts[i].resync, repeats);
+        const double ns = part[i] = part_ns(spec, parts[i].n, parts[i].walk_on, parts[i].resync, repeats);
         if (ns < 0)
             printf("  %-50s %12s\n", parts[i].what, "failed");
         else
             printf("  %-50s %12.1f%s\n", parts[i].what, ns, parts[i].n ? " ns per trajectory-step" : "");
     }
+    /* the targets of the ensembles' issue, per trajectory-step on one core */
+    printf("\ntargets (per trajectory-step, one core):\n");
+    printf("  batched exact flow <= 2 ns: T = 30 with set-up %.1f ns, the walk alone %.1f ns: %s\n", part[1], part[2],
+           part[1] >= 0 && part[1] <= 2 ? "met" : "not met (bench_floor prints the floor of the addition step)");
+    printf("  batched Lewis-Simo <= 20 ns: %.1f ns at dt = 2^-6: %s\n", ls_batch6,
+           ls_batch6 >= 0 && ls_batch6 <= 20 ? "met" : "not met");
     return 0;
 }
