@@ -1,6 +1,7 @@
 /* The batched Lewis-Simo step for one real type (sok3/batch.h); included by steppers.c once per
  * type right after steppers_impl.h, whose static rules it calls (predict_, check_args_,
- * continues_, uses_history_, newton_bound_accepts_, commit_ and newton_step_ itself), so that
+ * continues_, uses_history_, system_scales_of_, step_scales_lane_, ls_fused_outcome_, commit_ and
+ * newton_step_ itself), so that
  * every lane runs the single step's own code and expressions: the same bits by construction,
  * checked by tests/test_batch.c. What differs is only the order of work: the lanes' Newton
  * iterations run together on the batched ls_newton kernel, a lane that has converged or failed
@@ -33,20 +34,12 @@ int SOK3_F(sok3_lewis_simo_batch_init)(SOK3_F(sok3_lewis_simo_batch) * b, const 
         b->model = m;
         if (first < 0) first = l;
         SOK3_F(sok3_batch_par_set)(m, &b->par[0][0], l, s->par);
-        /* the system's constants of step_scales_of_, computed as it computes them */
-        SOK3_R sigma = 0, k = 0, gamma = 0;
-        for (int i = 0; i < 3; ++i) {
-            const SOK3_R si = 1 / SOK3_F(abs_)(s->sdiag[i]);
-            const SOK3_R ak = SOK3_F(abs_)(s->kdiag[i]);
-            const SOK3_R ag = SOK3_F(abs_)(s->gdiag[i]) / 4;
-            b->sinv[i][l] = si;
-            sigma = si > sigma ? si : sigma;
-            k = ak > k ? ak : k;
-            gamma = ag > gamma ? ag : gamma;
-        }
-        b->sigma[l] = sigma;
-        b->k[l] = k;
-        b->gamma[l] = gamma;
+        /* the system's part of step_scales_of_, once */
+        const SOK3_F(system_scales_) sc = SOK3_F(system_scales_of_)(s);
+        for (int i = 0; i < 3; ++i) b->sinv[i][l] = sc.si[i];
+        b->sigma[l] = sc.sigma;
+        b->k[l] = sc.k;
+        b->gamma[l] = sc.gamma;
     }
     if (first < 0) return SOK3_EINVAL;
     /* an inactive lane computes with the first lane's numbers (ordinary arithmetic), unused */
@@ -61,86 +54,51 @@ int SOK3_F(sok3_lewis_simo_batch_init)(SOK3_F(sok3_lewis_simo_batch) * b, const 
     return SOK3_OK;
 }
 
-/* The lanes of one step: x the iterate, p = pi_n, the stopping rules' scales, the lane's state
- * (live: still iterating; rc: its outcome so far; iters: its iterations), the accepted next. */
+/* The lanes of one step: x the iterate, p = pi_n, y, nx and det the kernel's outputs, the
+ * stopping rules' scales, the lane's state (run: stepped; live: still iterating; rc: its outcome
+ * so far; iters: its iterations), the accepted next. */
 typedef struct {
     SOK3_R x[3][LANES], p[3][LANES], y[4][LANES], nx[4][LANES], det[LANES], next[4][LANES];
     SOK3_R xo[3][LANES], no[4][LANES]; /* the iteration's x and next, copied back after it */
-    SOK3_R tol[LANES], xscale[LANES], xtol[LANES], target[LANES], k1[LANES], k2[LANES];
+    SOK3_R tol[LANES], xtol[LANES], target[LANES], k1[LANES], k2[LANES];
     int run[LANES], live[LANES], rc[LANES], iters[LANES], maxit[LANES];
 } SOK3_F(batch_lanes_);
 
-/* The Newton iteration of every running lane (newton_step_'s loop for NEWTON_LS with the fused
- * kernel, lane by lane: its expressions in its order), the lanes as vectors. */
+/* The Newton iteration of every running lane, up to kmax iterations (newton_step_'s loop for
+ * NEWTON_LS with the fused kernel, lane by lane: step_scales_lane_ and ls_fused_outcome_), the
+ * lanes as vectors. */
 SOK3_BATCH_CLONES
-static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R dt, SOK3_F(batch_lanes_) * restrict s)
+static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R dt, int kmax, SOK3_F(batch_lanes_) * restrict s)
 {
-    int kmax = 0;
-    /* step_scales_of_ lane by lane, its system-only constants from sok3_lewis_simo_batch_init */
     for (int l = 0; l < LANES; ++l) {
-        SOK3_R xscale = 0, pin = 0;
-        for (int i = 0; i < 3; ++i) {
-            const SOK3_R v = SOK3_F(abs_)(dt * s->p[i][l]) * b->sinv[i][l];
-            const SOK3_R ap = SOK3_F(abs_)(s->p[i][l]);
-            xscale = v > xscale ? v : xscale;
-            pin = ap > pin ? ap : pin;
-        }
-        const SOK3_R xtol = s->tol[l] * xscale;
-        s->xscale[l] = xscale;
-        s->xtol[l] = xtol;
-        s->target[l] = SOK3_EPS / 2 * xscale < xtol ? SOK3_EPS / 2 * xscale : xtol;
-        s->k1[l] = SOK3_F(abs_)(dt) * b->sigma[l] * b->k[l] * pin;
-        s->k2[l] = s->k1[l] * b->k[l];
+        const SOK3_F(system_scales_) sc = {{b->sinv[0][l], b->sinv[1][l], b->sinv[2][l]}, b->sigma[l], b->k[l], b->gamma[l]};
+        const SOK3_R pl[3] = {s->p[0][l], s->p[1][l], s->p[2][l]};
+        const SOK3_F(step_scales_) c = SOK3_F(step_scales_lane_)(&sc, s->tol[l], dt, pl);
+        s->xtol[l] = c.xtol;
+        s->target[l] = c.target;
+        s->k1[l] = c.k1;
+        s->k2[l] = c.k2;
         s->live[l] = s->run[l];
         s->rc[l] = SOK3_ENOCONV;
         s->iters[l] = 0;
-        if (s->run[l] && s->maxit[l] > kmax) kmax = s->maxit[l];
     }
     for (int k = 1; k <= kmax; ++k) {
         b->model->ls_newton_batch(&b->par[0][0], &s->x[0][0], &s->p[0][0], dt, &s->y[0][0], &s->nx[0][0], s->det);
         int any = 0;
         for (int l = 0; l < LANES; ++l) {
-            const int on = s->live[l], mx = s->maxit[l];
-            const SOK3_R det = s->det[l], y0 = s->y[0][l], y1 = s->y[1][l], y2 = s->y[2][l], y3 = s->y[3][l];
-            /* check_det_, branch-free (the lanes are vector lanes): NaN, else positive or the pole */
-            const int dnan = det != det, dpos = det > 0;
-            const int dcode = dnan * SOK3_ENONFINITE + (1 - dnan) * (1 - dpos) * SOK3_ESINGULAR;
-            const SOK3_R inv = 1 / y3;
-            const SOK3_R xnew0 = y0 * inv, xnew1 = y1 * inv, xnew2 = y2 * inv;
-            const SOK3_R dx0 = s->x[0][l] - xnew0, dx1 = s->x[1][l] - xnew1, dx2 = s->x[2][l] - xnew2;
-            const int finite = BFINITE_(dx0 + dx1 + dx2);
-            const int yfin = BFINITE_(y0) & BFINITE_(y1) & BFINITE_(y2) & BFINITE_(y3);
-            const int ycode = yfin * SOK3_ENOCONV /* singular Jacobian */ + (1 - yfin) * SOK3_ENONFINITE;
-            /* |x|_inf and |dx|_inf in newton_step_'s order (a NaN never wins: then !finite) */
-            const SOK3_R ax0 = SOK3_F(abs_)(s->x[0][l]), ax1 = SOK3_F(abs_)(s->x[1][l]), ax2 = SOK3_F(abs_)(s->x[2][l]);
-            const SOK3_R ad0 = SOK3_F(abs_)(dx0), ad1 = SOK3_F(abs_)(dx1), ad2 = SOK3_F(abs_)(dx2);
-            SOK3_R xn = ax0 > 0 ? ax0 : 0, n = ad0 > 0 ? ad0 : 0;
-            xn = ax1 > xn ? ax1 : xn;
-            n = ad1 > n ? ad1 : n;
-            xn = ax2 > xn ? ax2 : xn;
-            n = ad2 > n ? ad2 : n;
-            /* newton_bound_accepts_, its expressions written out, every condition evaluated */
-            const SOK3_R kk = b->k[l], gamma = b->gamma[l], k1 = s->k1[l], k2 = s->k2[l];
-            const SOK3_R rho = 2 * n, a = 2 * kk * (xn + rho);
-            const SOK3_R dlo = det - 3 * gamma * (2 * xn * rho + rho * rho);
-            const SOK3_R e = dlo + (a / 2 + a * a / 4), e2 = e * e;
-            const SOK3_R p = dlo * dlo - k1 * e2;
-            const SOK3_R lhs = 4 * k2 * e2 * e * n, rhs = p * dlo;
-            const int bound = (k2 > 0) & (dlo > 0) & (2 * p >= dlo * dlo) & (lhs <= rhs) & (lhs * n <= s->target[l] * rhs);
-            const int accepts = (n <= s->xtol[l]) | bound;
-            const int moved = on & (dcode == SOK3_OK) & finite;
-            const int done = moved & accepts;
+            const SOK3_F(step_scales_) c = {0, s->xtol[l], s->target[l], b->k[l], b->gamma[l], s->k1[l], s->k2[l]};
+            const SOK3_R xl[3] = {s->x[0][l], s->x[1][l], s->x[2][l]};
+            const SOK3_R yl[4] = {s->y[0][l], s->y[1][l], s->y[2][l], s->y[3][l]};
+            SOK3_R xnew[3];
+            const int r = SOK3_F(ls_fused_outcome_)(&c, s->det[l], yl, xl, xnew);
+            const int on = s->live[l], done = on & (r == SOK3_OK), iterate = on & (r == SOK3_LS_ITERATE);
             /* written to other arrays: a select writing back the value it read becomes a
              * conditional store, which GCC does not vectorise */
-            s->xo[0][l] = moved ? xnew0 : s->x[0][l];
-            s->xo[1][l] = moved ? xnew1 : s->x[1][l];
-            s->xo[2][l] = moved ? xnew2 : s->x[2][l];
+            for (int i = 0; i < 3; ++i) s->xo[i][l] = (done | iterate) ? xnew[i] : xl[i];
             for (int i = 0; i < 4; ++i) s->no[i][l] = done ? s->nx[i][l] : s->next[i][l];
-            /* the lane's outcome: the pole or NaN, else a non-finite update, else converged */
-            const int failed = on & (dcode != SOK3_OK), blew = on & (dcode == SOK3_OK) & !finite;
-            s->rc[l] = failed * dcode + blew * ycode + (1 - failed - blew - done) * s->rc[l];
-            s->iters[l] = on * k + (1 - on) * s->iters[l];
-            s->live[l] = moved & !done & (k < mx);
+            s->rc[l] = (on & !iterate) ? r : s->rc[l];
+            s->iters[l] = on ? k : s->iters[l];
+            s->live[l] = iterate & (k < s->maxit[l]);
             any |= s->live[l];
         }
         memcpy(s->x, s->xo, sizeof s->x);
@@ -153,7 +111,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
 {
     if (!b || !pi || !b->model) return SOK3_EINVAL;
     SOK3_F(batch_lanes_) s;
-    int cont[LANES], any = 0;
+    int cont[LANES], kmax = 0;
     /* each lane's checks and start, as newton_step_'s */
     for (int l = 0; l < LANES; ++l) {
         const SOK3_SYSTEM *sys = b->sys[l];
@@ -174,7 +132,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
                 s.run[l] = 1;
                 s.maxit[l] = w->max_iter;
                 s.tol[l] = w->tol;
-                any = 1;
+                kmax = w->max_iter > kmax ? w->max_iter : kmax;
             }
         }
         /* a lane not stepped computes from x = 0 at its Pi if finite (unused) */
@@ -185,8 +143,8 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         }
         s.next[3][l] = 0;
     }
-    if (!any) return SOK3_OK;
-    SOK3_F(batch_newton_)(b, dt, &s);
+    if (!kmax) return SOK3_OK;
+    SOK3_F(batch_newton_)(b, dt, kmax, &s);
     /* each lane's outcome and commit, as newton_step_'s */
     for (int l = 0; l < LANES; ++l) {
         if (!s.run[l]) continue;

@@ -1,6 +1,8 @@
 /* The Lewis-Simo and Munthe-Kaas steps and their descriptors for one real type; included by
  * steppers.c once per type after real_math.h (SOK3_R, SOK3_F(name), SOK3_EPS, SOK3_MODEL, SOK3_WS).
- * See sok3/stepper.h for the contract. */
+ * See sok3/stepper.h for the contract. The rules that the batched step (batch_impl.h) runs in its
+ * lane loops are SOK3_LANE_INLINE and branch-free, written once for both. */
+#include "lane.h"
 
 /* Finite: x - x is 0 for finite x and NaN for Inf and NaN (valid without -ffast-math, which the
  * kit never uses); works for every real type, including binary128, without libm. */
@@ -14,7 +16,7 @@
 #define UNROLL3
 #endif
 
-static SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
+SOK3_LANE_INLINE SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
 
 static int SOK3_F(finite3_)(const SOK3_R v[3]) { return FINITE(v[0]) && FINITE(v[1]) && FINITE(v[2]); }
 
@@ -114,35 +116,57 @@ static inline void SOK3_F(predict_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SO
  * per step from pi_n, dt and the model's diagonals (finite: check_args_ ran):
  *   xscale = |dt S^-1 pi_n|, xtol = tol xscale (the plain test), target = min(tol, u) xscale
  *   (the bound's, held to the unit round-off of x so that H stays conserved to round-off);
- *   k = |Kmat|, gamma = |g| / 4, k1 = |dt| sigma k |pi_n| with sigma = |S^-1|, k2 = k1 k. */
+ *   k = |Kmat|, gamma = |g| / 4, k1 = |dt| sigma k |pi_n| with sigma = |S^-1|, k2 = k1 k.
+ * The system's part (si = 1/|S_ii|, sigma, k, gamma: system_scales_of_) and the step's
+ * (step_scales_lane_) are apart so that the batch computes the first once per lane. */
 typedef struct {
     SOK3_R xscale, xtol, target, k, gamma, k1, k2;
 } SOK3_F(step_scales_);
 
-static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
+typedef struct {
+    SOK3_R si[3], sigma, k, gamma;
+} SOK3_F(system_scales_);
+
+static inline SOK3_F(system_scales_) SOK3_F(system_scales_of_)(const SOK3_SYSTEM *sys)
 {
-    SOK3_F(step_scales_) c;
-    SOK3_R xscale = 0, pin = 0, sigma = 0, k = 0, gamma = 0;
+    SOK3_F(system_scales_) c = {{0, 0, 0}, 0, 0, 0};
     UNROLL3 for (int i = 0; i < 3; ++i) {
         const SOK3_R si = 1 / SOK3_F(abs_)(sys->sdiag[i]);
-        const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * si;
-        const SOK3_R ap = SOK3_F(abs_)(pi[i]);
         const SOK3_R ak = SOK3_F(abs_)(sys->kdiag[i]);
         const SOK3_R ag = SOK3_F(abs_)(sys->gdiag[i]) / 4;
+        c.si[i] = si;
+        c.sigma = si > c.sigma ? si : c.sigma;
+        c.k = ak > c.k ? ak : c.k;
+        c.gamma = ag > c.gamma ? ag : c.gamma;
+    }
+    return c;
+}
+
+SOK3_LANE_INLINE SOK3_F(step_scales_) SOK3_F(step_scales_lane_)(const SOK3_F(system_scales_) *sc, SOK3_R tol, SOK3_R dt,
+                                                                const SOK3_R pi[3])
+{
+    SOK3_F(step_scales_) c;
+    SOK3_R xscale = 0, pin = 0;
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        const SOK3_R v = SOK3_F(abs_)(dt * pi[i]) * sc->si[i];
+        const SOK3_R ap = SOK3_F(abs_)(pi[i]);
         xscale = v > xscale ? v : xscale;
         pin = ap > pin ? ap : pin;
-        sigma = si > sigma ? si : sigma;
-        k = ak > k ? ak : k;
-        gamma = ag > gamma ? ag : gamma;
     }
     c.xscale = xscale;
-    c.xtol = w->tol * xscale;
+    c.xtol = tol * xscale;
     c.target = SOK3_EPS / 2 * xscale < c.xtol ? SOK3_EPS / 2 * xscale : c.xtol;
-    c.k = k;
-    c.gamma = gamma;
-    c.k1 = SOK3_F(abs_)(dt) * sigma * k * pin;
-    c.k2 = c.k1 * k;
+    c.k = sc->k;
+    c.gamma = sc->gamma;
+    c.k1 = SOK3_F(abs_)(dt) * sc->sigma * sc->k * pin;
+    c.k2 = c.k1 * sc->k;
     return c;
+}
+
+static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3])
+{
+    const SOK3_F(system_scales_) sc = SOK3_F(system_scales_of_)(sys);
+    return SOK3_F(step_scales_lane_)(&sc, w->tol, dt, pi);
 }
 
 /* The Newton-Kantorovich acceptance of sok3/stepper.h for full Newton, from an iterate x0 with
@@ -151,14 +175,14 @@ static inline SOK3_F(step_scales_) SOK3_F(step_scales_of_)(const SOK3_SYSTEM *sy
  * by powers of D_lo > 0 (no division). True only when the bound proves |x1 - x*| <= target;
  * false when its constants do not apply (k1 = 0: pi = 0, where the plain test decides) or
  * anything is not finite. */
-static inline int SOK3_F(newton_bound_accepts_)(const SOK3_F(step_scales_) *c, SOK3_R xn, SOK3_R n, SOK3_R det)
+SOK3_LANE_INLINE int SOK3_F(newton_bound_accepts_)(const SOK3_F(step_scales_) *c, SOK3_R xn, SOK3_R n, SOK3_R det)
 {
     const SOK3_R rho = 2 * n, a = 2 * c->k * (xn + rho);
     const SOK3_R dlo = det - 3 * c->gamma * (2 * xn * rho + rho * rho);
     const SOK3_R e = dlo + (a / 2 + a * a / 4), e2 = e * e;
     const SOK3_R p = dlo * dlo - c->k1 * e2;                /* (1 - h) D_lo^2 */
     const SOK3_R lhs = 4 * c->k2 * e2 * e * n, rhs = p * dlo; /* 4 c n <= 1, times (1 - h) D_lo^3 */
-    return c->k2 > 0 && dlo > 0 && 2 * p >= dlo * dlo && lhs <= rhs && lhs * n <= c->target * rhs;
+    return (c->k2 > 0) & (dlo > 0) & (2 * p >= dlo * dlo) & (lhs <= rhs) & (lhs * n <= c->target * rhs);
 }
 
 /* The acceptance of simplified Newton (MATH.md 4c) after its k-th update x -> x - dx, of size
@@ -185,7 +209,7 @@ static inline int SOK3_F(simplified_accepts_)(const SOK3_F(step_scales_) *c, int
     return k >= 2 && n <= c->xtol;
 }
 
-static int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
+static inline int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
 {
     if (!sys || !w || !pi) return SOK3_EINVAL;
     if (!sys->model->rhs || !sys->model->coadjoint_cayley || (a && !sys->model->cayley)) return SOK3_EINVAL;
@@ -202,10 +226,44 @@ static int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R 
 }
 
 /* A Cayley determinant of an iterate: positive, else the pole was reached or crossed. */
-static int SOK3_F(check_det_)(SOK3_R det)
+SOK3_LANE_INLINE int SOK3_F(check_det_)(SOK3_R det) { return det != det ? SOK3_ENONFINITE : det > 0 ? SOK3_OK : SOK3_ESINGULAR; }
+
+#ifndef SOK3_LS_ITERATE
+/* ls_fused_outcome_: the update is taken and the iteration goes on (no status code) */
+#define SOK3_LS_ITERATE (-1)
+#endif
+
+/* One iteration of Lewis-Simo's Newton on the fused ls_newton kernel, from the iterate x with the
+ * kernel's det = det(1 - X^K/2) at x and y (x_new = y[0..2] / y[3]; written to xnew in every
+ * case): the pole or NaN at x (check_det_), else a non-finite update (SOK3_ENOCONV if y is
+ * finite: a singular Jacobian; else SOK3_ENONFINITE), else SOK3_OK if x_new is accepted (the plain
+ * test or the Newton bound, with the norms |x| and |dx| in that order), else SOK3_LS_ITERATE.
+ * Branch-free, every condition evaluated: newton_step_ calls it, and the batch's lane loop
+ * (batch_impl.h), which it lets vectorise. */
+SOK3_LANE_INLINE int SOK3_F(ls_fused_outcome_)(const SOK3_F(step_scales_) *c, SOK3_R det, const SOK3_R y[4], const SOK3_R x[3],
+                                               SOK3_R xnew[3])
 {
-    if (det != det) return SOK3_ENONFINITE;
-    return det > 0 ? SOK3_OK : SOK3_ESINGULAR;
+    const int dcode = SOK3_F(check_det_)(det);
+    const SOK3_R inv = 1 / y[3];
+    SOK3_R dx[3], xn = 0, n = 0;
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        xnew[i] = y[i] * inv;
+        dx[i] = x[i] - xnew[i];
+    }
+    /* Inf or NaN in any: the sum is not finite; then no norm below is used */
+    const int finite = FINITE(dx[0] + dx[1] + dx[2]);
+    const int yfinite = FINITE(y[0]) & FINITE(y[1]) & FINITE(y[2]) & FINITE(y[3]);
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        const SOK3_R ax = SOK3_F(abs_)(x[i]);
+        const SOK3_R ad = SOK3_F(abs_)(dx[i]);
+        xn = ax > xn ? ax : xn;
+        n = ad > n ? ad : n;
+    }
+    const int accepts = (n <= c->xtol) | SOK3_F(newton_bound_accepts_)(c, xn, n, det);
+    return dcode != SOK3_OK ? dcode
+           : !finite        ? (yfinite ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE)
+           : accepts        ? SOK3_OK
+                            : SOK3_LS_ITERATE;
 }
 
 /* Given the converged x and next = C(X) pi_n with its pole monitor (from ls_newton; NULL: computed
@@ -271,7 +329,8 @@ enum newton_kind {
 
 /* The Newton iteration shared by both methods. Lewis-Simo runs on
  * the fused ls_newton kernel when the model has it (one call per iteration: the new iterate and
- * the momentum it commits), else on ls_residual with the 3x3 solve: the same iteration. */
+ * the momentum it commits; its tests ls_fused_outcome_), else on ls_residual with the 3x3 solve:
+ * the same iteration. */
 static int SOK3_F(newton_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, SOK3_R pi[3], SOK3_R *a, enum newton_kind kind)
 {
     int rc = SOK3_F(check_args_)(sys, w, dt, pi, a);
@@ -301,10 +360,22 @@ static int SOK3_F(newton_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, S
         SOK3_R n_prev = 0;
         for (int k = 1; k <= w->max_iter; ++k) {
             ++it;
-            SOK3_R det;
+            SOK3_R det, xnew[3];
             if (fused) {
                 det = sys->model->ls_newton(sys->par, x, pi, dt, y, next);
-            } else if (kind == NEWTON_LS) {
+                const int r = SOK3_F(ls_fused_outcome_)(&c, det, y, x, xnew);
+                if (r == SOK3_OK || r == SOK3_LS_ITERATE) {
+                    UNROLL3 for (int i = 0; i < 3; ++i) {
+                        x[i] = xnew[i];
+                    }
+                }
+                if (r != SOK3_LS_ITERATE) {
+                    rc = r;
+                    break;
+                }
+                continue;
+            }
+            if (kind == NEWTON_LS) {
                 det = sys->model->ls_residual(sys->par, x, pi, dt, f, jac);
             } else {
                 det = sys->model->mk_residual(sys->par, x, pi, dt, f);
@@ -315,34 +386,21 @@ static int SOK3_F(newton_step_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, S
                 rc = d;
                 break;
             }
-            SOK3_R xnew[3];
-            if (fused) { /* x_new = y / y4 */
-                const SOK3_R inv = 1 / y[3];
+            if (!SOK3_F(finite3_)(f)) {
+                rc = SOK3_ENONFINITE;
+                break;
+            }
+            if (kind == NEWTON_MK_SIMPLIFIED) {
                 UNROLL3 for (int i = 0; i < 3; ++i) {
-                    xnew[i] = y[i] * inv;
-                    dx[i] = x[i] - xnew[i];
+                    dx[i] = jinv[3 * i] * f[0] + jinv[3 * i + 1] * f[1] + jinv[3 * i + 2] * f[2];
                 }
-                if (!FINITE(dx[0] + dx[1] + dx[2])) { /* Inf or NaN in any: the sum is not finite */
-                    rc = SOK3_F(finite3_)(y) && FINITE(y[3]) ? SOK3_ENOCONV /* singular Jacobian */ : SOK3_ENONFINITE;
-                    break;
-                }
-            } else {
-                if (!SOK3_F(finite3_)(f)) {
-                    rc = SOK3_ENONFINITE;
-                    break;
-                }
-                if (kind == NEWTON_MK_SIMPLIFIED) {
-                    UNROLL3 for (int i = 0; i < 3; ++i) {
-                        dx[i] = jinv[3 * i] * f[0] + jinv[3 * i + 1] * f[1] + jinv[3 * i + 2] * f[2];
-                    }
-                }
-                if (kind == NEWTON_MK_SIMPLIFIED ? !(jinv_ok && SOK3_F(finite3_)(dx)) : !SOK3_F(solve3_)(jac, f, dx)) {
-                    rc = SOK3_ENOCONV; /* singular Jacobian */
-                    break;
-                }
-                UNROLL3 for (int i = 0; i < 3; ++i) {
-                    xnew[i] = x[i] - dx[i];
-                }
+            }
+            if (kind == NEWTON_MK_SIMPLIFIED ? !(jinv_ok && SOK3_F(finite3_)(dx)) : !SOK3_F(solve3_)(jac, f, dx)) {
+                rc = SOK3_ENOCONV; /* singular Jacobian */
+                break;
+            }
+            UNROLL3 for (int i = 0; i < 3; ++i) {
+                xnew[i] = x[i] - dx[i];
             }
             SOK3_R xn = 0, n = 0; /* finite here */
             UNROLL3 for (int i = 0; i < 3; ++i) {
