@@ -56,10 +56,10 @@ int SOK3_F(sok3_lewis_simo_batch_init)(SOK3_F(sok3_lewis_simo_batch) * b, const 
 
 /* The lanes of one step: x the iterate, p = pi_n, y, nx and det the kernel's outputs, the
  * stopping rules' scales, the lane's state (run: stepped; live: still iterating; rc: its outcome
- * so far; iters: its iterations), the accepted next. */
+ * so far; iters: its iterations), the accepted next (written when the lane converges, read only
+ * then). */
 typedef struct {
     SOK3_R x[3][LANES], p[3][LANES], y[4][LANES], nx[4][LANES], det[LANES], next[4][LANES];
-    SOK3_R xo[3][LANES], no[4][LANES]; /* the iteration's x and next, copied back after it */
     SOK3_R tol[LANES], xtol[LANES], target[LANES], k1[LANES], k2[LANES];
     int run[LANES], live[LANES], rc[LANES], iters[LANES], maxit[LANES];
 } SOK3_F(batch_lanes_);
@@ -68,7 +68,7 @@ typedef struct {
  * NEWTON_LS with the fused kernel, lane by lane: step_scales_lane_ and ls_fused_outcome_), the
  * lanes as vectors. */
 SOK3_BATCH_CLONES
-static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R dt, int kmax, SOK3_F(batch_lanes_) * restrict s)
+static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * restrict b, SOK3_R dt, int kmax, SOK3_F(batch_lanes_) * restrict s)
 {
     for (int l = 0; l < LANES; ++l) {
         const SOK3_F(system_scales_) sc = {{b->sinv[0][l], b->sinv[1][l], b->sinv[2][l]}, b->sigma[l], b->k[l], b->gamma[l]};
@@ -92,17 +92,16 @@ static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * b, SOK3_
             SOK3_R xnew[3];
             const int r = SOK3_F(ls_fused_outcome_)(&c, s->det[l], yl, xl, xnew);
             const int on = s->live[l], done = on & (r == SOK3_OK), iterate = on & (r == SOK3_LS_ITERATE);
-            /* written to other arrays: a select writing back the value it read becomes a
-             * conditional store, which GCC does not vectorise */
-            for (int i = 0; i < 3; ++i) s->xo[i][l] = (done | iterate) ? xnew[i] : xl[i];
-            for (int i = 0; i < 4; ++i) s->no[i][l] = done ? s->nx[i][l] : s->next[i][l];
+            /* conditional stores, which GCC vectorises as masked stores (no copy of x and next) */
+            if (done | iterate)
+                for (int i = 0; i < 3; ++i) s->x[i][l] = xnew[i];
+            if (done)
+                for (int i = 0; i < 4; ++i) s->next[i][l] = s->nx[i][l];
             s->rc[l] = (on & !iterate) ? r : s->rc[l];
             s->iters[l] = on ? k : s->iters[l];
             s->live[l] = iterate & (k < s->maxit[l]);
             any |= s->live[l];
         }
-        memcpy(s->x, s->xo, sizeof s->x);
-        memcpy(s->next, s->no, sizeof s->next);
         if (!any) break;
     }
 }
@@ -139,9 +138,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         for (int i = 0; i < 3; ++i) {
             s.x[i][l] = xl[i];
             s.p[i][l] = s.run[l] || BFINITE_(pl[i]) ? pl[i] : 0;
-            s.next[i][l] = 0;
         }
-        s.next[3][l] = 0;
     }
     if (!kmax) return SOK3_OK;
     SOK3_F(batch_newton_)(b, dt, kmax, &s);
