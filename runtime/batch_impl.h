@@ -1,7 +1,7 @@
 /* The batched Lewis-Simo step for one real type (sok3/batch.h); included by steppers.c once per
- * type right after steppers_impl.h, whose static rules it calls (predict_, check_args_,
- * continues_, uses_history_, system_scales_of_, step_scales_lane_, ls_fused_outcome_, commit_ and
- * newton_step_ itself), so that
+ * type right after steppers_impl.h, whose static rules it calls (check_setup_, check_numbers_,
+ * checks_, continues_, predict_, uses_history_, system_scales_of_, step_scales_lane_,
+ * ls_fused_outcome_, next_ok_, commit_state_ and newton_step_ itself), so that
  * every lane runs the single step's own code and expressions: the same bits by construction,
  * checked by tests/test_batch.c. What differs is only the order of work: the lanes' Newton
  * iterations run together on the batched ls_newton kernel, a lane that has converged or failed
@@ -62,7 +62,21 @@ typedef struct {
     SOK3_R x[3][LANES], p[3][LANES], y[4][LANES], nx[4][LANES], det[LANES], next[4][LANES];
     SOK3_R tol[LANES], xtol[LANES], target[LANES], k1[LANES], k2[LANES];
     int run[LANES], live[LANES], rc[LANES], iters[LANES], maxit[LANES];
+    int next_rc[LANES]; /* commit_'s test of the accepted next (next_ok_) */
+    int finite[LANES];  /* check_numbers_ */
 } SOK3_F(batch_lanes_);
+
+/* check_args_'s finiteness test (check_numbers_) of every lane at once, and the kernels' pi_n (a
+ * lane whose Pi is not finite is not stepped, and computes at 0 there, unused) */
+SOK3_BATCH_CLONES
+static void SOK3_F(batch_numbers_)(SOK3_R dt, const SOK3_R (*restrict pi)[LANES], SOK3_F(batch_lanes_) * restrict s)
+{
+    for (int l = 0; l < LANES; ++l) {
+        const SOK3_R pl[3] = {pi[0][l], pi[1][l], pi[2][l]};
+        s->finite[l] = SOK3_F(check_numbers_)(dt, pl, NULL);
+        for (int i = 0; i < 3; ++i) s->p[i][l] = BFINITE_(pl[i]) ? pl[i] : 0;
+    }
+}
 
 /* The Newton iteration of every running lane, up to kmax iterations (newton_step_'s loop for
  * NEWTON_LS with the fused kernel, lane by lane: step_scales_lane_ and ls_fused_outcome_), the
@@ -95,8 +109,11 @@ static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * restrict
             /* conditional stores, which GCC vectorises as masked stores (no copy of x and next) */
             if (done | iterate)
                 for (int i = 0; i < 3; ++i) s->x[i][l] = xnew[i];
-            if (done)
-                for (int i = 0; i < 4; ++i) s->next[i][l] = s->nx[i][l];
+            if (done) {
+                const SOK3_R nl[4] = {s->nx[0][l], s->nx[1][l], s->nx[2][l], s->nx[3][l]};
+                for (int i = 0; i < 4; ++i) s->next[i][l] = nl[i];
+                s->next_rc[l] = SOK3_F(next_ok_)(nl);
+            }
             s->rc[l] = (on & !iterate) ? r : s->rc[l];
             s->iters[l] = on ? k : s->iters[l];
             s->live[l] = iterate & (k < s->maxit[l]);
@@ -111,6 +128,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
     if (!b || !pi || !b->model) return SOK3_EINVAL;
     SOK3_F(batch_lanes_) s;
     int cont[LANES], kmax = 0;
+    SOK3_F(batch_numbers_)(dt, (const SOK3_R(*)[LANES])pi, &s);
     /* each lane's checks and start, as newton_step_'s */
     for (int l = 0; l < LANES; ++l) {
         const SOK3_SYSTEM *sys = b->sys[l];
@@ -121,7 +139,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         s.tol[l] = 1;
         cont[l] = 0;
         if (sys && b->status[l] == SOK3_OK) {
-            const int rc = SOK3_F(check_args_)(sys, w, dt, pl, NULL);
+            const int rc = SOK3_F(checks_)(SOK3_F(check_setup_)(sys, w, pl, NULL), s.finite[l]);
             if (rc) {
                 w->failures += 1;
                 b->status[l] = rc;
@@ -134,11 +152,8 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
                 kmax = w->max_iter > kmax ? w->max_iter : kmax;
             }
         }
-        /* a lane not stepped computes from x = 0 at its Pi if finite (unused) */
-        for (int i = 0; i < 3; ++i) {
-            s.x[i][l] = xl[i];
-            s.p[i][l] = s.run[l] || BFINITE_(pl[i]) ? pl[i] : 0;
-        }
+        /* a lane not stepped computes from x = 0 (unused) */
+        for (int i = 0; i < 3; ++i) s.x[i][l] = xl[i];
     }
     if (!kmax) return SOK3_OK;
     SOK3_F(batch_newton_)(b, dt, kmax, &s);
@@ -152,11 +167,9 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         if ((rc == SOK3_ESINGULAR || rc == SOK3_ENOCONV) && SOK3_F(uses_history_)(w, cont[l])) {
             /* the start from the history failed: the single step, which retries from the sweeps */
             rc = SOK3_F(newton_step_)(sys, w, dt, pl, NULL, NEWTON_LS);
-        } else if (rc == SOK3_OK) {
-            const SOK3_R xl[3] = {s.x[0][l], s.x[1][l], s.x[2][l]};
-            const SOK3_R nl[4] = {s.next[0][l], s.next[1][l], s.next[2][l], s.next[3][l]};
-            rc = SOK3_F(commit_)(sys, w, dt, xl, nl, pl, NULL, s.iters[l], cont[l]);
-            if (rc) w->failures += 1;
+        } else if (rc == SOK3_OK && (rc = s.next_rc[l]) == SOK3_OK) { /* commit_, its test done */
+            const SOK3_R xl[3] = {s.x[0][l], s.x[1][l], s.x[2][l]}, nl[3] = {s.next[0][l], s.next[1][l], s.next[2][l]};
+            SOK3_F(commit_state_)(sys, w, dt, xl, nl, pl, s.iters[l], cont[l]);
         } else {
             w->failures += 1;
         }

@@ -18,7 +18,7 @@
 
 SOK3_LANE_INLINE SOK3_R SOK3_F(abs_)(SOK3_R v) { return v < 0 ? -v : v; }
 
-static int SOK3_F(finite3_)(const SOK3_R v[3]) { return FINITE(v[0]) && FINITE(v[1]) && FINITE(v[2]); }
+SOK3_LANE_INLINE int SOK3_F(finite3_)(const SOK3_R v[3]) { return FINITE(v[0]) & FINITE(v[1]) & FINITE(v[2]); }
 
 /* Solve J d = f for 3x3 row-major J by the adjugate: d = adj(J) f / det(J), straight-line with
  * one division. The Newton matrices here are S + O(dt) (Lewis-Simo) or 1 + O(dt) (Munthe-Kaas),
@@ -209,7 +209,11 @@ static inline int SOK3_F(simplified_accepts_)(const SOK3_F(step_scales_) *c, int
     return k >= 2 && n <= c->xtol;
 }
 
-static inline int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
+/* A step's arguments: SOK3_EINVAL for a missing pointer or kernel or a setting out of range,
+ * else SOK3_ENONFINITE for a non-finite number (check_numbers_: dt, pi and A), else SOK3_OK.
+ * check_setup_ is the first part, which the batch runs lane by lane; the finiteness it tests on
+ * all the lanes at once (batch_impl.h), and checks_ composes the two as here. */
+static inline int SOK3_F(check_setup_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, const SOK3_R pi[3], const SOK3_R *a)
 {
     if (!sys || !w || !pi) return SOK3_EINVAL;
     if (!sys->model->rhs || !sys->model->coadjoint_cayley || (a && !sys->model->cayley)) return SOK3_EINVAL;
@@ -218,11 +222,23 @@ static inline int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, 
     if (w->extrapolation < 0 || w->extrapolation > 6 || w->history_len < 0 || w->history_len > 6 || w->history_head < 0 ||
         w->history_head > 5)
         return SOK3_EINVAL;
-    if (!FINITE(dt) || !SOK3_F(finite3_)(pi)) return SOK3_ENONFINITE;
-    if (a)
-        for (int i = 0; i < 9; ++i)
-            if (!FINITE(a[i])) return SOK3_ENONFINITE;
     return SOK3_OK;
+}
+
+SOK3_LANE_INLINE int SOK3_F(check_numbers_)(SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
+{
+    int finite = FINITE(dt) & SOK3_F(finite3_)(pi);
+    if (a)
+        for (int i = 0; i < 9; ++i) finite &= FINITE(a[i]);
+    return finite;
+}
+
+SOK3_LANE_INLINE int SOK3_F(checks_)(int setup, int finite) { return setup ? setup : finite ? SOK3_OK : SOK3_ENONFINITE; }
+
+static inline int SOK3_F(check_args_)(const SOK3_SYSTEM *sys, const SOK3_WS *w, SOK3_R dt, const SOK3_R pi[3], const SOK3_R *a)
+{
+    const int setup = SOK3_F(check_setup_)(sys, w, pi, a);
+    return SOK3_F(checks_)(setup, !setup && SOK3_F(check_numbers_)(dt, pi, a));
 }
 
 /* A Cayley determinant of an iterate: positive, else the pole was reached or crossed. */
@@ -266,41 +282,22 @@ SOK3_LANE_INLINE int SOK3_F(ls_fused_outcome_)(const SOK3_F(step_scales_) *c, SO
                             : SOK3_LS_ITERATE;
 }
 
-/* Given the converged x and next = C(X) pi_n with its pole monitor (from ls_newton; NULL: computed
- * here by coadjoint_cayley): pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
- * state and the predictor history only when everything is finite. */
-static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
-                                  SOK3_R *a, int iterations, int continues)
+/* commit_'s test of ls_newton's next = (C(X) pi_n, pole monitor): its pole, else its finiteness */
+SOK3_LANE_INLINE int SOK3_F(next_ok_)(const SOK3_R next[4])
 {
-    SOK3_R out[3], anew[9];
-    int rc;
-    if (next) {
-        rc = SOK3_F(check_det_)(next[3]);
-        UNROLL3 for (int i = 0; i < 3; ++i) {
-            out[i] = next[i];
-        }
-    } else {
-        rc = SOK3_F(check_det_)(sys->model->coadjoint_cayley(sys->par, x, pi, out));
-    }
-    if (rc) return rc;
-    if (!SOK3_F(finite3_)(out)) return SOK3_ENONFINITE;
-    if (a) {
-        SOK3_R c[9];
-        rc = SOK3_F(check_det_)(sys->model->cayley(sys->par, x, c));
-        if (rc) return rc;
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) {
-                SOK3_R s = a[3 * i] * c[j] + a[3 * i + 1] * c[3 + j] + a[3 * i + 2] * c[6 + j];
-                if (!FINITE(s)) return SOK3_ENONFINITE; /* A overflowed (indefinite K) */
-                anew[3 * i + j] = s;
-            }
-        for (int i = 0; i < 9; ++i) a[i] = anew[i];
-    }
+    const int d = SOK3_F(check_det_)(next[3]);
+    return d != SOK3_OK ? d : SOK3_F(finite3_)(next) ? SOK3_OK : SOK3_ENONFINITE;
+}
+
+/* The end of a step that succeeded: pi_{n+1} = out, the predictor history (x is the accepted
+ * Cayley argument of this step; a step that does not continue the last one starts it afresh)
+ * and the counts. */
+static inline void SOK3_F(commit_state_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R out[3],
+                                         SOK3_R pi[3], int iterations, int continues)
+{
     UNROLL3 for (int i = 0; i < 3; ++i) {
         pi[i] = out[i];
     }
-    /* the history: x is the accepted Cayley argument of this step; a step that does not
-     * continue the last one starts it afresh */
     if (!continues) w->history_len = 0;
     const int head = w->history_head == 5 ? 0 : w->history_head + 1;
     UNROLL3 for (int i = 0; i < 3; ++i) {
@@ -314,6 +311,39 @@ static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt,
     w->steps += 1;
     w->iterations += (unsigned long)iterations;
     w->last_iterations = iterations;
+}
+
+/* Given the converged x and next = C(X) pi_n with its pole monitor (from ls_newton; NULL: computed
+ * here by coadjoint_cayley): pi_{n+1} = C(X) pi_n and A_{n+1} = A_n cay(X^K); writes the caller's
+ * state and the predictor history only when everything is finite. */
+static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R *next, SOK3_R pi[3],
+                                  SOK3_R *a, int iterations, int continues)
+{
+    SOK3_R out[3], anew[9];
+    int rc;
+    if (next) {
+        rc = SOK3_F(next_ok_)(next);
+        UNROLL3 for (int i = 0; i < 3; ++i) {
+            out[i] = next[i];
+        }
+    } else {
+        rc = SOK3_F(check_det_)(sys->model->coadjoint_cayley(sys->par, x, pi, out));
+        if (rc == SOK3_OK && !SOK3_F(finite3_)(out)) rc = SOK3_ENONFINITE;
+    }
+    if (rc) return rc;
+    if (a) {
+        SOK3_R c[9];
+        rc = SOK3_F(check_det_)(sys->model->cayley(sys->par, x, c));
+        if (rc) return rc;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                SOK3_R s = a[3 * i] * c[j] + a[3 * i + 1] * c[3 + j] + a[3 * i + 2] * c[6 + j];
+                if (!FINITE(s)) return SOK3_ENONFINITE; /* A overflowed (indefinite K) */
+                anew[3 * i + j] = s;
+            }
+        for (int i = 0; i < 9; ++i) a[i] = anew[i];
+    }
+    SOK3_F(commit_state_)(sys, w, dt, x, out, pi, iterations, continues);
     return SOK3_OK;
 }
 
