@@ -1,7 +1,9 @@
 /* The batched kernels, the batched Lewis-Simo step (sok3/batch.h, issue 14) and the attitude
  * batch (sok3/attitude.h): every lane gives the bits of the single-trajectory code, on random
  * parametric bodies (definite and indefinite K), and a lane that fails is reported and changes
- * nothing in the others. Bitwise comparisons only; nothing here depends on time. */
+ * nothing in the others; what a caller may do between steps (settings, Pi, dt, restarts) takes
+ * every path of the single step on some lane. Bitwise comparisons only; nothing here depends on
+ * time. */
 #include <criterion/criterion.h>
 
 #include <math.h>
@@ -152,6 +154,48 @@ DEFINE_SAME(sok3_float128, _q)
         int stopped = 0;                                                                                         \
         for (int l = 0; l < L; ++l) stopped += b->sys[l] && rs[l] != SOK3_OK;                                   \
         return stopped;                                                                                          \
+    }                                                                                                            \
+    /* rounds of 40 steps, between them what a caller may do to a lane (its settings, its Pi, dt,  */           \
+    /* a setting out of range, a NaN or Inf, a stopped lane restarted), so that every path of the  */           \
+    /* single step is taken by some lane while the others go on; returns the lanes' stops        */             \
+    static int rounds_agree##S(sok3_lewis_simo_batch##S *b, R (*pi)[L], uint64_t *g, int rounds,                 \
+                               sok3_workspace##S *ws, int *codes)                                               \
+    {                                                                                                            \
+        static const double tols[4] = {1e-14, 1e-10, 1e-6, 1e-3};                                                \
+        static const int iters[5] = {1, 2, 3, 6, 50};                                                            \
+        static const double dts[5] = {1.0 / 16, 1.0 / 8, -1.0 / 8, 1.0 / 4, 0.5};                               \
+        int stops = 0;                                                                                           \
+        R dt = (R)dts[0];                                                                                        \
+        for (int round = 0; round < rounds; ++round) {                                                           \
+            for (int l = 0; l < L; ++l) {                                                                        \
+                sok3_workspace##S *w = &b->w[l];                                                                 \
+                const unsigned u = (unsigned)(sok3_rng_next(g) % 24);                                            \
+                if (b->status[l] != SOK3_OK && b->sys[l]) { /* restarted: valid settings, a new Pi */          \
+                    codes[b->status[l]] += 1;                                                                    \
+                    w->tol = (R)1e-14, w->max_iter = 50;                                                         \
+                    w->extrapolation = (int)(sok3_rng_next(g) % 7);                                              \
+                    for (int i = 0; i < 3; ++i) pi[i][l] = (R)sok3_rng_uniform(g, -1, 1);                        \
+                    b->status[l] = SOK3_OK;                                                                      \
+                    continue;                                                                                    \
+                }                                                                                                \
+                switch (u) {                                                                                     \
+                case 0: w->tol = (R)tols[sok3_rng_next(g) % 4]; break;                                          \
+                case 1: w->max_iter = iters[sok3_rng_next(g) % 5]; break;                                       \
+                case 2: w->predictor = (int)(sok3_rng_next(g) % 4); break;                                       \
+                case 3: w->extrapolation = (int)(sok3_rng_next(g) % 7); break;                                   \
+                case 4: pi[sok3_rng_next(g) % 3][l] *= (R)(1 + 1e-9); break; /* history not continued */       \
+                case 5: pi[sok3_rng_next(g) % 3][l] *= 40; break;            /* the pole, or no convergence */  \
+                case 6: w->tol = 0; break;                                   /* SOK3_EINVAL */                   \
+                case 7: w->extrapolation = 7; break;                         /* SOK3_EINVAL */                   \
+                case 8: pi[sok3_rng_next(g) % 3][l] = (R)NAN; break;         /* SOK3_ENONFINITE */               \
+                case 9: pi[0][l] = (R)INFINITY; break;                       /* SOK3_ENONFINITE */               \
+                default: break;                                                                                  \
+                }                                                                                                \
+            }                                                                                                    \
+            if (round % 3 == 2) dt = (R)dts[sok3_rng_next(g) % 5];                                               \
+            stops += steps_agree##S(b, pi, dt, 40, ws);                                                          \
+        }                                                                                                        \
+        return stops;                                                                                            \
     }
 
 DEFINE_TYPE(double, )
@@ -245,6 +289,75 @@ Test(batch_lewis_simo, long_double_and_binary128_equal_the_single_step_bitwise)
         for (int i = 0; i < 3; ++i) piq[i][l] = (sok3_float128)sok3_rng_uniform(&g, -1, 1);
     steps_agree_q(&bq, piq, (sok3_float128)1 / 16, 30, wq);
 #endif
+}
+
+/* What a caller may do between steps (rounds_agree): every failure code the single step returns
+ * comes up on some lane (out-of-range settings, NaN and Inf, the pole, no convergence with few
+ * iterations), with the history's retry from the sweeps (max_iter 1..6 from the extrapolation),
+ * lanes that share one system beside lanes of their own, and every lane stays bitwise its single
+ * run. */
+Test(batch_lewis_simo, every_path_of_the_single_step_lane_by_lane)
+{
+    uint64_t g = 0x9a7e5;
+    static sok3_lewis_simo_batch b;
+    static sok3_workspace ws[L];
+    const int indefinite[L] = {0, 1, 0, 1, 1, 0, 1, 0};
+    bind_lanes(&g, indefinite);
+    const sok3_system *ss[L];
+    for (int l = 0; l < L; ++l) ss[l] = &sys[l < 6 ? l : 1]; /* lanes 6 and 7 share lane 1's system */
+    cr_assert_eq(sok3_lewis_simo_batch_init(&b, ss, L), SOK3_OK);
+    double pi[3][L];
+    for (int l = 0; l < L; ++l)
+        for (int i = 0; i < 3; ++i) pi[i][l] = sok3_rng_uniform(&g, -1, 1);
+    int codes[8] = {0};
+    const int stops = rounds_agree(&b, pi, &g, 150, ws, codes);
+    cr_log_info("150 rounds: %d stops (EINVAL %d, ESINGULAR %d, ENOCONV %d, ENONFINITE %d)", stops, codes[SOK3_EINVAL],
+                codes[SOK3_ESINGULAR], codes[SOK3_ENOCONV], codes[SOK3_ENONFINITE]);
+    cr_expect(codes[SOK3_EINVAL] > 0 && codes[SOK3_ESINGULAR] > 0 && codes[SOK3_ENOCONV] > 0 && codes[SOK3_ENONFINITE] > 0,
+              "every failure came up: EINVAL %d, ESINGULAR %d, ENOCONV %d, ENONFINITE %d", codes[SOK3_EINVAL],
+              codes[SOK3_ESINGULAR], codes[SOK3_ENOCONV], codes[SOK3_ENONFINITE]);
+    static sok3_lewis_simo_batch_l bl;
+    static sok3_workspace_l wl[L];
+    long double pil[3][L];
+    bind_lanes_l(&g, indefinite);
+    const sok3_system_l *sl[L];
+    for (int l = 0; l < L; ++l) sl[l] = &sys_l[l < 6 ? l : 1];
+    cr_assert_eq(sok3_lewis_simo_batch_init_l(&bl, sl, L), SOK3_OK);
+    for (int l = 0; l < L; ++l)
+        for (int i = 0; i < 3; ++i) pil[i][l] = (long double)sok3_rng_uniform(&g, -1, 1);
+    rounds_agree_l(&bl, pil, &g, 20, wl, codes);
+#ifdef SOK3_HAVE_FLOAT128
+    static sok3_lewis_simo_batch_q bq;
+    static sok3_workspace_q wq[L];
+    sok3_float128 piq[3][L];
+    bind_lanes_q(&g, indefinite);
+    const sok3_system_q *sq[L];
+    for (int l = 0; l < L; ++l) sq[l] = &sys_q[l < 6 ? l : 1];
+    cr_assert_eq(sok3_lewis_simo_batch_init_q(&bq, sq, L), SOK3_OK);
+    for (int l = 0; l < L; ++l)
+        for (int i = 0; i < 3; ++i) piq[i][l] = (sok3_float128)sok3_rng_uniform(&g, -1, 1);
+    rounds_agree_q(&bq, piq, &g, 4, wq, codes);
+#endif
+}
+
+/* A long run: 8 lanes of default settings, 20000 steps, every lane bitwise its single run. */
+Test(batch_lewis_simo, a_long_run_stays_bitwise)
+{
+    uint64_t g = 0x10c;
+    static sok3_lewis_simo_batch b;
+    static sok3_workspace ws[L];
+    const int indefinite[L] = {0, 0, 1, 0, 1, 0, 0, 1};
+    bind_lanes(&g, indefinite);
+    const sok3_system *ss[L];
+    for (int l = 0; l < L; ++l) ss[l] = &sys[l];
+    cr_assert_eq(sok3_lewis_simo_batch_init(&b, ss, L), SOK3_OK);
+    double pi[3][L];
+    for (int l = 0; l < L; ++l)
+        for (int i = 0; i < 3; ++i) pi[i][l] = sok3_rng_uniform(&g, -1, 1);
+    const int stopped = steps_agree(&b, pi, 0.125, 20000, ws);
+    cr_log_info("20000 steps, %d lanes stopped", stopped);
+    for (int l = 0; l < L; ++l)
+        if (b.status[l] == SOK3_OK) cr_expect_eq(b.w[l].steps, 20000ul, "lane %d", l);
 }
 
 /* Lane 2 starts at a NaN Pi, lane 5 on an indefinite body with a Pi so large that the step crosses
