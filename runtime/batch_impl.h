@@ -162,20 +162,21 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         if (!s.run[l]) continue;
         const SOK3_SYSTEM *sys = b->sys[l];
         SOK3_WS *w = &b->w[l];
-        SOK3_R pl[3] = {pi[0][l], pi[1][l], pi[2][l]};
         int rc = s.rc[l];
         if ((rc == SOK3_ESINGULAR || rc == SOK3_ENOCONV) && SOK3_F(uses_history_)(w, cont[l])) {
             /* the start from the history failed: the single step, which retries from the sweeps */
+            SOK3_R pl[3] = {pi[0][l], pi[1][l], pi[2][l]};
             rc = SOK3_F(newton_step_)(sys, w, dt, pl, NULL, NEWTON_LS);
+            if (rc == SOK3_OK)
+                for (int i = 0; i < 3; ++i) pi[i][l] = pl[i];
         } else if (rc == SOK3_OK && (rc = s.next_rc[l]) == SOK3_OK) { /* commit_, its test done */
             const SOK3_R xl[3] = {s.x[0][l], s.x[1][l], s.x[2][l]}, nl[3] = {s.next[0][l], s.next[1][l], s.next[2][l]};
-            SOK3_F(commit_state_)(sys, w, dt, xl, nl, pl, s.iters[l], cont[l]);
+            for (int i = 0; i < 3; ++i) pi[i][l] = nl[i];
+            SOK3_F(commit_state_)(sys, w, dt, xl, nl, s.iters[l], cont[l]);
         } else {
             w->failures += 1;
         }
         b->status[l] = rc;
-        if (rc == SOK3_OK)
-            for (int i = 0; i < 3; ++i) pi[i][l] = pl[i];
     }
     return SOK3_OK;
 }

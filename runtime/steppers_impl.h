@@ -289,15 +289,12 @@ SOK3_LANE_INLINE int SOK3_F(next_ok_)(const SOK3_R next[4])
     return d != SOK3_OK ? d : SOK3_F(finite3_)(next) ? SOK3_OK : SOK3_ENONFINITE;
 }
 
-/* The end of a step that succeeded: pi_{n+1} = out, the predictor history (x is the accepted
- * Cayley argument of this step; a step that does not continue the last one starts it afresh)
- * and the counts. */
+/* The workspace's end of a step that succeeded with pi_{n+1} = out: the predictor history (x is
+ * the accepted Cayley argument of this step; a step that does not continue the last one starts it
+ * afresh) and the counts. */
 static inline void SOK3_F(commit_state_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt, const SOK3_R x[3], const SOK3_R out[3],
-                                         SOK3_R pi[3], int iterations, int continues)
+                                         int iterations, int continues)
 {
-    UNROLL3 for (int i = 0; i < 3; ++i) {
-        pi[i] = out[i];
-    }
     if (!continues) w->history_len = 0;
     const int head = w->history_head == 5 ? 0 : w->history_head + 1;
     UNROLL3 for (int i = 0; i < 3; ++i) {
@@ -343,7 +340,10 @@ static inline int SOK3_F(commit_)(const SOK3_SYSTEM *sys, SOK3_WS *w, SOK3_R dt,
             }
         for (int i = 0; i < 9; ++i) a[i] = anew[i];
     }
-    SOK3_F(commit_state_)(sys, w, dt, x, out, pi, iterations, continues);
+    UNROLL3 for (int i = 0; i < 3; ++i) {
+        pi[i] = out[i];
+    }
+    SOK3_F(commit_state_)(sys, w, dt, x, out, iterations, continues);
     return SOK3_OK;
 }
 
