@@ -8,12 +8,15 @@
 #define _XOPEN_SOURCE 700
 #include <criterion/criterion.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 
+#include "ensemble_g17.h"
 #include "files.h"
 #include "proc.h"
+#include "rng.h"
 #include "sok3/sok3.h"
 #include "sok3/trajectory.h"
 #include "sok3_parametric.h"
@@ -107,6 +110,53 @@ Test(ensemble, a_sample_depends_on_its_index_alone, .init = workdir_make, .fini 
     cr_assert(strncmp(big, small, strlen(small)) == 0, "the first 16 samples differ");
     free(big);
     free(small);
+}
+
+/* ---- final.csv's numbers: g17 (apps/sok3/ensemble_g17.h) writes the text of printf's %.17g ---- */
+
+static long g17_differ(const g17_table *t, double x)
+{
+    char a[32], b[32];
+    const size_t n = g17(t, x, a);
+    const int m = snprintf(b, sizeof b, "%.17g", x);
+    if (m >= 0 && n == (size_t)m && strcmp(a, b) == 0) return 0;
+    cr_expect_fail("g17(%a) = \"%s\", %%.17g \"%s\"", x, a, b);
+    return 1;
+}
+
+Test(ensemble, g17_writes_the_text_of_printf)
+{
+    static g17_table t;
+    g17_init(&t);
+    long bad = 0;
+    static const double edge[] = {0.0, -0.0, 1, -1, 0.1, 0.5, 2.5, 1e-5, 1e-4, 9.999999999999999e-5, 1e16, 1e17,
+                                  1e17 - 16, 99999999999999992.0, 1e-300, 1e300, DBL_MIN, -DBL_MIN, DBL_TRUE_MIN,
+                                  -DBL_TRUE_MIN, DBL_MAX, -DBL_MAX, INFINITY, -INFINITY, NAN, 0x1.fffffffffffffp-1};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; ++i) bad += g17_differ(&t, edge[i]);
+    uint64_t g = 2026;
+    for (long i = 0; i < 500000 && bad < 10; ++i) {
+        /* any bits (every exponent, subnormals, NaNs), the unit interval and below, integers */
+        const uint64_t u = sok3_rng_next(&g);
+        double x;
+        memcpy(&x, &u, sizeof x);
+        bad += g17_differ(&t, x);
+        const double y = sok3_rng_uniform(&g, -1, 1);
+        bad += g17_differ(&t, y) + g17_differ(&t, y * 1e-15);
+        bad += g17_differ(&t, (double)(sok3_rng_next(&g) % 100000000000000000u));
+        const uint64_t sub = sok3_rng_next(&g) & (((uint64_t)1 << 52) - 1);
+        memcpy(&x, &sub, sizeof x);
+        bad += g17_differ(&t, x);
+        /* a 2^-3 with a odd and a 125 of 18 digits: exact ties at the 17th digit, and their scalings */
+        const uint64_t a = (8000000000000000u + sok3_rng_next(&g) % 1000000000000000u) | 1;
+        bad += g17_differ(&t, ldexp((double)a, -3)) + g17_differ(&t, ldexp((double)a, -4));
+        bad += g17_differ(&t, ldexp((double)a, (int)(sok3_rng_next(&g) % 400) - 200));
+    }
+    for (int p = -330; p <= 310 && bad < 10; ++p) { /* around each power of ten */
+        double up = pow(10, p), down = up;
+        for (int j = 0; j < 40; ++j, up = nextafter(up, INFINITY), down = nextafter(down, 0))
+            bad += g17_differ(&t, up) + g17_differ(&t, down);
+    }
+    cr_assert_eq(bad, 0);
 }
 
 /* ---- the statistics, sample by sample through the single-trajectory API ---- */

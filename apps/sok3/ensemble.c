@@ -43,6 +43,7 @@
 
 #include "cnumber.h"
 #include "ensemble_file.h"
+#include "ensemble_g17.h"
 #include "paper_impl.h" /* paper_run_program (apps/paper/main.c) */
 #include "resolved.h"
 #include "sok3/sok3.h"
@@ -663,12 +664,14 @@ static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const voi
     return ok;
 }
 
-/* final.csv's row of sample k: its index and its values at the last output (none if it failed) */
+/* final.csv's row of sample k: its index and its values at the last output (none if it failed);
+ * the text of "%lld" and ",%.17g" (g17: ensemble_g17.h) */
 typedef struct final_rows {
     const ensemble *e;
     const int *status;
     const double *vals;
     long nout;
+    const g17_table *t;
 } final_rows;
 
 static size_t final_row(const void *ctx, long long k, char *buf)
@@ -677,10 +680,17 @@ static size_t final_row(const void *ctx, long long k, char *buf)
     const ensemble *e = c->e;
     if (c->status[k] != WHY_OK) return 0;
     const double *v = c->vals + (size_t)k * (size_t)c->nout * (size_t)e->nq + (size_t)(c->nout - 1) * (size_t)e->nq;
-    int m = sprintf(buf, "%lld", k);
-    for (int i = 0; i < e->nq; ++i) m += sprintf(buf + m, ",%.17g", v[i]);
+    char digits[24];
+    int nd = 0;
+    for (unsigned long long u = (unsigned long long)k; nd == 0 || u; u /= 10) digits[nd++] = (char)('0' + u % 10);
+    size_t m = 0;
+    while (nd) buf[m++] = digits[--nd];
+    for (int i = 0; i < e->nq; ++i) {
+        buf[m++] = ',';
+        m += g17(c->t, v[i], buf + m);
+    }
     buf[m++] = '\n';
-    return (size_t)m;
+    return m;
 }
 
 /* Every sample's parameters (hexadecimal: exact) and status; its states at the outputs. */
@@ -800,9 +810,12 @@ static int write_final(const ensemble *e, const int *status, const double *vals,
     fprintf(f, "sample");
     for (int i = 0; i < e->nq; ++i) fprintf(f, ",%s", quantity_names[e->q[i]]);
     fputc('\n', f);
-    /* a row: 20 digits of the index, then per value a comma and at most 24 characters, a newline */
-    const final_rows c = {e, status, vals, nout};
-    write_rows(f, e->samples, 24 + 25 * (size_t)e->nq, final_row, &c);
+    /* a row: 20 digits of the index, then per value a comma and at most 24 characters (g17's
+     * buffer: 32, the NUL included), a newline */
+    static g17_table t;
+    g17_init(&t);
+    const final_rows c = {e, status, vals, nout, &t};
+    write_rows(f, e->samples, 24 + 25 * (size_t)e->nq + 8, final_row, &c);
     return close_out(f, path);
 }
 
