@@ -36,9 +36,6 @@
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
-#define OMP_SAMPLES _Pragma("omp parallel for schedule(dynamic, 8)")
-#else
-#define OMP_SAMPLES /* one thread: built without OpenMP */
 #endif
 
 #include "cnumber.h"
@@ -452,28 +449,24 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
     }
 }
 
-/* One row of statistics of x[0 .. n-1] (reordered): mean, sd, min, the percentiles, max. buf:
- * RADIX_DEPTH arrays of n keys (radix_select's), or NULL (select_kth). */
-static void row_stats(const ensemble *e, double *x, long n, double *out, uint64_t **buf)
+/* A row's sums, formed for a block of rows together (write_statistics: each row's in sample order,
+ * the bits of one row alone): the sum, min and max (x < lo, x > hi: the first of equal values
+ * kept), what it holds (1: +0, 2: -0, 4: NaN) and the sum of squares about the mean. */
+typedef struct row_sums {
+    double sum, lo, hi, ss;
+    int has;
+} row_sums;
+
+/* One row of statistics of x[0 .. n-1] (reordered) from its sums: mean, sd, min, the percentiles,
+ * max. buf: RADIX_DEPTH arrays of n keys (radix_select's), or NULL (select_kth). */
+static void row_stats(const ensemble *e, double *x, long n, const row_sums *r, double *out, uint64_t **buf)
 {
-    double sum = 0, lo = x[0], hi = x[0];
-    int odd = 0; /* a NaN, or both signs of zero: select_kth */
-    int zero = 0;
-    for (long m = 0; m < n; ++m) {
-        sum += x[m];
-        if (x[m] < lo) lo = x[m];
-        if (x[m] > hi) hi = x[m];
-        if (x[m] != x[m]) odd = 1;
-        else if (x[m] == 0) zero |= signbit(x[m]) ? 2 : 1;
-    }
+    const double lo = r->lo, hi = r->hi;
+    int odd = (r->has & 4) || (r->has & 3) == 3 || !buf; /* a NaN, or both signs of zero: select_kth */
     for (int p = 1; p < e->np; ++p) /* (radix_select wants its ranks in order) */
         if (!(e->pct[p] >= e->pct[p - 1])) odd = 1;
-    if (zero == 3 || !buf) odd = 1;
-    const double mean = sum / (double)n;
-    double ss = 0;
-    for (long m = 0; m < n; ++m) ss += (x[m] - mean) * (x[m] - mean);
-    out[0] = mean;
-    out[1] = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
+    out[0] = r->sum / (double)n;
+    out[1] = n > 1 ? sqrt(r->ss / (double)(n - 1)) : 0.0;
     out[2] = lo;
     if (!odd && e->np) {
         long rank[2 * MAXPCT];
@@ -483,7 +476,13 @@ static void row_stats(const ensemble *e, double *x, long n, double *out, uint64_
             const long k = (long)floor((double)(n - 1) * e->pct[p] / 100);
             rank[2 * p] = k, rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
         }
-        radix_select(buf[0], n, 64 - RADIX_BITS, rank, 2 * e->np, got, buf, 1);
+        /* every key lies between lo's and hi's, so it shares the bits above the highest one in which
+         * those two differ: the first 12 bits looked at end there */
+        const uint64_t diff = dkey(lo) ^ dkey(hi);
+        int top = 0;
+        while (top < 63 && diff >> (top + 1)) ++top;
+        radix_select(buf[0], n, diff ? (top >= RADIX_BITS - 1 ? top - (RADIX_BITS - 1) : 0) : -1, rank, 2 * e->np, got,
+                     buf, 1);
         for (int p = 0; p < e->np; ++p) {
             const double h = (double)(n - 1) * e->pct[p] / 100;
             const double a = dval(got[2 * p]), b = dval(got[2 * p + 1]);
@@ -573,18 +572,41 @@ static int write_statistics(const ensemble *e, const int *status, const double *
             if (bad || (n && !x)) continue;
             const size_t o0 = (size_t)blk * (size_t)B;
             const long nb = (long)(stride - o0 < (size_t)B ? stride - o0 : (size_t)B);
+            /* the columns, and the rows' sums side by side (a sample's nb values at once) */
+            row_sums rs[STAT_MAXB];
+            double sum[STAT_MAXB], lo[STAT_MAXB], hi[STAT_MAXB], ss[STAT_MAXB], mean[STAT_MAXB];
+            int has[STAT_MAXB];
+            for (long b = 0; n && b < nb; ++b) {
+                sum[b] = 0, ss[b] = 0, has[b] = 0;
+                lo[b] = hi[b] = vals[(size_t)ok[0] * stride + o0 + (size_t)b];
+            }
             for (long m = 0; x && m < n; ++m) {
                 const double *src = vals + (size_t)ok[m] * stride + o0;
 #ifdef __GNUC__
                 if (m + 8 < n) __builtin_prefetch(vals + (size_t)ok[m + 8] * stride + o0);
 #endif
                 for (long b = 0; b < nb; ++b) x[(size_t)b * (size_t)n + (size_t)m] = src[b];
+                for (long b = 0; b < nb; ++b) {
+                    const double v = src[b];
+                    sum[b] += v;
+                    lo[b] = v < lo[b] ? v : lo[b];
+                    hi[b] = v > hi[b] ? v : hi[b];
+                    has[b] |= v != v ? 4 : v == 0 ? (signbit(v) ? 2 : 1) : 0;
+                }
             }
+            for (long b = 0; b < nb; ++b) mean[b] = sum[b] / (double)n;
+            for (long m = 0; x && m < n; ++m)
+                for (long b = 0; b < nb; ++b) {
+                    const double d = x[(size_t)b * (size_t)n + (size_t)m] - mean[b];
+                    ss[b] += d * d;
+                }
             for (long b = 0; b < nb; ++b) {
                 const size_t o = o0 + (size_t)b;
                 const long r = (long)(o % (size_t)e->nq) * nout + (long)(o / (size_t)e->nq); /* quantity i, output j */
                 count[r] = n;
-                if (n) row_stats(e, x + (size_t)b * (size_t)n, n, st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
+                if (!n) continue;
+                rs[b].sum = sum[b], rs[b].lo = lo[b], rs[b].hi = hi[b], rs[b].ss = ss[b], rs[b].has = has[b];
+                row_stats(e, x + (size_t)b * (size_t)n, n, &rs[b], st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
             }
         }
         free(x), free(keys);
@@ -829,24 +851,31 @@ static int write_hist(const ensemble *e, const int *status, const double *vals, 
     if (!f) return 0;
     fprintf(f, "quantity,bin,lo,hi,count\n");
     const size_t stride = (size_t)nout * (size_t)e->nq, last = (size_t)(nout - 1) * (size_t)e->nq;
-    for (int i = 0; i < e->nq; ++i) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (long long k = 0; k < e->samples; ++k)
-            if (status[k] == WHY_OK) {
+    /* two passes over the samples, each reading a sample's final values (one cache line) for every
+     * quantity at once */
+    double lo[NQ], hi[NQ], w[NQ];
+    long long count[NQ][NBIN];
+    memset(count, 0, sizeof count);
+    for (int i = 0; i < e->nq; ++i) lo[i] = INFINITY, hi[i] = -INFINITY;
+    for (long long k = 0; k < e->samples; ++k)
+        if (status[k] == WHY_OK)
+            for (int i = 0; i < e->nq; ++i) {
                 const double x = vals[(size_t)k * stride + last + (size_t)i];
-                lo = x < lo ? x : lo;
-                hi = x > hi ? x : hi;
+                lo[i] = x < lo[i] ? x : lo[i];
+                hi[i] = x > hi[i] ? x : hi[i];
             }
-        long long count[NBIN] = {0};
-        const double w = hi > lo ? (hi - lo) / NBIN : 1;
-        for (long long k = 0; k < e->samples; ++k)
-            if (status[k] == WHY_OK) {
-                long b = (long)((vals[(size_t)k * stride + last + (size_t)i] - lo) / w);
-                ++count[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
+    for (int i = 0; i < e->nq; ++i) w[i] = hi[i] > lo[i] ? (hi[i] - lo[i]) / NBIN : 1;
+    for (long long k = 0; k < e->samples; ++k)
+        if (status[k] == WHY_OK)
+            for (int i = 0; i < e->nq; ++i) {
+                long b = (long)((vals[(size_t)k * stride + last + (size_t)i] - lo[i]) / w[i]);
+                ++count[i][b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
             }
-        if (!(hi >= lo)) continue; /* no sample succeeded */
+    for (int i = 0; i < e->nq; ++i) {
+        if (!(hi[i] >= lo[i])) continue; /* no sample succeeded */
         for (int b = 0; b < NBIN; ++b)
-            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo + b * w, lo + (b + 1) * w, count[b]);
+            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo[i] + b * w[i], lo[i] + (b + 1) * w[i],
+                    count[i][b]);
     }
     return close_out(f, path);
 }
@@ -1378,15 +1407,39 @@ static void checkpoint_remove(const char *cp, long long nchunks)
     rmdir(cp);
 }
 
+/* A chunk computed before, to be kept in the checkpoint (chunk_write's arguments) while the next one
+ * computes; ok: what chunk_write returned. */
+typedef struct chunk_job {
+    const char *cp;
+    long long c, n;
+    long nout;
+    int nq, ok;
+    const int *st;
+    const double *v;
+} chunk_job;
+
 /* The per-chunk compute: samples k0 .. k0 + n - 1 into st[0 .. n-1] and v (stride values each). The
- * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). */
-static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v)
+ * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). One
+ * thread first writes job's chunk (unless NULL) and then joins the others on the groups: the
+ * checkpoint's write overlaps the integration. */
+static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v, chunk_job *job)
 {
     const size_t stride = (size_t)(e->steps / e->every + 1) * (size_t)e->nq;
-    OMP_SAMPLES
-    for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
-        run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k,
-                  v + (size_t)k * stride, stride);
+#ifdef _OPENMP
+#pragma omp parallel
+#endif
+    {
+#ifdef _OPENMP
+#pragma omp single nowait
+#endif
+        if (job) job->ok = chunk_write(job->cp, job->c, job->n, job->nout, job->nq, job->st, job->v);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 8)
+#endif
+        for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
+            run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k,
+                      v + (size_t)k * stride, stride);
+    }
 }
 
 static const char ensemble_usage[] =
@@ -1564,14 +1617,17 @@ static int ensemble_run(int argc, char **argv)
          * the checkpoint as it comes); then the rest of theirs */
         par_root pr;
         par_root_begin(&pr);
-        long long c = 0;
+        long long c = 0, pend = -1; /* pend: an own chunk computed, kept while the next one computes */
         while (c < nchunks && done[c]) c += size;
         for (long long cq = -1;;) {
             const int own = c < nchunks && ok && !stop;
             if (own) {
-                const long long k0 = c * chunk;
-                compute_chunk(&e, k0, geom_n(&g, c), status + k0, vals + (size_t)k0 * stride);
-                if (ok && !chunk_write(cp, c, geom_n(&g, c), nout, e.nq, status + k0, vals + (size_t)k0 * stride)) ok = 0;
+                const long long k0 = c * chunk, p0 = pend >= 0 ? pend * chunk : 0;
+                chunk_job job = {cp, pend, geom_n(&g, pend >= 0 ? pend : 0), nout, e.nq, 1, status + p0,
+                                 vals + (size_t)p0 * stride};
+                compute_chunk(&e, k0, geom_n(&g, c), status + k0, vals + (size_t)k0 * stride, pend >= 0 ? &job : NULL);
+                if (!job.ok) ok = 0;
+                pend = c;
                 ++computed;
                 do c += size;
                 while (c < nchunks && done[c]);
@@ -1584,6 +1640,12 @@ static int ensemble_run(int argc, char **argv)
                 if (!own) break;
             }
             if (!stop && (stop_signal || par_root_signal(&pr))) stop = stop_signal ? stop_signal : par_root_signal(&pr);
+            if (pend >= 0 && !(c < nchunks && ok && !stop)) { /* no own chunk to overlap it with */
+                const long long p0 = pend * chunk;
+                if (ok && !chunk_write(cp, pend, geom_n(&g, pend), nout, e.nq, status + p0, vals + (size_t)p0 * stride))
+                    ok = 0;
+                pend = -1;
+            }
             if (!ok || stop) par_root_stop(&pr); /* the workers stop after their chunk */
             if (progress) {
                 clock_gettime(CLOCK_MONOTONIC, &t1);
@@ -1606,7 +1668,7 @@ static int ensemble_run(int argc, char **argv)
             int *st;
             double *v;
             par_worker_slot(&pw, &st, &v);
-            compute_chunk(&e, c * chunk, geom_n(&g, c), st, v);
+            compute_chunk(&e, c * chunk, geom_n(&g, c), st, v, NULL);
             par_worker_send(&pw, &g, c);
         }
         par_worker_end(&pw, stop_signal);
