@@ -371,9 +371,10 @@ static void select_kth(double *x, long n, long k)
 }
 
 /* The order statistics by radix selection on the doubles' bits (a key whose unsigned order is the
- * numbers' order): a histogram of 12 bits at a time, from the sign and exponent down, and only the
- * buckets that hold a wanted rank gathered for the next 12 bits. Branch-free passes over the data,
- * where the partitions of select_kth mispredict half their branches. Used for a row without NaN and
+ * numbers' order): a histogram of 12 bits at a time, from the highest bit in which the row's keys
+ * differ down, and only the buckets that hold a wanted rank gathered (in one pass) for the next 12
+ * bits. Passes over the data whose branches are predicted (the gather's: the buckets kept are a
+ * small part), where the partitions of select_kth mispredict half theirs. Used for a row without NaN and
  * without both signs of zero: then values that compare equal have the same bits, so any correct
  * selection gives select_kth's bits. */
 enum { RADIX_BITS = 12, RADIX_N = 1 << RADIX_BITS, RADIX_SMALL = 16, RADIX_DEPTH = 7 };
@@ -432,20 +433,28 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
     }
     /* the bits after these: shift - 12, and the last few with shift 0 (bits seen again are alike) */
     const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : shift > 0 ? 0 : -1;
+    if (nparts == 1 && hist[part[0].bkt] == n) { /* one bucket holds them all: nothing to gather */
+        radix_select(key, n, next, rank, m, out, buf, d);
+        return;
+    }
+    /* every part's bucket gathered in one pass, each into its own stretch of buf[d] (slot[bucket]:
+     * its part + 1, 0 for the buckets not kept, which are the most) */
+    unsigned char slot[RADIX_N];
+    uint64_t *at[2 * MAXPCT + 1], *from[2 * MAXPCT];
+    memset(slot, 0, sizeof slot);
+    long off = 0;
+    for (int q = 0; q < nparts; off += hist[part[q++].bkt]) {
+        slot[part[q].bkt] = (unsigned char)(q + 1);
+        from[q] = at[q + 1] = buf[d] + off;
+    }
+    for (long j = 0; j < n; ++j) {
+        const unsigned sl = slot[(key[j] >> shift) & mask];
+        if (sl) *at[sl]++ = key[j];
+    }
     for (int q = 0; q < nparts; ++q) {
-        if (hist[part[q].bkt] == n) { /* one bucket holds them all (a common exponent): nothing to gather */
-            radix_select(key, n, next, rank, m, out, buf, d);
-            return;
-        }
-        uint64_t *g = buf[d];
-        long c = 0;
-        for (long j = 0; j < n; ++j) { /* the bucket, gathered without a branch */
-            g[c] = key[j];
-            c += ((key[j] >> shift) & mask) == part[q].bkt;
-        }
         long sub[2 * MAXPCT];
         for (int i = part[q].i0; i < part[q].i1; ++i) sub[i - part[q].i0] = rank[i] - part[q].below;
-        radix_select(g, c, next, sub, part[q].i1 - part[q].i0, out + part[q].i0, buf, d + 1);
+        radix_select(from[q], hist[part[q].bkt], next, sub, part[q].i1 - part[q].i0, out + part[q].i0, buf, d + 1);
     }
 }
 
