@@ -371,8 +371,8 @@ static void select_kth(double *x, long n, long k)
 }
 
 /* The order statistics by radix selection on the doubles' bits (a key whose unsigned order is the
- * numbers' order): a histogram of 12 bits at a time, from the highest bit in which the row's keys
- * differ down, and only the buckets that hold a wanted rank gathered (in one pass) for the next 12
+ * numbers' order): a histogram of 12 bits at a time, from the highest bit in which the keys differ
+ * down, and only the buckets that hold a wanted rank gathered (in one pass) for the next 12
  * bits. Passes over the data whose branches are predicted (the gather's: the buckets kept are a
  * small part), where the partitions of select_kth mispredict half theirs. Used for a row without NaN and
  * without both signs of zero: then values that compare equal have the same bits, so any correct
@@ -395,8 +395,8 @@ static double dval(uint64_t k)
 }
 
 /* out[i] = the key of rank rank[i] (ranks increasing) among key[0 .. n-1], whose bits above bit
- * shift + RADIX_BITS are all alike (shift < 0: all bits); the buckets of depth d gathered into
- * buf[d] (n keys; depths 1 .. 6). */
+ * shift + RADIX_BITS are all alike; the buckets of depth d gathered into buf[d] (n + 1 keys;
+ * depths 1 .. 6). */
 static void radix_select(const uint64_t *key, long n, int shift, const long *rank, int m, uint64_t *out,
                          uint64_t *const *buf, int d)
 {
@@ -410,10 +410,17 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
         for (int i = 0; i < m; ++i) out[i] = t[rank[i]];
         return;
     }
-    if (shift < 0) { /* every bit looked at: the keys are equal */
+    /* the 12 bits looked at end at the highest bit in which the keys differ (the bits above it are
+     * alike: a common exponent, the leading bits of a narrow spread); none: the keys are equal */
+    uint64_t diff = 0;
+    for (long j = 0; j < n; ++j) diff |= key[j] ^ key[0];
+    if (!diff) {
         for (int i = 0; i < m; ++i) out[i] = key[0];
         return;
     }
+    int top = shift + RADIX_BITS - 1;
+    while (!(diff >> top)) --top;
+    shift = top >= RADIX_BITS - 1 ? top - (RADIX_BITS - 1) : 0;
     long hist[RADIX_N];
     memset(hist, 0, sizeof hist);
     const uint64_t mask = RADIX_N - 1;
@@ -424,33 +431,42 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
         int i0, i1;
     } part[2 * MAXPCT];
     int nparts = 0;
-    long below = 0;
+    long below = 0, kept = 0;
     for (uint64_t bkt = 0, i = 0; bkt < RADIX_N && i < (uint64_t)m; below += hist[bkt++]) {
         if (rank[i] >= below + hist[bkt]) continue;
         part[nparts].bkt = bkt, part[nparts].below = below, part[nparts].i0 = (int)i;
         while (i < (uint64_t)m && rank[i] < below + hist[bkt]) ++i;
         part[nparts++].i1 = (int)i;
+        kept += hist[bkt];
+    }
+    /* the kept buckets, each into its own stretch of buf[d]: a small part of the keys in one pass
+     * whose branch is predicted (slot[bucket]: its part + 1, 0 for the others); a large part (many
+     * equal keys) by a pass per bucket without a branch */
+    uint64_t *from[2 * MAXPCT];
+    long off = 0;
+    for (int q = 0; q < nparts; off += hist[part[q++].bkt]) from[q] = buf[d] + off;
+    if (kept <= n / 8) {
+        unsigned char slot[RADIX_N];
+        uint64_t *at[2 * MAXPCT + 1];
+        memset(slot, 0, sizeof slot);
+        for (int q = 0; q < nparts; ++q) slot[part[q].bkt] = (unsigned char)(q + 1), at[q + 1] = from[q];
+        for (long j = 0; j < n; ++j) {
+            const unsigned sl = slot[(key[j] >> shift) & mask];
+            if (sl) *at[sl]++ = key[j];
+        }
+    } else {
+        for (int q = 0; q < nparts; ++q) {
+            uint64_t *g = from[q];
+            long c = 0;
+            for (long j = 0; j < n; ++j) { /* (g[c] past the count: the next stretch's first, gathered after
+                                            * this one, or the key after buf[d]'s n) */
+                g[c] = key[j];
+                c += ((key[j] >> shift) & mask) == part[q].bkt;
+            }
+        }
     }
     /* the bits after these: shift - 12, and the last few with shift 0 (bits seen again are alike) */
-    const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : shift > 0 ? 0 : -1;
-    if (nparts == 1 && hist[part[0].bkt] == n) { /* one bucket holds them all: nothing to gather */
-        radix_select(key, n, next, rank, m, out, buf, d);
-        return;
-    }
-    /* every part's bucket gathered in one pass, each into its own stretch of buf[d] (slot[bucket]:
-     * its part + 1, 0 for the buckets not kept, which are the most) */
-    unsigned char slot[RADIX_N];
-    uint64_t *at[2 * MAXPCT + 1], *from[2 * MAXPCT];
-    memset(slot, 0, sizeof slot);
-    long off = 0;
-    for (int q = 0; q < nparts; off += hist[part[q++].bkt]) {
-        slot[part[q].bkt] = (unsigned char)(q + 1);
-        from[q] = at[q + 1] = buf[d] + off;
-    }
-    for (long j = 0; j < n; ++j) {
-        const unsigned sl = slot[(key[j] >> shift) & mask];
-        if (sl) *at[sl]++ = key[j];
-    }
+    const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : 0;
     for (int q = 0; q < nparts; ++q) {
         long sub[2 * MAXPCT];
         for (int i = part[q].i0; i < part[q].i1; ++i) sub[i - part[q].i0] = rank[i] - part[q].below;
@@ -467,7 +483,7 @@ typedef struct row_sums {
 } row_sums;
 
 /* One row of statistics of x[0 .. n-1] (reordered) from its sums: mean, sd, min, the percentiles,
- * max. buf: RADIX_DEPTH arrays of n keys (radix_select's), or NULL (select_kth). */
+ * max. buf: RADIX_DEPTH arrays of n + 1 keys (radix_select's), or NULL (select_kth). */
 static void row_stats(const ensemble *e, double *x, long n, const row_sums *r, double *out, uint64_t **buf)
 {
     const double lo = r->lo, hi = r->hi;
@@ -485,13 +501,7 @@ static void row_stats(const ensemble *e, double *x, long n, const row_sums *r, d
             const long k = (long)floor((double)(n - 1) * e->pct[p] / 100);
             rank[2 * p] = k, rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
         }
-        /* every key lies between lo's and hi's, so it shares the bits above the highest one in which
-         * those two differ: the first 12 bits looked at end there */
-        const uint64_t diff = dkey(lo) ^ dkey(hi);
-        int top = 0;
-        while (top < 63 && diff >> (top + 1)) ++top;
-        radix_select(buf[0], n, diff ? (top >= RADIX_BITS - 1 ? top - (RADIX_BITS - 1) : 0) : -1, rank, 2 * e->np, got,
-                     buf, 1);
+        radix_select(buf[0], n, 64 - RADIX_BITS, rank, 2 * e->np, got, buf, 1);
         for (int p = 0; p < e->np; ++p) {
             const double h = (double)(n - 1) * e->pct[p] / 100;
             const double a = dval(got[2 * p]), b = dval(got[2 * p + 1]);
@@ -572,8 +582,8 @@ static int write_statistics(const ensemble *e, const int *status, const double *
     {
         double *x = bad || !n ? NULL : malloc((size_t)B * (size_t)n * sizeof *x);
         if (bad || (n && !x)) fail = 1;
-        uint64_t *keys = x ? malloc((size_t)RADIX_DEPTH * (size_t)n * sizeof *keys) : NULL, *buf[RADIX_DEPTH];
-        for (int d = 0; d < RADIX_DEPTH; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)n : NULL;
+        uint64_t *keys = x ? malloc((size_t)RADIX_DEPTH * (size_t)(n + 1) * sizeof *keys) : NULL, *buf[RADIX_DEPTH];
+        for (int d = 0; d < RADIX_DEPTH; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)(n + 1) : NULL;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
@@ -1549,7 +1559,7 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double need = v + n * (sizeof(int) + sizeof(long long)) + nthreads * (block + n * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double need = v + n * (sizeof(int) + sizeof(long long)) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
