@@ -4,7 +4,8 @@
 # ("in X s"), the median of REPEATS runs of each configuration, run in turn (one thread, two
 # threads, `mpirun -np 2` with one thread a rank when mpirun is there), the speed-ups, the cost of a
 # sample-step on one core, the projections, and with --million the whole 10^6-sample run (wall
-# time and integration). A benchmark, not a test: it prints figures and asserts nothing.
+# time, the integration and the rest: the statistics, the files and the figures). A benchmark, not
+# a test: it prints figures and asserts nothing.
 #   bench_ensemble.sh SOK3 SOURCE MPI [--samples N] [--every N] [--repeats N] [--million]
 # (MPI: 1 if SOK3 was built with MPI)
 set -euo pipefail
@@ -63,5 +64,7 @@ if [ "$million" = 1 ]; then
   start=$(date +%s.%N)
   line=$("$sok3" ensemble "$work/m.toml" --out "$work/mout" --threads 2 2>&1 >/dev/null)
   end=$(date +%s.%N)
-  awk -v a="$start" -v b="$end" -v l="$line" 'BEGIN { printf "  10^6 samples, 2 threads: wall %.1f s (%s)\n", b - a, l }'
+  integ=$(sed -n 's/.* in \([0-9.]*\) s on .*/\1/p' <<<"$line")
+  awk -v a="$start" -v b="$end" -v i="$integ" -v l="$line" 'BEGIN {
+    printf "  10^6 samples, 2 threads: wall %.1f s = integration %.1f s + the rest (set-up, statistics, files, figures) %.1f s\n  (%s)\n", b - a, i, b - a - i, l }'
 fi
