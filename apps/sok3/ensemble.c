@@ -593,10 +593,12 @@ static int write_statistics(const ensemble *e, const int *status, const double *
             const long nb = (long)(stride - o0 < (size_t)B ? stride - o0 : (size_t)B);
             /* the columns, and the rows' sums side by side (a sample's nb values at once) */
             row_sums rs[STAT_MAXB];
+            /* (in doubles alone, so that the loop below vectorises: zp, zn 1 and -1 once a +0 and a -0
+             * were seen; fin NaN once a NaN or an infinity was, and then the column is searched) */
             double sum[STAT_MAXB], lo[STAT_MAXB], hi[STAT_MAXB], ss[STAT_MAXB], mean[STAT_MAXB];
-            int has[STAT_MAXB];
+            double zp[STAT_MAXB], zn[STAT_MAXB], fin[STAT_MAXB];
             for (long b = 0; n && b < nb; ++b) {
-                sum[b] = 0, ss[b] = 0, has[b] = 0;
+                sum[b] = 0, ss[b] = 0, zp[b] = zn[b] = fin[b] = 0;
                 lo[b] = hi[b] = vals[(size_t)ok[0] * stride + o0 + (size_t)b];
             }
             for (long m = 0; x && m < n; ++m) {
@@ -606,11 +608,13 @@ static int write_statistics(const ensemble *e, const int *status, const double *
 #endif
                 for (long b = 0; b < nb; ++b) x[(size_t)b * (size_t)n + (size_t)m] = src[b];
                 for (long b = 0; b < nb; ++b) {
-                    const double v = src[b];
+                    const double v = src[b], zs = v == 0 ? copysign(1.0, v) : 0.0;
                     sum[b] += v;
                     lo[b] = v < lo[b] ? v : lo[b];
                     hi[b] = v > hi[b] ? v : hi[b];
-                    has[b] |= v != v ? 4 : v == 0 ? (signbit(v) ? 2 : 1) : 0;
+                    zp[b] = zs > zp[b] ? zs : zp[b];
+                    zn[b] = zs < zn[b] ? zs : zn[b];
+                    fin[b] += v * 0;
                 }
             }
             for (long b = 0; b < nb; ++b) mean[b] = sum[b] / (double)n;
@@ -624,8 +628,12 @@ static int write_statistics(const ensemble *e, const int *status, const double *
                 const long r = (long)(o % (size_t)e->nq) * nout + (long)(o / (size_t)e->nq); /* quantity i, output j */
                 count[r] = n;
                 if (!n) continue;
-                rs[b].sum = sum[b], rs[b].lo = lo[b], rs[b].hi = hi[b], rs[b].ss = ss[b], rs[b].has = has[b];
-                row_stats(e, x + (size_t)b * (size_t)n, n, &rs[b], st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
+                double *col = x + (size_t)b * (size_t)n;
+                int nan = 0;
+                for (long m = 0; fin[b] != 0 && !nan && m < n; ++m) nan = col[m] != col[m];
+                rs[b].sum = sum[b], rs[b].lo = lo[b], rs[b].hi = hi[b], rs[b].ss = ss[b];
+                rs[b].has = (zp[b] > 0) | (zn[b] < 0) << 1 | nan << 2;
+                row_stats(e, col, n, &rs[b], st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
             }
         }
         free(x), free(keys);
