@@ -36,13 +36,11 @@
 #include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
-#define OMP_SAMPLES _Pragma("omp parallel for schedule(dynamic, 8)")
-#else
-#define OMP_SAMPLES /* one thread: built without OpenMP */
 #endif
 
 #include "cnumber.h"
 #include "ensemble_file.h"
+#include "ensemble_g17.h"
 #include "paper_impl.h" /* paper_run_program (apps/paper/main.c) */
 #include "resolved.h"
 #include "sok3/sok3.h"
@@ -373,9 +371,10 @@ static void select_kth(double *x, long n, long k)
 }
 
 /* The order statistics by radix selection on the doubles' bits (a key whose unsigned order is the
- * numbers' order): a histogram of 12 bits at a time, from the sign and exponent down, and only the
- * buckets that hold a wanted rank gathered for the next 12 bits. Branch-free passes over the data,
- * where the partitions of select_kth mispredict half their branches. Used for a row without NaN and
+ * numbers' order): a histogram of 12 bits at a time, from the highest bit in which the keys differ
+ * down, and only the buckets that hold a wanted rank gathered (in one pass) for the next 12
+ * bits. Passes over the data whose branches are predicted (the gather's: the buckets kept are a
+ * small part), where the partitions of select_kth mispredict half theirs. Used for a row without NaN and
  * without both signs of zero: then values that compare equal have the same bits, so any correct
  * selection gives select_kth's bits. */
 enum { RADIX_BITS = 12, RADIX_N = 1 << RADIX_BITS, RADIX_SMALL = 16, RADIX_DEPTH = 7 };
@@ -396,8 +395,8 @@ static double dval(uint64_t k)
 }
 
 /* out[i] = the key of rank rank[i] (ranks increasing) among key[0 .. n-1], whose bits above bit
- * shift + RADIX_BITS are all alike (shift < 0: all bits); the buckets of depth d gathered into
- * buf[d] (n keys; depths 1 .. 6). */
+ * shift + RADIX_BITS are all alike; the buckets of depth d gathered into buf[d] (n + 1 keys;
+ * depths 1 .. 6). */
 static void radix_select(const uint64_t *key, long n, int shift, const long *rank, int m, uint64_t *out,
                          uint64_t *const *buf, int d)
 {
@@ -411,10 +410,17 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
         for (int i = 0; i < m; ++i) out[i] = t[rank[i]];
         return;
     }
-    if (shift < 0) { /* every bit looked at: the keys are equal */
+    /* the 12 bits looked at end at the highest bit in which the keys differ (the bits above it are
+     * alike: a common exponent, the leading bits of a narrow spread); none: the keys are equal */
+    uint64_t diff = 0;
+    for (long j = 0; j < n; ++j) diff |= key[j] ^ key[0];
+    if (!diff) {
         for (int i = 0; i < m; ++i) out[i] = key[0];
         return;
     }
+    int top = shift + RADIX_BITS - 1;
+    while (!(diff >> top)) --top;
+    shift = top >= RADIX_BITS - 1 ? top - (RADIX_BITS - 1) : 0;
     long hist[RADIX_N];
     memset(hist, 0, sizeof hist);
     const uint64_t mask = RADIX_N - 1;
@@ -425,54 +431,67 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
         int i0, i1;
     } part[2 * MAXPCT];
     int nparts = 0;
-    long below = 0;
+    long below = 0, kept = 0;
     for (uint64_t bkt = 0, i = 0; bkt < RADIX_N && i < (uint64_t)m; below += hist[bkt++]) {
         if (rank[i] >= below + hist[bkt]) continue;
         part[nparts].bkt = bkt, part[nparts].below = below, part[nparts].i0 = (int)i;
         while (i < (uint64_t)m && rank[i] < below + hist[bkt]) ++i;
         part[nparts++].i1 = (int)i;
+        kept += hist[bkt];
+    }
+    /* the kept buckets, each into its own stretch of buf[d]: a small part of the keys in one pass
+     * whose branch is predicted (slot[bucket]: its part + 1, 0 for the others); a large part (many
+     * equal keys) by a pass per bucket without a branch */
+    uint64_t *from[2 * MAXPCT];
+    long off = 0;
+    for (int q = 0; q < nparts; off += hist[part[q++].bkt]) from[q] = buf[d] + off;
+    if (kept <= n / 8) {
+        unsigned char slot[RADIX_N];
+        uint64_t *at[2 * MAXPCT + 1];
+        memset(slot, 0, sizeof slot);
+        for (int q = 0; q < nparts; ++q) slot[part[q].bkt] = (unsigned char)(q + 1), at[q + 1] = from[q];
+        for (long j = 0; j < n; ++j) {
+            const unsigned sl = slot[(key[j] >> shift) & mask];
+            if (sl) *at[sl]++ = key[j];
+        }
+    } else {
+        for (int q = 0; q < nparts; ++q) {
+            uint64_t *g = from[q];
+            long c = 0;
+            for (long j = 0; j < n; ++j) { /* (g[c] past the count: the next stretch's first, gathered after
+                                            * this one, or the key after buf[d]'s n) */
+                g[c] = key[j];
+                c += ((key[j] >> shift) & mask) == part[q].bkt;
+            }
+        }
     }
     /* the bits after these: shift - 12, and the last few with shift 0 (bits seen again are alike) */
-    const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : shift > 0 ? 0 : -1;
+    const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : 0;
     for (int q = 0; q < nparts; ++q) {
-        if (hist[part[q].bkt] == n) { /* one bucket holds them all (a common exponent): nothing to gather */
-            radix_select(key, n, next, rank, m, out, buf, d);
-            return;
-        }
-        uint64_t *g = buf[d];
-        long c = 0;
-        for (long j = 0; j < n; ++j) { /* the bucket, gathered without a branch */
-            g[c] = key[j];
-            c += ((key[j] >> shift) & mask) == part[q].bkt;
-        }
         long sub[2 * MAXPCT];
         for (int i = part[q].i0; i < part[q].i1; ++i) sub[i - part[q].i0] = rank[i] - part[q].below;
-        radix_select(g, c, next, sub, part[q].i1 - part[q].i0, out + part[q].i0, buf, d + 1);
+        radix_select(from[q], hist[part[q].bkt], next, sub, part[q].i1 - part[q].i0, out + part[q].i0, buf, d + 1);
     }
 }
 
-/* One row of statistics of x[0 .. n-1] (reordered): mean, sd, min, the percentiles, max. buf:
- * RADIX_DEPTH arrays of n keys (radix_select's), or NULL (select_kth). */
-static void row_stats(const ensemble *e, double *x, long n, double *out, uint64_t **buf)
+/* A row's sums, formed for a block of rows together (write_statistics: each row's in sample order,
+ * the bits of one row alone): the sum, min and max (x < lo, x > hi: the first of equal values
+ * kept), what it holds (1: +0, 2: -0, 4: NaN) and the sum of squares about the mean. */
+typedef struct row_sums {
+    double sum, lo, hi, ss;
+    int has;
+} row_sums;
+
+/* One row of statistics of x[0 .. n-1] (reordered) from its sums: mean, sd, min, the percentiles,
+ * max. buf: RADIX_DEPTH arrays of n + 1 keys (radix_select's), or NULL (select_kth). */
+static void row_stats(const ensemble *e, double *x, long n, const row_sums *r, double *out, uint64_t **buf)
 {
-    double sum = 0, lo = x[0], hi = x[0];
-    int odd = 0; /* a NaN, or both signs of zero: select_kth */
-    int zero = 0;
-    for (long m = 0; m < n; ++m) {
-        sum += x[m];
-        if (x[m] < lo) lo = x[m];
-        if (x[m] > hi) hi = x[m];
-        if (x[m] != x[m]) odd = 1;
-        else if (x[m] == 0) zero |= signbit(x[m]) ? 2 : 1;
-    }
+    const double lo = r->lo, hi = r->hi;
+    int odd = (r->has & 4) || (r->has & 3) == 3 || !buf; /* a NaN, or both signs of zero: select_kth */
     for (int p = 1; p < e->np; ++p) /* (radix_select wants its ranks in order) */
         if (!(e->pct[p] >= e->pct[p - 1])) odd = 1;
-    if (zero == 3 || !buf) odd = 1;
-    const double mean = sum / (double)n;
-    double ss = 0;
-    for (long m = 0; m < n; ++m) ss += (x[m] - mean) * (x[m] - mean);
-    out[0] = mean;
-    out[1] = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
+    out[0] = r->sum / (double)n;
+    out[1] = n > 1 ? sqrt(r->ss / (double)(n - 1)) : 0.0;
     out[2] = lo;
     if (!odd && e->np) {
         long rank[2 * MAXPCT];
@@ -563,8 +582,8 @@ static int write_statistics(const ensemble *e, const int *status, const double *
     {
         double *x = bad || !n ? NULL : malloc((size_t)B * (size_t)n * sizeof *x);
         if (bad || (n && !x)) fail = 1;
-        uint64_t *keys = x ? malloc((size_t)RADIX_DEPTH * (size_t)n * sizeof *keys) : NULL, *buf[RADIX_DEPTH];
-        for (int d = 0; d < RADIX_DEPTH; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)n : NULL;
+        uint64_t *keys = x ? malloc((size_t)RADIX_DEPTH * (size_t)(n + 1) * sizeof *keys) : NULL, *buf[RADIX_DEPTH];
+        for (int d = 0; d < RADIX_DEPTH; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)(n + 1) : NULL;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
@@ -572,18 +591,49 @@ static int write_statistics(const ensemble *e, const int *status, const double *
             if (bad || (n && !x)) continue;
             const size_t o0 = (size_t)blk * (size_t)B;
             const long nb = (long)(stride - o0 < (size_t)B ? stride - o0 : (size_t)B);
+            /* the columns, and the rows' sums side by side (a sample's nb values at once) */
+            row_sums rs[STAT_MAXB];
+            /* (in doubles alone, so that the loop below vectorises: zp, zn 1 and -1 once a +0 and a -0
+             * were seen; fin NaN once a NaN or an infinity was, and then the column is searched) */
+            double sum[STAT_MAXB], lo[STAT_MAXB], hi[STAT_MAXB], ss[STAT_MAXB], mean[STAT_MAXB];
+            double zp[STAT_MAXB], zn[STAT_MAXB], fin[STAT_MAXB];
+            for (long b = 0; n && b < nb; ++b) {
+                sum[b] = 0, ss[b] = 0, zp[b] = zn[b] = fin[b] = 0;
+                lo[b] = hi[b] = vals[(size_t)ok[0] * stride + o0 + (size_t)b];
+            }
             for (long m = 0; x && m < n; ++m) {
                 const double *src = vals + (size_t)ok[m] * stride + o0;
 #ifdef __GNUC__
                 if (m + 8 < n) __builtin_prefetch(vals + (size_t)ok[m + 8] * stride + o0);
 #endif
                 for (long b = 0; b < nb; ++b) x[(size_t)b * (size_t)n + (size_t)m] = src[b];
+                for (long b = 0; b < nb; ++b) {
+                    const double v = src[b], zs = v == 0 ? copysign(1.0, v) : 0.0;
+                    sum[b] += v;
+                    lo[b] = v < lo[b] ? v : lo[b];
+                    hi[b] = v > hi[b] ? v : hi[b];
+                    zp[b] = zs > zp[b] ? zs : zp[b];
+                    zn[b] = zs < zn[b] ? zs : zn[b];
+                    fin[b] += v * 0;
+                }
             }
+            for (long b = 0; b < nb; ++b) mean[b] = sum[b] / (double)n;
+            for (long m = 0; x && m < n; ++m)
+                for (long b = 0; b < nb; ++b) {
+                    const double d = x[(size_t)b * (size_t)n + (size_t)m] - mean[b];
+                    ss[b] += d * d;
+                }
             for (long b = 0; b < nb; ++b) {
                 const size_t o = o0 + (size_t)b;
                 const long r = (long)(o % (size_t)e->nq) * nout + (long)(o / (size_t)e->nq); /* quantity i, output j */
                 count[r] = n;
-                if (n) row_stats(e, x + (size_t)b * (size_t)n, n, st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
+                if (!n) continue;
+                double *col = x + (size_t)b * (size_t)n;
+                int nan = 0;
+                for (long m = 0; fin[b] != 0 && !nan && m < n; ++m) nan = col[m] != col[m];
+                rs[b].sum = sum[b], rs[b].lo = lo[b], rs[b].hi = hi[b], rs[b].ss = ss[b];
+                rs[b].has = (zp[b] > 0) | (zn[b] < 0) << 1 | nan << 2;
+                row_stats(e, col, n, &rs[b], st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
             }
         }
         free(x), free(keys);
@@ -663,12 +713,14 @@ static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const voi
     return ok;
 }
 
-/* final.csv's row of sample k: its index and its values at the last output (none if it failed) */
+/* final.csv's row of sample k: its index and its values at the last output (none if it failed);
+ * the text of "%lld" and ",%.17g" (g17: ensemble_g17.h) */
 typedef struct final_rows {
     const ensemble *e;
     const int *status;
     const double *vals;
     long nout;
+    const g17_table *t;
 } final_rows;
 
 static size_t final_row(const void *ctx, long long k, char *buf)
@@ -677,10 +729,17 @@ static size_t final_row(const void *ctx, long long k, char *buf)
     const ensemble *e = c->e;
     if (c->status[k] != WHY_OK) return 0;
     const double *v = c->vals + (size_t)k * (size_t)c->nout * (size_t)e->nq + (size_t)(c->nout - 1) * (size_t)e->nq;
-    int m = sprintf(buf, "%lld", k);
-    for (int i = 0; i < e->nq; ++i) m += sprintf(buf + m, ",%.17g", v[i]);
+    char digits[24];
+    int nd = 0;
+    for (unsigned long long u = (unsigned long long)k; nd == 0 || u; u /= 10) digits[nd++] = (char)('0' + u % 10);
+    size_t m = 0;
+    while (nd) buf[m++] = digits[--nd];
+    for (int i = 0; i < e->nq; ++i) {
+        buf[m++] = ',';
+        m += g17(c->t, v[i], buf + m);
+    }
     buf[m++] = '\n';
-    return (size_t)m;
+    return m;
 }
 
 /* Every sample's parameters (hexadecimal: exact) and status; its states at the outputs. */
@@ -800,9 +859,12 @@ static int write_final(const ensemble *e, const int *status, const double *vals,
     fprintf(f, "sample");
     for (int i = 0; i < e->nq; ++i) fprintf(f, ",%s", quantity_names[e->q[i]]);
     fputc('\n', f);
-    /* a row: 20 digits of the index, then per value a comma and at most 24 characters, a newline */
-    const final_rows c = {e, status, vals, nout};
-    write_rows(f, e->samples, 24 + 25 * (size_t)e->nq, final_row, &c);
+    /* a row: 20 digits of the index, then per value a comma and at most 24 characters (g17's
+     * buffer: 32, the NUL included), a newline */
+    static g17_table t;
+    g17_init(&t);
+    const final_rows c = {e, status, vals, nout, &t};
+    write_rows(f, e->samples, 24 + 25 * (size_t)e->nq + 8, final_row, &c);
     return close_out(f, path);
 }
 
@@ -816,24 +878,31 @@ static int write_hist(const ensemble *e, const int *status, const double *vals, 
     if (!f) return 0;
     fprintf(f, "quantity,bin,lo,hi,count\n");
     const size_t stride = (size_t)nout * (size_t)e->nq, last = (size_t)(nout - 1) * (size_t)e->nq;
-    for (int i = 0; i < e->nq; ++i) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (long long k = 0; k < e->samples; ++k)
-            if (status[k] == WHY_OK) {
+    /* two passes over the samples, each reading a sample's final values (one cache line) for every
+     * quantity at once */
+    double lo[NQ], hi[NQ], w[NQ];
+    long long count[NQ][NBIN];
+    memset(count, 0, sizeof count);
+    for (int i = 0; i < e->nq; ++i) lo[i] = INFINITY, hi[i] = -INFINITY;
+    for (long long k = 0; k < e->samples; ++k)
+        if (status[k] == WHY_OK)
+            for (int i = 0; i < e->nq; ++i) {
                 const double x = vals[(size_t)k * stride + last + (size_t)i];
-                lo = x < lo ? x : lo;
-                hi = x > hi ? x : hi;
+                lo[i] = x < lo[i] ? x : lo[i];
+                hi[i] = x > hi[i] ? x : hi[i];
             }
-        long long count[NBIN] = {0};
-        const double w = hi > lo ? (hi - lo) / NBIN : 1;
-        for (long long k = 0; k < e->samples; ++k)
-            if (status[k] == WHY_OK) {
-                long b = (long)((vals[(size_t)k * stride + last + (size_t)i] - lo) / w);
-                ++count[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
+    for (int i = 0; i < e->nq; ++i) w[i] = hi[i] > lo[i] ? (hi[i] - lo[i]) / NBIN : 1;
+    for (long long k = 0; k < e->samples; ++k)
+        if (status[k] == WHY_OK)
+            for (int i = 0; i < e->nq; ++i) {
+                long b = (long)((vals[(size_t)k * stride + last + (size_t)i] - lo[i]) / w[i]);
+                ++count[i][b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
             }
-        if (!(hi >= lo)) continue; /* no sample succeeded */
+    for (int i = 0; i < e->nq; ++i) {
+        if (!(hi[i] >= lo[i])) continue; /* no sample succeeded */
         for (int b = 0; b < NBIN; ++b)
-            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo + b * w, lo + (b + 1) * w, count[b]);
+            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo[i] + b * w[i], lo[i] + (b + 1) * w[i],
+                    count[i][b]);
     }
     return close_out(f, path);
 }
@@ -1365,15 +1434,39 @@ static void checkpoint_remove(const char *cp, long long nchunks)
     rmdir(cp);
 }
 
+/* A chunk computed before, to be kept in the checkpoint (chunk_write's arguments) while the next one
+ * computes; ok: what chunk_write returned. */
+typedef struct chunk_job {
+    const char *cp;
+    long long c, n;
+    long nout;
+    int nq, ok;
+    const int *st;
+    const double *v;
+} chunk_job;
+
 /* The per-chunk compute: samples k0 .. k0 + n - 1 into st[0 .. n-1] and v (stride values each). The
- * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). */
-static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v)
+ * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). One
+ * thread first writes job's chunk (unless NULL) and then joins the others on the groups: the
+ * checkpoint's write overlaps the integration. */
+static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v, chunk_job *job)
 {
     const size_t stride = (size_t)(e->steps / e->every + 1) * (size_t)e->nq;
-    OMP_SAMPLES
-    for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
-        run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k,
-                  v + (size_t)k * stride, stride);
+#ifdef _OPENMP
+#pragma omp parallel
+#endif
+    {
+#ifdef _OPENMP
+#pragma omp single nowait
+#endif
+        if (job) job->ok = chunk_write(job->cp, job->c, job->n, job->nout, job->nq, job->st, job->v);
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 8)
+#endif
+        for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
+            run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k,
+                      v + (size_t)k * stride, stride);
+    }
 }
 
 static const char ensemble_usage[] =
@@ -1474,7 +1567,7 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double need = v + n * (sizeof(int) + sizeof(long long)) + nthreads * (block + n * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double need = v + n * (sizeof(int) + sizeof(long long)) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
@@ -1551,14 +1644,17 @@ static int ensemble_run(int argc, char **argv)
          * the checkpoint as it comes); then the rest of theirs */
         par_root pr;
         par_root_begin(&pr);
-        long long c = 0;
+        long long c = 0, pend = -1; /* pend: an own chunk computed, kept while the next one computes */
         while (c < nchunks && done[c]) c += size;
         for (long long cq = -1;;) {
             const int own = c < nchunks && ok && !stop;
             if (own) {
-                const long long k0 = c * chunk;
-                compute_chunk(&e, k0, geom_n(&g, c), status + k0, vals + (size_t)k0 * stride);
-                if (ok && !chunk_write(cp, c, geom_n(&g, c), nout, e.nq, status + k0, vals + (size_t)k0 * stride)) ok = 0;
+                const long long k0 = c * chunk, p0 = pend >= 0 ? pend * chunk : 0;
+                chunk_job job = {cp, pend, geom_n(&g, pend >= 0 ? pend : 0), nout, e.nq, 1, status + p0,
+                                 vals + (size_t)p0 * stride};
+                compute_chunk(&e, k0, geom_n(&g, c), status + k0, vals + (size_t)k0 * stride, pend >= 0 ? &job : NULL);
+                if (!job.ok) ok = 0;
+                pend = c;
                 ++computed;
                 do c += size;
                 while (c < nchunks && done[c]);
@@ -1571,6 +1667,12 @@ static int ensemble_run(int argc, char **argv)
                 if (!own) break;
             }
             if (!stop && (stop_signal || par_root_signal(&pr))) stop = stop_signal ? stop_signal : par_root_signal(&pr);
+            if (pend >= 0 && !(c < nchunks && ok && !stop)) { /* no own chunk to overlap it with */
+                const long long p0 = pend * chunk;
+                if (ok && !chunk_write(cp, pend, geom_n(&g, pend), nout, e.nq, status + p0, vals + (size_t)p0 * stride))
+                    ok = 0;
+                pend = -1;
+            }
             if (!ok || stop) par_root_stop(&pr); /* the workers stop after their chunk */
             if (progress) {
                 clock_gettime(CLOCK_MONOTONIC, &t1);
@@ -1593,7 +1695,7 @@ static int ensemble_run(int argc, char **argv)
             int *st;
             double *v;
             par_worker_slot(&pw, &st, &v);
-            compute_chunk(&e, c * chunk, geom_n(&g, c), st, v);
+            compute_chunk(&e, c * chunk, geom_n(&g, c), st, v, NULL);
             par_worker_send(&pw, &g, c);
         }
         par_worker_end(&pw, stop_signal);
