@@ -4,14 +4,7 @@
  * The formula is written once, in exact_add_lane_; the others are loops over it, which GCC
  * vectorises (division and square root are correctly rounded in every lane: the same bits). */
 
-/* The per-lane helpers that a lane loop calls: inlined always, or the loop does not vectorise. */
-#ifndef SOK3_LANE_INLINE
-#if defined(__GNUC__)
-#define SOK3_LANE_INLINE static inline __attribute__((always_inline))
-#else
-#define SOK3_LANE_INLINE static inline
-#endif
-#endif
+#include "lane.h" /* SOK3_LANE_INLINE */
 
 /* (s, c, d) at u + v from (s, c, d) at u and (S, C, E) at v, on an orbit of parameter m, mc.
  * The products of the orbit's and the stride's constants (m S^2, C E, S E) come first, so that a

@@ -4,14 +4,7 @@
  * points at once, the same bits). Included per type after real_math.h; the includer #undefs
  * SC_TERMS, SC_RANGE and HALVINGS_MAX when done. */
 
-/* The per-lane helpers that a lane loop calls: inlined always, or the loop does not vectorise. */
-#ifndef SOK3_LANE_INLINE
-#if defined(__GNUC__)
-#define SOK3_LANE_INLINE static inline __attribute__((always_inline))
-#else
-#define SOK3_LANE_INLINE static inline
-#endif
-#endif
+#include "lane.h" /* SOK3_LANE_INLINE */
 
 /* The series of sc(z|m) is summed at z <= SC_RANGE with the terms j = 1..SC_TERMS (elliptic_impl.h's
  * table has P_1..P_10): the first term left out is below u/4 (MATH 2a). */
