@@ -30,7 +30,7 @@
  * sok3_exact_orbit_at(o, t, pi): pi = Pi(t), by one evaluation of sn, cn, dn (any t).
  *
  * sok3_exact_cursor: a point n dt of an orbit and what steps it by dt: elliptic and separatrix
- * orbits step u with the addition theorems (DLMF 22.8.1-3), about 25 operations, one division and
+ * orbits step u with the addition theorems (DLMF 22.8.1-3), about 20 operations, one division and
  * one square root per point. Point n comes from point n - SOK3_EXACT_CHAINS by sn, cn,
  * dn(SOK3_EXACT_CHAINS lambda dt), computed once: SOK3_EXACT_CHAINS independent chains, whose
  * steps overlap in the processor (one chain is bound by the latency of its division and square
@@ -40,8 +40,9 @@
  * dn <- sqrt(mc + m cn^2) (dn > 0 for real u; mc + m cn^2 = 1 - m sn^2 without cancellation; a
  * Newton step on dn would fail near the separatrix, where dn ~ sqrt(mc) is small). Every chain is
  * evaluated directly at u0 + n lambda dt once every `resync` of its own steps (one direct
- * evaluation per resync points on average), which keeps the stepped phase equal to the evaluated
- * one (docs/MATH.md 2c). The other kinds are evaluated at n dt. Fields read-only.
+ * evaluation per resync points on average, on the orbit's sok3_jacobi_par), which keeps the
+ * stepped phase equal to the evaluated one (docs/MATH.md 2c). The other kinds are evaluated at
+ * n dt. Fields read-only.
  * The stepper sok3_exact_flow (sok3/stepper.h) and the Magnus attitude methods step one; a
  * caller that steps a whole trajectory steps its own, without the per-call checks of a step.
  * sok3_exact_cursor_init(c, sys, pi0, dt, resync): the orbit of sys through pi0 at n = 0, stepped
@@ -52,8 +53,10 @@
  *   (Pi overflowed) with *c unchanged. c must have been set by sok3_exact_cursor_init (no other
  *   checks: this is the inner loop).
  * sok3_exact_batch: SOK3_BATCH_LANES cursors (one trajectory each: its own system and Pi0) stepped
- *   together (the Lewis-Simo batch is sok3/batch.h), lane by lane in the vector registers; lane l's points are those of its own cursor,
- *   bit for bit. status[l] is SOK3_OK or why lane l does not step: its set-up's code (a blow-up:
+ *   together (the Lewis-Simo batch is sok3/batch.h), lane by lane in the vector registers: the
+ *   addition steps block after block, and the re-synchronising points' direct evaluations, all
+ *   lanes at once; lane l's points are those of its own cursor, bit for bit. bench_steppers prints
+ *   its cost by parts (set-up, a T = 30 run, the walk alone). status[l] is SOK3_OK or why lane l does not step: its set-up's code (a blow-up:
  *   SOK3_EBLOWUP) or SOK3_ENONFINITE from a step; such a lane is left out from then on and its rows
  *   are NaN, and it changes nothing in the other lanes.
  * sok3_exact_batch_init(b, sys, pi0, lanes, dt, resync): lanes 1..SOK3_BATCH_LANES, lane l the
