@@ -602,8 +602,8 @@ static int SOK3_F(magnus_core_)(const SOK3_SYSTEM *sys, SOK3_F(sok3_attitude_wor
         memset(fresh_node, 0, sizeof fresh_node);
         if (fresh.kind == SOK3_ORBIT_ELLIPTIC || fresh.kind == SOK3_ORBIT_SEPARATRIX) {
             for (int i = 0; i < nodes; ++i)
-                SOK3_F(sok3_jacobi)(c[i] * fresh.lambda * dt, fresh.mc, &fresh_node[i][0], &fresh_node[i][1],
-                                    &fresh_node[i][2]);
+                SOK3_F(sok3_jacobi_at)(c[i] * fresh.lambda * dt, &fresh.jp, &fresh_node[i][0], &fresh_node[i][1],
+                                       &fresh_node[i][2]);
             at[0] = pi_n[fresh.o] / fresh.alpha;
             at[1] = pi_n[fresh.q] / fresh.gamma;
             at[2] = pi_n[fresh.p] / fresh.delta;
