@@ -65,6 +65,18 @@ DEFINE_SAME(sok3_float128, _q)
                          SOK3_OK, "bind lane %d", l);                                                            \
         }                                                                                                        \
     }                                                                                                            \
+    /* new bodies on the lanes (lanes 6 and 7 on lane 1's system if `shared`), the batch set up on   */        \
+    /* them and random Pi                                                                             */        \
+    static void start_lanes##S(sok3_lewis_simo_batch##S *b, R (*pi)[L], uint64_t *g, const int *indefinite,      \
+                               int shared)                                                                       \
+    {                                                                                                            \
+        bind_lanes##S(g, indefinite);                                                                            \
+        const sok3_system##S *ss[L];                                                                             \
+        for (int l = 0; l < L; ++l) ss[l] = &sys##S[shared && l >= 6 ? 1 : l];                                   \
+        cr_assert_eq(sok3_lewis_simo_batch_init##S(b, ss, L), SOK3_OK);                                          \
+        for (int l = 0; l < L; ++l)                                                                              \
+            for (int i = 0; i < 3; ++i) pi[i][l] = (R)sok3_rng_uniform(g, -1, 1);                                \
+    }                                                                                                            \
     /* each batched kernel against the kernel, lane by lane, at random x and pi */                               \
     static void kernels_agree##S(uint64_t *g, int trials)                                                        \
     {                                                                                                            \
@@ -232,13 +244,9 @@ Test(batch_kernels, scene_models_have_none_and_par_set_checks_its_arguments)
 
 /* Random bodies and Pi, half of them indefinite K, each lane with its own Newton settings (so the
  * lanes stop at different iterations and some start from the sweeps), over many steps. */
-static void set_lanes(sok3_lewis_simo_batch *b, double (*pi)[L], uint64_t *g)
+static void set_lanes(sok3_lewis_simo_batch *b, double (*pi)[L], uint64_t *g, const int *indefinite)
 {
-    const sok3_system *ss[L];
-    for (int l = 0; l < L; ++l) ss[l] = &sys[l];
-    cr_assert_eq(sok3_lewis_simo_batch_init(b, ss, L), SOK3_OK);
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) pi[i][l] = sok3_rng_uniform(g, -1, 1);
+    start_lanes(b, pi, g, indefinite, 0);
     b->w[1].extrapolation = 0;
     b->w[2].predictor = 3;
     b->w[3].extrapolation = 4;
@@ -255,8 +263,7 @@ Test(batch_lewis_simo, equals_the_single_step_bitwise_lane_by_lane)
     int stopped = 0;
     for (int trial = 0; trial < 6; ++trial) {
         const int indefinite[L] = {0, 1, 0, 1, trial & 1, 1, 0, 1};
-        bind_lanes(&g, indefinite);
-        set_lanes(&b, pi, &g);
+        set_lanes(&b, pi, &g, indefinite);
         stopped += steps_agree(&b, pi, trial < 3 ? 1.0 / 16 : -1.0 / 8, 600, ws);
     }
     cr_log_info("6 x 8 lanes x 600 steps bitwise equal; %d lanes stopped (as their single step did)", stopped);
@@ -269,24 +276,14 @@ Test(batch_lewis_simo, long_double_and_binary128_equal_the_single_step_bitwise)
     static sok3_workspace_l ws[L];
     long double pi[3][L];
     const int indefinite[L] = {0, 1, 0, 1, 0, 1, 0, 1};
-    bind_lanes_l(&g, indefinite);
-    const sok3_system_l *ss[L];
-    for (int l = 0; l < L; ++l) ss[l] = &sys_l[l];
-    cr_assert_eq(sok3_lewis_simo_batch_init_l(&b, ss, L), SOK3_OK);
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) pi[i][l] = (long double)sok3_rng_uniform(&g, -1, 1);
+    start_lanes_l(&b, pi, &g, indefinite, 0);
     b.w[2].extrapolation = 0;
     steps_agree_l(&b, pi, 1.0L / 16, 200, ws);
 #ifdef SOK3_HAVE_FLOAT128
     static sok3_lewis_simo_batch_q bq;
     static sok3_workspace_q wq[L];
     sok3_float128 piq[3][L];
-    bind_lanes_q(&g, indefinite);
-    const sok3_system_q *sq[L];
-    for (int l = 0; l < L; ++l) sq[l] = &sys_q[l];
-    cr_assert_eq(sok3_lewis_simo_batch_init_q(&bq, sq, L), SOK3_OK);
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) piq[i][l] = (sok3_float128)sok3_rng_uniform(&g, -1, 1);
+    start_lanes_q(&bq, piq, &g, indefinite, 0);
     steps_agree_q(&bq, piq, (sok3_float128)1 / 16, 30, wq);
 #endif
 }
@@ -302,13 +299,8 @@ Test(batch_lewis_simo, every_path_of_the_single_step_lane_by_lane)
     static sok3_lewis_simo_batch b;
     static sok3_workspace ws[L];
     const int indefinite[L] = {0, 1, 0, 1, 1, 0, 1, 0};
-    bind_lanes(&g, indefinite);
-    const sok3_system *ss[L];
-    for (int l = 0; l < L; ++l) ss[l] = &sys[l < 6 ? l : 1]; /* lanes 6 and 7 share lane 1's system */
-    cr_assert_eq(sok3_lewis_simo_batch_init(&b, ss, L), SOK3_OK);
     double pi[3][L];
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) pi[i][l] = sok3_rng_uniform(&g, -1, 1);
+    start_lanes(&b, pi, &g, indefinite, 1); /* lanes 6 and 7 share lane 1's system */
     int codes[8] = {0};
     const int stops = rounds_agree(&b, pi, &g, 150, ws, codes);
     cr_log_info("150 rounds: %d stops (EINVAL %d, ESINGULAR %d, ENOCONV %d, ENONFINITE %d)", stops, codes[SOK3_EINVAL],
@@ -319,23 +311,13 @@ Test(batch_lewis_simo, every_path_of_the_single_step_lane_by_lane)
     static sok3_lewis_simo_batch_l bl;
     static sok3_workspace_l wl[L];
     long double pil[3][L];
-    bind_lanes_l(&g, indefinite);
-    const sok3_system_l *sl[L];
-    for (int l = 0; l < L; ++l) sl[l] = &sys_l[l < 6 ? l : 1];
-    cr_assert_eq(sok3_lewis_simo_batch_init_l(&bl, sl, L), SOK3_OK);
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) pil[i][l] = (long double)sok3_rng_uniform(&g, -1, 1);
+    start_lanes_l(&bl, pil, &g, indefinite, 1);
     rounds_agree_l(&bl, pil, &g, 20, wl, codes);
 #ifdef SOK3_HAVE_FLOAT128
     static sok3_lewis_simo_batch_q bq;
     static sok3_workspace_q wq[L];
     sok3_float128 piq[3][L];
-    bind_lanes_q(&g, indefinite);
-    const sok3_system_q *sq[L];
-    for (int l = 0; l < L; ++l) sq[l] = &sys_q[l < 6 ? l : 1];
-    cr_assert_eq(sok3_lewis_simo_batch_init_q(&bq, sq, L), SOK3_OK);
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) piq[i][l] = (sok3_float128)sok3_rng_uniform(&g, -1, 1);
+    start_lanes_q(&bq, piq, &g, indefinite, 1);
     rounds_agree_q(&bq, piq, &g, 4, wq, codes);
 #endif
 }
@@ -347,13 +329,8 @@ Test(batch_lewis_simo, a_long_run_stays_bitwise)
     static sok3_lewis_simo_batch b;
     static sok3_workspace ws[L];
     const int indefinite[L] = {0, 0, 1, 0, 1, 0, 0, 1};
-    bind_lanes(&g, indefinite);
-    const sok3_system *ss[L];
-    for (int l = 0; l < L; ++l) ss[l] = &sys[l];
-    cr_assert_eq(sok3_lewis_simo_batch_init(&b, ss, L), SOK3_OK);
     double pi[3][L];
-    for (int l = 0; l < L; ++l)
-        for (int i = 0; i < 3; ++i) pi[i][l] = sok3_rng_uniform(&g, -1, 1);
+    start_lanes(&b, pi, &g, indefinite, 0);
     const int stopped = steps_agree(&b, pi, 0.125, 20000, ws);
     cr_log_info("20000 steps, %d lanes stopped", stopped);
     for (int l = 0; l < L; ++l)
