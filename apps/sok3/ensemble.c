@@ -127,10 +127,35 @@ static int draw_sample(const ensemble *e, uint64_t k, sample *s)
     return WHY_OK;
 }
 
-/* The sink of one sample: its quantities at each output into vals[j nq + i]. */
+/* The chunks: samples, per chunk, values per sample. */
+typedef struct par_geom {
+    long long samples, chunk;
+    size_t stride;
+} par_geom;
+
+static long long geom_n(const par_geom *g, long long c)
+{
+    const long long k0 = c * g->chunk;
+    return g->samples - k0 < g->chunk ? g->samples - k0 : g->chunk;
+}
+
+/* The values are kept chunk by chunk (the checkpoint's chunks, in order), and in a chunk of n
+ * samples column by column: the value at offset o = j nq + i (output j, quantity i) of its sample m
+ * at o n + m. The statistics read whole columns, in runs of n contiguous values, instead of one
+ * value of each sample's row of stride values (a TLB and cache miss a value at 10^6 samples); a
+ * chunk stays one block (one MPI message, one checkpoint file). Sample k's value at offset o: */
+static size_t geom_at(const par_geom *g, long long k, size_t o)
+{
+    const long long c = k / g->chunk, k0 = c * g->chunk;
+    return (size_t)k0 * g->stride + o * (size_t)geom_n(g, c) + (size_t)(k - k0);
+}
+
+/* The sink of one sample: its quantities at each output into vals[(j nq + i) ld] (ld: the samples
+ * of its chunk, geom_at). */
 typedef struct qsink {
     const ensemble *e;
     double *vals, h0, k0;
+    size_t ld;
     long j;
 } qsink;
 
@@ -138,32 +163,32 @@ static int qsink_write(void *ctx, const sok3_row *r)
 {
     qsink *s = ctx;
     const ensemble *e = s->e;
-    double *v = s->vals + s->j * e->nq;
+    double *v = s->vals + (size_t)s->j * (size_t)e->nq * s->ld;
     for (int i = 0; i < e->nq; ++i) {
         switch (e->q[i]) {
         case Q_PI1:
         case Q_PI2:
-        case Q_PI3: v[i] = r->pi[e->q[i] - Q_PI1]; break;
+        case Q_PI3: v[(size_t)i * s->ld] = r->pi[e->q[i] - Q_PI1]; break;
         case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|) */
             const double *t = e->target, *q = r->q;
             const double c[4] = {-t[0], -t[1], -t[2], t[3]};
             double d[4];
             sok3_quat_mul(c, q, d);
-            v[i] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
+            v[(size_t)i * s->ld] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
             break;
         }
-        case Q_DH: v[i] = r->energy / s->h0 - 1; break;
-        default: v[i] = r->casimir / s->k0 - 1; break;
+        case Q_DH: v[(size_t)i * s->ld] = r->energy / s->h0 - 1; break;
+        default: v[(size_t)i * s->ld] = r->casimir / s->k0 - 1; break;
         }
     }
     s->j += 1;
     return SOK3_OK;
 }
 
-/* Integrate sample k into vals (nout nq values) by the single-trajectory API (Lewis-Simo or
+/* Integrate sample k into vals (nout nq values, ld apart: qsink) by the single-trajectory API (Lewis-Simo or
  * Munthe-Kaas; the exact flow's samples go by lanes, run_group); WHY_OK, a WHY_* or WHY_STEP0 +
  * the step's code. */
-static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals)
+static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals, size_t ld)
 {
     int why = draw_sample(e, k, s);
     if (why) return why;
@@ -171,7 +196,7 @@ static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals)
     sok3_system sys;
     if (sok3_system_bind(&sys, &sok3_parametric, s->inertia, s->gains, par, SOK3_PARAMETRIC_NPAR) != SOK3_OK)
         return WHY_ORDER; /* not reached: draw_sample checked the domain */
-    qsink q = {e, vals, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0), 0};
+    qsink q = {e, vals, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0), ld, 0};
     const sok3_sink sink = {qsink_write, &q};
     sok3_workspace w;
     sok3_workspace_init(&w);
@@ -242,14 +267,15 @@ static void run_lewis_simo_lanes(const ensemble *e, const sok3_system *const *pt
     }
 }
 
-/* Samples k0 .. k0 + n - 1 (n <= SOK3_BATCH_LANES) into st[] and vals (stride values a sample). The
+/* Samples k0 .. k0 + n - 1 (n <= SOK3_BATCH_LANES) into st[] and vals (sample j's at vals + j, its
+ * values ld apart: qsink). The
  * exact flow's samples go together, one per lane, through sok3_exact_batch and
  * sok3_attitude_batch, whose lanes give the bits of each sample's own cursor and attitude walks
  * (sok3/exact.h, sok3/attitude.h), which are those of sok3_trajectory_attitude with
  * sok3_exact_flow (tests/test_ensemble.c compares the statistics); Lewis-Simo samples on the
  * lanes of sok3_lewis_simo_batch_step (run_lewis_simo_lanes); Munthe-Kaas samples one by one
  * (run_sample). */
-static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *vals, size_t stride)
+static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *vals, size_t ld)
 {
     enum { L = SOK3_BATCH_LANES, W = 512 };
     sample s[L];
@@ -261,7 +287,7 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
     int lane[L], lanes = 0, rc_of_lanes[L]; /* the samples that run on the lanes, by lane */
     for (int j = 0; j < n; ++j) {
         if (e->dyn != &sok3_exact_flow && e->dyn != &sok3_lewis_simo) {
-            st[j] = run_sample(e, k0 + (uint64_t)j, &s[0], vals + (size_t)j * stride);
+            st[j] = run_sample(e, k0 + (uint64_t)j, &s[0], vals + j, ld);
             continue;
         }
         st[j] = draw_sample(e, k0 + (uint64_t)j, &s[lanes]);
@@ -275,8 +301,8 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
         ptr[l] = &sys[l];
         memcpy(pi0[l], s[l].pi0, sizeof pi0[l]);
         memcpy(q0[l], s[l].q0, sizeof q0[l]);
-        const qsink qs = {e, vals + (size_t)j * stride, sys[l].model->energy(sys[l].par, s[l].pi0),
-                          sys[l].model->casimir(sys[l].par, s[l].pi0), 0};
+        const qsink qs = {e, vals + j, sys[l].model->energy(sys[l].par, s[l].pi0),
+                          sys[l].model->casimir(sys[l].par, s[l].pi0), ld, 0};
         q[l] = qs;
         lane[l] = j;
     }
@@ -551,12 +577,13 @@ static int close_out(FILE *f, const char *path)
 }
 
 /* The rows are gathered a block of B neighbouring offsets (output j, quantity i at j nq + i) at a
- * time: one pass over the samples reads B contiguous values of each (not one value per cache line),
+ * time: one pass over the chunks reads B columns of each (geom_at: B runs of contiguous values),
  * into B columns of at most STAT_BLOCK_BYTES together per thread. */
 enum { STAT_MAXB = 64 };
 #define STAT_BLOCK_BYTES (128.0 * 1024 * 1024)
 
-static int write_statistics(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_statistics(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                            const char *dir)
 {
     char path[4096];
     const int ncol = 4 + e->np;
@@ -564,12 +591,11 @@ static int write_statistics(const ensemble *e, const int *status, const double *
     double *st = malloc((size_t)nrows * (size_t)ncol * sizeof *st);
     long *count = malloc((size_t)nrows * sizeof *count);
     const size_t stride = (size_t)nout * (size_t)e->nq;
-    long long nok = 0;
-    for (long long k = 0; k < e->samples; ++k) nok += status[k] == WHY_OK;
-    long long *ok = malloc((size_t)(nok ? nok : 1) * sizeof *ok); /* the samples that succeeded, in order */
-    int fail = !st || !count || !ok;
-    for (long long k = 0, m = 0; !fail && k < e->samples; ++k)
-        if (status[k] == WHY_OK) ok[m++] = k;
+    long long nok = 0, first = -1; /* the samples that succeeded; the first of them */
+    for (long long k = 0; k < e->samples; ++k)
+        if (status[k] == WHY_OK) first = nok++ ? first : k;
+    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
+    int fail = !st || !count;
     const double fit = STAT_BLOCK_BYTES / (sizeof(double) * (double)(nok ? nok : 1));
     const long B = fit >= STAT_MAXB ? STAT_MAXB : fit >= 1 ? (long)fit : 1;
     const long nblocks = ((long)stride + B - 1) / B;
@@ -599,22 +625,27 @@ static int write_statistics(const ensemble *e, const int *status, const double *
             double zp[STAT_MAXB], zn[STAT_MAXB], fin[STAT_MAXB];
             for (long b = 0; n && b < nb; ++b) {
                 sum[b] = 0, ss[b] = 0, zp[b] = zn[b] = fin[b] = 0;
-                lo[b] = hi[b] = vals[(size_t)ok[0] * stride + o0 + (size_t)b];
+                lo[b] = hi[b] = vals[geom_at(g, first, o0 + (size_t)b)];
             }
-            for (long m = 0; x && m < n; ++m) {
-                const double *src = vals + (size_t)ok[m] * stride + o0;
-#ifdef __GNUC__
-                if (m + 8 < n) __builtin_prefetch(vals + (size_t)ok[m + 8] * stride + o0);
-#endif
-                for (long b = 0; b < nb; ++b) x[(size_t)b * (size_t)n + (size_t)m] = src[b];
-                for (long b = 0; b < nb; ++b) {
-                    const double v = src[b], zs = v == 0 ? copysign(1.0, v) : 0.0;
-                    sum[b] += v;
-                    lo[b] = v < lo[b] ? v : lo[b];
-                    hi[b] = v > hi[b] ? v : hi[b];
-                    zp[b] = zs > zp[b] ? zs : zp[b];
-                    zn[b] = zs < zn[b] ? zs : zn[b];
-                    fin[b] += v * 0;
+            /* the samples that succeeded in order, chunk by chunk: their values of column o0 + b of
+             * the chunk (nc apart) into x[b n + m] */
+            for (long long c = 0, m = 0; x && c < nchunks; ++c) {
+                const long long k0 = c * g->chunk;
+                const size_t nc = (size_t)geom_n(g, c);
+                const double *src = vals + geom_at(g, k0, o0);
+                for (size_t s = 0; s < nc; ++s) {
+                    if (status[k0 + (long long)s] != WHY_OK) continue;
+                    for (long b = 0; b < nb; ++b) {
+                        const double v = src[(size_t)b * nc + s], zs = v == 0 ? copysign(1.0, v) : 0.0;
+                        x[(size_t)b * (size_t)n + (size_t)m] = v;
+                        sum[b] += v;
+                        lo[b] = v < lo[b] ? v : lo[b];
+                        hi[b] = v > hi[b] ? v : hi[b];
+                        zp[b] = zs > zp[b] ? zs : zp[b];
+                        zn[b] = zs < zn[b] ? zs : zn[b];
+                        fin[b] += v * 0;
+                    }
+                    ++m;
                 }
             }
             for (long b = 0; b < nb; ++b) mean[b] = sum[b] / (double)n;
@@ -638,7 +669,6 @@ static int write_statistics(const ensemble *e, const int *status, const double *
         }
         free(x), free(keys);
     }
-    free(ok);
     FILE *f = fail ? NULL : open_out(dir, "statistics.csv", path, sizeof path);
     if (!f) {
         if (fail) fprintf(stderr, "sok3 ensemble: out of memory\n");
@@ -717,6 +747,7 @@ static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const voi
  * the text of "%lld" and ",%.17g" (g17: ensemble_g17.h) */
 typedef struct final_rows {
     const ensemble *e;
+    const par_geom *g;
     const int *status;
     const double *vals;
     long nout;
@@ -728,7 +759,8 @@ static size_t final_row(const void *ctx, long long k, char *buf)
     const final_rows *c = ctx;
     const ensemble *e = c->e;
     if (c->status[k] != WHY_OK) return 0;
-    const double *v = c->vals + (size_t)k * (size_t)c->nout * (size_t)e->nq + (size_t)(c->nout - 1) * (size_t)e->nq;
+    const double *v = c->vals + geom_at(c->g, k, (size_t)(c->nout - 1) * (size_t)e->nq);
+    const size_t ld = (size_t)geom_n(c->g, k / c->g->chunk);
     char digits[24];
     int nd = 0;
     for (unsigned long long u = (unsigned long long)k; nd == 0 || u; u /= 10) digits[nd++] = (char)('0' + u % 10);
@@ -736,14 +768,15 @@ static size_t final_row(const void *ctx, long long k, char *buf)
     while (nd) buf[m++] = digits[--nd];
     for (int i = 0; i < e->nq; ++i) {
         buf[m++] = ',';
-        m += g17(c->t, v[i], buf + m);
+        m += g17(c->t, v[(size_t)i * ld], buf + m);
     }
     buf[m++] = '\n';
     return m;
 }
 
 /* Every sample's parameters (hexadecimal: exact) and status; its states at the outputs. */
-static int write_samples(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_samples(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                         const char *dir)
 {
     char path[4096];
     FILE *f = open_out(dir, "samples.csv", path, sizeof path);
@@ -764,12 +797,11 @@ static int write_samples(const ensemble *e, const int *status, const double *val
     fprintf(f, "sample,t");
     for (int i = 0; i < e->nq; ++i) fprintf(f, ",%s", quantity_names[e->q[i]]);
     fputc('\n', f);
-    const size_t stride = (size_t)nout * (size_t)e->nq;
     for (long long k = 0; k < e->samples; ++k)
         if (status[k] == WHY_OK)
             for (long j = 0; j < nout; ++j) {
                 fprintf(f, "%lld,%.17g", k, (double)(j * e->every) * e->base.dt);
-                for (int i = 0; i < e->nq; ++i) fprintf(f, ",%.17g", vals[(size_t)k * stride + (size_t)j * (size_t)e->nq + (size_t)i]);
+                for (int i = 0; i < e->nq; ++i) fprintf(f, ",%.17g", vals[geom_at(g, k, (size_t)j * (size_t)e->nq + (size_t)i)]);
                 fputc('\n', f);
             }
     return close_out(f, path);
@@ -781,7 +813,8 @@ static int write_samples(const ensemble *e, const int *status, const double *val
  * [samples] (0, or the reason's code of failures.csv's order: docs/scene-format.md), /t [outputs],
  * /values [samples][outputs][quantities] (NaN for a sample that failed); attributes `quantities`
  * (their names, comma separated) and `seed` on the root. */
-static int write_hdf5(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                      const char *dir)
 {
     char path[8192];
     if ((size_t)snprintf(path, sizeof path, "%s/samples.h5", dir) >= sizeof path) return 0;
@@ -802,7 +835,8 @@ static int write_hdf5(const ensemble *e, const int *status, const double *vals, 
         for (int a = 0, c = 0; a < 4; ++a)
             for (int i = 0; i < (a == 3 ? 4 : 3); ++i) par[k * 13 + (size_t)c++] = src[a][i];
         const size_t stride = (size_t)nout * (size_t)e->nq;
-        for (size_t i = 0; i < stride; ++i) v[k * stride + i] = status[k] == WHY_OK ? vals[k * stride + i] : (double)NAN;
+        for (size_t i = 0; i < stride; ++i)
+            v[k * stride + i] = status[k] == WHY_OK ? vals[geom_at(g, (long long)k, i)] : (double)NAN;
     }
     for (long j = 0; ok && j < nout; ++j) t[j] = (double)(j * e->every) * e->base.dt;
     struct {
@@ -843,15 +877,17 @@ static int write_hdf5(const ensemble *e, const int *status, const double *vals, 
 }
 #else
 /* Not reached: the file was refused when it was read (ensemble.samples_format). */
-static int write_hdf5(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                      const char *dir)
 {
-    (void)e, (void)status, (void)vals, (void)nout, (void)dir;
+    (void)e, (void)g, (void)status, (void)vals, (void)nout, (void)dir;
     return 0;
 }
 #endif
 
 /* The final time's values of every sample that succeeded (for the histograms). */
-static int write_final(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_final(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                       const char *dir)
 {
     char path[4096];
     FILE *f = open_out(dir, "final.csv", path, sizeof path);
@@ -863,23 +899,24 @@ static int write_final(const ensemble *e, const int *status, const double *vals,
      * buffer: 32, the NUL included), a newline */
     static g17_table t;
     g17_init(&t);
-    const final_rows c = {e, status, vals, nout, &t};
+    const final_rows c = {e, g, status, vals, nout, &t};
     write_rows(f, e->samples, 24 + 25 * (size_t)e->nq + 8, final_row, &c);
     return close_out(f, path);
 }
 
 /* The histograms of the final values (hist.csv: quantity, bin, lo, hi, count; 40 equal bins from
  * the least to the largest value), which the figures draw. */
-static int write_hist(const ensemble *e, const int *status, const double *vals, long nout, const char *dir)
+static int write_hist(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+                      const char *dir)
 {
     enum { NBIN = 40 };
     char path[4096];
     FILE *f = open_out(dir, "hist.csv", path, sizeof path);
     if (!f) return 0;
     fprintf(f, "quantity,bin,lo,hi,count\n");
-    const size_t stride = (size_t)nout * (size_t)e->nq, last = (size_t)(nout - 1) * (size_t)e->nq;
-    /* two passes over the samples, each reading a sample's final values (one cache line) for every
-     * quantity at once */
+    const size_t last = (size_t)(nout - 1) * (size_t)e->nq;
+    /* two passes over the samples, each reading a sample's final values for every quantity at once
+     * (nq runs of contiguous values: geom_at) */
     double lo[NQ], hi[NQ], w[NQ];
     long long count[NQ][NBIN];
     memset(count, 0, sizeof count);
@@ -887,7 +924,7 @@ static int write_hist(const ensemble *e, const int *status, const double *vals, 
     for (long long k = 0; k < e->samples; ++k)
         if (status[k] == WHY_OK)
             for (int i = 0; i < e->nq; ++i) {
-                const double x = vals[(size_t)k * stride + last + (size_t)i];
+                const double x = vals[geom_at(g, k, last + (size_t)i)];
                 lo[i] = x < lo[i] ? x : lo[i];
                 hi[i] = x > hi[i] ? x : hi[i];
             }
@@ -895,7 +932,7 @@ static int write_hist(const ensemble *e, const int *status, const double *vals, 
     for (long long k = 0; k < e->samples; ++k)
         if (status[k] == WHY_OK)
             for (int i = 0; i < e->nq; ++i) {
-                long b = (long)((vals[(size_t)k * stride + last + (size_t)i] - lo[i]) / w[i]);
+                long b = (long)((vals[geom_at(g, k, last + (size_t)i)] - lo[i]) / w[i]);
                 ++count[i][b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
             }
     for (int i = 0; i < e->nq; ++i) {
@@ -1037,18 +1074,6 @@ static int plot_wait(plot_run *run, int ok)
  * chunk's values do not depend on the rank that computed it and the statistics are computed at the
  * end over the whole array, in sample order: the same bits for any number of ranks. */
 enum { PAR_RING = 3, TAG_HEAD = 1, TAG_ST = 2, TAG_V = 3, TAG_CTRL = 4 };
-
-/* The chunks: samples, per chunk, values per sample. */
-typedef struct par_geom {
-    long long samples, chunk;
-    size_t stride;
-} par_geom;
-
-static long long geom_n(const par_geom *g, long long c)
-{
-    const long long k0 = c * g->chunk;
-    return g->samples - k0 < g->chunk ? g->samples - k0 : g->chunk;
-}
 
 #ifdef SOK3_HAVE_MPI
 #include <mpi.h>
@@ -1367,8 +1392,9 @@ static int checkpoint_open(const char *cp, const char *text)
     return 0;
 }
 
-/* A chunk file: "sok3 chunk 1", its index, samples, outputs, quantities, then the statuses and the
- * values in the machine's binary form (a checkpoint resumes on the machine that wrote it). */
+/* A chunk file: "sok3 chunk 2", its index, samples, outputs, quantities, then the statuses and the
+ * values in the machine's binary form and their order in memory (geom_at; "sok3 chunk 1" had them
+ * sample by sample), so a checkpoint resumes on the machine that wrote it. */
 typedef struct chunk_head {
     char magic[16];
     long long index, n, nout, nq;
@@ -1388,7 +1414,7 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     if (!f) return 0;
     chunk_head h, want;
     memset(&want, 0, sizeof want);
-    snprintf(want.magic, sizeof want.magic, "sok3 chunk 1");
+    snprintf(want.magic, sizeof want.magic, "sok3 chunk 2");
     want.index = c, want.n = n, want.nout = nout, want.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
     const int ok = fread(&h, sizeof h, 1, f) == 1 && memcmp(&h, &want, sizeof h) == 0 &&
@@ -1406,7 +1432,7 @@ static int chunk_write(const char *cp, long long c, long long n, long nout, int 
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     chunk_head h;
     memset(&h, 0, sizeof h);
-    snprintf(h.magic, sizeof h.magic, "sok3 chunk 1");
+    snprintf(h.magic, sizeof h.magic, "sok3 chunk 2");
     h.index = c, h.n = n, h.nout = nout, h.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
     /* the parts straight from the arrays (no copy), through path.tmp and a rename (write_atomic) */
@@ -1445,13 +1471,12 @@ typedef struct chunk_job {
     const double *v;
 } chunk_job;
 
-/* The per-chunk compute: samples k0 .. k0 + n - 1 into st[0 .. n-1] and v (stride values each). The
+/* The per-chunk compute: samples k0 .. k0 + n - 1 into st[0 .. n-1] and v (column by column: geom_at). The
  * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). One
  * thread first writes job's chunk (unless NULL) and then joins the others on the groups: the
  * checkpoint's write overlaps the integration. */
 static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v, chunk_job *job)
 {
-    const size_t stride = (size_t)(e->steps / e->every + 1) * (size_t)e->nq;
 #ifdef _OPENMP
 #pragma omp parallel
 #endif
@@ -1464,8 +1489,8 @@ static void compute_chunk(const ensemble *e, long long k0, long long n, int *st,
 #pragma omp for schedule(dynamic, 8)
 #endif
         for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
-            run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k,
-                      v + (size_t)k * stride, stride);
+            run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k, v + k,
+                      (size_t)n);
     }
 }
 
@@ -1567,7 +1592,7 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double need = v + n * (sizeof(int) + sizeof(long long)) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double need = v + n * sizeof(int) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
@@ -1734,11 +1759,11 @@ static int ensemble_run(int argc, char **argv)
     }
     /* the figures draw (gnuplot, as many at once as threads) while final.csv and the samples are written */
     plot_run figs = {0};
-    ok = ok && write_statistics(&e, status, vals, nout, tmp) && write_hist(&e, status, vals, nout, tmp) &&
+    ok = ok && write_statistics(&e, &g, status, vals, nout, tmp) && write_hist(&e, &g, status, vals, nout, tmp) &&
          plot_start(&e, tmp, nthreads, &figs);
-    ok = ok && write_failures(&e, status, tmp) && write_final(&e, status, vals, nout, tmp) &&
-         (!e.write_samples || (e.hdf5 ? write_hdf5(&e, status, vals, nout, tmp)
-                                      : write_samples(&e, status, vals, nout, tmp)));
+    ok = ok && write_failures(&e, status, tmp) && write_final(&e, &g, status, vals, nout, tmp) &&
+         (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
+                                      : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
     for (int i = 0; ok && i < nfiles; ++i) {
         char from[8192], to[8192];
