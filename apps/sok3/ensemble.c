@@ -157,7 +157,15 @@ typedef struct qsink {
     double *vals, h0, k0;
     size_t ld;
     long j;
+    double ct[4]; /* conj(target), for the angle */
 } qsink;
+
+static qsink qsink_make(const ensemble *e, double *vals, size_t ld, double h0, double k0)
+{
+    const double *t = e->target;
+    const qsink q = {e, vals, h0, k0, ld, 0, {-t[0], -t[1], -t[2], t[3]}};
+    return q;
+}
 
 static int qsink_write(void *ctx, const sok3_row *r)
 {
@@ -169,11 +177,11 @@ static int qsink_write(void *ctx, const sok3_row *r)
         case Q_PI1:
         case Q_PI2:
         case Q_PI3: v[(size_t)i * s->ld] = r->pi[e->q[i] - Q_PI1]; break;
-        case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|) */
-            const double *t = e->target, *q = r->q;
-            const double c[4] = {-t[0], -t[1], -t[2], t[3]};
+        case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|);
+                         * conj(target) made once (made here, its stores would not yet be done when
+                         * sok3_quat_mul loads it: a stall of a few per cent of the integration) */
             double d[4];
-            sok3_quat_mul(c, q, d);
+            sok3_quat_mul(s->ct, r->q, d);
             v[(size_t)i * s->ld] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
             break;
         }
@@ -196,7 +204,7 @@ static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals, si
     sok3_system sys;
     if (sok3_system_bind(&sys, &sok3_parametric, s->inertia, s->gains, par, SOK3_PARAMETRIC_NPAR) != SOK3_OK)
         return WHY_ORDER; /* not reached: draw_sample checked the domain */
-    qsink q = {e, vals, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0), ld, 0};
+    qsink q = qsink_make(e, vals, ld, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0));
     const sok3_sink sink = {qsink_write, &q};
     sok3_workspace w;
     sok3_workspace_init(&w);
@@ -267,7 +275,7 @@ static void run_lewis_simo_lanes(const ensemble *e, const sok3_system *const *pt
     }
 }
 
-/* Samples k0 .. k0 + n - 1 (n <= SOK3_BATCH_LANES) into st[] and vals (sample j's at vals + j, its
+/* Samples k0 .. k0 + n - 1 (n <= SOK3_BATCH_LANES) into st[] and vals (sample j's at vals + j sj, its
  * values ld apart: qsink). The
  * exact flow's samples go together, one per lane, through sok3_exact_batch and
  * sok3_attitude_batch, whose lanes give the bits of each sample's own cursor and attitude walks
@@ -275,7 +283,7 @@ static void run_lewis_simo_lanes(const ensemble *e, const sok3_system *const *pt
  * sok3_exact_flow (tests/test_ensemble.c compares the statistics); Lewis-Simo samples on the
  * lanes of sok3_lewis_simo_batch_step (run_lewis_simo_lanes); Munthe-Kaas samples one by one
  * (run_sample). */
-static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *vals, size_t ld)
+static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *vals, size_t sj, size_t ld)
 {
     enum { L = SOK3_BATCH_LANES, W = 512 };
     sample s[L];
@@ -287,7 +295,7 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
     int lane[L], lanes = 0, rc_of_lanes[L]; /* the samples that run on the lanes, by lane */
     for (int j = 0; j < n; ++j) {
         if (e->dyn != &sok3_exact_flow && e->dyn != &sok3_lewis_simo) {
-            st[j] = run_sample(e, k0 + (uint64_t)j, &s[0], vals + j, ld);
+            st[j] = run_sample(e, k0 + (uint64_t)j, &s[0], vals + (size_t)j * sj, ld);
             continue;
         }
         st[j] = draw_sample(e, k0 + (uint64_t)j, &s[lanes]);
@@ -301,9 +309,8 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
         ptr[l] = &sys[l];
         memcpy(pi0[l], s[l].pi0, sizeof pi0[l]);
         memcpy(q0[l], s[l].q0, sizeof q0[l]);
-        const qsink qs = {e, vals + j, sys[l].model->energy(sys[l].par, s[l].pi0),
-                          sys[l].model->casimir(sys[l].par, s[l].pi0), ld, 0};
-        q[l] = qs;
+        q[l] = qsink_make(e, vals + (size_t)j * sj, ld, sys[l].model->energy(sys[l].par, s[l].pi0),
+                          sys[l].model->casimir(sys[l].par, s[l].pi0));
         lane[l] = j;
     }
     if (!lanes) return;
@@ -628,32 +635,39 @@ static int write_statistics(const ensemble *e, const par_geom *g, const int *sta
                 lo[b] = hi[b] = vals[geom_at(g, first, o0 + (size_t)b)];
             }
             /* the samples that succeeded in order, chunk by chunk: their values of column o0 + b of
-             * the chunk (nc apart) into x[b n + m] */
-            for (long long c = 0, m = 0; x && c < nchunks; ++c) {
-                const long long k0 = c * g->chunk;
-                const size_t nc = (size_t)geom_n(g, c);
-                const double *src = vals + geom_at(g, k0, o0);
-                for (size_t s = 0; s < nc; ++s) {
-                    if (status[k0 + (long long)s] != WHY_OK) continue;
-                    for (long b = 0; b < nb; ++b) {
-                        const double v = src[(size_t)b * nc + s], zs = v == 0 ? copysign(1.0, v) : 0.0;
-                        x[(size_t)b * (size_t)n + (size_t)m] = v;
-                        sum[b] += v;
-                        lo[b] = v < lo[b] ? v : lo[b];
-                        hi[b] = v > hi[b] ? v : hi[b];
-                        zp[b] = zs > zp[b] ? zs : zp[b];
-                        zn[b] = zs < zn[b] ? zs : zn[b];
-                        fin[b] += v * 0;
+             * the chunk into x[b n + m]; a column at a time, one stream read and one written (the
+             * columns of a block are a power of two of bytes apart in a chunk of 4096 samples, and
+             * x's columns may be too: side by side they would share a cache set), each row's sums
+             * in sample order */
+            for (long b = 0; x && b < nb; ++b) {
+                double *to = x + (size_t)b * (size_t)n;
+                double su = 0, l = lo[b], h = hi[b], p = 0, q = 0, fi = 0;
+                for (long long c = 0, m = 0; c < nchunks; ++c) {
+                    const long long k0 = c * g->chunk;
+                    const size_t nc = (size_t)geom_n(g, c);
+                    const double *src = vals + geom_at(g, k0, o0 + (size_t)b);
+                    const int *sc = status + k0;
+                    for (size_t s = 0; s < nc; ++s) {
+                        if (sc[s] != WHY_OK) continue;
+                        const double v = src[s], zs = v == 0 ? copysign(1.0, v) : 0.0;
+                        to[m++] = v;
+                        su += v;
+                        l = v < l ? v : l;
+                        h = v > h ? v : h;
+                        p = zs > p ? zs : p;
+                        q = zs < q ? zs : q;
+                        fi += v * 0;
                     }
-                    ++m;
                 }
+                sum[b] = su, lo[b] = l, hi[b] = h, zp[b] = p, zn[b] = q, fin[b] = fi;
+                mean[b] = su / (double)n;
+                double sq = 0;
+                for (long m = 0; m < n; ++m) {
+                    const double d = to[m] - mean[b];
+                    sq += d * d;
+                }
+                ss[b] = sq;
             }
-            for (long b = 0; b < nb; ++b) mean[b] = sum[b] / (double)n;
-            for (long m = 0; x && m < n; ++m)
-                for (long b = 0; b < nb; ++b) {
-                    const double d = x[(size_t)b * (size_t)n + (size_t)m] - mean[b];
-                    ss[b] += d * d;
-                }
             for (long b = 0; b < nb; ++b) {
                 const size_t o = o0 + (size_t)b;
                 const long r = (long)(o % (size_t)e->nq) * nout + (long)(o / (size_t)e->nq); /* quantity i, output j */
@@ -1471,12 +1485,25 @@ typedef struct chunk_job {
     const double *v;
 } chunk_job;
 
+/* A group's values, computed into stage sample by sample (sample j's value at offset o at
+ * stage[j stride + o]), into the chunk's columns (ld samples: geom_at): a cache line of each column
+ * written at once, the lines one after another. Written where they are computed, a sample's output
+ * row would store into nq lines ld apart between the computations (a load of the attitude's
+ * quaternion then waits for those stores: callgrind-free measure, perf: sok3_quat_mul's samples
+ * x3, the integration 5-15 % slower). */
+static void group_store(const double *stage, size_t stride, int n, double *vals, size_t ld)
+{
+    for (size_t o = 0; o < stride; ++o)
+        for (int j = 0; j < n; ++j) vals[o * ld + (size_t)j] = stage[(size_t)j * stride + o];
+}
+
 /* The per-chunk compute: samples k0 .. k0 + n - 1 into st[0 .. n-1] and v (column by column: geom_at). The
  * one place the samples are integrated (the MPI ranks and the checkpoint logic around it). One
  * thread first writes job's chunk (unless NULL) and then joins the others on the groups: the
  * checkpoint's write overlaps the integration. */
 static void compute_chunk(const ensemble *e, long long k0, long long n, int *st, double *v, chunk_job *job)
 {
+    const size_t stride = (size_t)(e->steps / e->every + 1) * (size_t)e->nq;
 #ifdef _OPENMP
 #pragma omp parallel
 #endif
@@ -1485,12 +1512,21 @@ static void compute_chunk(const ensemble *e, long long k0, long long n, int *st,
 #pragma omp single nowait
 #endif
         if (job) job->ok = chunk_write(job->cp, job->c, job->n, job->nout, job->nq, job->st, job->v);
+        /* a thread's group (group_store; without the memory, the group straight into v) */
+        double *stage = malloc(stride * SOK3_BATCH_LANES * sizeof *stage);
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 8)
 #endif
-        for (long long k = 0; k < n; k += SOK3_BATCH_LANES) /* a group of samples per lane batch */
-            run_group(e, (uint64_t)(k0 + k), n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES, st + k, v + k,
-                      (size_t)n);
+        for (long long k = 0; k < n; k += SOK3_BATCH_LANES) { /* a group of samples per lane batch */
+            const int m = n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES;
+            if (!stage) {
+                run_group(e, (uint64_t)(k0 + k), m, st + k, v + k, 1, (size_t)n);
+                continue;
+            }
+            run_group(e, (uint64_t)(k0 + k), m, st + k, stage, stride, 1);
+            group_store(stage, stride, m, v + k, (size_t)n);
+        }
+        free(stage);
     }
 }
 
