@@ -1487,10 +1487,8 @@ typedef struct chunk_job {
 
 /* A group's values, computed into stage sample by sample (sample j's value at offset o at
  * stage[j stride + o]), into the chunk's columns (ld samples: geom_at): a cache line of each column
- * written at once, the lines one after another. Written where they are computed, a sample's output
- * row would store into nq lines ld apart between the computations (a load of the attitude's
- * quaternion then waits for those stores: callgrind-free measure, perf: sok3_quat_mul's samples
- * x3, the integration 5-15 % slower). */
+ * written at once, the lines one after another, instead of a sample's output row stored into nq
+ * lines ld apart (a power of two of bytes: one cache set) between the computations. */
 static void group_store(const double *stage, size_t stride, int n, double *vals, size_t ld)
 {
     for (size_t o = 0; o < stride; ++o)
@@ -1621,14 +1619,15 @@ static int ensemble_run(int argc, char **argv)
 #else
     const int nthreads = 1;
 #endif
-    /* rank 0's memory: every value (samples x outputs x quantities doubles) and the statistics'
-     * work (per thread a block of columns and the radix buffers; samples.h5 a copy of the values),
+    /* rank 0's memory: every value (samples x outputs x quantities doubles), per thread a group's
+     * values (group_store) and the statistics' work (per thread a block of columns and the radix
+     * buffers; samples.h5 a copy of the values),
      * refused above 3/4 of the machine's memory */
     int setup = 0;
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double need = v + n * sizeof(int) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double need = v + n * sizeof(int) + nthreads * (double)SOK3_BATCH_LANES * (double)nout * e.nq * sizeof(double) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
