@@ -1627,7 +1627,8 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double need = v + n * sizeof(int) + nthreads * (double)SOK3_BATCH_LANES * (double)nout * e.nq * sizeof(double) + nthreads * (block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double stage = (double)SOK3_BATCH_LANES * (double)nout * e.nq * sizeof(double);
+        const double need = v + n * sizeof(int) + nthreads * (stage + block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
