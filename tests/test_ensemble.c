@@ -466,6 +466,44 @@ Test(ensemble, a_resumed_run_equals_an_uninterrupted_one, .init = workdir_make, 
     }
 }
 
+/* The values are kept chunk by chunk, column by column in a chunk (apps/sok3/ensemble.c, geom_at):
+ * --chunk changes no byte of the files, for chunks of one sample, of 13 (a lane group and a part of
+ * one, samples that failed among them) and of all, for the lanes of the exact flow and Lewis-Simo and
+ * the single samples of Munthe-Kaas. */
+Test(ensemble, the_chunk_size_changes_no_byte, .init = workdir_make, .fini = workdir_remove)
+{
+    static const sok3_stepper *const dyn[] = {&sok3_exact_flow, &sok3_lewis_simo, &sok3_munthe_kaas};
+    static const sok3_attitude_method *const am[] = {&sok3_attitude_magnus4, &sok3_attitude_akw_exp, &sok3_attitude_hairer};
+    static const char *const chunks[] = {"4096", "1", "13"};
+    static const char *const files[] = {"statistics.csv", "failures.csv", "samples.csv", "states.csv", "final.csv", "hist.csv"};
+    for (int d = 0; d < 3; ++d) {
+        ensemble_file("e.toml", 203, dispersion_with(dyn[d]->name, am[d]->name, blowup_gains));
+        char in[PROC_PATH_LEN], dir[3][PROC_PATH_LEN];
+        workdir_path(in, "e.toml");
+        for (int c = 0; c < 3; ++c) {
+            char name[64];
+            snprintf(name, sizeof name, "%s-%s", dyn[d]->name, chunks[c]);
+            workdir_path(dir[c], name);
+            struct proc_output o = sok3("ensemble", in, "--out", dir[c], "--chunk", chunks[c], "--threads", "2", NULL);
+            cr_assert_eq(o.status, 0, "%s --chunk %s: %s", dyn[d]->name, chunks[c], o.err);
+            proc_output_free(&o);
+        }
+        char *fail = out_file(dir[0], "failures.csv");
+        cr_expect(strchr(strchr(fail, '\n') + 1, '\n') != NULL, "%s: no sample failed: %s", dyn[d]->name, fail);
+        free(fail);
+        for (int f = 0; f < 6; ++f) {
+            char *a = out_file(dir[0], files[f]);
+            for (int c = 1; c < 3; ++c) {
+                char *b = out_file(dir[c], files[f]);
+                cr_expect_str_eq(b, a, "%s: %s with --chunk %s differs from --chunk %s", dyn[d]->name, files[f], chunks[c],
+                                 chunks[0]);
+                free(b);
+            }
+            free(a);
+        }
+    }
+}
+
 /* A checkpoint of another ensemble in DIR is refused (exit 2), not mixed in. */
 Test(ensemble, a_checkpoint_of_another_ensemble_is_refused, .init = workdir_make, .fini = workdir_remove)
 {
