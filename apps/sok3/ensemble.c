@@ -171,24 +171,28 @@ static int qsink_write(void *ctx, const sok3_row *r)
 {
     qsink *s = ctx;
     const ensemble *e = s->e;
-    double *v = s->vals + (size_t)s->j * (size_t)e->nq * s->ld;
+    /* the row's values into v, then stored ld apart: stored into vals as they are computed, each
+     * store could alias r and e (reloaded after it), and sok3_quat_mul's load of r->q waited for
+     * them (perf at 10^5 samples: sok3_quat_mul's and qsink_write's samples x3 and x2) */
+    double v[NQ];
     for (int i = 0; i < e->nq; ++i) {
         switch (e->q[i]) {
         case Q_PI1:
         case Q_PI2:
-        case Q_PI3: v[(size_t)i * s->ld] = r->pi[e->q[i] - Q_PI1]; break;
-        case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|);
-                         * conj(target) made once (made here, its stores would not yet be done when
-                         * sok3_quat_mul loads it: a stall of a few per cent of the integration) */
+        case Q_PI3: v[i] = r->pi[e->q[i] - Q_PI1]; break;
+        case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|)
+                         * (conj(target) made once a sample: qsink_make) */
             double d[4];
             sok3_quat_mul(s->ct, r->q, d);
-            v[(size_t)i * s->ld] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
+            v[i] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
             break;
         }
-        case Q_DH: v[(size_t)i * s->ld] = r->energy / s->h0 - 1; break;
-        default: v[(size_t)i * s->ld] = r->casimir / s->k0 - 1; break;
+        case Q_DH: v[i] = r->energy / s->h0 - 1; break;
+        default: v[i] = r->casimir / s->k0 - 1; break;
         }
     }
+    double *to = s->vals + (size_t)s->j * (size_t)e->nq * s->ld;
+    for (int i = 0; i < e->nq; ++i) to[(size_t)i * s->ld] = v[i];
     s->j += 1;
     return SOK3_OK;
 }
