@@ -1489,10 +1489,13 @@ typedef struct chunk_job {
     const double *v;
 } chunk_job;
 
-/* A group's values, computed into stage sample by sample (sample j's value at offset o at
- * stage[j stride + o]), into the chunk's columns (ld samples: geom_at): a cache line of each column
- * written at once, the lines one after another, instead of a sample's output row stored into nq
- * lines ld apart (a power of two of bytes: one cache set) between the computations. */
+/* The samples a thread computes at a time: STAGE_GROUPS lane groups. Their values, computed into
+ * stage sample by sample (sample j's value at offset o at stage[j stride + o]), go into the chunk's
+ * columns (ld samples: geom_at) by group_store: a run of STAGE_GROUPS cache lines of each column
+ * written at once, the runs one after another, instead of a sample's output row stored into nq
+ * lines ld apart (a power of two of bytes: one cache set) between the computations (perf at 10^6
+ * samples: group_store 1.45 CPU-s with one group a stage). */
+enum { STAGE_GROUPS = 8, STAGE_SAMPLES = STAGE_GROUPS * SOK3_BATCH_LANES };
 static void group_store(const double *stage, size_t stride, int n, double *vals, size_t ld)
 {
     for (size_t o = 0; o < stride; ++o)
@@ -1514,19 +1517,19 @@ static void compute_chunk(const ensemble *e, long long k0, long long n, int *st,
 #pragma omp single nowait
 #endif
         if (job) job->ok = chunk_write(job->cp, job->c, job->n, job->nout, job->nq, job->st, job->v);
-        /* a thread's group (group_store; without the memory, the group straight into v) */
-        double *stage = malloc(stride * SOK3_BATCH_LANES * sizeof *stage);
+        /* a thread's stage (group_store; without the memory, the groups straight into v) */
+        double *stage = malloc(stride * STAGE_SAMPLES * sizeof *stage);
 #ifdef _OPENMP
-#pragma omp for schedule(dynamic, 8)
+#pragma omp for schedule(dynamic, 1)
 #endif
-        for (long long k = 0; k < n; k += SOK3_BATCH_LANES) { /* a group of samples per lane batch */
-            const int m = n - k < SOK3_BATCH_LANES ? (int)(n - k) : SOK3_BATCH_LANES;
-            if (!stage) {
-                run_group(e, (uint64_t)(k0 + k), m, st + k, v + k, 1, (size_t)n);
-                continue;
+        for (long long k1 = 0; k1 < n; k1 += STAGE_SAMPLES) {
+            const int ms = n - k1 < STAGE_SAMPLES ? (int)(n - k1) : STAGE_SAMPLES;
+            for (int k = 0; k < ms; k += SOK3_BATCH_LANES) { /* a group of samples per lane batch */
+                const int m = ms - k < SOK3_BATCH_LANES ? ms - k : SOK3_BATCH_LANES;
+                if (stage) run_group(e, (uint64_t)(k0 + k1 + k), m, st + k1 + k, stage + (size_t)k * stride, stride, 1);
+                else run_group(e, (uint64_t)(k0 + k1 + k), m, st + k1 + k, v + k1 + k, 1, (size_t)n);
             }
-            run_group(e, (uint64_t)(k0 + k), m, st + k, stage, stride, 1);
-            group_store(stage, stride, m, v + k, (size_t)n);
+            if (stage) group_store(stage, stride, ms, v + k1, (size_t)n);
         }
         free(stage);
     }
@@ -1623,7 +1626,7 @@ static int ensemble_run(int argc, char **argv)
 #else
     const int nthreads = 1;
 #endif
-    /* rank 0's memory: every value (samples x outputs x quantities doubles), per thread a group's
+    /* rank 0's memory: every value (samples x outputs x quantities doubles), per thread a stage's
      * values (group_store) and the statistics' work (per thread a block of columns and the radix
      * buffers; samples.h5 a copy of the values),
      * refused above 3/4 of the machine's memory */
@@ -1631,7 +1634,7 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) {
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double stage = (double)SOK3_BATCH_LANES * (double)nout * e.nq * sizeof(double);
+        const double stage = (double)STAGE_SAMPLES * (double)nout * e.nq * sizeof(double);
         const double need = v + n * sizeof(int) + nthreads * (stage + block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
