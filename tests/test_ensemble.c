@@ -525,6 +525,44 @@ Test(ensemble, a_checkpoint_of_another_ensemble_is_refused, .init = workdir_make
     proc_output_free(&o);
 }
 
+/* A checkpoint chunk of an older layout ("sok3 chunk 1") is named as another version's, and a
+ * truncated one as damaged: each a one-line refusal, no output written. */
+Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 1000, dispersion);
+    char in[PROC_PATH_LEN], dir[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    for (int kind = 0; kind < 2; ++kind) {
+        workdir_path(dir, kind ? "damaged" : "old");
+        cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
+        char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN];
+        snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
+        if (kind) {
+            cr_assert_eq(truncate(chunk, 40), 0);
+        } else {
+            FILE *f = fopen(chunk, "r+b");
+            cr_assert_not_null(f);
+            cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
+            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 2" -> "sok3 chunk 1" */
+            cr_assert_eq(fclose(f), 0);
+        }
+        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "50", NULL);
+        cr_expect_neq(o.status, 0);
+        char want[4 * PROC_PATH_LEN];
+        if (kind)
+            snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", chunk);
+        else
+            snprintf(want, sizeof want,
+                     "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk 1\", this one writes "
+                     "\"sok3 chunk 2\"): remove the checkpoint folder to start again\n",
+                     chunk);
+        cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
+        snprintf(stats, sizeof stats, "%s/statistics.csv", dir);
+        cr_expect_neq(access(stats, F_OK), 0, "statistics.csv written after a refused chunk");
+        proc_output_free(&o);
+    }
+}
+
 /* ---- MPI: the same bits for any number of ranks ---- */
 
 #ifdef SOK3_MPIEXEC

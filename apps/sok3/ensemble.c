@@ -1410,9 +1410,12 @@ static int checkpoint_open(const char *cp, const char *text)
     return 0;
 }
 
-/* A chunk file: "sok3 chunk 2", its index, samples, outputs, quantities, then the statuses and the
+/* A chunk file: CHUNK_MAGIC, its index, samples, outputs, quantities, then the statuses and the
  * values in the machine's binary form and their order in memory (geom_at; "sok3 chunk 1" had them
- * sample by sample), so a checkpoint resumes on the machine that wrote it. */
+ * sample by sample), so a checkpoint resumes on the machine (and the version of sok3) that wrote
+ * it. */
+#define CHUNK_MAGIC "sok3 chunk 2"
+
 typedef struct chunk_head {
     char magic[16];
     long long index, n, nout, nq;
@@ -1432,14 +1435,23 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     if (!f) return 0;
     chunk_head h, want;
     memset(&want, 0, sizeof want);
-    snprintf(want.magic, sizeof want.magic, "sok3 chunk 2");
+    snprintf(want.magic, sizeof want.magic, CHUNK_MAGIC);
     want.index = c, want.n = n, want.nout = nout, want.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
-    const int ok = fread(&h, sizeof h, 1, f) == 1 && memcmp(&h, &want, sizeof h) == 0 &&
-                   fread(st, sizeof *st, (size_t)n, f) == (size_t)n && fread(v, sizeof *v, nv, f) == nv &&
-                   fgetc(f) == EOF;
+    const int head = fread(&h, sizeof h, 1, f) == 1;
+    const int ok = head && memcmp(&h, &want, sizeof h) == 0 && fread(st, sizeof *st, (size_t)n, f) == (size_t)n &&
+                   fread(v, sizeof *v, nv, f) == nv && fgetc(f) == EOF;
     fclose(f);
-    if (!ok) fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", path);
+    /* another version's chunk (an older layout of the values) is not damaged: say which */
+    const int other = head && !ok && memcmp(h.magic, want.magic, sizeof h.magic) != 0 &&
+                      memcmp(h.magic, "sok3 chunk ", 11) == 0 && memchr(h.magic, 0, sizeof h.magic);
+    if (other)
+        fprintf(stderr,
+                "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"%s\", this one writes \"%s\"): "
+                "remove the checkpoint folder to start again\n",
+                path, h.magic, CHUNK_MAGIC);
+    else if (!ok)
+        fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", path);
     return ok ? 1 : -1;
 }
 
@@ -1450,7 +1462,7 @@ static int chunk_write(const char *cp, long long c, long long n, long nout, int 
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     chunk_head h;
     memset(&h, 0, sizeof h);
-    snprintf(h.magic, sizeof h.magic, "sok3 chunk 2");
+    snprintf(h.magic, sizeof h.magic, CHUNK_MAGIC);
     h.index = c, h.n = n, h.nout = nout, h.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
     /* the parts straight from the arrays (no copy), through path.tmp and a rename (write_atomic) */
