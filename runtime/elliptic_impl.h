@@ -3,7 +3,6 @@
 
 /* Finite: x - x is 0 for finite x and NaN for Inf and NaN (as in steppers_impl.h). */
 #define FINITE(x) ((x) - (x) == 0)
-#define PI_ SOK3_K(3.141592653589793238462643383279502884197)
 #define NAN_ ((SOK3_R)NAN)
 #define INF_ ((SOK3_R)INFINITY)
 
@@ -22,11 +21,11 @@ static SOK3_R SOK3_F(agm_k_)(SOK3_R mc, SOK3_R *kc)
     *kc = b;
     for (int i = 0; i < AGM_MAX; ++i) {
         const SOK3_R d = a - b, s = a + b, d2 = d * d, s2 = s * s;
-        if (!(d2 * d2 > SOK3_EPS / 2 * s2 * s2)) return PI_ * (s2 + d2 / 4) / (s2 * s);
+        if (!(d2 * d2 > SOK3_EPS / 2 * s2 * s2)) return JACOBI_PI * (s2 + d2 / 4) / (s2 * s);
         b = SOK3_SQRT(a * b);
         a = s / 2;
     }
-    return PI_ / (a + b);
+    return JACOBI_PI / (a + b);
 }
 
 /* The values P_j(mc), j = 1..SC_TERMS, of the integer polynomials P_j of T'' = (1 + mc) T +
@@ -170,7 +169,7 @@ SOK3_R SOK3_F(sok3_ellipf)(SOK3_R phi, SOK3_R mc)
     const SOK3_R s = SOK3_SIN(phi), c = SOK3_COS(phi);
     /* phi = n pi + phi_r: n nearest phi / pi, with the parity that makes cos(phi_r) = (-1)^n c >= 0
      * (at a half-integer phi / pi rounding may pick the wrong neighbour) */
-    const SOK3_R q = phi / PI_;
+    const SOK3_R q = phi / JACOBI_PI;
     SOK3_R n = SOK3_FLOOR(q + (SOK3_R)1 / 2);
     if ((SOK3_FMOD(n, 2) != 0) != (c < 0)) n += q > n ? 1 : -1;
     const SOK3_R sr = SOK3_FMOD(n, 2) != 0 ? -s : s, c2 = c * c;
@@ -179,7 +178,7 @@ SOK3_R SOK3_F(sok3_ellipf)(SOK3_R phi, SOK3_R mc)
 }
 
 #undef FINITE
-#undef PI_
+#undef JACOBI_PI
 #undef NAN_
 #undef INF_
 #undef AGM_MAX

@@ -4,8 +4,6 @@
 
 #include "jacobi_impl.h" /* the batch's re-synchronisation: sok3_jacobi_at's pieces */
 
-static inline int SOK3_F(sok3_exact_finite_)(SOK3_R x) { return x - x == 0; }
-
 /* b_i of the system, read off the model's own rhs at Pi = (1, 1, 1): Pi_dot_i = b_i. The
  * generated constants are the exact b_i rounded once (specialised) or the bound slots
  * (parametric), better than b_i formed again from I and eps. */
@@ -436,8 +434,10 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
         const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
         lane[l] = vec[l] && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1 && cu->n == b->n && cu->left == left;
-        for (int j = 0; j < SOK3_EXACT_CHAINS && lane[l]; ++j)
-            lane[l] = SOK3_F(sok3_exact_finite_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt));
+        for (int j = 0; j < SOK3_EXACT_CHAINS && lane[l]; ++j) {
+            const SOK3_R u = o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt);
+            lane[l] = u - u == 0; /* finite */
+        }
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             const int f = j * SOK3_BATCH_LANES + l; /* the flat point of jacobi_lanes_ */
             mc[f] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2; /* a left-out lane: harmless numbers, dropped */

@@ -1,8 +1,8 @@
 /* libsok3 (private): the pieces of sn, cn, dn(u | m) by the series of sc and its duplication
  * (MATH 2a), written once for the scalar evaluation (elliptic_impl.h: sok3_jacobi,
  * sok3_jacobi_at) and the exact-flow batch's re-synchronisation (exact_impl.h: every lane's
- * points at once, the same bits). Included per type after real_math.h; the includer #undefs
- * SC_TERMS, SC_RANGE and HALVINGS_MAX when done. */
+ * points at once, the same bits). Included per type after real_math.h; its macros (SC_TERMS,
+ * SC_RANGE, HALVINGS_MAX, JACOBI_PI) are defined afresh at each inclusion, for the type. */
 
 #include "lane.h" /* SOK3_LANE_INLINE */
 
@@ -11,6 +11,8 @@
 #undef SC_TERMS
 #undef SC_RANGE
 #undef HALVINGS_MAX
+#undef JACOBI_PI
+#define JACOBI_PI SOK3_K(3.141592653589793238462643383279502884197)
 #if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
 #define SC_TERMS 7
 #define SC_RANGE ((SOK3_R)1 / 8)
@@ -83,7 +85,7 @@ static inline void SOK3_F(jacobi_reduce_)(SOK3_R u, const SOK3_F(sok3_jacobi_par
     SOK3_R x = SOK3_FABS(u), k = 0;
     *neg = u < 0;
     *flip = 0;
-    if (!(x <= SOK3_K(3.141592653589793238462643383279502884197) / 4)) {
+    if (!(x <= JACOBI_PI / 4)) {
         k = jp->k;
         x = SOK3_F(reduce_mod_)(x, 4 * k);
         if (x > 2 * k) { /* sn(4K - x) = -sn x */
