@@ -78,6 +78,13 @@ if(have_hdf5)
   target_include_directories(test_ensemble PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(test_ensemble PRIVATE ${HDF5_C_LIBRARIES})
 endif()
+# GMP's rationals are the reference of the exact sums (GMP comes with CLN, which the tests need);
+# slow: 2^30 values go through the carries
+find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+sok3_add_test(test_ensemble_sums LABEL slow SOURCES test_ensemble_sums.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_sums.c
+  LIBS ${GMP_LIBRARY})
+target_include_directories(test_ensemble_sums PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR})
 sok3_add_test(test_cli        LABEL fast LIBS sok3 DEFS ${cli_path} ${sok3gen_path} ${ref_path} SOK3_DEMO_SCENES="${demo_scenes}"
   DEPENDS sok3_cli sok3gen sok3ref)
 # 40-digit kernel checks, references, whole programs (slow)

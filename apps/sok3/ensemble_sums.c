@@ -1,0 +1,227 @@
+/* Exact sums of doubles and their squares (ensemble_sums.h). */
+#include "ensemble_sums.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define M32 UINT64_C(0xffffffff)
+
+/* A value is first added to the words of its exponent in the scratch (one signed word of mantissas;
+ * three of the parts of its square), a block of at most BLOCK values; then each exponent's words go
+ * into the digits (put). A word takes less than 2^54 a value, so 512 of them stay below 2^63. A
+ * block adds less than 2^41 to a digit (at most 96 exponents reach it, each put less than 2^33), so
+ * the digits, below 2^62 in magnitude, take 2^20 blocks before their carries are propagated. */
+enum { BLOCK = 512, PENDING_MAX = 1 << 20 };
+
+/* Big integers in the result: digits of 32 bits, least first, non-negative; n S2 and S1^2 have
+ * 2 D1 <= D2 + 2 digits, and the quotients 4 guard digits more. */
+enum { BIG = EXACT_SUMS_D2 + 8, GUARD = 4 };
+
+void exact_sums_init(exact_sums *s) { memset(s, 0, sizeof *s); }
+
+/* v 2^pos (v < 2^64) into the digits, negated when neg = -1 (0: as is). */
+static inline void put(int64_t *d, uint64_t v, unsigned pos, int64_t neg)
+{
+    const unsigned i = pos >> 5, r = pos & 31;
+    const uint64_t lo = (v & M32) << r, hi = (v >> 32) << r;
+    const int64_t a = (int64_t)(lo & M32), b = (int64_t)((lo >> 32) + (hi & M32)), c = (int64_t)(hi >> 32);
+    d[i] += (a ^ neg) - neg;
+    d[i + 1] += (b ^ neg) - neg;
+    d[i + 2] += (c ^ neg) - neg;
+}
+
+/* Propagate the carries: every digit but the last into [0, 2^32). (The division is exact, so no
+ * shift of a negative number is relied on.) */
+static void carry(int64_t *d, int nd)
+{
+    int64_t c = 0;
+    for (int i = 0; i < nd - 1; ++i) {
+        const int64_t v = d[i] + c, low = (int64_t)((uint64_t)v & M32);
+        d[i] = low;
+        c = (v - low) / ((int64_t)1 << 32);
+    }
+    d[nd - 1] += c;
+}
+
+static void settle(exact_sums *s)
+{
+    carry(s->s1, EXACT_SUMS_D1);
+    carry(s->s2, EXACT_SUMS_D2);
+    s->pending = 0;
+}
+
+exact_sums_scratch *exact_sums_scratch_new(void) { return calloc(1, sizeof(exact_sums_scratch)); }
+
+void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch *w)
+{
+    for (size_t k0 = 0; k0 < n; k0 += BLOCK) {
+        const size_t k1 = n - k0 < BLOCK ? n : k0 + BLOCK;
+        unsigned lo = EXACT_SUMS_EXPONENTS, hi = 0; /* the exponents seen */
+        /* a run of values of one exponent is summed in registers, and its sums added to the words when the
+         * exponent changes (a column's values mostly share a few exponents) */
+        unsigned cur = 0;
+        int64_t rm = 0;
+        uint64_t raa = 0, rab = 0, rbb = 0;
+        for (size_t k = k0; k < k1; ++k) {
+            uint64_t u;
+            memcpy(&u, &x[k], sizeof u);
+            const unsigned e = (unsigned)(u >> 52) & 0x7ff;
+            const int64_t neg = -(int64_t)(u >> 63);
+            if (!(u << 1)) continue; /* +-0: nothing (and no run broken) */
+            if (e == 0x7ff) { /* not finite: counted */
+                if (u << 12) ++s->nan;
+                else if (neg) ++s->inf_neg;
+                else ++s->inf_pos;
+                continue;
+            }
+            /* x = M 2^(E - 1075), E >= 1; x^2 = (a 2^27 + b)^2 2^(2E - 2150), each part below 2^54 */
+            const uint64_t m = (u & ((UINT64_C(1) << 52) - 1)) | (uint64_t)(e != 0) << 52;
+            const unsigned ex = e ? e - 1 : 0; /* E - 1: the weight 2^-1074 at 0 */
+            if (ex != cur) {
+                w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
+                rm = 0, raa = rab = rbb = 0;
+                cur = ex;
+                lo = ex < lo ? ex : lo, hi = ex > hi ? ex : hi;
+            }
+            rm += ((int64_t)m ^ neg) - neg;
+            const uint64_t a = m >> 27, b = m & ((UINT64_C(1) << 27) - 1);
+            raa += a * a, rab += 2 * a * b, rbb += b * b;
+        }
+        w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
+        lo = cur < lo ? cur : lo, hi = cur > hi ? cur : hi;
+        for (unsigned ex = lo; ex <= hi; ++ex) {
+            if (!(w->aa[ex] | w->bb[ex])) continue; /* not seen (a value's a or b is not 0) */
+            const int64_t v = w->m[ex], neg = -(int64_t)(v < 0);
+            put(s->s1, (uint64_t)((v ^ neg) - neg), ex, neg);
+            put(s->s2, w->bb[ex], 2 * ex, 0);
+            put(s->s2, w->ab[ex], 2 * ex + 27, 0);
+            put(s->s2, w->aa[ex], 2 * ex + 54, 0);
+            w->m[ex] = 0, w->aa[ex] = w->ab[ex] = w->bb[ex] = 0;
+        }
+        if (++s->pending == PENDING_MAX) settle(s);
+    }
+    s->n += (long long)n;
+}
+
+void exact_sums_merge(exact_sums *to, const exact_sums *from)
+{
+    exact_sums f = *from;
+    settle(to);
+    settle(&f);
+    for (int i = 0; i < EXACT_SUMS_D1; ++i) to->s1[i] += f.s1[i];
+    for (int i = 0; i < EXACT_SUMS_D2; ++i) to->s2[i] += f.s2[i];
+    to->n += f.n, to->inf_pos += f.inf_pos, to->inf_neg += f.inf_neg, to->nan += f.nan;
+    to->pending = 1; /* (sums of two settled digits: settled again at the next add or result) */
+}
+
+/* |d| as a big integer (digits settled by carry first) into out[0 .. nd-1]; 1 if d < 0. */
+static int magnitude(const int64_t *d, int nd, uint32_t *out)
+{
+    int64_t t[EXACT_SUMS_D2];
+    memcpy(t, d, (size_t)nd * sizeof *t);
+    carry(t, nd);
+    const int neg = t[nd - 1] < 0;
+    if (neg) {
+        for (int i = 0; i < nd; ++i) t[i] = -t[i];
+        carry(t, nd);
+    }
+    for (int i = 0; i < nd; ++i) out[i] = (uint32_t)t[i];
+    return neg;
+}
+
+/* q = a / v (v < 2^32), a's nd digits; the remainder returned. */
+static uint64_t divide(uint32_t *a, int nd, uint64_t v)
+{
+    uint64_t r = 0;
+    for (int i = nd - 1; i >= 0; --i) {
+        const uint64_t cur = r << 32 | a[i];
+        a[i] = (uint32_t)(cur / v);
+        r = cur % v;
+    }
+    return r;
+}
+
+/* a 2^x rounded to 53 significant bits, to nearest with ties to even, as m 2^e (returned, *e), and
+ * no bit below 2^lowest kept (-1074: a double's subnormals). sticky: a is below the value by less than
+ * one unit of its last digit. a is 0, or has enough bits above 2^lowest that the rounding bit and
+ * the bits below it are bits of a (the callers' guard digits see to it). */
+static uint64_t round_big(const uint32_t *a, int nd, long x, int sticky, long lowest, long *e)
+{
+    int top = nd - 1;
+    while (top >= 0 && !a[top]) --top;
+    *e = 0;
+    if (top < 0) return 0;
+    long t = 32L * top + 31; /* the highest bit set */
+    while (!(a[top] >> (t & 31) & 1)) --t;
+    long kp = t - 52; /* the lowest bit kept */
+    if (kp + x < lowest) kp = lowest - x;
+#define BIT(i) ((int)(a[(i) >> 5] >> ((i) & 31) & 1))
+    uint64_t m = 0;
+    for (long i = t; i >= kp; --i) m = m << 1 | (uint64_t)BIT(i);
+    const int round = BIT(kp - 1);
+    for (long i = kp - 2; !sticky && i >= 0; --i) sticky = BIT(i);
+#undef BIT
+    if (round && (sticky || (m & 1))) ++m;
+    *e = kp + x;
+    return m;
+}
+
+void exact_sums_result(const exact_sums *s, double *mean, double *sd)
+{
+    const long long n = s->n;
+    if (s->nan || (s->inf_pos && s->inf_neg)) {
+        *mean = NAN, *sd = NAN;
+        return;
+    }
+    if (s->inf_pos || s->inf_neg) {
+        *mean = s->inf_pos ? INFINITY : -INFINITY, *sd = NAN;
+        return;
+    }
+    uint32_t a[BIG] = {0}, q[BIG] = {0};
+    /* the mean: |S1| 2^(32 GUARD) / n, the remainder sticky */
+    const int neg = magnitude(s->s1, EXACT_SUMS_D1, a + GUARD);
+    memcpy(q, a, sizeof q);
+    const int r = divide(q, EXACT_SUMS_D1 + GUARD, (uint64_t)n) != 0;
+    long e;
+    const uint64_t mq = round_big(q, EXACT_SUMS_D1 + GUARD, -1074 - 32 * GUARD, r, -1074, &e);
+    const double m = ldexp((double)mq, (int)e); /* (exact: at most 53 bits, none below 2^-1074) */
+    *mean = neg ? -m : m;
+    if (n < 2) {
+        *sd = 0.0;
+        return;
+    }
+    /* D = n S2 - S1^2 >= 0 (both exact; weights of 2^-2148), then D 2^(32 GUARD) / n / (n - 1) */
+    uint32_t s2[EXACT_SUMS_D2], d[BIG] = {0}, sq[BIG] = {0};
+    magnitude(s->s2, EXACT_SUMS_D2, s2);
+    const uint32_t *s1 = a + GUARD;
+    for (int i = 0; i < EXACT_SUMS_D1; ++i) { /* sq = |S1|^2 */
+        uint64_t c = 0;
+        for (int j = 0; j < EXACT_SUMS_D1; ++j) {
+            const uint64_t cur = (uint64_t)sq[i + j] + (uint64_t)s1[i] * s1[j] + c;
+            sq[i + j] = (uint32_t)cur;
+            c = cur >> 32;
+        }
+        for (int k = i + EXACT_SUMS_D1; c; ++k) {
+            const uint64_t cur = (uint64_t)sq[k] + c;
+            sq[k] = (uint32_t)cur;
+            c = cur >> 32;
+        }
+    }
+    uint64_t c = 0, borrow = 0;
+    for (int i = 0; i < BIG - GUARD; ++i) { /* d = n s2 - sq, from digit GUARD on */
+        const uint64_t ns = (i < EXACT_SUMS_D2 ? (uint64_t)s2[i] * (uint64_t)n : 0) + c;
+        c = ns >> 32;
+        const uint64_t lo = ns & M32, sub = (uint64_t)sq[i] + borrow;
+        d[i + GUARD] = (uint32_t)(lo - sub);
+        borrow = lo < sub;
+    }
+    const int r1 = divide(d, BIG, (uint64_t)n) != 0;
+    const int r2 = divide(d, BIG, (uint64_t)(n - 1)) != 0;
+    /* the variance v = m 2^e to 53 bits whatever its size (in doubles it could overflow, or lose bits
+     * as a subnormal, where sd is a normal number); sd = sqrt(v), with e made even */
+    uint64_t mv = round_big(d, BIG, -2148 - 32 * GUARD, r1 || r2, LONG_MIN / 2, &e);
+    if (e & 1) mv <<= 1, --e;
+    *sd = ldexp(sqrt((double)mv), (int)(e / 2));
+}
