@@ -68,9 +68,13 @@ set(mpiexec_def "")
 if(have_mpi AND MPIEXEC_EXECUTABLE)
   set(mpiexec_def SOK3_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-sok3_add_test(test_ensemble   LABEL slow SOURCES test_ensemble.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_g17.c LIBS sok3
+# GMP's rationals are the reference of the ensemble's mean and sd (exact_moments.h; GMP comes with
+# CLN, which the tests need)
+find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+sok3_add_test(test_ensemble   LABEL slow SOURCES test_ensemble.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_g17.c LIBS sok3 ${GMP_LIBRARY}
   DEFS ${cli_path} ${mpiexec_def} DEPENDS sok3_cli sok3gen)
-target_include_directories(test_ensemble PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3)
+target_include_directories(test_ensemble PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR})
 get_property(have_hdf5 GLOBAL PROPERTY SOK3_HAVE_HDF5)
 if(have_hdf5)
   find_package(HDF5 COMPONENTS C QUIET)  # its variables, here too (apps/sok3 found it)
@@ -78,10 +82,7 @@ if(have_hdf5)
   target_include_directories(test_ensemble PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(test_ensemble PRIVATE ${HDF5_C_LIBRARIES})
 endif()
-# GMP's rationals are the reference of the exact sums (GMP comes with CLN, which the tests need);
 # slow: 2^30 values go through the carries
-find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
-find_library(GMP_LIBRARY gmp REQUIRED)
 sok3_add_test(test_ensemble_sums LABEL slow SOURCES test_ensemble_sums.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_sums.c
   LIBS ${GMP_LIBRARY})
 target_include_directories(test_ensemble_sums PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR})

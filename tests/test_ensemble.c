@@ -14,6 +14,7 @@
 #include <sys/stat.h>
 
 #include "ensemble_g17.h"
+#include "exact_moments.h"
 #include "files.h"
 #include "proc.h"
 #include "rng.h"
@@ -184,10 +185,12 @@ static int q_write(void *ctx, const sok3_row *r)
     return SOK3_OK;
 }
 
+/* IEEE 754's total order (-0 before +0): the command's order of the percentiles */
 static int cmp(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    const int c = (x > y) - (x < y);
+    return c ? c : (!signbit(x) && signbit(y)) - (signbit(x) && !signbit(y));
 }
 
 /* The dispersion with another [run] dynamics and attitude, and another gains line unless NULL. */
@@ -268,15 +271,13 @@ static int statistics_equal_those_computed_sample_by_sample(const sok3_stepper *
     int rows = 0;
     for (int i = 0; i < NQ; ++i)
         for (int j = 0; j < NOUT; ++j) {
-            double x[MAXS], sum = 0;
-            for (int k = 0; k < n; ++k) sum += x[k] = runs[k].v[j][i];
-            const double mean = sum / n;
-            double ss = 0;
-            for (int k = 0; k < n; ++k) ss += (x[k] - mean) * (x[k] - mean);
+            double x[MAXS], mean, sd;
+            for (int k = 0; k < n; ++k) x[k] = runs[k].v[j][i];
+            exact_moments(x, (size_t)n, &mean, &sd);
             qsort(x, (size_t)n, sizeof x[0], cmp);
             char want[1024];
             int len = snprintf(want, sizeof want, "%.17g,%s,%d,%.17g,%.17g,%.17g", (double)(j * 16) * 0.125, names[i], n, mean,
-                               sqrt(ss / (n - 1)), x[0]);
+                               sd, x[0]);
             for (int p = 0; p < 5; ++p) {
                 const double h = (n - 1) * pct[p] / 100;
                 const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "ensemble_sums.h"
+#include "exact_moments.h"
 
 /* the scratch words of exact_sums_add, zero between its calls (so one serves every call here) */
 static exact_sums_scratch *scratch(void)
@@ -20,63 +21,6 @@ static exact_sums_scratch *scratch(void)
     return w;
 }
 
-static uint64_t bits_of(double x)
-{
-    uint64_t u;
-    memcpy(&u, &x, sizeof u);
-    return u;
-}
-
-/* q rounded to the nearest double, ties to even (q normal or zero: the tests keep it so). */
-static double nearest(const mpq_t q)
-{
-    const double t = mpq_get_d(q); /* truncated towards zero */
-    if (mpq_sgn(q) == 0) return 0.0;
-    const double u = nextafter(t, mpq_sgn(q) > 0 ? INFINITY : -INFINITY);
-    mpq_t a, b, mid;
-    mpq_inits(a, b, mid, NULL);
-    mpq_set_d(a, t), mpq_set_d(b, u);
-    mpq_add(mid, a, b);
-    mpq_div_2exp(mid, mid, 1);
-    int c = mpq_cmp(q, mid);
-    if (mpq_sgn(q) < 0) c = -c; /* towards u: farther from zero */
-    mpq_clears(a, b, mid, NULL);
-    if (c > 0) return u;
-    if (c < 0) return t;
-    return bits_of(t) & 1 ? u : t;
-}
-
-/* The mean and sd that exact_sums_result must give for x[0 .. n-1]. */
-static void exact(const double *x, size_t n, double *mean, double *sd)
-{
-    mpq_t s1, s2, v, t;
-    mpq_inits(s1, s2, v, t, NULL);
-    for (size_t k = 0; k < n; ++k) {
-        mpq_set_d(v, x[k]);
-        mpq_add(s1, s1, v);
-        mpq_mul(v, v, v);
-        mpq_add(s2, s2, v);
-    }
-    mpq_set_ui(t, (unsigned long)n, 1);
-    mpq_div(v, s1, t);
-    *mean = nearest(v);
-    /* (n S2 - S1^2) / (n (n - 1)) */
-    mpq_mul(s2, s2, t);
-    mpq_mul(v, s1, s1);
-    mpq_sub(s2, s2, v);
-    mpq_set_ui(t, (unsigned long)(n > 1 ? n * (n - 1) : 1), 1);
-    mpq_div(v, s2, t);
-    /* rounded to 53 bits at any exponent: scaled by an even power of two into [1, 8) first */
-    *sd = 0.0;
-    if (n > 1 && mpq_sgn(v) > 0) {
-        long e = (long)mpz_sizeinbase(mpq_numref(v), 2) - (long)mpz_sizeinbase(mpq_denref(v), 2) - 1;
-        e -= e & 1;
-        if (e > 0) mpq_div_2exp(v, v, (unsigned long)e);
-        else mpq_mul_2exp(v, v, (unsigned long)-e);
-        *sd = ldexp(sqrt(nearest(v)), (int)(e / 2));
-    }
-    mpq_clears(s1, s2, v, t, NULL);
-}
 
 static void check(const double *x, size_t n, const char *what)
 {
@@ -85,9 +29,9 @@ static void check(const double *x, size_t n, const char *what)
     exact_sums_add(&s, x, n, scratch());
     double m, sd, want_m, want_sd;
     exact_sums_result(&s, &m, &sd);
-    exact(x, n, &want_m, &want_sd);
-    cr_assert_eq(bits_of(m), bits_of(want_m), "%s: mean %a, exactly rounded %a", what, m, want_m);
-    cr_assert_eq(bits_of(sd), bits_of(want_sd), "%s: sd %a, from the exactly rounded variance %a", what, sd, want_sd);
+    exact_moments(x, n, &want_m, &want_sd);
+    cr_assert_eq(exact_bits_of(m), exact_bits_of(want_m), "%s: mean %a, exactly rounded %a", what, m, want_m);
+    cr_assert_eq(exact_bits_of(sd), exact_bits_of(want_sd), "%s: sd %a, from the exactly rounded variance %a", what, sd, want_sd);
 }
 
 static uint64_t state = 0x9e3779b97f4a7c15u;
@@ -184,7 +128,7 @@ Test(exact_sums, any_grouping_merges_into_the_same_bits)
     exact_sums_result(&whole, &m[0], &sd[0]);
     exact_sums_result(&merged, &m[1], &sd[1]);
     exact_sums_result(&reversed, &m[2], &sd[2]);
-    for (int i = 1; i < 3; ++i) cr_assert(bits_of(m[i]) == bits_of(m[0]) && bits_of(sd[i]) == bits_of(sd[0]));
+    for (int i = 1; i < 3; ++i) cr_assert(exact_bits_of(m[i]) == exact_bits_of(m[0]) && exact_bits_of(sd[i]) == exact_bits_of(sd[0]));
     check(x, N, "the whole");
 }
 

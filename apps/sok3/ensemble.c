@@ -14,11 +14,11 @@
  * sok3_trajectory, on its sample), the quantities at t = 0 and every `every` steps. A sample whose body lies outside the domain, or
  * whose step fails, is counted by its reason and left out of the statistics.
  *
- * Statistics, per output time and quantity, over the samples that succeeded, in sample order (so
- * any number of threads gives the same bits): n, the mean (the sum in sample order over n), the
- * standard deviation (two passes, over n - 1), min, the percentiles (linear between the order
- * statistics: the value at h = (n - 1) p / 100) and max. Every value is kept: samples x outputs x
- * quantities doubles, refused above 3/4 of the machine's memory. */
+ * Statistics, per output time and quantity, over the samples that succeeded (the same bits for any
+ * number of threads, ranks or chunks): n, the mean and the standard deviation (from exact sums,
+ * ensemble_sums.h: each rounded once), min, the percentiles (linear between the order statistics
+ * in IEEE 754's total order: the value at h = (n - 1) p / 100) and max. Every value is kept:
+ * samples x outputs x quantities doubles, refused above 3/4 of the machine's memory. */
 #define _POSIX_C_SOURCE 200809L
 #include "ensemble.h"
 
@@ -41,6 +41,7 @@
 #include "cnumber.h"
 #include "ensemble_file.h"
 #include "ensemble_g17.h"
+#include "ensemble_sums.h"
 #include "paper_impl.h" /* paper_run_program (apps/paper/main.c) */
 #include "resolved.h"
 #include "sok3/sok3.h"
@@ -378,42 +379,13 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
 
 /* ---- statistics and output ---- */
 
-/* The k-th smallest of x[0 .. n-1] into x[k], smaller ones before it and larger after (Hoare's
- * selection with the median of three as pivot): expected O(n). The order statistic is the same
- * value whichever algorithm finds it. */
-static void select_kth(double *x, long n, long k)
-{
-    long lo = 0, hi = n - 1;
-    while (hi > lo) {
-        const long mid = lo + (hi - lo) / 2;
-        /* the median of x[lo], x[mid], x[hi] into x[mid] */
-        if (x[mid] < x[lo]) { const double t = x[mid]; x[mid] = x[lo]; x[lo] = t; }
-        if (x[hi] < x[lo]) { const double t = x[hi]; x[hi] = x[lo]; x[lo] = t; }
-        if (x[hi] < x[mid]) { const double t = x[hi]; x[hi] = x[mid]; x[mid] = t; }
-        const double pivot = x[mid];
-        long a = lo, b = hi;
-        while (a <= b) {
-            while (x[a] < pivot) ++a;
-            while (x[b] > pivot) --b;
-            if (a <= b) {
-                const double t = x[a];
-                x[a++] = x[b];
-                x[b--] = t;
-            }
-        }
-        if (k <= b) hi = b;
-        else if (k >= a) lo = a;
-        else return; /* b < k < a: x[k] equals the pivot, in place */
-    }
-}
-
 /* The order statistics by radix selection on the doubles' bits (a key whose unsigned order is the
- * numbers' order): a histogram of 12 bits at a time, from the highest bit in which the keys differ
- * down, and only the buckets that hold a wanted rank gathered (in one pass) for the next 12
- * bits. Passes over the data whose branches are predicted (the gather's: the buckets kept are a
- * small part), where the partitions of select_kth mispredict half theirs. Used for a row without NaN and
- * without both signs of zero: then values that compare equal have the same bits, so any correct
- * selection gives select_kth's bits. */
+ * numbers' total order of IEEE 754: -NaN < -inf < ... < -0 < +0 < ... < +inf < +NaN): a histogram of
+ * 12 bits at a time, from the highest bit in which the keys differ down, and only the buckets that
+ * hold a wanted rank gathered (in one pass) for the next 12 bits. Passes over the data whose
+ * branches are predicted (the gather's: the buckets kept are a small part), where a partition
+ * (Hoare's selection) mispredicts half its own. Keys are integers: a selection over any grouping of
+ * the values finds the same ones. */
 enum { RADIX_BITS = 12, RADIX_N = 1 << RADIX_BITS, RADIX_SMALL = 16, RADIX_DEPTH = 7 };
 
 static uint64_t dkey(double x)
@@ -511,57 +483,36 @@ static void radix_select(const uint64_t *key, long n, int shift, const long *ran
     }
 }
 
-/* A row's sums, formed for a block of rows together (write_statistics: each row's in sample order,
- * the bits of one row alone): the sum, min and max (x < lo, x > hi: the first of equal values
- * kept), what it holds (1: +0, 2: -0, 4: NaN) and the sum of squares about the mean. */
-typedef struct row_sums {
-    double sum, lo, hi, ss;
-    int has;
-} row_sums;
-
-/* One row of statistics of x[0 .. n-1] (reordered) from its sums: mean, sd, min, the percentiles,
- * max. buf: RADIX_DEPTH arrays of n + 1 keys (radix_select's), or NULL (select_kth). */
-static void row_stats(const ensemble *e, double *x, long n, const row_sums *r, double *out, uint64_t **buf)
+/* One row of statistics of x[0 .. n-1] (n >= 1; its memory reused for the keys) from its exact sums
+ * (ensemble_sums.h): mean, sd, min, the percentiles, max; min and max the least and largest keys
+ * (the percentiles 0 and 100). buf: RADIX_DEPTH - 1 arrays of n + 1 keys (radix_select's depths
+ * 1 ..; the keys themselves are depth 0). */
+static void row_stats(const ensemble *e, double *x, long n, const exact_sums *sums, double *out, uint64_t **buf)
 {
-    const double lo = r->lo, hi = r->hi;
-    int odd = (r->has & 4) || (r->has & 3) == 3 || !buf; /* a NaN, or both signs of zero: select_kth */
-    for (int p = 1; p < e->np; ++p) /* (radix_select wants its ranks in order) */
-        if (!(e->pct[p] >= e->pct[p - 1])) odd = 1;
-    out[0] = r->sum / (double)n;
-    out[1] = n > 1 ? sqrt(r->ss / (double)(n - 1)) : 0.0;
-    out[2] = lo;
-    if (!odd && e->np) {
-        long rank[2 * MAXPCT];
-        uint64_t got[2 * MAXPCT];
-        for (long m = 0; m < n; ++m) buf[0][m] = dkey(x[m]);
-        for (int p = 0; p < e->np; ++p) {
-            const long k = (long)floor((double)(n - 1) * e->pct[p] / 100);
-            rank[2 * p] = k, rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
-        }
-        radix_select(buf[0], n, 64 - RADIX_BITS, rank, 2 * e->np, got, buf, 1);
-        for (int p = 0; p < e->np; ++p) {
-            const double h = (double)(n - 1) * e->pct[p] / 100;
-            const double a = dval(got[2 * p]), b = dval(got[2 * p + 1]);
-            out[3 + p] = a + (h - floor(h)) * (b - a);
-        }
-        out[3 + e->np] = hi;
-        return;
+    exact_sums_result(sums, &out[0], &out[1]);
+    uint64_t *key = (uint64_t *)(void *)x, lo = UINT64_MAX, hi = 0;
+    for (long m = 0; m < n; ++m) {
+        const uint64_t k = dkey(x[m]);
+        key[m] = k;
+        lo = k < lo ? k : lo;
+        hi = k > hi ? k : hi;
     }
-    long from = 0; /* the percentiles increase: each selection works on what is right of the last */
+    out[2] = dval(lo), out[3 + e->np] = dval(hi);
+    if (!e->np) return;
+    long rank[2 * MAXPCT];
+    uint64_t got[2 * MAXPCT];
+    for (int p = 0; p < e->np; ++p) {
+        const long k = (long)floor((double)(n - 1) * e->pct[p] / 100);
+        rank[2 * p] = k, rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
+    }
+    uint64_t *depth[RADIX_DEPTH] = {key};
+    for (int d = 1; d < RADIX_DEPTH; ++d) depth[d] = buf[d - 1];
+    radix_select(key, n, 64 - RADIX_BITS, rank, 2 * e->np, got, depth, 1);
     for (int p = 0; p < e->np; ++p) {
         const double h = (double)(n - 1) * e->pct[p] / 100;
-        const long k = (long)floor(h), k1 = k + 1 < n ? k + 1 : k;
-        select_kth(x + from, n - from, k - from);
-        double a = x[k], b = a;
-        if (k1 > k) {
-            b = x[k1];
-            for (long m = k1 + 1; m < n; ++m) /* the next order statistic: the least right of k */
-                if (x[m] < b) b = x[m];
-        }
-        out[3 + p] = a + (h - (double)k) * (b - a);
-        from = k;
+        const double a = dval(got[2 * p]), b = dval(got[2 * p + 1]);
+        out[3 + p] = a + (h - floor(h)) * (b - a);
     }
-    out[3 + e->np] = hi;
 }
 
 /* One CSV file in dir; 0 after a message. */
@@ -602,9 +553,8 @@ static int write_statistics(const ensemble *e, const par_geom *g, const int *sta
     double *st = malloc((size_t)nrows * (size_t)ncol * sizeof *st);
     long *count = malloc((size_t)nrows * sizeof *count);
     const size_t stride = (size_t)nout * (size_t)e->nq;
-    long long nok = 0, first = -1; /* the samples that succeeded; the first of them */
-    for (long long k = 0; k < e->samples; ++k)
-        if (status[k] == WHY_OK) first = nok++ ? first : k;
+    long long nok = 0; /* the samples that succeeded */
+    for (long long k = 0; k < e->samples; ++k) nok += status[k] == WHY_OK;
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     int fail = !st || !count;
     const double fit = STAT_BLOCK_BYTES / (sizeof(double) * (double)(nok ? nok : 1));
@@ -618,59 +568,31 @@ static int write_statistics(const ensemble *e, const par_geom *g, const int *sta
 #endif
     {
         double *x = bad || !n ? NULL : malloc((size_t)B * (size_t)n * sizeof *x);
-        if (bad || (n && !x)) fail = 1;
-        uint64_t *keys = x ? malloc((size_t)RADIX_DEPTH * (size_t)(n + 1) * sizeof *keys) : NULL, *buf[RADIX_DEPTH];
-        for (int d = 0; d < RADIX_DEPTH; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)(n + 1) : NULL;
+        uint64_t *keys = x ? malloc((size_t)(RADIX_DEPTH - 1) * (size_t)(n + 1) * sizeof *keys) : NULL, *buf[RADIX_DEPTH - 1];
+        exact_sums_scratch *scratch = keys ? exact_sums_scratch_new() : NULL;
+        if (bad || (n && !scratch)) fail = 1;
+        for (int d = 0; d < RADIX_DEPTH - 1; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)(n + 1) : NULL;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1)
 #endif
         for (long blk = 0; blk < nblocks; ++blk) {
-            if (bad || (n && !x)) continue;
+            if (bad || (n && !scratch)) continue;
             const size_t o0 = (size_t)blk * (size_t)B;
             const long nb = (long)(stride - o0 < (size_t)B ? stride - o0 : (size_t)B);
-            /* the columns, and the rows' sums side by side (a sample's nb values at once) */
-            row_sums rs[STAT_MAXB];
-            /* (in doubles alone, so that the loop below vectorises: zp, zn 1 and -1 once a +0 and a -0
-             * were seen; fin NaN once a NaN or an infinity was, and then the column is searched) */
-            double sum[STAT_MAXB], lo[STAT_MAXB], hi[STAT_MAXB], ss[STAT_MAXB], mean[STAT_MAXB];
-            double zp[STAT_MAXB], zn[STAT_MAXB], fin[STAT_MAXB];
-            for (long b = 0; n && b < nb; ++b) {
-                sum[b] = 0, ss[b] = 0, zp[b] = zn[b] = fin[b] = 0;
-                lo[b] = hi[b] = vals[geom_at(g, first, o0 + (size_t)b)];
-            }
             /* the samples that succeeded in order, chunk by chunk: their values of column o0 + b of
              * the chunk into x[b n + m]; a column at a time, one stream read and one written (the
              * columns of a block are a power of two of bytes apart in a chunk of 4096 samples, and
-             * x's columns may be too: side by side they would share a cache set), each row's sums
-             * in sample order */
+             * x's columns may be too: side by side they would share a cache set) */
             for (long b = 0; x && b < nb; ++b) {
                 double *to = x + (size_t)b * (size_t)n;
-                double su = 0, l = lo[b], h = hi[b], p = 0, q = 0, fi = 0;
                 for (long long c = 0, m = 0; c < nchunks; ++c) {
                     const long long k0 = c * g->chunk;
                     const size_t nc = (size_t)geom_n(g, c);
                     const double *src = vals + geom_at(g, k0, o0 + (size_t)b);
                     const int *sc = status + k0;
-                    for (size_t s = 0; s < nc; ++s) {
-                        if (sc[s] != WHY_OK) continue;
-                        const double v = src[s], zs = v == 0 ? copysign(1.0, v) : 0.0;
-                        to[m++] = v;
-                        su += v;
-                        l = v < l ? v : l;
-                        h = v > h ? v : h;
-                        p = zs > p ? zs : p;
-                        q = zs < q ? zs : q;
-                        fi += v * 0;
-                    }
+                    for (size_t j = 0; j < nc; ++j)
+                        if (sc[j] == WHY_OK) to[m++] = src[j];
                 }
-                sum[b] = su, lo[b] = l, hi[b] = h, zp[b] = p, zn[b] = q, fin[b] = fi;
-                mean[b] = su / (double)n;
-                double sq = 0;
-                for (long m = 0; m < n; ++m) {
-                    const double d = to[m] - mean[b];
-                    sq += d * d;
-                }
-                ss[b] = sq;
             }
             for (long b = 0; b < nb; ++b) {
                 const size_t o = o0 + (size_t)b;
@@ -678,14 +600,13 @@ static int write_statistics(const ensemble *e, const par_geom *g, const int *sta
                 count[r] = n;
                 if (!n) continue;
                 double *col = x + (size_t)b * (size_t)n;
-                int nan = 0;
-                for (long m = 0; fin[b] != 0 && !nan && m < n; ++m) nan = col[m] != col[m];
-                rs[b].sum = sum[b], rs[b].lo = lo[b], rs[b].hi = hi[b], rs[b].ss = ss[b];
-                rs[b].has = (zp[b] > 0) | (zn[b] < 0) << 1 | nan << 2;
-                row_stats(e, col, n, &rs[b], st + (size_t)r * (size_t)ncol, keys ? buf : NULL);
+                exact_sums sums;
+                exact_sums_init(&sums);
+                exact_sums_add(&sums, col, (size_t)n, scratch);
+                row_stats(e, col, n, &sums, st + (size_t)r * (size_t)ncol, buf);
             }
         }
-        free(x), free(keys);
+        free(x), free(keys), free(scratch);
     }
     FILE *f = fail ? NULL : open_out(dir, "statistics.csv", path, sizeof path);
     if (!f) {
@@ -1090,7 +1011,7 @@ static int plot_wait(plot_run *run, int ok)
  * Each worker gets exactly one control message from rank 0: early, to stop after the chunk it is in
  * (a signal, a checkpoint that cannot be written, another worker's signal), or after its end. A
  * chunk's values do not depend on the rank that computed it and the statistics are computed at the
- * end over the whole array, in sample order: the same bits for any number of ranks. */
+ * end over the whole array: the same bits for any number of ranks. */
 enum { PAR_RING = 3, TAG_HEAD = 1, TAG_ST = 2, TAG_V = 3, TAG_CTRL = 4 };
 
 #ifdef SOK3_HAVE_MPI
@@ -1647,7 +1568,7 @@ static int ensemble_run(int argc, char **argv)
         const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
         const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
         const double stage = (double)STAGE_SAMPLES * (double)nout * e.nq * sizeof(double);
-        const double need = v + n * sizeof(int) + nthreads * (stage + block + (n + 1) * RADIX_DEPTH * sizeof(uint64_t)) +
+        const double need = v + n * sizeof(int) + nthreads * (stage + block + (n + 1) * (RADIX_DEPTH - 1) * sizeof(uint64_t)) +
                             (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
