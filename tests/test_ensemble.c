@@ -533,24 +533,29 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
     ensemble_file("e.toml", 1000, dispersion);
     char in[PROC_PATH_LEN], dir[PROC_PATH_LEN];
     workdir_path(in, "e.toml");
-    for (int kind = 0; kind < 2; ++kind) {
-        workdir_path(dir, kind ? "damaged" : "old");
+    for (int kind = 0; kind < 3; ++kind) {
+        workdir_path(dir, kind == 2 ? "resized" : kind ? "damaged" : "old");
         cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
         char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN];
         snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
-        if (kind) {
+        if (kind == 1) {
             cr_assert_eq(truncate(chunk, 40), 0);
-        } else {
+        } else if (kind == 0) {
             FILE *f = fopen(chunk, "r+b");
             cr_assert_not_null(f);
             cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
             cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 2" -> "sok3 chunk 1" */
             cr_assert_eq(fclose(f), 0);
         }
-        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "50", NULL);
+        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", kind == 2 ? "40" : "50", NULL);
         cr_expect_neq(o.status, 0);
         char want[4 * PROC_PATH_LEN];
-        if (kind)
+        if (kind == 2)
+            snprintf(want, sizeof want,
+                     "sok3 ensemble: %s: a checkpoint chunk of 50 samples, where this run's chunks have 40: the --chunk of "
+                     "the interrupted run resumes it\n",
+                     chunk);
+        else if (kind)
             snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", chunk);
         else
             snprintf(want, sizeof want,
@@ -567,32 +572,71 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
 /* ---- MPI: the same bits for any number of ranks ---- */
 
 #ifdef SOK3_MPIEXEC
-/* `mpirun -np 1` and `-np 2` (one thread per rank) write the files of the run without MPI byte for
- * byte: the chunks are split by index and combined in sample order by rank 0. (Run as root here,
- * so OpenMPI needs --allow-run-as-root; --oversubscribe for machines with fewer cores.) */
+/* `mpirun -np 1`, `-np 2` and `-np 3` (one thread per rank) write the files of the run without MPI
+ * byte for byte, with every sample's states sent to rank 0 (output.samples) and without (each rank
+ * keeps its own chunks' values for the statistics and sends only their final values): the
+ * statistics come from exact sums and integer histograms reduced over the ranks. A run interrupted
+ * alone is resumed by 2 and by 3 ranks (each reads its own chunks from the checkpoint) into the same
+ * files. (Run as root here, so OpenMPI needs --allow-run-as-root; --oversubscribe for machines with
+ * fewer cores.) */
+static void mpi_run(const char *in, const char *dir, const char *np, const char *chunk)
+{
+    struct proc_output o = proc_runl(SOK3_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", np, SOK3_CLI_PATH,
+                                     "ensemble", in, "--out", dir, "--chunk", chunk, "--threads", "1", NULL);
+    cr_assert_eq(o.status, 0, "mpirun -np %s: %s", np, o.err);
+    char want[64];
+    snprintf(want, sizeof want, np[0] == '1' ? "on 1 thread " : "on %s threads (MPI ranks x threads)", np);
+    cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
+    proc_output_free(&o);
+}
+
+static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
+{
+    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
+    for (int f = 0; f < (samples ? 6 : 4); ++f) {
+        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
+        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
+        free(a);
+        free(b);
+    }
+}
+
 Test(ensemble, mpirun_with_one_and_two_ranks_gives_the_same_bits, .init = workdir_make, .fini = workdir_remove)
 {
-    ensemble_file("e.toml", 600, dispersion);
-    run_ok("e.toml", "plain", "2");
-    char in[PROC_PATH_LEN], plain[PROC_PATH_LEN];
-    workdir_path(in, "e.toml");
-    workdir_path(plain, "plain");
-    static const char *const np[] = {"1", "2"}, *const dirs[] = {"np1", "np2"};
-    for (int i = 0; i < 2; ++i) {
-        char dir[PROC_PATH_LEN];
-        workdir_path(dir, dirs[i]);
-        struct proc_output o = proc_runl(SOK3_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", np[i], SOK3_CLI_PATH,
-                                         "ensemble", in, "--out", dir, "--chunk", "64", "--threads", "1", NULL);
-        cr_assert_eq(o.status, 0, "mpirun -np %s: %s", np[i], o.err);
-        cr_expect(strstr(o.err, np[i][0] == '2' ? "on 2 threads (MPI ranks x threads)" : "on 1 thread ") != NULL, "%s", o.err);
-        proc_output_free(&o);
-        static const char *const files[] = {"statistics.csv", "failures.csv", "samples.csv", "states.csv", "final.csv"};
-        for (int f = 0; f < 5; ++f) {
-            char *a = out_file(plain, files[f]), *b = out_file(dir, files[f]);
-            cr_expect_str_eq(b, a, "%s with mpirun -np %s differs", files[f], np[i]);
-            free(a);
-            free(b);
+    char no_samples[4096];
+    snprintf(no_samples, sizeof no_samples, "%s", dispersion);
+    strcpy(strstr(no_samples, "samples = true\n"), "samples = false\n"); /* (its last line) */
+    ensemble_file("s.toml", 600, dispersion);
+    ensemble_file("n.toml", 600, no_samples);
+    static const char *const np[] = {"1", "2", "3"};
+    for (int kind = 0; kind < 2; ++kind) {
+        char in[PROC_PATH_LEN], plain[PROC_PATH_LEN];
+        workdir_path(in, kind ? "n.toml" : "s.toml");
+        run_ok(kind ? "n.toml" : "s.toml", kind ? "plain-n" : "plain-s", "2");
+        workdir_path(plain, kind ? "plain-n" : "plain-s");
+        for (int i = 0; i < 3; ++i) {
+            char dir[PROC_PATH_LEN], what[64], name[32];
+            snprintf(name, sizeof name, "np%s-%d", np[i], kind);
+            workdir_path(dir, name);
+            mpi_run(in, dir, np[i], "64");
+            snprintf(what, sizeof what, "with mpirun -np %s%s", np[i], kind ? "" : " (output.samples)");
+            same_files(plain, dir, !kind, what);
         }
+    }
+    /* resumed by more ranks */
+    char in[PROC_PATH_LEN], whole[PROC_PATH_LEN];
+    ensemble_file("r.toml", 1000, no_samples);
+    workdir_path(in, "r.toml");
+    run_ok("r.toml", "whole", "2");
+    workdir_path(whole, "whole");
+    for (int i = 1; i < 3; ++i) {
+        char dir[PROC_PATH_LEN], name[32], what[64];
+        snprintf(name, sizeof name, "resumed-np%s", np[i]);
+        workdir_path(dir, name);
+        cr_assert_eq(interrupted_run(in, dir, 5, SIGTERM), 128 + SIGTERM);
+        mpi_run(in, dir, np[i], "50");
+        snprintf(what, sizeof what, "resumed by mpirun -np %s", np[i]);
+        same_files(whole, dir, 0, what);
     }
 }
 #else

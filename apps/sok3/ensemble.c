@@ -17,8 +17,10 @@
  * Statistics, per output time and quantity, over the samples that succeeded (the same bits for any
  * number of threads, ranks or chunks): n, the mean and the standard deviation (from exact sums,
  * ensemble_sums.h: each rounded once), min, the percentiles (linear between the order statistics
- * in IEEE 754's total order: the value at h = (n - 1) p / 100) and max. Every value is kept:
- * samples x outputs x quantities doubles, refused above 3/4 of the machine's memory. */
+ * in IEEE 754's total order: the value at h = (n - 1) p / 100) and max. Each process keeps the
+ * values of the chunks it computed (samples x outputs x quantities doubles; without MPI every
+ * value), refused above 3/4 of the machine's memory; the statistics are reduced over the ranks
+ * (compute_statistics). */
 #define _POSIX_C_SOURCE 200809L
 #include "ensemble.h"
 
@@ -380,13 +382,15 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
 /* ---- statistics and output ---- */
 
 /* The order statistics by radix selection on the doubles' bits (a key whose unsigned order is the
- * numbers' total order of IEEE 754: -NaN < -inf < ... < -0 < +0 < ... < +inf < +NaN): a histogram of
- * 12 bits at a time, from the highest bit in which the keys differ down, and only the buckets that
- * hold a wanted rank gathered (in one pass) for the next 12 bits. Passes over the data whose
- * branches are predicted (the gather's: the buckets kept are a small part), where a partition
- * (Hoare's selection) mispredicts half its own. Keys are integers: a selection over any grouping of
- * the values finds the same ones. */
-enum { RADIX_BITS = 12, RADIX_N = 1 << RADIX_BITS, RADIX_SMALL = 16, RADIX_DEPTH = 7 };
+ * numbers' total order of IEEE 754: -NaN < -inf < ... < -0 < +0 < ... < +inf < +NaN), in rounds that
+ * every MPI rank runs alike on the keys it holds: a part of a column's keys (at first all of them)
+ * has its least and largest key (reduced over the ranks); the bits above the highest bit in which
+ * they differ are common, and the next SEL_BITS bits are counted in a histogram (summed over the
+ * ranks); the buckets that hold a wanted rank become the next round's parts, their keys gathered (in
+ * one pass whose branch is predicted: the buckets kept are a small part). A part whose least and
+ * largest keys agree is that key. Counts are integers, so any grouping of the samples over ranks,
+ * threads and chunks finds the same keys, and at most 64 / SEL_BITS + 1 rounds are needed. */
+enum { SEL_BITS = 12, SEL_N = 1 << SEL_BITS, SEL_PARTS = 2 * MAXPCT, SEL_MAXG = 64 };
 
 static uint64_t dkey(double x)
 {
@@ -403,115 +407,199 @@ static double dval(uint64_t k)
     return x;
 }
 
-/* out[i] = the key of rank rank[i] (ranks increasing) among key[0 .. n-1], whose bits above bit
- * shift + RADIX_BITS are all alike; the buckets of depth d gathered into buf[d] (n + 1 keys;
- * depths 1 .. 6). */
-static void radix_select(const uint64_t *key, long n, int shift, const long *rank, int m, uint64_t *out,
-                         uint64_t *const *buf, int d)
-{
-    if (n <= RADIX_SMALL) { /* insertion sort, the ranks read off */
-        uint64_t t[RADIX_SMALL];
-        for (long i = 0; i < n; ++i) {
-            long j = i;
-            for (; j > 0 && t[j - 1] > key[i]; --j) t[j] = t[j - 1];
-            t[j] = key[i];
-        }
-        for (int i = 0; i < m; ++i) out[i] = t[rank[i]];
-        return;
-    }
-    /* the 12 bits looked at end at the highest bit in which the keys differ (the bits above it are
-     * alike: a common exponent, the leading bits of a narrow spread); none: the keys are equal */
-    uint64_t diff = 0;
-    for (long j = 0; j < n; ++j) diff |= key[j] ^ key[0];
-    if (!diff) {
-        for (int i = 0; i < m; ++i) out[i] = key[0];
-        return;
-    }
-    int top = shift + RADIX_BITS - 1;
-    while (!(diff >> top)) --top;
-    shift = top >= RADIX_BITS - 1 ? top - (RADIX_BITS - 1) : 0;
-    long hist[RADIX_N];
-    memset(hist, 0, sizeof hist);
-    const uint64_t mask = RADIX_N - 1;
-    for (long j = 0; j < n; ++j) ++hist[(key[j] >> shift) & mask];
-    struct {
-        uint64_t bkt;
-        long below;
-        int i0, i1;
-    } part[2 * MAXPCT];
-    int nparts = 0;
-    long below = 0, kept = 0;
-    for (uint64_t bkt = 0, i = 0; bkt < RADIX_N && i < (uint64_t)m; below += hist[bkt++]) {
-        if (rank[i] >= below + hist[bkt]) continue;
-        part[nparts].bkt = bkt, part[nparts].below = below, part[nparts].i0 = (int)i;
-        while (i < (uint64_t)m && rank[i] < below + hist[bkt]) ++i;
-        part[nparts++].i1 = (int)i;
-        kept += hist[bkt];
-    }
-    /* the kept buckets, each into its own stretch of buf[d]: a small part of the keys in one pass
-     * whose branch is predicted (slot[bucket]: its part + 1, 0 for the others); a large part (many
-     * equal keys) by a pass per bucket without a branch */
-    uint64_t *from[2 * MAXPCT];
-    long off = 0;
-    for (int q = 0; q < nparts; off += hist[part[q++].bkt]) from[q] = buf[d] + off;
-    if (kept <= n / 8) {
-        unsigned char slot[RADIX_N];
-        uint64_t *at[2 * MAXPCT + 1];
-        memset(slot, 0, sizeof slot);
-        for (int q = 0; q < nparts; ++q) slot[part[q].bkt] = (unsigned char)(q + 1), at[q + 1] = from[q];
-        for (long j = 0; j < n; ++j) {
-            const unsigned sl = slot[(key[j] >> shift) & mask];
-            if (sl) *at[sl]++ = key[j];
-        }
-    } else {
-        for (int q = 0; q < nparts; ++q) {
-            uint64_t *g = from[q];
-            long c = 0;
-            for (long j = 0; j < n; ++j) { /* (g[c] past the count: the next stretch's first, gathered after
-                                            * this one, or the key after buf[d]'s n) */
-                g[c] = key[j];
-                c += ((key[j] >> shift) & mask) == part[q].bkt;
-            }
-        }
-    }
-    /* the bits after these: shift - 12, and the last few with shift 0 (bits seen again are alike) */
-    const int next = shift >= RADIX_BITS ? shift - RADIX_BITS : 0;
-    for (int q = 0; q < nparts; ++q) {
-        long sub[2 * MAXPCT];
-        for (int i = part[q].i0; i < part[q].i1; ++i) sub[i - part[q].i0] = rank[i] - part[q].below;
-        radix_select(from[q], hist[part[q].bkt], next, sub, part[q].i1 - part[q].i0, out + part[q].i0, buf, d + 1);
-    }
-}
+/* The reductions over the MPI ranks, in place, the same on every rank (without MPI: nothing). */
+static void par_max(int *v, int n);
+static void par_sum_ll(long long *v, int n);
+static void par_sum_u64(uint64_t *v, size_t n);
+static void par_minmax_u64(uint64_t *lo, uint64_t *hi, int n);
+static void par_sum_sums(exact_sums *s, int n);
 
-/* One row of statistics of x[0 .. n-1] (n >= 1; its memory reused for the keys) from its exact sums
- * (ensemble_sums.h): mean, sd, min, the percentiles, max; min and max the least and largest keys
- * (the percentiles 0 and 100). buf: RADIX_DEPTH - 1 arrays of n + 1 keys (radix_select's depths
- * 1 ..; the keys themselves are depth 0). */
-static void row_stats(const ensemble *e, double *x, long n, const exact_sums *sums, double *out, uint64_t **buf)
+/* The chunks a rank holds for the statistics: chunk c's statuses and values (column by column:
+ * geom_at) at cs[c] and cv[c]; NULL for a chunk another rank holds. */
+typedef struct held {
+    int **cs;
+    double **cv;
+} held;
+
+/* A part of a column's keys: its local keys at key[off .. off + cnt), `below` keys (over all
+ * ranks) less than its keys, the wanted ranks i0 .. i1 - 1 among the column's; lo, hi its least and
+ * largest (reduced), shift the lowest bit its histogram counts. */
+typedef struct sel_part {
+    long long below;
+    long off, cnt;
+    int i0, i1, shift;
+    uint64_t lo, hi;
+} sel_part;
+
+typedef struct sel_col {
+    uint64_t *key[2]; /* the parts' keys, this round's in key[cur] */
+    int cur, nparts;
+    sel_part part[SEL_PARTS];
+    long long rank[SEL_PARTS];
+    uint64_t got[SEL_PARTS];
+} sel_col;
+
+/* Statistics of the columns o0 .. o0 + ng - 1 over the samples that succeeded (n of them over all
+ * ranks, nloc here): st's rows (mean, sd, min, percentiles, max), on every rank. x: ng nloc doubles,
+ * buf ng nloc keys, hist 2 ng SEL_PARTS SEL_N counts. Collective. */
+static void stats_group(const ensemble *e, const par_geom *g, const held *h, size_t o0, int ng, long long n, long nloc,
+                        long nout, double *x, uint64_t *buf, uint64_t *hist, exact_sums *sums, exact_sums_scratch **scratch,
+                        double *st)
 {
-    exact_sums_result(sums, &out[0], &out[1]);
-    uint64_t *key = (uint64_t *)(void *)x, lo = UINT64_MAX, hi = 0;
-    for (long m = 0; m < n; ++m) {
-        const uint64_t k = dkey(x[m]);
-        key[m] = k;
-        lo = k < lo ? k : lo;
-        hi = k > hi ? k : hi;
+    const int ncol = 4 + e->np, nw = 2 * e->np;
+    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
+    sel_col col[SEL_MAXG];
+    uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
+    /* the held chunks' values of each column, in chunk order, into x: one stream read and one
+     * written a column (the columns of a chunk are a power of two of bytes apart: side by side they
+     * would share a cache set); their exact sums; the keys in place */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+    for (int b = 0; b < ng; ++b) {
+        double *to = x + (size_t)b * (size_t)nloc;
+        long m = 0;
+        for (long long c = 0; c < nchunks; ++c) {
+            if (!h->cv[c]) continue;
+            const size_t nc = (size_t)geom_n(g, c);
+            const double *src = h->cv[c] + (o0 + (size_t)b) * nc;
+            const int *sc = h->cs[c];
+            for (size_t j = 0; j < nc; ++j)
+                if (sc[j] == WHY_OK) to[m++] = src[j];
+        }
+#ifdef _OPENMP
+        exact_sums_scratch *w = scratch[omp_get_thread_num()];
+#else
+        exact_sums_scratch *w = scratch[0];
+#endif
+        exact_sums_init(&sums[b]);
+        exact_sums_add(&sums[b], to, (size_t)nloc, w);
+        exact_sums_settle(&sums[b]);
+        uint64_t *key = (uint64_t *)(void *)to, l = UINT64_MAX, u = 0; /* (the doubles' memory, now keys) */
+        for (long j = 0; j < nloc; ++j) {
+            const uint64_t k = dkey(to[j]);
+            key[j] = k;
+            l = k < l ? k : l;
+            u = k > u ? k : u;
+        }
+        lo[b] = l, hi[b] = u;
+        sel_col *sc = &col[b];
+        sc->key[0] = key, sc->key[1] = buf + (size_t)b * (size_t)nloc, sc->cur = 0;
+        for (int p = 0; p < e->np; ++p) {
+            const long long k = (long long)floor((double)(n - 1) * e->pct[p] / 100);
+            sc->rank[2 * p] = k, sc->rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
+        }
+        sc->nparts = nw ? 1 : 0;
+        sc->part[0] = (sel_part){0, 0, nloc, 0, nw, 0, 0, 0};
     }
-    out[2] = dval(lo), out[3 + e->np] = dval(hi);
-    if (!e->np) return;
-    long rank[2 * MAXPCT];
-    uint64_t got[2 * MAXPCT];
-    for (int p = 0; p < e->np; ++p) {
-        const long k = (long)floor((double)(n - 1) * e->pct[p] / 100);
-        rank[2 * p] = k, rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
+    par_sum_sums(sums, ng);
+    par_minmax_u64(lo, hi, ng);
+    for (int b = 0; b < ng; ++b) {
+        col[b].part[0].lo = lo[b], col[b].part[0].hi = hi[b];
+        double *row = st + ((o0 + (size_t)b) % (size_t)e->nq * (size_t)nout + (o0 + (size_t)b) / (size_t)e->nq) * (size_t)ncol;
+        exact_sums_result(&sums[b], &row[0], &row[1]);
+        row[2] = dval(lo[b]), row[3 + e->np] = dval(hi[b]);
     }
-    uint64_t *depth[RADIX_DEPTH] = {key};
-    for (int d = 1; d < RADIX_DEPTH; ++d) depth[d] = buf[d - 1];
-    radix_select(key, n, 64 - RADIX_BITS, rank, 2 * e->np, got, depth, 1);
-    for (int p = 0; p < e->np; ++p) {
-        const double h = (double)(n - 1) * e->pct[p] / 100;
-        const double a = dval(got[2 * p]), b = dval(got[2 * p + 1]);
-        out[3 + p] = a + (h - floor(h)) * (b - a);
+    for (int round = 0;; ++round) {
+        /* the parts' least and largest keys (the first round's: the columns'), the parts resolved */
+        if (round) {
+            int m = 0;
+            for (int b = 0; b < ng; ++b)
+                for (int q = 0; q < col[b].nparts; ++q, ++m) {
+                    const sel_part *pt = &col[b].part[q];
+                    const uint64_t *k = col[b].key[col[b].cur] + pt->off;
+                    uint64_t l = UINT64_MAX, u = 0;
+                    for (long j = 0; j < pt->cnt; ++j) l = k[j] < l ? k[j] : l, u = k[j] > u ? k[j] : u;
+                    lo[m] = l, hi[m] = u;
+                }
+            par_minmax_u64(lo, hi, m);
+            m = 0;
+            for (int b = 0; b < ng; ++b)
+                for (int q = 0; q < col[b].nparts; ++q, ++m) col[b].part[q].lo = lo[m], col[b].part[q].hi = hi[m];
+        }
+        int live = 0;
+        for (int b = 0; b < ng; ++b) {
+            sel_col *sc = &col[b];
+            int kept = 0;
+            for (int q = 0; q < sc->nparts; ++q) {
+                sel_part pt = sc->part[q];
+                if (pt.lo == pt.hi) { /* one key: the order statistics wanted here */
+                    for (int i = pt.i0; i < pt.i1; ++i) sc->got[i] = pt.lo;
+                    continue;
+                }
+                int top = 63;
+                while (!((pt.lo ^ pt.hi) >> top)) --top;
+                pt.shift = top >= SEL_BITS - 1 ? top - (SEL_BITS - 1) : 0;
+                sc->part[kept++] = pt;
+            }
+            sc->nparts = kept;
+            live += kept;
+        }
+        if (!live) break;
+        /* each part's histogram (counted here, summed over the ranks; hist's second half keeps the
+         * counts here) */
+        uint64_t *glob = hist, *mine = hist + (size_t)ng * SEL_PARTS * SEL_N;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+        for (int b = 0; b < ng; ++b)
+            for (int q = 0; q < col[b].nparts; ++q) {
+                const sel_part *pt = &col[b].part[q];
+                uint64_t *hh = mine + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
+                memset(hh, 0, SEL_N * sizeof *hh);
+                const uint64_t *k = col[b].key[col[b].cur] + pt->off;
+                for (long j = 0; j < pt->cnt; ++j) ++hh[(k[j] >> pt->shift) & (SEL_N - 1)];
+            }
+        memcpy(glob, mine, (size_t)ng * SEL_PARTS * SEL_N * sizeof *glob);
+        par_sum_u64(glob, (size_t)ng * SEL_PARTS * SEL_N);
+        /* the buckets that hold wanted ranks: the next parts, their keys gathered into the other buffer */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+        for (int b = 0; b < ng; ++b) {
+            sel_col *sc = &col[b];
+            sel_part next[SEL_PARTS];
+            int nn = 0;
+            long off = 0;
+            uint64_t *dst = sc->key[1 - sc->cur];
+            for (int q = 0; q < sc->nparts; ++q) {
+                const sel_part *pt = &sc->part[q];
+                const uint64_t *gh = glob + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
+                const uint64_t *mh = mine + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
+                unsigned char slot[SEL_N];
+                memset(slot, 0, sizeof slot);
+                const int first = nn;
+                long long below = pt->below;
+                for (int bkt = 0, i = pt->i0; bkt < SEL_N && i < pt->i1; below += (long long)gh[bkt++]) {
+                    if (sc->rank[i] >= below + (long long)gh[bkt]) continue;
+                    sel_part np = {below, off, 0, i, i, 0, 0, 0};
+                    while (i < pt->i1 && sc->rank[i] < below + (long long)gh[bkt]) ++i;
+                    np.i1 = i;
+                    off += (long)mh[bkt];
+                    next[nn] = np;
+                    slot[bkt] = (unsigned char)(++nn - first);
+                }
+                const uint64_t *k = sc->key[sc->cur] + pt->off;
+                for (long j = 0; j < pt->cnt; ++j) {
+                    const unsigned sl = slot[(k[j] >> pt->shift) & (SEL_N - 1)];
+                    if (sl) {
+                        sel_part *np = &next[first + (int)sl - 1];
+                        dst[np->off + np->cnt++] = k[j];
+                    }
+                }
+            }
+            memcpy(sc->part, next, (size_t)nn * sizeof *next);
+            sc->nparts = nn;
+            sc->cur = 1 - sc->cur;
+        }
+    }
+    for (int b = 0; b < ng; ++b) {
+        double *row = st + ((o0 + (size_t)b) % (size_t)e->nq * (size_t)nout + (o0 + (size_t)b) / (size_t)e->nq) * (size_t)ncol;
+        for (int p = 0; p < e->np; ++p) {
+            const double hh = (double)(n - 1) * e->pct[p] / 100;
+            const double a = dval(col[b].got[2 * p]), c = dval(col[b].got[2 * p + 1]);
+            row[3 + p] = a + (hh - floor(hh)) * (c - a);
+        }
     }
 }
 
@@ -538,95 +626,72 @@ static int close_out(FILE *f, const char *path)
     return 1;
 }
 
-/* The rows are gathered a block of B neighbouring offsets (output j, quantity i at j nq + i) at a
- * time: one pass over the chunks reads B columns of each (geom_at: B runs of contiguous values),
- * into B columns of at most STAT_BLOCK_BYTES together per thread. */
-enum { STAT_MAXB = 64 };
-#define STAT_BLOCK_BYTES (128.0 * 1024 * 1024)
+/* The columns are taken a group at a time: per group at most SEL_MAXG columns, and about
+ * STAT_GROUP_BYTES of their values and keys (at least one column a thread). */
+#define STAT_GROUP_BYTES (256.0 * 1024 * 1024)
+static int stat_group_size(long long nloc, size_t stride, int threads)
+{
+    const double fit = STAT_GROUP_BYTES / (2 * sizeof(double) * (double)(nloc ? nloc : 1));
+    long gsz = fit >= SEL_MAXG ? SEL_MAXG : (long)fit;
+    if (gsz < threads) gsz = threads < SEL_MAXG ? threads : SEL_MAXG;
+    if (gsz < 1) gsz = 1;
+    return (int)((size_t)gsz < stride ? (size_t)gsz : stride);
+}
 
-static int write_statistics(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
-                            const char *dir)
+/* Every row of statistics (row r = quantity i, output j at r = i nout + j; ncol values each) over
+ * the held chunks of every rank, and the count of samples that succeeded. Collective; 0 on every
+ * rank if one lacks the memory (after a message). */
+static int compute_statistics(const ensemble *e, const par_geom *g, const held *h, long nout, int threads, double *st,
+                              long long *nok)
+{
+    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
+    long long n = 0;
+    for (long long c = 0; c < nchunks; ++c)
+        if (h->cs[c])
+            for (long long j = 0; j < geom_n(g, c); ++j) n += h->cs[c][j] == WHY_OK;
+    const long nloc = (long)n;
+    par_sum_ll(&n, 1);
+    *nok = n;
+    const size_t stride = (size_t)nout * (size_t)e->nq;
+    const int gsz = stat_group_size(nloc, stride, threads);
+    double *x = malloc((size_t)gsz * (size_t)nloc * sizeof *x + 1);
+    uint64_t *buf = malloc((size_t)gsz * (size_t)nloc * sizeof *buf + 1);
+    uint64_t *hist = e->np ? malloc(2 * (size_t)gsz * SEL_PARTS * SEL_N * sizeof *hist) : NULL;
+    exact_sums *sums = malloc((size_t)gsz * sizeof *sums);
+    exact_sums_scratch **scratch = calloc((size_t)threads, sizeof *scratch);
+    int fail = !x || !buf || (e->np && !hist) || !sums || !scratch;
+    for (int t = 0; !fail && t < threads; ++t) fail = !(scratch[t] = exact_sums_scratch_new());
+    int any = fail;
+    par_max(&any, 1);
+    if (fail) fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
+    for (size_t o0 = 0; !any && n && o0 < stride; o0 += (size_t)gsz) {
+        const int ng = (int)(stride - o0 < (size_t)gsz ? stride - o0 : (size_t)gsz);
+        stats_group(e, g, h, o0, ng, n, nloc, nout, x, buf, hist, sums, scratch, st);
+    }
+    for (int t = 0; scratch && t < threads; ++t) free(scratch[t]);
+    free(x), free(buf), free(hist), free(sums), free(scratch);
+    return !any;
+}
+
+static int write_statistics(const ensemble *e, const double *st, long long nok, long nout, const char *dir)
 {
     char path[4096];
     const int ncol = 4 + e->np;
     const long nrows = (long)e->nq * nout;
-    double *st = malloc((size_t)nrows * (size_t)ncol * sizeof *st);
-    long *count = malloc((size_t)nrows * sizeof *count);
-    const size_t stride = (size_t)nout * (size_t)e->nq;
-    long long nok = 0; /* the samples that succeeded */
-    for (long long k = 0; k < e->samples; ++k) nok += status[k] == WHY_OK;
-    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
-    int fail = !st || !count;
-    const double fit = STAT_BLOCK_BYTES / (sizeof(double) * (double)(nok ? nok : 1));
-    const long B = fit >= STAT_MAXB ? STAT_MAXB : fit >= 1 ? (long)fit : 1;
-    const long nblocks = ((long)stride + B - 1) / B;
-    const long n = (long)nok;
-    const int bad = fail; /* (fail is each thread's own in the parallel region) */
-    /* the blocks are independent: on every core, each with its own columns */
-#ifdef _OPENMP
-#pragma omp parallel reduction(|| : fail)
-#endif
-    {
-        double *x = bad || !n ? NULL : malloc((size_t)B * (size_t)n * sizeof *x);
-        uint64_t *keys = x ? malloc((size_t)(RADIX_DEPTH - 1) * (size_t)(n + 1) * sizeof *keys) : NULL, *buf[RADIX_DEPTH - 1];
-        exact_sums_scratch *scratch = keys ? exact_sums_scratch_new() : NULL;
-        if (bad || (n && !scratch)) fail = 1;
-        for (int d = 0; d < RADIX_DEPTH - 1; ++d) buf[d] = keys ? keys + (size_t)d * (size_t)(n + 1) : NULL;
-#ifdef _OPENMP
-#pragma omp for schedule(dynamic, 1)
-#endif
-        for (long blk = 0; blk < nblocks; ++blk) {
-            if (bad || (n && !scratch)) continue;
-            const size_t o0 = (size_t)blk * (size_t)B;
-            const long nb = (long)(stride - o0 < (size_t)B ? stride - o0 : (size_t)B);
-            /* the samples that succeeded in order, chunk by chunk: their values of column o0 + b of
-             * the chunk into x[b n + m]; a column at a time, one stream read and one written (the
-             * columns of a block are a power of two of bytes apart in a chunk of 4096 samples, and
-             * x's columns may be too: side by side they would share a cache set) */
-            for (long b = 0; x && b < nb; ++b) {
-                double *to = x + (size_t)b * (size_t)n;
-                for (long long c = 0, m = 0; c < nchunks; ++c) {
-                    const long long k0 = c * g->chunk;
-                    const size_t nc = (size_t)geom_n(g, c);
-                    const double *src = vals + geom_at(g, k0, o0 + (size_t)b);
-                    const int *sc = status + k0;
-                    for (size_t j = 0; j < nc; ++j)
-                        if (sc[j] == WHY_OK) to[m++] = src[j];
-                }
-            }
-            for (long b = 0; b < nb; ++b) {
-                const size_t o = o0 + (size_t)b;
-                const long r = (long)(o % (size_t)e->nq) * nout + (long)(o / (size_t)e->nq); /* quantity i, output j */
-                count[r] = n;
-                if (!n) continue;
-                double *col = x + (size_t)b * (size_t)n;
-                exact_sums sums;
-                exact_sums_init(&sums);
-                exact_sums_add(&sums, col, (size_t)n, scratch);
-                row_stats(e, col, n, &sums, st + (size_t)r * (size_t)ncol, buf);
-            }
-        }
-        free(x), free(keys), free(scratch);
-    }
-    FILE *f = fail ? NULL : open_out(dir, "statistics.csv", path, sizeof path);
-    if (!f) {
-        if (fail) fprintf(stderr, "sok3 ensemble: out of memory\n");
-        free(st), free(count);
-        return 0;
-    }
+    FILE *f = open_out(dir, "statistics.csv", path, sizeof path);
+    if (!f) return 0;
     fprintf(f, "t,quantity,n,mean,sd,min");
     for (int p = 0; p < e->np; ++p) fprintf(f, ",p%g", e->pct[p]);
     fprintf(f, ",max\n");
-    for (long r = 0; r < nrows; ++r) { /* quantity by quantity, each over time (one block per quantity) */
+    for (long r = 0; r < nrows; ++r) { /* quantity by quantity, each over time */
         const int i = (int)(r / nout);
         const long j = r % nout;
-        fprintf(f, "%.17g,%s,%ld", (double)(j * e->every) * e->base.dt, quantity_names[e->q[i]], count[r]);
+        fprintf(f, "%.17g,%s,%lld", (double)(j * e->every) * e->base.dt, quantity_names[e->q[i]], nok);
         for (int c = 0; c < ncol; ++c)
-            if (count[r]) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
+            if (nok) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
             else fputc(',', f);
         fputc('\n', f);
     }
-    free(st), free(count);
     return close_out(f, path);
 }
 
@@ -1002,16 +1067,18 @@ static int plot_wait(plot_run *run, int ok)
 
 /* ---- MPI (when built with it and launched by mpirun): ranks split the chunks ---- */
 
-/* Rank r computes the chunks c with c mod size == r that were not done before, in chunk order. A
- * worker (r > 0) runs ahead of rank 0: it sends each chunk without waiting for it to be received
- * (MPI_Isend of a head {c, 0, 0}, the statuses and the values, with PAR_RING chunk buffers in
- * flight) and ends with the head {-1, its signal, 0}. Rank 0 computes its own chunks meanwhile; after
- * each it takes what has come (MPI_Irecv straight into its arrays, MPI_Testany: it never waits while
- * it has chunks of its own), keeps it in the checkpoint, and when it has none left waits for the rest.
- * Each worker gets exactly one control message from rank 0: early, to stop after the chunk it is in
- * (a signal, a checkpoint that cannot be written, another worker's signal), or after its end. A
- * chunk's values do not depend on the rank that computed it and the statistics are computed at the
- * end over the whole array: the same bits for any number of ranks. */
+/* Rank r computes the chunks c with c mod size == r that were not done before, in chunk order, keeps
+ * their values and writes them into the checkpoint. A worker (r > 0) runs ahead of rank 0: it sends
+ * each chunk's part that rank 0 writes out (the statuses and the final time's values; every value
+ * with output.samples) without waiting for it to be received (MPI_Isend of a head {c, 0, 0} and the
+ * two arrays, at most PAR_RING chunks in flight) and ends with the head {-1, its signal, 1 if its
+ * checkpoint could not be written}. Rank 0 computes its own chunks meanwhile; after each it takes
+ * what has come (MPI_Irecv straight into its arrays, MPI_Testany: it never waits while it has chunks
+ * of its own), and when it has none left waits for the rest. Each worker gets exactly one control
+ * message from rank 0: early, to stop after the chunk it is in (a signal, a checkpoint that cannot
+ * be written, another worker's signal), or after its end. The statistics are then computed by all
+ * ranks together, each over the chunks it holds (compute_statistics: exact sums and integer
+ * histograms, reduced): the same bits for any number of ranks. */
 enum { PAR_RING = 3, TAG_HEAD = 1, TAG_ST = 2, TAG_V = 3, TAG_CTRL = 4 };
 
 #ifdef SOK3_HAVE_MPI
@@ -1050,11 +1117,31 @@ static void par_max(int *v, int n)
 {
     if (par_on) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
 }
+static void par_sum_ll(long long *v, int n)
+{
+    if (par_on) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+}
+static void par_sum_u64(uint64_t *v, size_t n)
+{
+    for (size_t i = 0; par_on && i < n; i += 1 << 28) /* (counts of an int) */
+        MPI_Allreduce(MPI_IN_PLACE, v + i, (int)(n - i < 1 << 28 ? n - i : 1 << 28), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+static void par_minmax_u64(uint64_t *lo, uint64_t *hi, int n)
+{
+    if (!par_on) return;
+    MPI_Allreduce(MPI_IN_PLACE, lo, n, MPI_UINT64_T, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, hi, n, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+}
+static void par_sum_sums(exact_sums *s, int n) /* (settled: ensemble_sums.h) */
+{
+    if (par_on)
+        MPI_Allreduce(MPI_IN_PLACE, s, (int)((size_t)n * sizeof *s / sizeof(int64_t)), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
 
 /* Rank 0's side. req[w] (1 <= w < size) is worker w's next head, req[size + 2 s + 0/1] the statuses
  * and values of the chunk in slot s (slot_c[s], or -1 when the slot is free). */
 typedef struct par_root {
-    int size, nslot, sig;
+    int size, nslot, sig, fail;
     long long (*head)[3];
     MPI_Request *req, *ctrl_req;
     long long *slot_c;
@@ -1102,9 +1189,13 @@ static void par_root_stop(par_root *p)
 /* A worker's signal, once it has ended with one (0 before). */
 static int par_root_signal(const par_root *p) { return p->sig; }
 
-/* The next chunk received in full into status and vals: its index; -1 none yet (block = 0), -2
- * none to come (every worker has ended and every chunk has come). */
-static long long par_root_poll(par_root *p, const par_geom *g, int *status, double *vals, int block)
+/* A worker's checkpoint could not be written (once it has ended). */
+static int par_root_failed(const par_root *p) { return p->fail; }
+
+/* The next chunk received in full into status and into (per doubles a sample: chunk c's at
+ * c chunk per): its index; -1 none yet (block = 0), -2 none to come (every worker has ended and
+ * every chunk has come). */
+static long long par_root_poll(par_root *p, const par_geom *g, int *status, double *into, size_t per, int block)
 {
     if (p->size < 2) return -2;
     for (;;) {
@@ -1125,6 +1216,7 @@ static long long par_root_poll(par_root *p, const par_geom *g, int *status, doub
         const long long c = p->head[w][0];
         if (c < 0) { /* worker w has ended */
             if (p->head[w][1] && !p->sig) p->sig = (int)p->head[w][1];
+            if (p->head[w][2]) p->fail = 1;
             par_root_ctrl(p, w);
             continue;
         }
@@ -1151,7 +1243,7 @@ static long long par_root_poll(par_root *p, const par_geom *g, int *status, doub
         const long long k0 = c * g->chunk, n = geom_n(g, c);
         p->slot_c[s] = c, p->left[s] = 2;
         MPI_Irecv(status + k0, (int)n, MPI_INT, w, TAG_ST, MPI_COMM_WORLD, &p->req[p->size + 2 * s]);
-        MPI_Irecv(vals + (size_t)k0 * g->stride, (int)((size_t)n * g->stride), MPI_DOUBLE, w, TAG_V, MPI_COMM_WORLD,
+        MPI_Irecv(into + (size_t)k0 * per, (int)((size_t)n * per), MPI_DOUBLE, w, TAG_V, MPI_COMM_WORLD,
                   &p->req[p->size + 2 * s + 1]);
         MPI_Irecv(p->head[w], 3, MPI_LONG_LONG, w, TAG_HEAD, MPI_COMM_WORLD, &p->req[w]);
     }
@@ -1167,22 +1259,18 @@ static int par_root_end(par_root *p)
     return p->sig;
 }
 
-/* A worker's side: PAR_RING chunk buffers, slot `next` the one to fill. */
+/* A worker's side: the requests of the last PAR_RING chunks sent, slot `next` the one to use. */
 typedef struct par_worker {
-    int *st[PAR_RING], got_ctrl, ctrl_msg, next;
-    double *v[PAR_RING];
+    int got_ctrl, ctrl_msg, next;
     long long head[PAR_RING][3];
     MPI_Request req[PAR_RING][3];
 } par_worker;
 
-static void par_worker_begin(par_worker *p, int *status, double *vals, const par_geom *g)
+static void par_worker_begin(par_worker *p)
 {
     memset(p, 0, sizeof *p);
-    for (int s = 0; s < PAR_RING; ++s) {
-        p->st[s] = status + (size_t)s * (size_t)g->chunk;
-        p->v[s] = vals + (size_t)s * (size_t)g->chunk * g->stride;
+    for (int s = 0; s < PAR_RING; ++s)
         for (int i = 0; i < 3; ++i) p->req[s][i] = MPI_REQUEST_NULL;
-    }
 }
 
 /* Whether rank 0 has told this worker to stop. */
@@ -1197,22 +1285,16 @@ static int par_worker_stopped(par_worker *p)
     return p->got_ctrl;
 }
 
-/* The buffers for the next chunk, once the chunk sent from them PAR_RING chunks ago has left. */
-static void par_worker_slot(par_worker *p, int **st, double **v)
-{
-    MPI_Waitall(3, p->req[p->next], MPI_STATUSES_IGNORE);
-    *st = p->st[p->next], *v = p->v[p->next];
-}
-
-/* Send chunk c, just computed into the buffers of par_worker_slot, without waiting. */
-static void par_worker_send(par_worker *p, const par_geom *g, long long c)
+/* Send chunk c's statuses st and its values v (count doubles; they stay as they are until the end)
+ * without waiting, once the chunk sent PAR_RING chunks ago has left. */
+static void par_worker_send(par_worker *p, const par_geom *g, long long c, const int *st, const double *v, size_t count)
 {
     const int s = p->next;
-    const long long n = geom_n(g, c);
+    MPI_Waitall(3, p->req[s], MPI_STATUSES_IGNORE);
     p->head[s][0] = c, p->head[s][1] = 0, p->head[s][2] = 0;
     MPI_Isend(p->head[s], 3, MPI_LONG_LONG, 0, TAG_HEAD, MPI_COMM_WORLD, &p->req[s][0]);
-    MPI_Isend(p->st[s], (int)n, MPI_INT, 0, TAG_ST, MPI_COMM_WORLD, &p->req[s][1]);
-    MPI_Isend(p->v[s], (int)((size_t)n * g->stride), MPI_DOUBLE, 0, TAG_V, MPI_COMM_WORLD, &p->req[s][2]);
+    MPI_Isend(st, (int)geom_n(g, c), MPI_INT, 0, TAG_ST, MPI_COMM_WORLD, &p->req[s][1]);
+    MPI_Isend(v, (int)count, MPI_DOUBLE, 0, TAG_V, MPI_COMM_WORLD, &p->req[s][2]);
     p->next = (s + 1) % PAR_RING;
     for (int r = 0; r < PAR_RING; ++r) { /* progress on the sends in flight */
         int flag;
@@ -1220,10 +1302,10 @@ static void par_worker_send(par_worker *p, const par_geom *g, long long c)
     }
 }
 
-/* The end: the head {-1, sig, 0}, every send delivered, rank 0's control message received. */
-static void par_worker_end(par_worker *p, int sig)
+/* The end: the head {-1, sig, fail}, every send delivered, rank 0's control message received. */
+static void par_worker_end(par_worker *p, int sig, int fail)
 {
-    long long head[3] = {-1, sig, 0};
+    long long head[3] = {-1, sig, fail};
     MPI_Send(head, 3, MPI_LONG_LONG, 0, TAG_HEAD, MPI_COMM_WORLD);
     for (int s = 0; s < PAR_RING; ++s) MPI_Waitall(3, p->req[s], MPI_STATUSES_IGNORE);
     if (!p->got_ctrl) MPI_Recv(&p->ctrl_msg, 1, MPI_INT, 0, TAG_CTRL, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
@@ -1235,29 +1317,33 @@ static int par_rank(void) { return 0; }
 static int par_size(void) { return 1; }
 static void par_bcast(int *v, int n) { (void)v, (void)n; }
 static void par_max(int *v, int n) { (void)v, (void)n; }
+static void par_sum_ll(long long *v, int n) { (void)v, (void)n; }
+static void par_sum_u64(uint64_t *v, size_t n) { (void)v, (void)n; }
+static void par_minmax_u64(uint64_t *lo, uint64_t *hi, int n) { (void)lo, (void)hi, (void)n; }
+static void par_sum_sums(exact_sums *s, int n) { (void)s, (void)n; }
 typedef struct par_root {
     int unused;
 } par_root;
 static int par_root_begin(par_root *p) { return p != NULL; }
 static void par_root_stop(par_root *p) { (void)p; }
 static int par_root_signal(const par_root *p) { return (void)p, 0; }
-static long long par_root_poll(par_root *p, const par_geom *g, int *status, double *vals, int block)
+static int par_root_failed(const par_root *p) { return (void)p, 0; }
+static long long par_root_poll(par_root *p, const par_geom *g, int *status, double *into, size_t per, int block)
 {
-    (void)p, (void)g, (void)status, (void)vals, (void)block;
+    (void)p, (void)g, (void)status, (void)into, (void)per, (void)block;
     return -2;
 }
 static int par_root_end(par_root *p) { return (void)p, 0; }
 typedef struct par_worker {
     int unused;
 } par_worker;
-static void par_worker_begin(par_worker *p, int *status, double *vals, const par_geom *g)
-{
-    (void)p, (void)status, (void)vals, (void)g;
-}
+static void par_worker_begin(par_worker *p) { (void)p; }
 static int par_worker_stopped(par_worker *p) { return (void)p, 1; }
-static void par_worker_slot(par_worker *p, int **st, double **v) { (void)p, *st = NULL, *v = NULL; }
-static void par_worker_send(par_worker *p, const par_geom *g, long long c) { (void)p, (void)g, (void)c; }
-static void par_worker_end(par_worker *p, int sig) { (void)p, (void)sig; }
+static void par_worker_send(par_worker *p, const par_geom *g, long long c, const int *st, const double *v, size_t count)
+{
+    (void)p, (void)g, (void)c, (void)st, (void)v, (void)count;
+}
+static void par_worker_end(par_worker *p, int sig, int fail) { (void)p, (void)sig, (void)fail; }
 #endif
 
 /* ---- the folder, the checkpoint and the signals ---- */
@@ -1366,11 +1452,17 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     /* another version's chunk (an older layout of the values) is not damaged: say which */
     const int other = head && !ok && memcmp(h.magic, want.magic, sizeof h.magic) != 0 &&
                       memcmp(h.magic, "sok3 chunk ", 11) == 0 && memchr(h.magic, 0, sizeof h.magic);
+    /* a chunk of another --chunk: say which */
+    const int size = head && !ok && !other && memcmp(h.magic, want.magic, sizeof h.magic) == 0 && h.index == c &&
+                     h.nout == nout && h.nq == nq && h.n != n;
     if (other)
         fprintf(stderr,
                 "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"%s\", this one writes \"%s\"): "
                 "remove the checkpoint folder to start again\n",
                 path, h.magic, CHUNK_MAGIC);
+    else if (size)
+        fprintf(stderr, "sok3 ensemble: %s: a checkpoint chunk of %lld samples, where this run's chunks have %lld: "
+                        "the --chunk of the interrupted run resumes it\n", path, (long long)h.n, n);
     else if (!ok)
         fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", path);
     return ok ? 1 : -1;
@@ -1544,13 +1636,18 @@ static int ensemble_run(int argc, char **argv)
     char dir[4096], tmp[4096 + 16];
     snprintf(dir, sizeof dir, "%s", out ? out : "out/ensemble");
     if (!out) snprintf(dir + strlen(dir), sizeof dir - strlen(dir), "/%s", e.name);
-    /* rank 0 keeps every value; the other ranks PAR_RING chunks (those in flight to rank 0) */
+    /* each rank keeps the values of its own chunks (c mod size == rank); rank 0 also every sample's
+     * status and final values (the per-sample files), and with output.samples every value */
     const int rank = par_rank(), size = par_size();
-    const long long kept = rank ? PAR_RING * (chunk < e.samples ? chunk : e.samples) : e.samples;
-    if (size > 1 && (double)(chunk < e.samples ? chunk : e.samples) * (double)nout * e.nq > 2147483647.0) {
+    const long long nchunks = (e.samples + chunk - 1) / chunk;
+    const size_t stride = (size_t)nout * (size_t)e.nq, nq = (size_t)e.nq;
+    long long own = 0; /* the samples of this rank's chunks */
+    for (long long c = rank; c < nchunks; c += size) own += e.samples - c * chunk < chunk ? e.samples - c * chunk : chunk;
+    const int global = rank == 0 && (size == 1 || e.write_samples); /* rank 0 keeps every value */
+    if (size > 1 && (double)(chunk < e.samples ? chunk : e.samples) * (double)stride > 2147483647.0) {
         if (rank == 0)
             fprintf(stderr, "sok3 ensemble: --chunk %lld: a chunk of %lld values is more than one MPI message holds (2^31 - 1): "
-                            "a smaller --chunk\n", chunk, chunk * nout * e.nq);
+                            "a smaller --chunk\n", chunk, chunk * (long long)stride);
         return 2;
     }
 #ifdef _OPENMP
@@ -1559,34 +1656,56 @@ static int ensemble_run(int argc, char **argv)
 #else
     const int nthreads = 1;
 #endif
-    /* rank 0's memory: every value (samples x outputs x quantities doubles), per thread a stage's
-     * values (group_store) and the statistics' work (per thread a block of columns and the radix
-     * buffers; samples.h5 a copy of the values),
-     * refused above 3/4 of the machine's memory */
+    /* a rank's memory: its values (samples x outputs x quantities doubles: rank 0 every sample's with
+     * output.samples or without MPI), per thread a stage's values (group_store), the statistics'
+     * group of columns (values and keys) and histograms; rank 0 every sample's status and final
+     * values, and samples.h5 a copy of the values; refused above 3/4 of the machine's memory */
     int setup = 0;
-    if (rank == 0) {
-        const double n = (double)e.samples, v = n * (double)nout * e.nq * sizeof(double);
-        const double block = n * STAT_MAXB * sizeof(double) < STAT_BLOCK_BYTES ? n * STAT_MAXB * sizeof(double) : STAT_BLOCK_BYTES;
-        const double stage = (double)STAGE_SAMPLES * (double)nout * e.nq * sizeof(double);
-        const double need = v + n * sizeof(int) + nthreads * (stage + block + (n + 1) * (RADIX_DEPTH - 1) * sizeof(uint64_t)) +
-                            (e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
+    {
+        const double n = (double)e.samples, mine = global ? n : (double)own;
+        const double v = mine * (double)stride * sizeof(double);
+        const double group = stat_group_size(own, stride, nthreads);
+        const double stats = group * (double)own * 2 * sizeof(double) + 2 * group * SEL_PARTS * SEL_N * sizeof(uint64_t);
+        const double stage = (double)STAGE_SAMPLES * (double)stride * sizeof(double);
+        const double root = rank == 0 ? n * (sizeof(int) + (double)nq * sizeof(double)) : 0;
+        const double need = v + (rank ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage +
+                            (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
         const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
         if (need > limit) {
-            fprintf(stderr, "%s: samples: the statistics keep %.3g GB of values (samples x outputs x quantities; %.3g GB in "
+            fprintf(stderr, "%s: samples: %s keeps %.3g GB of values (samples x outputs x quantities; %.3g GB in "
                             "all), more than 3/4 of this machine's memory (%.3g GB): fewer samples, outputs (run.every) or "
-                            "quantities\n", file, v / 1e9, need / 1e9, limit / 1e9);
+                            "quantities%s\n", file, size > 1 ? "a rank" : "the run", v / 1e9, need / 1e9, limit / 1e9,
+                            size > 1 || e.write_samples ? "" : ", or more machines (mpirun: each rank keeps its own chunks)");
             setup = 2;
         }
     }
-    int *status = setup ? NULL : malloc((size_t)kept * sizeof *status);
-    double *vals = setup ? NULL : malloc((size_t)kept * (size_t)nout * (size_t)e.nq * sizeof *vals + 1);
-    if (!setup && (!status || !vals)) {
-        fprintf(stderr, "sok3 ensemble: out of memory for %lld samples\n", e.samples);
-        setup = 1;
+    int *status = NULL, *mystatus = NULL;
+    double *vals = NULL, *fin = NULL;
+    int **cs = NULL;
+    double **cv = NULL;
+    if (!setup) {
+        status = rank == 0 ? malloc((size_t)e.samples * sizeof *status) : NULL;
+        mystatus = rank == 0 ? status : malloc((size_t)own * sizeof *mystatus + 1);
+        vals = malloc((size_t)(global ? e.samples : own) * stride * sizeof *vals + 1);
+        fin = rank == 0 ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
+        cs = calloc((size_t)nchunks, sizeof *cs);
+        cv = calloc((size_t)nchunks, sizeof *cv);
+        if (!mystatus || !vals || (rank == 0 && (!status || !fin)) || !cs || !cv) {
+            fprintf(stderr, "sok3 ensemble: out of memory for %lld samples\n", e.samples);
+            setup = 1;
+        }
     }
-    /* rank 0 owns the folder, the checkpoint and the output; every rank computes chunks c with
-     * c mod size == rank and sends them to rank 0 */
+    /* where this rank's chunks are: rank 0's statuses in place; values in place when it keeps every
+     * value, else (and a worker's) one after another */
+    for (long long c = rank, k = 0; !setup && c < nchunks; c += size) {
+        const long long k0 = c * chunk, at = global ? k0 : k;
+        cs[c] = rank == 0 ? status + k0 : mystatus + k;
+        cv[c] = vals + (size_t)at * stride;
+        k += e.samples - k0 < chunk ? e.samples - k0 : chunk;
+    }
+    /* rank 0 owns the folder, the checkpoint (every rank writes its own chunks there: on a shared file
+     * system for more than one machine) and the output */
     int made = 0;
     char cp[4096 + 32];
     snprintf(cp, sizeof cp, "%s/.checkpoint", dir);
@@ -1604,7 +1723,7 @@ static int ensemble_run(int argc, char **argv)
     }
     par_bcast(&setup, 1);
     if (setup) {
-        free(status), free(vals);
+        free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
         return setup;
     }
     struct sigaction sa;
@@ -1615,91 +1734,105 @@ static int ensemble_run(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    const size_t stride = (size_t)nout * (size_t)e.nq;
-    const long long nchunks = (e.samples + chunk - 1) / chunk;
-    /* the chunks done before (rank 0 reads them from the checkpoint), known to every rank */
+    const par_geom g = {e.samples, chunk, stride}, gf = {e.samples, chunk, nq}; /* gf: the final values' */
+    /* the chunks done before: rank 0 reads every one (statuses and final values; every value when it
+     * keeps them, and its own chunks' into place), known then to every rank, which reads its own */
     int *done = calloc((size_t)nchunks, sizeof *done);
-    int bad = !done;
+    double *one = rank == 0 && !global ? malloc((size_t)(chunk < e.samples ? chunk : e.samples) * stride * sizeof *one) : NULL;
+    int bad = !done || (rank == 0 && !global && !one);
     for (long long c = 0; rank == 0 && !bad && c < nchunks; ++c) {
-        const long long k0 = c * chunk, n = e.samples - k0 < chunk ? e.samples - k0 : chunk;
-        const int got = chunk_read(cp, c, n, nout, e.nq, status + k0, vals + (size_t)k0 * stride);
+        const long long k0 = c * chunk, n = geom_n(&g, c);
+        double *to = global ? vals + (size_t)k0 * stride : cv[c] ? cv[c] : one;
+        const int got = chunk_read(cp, c, n, nout, e.nq, status + k0, to);
         if (got < 0) bad = 1;
-        else done[c] = got;
+        else if ((done[c] = got)) memcpy(fin + (size_t)k0 * nq, to + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
     }
+    free(one);
     par_bcast(&bad, 1);
-    if (bad) {
-        free(done), free(status), free(vals);
-        return 1;
-    }
-    for (long long c = 0; c < nchunks; c += 1 << 20) {
+    for (long long c = 0; !bad && c < nchunks; c += 1 << 20) {
         const long long m = nchunks - c < (1 << 20) ? nchunks - c : 1 << 20;
         par_bcast(done + c, (int)m);
+    }
+    for (long long c = rank; rank && !bad && c < nchunks; c += size)
+        if (done[c] && chunk_read(cp, c, geom_n(&g, c), nout, e.nq, cs[c], cv[c]) != 1) bad = 1;
+    const int bad0 = bad;
+    par_max(&bad, 1);
+    if (bad && !bad0 && rank == 0)
+        fprintf(stderr, "sok3 ensemble: %s: another MPI rank could not read its checkpoint chunks there\n", cp);
+    if (bad) {
+        free(done), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        return 1;
     }
     long long resumed = 0, computed = 0;
     for (long long c = 0; c < nchunks; ++c) resumed += done[c];
     const int progress = rank == 0 && isatty(2);
-    const par_geom g = {e.samples, chunk, stride};
     int ok = 1, stop = 0;
-    if (rank == 0) {
-        /* rank 0: its own chunks; after each, the chunks the workers have sent meanwhile (each kept in
-         * the checkpoint as it comes); then the rest of theirs */
-        par_root pr;
-        par_root_begin(&pr);
-        long long c = 0, pend = -1; /* pend: an own chunk computed, kept while the next one computes */
-        while (c < nchunks && done[c]) c += size;
-        for (long long cq = -1;;) {
-            const int own = c < nchunks && ok && !stop;
-            if (own) {
-                const long long k0 = c * chunk, p0 = pend >= 0 ? pend * chunk : 0;
-                chunk_job job = {cp, pend, geom_n(&g, pend >= 0 ? pend : 0), nout, e.nq, 1, status + p0,
-                                 vals + (size_t)p0 * stride};
-                compute_chunk(&e, k0, geom_n(&g, c), status + k0, vals + (size_t)k0 * stride, pend >= 0 ? &job : NULL);
-                if (!job.ok) ok = 0;
-                pend = c;
-                ++computed;
-                do c += size;
-                while (c < nchunks && done[c]);
-            }
-            /* what has come (all of it between own chunks; without them, the next one as it comes) */
-            while ((cq = par_root_poll(&pr, &g, status, vals, !own)) >= 0) {
-                const long long k0 = cq * chunk;
-                if (ok && !chunk_write(cp, cq, geom_n(&g, cq), nout, e.nq, status + k0, vals + (size_t)k0 * stride)) ok = 0;
-                ++computed;
-                if (!own) break;
-            }
-            if (!stop && (stop_signal || par_root_signal(&pr))) stop = stop_signal ? stop_signal : par_root_signal(&pr);
-            if (pend >= 0 && !(c < nchunks && ok && !stop)) { /* no own chunk to overlap it with */
-                const long long p0 = pend * chunk;
-                if (ok && !chunk_write(cp, pend, geom_n(&g, pend), nout, e.nq, status + p0, vals + (size_t)p0 * stride))
-                    ok = 0;
-                pend = -1;
-            }
-            if (!ok || stop) par_root_stop(&pr); /* the workers stop after their chunk */
-            if (progress) {
-                clock_gettime(CLOCK_MONOTONIC, &t1);
-                const double el = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-                const long long k = (resumed + computed) * chunk < e.samples ? (resumed + computed) * chunk : e.samples;
-                const double rate = (double)(computed * chunk) / (el > 0 ? el : 1e-9);
-                fprintf(stderr, "\rsok3 ensemble: %lld of %lld samples, %.0f samples/s, ETA %.0f s   ", k, e.samples, rate,
-                        rate > 0 ? (double)(e.samples - k) / rate : 0.0);
-            }
-            if (!own && cq == -2) break; /* no own chunk left and none to come */
+    /* a rank's own chunks in order, each kept in the checkpoint while the next one computes */
+    par_root pr;
+    par_worker pw;
+    if (rank == 0) par_root_begin(&pr);
+    else par_worker_begin(&pw);
+    long long c = rank, pend = -1; /* pend: a chunk computed, kept while the next one computes */
+    while (c < nchunks && done[c]) c += size;
+    for (long long cq = -1;;) {
+        /* (a worker told by rank 0 to stop: after the chunk it is in) */
+#define MORE (c < nchunks && ok && !stop && !(rank && par_worker_stopped(&pw)))
+        const int mine = MORE;
+        if (mine) {
+            const long long k0 = c * chunk, n = geom_n(&g, c);
+            chunk_job job = {cp, pend, pend >= 0 ? geom_n(&g, pend) : 0, nout, e.nq, 1, pend >= 0 ? cs[pend] : NULL,
+                             pend >= 0 ? cv[pend] : NULL};
+            compute_chunk(&e, k0, n, cs[c], cv[c], pend >= 0 ? &job : NULL);
+            if (!job.ok) ok = 0;
+            const double *tail = cv[c] + (stride - nq) * (size_t)n; /* the final values: the last nq columns */
+            if (rank == 0) memcpy(fin + (size_t)k0 * nq, tail, (size_t)n * nq * sizeof *fin);
+            else par_worker_send(&pw, &g, c, cs[c], e.write_samples ? cv[c] : tail, (size_t)n * (e.write_samples ? stride : nq));
+            pend = c;
+            ++computed;
+            do c += size;
+            while (c < nchunks && done[c]);
         }
+        if (!stop && stop_signal) stop = stop_signal;
+        if (pend >= 0 && !MORE) { /* no chunk of its own to overlap it with */
+            if (ok && !chunk_write(cp, pend, geom_n(&g, pend), nout, e.nq, cs[pend], cv[pend])) ok = 0;
+            pend = -1;
+        }
+        if (rank) {
+            if (!mine) break;
+            continue;
+        }
+        /* rank 0: what the workers have sent (all of it between own chunks; without them, the next one as it comes) */
+        while ((cq = par_root_poll(&pr, &g, status, e.write_samples ? vals : fin, e.write_samples ? stride : nq, !mine)) >= 0) {
+            if (e.write_samples) {
+                const long long k0 = cq * chunk, n = geom_n(&g, cq);
+                memcpy(fin + (size_t)k0 * nq, vals + (size_t)k0 * stride + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
+            }
+            ++computed;
+            if (!mine) break;
+        }
+        if (!stop && par_root_signal(&pr)) stop = par_root_signal(&pr);
+        if (par_root_failed(&pr)) ok = 0;
+        if (!ok || stop) par_root_stop(&pr); /* the workers stop after their chunk */
+        if (progress) {
+            clock_gettime(CLOCK_MONOTONIC, &t1);
+            const double el = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+            const long long k = (resumed + computed) * chunk < e.samples ? (resumed + computed) * chunk : e.samples;
+            const double rate = (double)(computed * chunk) / (el > 0 ? el : 1e-9);
+            fprintf(stderr, "\rsok3 ensemble: %lld of %lld samples, %.0f samples/s, ETA %.0f s   ", k, e.samples, rate,
+                    rate > 0 ? (double)(e.samples - k) / rate : 0.0);
+        }
+        if (!mine && cq == -2) break; /* no own chunk left and none to come */
+    }
+#undef MORE
+    if (rank == 0) {
         const int sig = par_root_end(&pr);
         if (!stop && sig) stop = sig;
-    } else {
-        /* a worker: its chunks in order, each sent as soon as it is computed */
-        par_worker pw;
-        par_worker_begin(&pw, status, vals, &g);
-        for (long long c = rank; c < nchunks && !stop_signal && !par_worker_stopped(&pw); c += size) {
-            if (done[c]) continue;
-            int *st;
-            double *v;
-            par_worker_slot(&pw, &st, &v);
-            compute_chunk(&e, c * chunk, geom_n(&g, c), st, v, NULL);
-            par_worker_send(&pw, &g, c);
+        if (par_root_failed(&pr)) {
+            fprintf(stderr, "sok3 ensemble: %s: another MPI rank could not write its checkpoint chunks there\n", cp);
+            ok = 0;
         }
-        par_worker_end(&pw, stop_signal);
+    } else {
+        par_worker_end(&pw, stop_signal, !ok);
     }
     int flags[2] = {stop, !ok}; /* rank 0's word: every rank ends alike */
     par_bcast(flags, 2);
@@ -1707,8 +1840,19 @@ static int ensemble_run(int argc, char **argv)
     if (progress) fputc('\n', stderr);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     free(done);
+    /* the statistics, by every rank over the chunks it holds */
+    const int ncol = 4 + e.np;
+    double *st = ok && !stop ? malloc((size_t)e.nq * (size_t)nout * (size_t)ncol * sizeof *st) : NULL;
+    int nomem = ok && !stop && !st;
+    par_max(&nomem, 1);
+    if (nomem) {
+        fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
+        ok = 0;
+    }
+    long long nok = 0;
+    if (ok && !stop && !compute_statistics(&e, &g, &(held){cs, cv}, nout, nthreads, st, &nok)) ok = 0;
     if (!ok || stop || rank) {
-        free(status), free(vals);
+        free(st), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
         if (stop && rank == 0)
             fprintf(stderr, "sok3 ensemble: interrupted (%s) after %lld of %lld chunks; the same command resumes it from %s\n",
                     stop == SIGINT ? "SIGINT" : "SIGTERM", resumed + computed, nchunks, cp);
@@ -1735,9 +1879,9 @@ static int ensemble_run(int argc, char **argv)
     }
     /* the figures draw (gnuplot, as many at once as threads) while final.csv and the samples are written */
     plot_run figs = {0};
-    ok = ok && write_statistics(&e, &g, status, vals, nout, tmp) && write_hist(&e, &g, status, vals, nout, tmp) &&
+    ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, &gf, status, fin, 1, tmp) &&
          plot_start(&e, tmp, nthreads, &figs);
-    ok = ok && write_failures(&e, status, tmp) && write_final(&e, &g, status, vals, nout, tmp) &&
+    ok = ok && write_failures(&e, status, tmp) && write_final(&e, &gf, status, fin, 1, tmp) &&
          (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
@@ -1756,7 +1900,7 @@ static int ensemble_run(int argc, char **argv)
         unlink(p);
     }
     rmdir(tmp);
-    free(status), free(vals);
+    free(st), free(status), free(vals), free(fin), free(cs), free(cv);
     if (!ok) return 1; /* the checkpoint stays: the same command writes the files again */
     checkpoint_remove(cp, nchunks);
     const double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);

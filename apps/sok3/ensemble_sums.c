@@ -45,7 +45,7 @@ static void carry(int64_t *d, int nd)
     d[nd - 1] += c;
 }
 
-static void settle(exact_sums *s)
+void exact_sums_settle(exact_sums *s)
 {
     carry(s->s1, EXACT_SUMS_D1);
     carry(s->s2, EXACT_SUMS_D2);
@@ -100,16 +100,16 @@ void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch
             put(s->s2, w->aa[ex], 2 * ex + 54, 0);
             w->m[ex] = 0, w->aa[ex] = w->ab[ex] = w->bb[ex] = 0;
         }
-        if (++s->pending == PENDING_MAX) settle(s);
+        if (++s->pending == PENDING_MAX) exact_sums_settle(s);
     }
-    s->n += (long long)n;
+    s->n += (int64_t)n;
 }
 
 void exact_sums_merge(exact_sums *to, const exact_sums *from)
 {
     exact_sums f = *from;
-    settle(to);
-    settle(&f);
+    exact_sums_settle(to);
+    exact_sums_settle(&f);
     for (int i = 0; i < EXACT_SUMS_D1; ++i) to->s1[i] += f.s1[i];
     for (int i = 0; i < EXACT_SUMS_D2; ++i) to->s2[i] += f.s2[i];
     to->n += f.n, to->inf_pos += f.inf_pos, to->inf_neg += f.inf_neg, to->nan += f.nan;

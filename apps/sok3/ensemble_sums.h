@@ -22,11 +22,13 @@
  * sum of 2^31 of them 31 bits more; one more digit for the sign. */
 enum { EXACT_SUMS_D1 = 68, EXACT_SUMS_D2 = 134 };
 
+/* Every member a 64-bit integer: settled sums (exact_sums_settle) are added member by member
+ * (MPI_SUM over MPI_INT64_T) into the sums of all their values, for fewer than 2^29 of them. */
 typedef struct exact_sums {
     int64_t s1[EXACT_SUMS_D1], s2[EXACT_SUMS_D2]; /* digit i weighs 2^(32 i - 1074), 2^(32 i - 2148) */
-    long long n;       /* the values added, finite or not */
-    long long pending; /* blocks added since the carries were last propagated */
-    long long inf_pos, inf_neg, nan;
+    int64_t n;       /* the values added, finite or not */
+    int64_t pending; /* blocks added since the carries were last propagated */
+    int64_t inf_pos, inf_neg, nan;
 } exact_sums;
 
 /* The words of each exponent (E - 1 of a double's biased exponent field E, 0 for the subnormals),
@@ -46,6 +48,9 @@ void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch
 
 /* to += from (exact). */
 void exact_sums_merge(exact_sums *to, const exact_sums *from);
+
+/* The carries propagated: every digit but the last in [0, 2^32), pending 0. */
+void exact_sums_settle(exact_sums *s);
 
 /* The mean and standard deviation of the values added (n >= 1; sd 0 for n = 1). A NaN among them,
  * or both infinities, makes the mean NaN; one infinity makes it that infinity; any non-finite value
