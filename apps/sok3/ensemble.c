@@ -408,6 +408,7 @@ static double dval(uint64_t k)
 }
 
 /* The reductions over the MPI ranks, in place, the same on every rank (without MPI: nothing). */
+static int par_size(void);
 static void par_max(int *v, int n);
 static void par_sum_ll(long long *v, int n);
 static void par_sum_u64(uint64_t *v, size_t n);
@@ -537,21 +538,27 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
         }
         if (!live) break;
         /* each part's histogram (counted here, summed over the ranks; hist's second half keeps the
-         * counts here) */
+         * counts here), the parts numbered one after another over the columns (first[b]: column b's first) */
         uint64_t *glob = hist, *mine = hist + (size_t)ng * SEL_PARTS * SEL_N;
+        int first[SEL_MAXG];
+        for (int b = 0, m = 0; b < ng; m += col[b++].nparts) first[b] = m;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
         for (int b = 0; b < ng; ++b)
             for (int q = 0; q < col[b].nparts; ++q) {
                 const sel_part *pt = &col[b].part[q];
-                uint64_t *hh = mine + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
+                uint64_t *hh = mine + (size_t)(first[b] + q) * SEL_N;
                 memset(hh, 0, SEL_N * sizeof *hh);
                 const uint64_t *k = col[b].key[col[b].cur] + pt->off;
                 for (long j = 0; j < pt->cnt; ++j) ++hh[(k[j] >> pt->shift) & (SEL_N - 1)];
             }
-        memcpy(glob, mine, (size_t)ng * SEL_PARTS * SEL_N * sizeof *glob);
-        par_sum_u64(glob, (size_t)ng * SEL_PARTS * SEL_N);
+        if (par_size() > 1) { /* (one rank: the counts here are the sums) */
+            memcpy(glob, mine, (size_t)live * SEL_N * sizeof *glob);
+            par_sum_u64(glob, (size_t)live * SEL_N);
+        } else {
+            glob = mine;
+        }
         /* the buckets that hold wanted ranks: the next parts, their keys gathered into the other buffer */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
@@ -564,11 +571,11 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
             uint64_t *dst = sc->key[1 - sc->cur];
             for (int q = 0; q < sc->nparts; ++q) {
                 const sel_part *pt = &sc->part[q];
-                const uint64_t *gh = glob + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
-                const uint64_t *mh = mine + ((size_t)b * SEL_PARTS + (size_t)q) * SEL_N;
+                const uint64_t *gh = glob + (size_t)(first[b] + q) * SEL_N;
+                const uint64_t *mh = mine + (size_t)(first[b] + q) * SEL_N;
                 unsigned char slot[SEL_N];
                 memset(slot, 0, sizeof slot);
-                const int first = nn;
+                const int base = nn;
                 long long below = pt->below;
                 for (int bkt = 0, i = pt->i0; bkt < SEL_N && i < pt->i1; below += (long long)gh[bkt++]) {
                     if (sc->rank[i] >= below + (long long)gh[bkt]) continue;
@@ -577,16 +584,20 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
                     np.i1 = i;
                     off += (long)mh[bkt];
                     next[nn] = np;
-                    slot[bkt] = (unsigned char)(++nn - first);
+                    slot[bkt] = (unsigned char)(++nn - base);
                 }
+                /* every key stored, the pointer of its bucket's part moved on (slot 0: the others,
+                 * into one word left behind): no branch to mispredict however many are kept */
+                uint64_t trash, *at[SEL_PARTS + 1];
+                at[0] = &trash;
+                for (int i = base; i < nn; ++i) at[i - base + 1] = dst + next[i].off;
                 const uint64_t *k = sc->key[sc->cur] + pt->off;
                 for (long j = 0; j < pt->cnt; ++j) {
                     const unsigned sl = slot[(k[j] >> pt->shift) & (SEL_N - 1)];
-                    if (sl) {
-                        sel_part *np = &next[first + (int)sl - 1];
-                        dst[np->off + np->cnt++] = k[j];
-                    }
+                    *at[sl] = k[j];
+                    at[sl] += sl != 0;
                 }
+                for (int i = base; i < nn; ++i) next[i].cnt = (long)(at[i - base + 1] - (dst + next[i].off));
             }
             memcpy(sc->part, next, (size_t)nn * sizeof *next);
             sc->nparts = nn;
