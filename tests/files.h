@@ -19,8 +19,8 @@ static inline void write_text(const char *path, const char *text)
     cr_assert_eq(fclose(f), 0);
 }
 
-/* The file's bytes, NUL-terminated; the caller frees. */
-static inline char *read_text(const char *path)
+/* The file's bytes, NUL-terminated, their count in *n (unless NULL); the caller frees. */
+static inline char *read_bytes(const char *path, size_t *n)
 {
     FILE *f = fopen(path, "rb");
     cr_assert_not_null(f, "fopen(%s): %s", path, strerror(errno));
@@ -39,7 +39,10 @@ static inline char *read_text(const char *path)
     }
     buf[len] = '\0';
     fclose(f);
+    if (n) *n = len;
     return buf;
 }
+
+static inline char *read_text(const char *path) { return read_bytes(path, NULL); }
 
 #endif /* SOK3_TESTS_FILES_H */

@@ -699,6 +699,16 @@ Test(ensemble, hdf5_samples_hold_the_csv_values, .init = workdir_make, .fini = w
     }
     free(samples);
     free(states);
+    /* no times in the file: another run (on one thread) writes the same bytes */
+    run_ok("h5.toml", "h5-again", "1");
+    char again[PROC_PATH_LEN], path2[2 * PROC_PATH_LEN];
+    workdir_path(again, "h5-again");
+    snprintf(path2, sizeof path2, "%s/samples.h5", again);
+    size_t na = 0, nb = 0;
+    char *a = read_bytes(path, &na), *b = read_bytes(path2, &nb);
+    cr_expect(na == nb && memcmp(a, b, na) == 0, "samples.h5 of two runs differ (%zu and %zu bytes)", na, nb);
+    free(a);
+    free(b);
 }
 #else
 Test(ensemble, hdf5_samples_hold_the_csv_values)

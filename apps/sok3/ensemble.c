@@ -834,8 +834,14 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
     char path[8192];
     if ((size_t)snprintf(path, sizeof path, "%s/samples.h5", dir) >= sizeof path) return 0;
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* errors are return values here, one line below */
-    const hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    /* no times in the objects' headers (HDF5 records them by default): the same run, the same bytes */
+    const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE), dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (fcpl >= 0) H5Pset_obj_track_times(fcpl, 0);
+    if (dcpl >= 0) H5Pset_obj_track_times(dcpl, 0);
+    const hid_t f = fcpl < 0 || dcpl < 0 ? -1 : H5Fcreate(path, H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+    if (fcpl >= 0) H5Pclose(fcpl);
     if (f < 0) {
+        if (dcpl >= 0) H5Pclose(dcpl);
         fprintf(stderr, "sok3 ensemble: %s: cannot create\n", path);
         return 0;
     }
@@ -866,7 +872,7 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
                 {"values", 3, {ns, (hsize_t)nout, (hsize_t)e->nq}, H5T_NATIVE_DOUBLE, v}};
     for (size_t i = 0; ok && i < sizeof sets / sizeof sets[0]; ++i) {
         const hid_t sp = H5Screate_simple(sets[i].rank, sets[i].dims, NULL);
-        const hid_t ds = sp < 0 ? -1 : H5Dcreate2(f, sets[i].name, sets[i].type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        const hid_t ds = sp < 0 ? -1 : H5Dcreate2(f, sets[i].name, sets[i].type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
         ok = ds >= 0 && H5Dwrite(ds, sets[i].type, H5S_ALL, H5S_ALL, H5P_DEFAULT, sets[i].data) >= 0;
         if (ds >= 0) H5Dclose(ds);
         if (sp >= 0) H5Sclose(sp);
@@ -886,6 +892,7 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
         H5Sclose(sp), H5Tclose(st);
     }
     if (H5Fclose(f) < 0) ok = 0;
+    H5Pclose(dcpl);
     free(par), free(t), free(v);
     if (!ok) fprintf(stderr, "sok3 ensemble: %s: cannot write output (HDF5)\n", path);
     return ok;
