@@ -569,6 +569,50 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
     }
 }
 
+static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
+{
+    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
+    for (int f = 0; f < (samples ? 6 : 4); ++f) {
+        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
+        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
+        free(a);
+        free(b);
+    }
+}
+
+/* Beyond its memory (--memory here) a run without output.samples keeps the values in the checkpoint
+ * on disk and the statistics read them from there: the same bytes as a run in memory, for a fresh run
+ * and for a resumed one; a run whose values fit neither way is refused with its sizes. */
+Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .fini = workdir_remove)
+{
+    char text[4096];
+    snprintf(text, sizeof text, "%s", dispersion);
+    memcpy(strstr(text, "every = 16\n"), "every =  2\n", 11);             /* (121 outputs) */
+    strcpy(strstr(text, "samples = true\n"), "samples = false\n"); /* (its last line) */
+    ensemble_file("d.toml", 4000, text);
+    char in[PROC_PATH_LEN], mem[PROC_PATH_LEN];
+    workdir_path(in, "d.toml");
+    run_ok("d.toml", "memory", "2");
+    workdir_path(mem, "memory");
+    for (int resumed = 0; resumed < 2; ++resumed) {
+        char dir[PROC_PATH_LEN];
+        workdir_path(dir, resumed ? "disk-resumed" : "disk");
+        if (resumed) cr_assert_eq(interrupted_run(in, dir, 7, SIGTERM), 128 + SIGTERM);
+        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "50", "--threads", "2", "--memory", "16M", NULL);
+        cr_assert_eq(o.status, 0, "--memory 16M: status %d: %s", o.status, o.err);
+        cr_expect(strstr(o.err, ", the values kept on disk") != NULL, "%s", o.err);
+        proc_output_free(&o);
+        same_files(mem, dir, 0, resumed ? "with the values on disk, resumed" : "with the values on disk");
+    }
+    char dir[PROC_PATH_LEN];
+    workdir_path(dir, "refused");
+    struct proc_output o = sok3("ensemble", in, "--out", dir, "--memory", "1M", NULL);
+    cr_expect_eq(o.status, 2, "%s", o.err);
+    cr_expect(strstr(o.err, "more than --memory (0.00105 GB) (with the values on disk still") != NULL, "%s", o.err);
+    cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
+    proc_output_free(&o);
+}
+
 /* ---- MPI: the same bits for any number of ranks ---- */
 
 #ifdef SOK3_MPIEXEC
@@ -588,17 +632,6 @@ static void mpi_run(const char *in, const char *dir, const char *np, const char 
     snprintf(want, sizeof want, np[0] == '1' ? "on 1 thread " : "on %s threads (MPI ranks x threads)", np);
     cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
     proc_output_free(&o);
-}
-
-static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
-{
-    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
-    for (int f = 0; f < (samples ? 6 : 4); ++f) {
-        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
-        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
-        free(a);
-        free(b);
-    }
 }
 
 Test(ensemble, mpirun_with_one_and_two_ranks_gives_the_same_bits, .init = workdir_make, .fini = workdir_remove)

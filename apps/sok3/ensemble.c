@@ -33,6 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -416,11 +417,15 @@ static void par_minmax_u64(uint64_t *lo, uint64_t *hi, int n);
 static void par_sum_sums(exact_sums *s, int n);
 
 /* The chunks a rank holds for the statistics: chunk c's statuses and values (column by column:
- * geom_at) at cs[c] and cv[c]; NULL for a chunk another rank holds. */
+ * geom_at) at cs[c] and cv[c]; NULL for a chunk another rank holds. With the values on disk (cp,
+ * not NULL) cv is NULL and the values are read from the chunk's checkpoint file (chunk_values). */
 typedef struct held {
     int **cs;
     double **cv;
+    const char *cp;
 } held;
+
+static int chunk_values(const char *cp, long long c, long long n, size_t o0, size_t ncols, double *to);
 
 /* A part of a column's keys: its local keys at key[off .. off + cnt), `below` keys (over all
  * ranks) less than its keys, the wanted ranks i0 .. i1 - 1 among the column's; lo, hi its least and
@@ -442,10 +447,11 @@ typedef struct sel_col {
 
 /* Statistics of the columns o0 .. o0 + ng - 1 over the samples that succeeded (n of them over all
  * ranks, nloc here): st's rows (mean, sd, min, percentiles, max), on every rank. x: ng nloc doubles,
- * buf ng nloc keys, hist 2 ng SEL_PARTS SEL_N counts. Collective. */
-static void stats_group(const ensemble *e, const par_geom *g, const held *h, size_t o0, int ng, long long n, long nloc,
-                        long nout, double *x, uint64_t *buf, uint64_t *hist, exact_sums *sums, exact_sums_scratch **scratch,
-                        double *st)
+ * buf ng nloc keys, hist 4 ng np SEL_N counts, tmp (values on disk) ng chunk doubles. Collective; 0
+ * on every rank when one could not read its values (after a message). */
+static int stats_group(const ensemble *e, const par_geom *g, const held *h, size_t o0, int ng, long long n, long nloc,
+                       long nout, double *x, uint64_t *buf, uint64_t *hist, double *tmp, exact_sums *sums,
+                       exact_sums_scratch **scratch, double *st)
 {
     const int ncol = 4 + e->np, nw = 2 * e->np;
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
@@ -453,21 +459,50 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
     uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
     /* the held chunks' values of each column, in chunk order, into x: one stream read and one
      * written a column (the columns of a chunk are a power of two of bytes apart: side by side they
-     * would share a cache set); their exact sums; the keys in place */
+     * would share a cache set); from the disk, the group's columns of a chunk in one read */
+    int fail = 0;
+    if (!h->cp) {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
+        for (int b = 0; b < ng; ++b) {
+            double *to = x + (size_t)b * (size_t)nloc;
+            long m = 0;
+            for (long long c = 0; c < nchunks; ++c) {
+                if (!h->cs[c]) continue;
+                const size_t nc = (size_t)geom_n(g, c);
+                const double *src = h->cv[c] + (o0 + (size_t)b) * nc;
+                const int *sc = h->cs[c];
+                for (size_t j = 0; j < nc; ++j)
+                    if (sc[j] == WHY_OK) to[m++] = src[j];
+            }
+        }
+    } else {
+        long m = 0;
+        for (long long c = 0; !fail && c < nchunks; ++c) {
+            if (!h->cs[c]) continue;
+            const size_t nc = (size_t)geom_n(g, c);
+            fail = !chunk_values(h->cp, c, (long long)nc, o0, (size_t)ng, tmp);
+            const int *sc = h->cs[c];
+            long add = 0;
+            for (int b = 0; !fail && b < ng; ++b) {
+                double *to = x + (size_t)b * (size_t)nloc + m;
+                const double *src = tmp + (size_t)b * nc;
+                add = 0;
+                for (size_t j = 0; j < nc; ++j)
+                    if (sc[j] == WHY_OK) to[add++] = src[j];
+            }
+            m += add;
+        }
+    }
+    par_max(&fail, 1);
+    if (fail) return 0;
+    /* their exact sums; the keys in place */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
     for (int b = 0; b < ng; ++b) {
         double *to = x + (size_t)b * (size_t)nloc;
-        long m = 0;
-        for (long long c = 0; c < nchunks; ++c) {
-            if (!h->cv[c]) continue;
-            const size_t nc = (size_t)geom_n(g, c);
-            const double *src = h->cv[c] + (o0 + (size_t)b) * nc;
-            const int *sc = h->cs[c];
-            for (size_t j = 0; j < nc; ++j)
-                if (sc[j] == WHY_OK) to[m++] = src[j];
-        }
 #ifdef _OPENMP
         exact_sums_scratch *w = scratch[omp_get_thread_num()];
 #else
@@ -539,7 +574,7 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
         if (!live) break;
         /* each part's histogram (counted here, summed over the ranks; hist's second half keeps the
          * counts here), the parts numbered one after another over the columns (first[b]: column b's first) */
-        uint64_t *glob = hist, *mine = hist + (size_t)ng * SEL_PARTS * SEL_N;
+        uint64_t *glob = hist, *mine = hist + (size_t)ng * (size_t)nw * SEL_N; /* (a part holds a wanted rank) */
         int first[SEL_MAXG];
         for (int b = 0, m = 0; b < ng; m += col[b++].nparts) first[b] = m;
 #ifdef _OPENMP
@@ -612,6 +647,7 @@ static void stats_group(const ensemble *e, const par_geom *g, const held *h, siz
             row[3 + p] = a + (hh - floor(hh)) * (c - a);
         }
     }
+    return 1;
 }
 
 /* One CSV file in dir; 0 after a message. */
@@ -637,12 +673,20 @@ static int close_out(FILE *f, const char *path)
     return 1;
 }
 
-/* The columns are taken a group at a time: per group at most SEL_MAXG columns, and about
- * STAT_GROUP_BYTES of their values and keys (at least one column a thread). */
-#define STAT_GROUP_BYTES (256.0 * 1024 * 1024)
-static int stat_group_size(long long nloc, size_t stride, int threads)
+/* A column's values and keys (nloc of each) and its histograms (2 np parts, counted and reduced). */
+static double stat_column_bytes(long long nloc, int np)
 {
-    const double fit = STAT_GROUP_BYTES / (2 * sizeof(double) * (double)(nloc ? nloc : 1));
+    return 2 * sizeof(double) * (double)nloc + 2 * 2 * np * SEL_N * sizeof(uint64_t);
+}
+
+/* The columns are taken a group at a time: per group at most SEL_MAXG columns, and about
+ * STAT_GROUP_BYTES of their values and keys, less under a --memory below 4 STAT_GROUP_BYTES (at
+ * least one column a thread). */
+#define STAT_GROUP_BYTES (256.0 * 1024 * 1024)
+static int stat_group_size(long long nloc, size_t stride, int threads, int np, double limit)
+{
+    const double bytes = limit / 4 < STAT_GROUP_BYTES ? limit / 4 : STAT_GROUP_BYTES;
+    const double fit = bytes / stat_column_bytes(nloc, np);
     long gsz = fit >= SEL_MAXG ? SEL_MAXG : (long)fit;
     if (gsz < threads) gsz = threads < SEL_MAXG ? threads : SEL_MAXG;
     if (gsz < 1) gsz = 1;
@@ -650,10 +694,10 @@ static int stat_group_size(long long nloc, size_t stride, int threads)
 }
 
 /* Every row of statistics (row r = quantity i, output j at r = i nout + j; ncol values each) over
- * the held chunks of every rank, and the count of samples that succeeded. Collective; 0 on every
- * rank if one lacks the memory (after a message). */
-static int compute_statistics(const ensemble *e, const par_geom *g, const held *h, long nout, int threads, double *st,
-                              long long *nok)
+ * the held chunks of every rank, and the count of samples that succeeded; limit: the process's
+ * memory (stat_group_size). Collective; 0 on every rank if one lacks the memory (after a message). */
+static int compute_statistics(const ensemble *e, const par_geom *g, const held *h, long nout, int threads, double limit,
+                              double *st, long long *nok)
 {
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     long long n = 0;
@@ -664,23 +708,24 @@ static int compute_statistics(const ensemble *e, const par_geom *g, const held *
     par_sum_ll(&n, 1);
     *nok = n;
     const size_t stride = (size_t)nout * (size_t)e->nq;
-    const int gsz = stat_group_size(nloc, stride, threads);
+    const int gsz = stat_group_size(nloc, stride, threads, e->np, limit);
     double *x = malloc((size_t)gsz * (size_t)nloc * sizeof *x + 1);
     uint64_t *buf = malloc((size_t)gsz * (size_t)nloc * sizeof *buf + 1);
-    uint64_t *hist = e->np ? malloc(2 * (size_t)gsz * SEL_PARTS * SEL_N * sizeof *hist) : NULL;
+    uint64_t *hist = e->np ? malloc(2 * (size_t)gsz * 2 * (size_t)e->np * SEL_N * sizeof *hist) : NULL;
     exact_sums *sums = malloc((size_t)gsz * sizeof *sums);
     exact_sums_scratch **scratch = calloc((size_t)threads, sizeof *scratch);
-    int fail = !x || !buf || (e->np && !hist) || !sums || !scratch;
+    double *tmp = h->cp ? malloc((size_t)gsz * (size_t)g->chunk * sizeof *tmp) : NULL;
+    int fail = !x || !buf || (e->np && !hist) || !sums || !scratch || (h->cp && !tmp);
     for (int t = 0; !fail && t < threads; ++t) fail = !(scratch[t] = exact_sums_scratch_new());
     int any = fail;
     par_max(&any, 1);
     if (fail) fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
     for (size_t o0 = 0; !any && n && o0 < stride; o0 += (size_t)gsz) {
         const int ng = (int)(stride - o0 < (size_t)gsz ? stride - o0 : (size_t)gsz);
-        stats_group(e, g, h, o0, ng, n, nloc, nout, x, buf, hist, sums, scratch, st);
+        if (!stats_group(e, g, h, o0, ng, n, nloc, nout, x, buf, hist, tmp, sums, scratch, st)) any = 1;
     }
     for (int t = 0; scratch && t < threads; ++t) free(scratch[t]);
-    free(x), free(buf), free(hist), free(sums), free(scratch);
+    free(x), free(buf), free(hist), free(sums), free(scratch), free(tmp);
     return !any;
 }
 
@@ -1098,6 +1143,9 @@ static int plot_wait(plot_run *run, int ok)
  * ranks together, each over the chunks it holds (compute_statistics: exact sums and integer
  * histograms, reduced): the same bits for any number of ranks. */
 enum { PAR_RING = 3, TAG_HEAD = 1, TAG_ST = 2, TAG_V = 3, TAG_CTRL = 4 };
+/* Chunks in memory when the values stay on disk: the one computing, the one being written while it
+ * computes, and those a worker may still be sending (PAR_RING in flight, par_worker_send). */
+enum { DISK_RING = PAR_RING + 1 };
 
 #ifdef SOK3_HAVE_MPI
 #include <mpi.h>
@@ -1452,6 +1500,8 @@ static void chunk_path(char *path, size_t size, const char *cp, long long c)
 }
 
 /* 1 read, 0 absent, -1 damaged (after a message). */
+/* Chunk c's statuses into st and its values into v (NULL: left on disk, the file's size checked):
+ * 1; 0 no such chunk; -1 a chunk that cannot be used (after a message). */
 static int chunk_read(const char *cp, long long c, long long n, long nout, int nq, int *st, double *v)
 {
     char path[8192];
@@ -1463,9 +1513,11 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     snprintf(want.magic, sizeof want.magic, CHUNK_MAGIC);
     want.index = c, want.n = n, want.nout = nout, want.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
+    struct stat sb;
     const int head = fread(&h, sizeof h, 1, f) == 1;
     const int ok = head && memcmp(&h, &want, sizeof h) == 0 && fread(st, sizeof *st, (size_t)n, f) == (size_t)n &&
-                   fread(v, sizeof *v, nv, f) == nv && fgetc(f) == EOF;
+                   (v ? fread(v, sizeof *v, nv, f) == nv && fgetc(f) == EOF
+                      : fstat(fileno(f), &sb) == 0 && (size_t)sb.st_size == sizeof h + (size_t)n * sizeof *st + nv * sizeof(double));
     fclose(f);
     /* another version's chunk (an older layout of the values) is not damaged: say which */
     const int other = head && !ok && memcmp(h.magic, want.magic, sizeof h.magic) != 0 &&
@@ -1484,6 +1536,26 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     else if (!ok)
         fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", path);
     return ok ? 1 : -1;
+}
+
+/* Columns o0 .. o0 + ncols - 1 of chunk c (n samples) from its checkpoint file into to, in one read
+ * (a chunk's columns follow each other: geom_at): 1, or 0 after a message. */
+static int chunk_values(const char *cp, long long c, long long n, size_t o0, size_t ncols, double *to)
+{
+    char path[8192];
+    chunk_path(path, sizeof path, cp, c);
+    const int fd = open(path, O_RDONLY);
+    const size_t want = ncols * (size_t)n * sizeof *to;
+    const off_t at = (off_t)(sizeof(chunk_head) + (size_t)n * sizeof(int) + o0 * (size_t)n * sizeof *to);
+    size_t got = 0;
+    while (fd >= 0 && got < want) {
+        const ssize_t r = pread(fd, (char *)to + got, want - got, at + (off_t)got);
+        if (r <= 0) break;
+        got += (size_t)r;
+    }
+    if (fd >= 0) close(fd);
+    if (got < want) fprintf(stderr, "sok3 ensemble: %s: cannot read the values kept there: %s\n", path, got ? "short file" : strerror(errno));
+    return got == want;
 }
 
 static int chunk_write(const char *cp, long long c, long long n, long nout, int nq, const int *st, const double *v)
@@ -1579,7 +1651,7 @@ static void compute_chunk(const ensemble *e, long long k0, long long n, int *st,
 }
 
 static const char ensemble_usage[] =
-    "usage: sok3 ensemble FILE [--out DIR] [--threads N]\n"
+    "usage: sok3 ensemble FILE [--out DIR] [--threads N] [--chunk N] [--memory SIZE]\n"
     "Draws the samples of the ensemble file FILE (docs/scene-format.md, \"The ensemble file\"; read by\n"
     "sok3gen --resolve, or a resolved ensemble it wrote), integrates each on the parametric model with\n"
     "the ensemble's stepper and attitude method, and writes into DIR (default out/ensemble/NAME/):\n"
@@ -1597,6 +1669,9 @@ static const char ensemble_usage[] =
     "  --chunk N     samples per checkpoint chunk (default 4096; the results do not depend on it)\n"
     "  --threads N   at most N threads (OpenMP; default: as many as OpenMP gives). The results do not\n"
     "                depend on N.\n"
+    "  --memory SIZE the memory a process may use (bytes, or with K, M or G; default 3/4 of the\n"
+    "                machine's). A run whose values do not fit keeps them in DIR/.checkpoint on disk\n"
+    "                and reads them back for the statistics (the same results; not with output.samples).\n"
     "Exit status: 0 success (failed samples are counted, not an error), 2 bad input, 1 a failure\n"
     "(no gnuplot, output that cannot be written).\n";
 
@@ -1609,6 +1684,7 @@ static int ensemble_run(int argc, char **argv)
     const char *file = NULL, *out = NULL;
     long threads = 0;
     long long chunk = 4096;
+    double memory = 0; /* --memory: the bytes a process may use (0: 3/4 of the machine's) */
     for (int i = 2; i < argc; ++i) {
         if (strcmp(argv[i], "--help") == 0) {
             fputs(ensemble_usage, stdout);
@@ -1620,6 +1696,17 @@ static int ensemble_run(int argc, char **argv)
             threads = strtol(argv[++i], &end, 10);
             if (*end || end == argv[i] || threads < 1 || threads > 4096) {
                 fprintf(stderr, "sok3 ensemble: --threads %s: expected an integer in 1 .. 4096\n", argv[i]);
+                return 2;
+            }
+        } else if (strcmp(argv[i], "--memory") == 0 && i + 1 < argc) {
+            char *end;
+            memory = strtod(argv[++i], &end);
+            const double unit = *end == 'K' ? 1024.0 : *end == 'M' ? 1048576.0 : *end == 'G' ? 1073741824.0 : 1.0;
+            if (unit > 1) ++end;
+            memory *= unit;
+            if (*end || end == argv[i] || !(memory >= 1048576.0) || !(memory < 1e18)) {
+                fprintf(stderr, "sok3 ensemble: --memory %s: expected a size of at least 1M (bytes, or with K, M or G)\n",
+                        argv[i]);
                 return 2;
             }
         } else if (strcmp(argv[i], "--chunk") == 0 && i + 1 < argc) {
@@ -1661,7 +1748,7 @@ static int ensemble_run(int argc, char **argv)
     const size_t stride = (size_t)nout * (size_t)e.nq, nq = (size_t)e.nq;
     long long own = 0; /* the samples of this rank's chunks */
     for (long long c = rank; c < nchunks; c += size) own += e.samples - c * chunk < chunk ? e.samples - c * chunk : chunk;
-    const int global = rank == 0 && (size == 1 || e.write_samples); /* rank 0 keeps every value */
+    int global = rank == 0 && (size == 1 || e.write_samples); /* rank 0 keeps every value (not with them on disk) */
     if (size > 1 && (double)(chunk < e.samples ? chunk : e.samples) * (double)stride > 2147483647.0) {
         if (rank == 0)
             fprintf(stderr, "sok3 ensemble: --chunk %lld: a chunk of %lld values is more than one MPI message holds (2^31 - 1): "
@@ -1677,24 +1764,34 @@ static int ensemble_run(int argc, char **argv)
     /* a rank's memory: its values (samples x outputs x quantities doubles: rank 0 every sample's with
      * output.samples or without MPI), per thread a stage's values (group_store), the statistics'
      * group of columns (values and keys) and histograms; rank 0 every sample's status and final
-     * values, and samples.h5 a copy of the values; refused above 3/4 of the machine's memory */
-    int setup = 0;
+     * values, and samples.h5 a copy of the values; at most 3/4 of the machine's memory (or
+     * --memory). Beyond it, without output.samples, the values stay on disk (in the checkpoint,
+     * DISK_RING chunks in memory) and the statistics read them from there. */
+    int setup = 0, disk = 0;
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    const double limit = memory ? memory : pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
+    double need_memory = 0, need_disk = 0;
     {
         const double n = (double)e.samples, mine = global ? n : (double)own;
         const double v = mine * (double)stride * sizeof(double);
-        const double group = stat_group_size(own, stride, nthreads);
-        const double stats = group * (double)own * 2 * sizeof(double) + 2 * group * SEL_PARTS * SEL_N * sizeof(uint64_t);
+        const double stats = stat_group_size(own, stride, nthreads, e.np, limit) * stat_column_bytes(own, e.np);
         const double stage = (double)STAGE_SAMPLES * (double)stride * sizeof(double);
         const double root = rank == 0 ? n * (sizeof(int) + (double)nq * sizeof(double)) : 0;
-        const double need = v + (rank ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage +
-                            (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
-        const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
-        const double limit = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
-        if (need > limit) {
+        const double one = (double)(chunk < e.samples ? chunk : e.samples) * (double)stride * sizeof(double);
+        const double rest = (rank ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage;
+        need_memory = v + rest + (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
+        need_disk = rest + DISK_RING * one + stat_group_size(own, stride, nthreads, e.np, limit) * one / (double)stride;
+        disk = need_memory > limit && !e.write_samples && need_disk <= limit;
+        if (disk) global = 0;
+        if (need_memory > limit && !disk) {
+            char why[128];
+            snprintf(why, sizeof why, " (with the values on disk still %.3g GB)", need_disk / 1e9);
             fprintf(stderr, "%s: samples: %s keeps %.3g GB of values (samples x outputs x quantities; %.3g GB in "
-                            "all), more than 3/4 of this machine's memory (%.3g GB): fewer samples, outputs (run.every) or "
-                            "quantities%s\n", file, size > 1 ? "a rank" : "the run", v / 1e9, need / 1e9, limit / 1e9,
-                            size > 1 || e.write_samples ? "" : ", or more machines (mpirun: each rank keeps its own chunks)");
+                            "all), more than %s (%.3g GB)%s: fewer samples, outputs (run.every) or quantities%s\n",
+                    file, size > 1 ? "a rank" : "the run", v / 1e9, need_memory / 1e9,
+                    memory ? "--memory" : "3/4 of this machine's memory", limit / 1e9,
+                    e.write_samples ? " with output.samples (without it the values can stay on disk)" : why,
+                    size > 1 || e.write_samples ? "" : ", or more machines (mpirun: each rank keeps its own chunks)");
             setup = 2;
         }
     }
@@ -1705,7 +1802,8 @@ static int ensemble_run(int argc, char **argv)
     if (!setup) {
         status = rank == 0 ? malloc((size_t)e.samples * sizeof *status) : NULL;
         mystatus = rank == 0 ? status : malloc((size_t)own * sizeof *mystatus + 1);
-        vals = malloc((size_t)(global ? e.samples : own) * stride * sizeof *vals + 1);
+        const long long one = chunk < e.samples ? chunk : e.samples;
+        vals = malloc((size_t)(disk ? DISK_RING * one : global ? e.samples : own) * stride * sizeof *vals + 1);
         fin = rank == 0 ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
         cs = calloc((size_t)nchunks, sizeof *cs);
         cv = calloc((size_t)nchunks, sizeof *cv);
@@ -1719,7 +1817,7 @@ static int ensemble_run(int argc, char **argv)
     for (long long c = rank, k = 0; !setup && c < nchunks; c += size) {
         const long long k0 = c * chunk, at = global ? k0 : k;
         cs[c] = rank == 0 ? status + k0 : mystatus + k;
-        cv[c] = vals + (size_t)at * stride;
+        cv[c] = disk ? NULL : vals + (size_t)at * stride; /* (on disk: a ring slot while it is computed) */
         k += e.samples - k0 < chunk ? e.samples - k0 : chunk;
     }
     /* rank 0 owns the folder, the checkpoint (every rank writes its own chunks there: on a shared file
@@ -1783,6 +1881,24 @@ static int ensemble_run(int argc, char **argv)
     }
     long long resumed = 0, computed = 0;
     for (long long c = 0; c < nchunks; ++c) resumed += done[c];
+    /* the checkpoint's room: the chunks still to come (every rank's, on one file system) */
+    if (rank == 0) {
+        struct statvfs fs;
+        double left = 0;
+        for (long long c = 0; c < nchunks; ++c)
+            if (!done[c]) left += (double)geom_n(&g, c) * ((double)stride * sizeof(double) + sizeof(int)) + sizeof(chunk_head);
+        if (statvfs(cp, &fs) == 0 && left > (double)fs.f_bavail * (double)fs.f_frsize) {
+            fprintf(stderr, "sok3 ensemble: %s: the checkpoint needs %.3g GB for the chunks still to run%s, and %.3g GB are "
+                            "free there: fewer samples, outputs (run.every) or quantities, or another --out\n",
+                    cp, left / 1e9, disk ? " (the values are kept there)" : "", (double)fs.f_bavail * (double)fs.f_frsize / 1e9);
+            bad = 2;
+        }
+    }
+    par_max(&bad, 1);
+    if (bad) {
+        free(done), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        return bad;
+    }
     const int progress = rank == 0 && isatty(2);
     int ok = 1, stop = 0;
     /* a rank's own chunks in order, each kept in the checkpoint while the next one computes */
@@ -1791,6 +1907,7 @@ static int ensemble_run(int argc, char **argv)
     if (rank == 0) par_root_begin(&pr);
     else par_worker_begin(&pw);
     long long c = rank, pend = -1; /* pend: a chunk computed, kept while the next one computes */
+    long long ring = 0;            /* the own chunks computed (on disk: the ring slot of the next) */
     while (c < nchunks && done[c]) c += size;
     for (long long cq = -1;;) {
         /* (a worker told by rank 0 to stop: after the chunk it is in) */
@@ -1798,10 +1915,12 @@ static int ensemble_run(int argc, char **argv)
         const int mine = MORE;
         if (mine) {
             const long long k0 = c * chunk, n = geom_n(&g, c);
+            if (disk) cv[c] = vals + (size_t)(ring++ % DISK_RING) * (size_t)(chunk < e.samples ? chunk : e.samples) * stride;
             chunk_job job = {cp, pend, pend >= 0 ? geom_n(&g, pend) : 0, nout, e.nq, 1, pend >= 0 ? cs[pend] : NULL,
                              pend >= 0 ? cv[pend] : NULL};
             compute_chunk(&e, k0, n, cs[c], cv[c], pend >= 0 ? &job : NULL);
             if (!job.ok) ok = 0;
+            if (disk && pend >= 0) cv[pend] = NULL; /* kept on disk now */
             const double *tail = cv[c] + (stride - nq) * (size_t)n; /* the final values: the last nq columns */
             if (rank == 0) memcpy(fin + (size_t)k0 * nq, tail, (size_t)n * nq * sizeof *fin);
             else par_worker_send(&pw, &g, c, cs[c], e.write_samples ? cv[c] : tail, (size_t)n * (e.write_samples ? stride : nq));
@@ -1813,6 +1932,7 @@ static int ensemble_run(int argc, char **argv)
         if (!stop && stop_signal) stop = stop_signal;
         if (pend >= 0 && !MORE) { /* no chunk of its own to overlap it with */
             if (ok && !chunk_write(cp, pend, geom_n(&g, pend), nout, e.nq, cs[pend], cv[pend])) ok = 0;
+            if (disk) cv[pend] = NULL;
             pend = -1;
         }
         if (rank) {
@@ -1868,7 +1988,7 @@ static int ensemble_run(int argc, char **argv)
         ok = 0;
     }
     long long nok = 0;
-    if (ok && !stop && !compute_statistics(&e, &g, &(held){cs, cv}, nout, nthreads, st, &nok)) ok = 0;
+    if (ok && !stop && !compute_statistics(&e, &g, &(held){cs, cv, disk ? cp : NULL}, nout, nthreads, limit, st, &nok)) ok = 0;
     if (!ok || stop || rank) {
         free(st), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
         if (stop && rank == 0)
@@ -1923,10 +2043,10 @@ static int ensemble_run(int argc, char **argv)
     checkpoint_remove(cp, nchunks);
     const double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     fprintf(stderr, "sok3 ensemble: %s: %lld samples (%lld failed) of %lld steps, %s%s%s, in %.3f s on %d thread%s%s "
-                    "(%.0f ns per sample-step%s) -> %s\n",
+                    "(%.0f ns per sample-step%s%s) -> %s\n",
             e.name, e.samples, failed, e.steps, e.dyn->name, e.am ? " + " : "", e.am ? e.am->name : "", secs, nthreads * size,
             nthreads * size == 1 ? "" : "s", size > 1 ? " (MPI ranks x threads)" : "",
-            secs / (double)e.samples / (double)e.steps * 1e9 * nthreads * size, resumed ? ", some chunks resumed" : "", dir);
+            secs / (double)e.samples / (double)e.steps * 1e9 * nthreads * size, resumed ? ", some chunks resumed" : "", disk ? ", the values kept on disk" : "", dir);
     return 0;
 }
 
