@@ -8,11 +8,13 @@
 
 #define M32 UINT64_C(0xffffffff)
 
-/* A value is first added to the words of its exponent in the scratch (one signed word of mantissas;
- * three of the parts of its square), a block of at most BLOCK values; then each exponent's words go
- * into the digits (put). A word takes less than 2^54 a value, so 512 of them stay below 2^63. A
- * block adds less than 2^41 to a digit (at most 96 exponents reach it, each put less than 2^33), so
- * the digits, below 2^62 in magnitude, take 2^20 blocks before their carries are propagated. */
+/* Values are added a block of at most BLOCK at a time: those within NEAR binades of the block's
+ * largest in fixed point by a vector pass (near_pass), the others (a wide spread) first to the words
+ * of their exponent in the scratch (one signed word of mantissas; three of the parts of its square;
+ * a word takes less than 2^54 a value, so 512 of them stay below 2^63); then the block's sums go
+ * into the digits (put). A block adds less than 2^41 to a digit (at most 96 exponents and the vector
+ * pass's eight words reach it, each put less than 2^33), so the digits, below 2^62 in magnitude,
+ * take 2^20 blocks before their carries are propagated. */
 enum { BLOCK = 512, PENDING_MAX = 1 << 20 };
 
 /* Big integers in the result: digits of 32 bits, least first, non-negative; n S2 and S1^2 have
@@ -54,51 +56,115 @@ void exact_sums_settle(exact_sums *s)
 
 exact_sums_scratch *exact_sums_scratch_new(void) { return calloc(1, sizeof(exact_sums_scratch)); }
 
+/* The vector pass of a block: the values within NEAR binades of the block's largest (ex >= base)
+ * added in fixed point, each shifted by ex - base: its mantissa (53 bits, shifted at most 10: below
+ * 2^63) in two halves of 32 bits, its square's parts a^2, 2ab, b^2 (below 2^54, shifted at most 20)
+ * each in two halves; summed over the block in eight 64-bit words (below 2^41, 2^61 and 2^42 for
+ * 512 values). No branch: GCC vectorises it (AVX2: 64-bit shifts by lane). The others (ex < base)
+ * are counted, for the scalar pass. */
+enum { NEAR = 10 };
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+#define SUMS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define SUMS_CLONES
+#endif
+/* The largest exponent field of the finite values (*top) and the count of the others. */
+SUMS_CLONES
+static size_t scan_pass(const uint64_t *u, size_t n, uint64_t *top)
+{
+    uint64_t t = 0, nf = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const uint64_t e = (u[k] >> 52) & 0x7ff, fin = e != 0x7ff;
+        const uint64_t ef = e & -fin;
+        t = ef > t ? ef : t;
+        nf += !fin;
+    }
+    *top = t;
+    return (size_t)nf;
+}
+
+SUMS_CLONES
+static size_t near_pass(const uint64_t *u, size_t n, uint64_t base, int64_t acc[8])
+{
+    int64_t s1l = 0, s1h = 0;
+    uint64_t t[6] = {0, 0, 0, 0, 0, 0}, far = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const uint64_t e = (u[k] >> 52) & 0x7ff, fin = e != 0x7ff, ex = e - (e != 0);
+        const uint64_t near = fin & (ex >= base), keep = -near;
+        far += fin & !near;
+        const uint64_t m = ((u[k] & ((UINT64_C(1) << 52) - 1)) | (uint64_t)(e != 0) << 52) & keep;
+        const uint64_t sh = (ex - base) & keep;
+        const int64_t neg = -(int64_t)(u[k] >> 63);
+        const uint64_t mv = m << sh;
+        s1l += ((int64_t)(mv & M32) ^ neg) - neg;
+        s1h += ((int64_t)(mv >> 32) ^ neg) - neg;
+        const uint64_t a = m >> 27, b = m & ((UINT64_C(1) << 27) - 1), s2 = 2 * sh;
+        const uint64_t aa = a * a, ab = 2 * a * b, bb = b * b;
+        t[0] += (bb & M32) << s2, t[1] += (bb >> 32) << s2;
+        t[2] += (ab & M32) << s2, t[3] += (ab >> 32) << s2;
+        t[4] += (aa & M32) << s2, t[5] += (aa >> 32) << s2;
+    }
+    acc[0] = s1l, acc[1] = s1h;
+    for (int i = 0; i < 6; ++i) acc[2 + i] = (int64_t)t[i];
+    return (size_t)far;
+}
+
 void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch *w)
 {
     for (size_t k0 = 0; k0 < n; k0 += BLOCK) {
-        const size_t k1 = n - k0 < BLOCK ? n : k0 + BLOCK;
-        unsigned lo = EXACT_SUMS_EXPONENTS, hi = 0; /* the exponents seen */
-        /* a run of values of one exponent is summed in registers, and its sums added to the words when the
-         * exponent changes (a column's values mostly share a few exponents) */
-        unsigned cur = 0;
-        int64_t rm = 0;
-        uint64_t raa = 0, rab = 0, rbb = 0;
-        for (size_t k = k0; k < k1; ++k) {
-            uint64_t u;
-            memcpy(&u, &x[k], sizeof u);
-            const unsigned e = (unsigned)(u >> 52) & 0x7ff;
-            const int64_t neg = -(int64_t)(u >> 63);
-            if (!(u << 1)) continue; /* +-0: nothing (and no run broken) */
-            if (e == 0x7ff) { /* not finite: counted */
-                if (u << 12) ++s->nan;
-                else if (neg) ++s->inf_neg;
-                else ++s->inf_pos;
-                continue;
-            }
-            /* x = M 2^(E - 1075), E >= 1; x^2 = (a 2^27 + b)^2 2^(2E - 2150), each part below 2^54 */
-            const uint64_t m = (u & ((UINT64_C(1) << 52) - 1)) | (uint64_t)(e != 0) << 52;
-            const unsigned ex = e ? e - 1 : 0; /* E - 1: the weight 2^-1074 at 0 */
-            if (ex != cur) {
-                w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
-                rm = 0, raa = rab = rbb = 0;
-                cur = ex;
-                lo = ex < lo ? ex : lo, hi = ex > hi ? ex : hi;
-            }
-            rm += ((int64_t)m ^ neg) - neg;
-            const uint64_t a = m >> 27, b = m & ((UINT64_C(1) << 27) - 1);
-            raa += a * a, rab += 2 * a * b, rbb += b * b;
+        const size_t k1 = n - k0 < BLOCK ? n : k0 + BLOCK, nb = k1 - k0;
+        uint64_t u[BLOCK]; /* the values' bits */
+        memcpy(u, x + k0, nb * sizeof *u);
+        uint64_t top; /* the largest exponent field of a finite value; the not finite counted */
+        for (size_t k = 0, nf = scan_pass(u, nb, &top); nf && k < nb; ++k) {
+            if (((u[k] >> 52) & 0x7ff) != 0x7ff) continue;
+            if (u[k] << 12) ++s->nan;
+            else if (u[k] >> 63) ++s->inf_neg;
+            else ++s->inf_pos;
         }
-        w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
-        lo = cur < lo ? cur : lo, hi = cur > hi ? cur : hi;
-        for (unsigned ex = lo; ex <= hi; ++ex) {
-            if (!(w->aa[ex] | w->bb[ex])) continue; /* not seen (a value's a or b is not 0) */
-            const int64_t v = w->m[ex], neg = -(int64_t)(v < 0);
-            put(s->s1, (uint64_t)((v ^ neg) - neg), ex, neg);
-            put(s->s2, w->bb[ex], 2 * ex, 0);
-            put(s->s2, w->ab[ex], 2 * ex + 27, 0);
-            put(s->s2, w->aa[ex], 2 * ex + 54, 0);
-            w->m[ex] = 0, w->aa[ex] = w->ab[ex] = w->bb[ex] = 0;
+        const uint64_t extop = top - (top != 0), base = extop > NEAR ? extop - NEAR : 0;
+        int64_t acc[8];
+        const size_t far = near_pass(u, nb, base, acc);
+        const int64_t neg[2] = {-(int64_t)(acc[0] < 0), -(int64_t)(acc[1] < 0)};
+        put(s->s1, (uint64_t)((acc[0] ^ neg[0]) - neg[0]), (unsigned)base, neg[0]);
+        put(s->s1, (uint64_t)((acc[1] ^ neg[1]) - neg[1]), (unsigned)base + 32, neg[1]);
+        static const unsigned at[6] = {0, 32, 27, 59, 54, 86};
+        for (int i = 0; i < 6; ++i) put(s->s2, (uint64_t)acc[2 + i], 2 * (unsigned)base + at[i], 0);
+        if (far) { /* the values below 2^base (a wide spread): by exponent */
+            unsigned lo = EXACT_SUMS_EXPONENTS, hi = 0; /* the exponents seen */
+            /* a run of values of one exponent is summed in registers, and its sums added to the words
+             * when the exponent changes */
+            unsigned cur = 0;
+            int64_t rm = 0;
+            uint64_t raa = 0, rab = 0, rbb = 0;
+            for (size_t k = 0; k < nb; ++k) {
+                const unsigned e = (unsigned)(u[k] >> 52) & 0x7ff;
+                const unsigned ex = e ? e - 1 : 0; /* E - 1: the weight 2^-1074 at 0 */
+                if (e == 0x7ff || ex >= base || !(u[k] << 1)) continue; /* (near, not finite, +-0) */
+                const int64_t neg1 = -(int64_t)(u[k] >> 63);
+                /* x = M 2^(E - 1075), E >= 1; x^2 = (a 2^27 + b)^2 2^(2E - 2150), each part below 2^54 */
+                const uint64_t m = (u[k] & ((UINT64_C(1) << 52) - 1)) | (uint64_t)(e != 0) << 52;
+                if (ex != cur) {
+                    w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
+                    rm = 0, raa = rab = rbb = 0;
+                    cur = ex;
+                    lo = ex < lo ? ex : lo, hi = ex > hi ? ex : hi;
+                }
+                rm += ((int64_t)m ^ neg1) - neg1;
+                const uint64_t a = m >> 27, b = m & ((UINT64_C(1) << 27) - 1);
+                raa += a * a, rab += 2 * a * b, rbb += b * b;
+            }
+            w->m[cur] += rm, w->aa[cur] += raa, w->ab[cur] += rab, w->bb[cur] += rbb;
+            lo = cur < lo ? cur : lo, hi = cur > hi ? cur : hi;
+            for (unsigned ex = lo; ex <= hi; ++ex) {
+                if (!(w->aa[ex] | w->bb[ex])) continue; /* not seen (a value's a or b is not 0) */
+                const int64_t v = w->m[ex], ng = -(int64_t)(v < 0);
+                put(s->s1, (uint64_t)((v ^ ng) - ng), ex, ng);
+                put(s->s2, w->bb[ex], 2 * ex, 0);
+                put(s->s2, w->ab[ex], 2 * ex + 27, 0);
+                put(s->s2, w->aa[ex], 2 * ex + 54, 0);
+                w->m[ex] = 0, w->aa[ex] = w->ab[ex] = w->bb[ex] = 0;
+            }
         }
         if (++s->pending == PENDING_MAX) exact_sums_settle(s);
     }

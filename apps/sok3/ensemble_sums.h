@@ -2,8 +2,9 @@
  * (docs/scene-format.md, "Statistics"). Each sum is a long fixed-point accumulator over every binary
  * weight a double (2^-1074 .. 2^1024) or a double's square (2^-2148 .. 2^2048) can carry (Kulisch's
  * exact accumulator; its 32-bit digits are kept in 64-bit words and their carries propagated
- * rarely). A value is added to a word of its exponent first (the scratch; the words go into the
- * digits every 512 values), so adding it is a few integer operations. Nothing is rounded until the result:
+ * rarely). A block of 512 values is summed in fixed point first (those within 10 binades of its
+ * largest, on the vector lanes; the others by exponent, in the scratch), so adding a value is a few
+ * integer operations. Nothing is rounded until the result:
  * the sums of any grouping of the values (chunks, threads, MPI ranks, a resumed run) merge into the
  * same integers, and
  *   mean = S1 / n, rounded once (to nearest, ties to even),
