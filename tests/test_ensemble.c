@@ -611,6 +611,18 @@ Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .f
     cr_expect(strstr(o.err, "more than --memory (0.00105 GB) (with the values on disk still") != NULL, "%s", o.err);
     cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
     proc_output_free(&o);
+    /* 10^8 samples of 241 outputs: 1.2 TB of values, on this machine neither in memory nor on disk */
+    char huge[PROC_PATH_LEN];
+    workdir_path(huge, "huge.toml");
+    memcpy(strstr(text, "every =  2\n"), "every =  1\n", 11);
+    ensemble_file("huge.toml", 100000000, text);
+    o = sok3("ensemble", huge, "--out", dir, NULL);
+    cr_expect_eq(o.status, 2, "%s", o.err);
+    cr_expect(strstr(o.err, "the checkpoint needs 1.16e+03 GB for the chunks still to run (the values are kept there)") ||
+                  strstr(o.err, "more than 3/4 of this machine's memory"),
+              "%s", o.err);
+    cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
+    proc_output_free(&o);
 }
 
 /* ---- MPI: the same bits for any number of ranks ---- */

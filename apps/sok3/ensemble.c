@@ -388,7 +388,7 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
  * has its least and largest key (reduced over the ranks); the bits above the highest bit in which
  * they differ are common, and the next SEL_BITS bits are counted in a histogram (summed over the
  * ranks); the buckets that hold a wanted rank become the next round's parts, their keys gathered (in
- * one pass whose branch is predicted: the buckets kept are a small part). A part whose least and
+ * one pass without a branch: every key stored, its bucket's part moved on). A part whose least and
  * largest keys agree is that key. Counts are integers, so any grouping of the samples over ranks,
  * threads and chunks finds the same keys, and at most 64 / SEL_BITS + 1 rounds are needed. */
 enum { SEL_BITS = 12, SEL_N = 1 << SEL_BITS, SEL_PARTS = 2 * MAXPCT, SEL_MAXG = 64 };
@@ -445,6 +445,13 @@ typedef struct sel_col {
     uint64_t got[SEL_PARTS];
 } sel_col;
 
+/* The row of statistics of offset o (output j, quantity i at o = j nq + i): row i nout + j, quantity
+ * by quantity as statistics.csv has them. */
+static double *stat_row(const ensemble *e, double *st, long nout, size_t o)
+{
+    return st + (o % (size_t)e->nq * (size_t)nout + o / (size_t)e->nq) * (size_t)(4 + e->np);
+}
+
 /* Statistics of the columns o0 .. o0 + ng - 1 over the samples that succeeded (n of them over all
  * ranks, nloc here): st's rows (mean, sd, min, percentiles, max), on every rank. x: ng nloc doubles,
  * buf ng nloc keys, hist 4 ng np SEL_N counts, tmp (values on disk) ng chunk doubles. Collective; 0
@@ -453,7 +460,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
                        long nout, double *x, uint64_t *buf, uint64_t *hist, double *tmp, exact_sums *sums,
                        exact_sums_scratch **scratch, double *st)
 {
-    const int ncol = 4 + e->np, nw = 2 * e->np;
+    const int nw = 2 * e->np;
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     sel_col col[SEL_MAXG];
     uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
@@ -495,7 +502,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
             m += add;
         }
     }
+    const int mine = fail;
     par_max(&fail, 1);
+    if (fail && !mine) fprintf(stderr, "sok3 ensemble: another MPI rank could not read the values it kept on disk\n");
     if (fail) return 0;
     /* their exact sums; the keys in place */
 #ifdef _OPENMP
@@ -532,7 +541,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     par_minmax_u64(lo, hi, ng);
     for (int b = 0; b < ng; ++b) {
         col[b].part[0].lo = lo[b], col[b].part[0].hi = hi[b];
-        double *row = st + ((o0 + (size_t)b) % (size_t)e->nq * (size_t)nout + (o0 + (size_t)b) / (size_t)e->nq) * (size_t)ncol;
+        double *row = stat_row(e, st, nout, o0 + (size_t)b);
         exact_sums_result(&sums[b], &row[0], &row[1]);
         row[2] = dval(lo[b]), row[3 + e->np] = dval(hi[b]);
     }
@@ -640,7 +649,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         }
     }
     for (int b = 0; b < ng; ++b) {
-        double *row = st + ((o0 + (size_t)b) % (size_t)e->nq * (size_t)nout + (o0 + (size_t)b) / (size_t)e->nq) * (size_t)ncol;
+        double *row = stat_row(e, st, nout, o0 + (size_t)b);
         for (int p = 0; p < e->np; ++p) {
             const double hh = (double)(n - 1) * e->pct[p] / 100;
             const double a = dval(col[b].got[2 * p]), c = dval(col[b].got[2 * p + 1]);
@@ -720,6 +729,7 @@ static int compute_statistics(const ensemble *e, const par_geom *g, const held *
     int any = fail;
     par_max(&any, 1);
     if (fail) fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
+    else if (any) fprintf(stderr, "sok3 ensemble: another MPI rank is out of memory for the statistics\n");
     for (size_t o0 = 0; !any && n && o0 < stride; o0 += (size_t)gsz) {
         const int ng = (int)(stride - o0 < (size_t)gsz ? stride - o0 : (size_t)gsz);
         if (!stats_group(e, g, h, o0, ng, n, nloc, nout, x, buf, hist, tmp, sums, scratch, st)) any = 1;
@@ -1650,6 +1660,22 @@ static void compute_chunk(const ensemble *e, long long k0, long long n, int *st,
     }
 }
 
+/* A rank's arrays of the run (ensemble_run): every sample's statuses (rank 0; mystatus is the same
+ * array there, a worker's own chunks' otherwise), the values, rank 0's final values, and where each
+ * chunk's statuses and values are. */
+typedef struct store {
+    int *status, *mystatus;
+    double *vals, *fin;
+    int **cs;
+    double **cv;
+} store;
+
+static void store_free(const store *s)
+{
+    if (s->mystatus != s->status) free(s->mystatus);
+    free(s->status), free(s->vals), free(s->fin), free(s->cs), free(s->cv);
+}
+
 static const char ensemble_usage[] =
     "usage: sok3 ensemble FILE [--out DIR] [--threads N] [--chunk N] [--memory SIZE]\n"
     "Draws the samples of the ensemble file FILE (docs/scene-format.md, \"The ensemble file\"; read by\n"
@@ -1839,7 +1865,7 @@ static int ensemble_run(int argc, char **argv)
     }
     par_bcast(&setup, 1);
     if (setup) {
-        free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        store_free(&(store){status, mystatus, vals, fin, cs, cv});
         return setup;
     }
     struct sigaction sa;
@@ -1876,7 +1902,7 @@ static int ensemble_run(int argc, char **argv)
     if (bad && !bad0 && rank == 0)
         fprintf(stderr, "sok3 ensemble: %s: another MPI rank could not read its checkpoint chunks there\n", cp);
     if (bad) {
-        free(done), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        free(done), store_free(&(store){status, mystatus, vals, fin, cs, cv});
         return 1;
     }
     long long resumed = 0, computed = 0;
@@ -1892,11 +1918,15 @@ static int ensemble_run(int argc, char **argv)
                             "free there: fewer samples, outputs (run.every) or quantities, or another --out\n",
                     cp, left / 1e9, disk ? " (the values are kept there)" : "", (double)fs.f_bavail * (double)fs.f_frsize / 1e9);
             bad = 2;
+            if (!resumed) { /* nothing written: the checkpoint just opened (and DIR if made) removed again */
+                checkpoint_remove(cp, 0);
+                if (made) rmdir(dir);
+            }
         }
     }
     par_max(&bad, 1);
     if (bad) {
-        free(done), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        free(done), store_free(&(store){status, mystatus, vals, fin, cs, cv});
         return bad;
     }
     const int progress = rank == 0 && isatty(2);
@@ -1990,7 +2020,7 @@ static int ensemble_run(int argc, char **argv)
     long long nok = 0;
     if (ok && !stop && !compute_statistics(&e, &g, &(held){cs, cv, disk ? cp : NULL}, nout, nthreads, limit, st, &nok)) ok = 0;
     if (!ok || stop || rank) {
-        free(st), free(mystatus != status ? mystatus : NULL), free(status), free(vals), free(fin), free(cs), free(cv);
+        free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
         if (stop && rank == 0)
             fprintf(stderr, "sok3 ensemble: interrupted (%s) after %lld of %lld chunks; the same command resumes it from %s\n",
                     stop == SIGINT ? "SIGINT" : "SIGTERM", resumed + computed, nchunks, cp);
@@ -2038,7 +2068,7 @@ static int ensemble_run(int argc, char **argv)
         unlink(p);
     }
     rmdir(tmp);
-    free(st), free(status), free(vals), free(fin), free(cs), free(cv);
+    free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
     if (!ok) return 1; /* the checkpoint stays: the same command writes the files again */
     checkpoint_remove(cp, nchunks);
     const double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
