@@ -452,6 +452,31 @@ static double *stat_row(const ensemble *e, double *st, long nout, size_t o)
     return st + (o % (size_t)e->nq * (size_t)nout + o / (size_t)e->nq) * (size_t)(4 + e->np);
 }
 
+/* The values src[j] of the samples that succeeded (sc[j] == WHY_OK, j < nc) into to, added to s
+ * (the calling thread's scratch) and then turned into their keys in place, *lo and *hi their least
+ * and largest so far: the count. */
+static long take_run(const double *src, const int *sc, size_t nc, double *to, exact_sums *s, exact_sums_scratch **scratch,
+                     uint64_t *lo, uint64_t *hi)
+{
+    long m = 0;
+    for (size_t j = 0; j < nc; ++j)
+        if (sc[j] == WHY_OK) to[m++] = src[j];
+#ifdef _OPENMP
+    exact_sums_add(s, to, (size_t)m, scratch[omp_get_thread_num()]);
+#else
+    exact_sums_add(s, to, (size_t)m, scratch[0]);
+#endif
+    uint64_t *key = (uint64_t *)(void *)to, l = *lo, u = *hi;
+    for (long j = 0; j < m; ++j) {
+        const uint64_t k = dkey(to[j]);
+        key[j] = k;
+        l = k < l ? k : l;
+        u = k > u ? k : u;
+    }
+    *lo = l, *hi = u;
+    return m;
+}
+
 /* Statistics of the columns o0 .. o0 + ng - 1 over the samples that succeeded (n of them over all
  * ranks, nloc here): st's rows (mean, sd, min, percentiles, max), on every rank. x: ng nloc doubles,
  * buf ng nloc keys, hist 4 ng np SEL_N counts, tmp (values on disk) ng chunk doubles. Collective; 0
@@ -464,9 +489,11 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     sel_col col[SEL_MAXG];
     uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
-    /* the held chunks' values of each column, in chunk order, into x: one stream read and one
-     * written a column (the columns of a chunk are a power of two of bytes apart: side by side they
-     * would share a cache set); from the disk, the group's columns of a chunk in one read */
+    /* the held chunks' values of each column, in chunk order, into x (one stream read and one
+     * written a column: the columns of a chunk are a power of two of bytes apart, side by side they
+     * would share a cache set; from the disk, the group's columns of a chunk in one read), each
+     * chunk's run taken into the column's exact sums and turned into keys while it is in cache */
+    for (int b = 0; b < ng; ++b) exact_sums_init(&sums[b]), lo[b] = UINT64_MAX, hi[b] = 0;
     int fail = 0;
     if (!h->cp) {
 #ifdef _OPENMP
@@ -475,14 +502,11 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         for (int b = 0; b < ng; ++b) {
             double *to = x + (size_t)b * (size_t)nloc;
             long m = 0;
-            for (long long c = 0; c < nchunks; ++c) {
-                if (!h->cs[c]) continue;
-                const size_t nc = (size_t)geom_n(g, c);
-                const double *src = h->cv[c] + (o0 + (size_t)b) * nc;
-                const int *sc = h->cs[c];
-                for (size_t j = 0; j < nc; ++j)
-                    if (sc[j] == WHY_OK) to[m++] = src[j];
-            }
+            for (long long c = 0; c < nchunks; ++c)
+                if (h->cs[c]) {
+                    const size_t nc = (size_t)geom_n(g, c);
+                    m += take_run(h->cv[c] + (o0 + (size_t)b) * nc, h->cs[c], nc, to + m, &sums[b], scratch, &lo[b], &hi[b]);
+                }
         }
     } else {
         long m = 0;
@@ -490,15 +514,16 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
             if (!h->cs[c]) continue;
             const size_t nc = (size_t)geom_n(g, c);
             fail = !chunk_values(h->cp, c, (long long)nc, o0, (size_t)ng, tmp);
-            const int *sc = h->cs[c];
             long add = 0;
-            for (int b = 0; !fail && b < ng; ++b) {
-                double *to = x + (size_t)b * (size_t)nloc + m;
-                const double *src = tmp + (size_t)b * nc;
-                add = 0;
-                for (size_t j = 0; j < nc; ++j)
-                    if (sc[j] == WHY_OK) to[add++] = src[j];
-            }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(max : add)
+#endif
+            for (int b = 0; b < ng; ++b)
+                if (!fail) {
+                    const long got = take_run(tmp + (size_t)b * nc, h->cs[c], nc, x + (size_t)b * (size_t)nloc + m, &sums[b],
+                                              scratch, &lo[b], &hi[b]);
+                    add = got > add ? got : add; /* (the same for every column) */
+                }
             m += add;
         }
     }
@@ -506,28 +531,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     par_max(&fail, 1);
     if (fail && !mine) fprintf(stderr, "sok3 ensemble: another MPI rank could not read the values it kept on disk\n");
     if (fail) return 0;
-    /* their exact sums; the keys in place */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1)
-#endif
     for (int b = 0; b < ng; ++b) {
-        double *to = x + (size_t)b * (size_t)nloc;
-#ifdef _OPENMP
-        exact_sums_scratch *w = scratch[omp_get_thread_num()];
-#else
-        exact_sums_scratch *w = scratch[0];
-#endif
-        exact_sums_init(&sums[b]);
-        exact_sums_add(&sums[b], to, (size_t)nloc, w);
         exact_sums_settle(&sums[b]);
-        uint64_t *key = (uint64_t *)(void *)to, l = UINT64_MAX, u = 0; /* (the doubles' memory, now keys) */
-        for (long j = 0; j < nloc; ++j) {
-            const uint64_t k = dkey(to[j]);
-            key[j] = k;
-            l = k < l ? k : l;
-            u = k > u ? k : u;
-        }
-        lo[b] = l, hi[b] = u;
+        uint64_t *key = (uint64_t *)(void *)(x + (size_t)b * (size_t)nloc); /* (the doubles' memory, now keys) */
         sel_col *sc = &col[b];
         sc->key[0] = key, sc->key[1] = buf + (size_t)b * (size_t)nloc, sc->cur = 0;
         for (int p = 0; p < e->np; ++p) {
