@@ -611,6 +611,17 @@ Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .f
     cr_expect(strstr(o.err, "more than --memory (0.00105 GB) (with the values on disk still") != NULL, "%s", o.err);
     cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
     proc_output_free(&o);
+    static const char *const bad[] = {"5X", "0.5M", "nanG", "-1G", ""};
+    for (int i = 0; i < 5; ++i) {
+        o = sok3("ensemble", in, "--out", dir, "--memory", bad[i], NULL);
+        char want[128];
+        snprintf(want, sizeof want, "sok3 ensemble: --memory %s: expected a size of at least 1M (bytes, or with K, M or G)\n",
+                 bad[i]);
+        cr_expect_eq(o.status, 2, "--memory %s: %s", bad[i], o.err);
+        cr_expect_str_eq(o.err, want);
+        cr_expect_neq(access(dir, F_OK), 0, "--memory %s made %s", bad[i], dir);
+        proc_output_free(&o);
+    }
     /* 10^8 samples of 241 outputs: 1.2 TB of values, on this machine neither in memory nor on disk */
     char huge[PROC_PATH_LEN];
     workdir_path(huge, "huge.toml");
