@@ -159,6 +159,7 @@ std::string resolved_ensemble(const ensemble &e, const std::string &command)
     s += "ensemble.percentiles = " + p + "\n";
     s += std::string("ensemble.write_samples = ") + (e.write_samples ? "1" : "0") + "\n";
     s += "ensemble.samples_format = " + e.samples_format + "\n";
+    s += std::string("ensemble.write_final = ") + (e.write_final ? "1" : "0") + "\n";
     return s;
 }
 

@@ -1051,7 +1051,7 @@ const key_table ensemble_keys = {
     {"vary", {"inertia", "gains", "pi", "attitude"}},
     {"run", {"dynamics", "attitude", "every"}},
     {"statistics", {"quantities", "target", "percentiles"}},
-    {"output", {"samples", "format"}},
+    {"output", {"samples", "format", "final"}},
 };
 
 long long integer(const reader &r, const toml::node &n, const std::string &key, long long lo, long long hi)
@@ -1273,6 +1273,10 @@ ensemble load_ensemble(const std::string &path)
             if (!n->is_string() || (n->as_string()->get() != "csv" && n->as_string()->get() != "hdf5"))
                 r.fail("output.format", "expected \"csv\" or \"hdf5\"");
             e.samples_format = n->as_string()->get();
+        }
+        if (const toml::node *n = o->get("final")) {
+            if (!n->is_boolean()) r.fail("output.final", "expected true or false");
+            e.write_final = n->as_boolean()->get();
         }
     }
     return e;

@@ -74,6 +74,7 @@ struct ensemble {
     std::vector<GiNaC::ex> percentiles;   // in [0, 100], increasing
     bool write_samples = false;     // every sample's parameters and states: samples.csv and states.csv,
     std::string samples_format = "csv";  // or "hdf5": samples.h5
+    bool write_final = true;        // every sample's final values: final.csv
 };
 
 // The quantities an ensemble may ask statistics of: pi1, pi2, pi3, angle (to the target, needs an

@@ -381,6 +381,7 @@ Test(ensemble, bad_files_are_refused_with_one_line_and_nothing_written, .init = 
          "run.dynamics: unknown method \"rk45\", expected one of: lewis_simo, munthe_kaas, exact_flow", 10},
         {"", "samples: expected an integer in 1 .. 1000000000, got 0", 0},
         {"colour = 3\n", "colour: unknown key", 10},
+        {"[output]\nfinal = 1\n", "output.final: expected true or false", 10},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         ensemble_file("bad.toml", cases[i].samples, cases[i].extra);
@@ -578,6 +579,47 @@ static void same_files(const char *a_dir, const char *b_dir, int samples, const 
         free(a);
         free(b);
     }
+}
+
+/* output.final = false: no final.csv (10^9 rows would be rank 0's to write); hist.csv, counted by
+ * the ranks from the values they hold, and the other files are those of a run that writes it. */
+Test(ensemble, without_final_csv_the_other_files_are_the_same, .init = workdir_make, .fini = workdir_remove)
+{
+    char text[4096];
+    snprintf(text, sizeof text, "%s", dispersion);
+    strcpy(strstr(text, "samples = true\n"), "samples = false\n");
+    ensemble_file("with.toml", 500, text);
+    strcat(text, "final = false\n");
+    ensemble_file("without.toml", 500, text);
+    run_ok("with.toml", "with", "2");
+    run_ok("without.toml", "without", "2");
+    char with[PROC_PATH_LEN], without[PROC_PATH_LEN], path[2 * PROC_PATH_LEN];
+    workdir_path(with, "with");
+    workdir_path(without, "without");
+    static const char *const files[] = {"statistics.csv", "failures.csv", "hist.csv"};
+    for (int f = 0; f < 3; ++f) {
+        char *a = out_file(with, files[f]), *b = out_file(without, files[f]);
+        cr_expect_str_eq(b, a, "%s differs without final.csv", files[f]);
+        free(a);
+        free(b);
+    }
+    snprintf(path, sizeof path, "%s/final.csv", without);
+    cr_expect_neq(access(path, F_OK), 0, "final.csv written with output.final = false");
+#ifdef SOK3_MPIEXEC
+    char in[PROC_PATH_LEN], np2[PROC_PATH_LEN];
+    workdir_path(in, "without.toml");
+    workdir_path(np2, "np2");
+    struct proc_output o = proc_runl(SOK3_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np", "2", SOK3_CLI_PATH,
+                                     "ensemble", in, "--out", np2, "--chunk", "64", "--threads", "1", NULL);
+    cr_assert_eq(o.status, 0, "mpirun -np 2: %s", o.err);
+    proc_output_free(&o);
+    for (int f = 0; f < 3; ++f) {
+        char *a = out_file(with, files[f]), *b = out_file(np2, files[f]);
+        cr_expect_str_eq(b, a, "%s differs without final.csv on 2 ranks", files[f]);
+        free(a);
+        free(b);
+    }
+#endif
 }
 
 /* Beyond its memory (--memory here) a run without output.samples keeps the values in the checkpoint

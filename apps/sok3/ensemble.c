@@ -987,42 +987,63 @@ static int write_final(const ensemble *e, const par_geom *g, const int *status, 
     return close_out(f, path);
 }
 
-/* The histograms of the final values (hist.csv: quantity, bin, lo, hi, count; 40 equal bins from
- * the least to the largest value), which the figures draw. */
-static int write_hist(const ensemble *e, const par_geom *g, const int *status, const double *vals, long nout,
+/* The histograms of the final values (hist.csv: quantity, bin, lo, hi, count; HIST_BINS equal bins
+ * from the least to the largest value, statistics.csv's min and max of the final time), which the
+ * figures draw: every rank counts the final values of the chunks it holds (from the disk when they
+ * are kept there), and the counts are added. Collective; 0 on every rank when one could not read
+ * its values. */
+enum { HIST_BINS = 40 };
+static void hist_range(const ensemble *e, const double *st, long nout, int i, double *lo, double *w)
+{
+    const double *row = stat_row(e, (double *)st, nout, (size_t)(nout - 1) * (size_t)e->nq + (size_t)i);
+    const double hi = row[3 + e->np];
+    *lo = row[2];
+    *w = hi > *lo ? (hi - *lo) / HIST_BINS : 1;
+}
+
+static int count_hist(const ensemble *e, const par_geom *g, const held *h, long nout, const double *st, long long nok,
+                      long long (*count)[HIST_BINS])
+{
+    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
+    const size_t last = (size_t)(nout - 1) * (size_t)e->nq;
+    double lo[NQ], w[NQ];
+    for (int i = 0; i < e->nq; ++i) hist_range(e, st, nout, i, &lo[i], &w[i]);
+    memset(count, 0, NQ * sizeof *count);
+    double *tmp = h->cp ? malloc((size_t)g->chunk * (size_t)e->nq * sizeof *tmp) : NULL;
+    int fail = h->cp && !tmp;
+    for (long long c = 0; nok && !fail && c < nchunks; ++c) {
+        if (!h->cs[c]) continue;
+        const size_t nc = (size_t)geom_n(g, c);
+        const double *v = h->cv[c] ? h->cv[c] + last * nc : tmp;
+        if (!h->cv[c]) fail = !chunk_values(h->cp, c, (long long)nc, last, (size_t)e->nq, tmp);
+        for (int i = 0; !fail && i < e->nq; ++i)
+            for (size_t j = 0; j < nc; ++j)
+                if (h->cs[c][j] == WHY_OK) {
+                    const long b = (long)((v[(size_t)i * nc + j] - lo[i]) / w[i]);
+                    ++count[i][b < 0 ? 0 : b >= HIST_BINS ? HIST_BINS - 1 : b];
+                }
+    }
+    free(tmp);
+    const int mine = fail;
+    par_max(&fail, 1);
+    if (fail && !mine) fprintf(stderr, "sok3 ensemble: another MPI rank could not read the values it kept on disk\n");
+    par_sum_ll(&count[0][0], NQ * HIST_BINS);
+    return !fail;
+}
+
+static int write_hist(const ensemble *e, const double *st, long long nok, long nout, long long (*count)[HIST_BINS],
                       const char *dir)
 {
-    enum { NBIN = 40 };
     char path[4096];
     FILE *f = open_out(dir, "hist.csv", path, sizeof path);
     if (!f) return 0;
     fprintf(f, "quantity,bin,lo,hi,count\n");
-    const size_t last = (size_t)(nout - 1) * (size_t)e->nq;
-    /* two passes over the samples, each reading a sample's final values for every quantity at once
-     * (nq runs of contiguous values: geom_at) */
-    double lo[NQ], hi[NQ], w[NQ];
-    long long count[NQ][NBIN];
-    memset(count, 0, sizeof count);
-    for (int i = 0; i < e->nq; ++i) lo[i] = INFINITY, hi[i] = -INFINITY;
-    for (long long k = 0; k < e->samples; ++k)
-        if (status[k] == WHY_OK)
-            for (int i = 0; i < e->nq; ++i) {
-                const double x = vals[geom_at(g, k, last + (size_t)i)];
-                lo[i] = x < lo[i] ? x : lo[i];
-                hi[i] = x > hi[i] ? x : hi[i];
-            }
-    for (int i = 0; i < e->nq; ++i) w[i] = hi[i] > lo[i] ? (hi[i] - lo[i]) / NBIN : 1;
-    for (long long k = 0; k < e->samples; ++k)
-        if (status[k] == WHY_OK)
-            for (int i = 0; i < e->nq; ++i) {
-                long b = (long)((vals[geom_at(g, k, last + (size_t)i)] - lo[i]) / w[i]);
-                ++count[i][b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b];
-            }
-    for (int i = 0; i < e->nq; ++i) {
-        if (!(hi[i] >= lo[i])) continue; /* no sample succeeded */
-        for (int b = 0; b < NBIN; ++b)
-            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo[i] + b * w[i], lo[i] + (b + 1) * w[i],
-                    count[i][b]);
+    for (int i = 0; nok && i < e->nq; ++i) {
+        double lo, w;
+        hist_range(e, st, nout, i, &lo, &w);
+        if (!(lo + HIST_BINS * w >= lo)) continue; /* (a NaN among the values) */
+        for (int b = 0; b < HIST_BINS; ++b)
+            fprintf(f, "%s,%d,%.17g,%.17g,%lld\n", quantity_names[e->q[i]], b, lo + b * w, lo + (b + 1) * w, count[i][b]);
     }
     return close_out(f, path);
 }
@@ -1325,7 +1346,7 @@ static long long par_root_poll(par_root *p, const par_geom *g, int *status, doub
         const long long k0 = c * g->chunk, n = geom_n(g, c);
         p->slot_c[s] = c, p->left[s] = 2;
         MPI_Irecv(status + k0, (int)n, MPI_INT, w, TAG_ST, MPI_COMM_WORLD, &p->req[p->size + 2 * s]);
-        MPI_Irecv(into + (size_t)k0 * per, (int)((size_t)n * per), MPI_DOUBLE, w, TAG_V, MPI_COMM_WORLD,
+        MPI_Irecv(per ? into + (size_t)k0 * per : NULL, (int)((size_t)n * per), MPI_DOUBLE, w, TAG_V, MPI_COMM_WORLD,
                   &p->req[p->size + 2 * s + 1]);
         MPI_Irecv(p->head[w], 3, MPI_LONG_LONG, w, TAG_HEAD, MPI_COMM_WORLD, &p->req[w]);
     }
@@ -1689,7 +1710,8 @@ static const char ensemble_usage[] =
     "the ensemble's stepper and attitude method, and writes into DIR (default out/ensemble/NAME/):\n"
     "  statistics.csv  per output time and quantity: n, mean, sd, min, the percentiles, max\n"
     "  failures.csv    the samples left out, counted by reason\n"
-    "  final.csv       every sample's quantities at the final time; hist.csv their histograms\n"
+    "  final.csv       every sample's quantities at the final time (not with output.final = false);\n"
+    "  hist.csv        their histograms\n"
     "  fig_Q.png       per quantity: the percentile band, median and mean over time, and the histogram\n"
     "                  at the final time (gnuplot's pngcairo terminal; plot.gp is its script)\n"
     "  samples.csv, states.csv   every sample's parameters and states (output.samples = true)\n"
@@ -1808,7 +1830,7 @@ static int ensemble_run(int argc, char **argv)
         const double v = mine * (double)stride * sizeof(double);
         const double stats = stat_group_size(own, stride, nthreads, e.np, limit) * stat_column_bytes(own, e.np);
         const double stage = (double)STAGE_SAMPLES * (double)stride * sizeof(double);
-        const double root = rank == 0 ? n * (sizeof(int) + (double)nq * sizeof(double)) : 0;
+        const double root = rank == 0 ? n * (sizeof(int) + (e.write_final ? (double)nq * sizeof(double) : 0)) : 0;
         const double one = (double)(chunk < e.samples ? chunk : e.samples) * (double)stride * sizeof(double);
         const double rest = (rank ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage;
         need_memory = v + rest + (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
@@ -1836,10 +1858,10 @@ static int ensemble_run(int argc, char **argv)
         mystatus = rank == 0 ? status : malloc((size_t)own * sizeof *mystatus + 1);
         const long long one = chunk < e.samples ? chunk : e.samples;
         vals = malloc((size_t)(disk ? DISK_RING * one : global ? e.samples : own) * stride * sizeof *vals + 1);
-        fin = rank == 0 ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
+        fin = rank == 0 && e.write_final ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
         cs = calloc((size_t)nchunks, sizeof *cs);
         cv = calloc((size_t)nchunks, sizeof *cv);
-        if (!mystatus || !vals || (rank == 0 && (!status || !fin)) || !cs || !cv) {
+        if (!mystatus || !vals || (rank == 0 && (!status || (e.write_final && !fin))) || !cs || !cv) {
             fprintf(stderr, "sok3 ensemble: out of memory for %lld samples\n", e.samples);
             setup = 1;
         }
@@ -1893,7 +1915,8 @@ static int ensemble_run(int argc, char **argv)
         double *to = global ? vals + (size_t)k0 * stride : cv[c] ? cv[c] : one;
         const int got = chunk_read(cp, c, n, nout, e.nq, status + k0, to);
         if (got < 0) bad = 1;
-        else if ((done[c] = got)) memcpy(fin + (size_t)k0 * nq, to + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
+        else if ((done[c] = got) && fin)
+            memcpy(fin + (size_t)k0 * nq, to + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
     }
     free(one);
     par_bcast(&bad, 1);
@@ -1937,7 +1960,10 @@ static int ensemble_run(int argc, char **argv)
     }
     const int progress = rank == 0 && isatty(2);
     int ok = 1, stop = 0;
-    /* a rank's own chunks in order, each kept in the checkpoint while the next one computes */
+    /* a rank's own chunks in order, each kept in the checkpoint while the next one computes; a
+     * worker sends rank 0 per doubles a sample: every value (output.samples), the final ones
+     * (final.csv), or none */
+    const size_t per = e.write_samples ? stride : e.write_final ? nq : 0;
     par_root pr;
     par_worker pw;
     if (rank == 0) par_root_begin(&pr);
@@ -1958,8 +1984,8 @@ static int ensemble_run(int argc, char **argv)
             if (!job.ok) ok = 0;
             if (disk && pend >= 0) cv[pend] = NULL; /* kept on disk now */
             const double *tail = cv[c] + (stride - nq) * (size_t)n; /* the final values: the last nq columns */
-            if (rank == 0) memcpy(fin + (size_t)k0 * nq, tail, (size_t)n * nq * sizeof *fin);
-            else par_worker_send(&pw, &g, c, cs[c], e.write_samples ? cv[c] : tail, (size_t)n * (e.write_samples ? stride : nq));
+            if (rank == 0 && fin) memcpy(fin + (size_t)k0 * nq, tail, (size_t)n * nq * sizeof *fin);
+            else if (rank) par_worker_send(&pw, &g, c, cs[c], e.write_samples ? cv[c] : tail, (size_t)n * per);
             pend = c;
             ++computed;
             do c += size;
@@ -1976,8 +2002,8 @@ static int ensemble_run(int argc, char **argv)
             continue;
         }
         /* rank 0: what the workers have sent (all of it between own chunks; without them, the next one as it comes) */
-        while ((cq = par_root_poll(&pr, &g, status, e.write_samples ? vals : fin, e.write_samples ? stride : nq, !mine)) >= 0) {
-            if (e.write_samples) {
+        while ((cq = par_root_poll(&pr, &g, status, e.write_samples ? vals : fin, per, !mine)) >= 0) {
+            if (e.write_samples && fin) {
                 const long long k0 = cq * chunk, n = geom_n(&g, cq);
                 memcpy(fin + (size_t)k0 * nq, vals + (size_t)k0 * stride + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
             }
@@ -2023,8 +2049,11 @@ static int ensemble_run(int argc, char **argv)
         fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
         ok = 0;
     }
-    long long nok = 0;
-    if (ok && !stop && !compute_statistics(&e, &g, &(held){cs, cv, disk ? cp : NULL}, nout, nthreads, limit, st, &nok)) ok = 0;
+    long long nok = 0, hist[NQ][HIST_BINS];
+    const held here = {cs, cv, disk ? cp : NULL};
+    if (ok && !stop && !(compute_statistics(&e, &g, &here, nout, nthreads, limit, st, &nok) &&
+                         count_hist(&e, &g, &here, nout, st, nok, hist)))
+        ok = 0;
     if (!ok || stop || rank) {
         free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
         if (stop && rank == 0)
@@ -2043,7 +2072,8 @@ static int ensemble_run(int argc, char **argv)
     char names[MAXF][64];
     int nfiles = 0;
     static const char *const fixed[NFIXED] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "plot.gp"};
-    for (int i = 0; i < NFIXED; ++i) snprintf(names[nfiles++], 64, "%s", fixed[i]);
+    for (int i = 0; i < NFIXED; ++i)
+        if (i != 2 || e.write_final) snprintf(names[nfiles++], 64, "%s", fixed[i]);
     for (int i = 0; i < e.nq; ++i) snprintf(names[nfiles++], 64, "fig_%s.png", quantity_names[e.q[i]]);
     if (e.write_samples && e.hdf5) {
         snprintf(names[nfiles++], 64, "samples.h5");
@@ -2053,9 +2083,9 @@ static int ensemble_run(int argc, char **argv)
     }
     /* the figures draw (gnuplot, as many at once as threads) while final.csv and the samples are written */
     plot_run figs = {0};
-    ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, &gf, status, fin, 1, tmp) &&
+    ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, st, nok, nout, hist, tmp) &&
          plot_start(&e, tmp, nthreads, &figs);
-    ok = ok && write_failures(&e, status, tmp) && write_final(&e, &gf, status, fin, 1, tmp) &&
+    ok = ok && write_failures(&e, status, tmp) && (!e.write_final || write_final(&e, &gf, status, fin, 1, tmp)) &&
          (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);

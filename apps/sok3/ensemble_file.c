@@ -54,7 +54,7 @@ static int parse_ensemble(char *text, const char *path, ensemble *e, char *messa
 {
     static const char *const keys[] = {"format", "name", "description", "samples", "seed", "dynamics", "attitude",
                                        "every", "quantities", "target", "percentiles", "write_samples",
-                                       "samples_format"};
+                                       "samples_format", "write_final"};
     enum { NK = sizeof keys / sizeof keys[0] };
     int seen[NK + NCOMP] = {0}, line = 0;
     const char *why = NULL, *key = "";
@@ -132,6 +132,9 @@ static int parse_ensemble(char *text, const char *path, ensemble *e, char *messa
 #ifndef SOK3_HAVE_HDF5
             if (e->hdf5) why = "hdf5: this sok3 was built without HDF5 (Debian: libhdf5-dev)";
 #endif
+        } else if (k == 13) {
+            if (strcmp(v, "0") && strcmp(v, "1")) why = "expected 0 or 1";
+            e->write_final = v[0] == '1';
         }
     }
     for (int k = 0; k < NK + NCOMP && !why; ++k)

@@ -38,6 +38,7 @@ typedef struct ensemble {
     int np;
     double pct[MAXPCT];
     int write_samples, hdf5; /* samples.csv and states.csv, or samples.h5 */
+    int write_final;         /* final.csv */
 } ensemble;
 
 /* Reads the whole resolved text (cut up in place) into *e: the base scene (resolved_scene_parse),
