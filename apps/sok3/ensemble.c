@@ -767,15 +767,26 @@ static int write_statistics(const ensemble *e, const double *st, long long nok, 
     return close_out(f, path);
 }
 
-static int write_failures(const ensemble *e, const int *status, const char *dir)
+/* The samples left out, by reason (count[0]: those that succeeded), over the chunks every rank holds,
+ * added (collective). A reason past NWHY is counted as failed, not by name. */
+enum { NWHY = WHY_STEP0 + 16 };
+static void count_failures(const ensemble *e, const par_geom *g, const held *h, long long *count)
+{
+    const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
+    memset(count, 0, (NWHY + 1) * sizeof *count);
+    for (long long c = 0; c < nchunks; ++c)
+        for (long long j = 0; h->cs[c] && j < geom_n(g, c); ++j) {
+            const int w = h->cs[c][j];
+            ++count[w >= 0 && w < NWHY ? w : NWHY];
+        }
+    par_sum_ll(count, NWHY + 1);
+}
+
+static int write_failures(const long long *count, const char *dir)
 {
     char path[4096];
     FILE *f = open_out(dir, "failures.csv", path, sizeof path);
     if (!f) return 0;
-    enum { NWHY = WHY_STEP0 + 16 };
-    long long count[NWHY] = {0};
-    for (long long k = 0; k < e->samples; ++k)
-        if (status[k] > 0 && status[k] < NWHY) ++count[status[k]];
     fprintf(f, "reason,count\n");
     for (int w = 1; w < NWHY; ++w)
         if (count[w]) fprintf(f, "\"%s\",%lld\n", w < WHY_STEP0 ? why_text[w] : sok3_strerror(w - WHY_STEP0), count[w]);
@@ -1295,8 +1306,8 @@ static int par_root_signal(const par_root *p) { return p->sig; }
 /* A worker's checkpoint could not be written (once it has ended). */
 static int par_root_failed(const par_root *p) { return p->fail; }
 
-/* The next chunk received in full into status and into (per doubles a sample: chunk c's at
- * c chunk per): its index; -1 none yet (block = 0), -2 none to come (every worker has ended and
+/* The next chunk received in full into status (NULL: no statuses are sent) and into (per doubles
+ * a sample: chunk c's at c chunk per): its index; -1 none yet (block = 0), -2 none to come (every worker has ended and
  * every chunk has come). */
 static long long par_root_poll(par_root *p, const par_geom *g, int *status, double *into, size_t per, int block)
 {
@@ -1345,7 +1356,7 @@ static long long par_root_poll(par_root *p, const par_geom *g, int *status, doub
         }
         const long long k0 = c * g->chunk, n = geom_n(g, c);
         p->slot_c[s] = c, p->left[s] = 2;
-        MPI_Irecv(status + k0, (int)n, MPI_INT, w, TAG_ST, MPI_COMM_WORLD, &p->req[p->size + 2 * s]);
+        MPI_Irecv(status ? status + k0 : NULL, status ? (int)n : 0, MPI_INT, w, TAG_ST, MPI_COMM_WORLD, &p->req[p->size + 2 * s]);
         MPI_Irecv(per ? into + (size_t)k0 * per : NULL, (int)((size_t)n * per), MPI_DOUBLE, w, TAG_V, MPI_COMM_WORLD,
                   &p->req[p->size + 2 * s + 1]);
         MPI_Irecv(p->head[w], 3, MPI_LONG_LONG, w, TAG_HEAD, MPI_COMM_WORLD, &p->req[w]);
@@ -1388,15 +1399,15 @@ static int par_worker_stopped(par_worker *p)
     return p->got_ctrl;
 }
 
-/* Send chunk c's statuses st and its values v (count doubles; they stay as they are until the end)
- * without waiting, once the chunk sent PAR_RING chunks ago has left. */
+/* Send chunk c's statuses st (NULL: none) and its values v (count doubles; they stay as they are
+ * until the end) without waiting, once the chunk sent PAR_RING chunks ago has left. */
 static void par_worker_send(par_worker *p, const par_geom *g, long long c, const int *st, const double *v, size_t count)
 {
     const int s = p->next;
     MPI_Waitall(3, p->req[s], MPI_STATUSES_IGNORE);
     p->head[s][0] = c, p->head[s][1] = 0, p->head[s][2] = 0;
     MPI_Isend(p->head[s], 3, MPI_LONG_LONG, 0, TAG_HEAD, MPI_COMM_WORLD, &p->req[s][0]);
-    MPI_Isend(st, (int)geom_n(g, c), MPI_INT, 0, TAG_ST, MPI_COMM_WORLD, &p->req[s][1]);
+    MPI_Isend(st, st ? (int)geom_n(g, c) : 0, MPI_INT, 0, TAG_ST, MPI_COMM_WORLD, &p->req[s][1]);
     MPI_Isend(v, (int)count, MPI_DOUBLE, 0, TAG_V, MPI_COMM_WORLD, &p->req[s][2]);
     p->next = (s + 1) % PAR_RING;
     for (int r = 0; r < PAR_RING; ++r) { /* progress on the sends in flight */
@@ -1803,6 +1814,7 @@ static int ensemble_run(int argc, char **argv)
     long long own = 0; /* the samples of this rank's chunks */
     for (long long c = rank; c < nchunks; c += size) own += e.samples - c * chunk < chunk ? e.samples - c * chunk : chunk;
     int global = rank == 0 && (size == 1 || e.write_samples); /* rank 0 keeps every value (not with them on disk) */
+    const int per_sample = e.write_samples || e.write_final; /* rank 0 keeps every status (the per-sample files) */
     if (size > 1 && (double)(chunk < e.samples ? chunk : e.samples) * (double)stride > 2147483647.0) {
         if (rank == 0)
             fprintf(stderr, "sok3 ensemble: --chunk %lld: a chunk of %lld values is more than one MPI message holds (2^31 - 1): "
@@ -1830,9 +1842,9 @@ static int ensemble_run(int argc, char **argv)
         const double v = mine * (double)stride * sizeof(double);
         const double stats = stat_group_size(own, stride, nthreads, e.np, limit) * stat_column_bytes(own, e.np);
         const double stage = (double)STAGE_SAMPLES * (double)stride * sizeof(double);
-        const double root = rank == 0 ? n * (sizeof(int) + (e.write_final ? (double)nq * sizeof(double) : 0)) : 0;
+        const double root = rank == 0 && per_sample ? n * (sizeof(int) + (e.write_final ? (double)nq * sizeof(double) : 0)) : 0;
         const double one = (double)(chunk < e.samples ? chunk : e.samples) * (double)stride * sizeof(double);
-        const double rest = (rank ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage;
+        const double rest = (rank || !per_sample ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage;
         need_memory = v + rest + (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
         need_disk = rest + DISK_RING * one + stat_group_size(own, stride, nthreads, e.np, limit) * one / (double)stride;
         disk = need_memory > limit && !e.write_samples && need_disk <= limit;
@@ -1854,14 +1866,14 @@ static int ensemble_run(int argc, char **argv)
     int **cs = NULL;
     double **cv = NULL;
     if (!setup) {
-        status = rank == 0 ? malloc((size_t)e.samples * sizeof *status) : NULL;
-        mystatus = rank == 0 ? status : malloc((size_t)own * sizeof *mystatus + 1);
+        status = rank == 0 && per_sample ? malloc((size_t)e.samples * sizeof *status) : NULL;
+        mystatus = status ? status : malloc((size_t)own * sizeof *mystatus + 1);
         const long long one = chunk < e.samples ? chunk : e.samples;
         vals = malloc((size_t)(disk ? DISK_RING * one : global ? e.samples : own) * stride * sizeof *vals + 1);
         fin = rank == 0 && e.write_final ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
         cs = calloc((size_t)nchunks, sizeof *cs);
         cv = calloc((size_t)nchunks, sizeof *cv);
-        if (!mystatus || !vals || (rank == 0 && (!status || (e.write_final && !fin))) || !cs || !cv) {
+        if (!mystatus || !vals || (rank == 0 && per_sample && (!status || (e.write_final && !fin))) || !cs || !cv) {
             fprintf(stderr, "sok3 ensemble: out of memory for %lld samples\n", e.samples);
             setup = 1;
         }
@@ -1870,7 +1882,7 @@ static int ensemble_run(int argc, char **argv)
      * value, else (and a worker's) one after another */
     for (long long c = rank, k = 0; !setup && c < nchunks; c += size) {
         const long long k0 = c * chunk, at = global ? k0 : k;
-        cs[c] = rank == 0 ? status + k0 : mystatus + k;
+        cs[c] = status ? status + k0 : mystatus + k;
         cv[c] = disk ? NULL : vals + (size_t)at * stride; /* (on disk: a ring slot while it is computed) */
         k += e.samples - k0 < chunk ? e.samples - k0 : chunk;
     }
@@ -1908,17 +1920,19 @@ static int ensemble_run(int argc, char **argv)
     /* the chunks done before: rank 0 reads every one (statuses and final values; every value when it
      * keeps them, and its own chunks' into place), known then to every rank, which reads its own */
     int *done = calloc((size_t)nchunks, sizeof *done);
-    double *one = rank == 0 && !global ? malloc((size_t)(chunk < e.samples ? chunk : e.samples) * stride * sizeof *one) : NULL;
-    int bad = !done || (rank == 0 && !global && !one);
+    const long long one_n = chunk < e.samples ? chunk : e.samples;
+    double *one = rank == 0 && !global ? malloc((size_t)one_n * stride * sizeof *one) : NULL;
+    int *onest = rank == 0 && !status ? malloc((size_t)one_n * sizeof *onest) : NULL;
+    int bad = !done || (rank == 0 && ((!global && !one) || (!status && !onest)));
     for (long long c = 0; rank == 0 && !bad && c < nchunks; ++c) {
         const long long k0 = c * chunk, n = geom_n(&g, c);
         double *to = global ? vals + (size_t)k0 * stride : cv[c] ? cv[c] : one;
-        const int got = chunk_read(cp, c, n, nout, e.nq, status + k0, to);
+        const int got = chunk_read(cp, c, n, nout, e.nq, status ? status + k0 : cs[c] ? cs[c] : onest, to);
         if (got < 0) bad = 1;
         else if ((done[c] = got) && fin)
             memcpy(fin + (size_t)k0 * nq, to + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
     }
-    free(one);
+    free(one), free(onest);
     par_bcast(&bad, 1);
     for (long long c = 0; !bad && c < nchunks; c += 1 << 20) {
         const long long m = nchunks - c < (1 << 20) ? nchunks - c : 1 << 20;
@@ -1985,7 +1999,7 @@ static int ensemble_run(int argc, char **argv)
             if (disk && pend >= 0) cv[pend] = NULL; /* kept on disk now */
             const double *tail = cv[c] + (stride - nq) * (size_t)n; /* the final values: the last nq columns */
             if (rank == 0 && fin) memcpy(fin + (size_t)k0 * nq, tail, (size_t)n * nq * sizeof *fin);
-            else if (rank) par_worker_send(&pw, &g, c, cs[c], e.write_samples ? cv[c] : tail, (size_t)n * per);
+            else if (rank) par_worker_send(&pw, &g, c, per_sample ? cs[c] : NULL, e.write_samples ? cv[c] : tail, (size_t)n * per);
             pend = c;
             ++computed;
             do c += size;
@@ -2049,11 +2063,12 @@ static int ensemble_run(int argc, char **argv)
         fprintf(stderr, "sok3 ensemble: out of memory for the statistics\n");
         ok = 0;
     }
-    long long nok = 0, hist[NQ][HIST_BINS];
+    long long nok = 0, hist[NQ][HIST_BINS], why[NWHY + 1];
     const held here = {cs, cv, disk ? cp : NULL};
     if (ok && !stop && !(compute_statistics(&e, &g, &here, nout, nthreads, limit, st, &nok) &&
                          count_hist(&e, &g, &here, nout, st, nok, hist)))
         ok = 0;
+    if (ok && !stop) count_failures(&e, &g, &here, why);
     if (!ok || stop || rank) {
         free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
         if (stop && rank == 0)
@@ -2062,7 +2077,7 @@ static int ensemble_run(int argc, char **argv)
         return stop ? 128 + stop : ok ? 0 : 1;
     }
     long long failed = 0;
-    for (long long k = 0; k < e.samples; ++k) failed += status[k] != WHY_OK;
+    for (int w = 1; w <= NWHY; ++w) failed += why[w];
     /* the output transaction: a temporary folder in DIR, its files renamed into DIR */
     snprintf(tmp, sizeof tmp, "%s/.tmp-XXXXXX", dir);
     ok = mkdtemp(tmp) != NULL;
@@ -2085,7 +2100,7 @@ static int ensemble_run(int argc, char **argv)
     plot_run figs = {0};
     ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, st, nok, nout, hist, tmp) &&
          plot_start(&e, tmp, nthreads, &figs);
-    ok = ok && write_failures(&e, status, tmp) && (!e.write_final || write_final(&e, &gf, status, fin, 1, tmp)) &&
+    ok = ok && write_failures(why, tmp) && (!e.write_final || write_final(&e, &gf, status, fin, 1, tmp)) &&
          (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
