@@ -585,9 +585,15 @@ static void same_files(const char *a_dir, const char *b_dir, int samples, const 
  * the ranks from the values they hold, and the other files are those of a run that writes it. */
 Test(ensemble, without_final_csv_the_other_files_are_the_same, .init = workdir_make, .fini = workdir_remove)
 {
-    char text[4096];
+    char text[4096], *gains;
     snprintf(text, sizeof text, "%s", dispersion);
     strcpy(strstr(text, "samples = true\n"), "samples = false\n");
+    /* blowing-up bodies: failures.csv has counts, counted by the ranks */
+    gains = strstr(text, "gains = ");
+    const char *rest = strchr(gains, '\n');
+    char tail[2048];
+    snprintf(tail, sizeof tail, "%s", rest);
+    snprintf(gains, sizeof text - (size_t)(gains - text), "%s%s", blowup_gains, tail);
     ensemble_file("with.toml", 500, text);
     strcat(text, "final = false\n");
     ensemble_file("without.toml", 500, text);
@@ -605,6 +611,9 @@ Test(ensemble, without_final_csv_the_other_files_are_the_same, .init = workdir_m
     }
     snprintf(path, sizeof path, "%s/final.csv", without);
     cr_expect_neq(access(path, F_OK), 0, "final.csv written with output.final = false");
+    char *fails = out_file(without, "failures.csv");
+    cr_expect(strstr(fails, "\n\"") != NULL, "no failure counted: %s", fails);
+    free(fails);
 #ifdef SOK3_MPIEXEC
     char in[PROC_PATH_LEN], np2[PROC_PATH_LEN];
     workdir_path(in, "without.toml");
