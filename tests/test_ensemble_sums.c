@@ -122,8 +122,14 @@ Test(exact_sums, any_grouping_merges_into_the_same_bits)
     exact_sums_init(&whole), exact_sums_add(&whole, x, N, scratch());
     const size_t cut[4] = {0, 17, 2000, N};
     for (int p = 0; p < 3; ++p) exact_sums_init(&part[p]), exact_sums_add(&part[p], x + cut[p], cut[p + 1] - cut[p], scratch());
+    /* settled parts added member by member, as MPI_SUM over MPI_INT64_T adds them (sok3 ensemble's
+     * reduction over the ranks), in two orders */
     exact_sums_init(&merged), exact_sums_init(&reversed);
-    for (int p = 0; p < 3; ++p) exact_sums_merge(&merged, &part[p]), exact_sums_merge(&reversed, &part[2 - p]);
+    int64_t *mw = (int64_t *)(void *)&merged, *rw = (int64_t *)(void *)&reversed;
+    for (int p = 0; p < 3; ++p) exact_sums_settle(&part[p]);
+    for (int p = 0; p < 3; ++p)
+        for (size_t i = 0; i < sizeof merged / sizeof(int64_t); ++i)
+            mw[i] += ((const int64_t *)(const void *)&part[p])[i], rw[i] += ((const int64_t *)(const void *)&part[2 - p])[i];
     double m[3], sd[3];
     exact_sums_result(&whole, &m[0], &sd[0]);
     exact_sums_result(&merged, &m[1], &sd[1]);

@@ -445,11 +445,11 @@ typedef struct sel_col {
     uint64_t got[SEL_PARTS];
 } sel_col;
 
-/* The row of statistics of offset o (output j, quantity i at o = j nq + i): row i nout + j, quantity
- * by quantity as statistics.csv has them. */
-static double *stat_row(const ensemble *e, double *st, long nout, size_t o)
+/* Where the row of statistics of offset o (output j, quantity i at o = j nq + i) starts: row
+ * i nout + j, quantity by quantity as statistics.csv has them. */
+static size_t stat_row(const ensemble *e, long nout, size_t o)
 {
-    return st + (o % (size_t)e->nq * (size_t)nout + o / (size_t)e->nq) * (size_t)(4 + e->np);
+    return (o % (size_t)e->nq * (size_t)nout + o / (size_t)e->nq) * (size_t)(4 + e->np);
 }
 
 /* The values src[j] of the samples that succeeded (sc[j] == WHY_OK, j < nc) into to, added to s
@@ -547,7 +547,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     par_minmax_u64(lo, hi, ng);
     for (int b = 0; b < ng; ++b) {
         col[b].part[0].lo = lo[b], col[b].part[0].hi = hi[b];
-        double *row = stat_row(e, st, nout, o0 + (size_t)b);
+        double *row = st + stat_row(e, nout, o0 + (size_t)b);
         exact_sums_result(&sums[b], &row[0], &row[1]);
         row[2] = dval(lo[b]), row[3 + e->np] = dval(hi[b]);
     }
@@ -655,7 +655,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         }
     }
     for (int b = 0; b < ng; ++b) {
-        double *row = stat_row(e, st, nout, o0 + (size_t)b);
+        double *row = st + stat_row(e, nout, o0 + (size_t)b);
         for (int p = 0; p < e->np; ++p) {
             const double hh = (double)(n - 1) * e->pct[p] / 100;
             const double a = dval(col[b].got[2 * p]), c = dval(col[b].got[2 * p + 1]);
@@ -1006,7 +1006,7 @@ static int write_final(const ensemble *e, const par_geom *g, const int *status, 
 enum { HIST_BINS = 40 };
 static void hist_range(const ensemble *e, const double *st, long nout, int i, double *lo, double *w)
 {
-    const double *row = stat_row(e, (double *)st, nout, (size_t)(nout - 1) * (size_t)e->nq + (size_t)i);
+    const double *row = st + stat_row(e, nout, (size_t)(nout - 1) * (size_t)e->nq + (size_t)i);
     const double hi = row[3 + e->np];
     *lo = row[2];
     *w = hi > *lo ? (hi - *lo) / HIST_BINS : 1;
@@ -1836,7 +1836,6 @@ static int ensemble_run(int argc, char **argv)
     int setup = 0, disk = 0;
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
     const double limit = memory ? memory : pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page : 2147483648.0;
-    double need_memory = 0, need_disk = 0;
     {
         const double n = (double)e.samples, mine = global ? n : (double)own;
         const double v = mine * (double)stride * sizeof(double);
@@ -1845,8 +1844,8 @@ static int ensemble_run(int argc, char **argv)
         const double root = rank == 0 && per_sample ? n * (sizeof(int) + (e.write_final ? (double)nq * sizeof(double) : 0)) : 0;
         const double one = (double)(chunk < e.samples ? chunk : e.samples) * (double)stride * sizeof(double);
         const double rest = (rank || !per_sample ? (double)own * sizeof(int) : 0) + root + stats + nthreads * stage;
-        need_memory = v + rest + (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
-        need_disk = rest + DISK_RING * one + stat_group_size(own, stride, nthreads, e.np, limit) * one / (double)stride;
+        const double need_memory = v + rest + (rank == 0 && e.write_samples && e.hdf5 ? v + n * 13 * sizeof(double) : 0);
+        const double need_disk = rest + DISK_RING * one + stat_group_size(own, stride, nthreads, e.np, limit) * one / (double)stride;
         disk = need_memory > limit && !e.write_samples && need_disk <= limit;
         if (disk) global = 0;
         if (need_memory > limit && !disk) {

@@ -171,17 +171,6 @@ void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch
     s->n += (int64_t)n;
 }
 
-void exact_sums_merge(exact_sums *to, const exact_sums *from)
-{
-    exact_sums f = *from;
-    exact_sums_settle(to);
-    exact_sums_settle(&f);
-    for (int i = 0; i < EXACT_SUMS_D1; ++i) to->s1[i] += f.s1[i];
-    for (int i = 0; i < EXACT_SUMS_D2; ++i) to->s2[i] += f.s2[i];
-    to->n += f.n, to->inf_pos += f.inf_pos, to->inf_neg += f.inf_neg, to->nan += f.nan;
-    to->pending = 1; /* (sums of two settled digits: settled again at the next add or result) */
-}
-
 /* |d| as a big integer (digits settled by carry first) into out[0 .. nd-1]; 1 if d < 0. */
 static int magnitude(const int64_t *d, int nd, uint32_t *out)
 {

@@ -47,9 +47,6 @@ void exact_sums_init(exact_sums *s);
 /* Add x[0 .. n-1]. */
 void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch *w);
 
-/* to += from (exact). */
-void exact_sums_merge(exact_sums *to, const exact_sums *from);
-
 /* The carries propagated: every digit but the last in [0, 2^32), pending 0. */
 void exact_sums_settle(exact_sums *s);
 
