@@ -719,11 +719,14 @@ int SOK3_F(sok3_attitude_walk)(const SOK3_F(sok3_attitude_method) *am, const SOK
 
 /* The Magnus orbits of the lanes side by side (lane-minor), gathered from each lane's workspace
  * when it continues one: m, mc, alpha, gamma, delta, |b| on the axes o, p, q, A, B, exact_tol, the
- * axes, and sn/cn/dn of the nodes' offsets. A lane not gathered holds harmless values (1, 0). */
+ * axes, and sn/cn/dn of the nodes' offsets. A lane not gathered holds harmless values (1, 0).
+ * uniform: every gathered lane has the same axes (an ensemble's usual case), uo, uq, up: theirs;
+ * then Pi's components are read and stored without a select (magnus_nodes_). */
 typedef struct SOK3_F(magnus_lanes_) {
     SOK3_R m[BL_], mc[BL_], al[BL_], ga[BL_], de[BL_], ib[3][BL_], ia[3][BL_], A[BL_], B[BL_], tol[BL_];
     int o[BL_], p[BL_], q[BL_];
     SOK3_R node[3][3][BL_];
+    int uniform, uo, uq, up;
 } SOK3_F(magnus_lanes_);
 
 static void SOK3_F(magnus_gather_)(SOK3_F(magnus_lanes_) * g, int l, const SOK3_F(sok3_attitude_workspace) * w)
@@ -750,101 +753,180 @@ static void SOK3_F(magnus_gather_)(SOK3_F(magnus_lanes_) * g, int l, const SOK3_
         for (int j = 0; j < 3; ++j) g->node[i][j][l] = w ? w->exact_node[i][j] : (j == 0 ? 0 : 1);
 }
 
-/* The vector kernels of a batch step (GCC vectorises the lane loops: selects, no branches; one
- * clone per vector width): the same expressions as magnus_core_'s, lane by lane, so the same bits. */
+/* g->uniform and its axes, over the lanes that continue an orbit (cont[l]) */
+static void SOK3_F(magnus_axes_)(SOK3_F(magnus_lanes_) * g, const int *cont)
+{
+    g->uniform = 1, g->uo = 0, g->uq = 2, g->up = 1;
+    int first = 1;
+    for (int l = 0; l < BL_; ++l) {
+        if (!cont[l]) continue;
+        if (first) g->uo = g->o[l], g->uq = g->q[l], g->up = g->p[l], first = 0;
+        else if (g->o[l] != g->uo || g->q[l] != g->uq) g->uniform = 0;
+    }
+}
+
+/* The vector kernels of a batch walk (GCC vectorises the lane loops: selects, no branches; one
+ * clone per vector width): the same expressions as magnus_core_'s, lane by lane, so the same bits.
+ * They run over a block of up to MB_ steps at once: the nodes, Omega and theta of one step do not
+ * depend on the attitude, so a block's steps are independent work for the processor (one step's
+ * chain of divisions and square roots alone leaves it waiting); only q (x) r is a chain. */
+#undef MB_
+#define MB_ 16
 
 /* Pi at the nodes 0 .. nodes-1 of lane l (p[i][j][l]) from its sn, cn, dn at Pi_n (at[][l]). */
 SOK3_LANE_INLINE void SOK3_F(magnus_node_lane_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes, int l,
-                                                const SOK3_R (*restrict at)[BL_], SOK3_R (*restrict p)[3][BL_])
+                                                const SOK3_R (*restrict at)[BL_], SOK3_R (*restrict p)[3][BL_],
+                                                const int uniform)
 {
     for (int i = 0; i < nodes; ++i) {
         SOK3_R s = at[0][l], c = at[1][l], d = at[2][l];
         SOK3_F(exact_add_lane_)(g->m[l], g->mc[l], g->node[i][0][l], g->node[i][1][l], g->node[i][2][l], &s, &c, &d);
         const SOK3_R po = g->al[l] * s, pq = g->ga[l] * c, pp = g->de[l] * d;
-        for (int j = 0; j < 3; ++j) p[i][j][l] = g->o[l] == j ? po : g->q[l] == j ? pq : pp;
+        if (uniform) { /* in the orbit's order o, q, p (magnus_nodes_loop_ moves the rows) */
+            p[i][0][l] = po;
+            p[i][1][l] = pq;
+            p[i][2][l] = pp;
+        } else {
+            for (int j = 0; j < 3; ++j) p[i][j][l] = g->o[l] == j ? po : g->q[l] == j ? pq : pp;
+        }
     }
 }
 
-/* Whether Pi_n (pi[i][l]) continues each lane's orbit (on[l]), and Pi at the nodes (p[i][j][l]). */
-SOK3_BATCH_CLONES static void SOK3_F(magnus_nodes_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes,
-                                                const SOK3_R (*restrict pi)[BL_], SOK3_R (*restrict p)[3][BL_],
-                                                int *restrict on)
+/* magnus_nodes_'s loop, for one way of reading and writing Pi (uniform: a constant, so that each
+ * way is its own loop) */
+SOK3_LANE_INLINE void SOK3_F(magnus_nodes_loop_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes, int kb,
+                                                 const SOK3_R (*restrict pi)[3][BL_], SOK3_R (*restrict p)[3][3][BL_],
+                                                 int (*restrict on)[BL_], const int uniform)
 {
-    SOK3_R at[3][BL_];
-    for (int l = 0; l < BL_; ++l) {
-        const int o = g->o[l], pa = g->p[l], qa = g->q[l];
-        const SOK3_R x0 = pi[0][l], x1 = pi[1][l], x2 = pi[2][l]; /* loaded, then selected */
-        const SOK3_R po = o == 0 ? x0 : o == 1 ? x1 : x2;
-        const SOK3_R pp = pa == 0 ? x0 : pa == 1 ? x1 : x2;
-        const SOK3_R pq = qa == 0 ? x0 : qa == 1 ? x1 : x2;
-        SOK3_R v[3];
-        const SOK3_R ib[3] = {g->ib[0][l], g->ib[1][l], g->ib[2][l]}, ia[3] = {g->ia[0][l], g->ia[1][l], g->ia[2][l]};
-        on[l] = SOK3_F(on_orbit_lane_)(po, pp, pq, ib, g->A[l], g->B[l], g->tol[l], ia, v);
-        at[0][l] = v[0];
-        at[1][l] = v[1];
-        at[2][l] = v[2];
-    }
-    /* the nodes in one loop (their chains of division and square root overlap): 2 or 3 */
-    if (nodes == 2)
-        for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 2, l, (const SOK3_R(*)[BL_])at, p);
-    else
-        for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 3, l, (const SOK3_R(*)[BL_])at, p);
-}
-
-/* theta from Omega at the nodes, and the quaternion of exp(hat(theta)) by the Taylor branch; big[l]
- * says the lane's h^2 is past it (the caller then takes sok3_quat_from_rotvec's other branch). */
-SOK3_BATCH_CLONES static void SOK3_F(magnus_theta_lanes_)(int six, SOK3_R dt, const SOK3_R (*restrict om)[3][BL_],
-                                                      SOK3_R (*restrict th)[BL_], SOK3_R (*restrict r)[BL_],
-                                                      int *restrict big)
-{
-    SOK3_R tt[3][BL_];
-    if (six) /* two loops: no branch inside */
+    for (int k = 0; k < kb; ++k) {
+        SOK3_R at[3][BL_];
+        SOK3_LANES
         for (int l = 0; l < BL_; ++l) {
-            SOK3_R w[3][3], t[3];
-            for (int i = 0; i < 3; ++i)
-                for (int j = 0; j < 3; ++j) w[i][j] = om[i][j][l];
-            SOK3_F(magnus6_theta_)(dt, (const SOK3_R(*)[3])w, t);
-            for (int j = 0; j < 3; ++j) tt[j][l] = t[j];
+            const int o = g->o[l], pa = g->p[l], qa = g->q[l];
+            const SOK3_R x0 = pi[k][0][l], x1 = pi[k][1][l], x2 = pi[k][2][l]; /* loaded, then selected */
+            const SOK3_R po = uniform ? pi[k][g->uo][l] : o == 0 ? x0 : o == 1 ? x1 : x2;
+            const SOK3_R pp = uniform ? pi[k][g->up][l] : pa == 0 ? x0 : pa == 1 ? x1 : x2;
+            const SOK3_R pq = uniform ? pi[k][g->uq][l] : qa == 0 ? x0 : qa == 1 ? x1 : x2;
+            SOK3_R v[3];
+            const SOK3_R ib[3] = {g->ib[0][l], g->ib[1][l], g->ib[2][l]}, ia[3] = {g->ia[0][l], g->ia[1][l], g->ia[2][l]};
+            on[k][l] = SOK3_F(on_orbit_lane_)(po, pp, pq, ib, g->A[l], g->B[l], g->tol[l], ia, v);
+            at[0][l] = v[0];
+            at[1][l] = v[1];
+            at[2][l] = v[2];
         }
-    else
-        for (int l = 0; l < BL_; ++l) {
-            SOK3_R w[3][3], t[3];
-            for (int i = 0; i < 2; ++i)
-                for (int j = 0; j < 3; ++j) w[i][j] = om[i][j][l];
-            w[2][0] = w[2][1] = w[2][2] = 0; /* not read */
-            SOK3_F(magnus4_theta_)(dt, (const SOK3_R(*)[3])w, t);
-            for (int j = 0; j < 3; ++j) tt[j][l] = t[j];
-        }
-    for (int l = 0; l < BL_; ++l) {
-        SOK3_R c, sinc;
-        const SOK3_R t[3] = {tt[0][l], tt[1][l], tt[2][l]};
-        const SOK3_R h2 = SOK3_F(dot3)(t, t) / 4;
-        SOK3_F(rotvec_taylor_)(h2, &c, &sinc);
-        const SOK3_R f = sinc / 2;
-        for (int j = 0; j < 3; ++j) {
-            th[j][l] = t[j];
-            r[j][l] = f * t[j];
-        }
-        r[3][l] = c;
-        big[l] = !(h2 <= ROTVEC_TAYLOR_H2);
+        /* the nodes in one loop (their chains of division and square root overlap): 2 or 3. With
+         * uniform axes, Pi's rows in the orbit's order, then moved whole to theirs: stores to rows
+         * chosen at run time inside the lane loop keep GCC from vectorising it */
+        SOK3_R cn[3][3][BL_];
+        SOK3_R(*to)[3][BL_] = uniform ? cn : p[k];
+        if (nodes == 2)
+            SOK3_LANES
+            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 2, l, (const SOK3_R(*)[BL_])at, to, uniform);
+        else
+            SOK3_LANES
+            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 3, l, (const SOK3_R(*)[BL_])at, to, uniform);
+        if (uniform)
+            for (int i = 0; i < nodes; ++i) {
+                memcpy(p[k][i][g->uo], cn[i][0], sizeof cn[i][0]);
+                memcpy(p[k][i][g->uq], cn[i][1], sizeof cn[i][1]);
+                memcpy(p[k][i][g->up], cn[i][2], sizeof cn[i][2]);
+            }
     }
 }
 
-/* q <- q (x) r and its MRP where mask[l] and the product is finite; ok[l] says it was. */
-SOK3_BATCH_CLONES static void SOK3_F(magnus_turn_)(const SOK3_R (*restrict r)[BL_], const int *restrict mask,
-                                               SOK3_R (*restrict q)[BL_], SOK3_R (*restrict s)[BL_], int *restrict ok)
+/* For steps k < kb: whether Pi_k (pi[k][i][l]) continues each lane's orbit (on[k][l]), and Pi at
+ * the step's nodes (p[k][i][j][l]). */
+SOK3_BATCH_CLONES static void SOK3_F(magnus_nodes_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes, int kb,
+                                                    const SOK3_R (*restrict pi)[3][BL_], SOK3_R (*restrict p)[3][3][BL_],
+                                                    int (*restrict on)[BL_])
 {
-    for (int l = 0; l < BL_; ++l) {
-        const SOK3_R a[4] = {q[0][l], q[1][l], q[2][l], q[3][l]}, b[4] = {r[0][l], r[1][l], r[2][l], r[3][l]};
-        SOK3_R n[4], m[3];
-        SOK3_F(quat_mul_)(a, b, n);
-        SOK3_F(mrp_from_quat_)(n, m);
-        const int fine = FINITE(n[0]) & FINITE(n[1]) & FINITE(n[2]) & FINITE(n[3]);
-        const int take = mask[l] & fine;
-        ok[l] = fine;
-        for (int i = 0; i < 4; ++i) q[i][l] = take ? n[i] : q[i][l];
-        for (int i = 0; i < 3; ++i) s[i][l] = take ? m[i] : s[i][l];
+    if (g->uniform) SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 1);
+    else SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 0);
+}
+
+/* For steps k < kb: theta from Omega at the nodes, and the quaternion r of exp(hat(theta)) by the
+ * Taylor branch; big[k][l] says the lane's h^2 is past it (the caller then takes
+ * sok3_quat_from_rotvec's other branch). */
+SOK3_BATCH_CLONES static void SOK3_F(magnus_theta_lanes_)(int six, SOK3_R dt, int kb,
+                                                          const SOK3_R (*restrict om)[3][3][BL_],
+                                                          SOK3_R (*restrict th)[3][BL_], SOK3_R (*restrict r)[4][BL_],
+                                                          int (*restrict big)[BL_])
+{
+    for (int k = 0; k < kb; ++k) {
+        SOK3_R tt[3][BL_];
+        if (six) /* two loops: no branch inside */
+            SOK3_LANES
+            for (int l = 0; l < BL_; ++l) {
+                SOK3_R w[3][3], t[3];
+                for (int i = 0; i < 3; ++i)
+                    for (int j = 0; j < 3; ++j) w[i][j] = om[k][i][j][l];
+                SOK3_F(magnus6_theta_)(dt, (const SOK3_R(*)[3])w, t);
+                for (int j = 0; j < 3; ++j) tt[j][l] = t[j];
+            }
+        else
+            SOK3_LANES
+            for (int l = 0; l < BL_; ++l) {
+                SOK3_R w[3][3], t[3];
+                for (int i = 0; i < 2; ++i)
+                    for (int j = 0; j < 3; ++j) w[i][j] = om[k][i][j][l];
+                w[2][0] = w[2][1] = w[2][2] = 0; /* not read */
+                SOK3_F(magnus4_theta_)(dt, (const SOK3_R(*)[3])w, t);
+                for (int j = 0; j < 3; ++j) tt[j][l] = t[j];
+            }
+        SOK3_LANES
+        for (int l = 0; l < BL_; ++l) {
+            SOK3_R c, sinc;
+            const SOK3_R t[3] = {tt[0][l], tt[1][l], tt[2][l]};
+            const SOK3_R h2 = SOK3_F(dot3)(t, t) / 4;
+            SOK3_F(rotvec_taylor_)(h2, &c, &sinc);
+            const SOK3_R f = sinc / 2;
+            for (int j = 0; j < 3; ++j) {
+                th[k][j][l] = t[j];
+                r[k][j][l] = f * t[j];
+            }
+            r[k][3][l] = c;
+            big[k][l] = !(h2 <= ROTVEC_TAYLOR_H2);
+        }
     }
+}
+
+/* Steps k = 0, 1, .. < kb of q <- q (x) r[k] on the lanes fast[k][l] (1, else 0: reals, so that
+ * the selects are vector blends) while every lane is fast or stopped (stop[l]) and every fast
+ * lane's product is finite; q[k] of the output rows (qo, unless NULL): the lane's q, NaN for a
+ * stopped lane; n[l] counts the lane's steps. Returns the steps done: step k = the return value, if
+ * < kb, is the caller's (a lane off the vectors, or a product not finite), untouched. q's MRP is not
+ * formed here: it is a function of q alone (commit_q_), made when the lane leaves the vectors. */
+SOK3_BATCH_CLONES static long SOK3_F(magnus_turns_)(const SOK3_R (*restrict r)[4][BL_], const SOK3_R (*restrict fast)[BL_],
+                                                    const int *restrict stop, long kb, SOK3_R (*restrict q)[BL_],
+                                                    SOK3_R (*restrict qo)[4][BL_], unsigned long *restrict n)
+{
+    const SOK3_R nan = (SOK3_R)NAN;
+    for (long k = 0; k < kb; ++k) {
+        SOK3_R nq[4][BL_], z[BL_];
+        SOK3_LANES
+        for (int l = 0; l < BL_; ++l) { /* the products, and x - x summed: 0 iff finite */
+            const SOK3_R a[4] = {q[0][l], q[1][l], q[2][l], q[3][l]};
+            const SOK3_R b[4] = {r[k][0][l], r[k][1][l], r[k][2][l], r[k][3][l]};
+            SOK3_R x[4];
+            SOK3_F(quat_mul_)(a, b, x);
+            z[l] = (x[0] - x[0]) + (x[1] - x[1]) + (x[2] - x[2]) + (x[3] - x[3]);
+            for (int i = 0; i < 4; ++i) nq[i][l] = x[i];
+        }
+        int go = 1;
+        SOK3_LANES
+        for (int l = 0; l < BL_; ++l) go &= fast[k][l] != 0 ? z[l] == 0 : stop[l];
+        if (!go) return k;
+        for (int i = 0; i < 4; ++i)
+            SOK3_LANES
+            for (int l = 0; l < BL_; ++l) q[i][l] = fast[k][l] != 0 ? nq[i][l] : q[i][l];
+        if (qo)
+            for (int i = 0; i < 4; ++i)
+                SOK3_LANES
+                for (int l = 0; l < BL_; ++l) qo[k][i][l] = fast[k][l] != 0 ? q[i][l] : nan;
+        SOK3_LANES
+        for (int l = 0; l < BL_; ++l) n[l] += fast[k][l] != 0;
+    }
+    return kb;
 }
 
 int SOK3_F(sok3_attitude_batch_init)(SOK3_F(sok3_attitude_batch) * b, const SOK3_F(sok3_attitude_method) * am,
@@ -880,7 +962,11 @@ static int SOK3_F(batch_continues_)(const SOK3_F(sok3_attitude_batch) * b, int l
 
 /* Each lane as sok3_attitude_walk: the steps it would take by magnus_core_ (a Magnus method whose
  * Pi_n continues the lane's orbit, after the walk's first step) on the vectors, the others by
- * am->step; a lane that fails stops there (its status), as the walk would. */
+ * am->step; a lane that fails stops there (its status), as the walk would. Block by block of MB_
+ * steps: the nodes, Omega and r of the lanes that continue an orbit (cont), then the products q (x)
+ * r while every lane is on the vectors or stopped, and a step with a lane off them lane by lane.
+ * A lane whose step by am->step sets up an orbit that it continues ends the block (its constants
+ * change); one that fails leaves the vectors. */
 int SOK3_F(sok3_attitude_batch_walk)(SOK3_F(sok3_attitude_batch) * b, SOK3_R dt, long nsteps,
                                      const SOK3_R (*pi)[3][BL_], SOK3_R (*q)[4][BL_])
 {
@@ -890,84 +976,114 @@ int SOK3_F(sok3_attitude_batch_walk)(SOK3_F(sok3_attitude_batch) * b, SOK3_R dt,
     const int six = magnus == SOK3_METHOD_MAGNUS6, nodes = six ? 3 : 2;
     const SOK3_R nan = (SOK3_R)NAN;
     SOK3_F(magnus_lanes_) g;
-    SOK3_R qs[4][BL_], ss[3][BL_], p[3][3][BL_], om[3][3][BL_], th[3][BL_], r[4][BL_];
-    int cont[BL_], on[BL_], fast[BL_], big[BL_], ok[BL_] = {0}, live[BL_];
-    unsigned long fast_steps[BL_];
+    SOK3_R qs[4][BL_], ss[3][BL_], p[MB_][3][3][BL_], om[MB_][3][3][BL_], th[MB_][3][BL_], r[MB_][4][BL_];
+    SOK3_R fast[MB_][BL_];
+    int cont[BL_], on[MB_][BL_], big[MB_][BL_], stop[BL_];
+    unsigned long fast_steps[BL_], made[BL_];
     memset(om, 0, sizeof om); /* the lanes off the vectors compute on zeros, not on indeterminate values */
+    memset(on, 0, sizeof on);
+    memset(big, 0, sizeof big);
     if (b->model) /* the parameter blocks as the systems hold them now */
         for (int l = 0; l < b->lanes; ++l) SOK3_F(sok3_batch_par_set)(b->model, &b->par[0][0], l, b->sys[l]->par);
     for (int l = 0; l < BL_; ++l) {
         cont[l] = SOK3_F(batch_continues_)(b, l, magnus, dt);
         SOK3_F(magnus_gather_)(&g, l, cont[l] ? &b->w[l] : NULL);
         fast_steps[l] = 0;
+        made[l] = 0; /* ss[][l] is the MRP of qs[][l] until a step on the vectors (then it is made
+                      * from qs when needed) */
         for (int i = 0; i < 4; ++i) qs[i][l] = b->st[l].q[i];
         for (int i = 0; i < 3; ++i) ss[i][l] = b->st[l].s[i];
     }
-    for (long k = 0; k < nsteps; ++k) {
-        int any = 0, all = 1;
-        for (int l = 0; l < BL_; ++l) {
-            fast[l] = k > 0 && cont[l];
-            any |= fast[l];
-        }
+    SOK3_F(magnus_axes_)(&g, cont);
+    for (long k = 0; k < nsteps;) {
+        const int kb = nsteps - k < MB_ ? (int)(nsteps - k) : MB_;
+        int any = 0;
+        for (int l = 0; l < BL_; ++l) any |= cont[l];
         if (any) {
-            SOK3_F(magnus_nodes_)(&g, nodes, pi[k], p, on);
-            for (int l = 0; l < BL_; ++l) {
-                fast[l] &= on[l];
-                all &= fast[l] | (b->status[l] != SOK3_OK);
-            }
+            SOK3_F(magnus_nodes_)(&g, nodes, kb, pi + k, p, on);
             if (b->model) /* the same operations as omega, lane by lane */
-                for (int i = 0; i < nodes; ++i) b->model->omega_batch(&b->par[0][0], &p[i][0][0], &om[i][0][0]);
+                for (int j = 0; j < kb; ++j)
+                    for (int i = 0; i < nodes; ++i) b->model->omega_batch(&b->par[0][0], &p[j][i][0][0], &om[j][i][0][0]);
             else
-                for (int l = 0; l < BL_; ++l) {
-                    if (!fast[l]) continue;
-                    const SOK3_SYSTEM *sys = b->sys[l];
-                    for (int i = 0; i < nodes; ++i) {
-                        SOK3_R pl[3] = {p[i][0][l], p[i][1][l], p[i][2][l]}, o[3];
-                        sys->model->omega(sys->par, pl, o);
-                        for (int j = 0; j < 3; ++j) om[i][j][l] = o[j];
+                for (int j = 0; j < kb; ++j)
+                    for (int l = 0; l < BL_; ++l) {
+                        if (!cont[l] || !on[j][l]) continue;
+                        const SOK3_SYSTEM *sys = b->sys[l];
+                        for (int i = 0; i < nodes; ++i) {
+                            SOK3_R pl[3] = {p[j][i][0][l], p[j][i][1][l], p[j][i][2][l]}, o[3];
+                            sys->model->omega(sys->par, pl, o);
+                            for (int c = 0; c < 3; ++c) om[j][i][c][l] = o[c];
+                        }
                     }
-                }
-            SOK3_F(magnus_theta_lanes_)(six, dt, (const SOK3_R(*)[3][BL_])om, th, r, big);
-            for (int l = 0; l < BL_; ++l)
-                if (fast[l] && big[l]) { /* past the Taylor branch: sin and cos */
-                    const SOK3_R t[3] = {th[0][l], th[1][l], th[2][l]};
+            SOK3_F(magnus_theta_lanes_)(six, dt, kb, (const SOK3_R(*)[3][3][BL_])om, th, r, big);
+        }
+        for (int j = 0; j < kb; ++j)
+            for (int l = 0; l < BL_; ++l) {
+                const int f = any & (k + j > 0) & cont[l] & on[j][l];
+                fast[j][l] = (SOK3_R)f;
+                if (f & big[j][l]) { /* past the Taylor branch: sin and cos */
+                    const SOK3_R t[3] = {th[j][0][l], th[j][1][l], th[j][2][l]};
                     SOK3_R rl[4];
                     SOK3_F(sok3_quat_from_rotvec)(t, rl);
-                    for (int i = 0; i < 4; ++i) r[i][l] = rl[i];
+                    for (int i = 0; i < 4; ++i) r[j][i][l] = rl[i];
                 }
-            SOK3_F(magnus_turn_)((const SOK3_R(*)[BL_])r, fast, qs, ss, ok);
-        } else {
-            all = 0;
-        }
-        for (int l = 0; l < BL_; ++l) {
-            if (fast[l] & ok[l]) fast_steps[l] += 1;
-            else if (fast[l]) /* as magnus_core_: a non-finite q fails, the state unchanged */
-                b->status[l] = SOK3_ENONFINITE, b->w[l].failures += 1, cont[l] = 0, all = 0;
-        }
-        if (!all)
+            }
+        for (int l = 0; l < BL_; ++l) stop[l] = b->status[l] != SOK3_OK;
+        int j = 0, joined = 0;
+        while (j < kb && !joined) {
+            if (any) { /* the vectors' steps */
+                j += (int)SOK3_F(magnus_turns_)((const SOK3_R(*)[4][BL_])(r + j), (const SOK3_R(*)[BL_])(fast + j), stop,
+                                                kb - j, qs, q ? q + k + j : NULL, fast_steps);
+                if (j == kb) break;
+            }
+            /* step k + j lane by lane: a product that is not finite fails (as magnus_core_: the
+             * state unchanged) and the lane leaves the vectors; a lane off them steps by am->step */
             for (int l = 0; l < BL_; ++l) {
-                if (fast[l] || b->status[l] != SOK3_OK) continue;
+                if (fast[j][l] != 0) {
+                    const SOK3_R a[4] = {qs[0][l], qs[1][l], qs[2][l], qs[3][l]};
+                    const SOK3_R c[4] = {r[j][0][l], r[j][1][l], r[j][2][l], r[j][3][l]};
+                    SOK3_R x[4];
+                    SOK3_F(quat_mul_)(a, c, x);
+                    if (SOK3_F(finite_n)(x, 4)) {
+                        for (int i = 0; i < 4; ++i) qs[i][l] = x[i];
+                        fast_steps[l] += 1;
+                        continue;
+                    }
+                    b->status[l] = SOK3_ENONFINITE, b->w[l].failures += 1, cont[l] = 0, stop[l] = 1;
+                    for (int i = j + 1; i < kb; ++i) fast[i][l] = 0;
+                    continue;
+                }
+                if (stop[l]) continue;
                 /* by the method's own step, on the lane's state */
                 SOK3_F(sok3_attitude_state) *st = &b->st[l];
                 for (int i = 0; i < 4; ++i) st->q[i] = qs[i][l];
-                for (int i = 0; i < 3; ++i) st->s[i] = ss[i][l];
-                const SOK3_R a[3] = {pi[k][0][l], pi[k][1][l], pi[k][2][l]};
-                const SOK3_R c[3] = {pi[k + 1][0][l], pi[k + 1][1][l], pi[k + 1][2][l]};
+                if (made[l] != fast_steps[l]) SOK3_F(mrp_from_quat_)(st->q, st->s);
+                else
+                    for (int i = 0; i < 3; ++i) st->s[i] = ss[i][l];
+                const SOK3_R a[3] = {pi[k + j][0][l], pi[k + j][1][l], pi[k + j][2][l]};
+                const SOK3_R c[3] = {pi[k + j + 1][0][l], pi[k + j + 1][1][l], pi[k + j + 1][2][l]};
                 b->status[l] = am->step(b->sys[l], &b->w[l], dt, a, c, st);
+                stop[l] = b->status[l] != SOK3_OK;
                 for (int i = 0; i < 4; ++i) qs[i][l] = st->q[i];
                 for (int i = 0; i < 3; ++i) ss[i][l] = st->s[i];
+                made[l] = fast_steps[l];
                 cont[l] = SOK3_F(batch_continues_)(b, l, magnus, dt); /* it may have set a new orbit up */
                 SOK3_F(magnus_gather_)(&g, l, cont[l] ? &b->w[l] : NULL);
+                joined |= cont[l];
             }
-        if (q) {
-            for (int l = 0; l < BL_; ++l) live[l] = b->status[l] == SOK3_OK;
-            for (int i = 0; i < 4; ++i)
-                for (int l = 0; l < BL_; ++l) q[k][i][l] = live[l] ? qs[i][l] : nan;
+            if (q)
+                for (int i = 0; i < 4; ++i)
+                    for (int l = 0; l < BL_; ++l) q[k + j][i][l] = stop[l] ? nan : qs[i][l];
+            ++j;
         }
+        if (joined) SOK3_F(magnus_axes_)(&g, cont);
+        k += j;
     }
     for (int l = 0; l < BL_; ++l) {
         for (int i = 0; i < 4; ++i) b->st[l].q[i] = qs[i][l];
-        for (int i = 0; i < 3; ++i) b->st[l].s[i] = ss[i][l];
+        if (made[l] != fast_steps[l]) SOK3_F(mrp_from_quat_)(b->st[l].q, b->st[l].s); /* as commit_q_ formed it */
+        else
+            for (int i = 0; i < 3; ++i) b->st[l].s[i] = ss[i][l];
         if (fast_steps[l]) { /* commit_q_'s counts of the steps on the vectors */
             b->w[l].steps += fast_steps[l];
             b->w[l].last_iterations = 0;
@@ -977,5 +1093,6 @@ int SOK3_F(sok3_attitude_batch_walk)(SOK3_F(sok3_attitude_batch) * b, SOK3_R dt,
 }
 
 #undef BL_
+#undef MB_
 #undef FINITE
 #undef ROTVEC_TAYLOR_H2

@@ -13,4 +13,13 @@
 #endif
 #endif
 
+/* SOK3_LANES: before a lane loop nested in a loop over steps (a batch kernel over a block of
+ * steps): GCC unrolls such a short inner loop completely before it would vectorise it, and the
+ * unrolled lanes are then left scalar; not unrolled, the loop vectorises. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define SOK3_LANES _Pragma("GCC unroll 1")
+#else
+#define SOK3_LANES
+#endif
+
 #endif /* SOK3_LANE_H */

@@ -386,12 +386,13 @@ TestSuite(batch_attitude, .timeout = 120);
 enum { WALK0 = 1, WALK1 = 200, WALK2 = 333, NWALK = WALK0 + WALK1 + WALK2 };
 
 /* Eight attitudes walked together give each lane's own sok3_attitude_walk bit for bit, state and
- * counts included: random parametric bodies on the exact flow (sok3_exact_batch), three walks of
- * uneven lengths, for magnus4, magnus6 and a method off the vectors (akw_exp); lanes of one model
- * (Omega by omega_batch) or one lane of another (Omega lane by lane); lane 2's momenta pushed off
- * its orbit now and then (a new set-up), lane 5 a blow-up (NaN momenta: SOK3_ENONFINITE at its
- * first step), lane 7 unused. Here rather than in test_attitude so that the sanitizer tier runs
- * it. */
+ * counts included: parametric bodies on the exact flow (sok3_exact_batch), three walks of uneven
+ * lengths, for magnus4, magnus6 and a method off the vectors (akw_exp); lanes of one model (Omega by
+ * omega_batch) or one lane of another (Omega lane by lane); random bodies (orbits about different
+ * axes: the per-lane selects) or bodies near one (the same axes: an ensemble's case, Pi's rows
+ * moved whole); lane 2's momenta pushed off its orbit now and then (a new set-up), lane 5 a
+ * blow-up (NaN momenta: SOK3_ENONFINITE at its first step), lane 7 unused. Here rather than in
+ * test_attitude so that the sanitizer tier runs it. */
 Test(batch_attitude, lanes_equal_their_own_walks_bit_for_bit)
 {
     static sok3_model alt; /* a copy of the parametric model: a lane of another model */
@@ -403,30 +404,45 @@ Test(batch_attitude, lanes_equal_their_own_walks_bit_for_bit)
     const long walks[3] = {WALK0, WALK1, WALK2};
     const double dt = 0.125;
     const int blowup = 5;
-    for (int shared = 1; shared >= 0; --shared)
+    for (int near = 0; near < 2; ++near)
+        for (int shared = 1; shared >= 0; --shared)
         for (int mi = 0; mi < 3; ++mi) {
             const sok3_attitude_method *am = methods[mi];
             uint64_t g = 0x9e3779b97f4a7c15u;
             sok3_system sys[L];
             const sok3_system *ptr[L];
             double pi0[L][3], q0[L][4];
+            int axes[L][2], differ = 0; /* the orbits' o and q */
             for (int l = 0; l < L; ++l) {
                 for (;;) { /* an elliptic orbit for every lane but the blow-up */
                     const double i3 = 0.5 + sok3_rng_uniform(&g, 0, 1), i2 = i3 + 0.2 + sok3_rng_uniform(&g, 0, 1);
-                    const double I[3] = {i2 + sok3_rng_uniform(&g, 0.1, i3), i2, i3};
-                    const double eps[3] = {sok3_rng_uniform(&g, -2, 2), sok3_rng_uniform(&g, -2, 2),
-                                           sok3_rng_uniform(&g, -2, 2)};
+                    double I[3] = {i2 + sok3_rng_uniform(&g, 0.1, i3), i2, i3};
+                    double eps[3] = {sok3_rng_uniform(&g, -2, 2), sok3_rng_uniform(&g, -2, 2),
+                                     sok3_rng_uniform(&g, -2, 2)};
+                    double p0[3] = {sok3_rng_uniform(&g, -1.5, 1.5), sok3_rng_uniform(&g, -1.5, 1.5),
+                                    sok3_rng_uniform(&g, -1.5, 1.5)};
+                    if (near && l != blowup) { /* paper_s4's body and momentum, each within 1e-3 */
+                        const double I0[3] = {1, 0.7, 0.4}, e0[3] = {0, 0, 5}, p00[3] = {0, 1.91, 0.59};
+                        for (int i = 0; i < 3; ++i) {
+                            I[i] = I0[i] * (1 + 1e-3 * sok3_rng_uniform(&g, -1, 1));
+                            eps[i] = e0[i] + 1e-3 * sok3_rng_uniform(&g, -1, 1);
+                            p0[i] = p00[i] + 1e-3 * sok3_rng_uniform(&g, -1, 1);
+                        }
+                    }
                     if (sok3_system_bind(&sys[l], !shared && l == 3 ? &alt : &sok3_parametric, I, eps, par[l],
                                          SOK3_PARAMETRIC_NPAR) != SOK3_OK)
                         continue;
-                    for (int i = 0; i < 3; ++i) pi0[l][i] = sok3_rng_uniform(&g, -1.5, 1.5);
+                    memcpy(pi0[l], p0, sizeof p0);
                     sok3_exact_orbit o;
                     const int rc = sok3_exact_orbit_init(&o, &sys[l], pi0[l]);
+                    axes[l][0] = o.o, axes[l][1] = o.q;
                     if (l == blowup ? rc == SOK3_EBLOWUP : rc == SOK3_OK && o.kind == SOK3_ORBIT_ELLIPTIC) break;
                 }
                 for (int i = 0; i < 4; ++i) q0[l][i] = sok3_rng_uniform(&g, -1, 1);
                 ptr[l] = &sys[l];
+                if (l != blowup && l < L - 1 && (axes[l][0] != axes[0][0] || axes[l][1] != axes[0][1])) differ = 1;
             }
+            cr_assert_eq(differ, !near, "the lanes' orbits %s about the same axes", near ? "are" : "are not all");
             /* the momenta: the exact flow's batch, lane-minor, the starting row first */
             sok3_exact_batch eb;
             cr_assert_eq(sok3_exact_batch_init(&eb, ptr, (const double(*)[3])pi0, L, dt, SOK3_EXACT_RESYNC), SOK3_OK);
