@@ -25,6 +25,7 @@
  * --dt 1/8 --t-end 30). A benchmark, not a test: it prints measured figures and asserts nothing. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -158,6 +159,88 @@ static int batch_rows(const sok3_scene *m, int repeats)
     return 0;
 }
 
+/* ---- the attitude error angle: the kit's own arctangent against libm's ---- */
+
+enum { ANGLES = 4096 };
+
+typedef struct angle_run {
+    double p[4];
+    double (*q)[4][SOK3_BATCH_LANES]; /* ANGLES / SOK3_BATCH_LANES blocks, lane-minor */
+    double *out;
+} angle_run;
+
+static int angles_batch(void *ctx)
+{
+    angle_run *r = ctx;
+    for (int b = 0; b < ANGLES / SOK3_BATCH_LANES; ++b)
+        sok3_quat_angle_batch(r->p, (const double(*)[SOK3_BATCH_LANES])r->q[b], r->out + b * SOK3_BATCH_LANES);
+    return 1;
+}
+
+static int angles_scalar(void *ctx)
+{
+    angle_run *r = ctx;
+    for (int i = 0; i < ANGLES; ++i) {
+        const double *c = &r->q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
+        const double q[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
+        r->out[i] = sok3_quat_angle(r->p, q);
+    }
+    return 1;
+}
+
+/* 2 atan2(|v|, |w|) of conj(p) (x) q by libm: the formula sok3_quat_angle replaces */
+static double libm_angle(const double p[4], const double q[4])
+{
+    double d[4];
+    sok3_quat_mul((const double[4]){-p[0], -p[1], -p[2], p[3]}, q, d);
+    return 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
+}
+
+static int angles_libm(void *ctx)
+{
+    angle_run *r = ctx;
+    for (int i = 0; i < ANGLES; ++i) {
+        const double *c = &r->q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
+        const double q[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
+        r->out[i] = libm_angle(r->p, q);
+    }
+    return 1;
+}
+
+/* ns per angle of random unit attitudes to one target: the batch, the scalar function, libm's
+ * atan2; and their largest difference from libm (correctly rounded atan2) in ulps */
+static int angle_rows(int repeats)
+{
+    static double q[ANGLES / SOK3_BATCH_LANES][4][SOK3_BATCH_LANES], out[ANGLES];
+    angle_run r = {{0.1, -0.2, 0.3, 0.9}, q, out};
+    uint64_t g = 0x853c49e6748fea9bu;
+    for (int i = 0; i < ANGLES; ++i) {
+        double v[4], n = 0;
+        for (int k = 0; k < 4; ++k) {
+            g = g * 6364136223846793005u + 1442695040888963407u;
+            v[k] = (double)(g >> 11) * 0x1p-52 - 1;
+            n += v[k] * v[k];
+        }
+        for (int k = 0; k < 4; ++k) q[i / SOK3_BATCH_LANES][k][i % SOK3_BATCH_LANES] = v[k] / sqrt(n);
+    }
+    double tb, ts, tl, worst = 0;
+    if (!sok3_bench_measure(angles_batch, &r, repeats, &tb) || !sok3_bench_measure(angles_scalar, &r, repeats, &ts) ||
+        !sok3_bench_measure(angles_libm, &r, repeats, &tl))
+        return 1;
+    angles_batch(&r);
+    for (int i = 0; i < ANGLES; ++i) {
+        const double *c = &q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
+        const double qi[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
+        const double ref = libm_angle(r.p, qi), e = fabs(out[i] - ref) / (nextafter(ref, INFINITY) - ref);
+        worst = e > worst ? e : worst;
+    }
+    printf("\nthe attitude error angle (%d random attitudes to one target), ns per angle, median of %d batches\n"
+           "  sok3_quat_angle_batch %6.1f   sok3_quat_angle %6.1f   2 atan2 (libm) %6.1f   "
+           "largest difference from libm %.0f ulps\n",
+           ANGLES, repeats, tb / ANGLES * 1e9, ts / ANGLES * 1e9, tl / ANGLES * 1e9, worst);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static double ref_q[NREF][4], std_q[NREF][4]; /* the 40-digit reference; the paper's standard */
@@ -242,5 +325,5 @@ int main(int argc, char **argv)
         printf("\n");
     }
     free(pi_fine);
-    return batch_rows(m, args.repeats);
+    return batch_rows(m, args.repeats) || angle_rows(args.repeats);
 }

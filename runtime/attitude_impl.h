@@ -151,6 +151,75 @@ void SOK3_F(sok3_mrp_shadow)(const SOK3_R s[3], SOK3_R out[3])
 
 SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3_SQRT(SOK3_F(dot3)(s, s))); }
 
+/* ---- the attitude error angle (docs/MATH.md 1e) ----
+ * 2 atan2(|v|, |w|) of d = conj(p) (x) q = (v, w), by the kit's own arctangent rather than libm's
+ * (glibc's atan2 took 30-60 ns a call here, and a call does not vectorise): the quotient t =
+ * min/max of |v|, |w| in [0, 1]; c = 0, 1/2 or 1 as t < 1/4, < 3/4 or not, u = (t - c)/(1 + t c)
+ * (|u| <= 1/4); atan t = atan c + atan u (the addition formula, DLMF 4.24) with atan u by its
+ * Maclaurin series (DLMF 4.24) through u^(2N+1); and pi/2 - atan t when |v| > |w|. The series is
+ * cut where the first omitted term, |u|^(2N+3)/(2N+3) <= 2^-(4N+4) |u|/(2N+3), is below half an
+ * ulp of u: N = 12 for double (2^-52/27 < 2^-54), 15 for long double (2^-64/33 < 2^-65), 27 for
+ * binary128 (2^-112/57 < 2^-114). |v|'s squares are scaled by a power of two where they would
+ * underflow or overflow. Error: within 4 ulps of the angle of the computed d
+ * (tests/test_attitude.cpp, against CLN). A select of three constants, not a table: a table's
+ * load by lane does not vectorise. */
+#undef ATAN_N
+#undef ANGLE_TINY
+#undef ANGLE_HUGE
+#undef ANGLE_UP
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define ATAN_N 12
+#define ANGLE_TINY SOK3_K(0x1p-500) /* |v| below: its squares scaled up by ANGLE_UP; above ANGLE_HUGE down */
+#define ANGLE_HUGE SOK3_K(0x1p+500)
+#define ANGLE_UP SOK3_K(0x1p+600)
+#else
+#define ATAN_N (SOK3_THIS_REAL == SOK3_REAL_LONG ? 15 : 27)
+#define ANGLE_TINY SOK3_K(0x1p-8000)
+#define ANGLE_HUGE SOK3_K(0x1p+8000)
+#define ANGLE_UP SOK3_K(0x1p+9000)
+#endif
+
+/* The angle of p to q (inline for the batch's lanes); NaN if a component of d is not finite. */
+SOK3_LANE_INLINE SOK3_R SOK3_F(quat_angle_lane_)(const SOK3_R p[4], const SOK3_R q[4])
+{
+    const SOK3_R pc[4] = {-p[0], -p[1], -p[2], p[3]};
+    SOK3_R d[4];
+    SOK3_F(quat_mul_)(pc, q, d);
+    /* |v| with its squares scaled by a power of two when they would underflow or overflow */
+    const SOK3_R a0 = SOK3_FABS(d[0]), a1 = SOK3_FABS(d[1]), a2 = SOK3_FABS(d[2]);
+    const SOK3_R m01 = a0 > a1 ? a0 : a1, m = m01 > a2 ? m01 : a2;
+    const SOK3_R sc = m < ANGLE_TINY ? ANGLE_UP : m > ANGLE_HUGE ? 1 / ANGLE_UP : 1;
+    const SOK3_R v0 = d[0] * sc, v1 = d[1] * sc, v2 = d[2] * sc;
+    const SOK3_R y = SOK3_SQRT(v0 * v0 + v1 * v1 + v2 * v2) * (1 / sc), x = SOK3_FABS(d[3]);
+    const SOK3_R bad = (y - y) + (x - x); /* 0, or NaN when y or x is not finite */
+    const int big = y > x;
+    const SOK3_R num = big ? x : y, den = big ? y : x, one = 1;
+    const SOK3_R t = num / (den == 0 ? 1 : den); /* in [0, 1]; 0 when d = 0 */
+    const SOK3_R c = t < one / 4 ? 0 : t < (SOK3_R)3 / 4 ? one / 2 : 1;
+    const SOK3_R atan_c = t < one / 4 ? 0
+                          : t < (SOK3_R)3 / 4 ? SOK3_K(0.4636476090008061162142562314612144020285370542861)
+                                              : SOK3_K(0.7853981633974483096156608458198757210492923498438); /* pi/4 */
+    const SOK3_R u = (t - c) / (1 + t * c), z = u * u;
+    SOK3_R sum = (ATAN_N % 2 ? -one : one) / (2 * ATAN_N + 1);
+    SOK3_UNROLL_ALL
+    for (int n = ATAN_N - 1; n >= 0; --n) sum = (n % 2 ? -one : one) / (SOK3_R)(2 * n + 1) + z * sum;
+    const SOK3_R a = atan_c + u * sum;
+    const SOK3_R h = SOK3_K(1.5707963267948966192313216916397514420985846996876); /* pi/2 */
+    return 2 * (big ? h - a : a) + bad;
+}
+
+SOK3_R SOK3_F(sok3_quat_angle)(const SOK3_R p[4], const SOK3_R q[4]) { return SOK3_F(quat_angle_lane_)(p, q); }
+
+SOK3_BATCH_CLONES void SOK3_F(sok3_quat_angle_batch)(const SOK3_R p[4], const SOK3_R (*restrict q)[SOK3_BATCH_LANES],
+                                                     SOK3_R *restrict out)
+{
+    const SOK3_R pl[4] = {p[0], p[1], p[2], p[3]};
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        const SOK3_R ql[4] = {q[0][l], q[1][l], q[2][l], q[3][l]};
+        out[l] = SOK3_F(quat_angle_lane_)(pl, ql);
+    }
+}
+
 /* ---- the common part of every step ---- */
 
 /* The kernels each method calls: the last column of sok3/methods.def, as needs_<name>. */
@@ -1094,5 +1163,9 @@ int SOK3_F(sok3_attitude_batch_walk)(SOK3_F(sok3_attitude_batch) * b, SOK3_R dt,
 
 #undef BL_
 #undef MB_
+#undef ATAN_N
+#undef ANGLE_TINY
+#undef ANGLE_HUGE
+#undef ANGLE_UP
 #undef FINITE
 #undef ROTVEC_TAYLOR_H2

@@ -16,10 +16,14 @@
 /* SOK3_LANES: before a lane loop nested in a loop over steps (a batch kernel over a block of
  * steps): GCC unrolls such a short inner loop completely before it would vectorise it, and the
  * unrolled lanes are then left scalar; not unrolled, the loop vectorises. */
+/* SOK3_UNROLL_ALL: before a short loop of constant count inside a lane loop (a series' terms),
+ * unrolled whole so that the lane loop has no branch and vectorises. */
 #if defined(__GNUC__) && !defined(__clang__)
 #define SOK3_LANES _Pragma("GCC unroll 1")
+#define SOK3_UNROLL_ALL _Pragma("GCC unroll 16")
 #else
 #define SOK3_LANES
+#define SOK3_UNROLL_ALL
 #endif
 
 #endif /* SOK3_LANE_H */

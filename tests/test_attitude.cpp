@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "elliptic.hpp"
+#include "from_cln.hpp"
 #include "rng.h"
 #include "scene.hpp"
 #include "taylor.hpp"
@@ -1132,4 +1133,122 @@ Test(attitude_periodic, a_non_periodic_orbit_and_bad_arguments_are_refused_with_
     cr_expect(std::memcmp(&st, &st0, sizeof st) == 0);
     cr_expect(std::memcmp(pi, sc->pi0, sizeof pi) == 0);
     cr_expect_eq(w.steps, 0u);
+}
+
+// ---- the attitude error angle (sok3_quat_angle; docs/MATH.md 1e) ----
+
+namespace {
+
+// x as an exact rational (any of the kit's real types: its significand taken 32 bits at a time)
+template <class R> cln::cl_RA exact_rational(R x)
+{
+    int e = 0;
+    R m;
+    if constexpr (std::is_same<R, long double>::value) m = std::frexp(x, &e);
+#ifdef SOK3_HAVE_FLOAT128
+    else if constexpr (std::is_same<R, sok3_float128>::value) m = frexpq(x, &e);
+#endif
+    else m = std::frexp(x, &e);
+    cln::cl_RA r = 0, scale = 1;
+    for (int i = 0; i < 5 && m != 0; ++i) { // |m| < 1: 32 bits an integer part, 4 rounds hold 113 bits
+        m *= (R)4294967296.0;
+        scale = scale / 4294967296;
+        const long long ip = (long long)m; // truncates toward zero, exactly (|ip| < 2^32)
+        r = r + cln::cl_RA(ip) * scale;
+        m -= (R)ip;
+    }
+    return r * cln::expt(cln::cl_RA(2), e);
+}
+
+template <class R> R next_up(R x)
+{
+    if constexpr (std::is_same<R, long double>::value) return std::nextafter(x, (R)INFINITY);
+#ifdef SOK3_HAVE_FLOAT128
+    else if constexpr (std::is_same<R, sok3_float128>::value) return nextafterq(x, (R)INFINITY);
+#endif
+    else return std::nextafter(x, (R)INFINITY);
+}
+
+// The largest error, in ulps of the correctly rounded angle, of angle(p, q) over inputs whose
+// product conj(p) (x) q the kit computes exactly (p the identity; q any four numbers of R) and
+// over random unit p, q (the reference from the product d the kit computes, sok3_quat_mul's
+// bits): 2 atan2(|v|, |w|) of d in CLN at 60 digits.
+template <class R> double angle_error(R (*angle)(const R *, const R *), void (*mul)(const R *, const R *, R *))
+{
+    const cln::float_format_t ff = cln::float_format(60);
+    uint64_t g = 0x2545f4914f6cdd1du;
+    double worst = 0;
+    const double marks[] = {0, 1e-300, 1e-30, 1e-8, 0.2, 0.25, 0.5, 0.75, 0.9, 1}; // t = min/max near the seams
+    for (int i = 0; i < 6000; ++i) {
+        R p[4] = {0, 0, 0, 1}, q[4], d[4];
+        if (i < 4000) { // the product exact: d = q
+            const double t = i % 3 ? sok3_rng_uniform(&g, 0, 1) : marks[i / 3 % 10] * (1 + sok3_rng_uniform(&g, -1e-3, 1e-3));
+            const double big = sok3_rng_uniform(&g, 0.1, 2), small = big * t;
+            const int swap = i / 2 % 2, axis = i % 3;
+            // extra bits below the double's: the wider types get inputs of their own width
+            const R lo = (R)sok3_rng_uniform(&g, -1, 1) * (R)0x1p-60;
+            const R y = (R)(swap ? big : small) * (1 + lo), x = (R)(swap ? small : big) * (i % 5 ? 1 : -1);
+            for (int k = 0; k < 3; ++k) q[k] = 0;
+            q[axis] = y, q[3] = x;
+            if (i % 7 == 0) q[(axis + 1) % 3] = y / 3; // two components: the norm rounds
+        } else { // random unit p and q
+            for (R *v : {p, q}) {
+                R n2 = 0;
+                for (int k = 0; k < 4; ++k) v[k] = (R)sok3_rng_uniform(&g, -1, 1), n2 += v[k] * v[k];
+                for (int k = 0; k < 4; ++k) v[k] /= std::sqrt((double)n2);
+            }
+        }
+        const R pc[4] = {-p[0], -p[1], -p[2], p[3]};
+        mul(pc, q, d);
+        const cln::cl_R y2 = cln::square(exact_rational(d[0])) + cln::square(exact_rational(d[1])) +
+                             cln::square(exact_rational(d[2]));
+        const cln::cl_F y = cln::sqrt(cln::cl_float(y2, ff)), x = cln::cl_float(cln::abs(exact_rational(d[3])), ff);
+        const cln::cl_F ref = (cln::zerop(y) && cln::zerop(x)) ? cln::cl_float(0, ff) : cln::cl_float(2 * cln::atan(x, y), ff);
+        const R got = angle(p, q), near = from_cln<R>(ref);
+        const cln::cl_R ulp = exact_rational(next_up(near)) - exact_rational(near);
+        const double e = cln::double_approx(cln::abs(exact_rational(got) - ref) / ulp);
+        cr_assert(e <= 4, "angle %d: %.20Lg against %.20Lg: %.2f ulps", i, (long double)got, (long double)near, e);
+        worst = std::max(worst, e);
+    }
+    return worst;
+}
+
+} // namespace
+
+TestSuite(attitude_angle, .timeout = 120);
+
+Test(attitude_angle, within_four_ulps_of_cln_in_every_type)
+{
+    const double ed = angle_error<double>(sok3_quat_angle, sok3_quat_mul);
+    const double el = angle_error<long double>(sok3_quat_angle_l, sok3_quat_mul_l);
+    std::fprintf(stderr, "[attitude_angle] largest error: double %.2f, long double %.2f ulps\n", ed, el);
+#ifdef SOK3_HAVE_FLOAT128
+    const double eq = angle_error<sok3_float128>(sok3_quat_angle_q, sok3_quat_mul_q);
+    std::fprintf(stderr, "[attitude_angle] largest error: binary128 %.2f ulps\n", eq);
+#endif
+}
+
+// The batch gives the scalar bits; the same attitude (q and -q) is angle 0 from the identity;
+// a non-finite product is NaN.
+Test(attitude_angle, the_batch_is_the_scalar_and_the_edges)
+{
+    uint64_t g = 0x9e3779b97f4a7c15u;
+    enum { L = SOK3_BATCH_LANES };
+    for (int r = 0; r < 200; ++r) {
+        double p[4], q[4][L], out[L];
+        for (int k = 0; k < 4; ++k) p[k] = sok3_rng_uniform(&g, -1, 1);
+        for (int k = 0; k < 4; ++k)
+            for (int l = 0; l < L; ++l) q[k][l] = sok3_rng_uniform(&g, -1, 1) * (l == 3 ? 1e-200 : 1);
+        sok3_quat_angle_batch(p, q, out);
+        for (int l = 0; l < L; ++l) {
+            const double ql[4] = {q[0][l], q[1][l], q[2][l], q[3][l]}, a = sok3_quat_angle(p, ql);
+            cr_assert(std::memcmp(&a, &out[l], sizeof a) == 0, "lane %d: %.17g against %.17g", l, out[l], a);
+        }
+    }
+    const double id[4] = {0, 0, 0, 1}, minus[4] = {0, 0, 0, -1}, turn[4] = {1, 0, 0, 0};
+    cr_assert_eq(sok3_quat_angle(id, id), 0);
+    cr_assert_eq(sok3_quat_angle(id, minus), 0, "q and -q: one attitude");
+    cr_assert_eq(sok3_quat_angle(id, turn), 2 * (double)(1.5707963267948966192313216916397514420985846996876L));
+    const double bad[4] = {NAN, 0, 0, 1}, inf[4] = {INFINITY, 0, 0, 1};
+    cr_assert(std::isnan(sok3_quat_angle(id, bad)) && std::isnan(sok3_quat_angle(id, inf)) && std::isnan(sok3_quat_angle(inf, id)));
 }

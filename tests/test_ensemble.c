@@ -174,12 +174,9 @@ static int q_write(void *ctx, const sok3_row *r)
 {
     qs *s = ctx;
     const double c[4] = {0, 0, 0, 1}; /* the target: the base scene's attitude0 (the identity) */
-    double d[4];
-    const double conj[4] = {-c[0], -c[1], -c[2], c[3]};
-    sok3_quat_mul(conj, r->q, d);
     double *v = s->v[s->j++];
     v[0] = r->pi[0], v[1] = r->pi[1], v[2] = r->pi[2];
-    v[3] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
+    v[3] = sok3_quat_angle(c, r->q); /* the attitude error angle (sok3/attitude.h) */
     v[4] = r->energy / s->h0 - 1;
     v[5] = r->casimir / s->k0 - 1;
     return SOK3_OK;

@@ -161,43 +161,47 @@ typedef struct qsink {
     double *vals, h0, k0;
     size_t ld;
     long j;
-    double ct[4]; /* conj(target), for the angle */
 } qsink;
 
 static qsink qsink_make(const ensemble *e, double *vals, size_t ld, double h0, double k0)
 {
-    const double *t = e->target;
-    const qsink q = {e, vals, h0, k0, ld, 0, {-t[0], -t[1], -t[2], t[3]}};
+    const qsink q = {e, vals, h0, k0, ld, 0};
     return q;
+}
+
+/* The quantities of one row into v (e->nq of them): Pi, the attitude error angle to the target
+ * (given: sok3_quat_angle, or its batch over the lanes), and the drifts of H and K. */
+static void qsink_values(const qsink *s, const double pi[3], double angle, double energy, double casimir, double *v)
+{
+    const ensemble *e = s->e;
+    for (int i = 0; i < e->nq; ++i) {
+        switch (e->q[i]) {
+        case Q_PI1:
+        case Q_PI2:
+        case Q_PI3: v[i] = pi[e->q[i] - Q_PI1]; break;
+        case Q_ANGLE: v[i] = angle; break;
+        case Q_DH: v[i] = energy / s->h0 - 1; break;
+        default: v[i] = casimir / s->k0 - 1; break;
+        }
+    }
+}
+
+/* A row's values into vals, ld apart: computed first, then stored (stored as they were computed,
+ * each store could alias the row and e, which were reloaded after it: perf at 10^5 samples,
+ * sok3_quat_mul's and qsink_write's samples x3 and x2) */
+static void qsink_store(qsink *s, const double *v)
+{
+    double *to = s->vals + (size_t)s->j * (size_t)s->e->nq * s->ld;
+    for (int i = 0; i < s->e->nq; ++i) to[(size_t)i * s->ld] = v[i];
+    s->j += 1;
 }
 
 static int qsink_write(void *ctx, const sok3_row *r)
 {
     qsink *s = ctx;
-    const ensemble *e = s->e;
-    /* the row's values into v, then stored ld apart: stored into vals as they are computed, each
-     * store could alias r and e (reloaded after it), and sok3_quat_mul's load of r->q waited for
-     * them (perf at 10^5 samples: sok3_quat_mul's and qsink_write's samples x3 and x2) */
     double v[NQ];
-    for (int i = 0; i < e->nq; ++i) {
-        switch (e->q[i]) {
-        case Q_PI1:
-        case Q_PI2:
-        case Q_PI3: v[i] = r->pi[e->q[i] - Q_PI1]; break;
-        case Q_ANGLE: { /* the rotation angle of conj(target) (x) q, 2 atan2(|vector part|, |scalar part|)
-                         * (conj(target) made once a sample: qsink_make) */
-            double d[4];
-            sok3_quat_mul(s->ct, r->q, d);
-            v[i] = 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
-            break;
-        }
-        case Q_DH: v[i] = r->energy / s->h0 - 1; break;
-        default: v[i] = r->casimir / s->k0 - 1; break;
-        }
-    }
-    double *to = s->vals + (size_t)s->j * (size_t)e->nq * s->ld;
-    for (int i = 0; i < e->nq; ++i) to[(size_t)i * s->ld] = v[i];
-    s->j += 1;
+    qsink_values(s, r->pi, s->e->am ? sok3_quat_angle(s->e->target, r->q) : 0, r->energy, r->casimir, v);
+    qsink_store(s, v);
     return SOK3_OK;
 }
 
@@ -338,23 +342,28 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
         rc[l] = l >= lanes ? SOK3_EINVAL : erc ? erc : arc ? arc : e->am && ab.status[l] ? ab.status[l] : eb.status[l];
         for (int i = 0; i < 3; ++i) pi[0][i][l] = l < lanes ? pi0[l][i] : 0;
     }
-    sok3_row row;
-    memset(&row, 0, sizeof row);
+    /* the outputs' H, K and angle lane by lane on the vectors (the kernels' and sok3_quat_angle's
+     * bits): the lanes' parameters side by side (a lane not in use: the first's) */
+    double lpar[SOK3_BATCH_NPAR][L];
+    for (int l = 0; l < L; ++l) sok3_batch_par_set(&sok3_parametric, &lpar[0][0], l, sys[l < lanes ? l : 0].par);
     /* n0 points stepped so far, the last m of them in pi[1 .. m] (qr[0 .. m-1]): point n0 - m + k */
     for (long long n0 = 0, m = 0;; n0 += m) {
-        for (int l = 0; l < lanes; ++l) {
-            if (rc[l]) continue;
-            /* its outputs (t = 0 before the first block): the points that are multiples of every */
-            const long long k1 = n0 ? 1 : 0, first = k1 + (e->every - (n0 - m + k1) % e->every) % e->every;
-            for (long long k = first; k <= m; k += e->every) {
-                const long long pt = n0 - m + k;
-                row.t = (double)pt * e->base.dt;
-                for (int i = 0; i < 3; ++i) row.pi[i] = pi[k][i][l];
-                row.energy = sys[l].model->energy(sys[l].par, row.pi);
-                row.casimir = sys[l].model->casimir(sys[l].par, row.pi);
-                if (e->am) /* t = 0: q0 as sok3_attitude_init normalised it */
-                    for (int i = 0; i < 4; ++i) row.q[i] = k ? qr[k - 1][i][l] : ab.st[l].q[i];
-                qsink_write(&q[l], &row);
+        /* the outputs (t = 0 before the first block): the points that are multiples of every */
+        const long long k1 = n0 ? 1 : 0, first = k1 + (e->every - (n0 - m + k1) % e->every) % e->every;
+        for (long long k = first; k <= m; k += e->every) {
+            double h[L], c[L], a[L] = {0}, qk[4][L], v[NQ];
+            sok3_parametric.energy_batch(&lpar[0][0], &pi[k][0][0], h);
+            sok3_parametric.casimir_batch(&lpar[0][0], &pi[k][0][0], c);
+            if (e->am) { /* t = 0: q0 as sok3_attitude_init normalised it */
+                for (int i = 0; i < 4; ++i)
+                    for (int l = 0; l < L; ++l) qk[i][l] = k ? qr[k - 1][i][l] : ab.st[l].q[i];
+                sok3_quat_angle_batch(e->target, (const double(*)[L])qk, a);
+            }
+            for (int l = 0; l < lanes; ++l) {
+                if (rc[l]) continue;
+                const double pl[3] = {pi[k][0][l], pi[k][1][l], pi[k][2][l]};
+                qsink_values(&q[l], pl, a[l], h[l], c[l], v);
+                qsink_store(&q[l], v);
             }
         }
         if (n0 >= e->steps) break;

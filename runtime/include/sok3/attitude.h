@@ -95,6 +95,12 @@ extern "C" {
  *   sok3_quat_to_matrix(q, r)     r = R(q) of (55), row-major; a rotation matrix for unit q
  *   sok3_quat_distance(p, q)      the attitude distance d(p, q) = min(|p - q|, |p + q|) (q and -q
  *                                 are the same attitude)
+ *   sok3_quat_angle(p, q)         the attitude error angle of q to p in [0, pi]: the rotation angle
+ *                                 2 atan2(|v|, |w|) of conj(p) (x) q = (v, w) (q and -q the same
+ *                                 attitude), by the kit's own arctangent: within 4 ulps of that of
+ *                                 the computed product (docs/MATH.md 1e); NaN if it is not finite
+ *   sok3_quat_angle_batch(p, q, out)  out[l] = sok3_quat_angle(p, q of lane l), q lane-minor
+ *                                 (q[i][l]): the same bits, on the vector registers
  *   sok3_quat_from_rotvec(x, r)   r = the quaternion of exp(hat(x)): (sin(|x|/2) x/|x|,
  *                                 cos(|x|/2)), by a Taylor series for small |x| (its range chosen
  *                                 for the type's round-off) and sin/cos otherwise
@@ -178,6 +184,8 @@ extern "C" {
     void sok3_quat_mul##S(const R p[4], const R q[4], R out[4]);                                       \
     void sok3_quat_to_matrix##S(const R q[4], R r[9]);                                                 \
     R sok3_quat_distance##S(const R p[4], const R q[4]);                                               \
+    R sok3_quat_angle##S(const R p[4], const R q[4]);                                                  \
+    void sok3_quat_angle_batch##S(const R p[4], const R (*q)[SOK3_BATCH_LANES], R *out);              \
     void sok3_quat_from_rotvec##S(const R x[3], R r[4]);                                               \
     void sok3_quat_from_cayley##S(const R w[3], R r[4]);                                               \
     void sok3_quat_from_mrp##S(const R s[3], R q[4]);                                                  \
