@@ -11,7 +11,10 @@
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <dirent.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "ensemble_g17.h"
 #include "exact_moments.h"
@@ -682,6 +685,76 @@ Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .f
               "%s", o.err);
     cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
     proc_output_free(&o);
+}
+
+/* ---- a file system that fills ---- */
+
+static char full_mnt[PROC_PATH_LEN]; /* the tmpfs of the test below, unmounted by its fini */
+
+static void full_fini(void)
+{
+    if (*full_mnt) umount2(full_mnt, MNT_DETACH);
+    workdir_remove();
+}
+
+/* The names in dir other than the checkpoint (.checkpoint), one per line */
+static void names_but_checkpoint(const char *dir, char *out, size_t size)
+{
+    *out = '\0';
+    DIR *d = opendir(dir);
+    cr_assert_not_null(d, "%s: %s", dir, strerror(errno));
+    for (struct dirent *en; (en = readdir(d));)
+        if (strcmp(en->d_name, ".") && strcmp(en->d_name, "..") && strcmp(en->d_name, ".checkpoint"))
+            snprintf(out + strlen(out), size - strlen(out), "%s\n", en->d_name);
+    closedir(d);
+}
+
+/* On a tmpfs of a set size (mounted here, so root only): a run whose checkpoint needs more room
+ * than is free is refused up front (exit 2, DIR not made); one whose checkpoint fits with 64 kB to
+ * spare, so that its files do not, fails when it writes them ("No space left on device", exit 1),
+ * leaves none of them and no temporary folder in DIR, and keeps its checkpoint: the same command
+ * with room again (the tmpfs remounted larger, its files kept) resumes it into the files of a run
+ * elsewhere, byte for byte. */
+Test(ensemble, a_full_file_system_leaves_no_half_written_file, .init = workdir_make, .fini = full_fini)
+{
+    char text[4096];
+    snprintf(text, sizeof text, "%s", dispersion);
+    strcpy(strstr(text, "samples = true\n"), "samples = false\n"); /* (its last line) */
+    ensemble_file("full.toml", 2000, text);
+    run_ok("full.toml", "reference", "2");
+    char in[PROC_PATH_LEN], ref[PROC_PATH_LEN], dir[2 * PROC_PATH_LEN], names[4096], opt[64];
+    workdir_path(in, "full.toml");
+    workdir_path(ref, "reference");
+    workdir_path(full_mnt, "mnt");
+    cr_assert_eq(mkdir(full_mnt, 0700), 0);
+    if (geteuid() != 0 || mount("tmpfs", full_mnt, "tmpfs", 0, "size=128k") != 0) {
+        *full_mnt = '\0';
+        proc_skip_unless_strict("cannot mount a tmpfs (that needs root): a full file system is not tested");
+    }
+    snprintf(dir, sizeof dir, "%s/out", full_mnt);
+    struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "256", NULL);
+    cr_expect_eq(o.status, 2, "the checkpoint does not fit: status %d: %s", o.status, o.err);
+    const char *at = strstr(o.err, "the checkpoint needs ");
+    double need = 0;
+    cr_assert(at && sscanf(at, "the checkpoint needs %lf GB for the chunks still to run, and", &need) == 1, "%s", o.err);
+    cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
+    proc_output_free(&o);
+    /* room for the checkpoint (its files' last pages included) and 64 kB */
+    snprintf(opt, sizeof opt, "size=%ldk", (long)(need * 1e9 / 1024) + 8 * 4 + 64);
+    cr_assert_eq(mount("tmpfs", full_mnt, "tmpfs", MS_REMOUNT, opt), 0, "remount %s: %s", opt, strerror(errno));
+    o = sok3("ensemble", in, "--out", dir, "--chunk", "256", NULL);
+    cr_expect_eq(o.status, 1, "the files do not fit: status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, "No space left on device") != NULL, "%s", o.err);
+    cr_expect(strstr(o.err, "out: no file written; the checkpoint is kept in ") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    names_but_checkpoint(dir, names, sizeof names);
+    cr_expect_str_eq(names, "", "left in DIR by the run that could not write its files");
+    cr_assert_eq(mount("tmpfs", full_mnt, "tmpfs", MS_REMOUNT, "size=64m"), 0, "remount: %s", strerror(errno));
+    o = sok3("ensemble", in, "--out", dir, "--chunk", "256", NULL);
+    cr_assert_eq(o.status, 0, "with room again: status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, ", some chunks resumed") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    same_files(ref, dir, 0, "resumed after the file system had filled");
 }
 
 /* ---- MPI: the same bits for any number of ranks ---- */

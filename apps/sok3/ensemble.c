@@ -2128,7 +2128,11 @@ static int ensemble_run(int argc, char **argv)
     }
     rmdir(tmp);
     free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
-    if (!ok) return 1; /* the checkpoint stays: the same command writes the files again */
+    if (!ok) { /* the checkpoint stays: the same command writes the files again */
+        fprintf(stderr, "sok3 ensemble: %s: no file written; the checkpoint is kept in %s, and the same command writes the "
+                        "files from it\n", dir, cp);
+        return 1;
+    }
     checkpoint_remove(cp, nchunks);
     const double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     fprintf(stderr, "sok3 ensemble: %s: %lld samples (%lld failed) of %lld steps, %s%s%s, in %.3f s on %d thread%s%s "
