@@ -4,7 +4,8 @@
  *     fused ls_newton kernel (ls_residual and a 3x3 solve) and without the history predictor,
  *     to show what each contributes,
  *   - the same with the parametric kernels bound to the scene, and Lewis-Simo batched
- *     (sok3_lewis_simo_batch_step: 8 trajectories per call on the batched kernels, per trajectory),
+ *     (sok3_lewis_simo_batch_step: 8 trajectories per call on the batched kernels, per trajectory;
+ *     and sok3_lewis_simo_batch_walk, the whole run in one call),
  *   - a plain generic Lewis-Simo (3x3 matrices, LU solves, finite-difference Jacobian) as the
  *     baseline a user would write without the generator.
  * Then the batched exact flow by its parts (sok3_exact_batch, 8 lanes of paper_s4 at dt = 1/8): the
@@ -136,6 +137,7 @@ enum kind {
     MK_SPEC,
     LS_PAR,
     LS_BATCH,
+    LS_BATCH_WALK,
     MK_PAR,
     LS_GENERIC,
     EXACT_SPEC,
@@ -151,6 +153,7 @@ static const char *const kind_names[] = {"lewis_simo specialised",
                                          "munthe_kaas specialised",
                                          "lewis_simo parametric",
                                          "  batch: 8 trajectories (per lane)",
+                                         "  batch walk (per lane)",
                                          "munthe_kaas parametric",
                                          "lewis_simo generic (FD Jacobian)",
                                          "exact_flow specialised",
@@ -234,6 +237,21 @@ static int run_once(void *ctx)
             }
         }
         r->error = err;
+        r->iterations_per_step = (double)b.w[0].iterations / (double)r->n;
+        return 1;
+    }
+    if (r->kind == LS_BATCH_WALK) { /* the same lanes by sok3_lewis_simo_batch_walk: the run in one call */
+        static sok3_lewis_simo_batch b;
+        const sok3_system *sys8[SOK3_BATCH_LANES];
+        double p8[3][SOK3_BATCH_LANES];
+        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            sys8[l] = sys;
+            for (int i = 0; i < 3; ++i) p8[i][l] = pi[i] * (1 + 1e-3 * l);
+        }
+        if (sok3_lewis_simo_batch_init(&b, sys8, SOK3_BATCH_LANES) ||
+            sok3_lewis_simo_batch_walk(&b, r->dt, r->n, p8, r->traj8) || b.status[0])
+            return 0;
+        walk_errors(r, &r->traj8[0][0][0], 3 * SOK3_BATCH_LANES, SOK3_BATCH_LANES);
         r->iterations_per_step = (double)b.w[0].iterations / (double)r->n;
         return 1;
     }
@@ -339,14 +357,14 @@ static result measure(enum kind k, const sok3_system *sys, const double pi0[3], 
         res.ok = 0;
         return res;
     }
-    if (k == EXACT_BATCH && !(r.traj8 = malloc((size_t)r.n * sizeof *r.traj8))) {
+    if ((k == EXACT_BATCH || k == LS_BATCH_WALK) && !(r.traj8 = malloc((size_t)r.n * sizeof *r.traj8))) {
         res.ok = 0;
         return res;
     }
     const int ok = sok3_bench_measure(run_once, &r, repeats, &seconds);
     free(r.traj);
     free(r.traj8);
-    if (k == EXACT_BATCH || k == LS_BATCH) seconds /= SOK3_BATCH_LANES; /* per trajectory */
+    if (k == EXACT_BATCH || k == LS_BATCH || k == LS_BATCH_WALK) seconds /= SOK3_BATCH_LANES; /* per trajectory */
     if (!ok) {
         res.ok = 0;
         return res;
@@ -379,8 +397,9 @@ int main(int argc, char **argv)
     for (int e = 3; e <= 12; e += 3) {
         const double dt = ldexp(1.0, -e);
         for (int k = 0; k < NKINDS; ++k) {
-            result r = measure((enum kind)k, k == LS_PAR || k == LS_BATCH || k == MK_PAR || k == EXACT_PAR ? &par : spec->system, spec->pi0, ref, dt, repeats);
-            if (k == LS_BATCH && e == 6 && r.ok) ls_batch6 = r.ns_per_step;
+            const int parametric = k == LS_PAR || k == LS_BATCH || k == LS_BATCH_WALK || k == MK_PAR || k == EXACT_PAR;
+            result r = measure((enum kind)k, parametric ? &par : spec->system, spec->pi0, ref, dt, repeats);
+            if (k == LS_BATCH_WALK && e == 6 && r.ok) ls_batch6 = r.ns_per_step;
             if (!r.ok)
                 printf("%-34s   2^-%-3d %12s\n", kind_names[k], e, "failed");
             else
@@ -412,7 +431,7 @@ int main(int argc, char **argv)
     printf("\ntargets (per trajectory-step, one core):\n");
     printf("  batched exact flow <= 2 ns: T = 30 with set-up %.1f ns, the walk alone %.1f ns: %s\n", part[1], part[2],
            part[1] >= 0 && part[1] <= 2 ? "met" : "not met (bench_floor prints the floor of the addition step)");
-    printf("  batched Lewis-Simo <= 20 ns: %.1f ns at dt = 2^-6: %s\n", ls_batch6,
+    printf("  batched Lewis-Simo <= 20 ns: %.1f ns at dt = 2^-6 (the walk): %s\n", ls_batch6,
            ls_batch6 >= 0 && ls_batch6 <= 20 ? "met" : "not met");
     return 0;
 }

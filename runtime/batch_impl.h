@@ -181,5 +181,143 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
     return SOK3_OK;
 }
 
+/* ---- the walk: sok3_lewis_simo_batch_step nsteps times, its common case on the vectors ----
+ * A stretch of steps in which every lane that steps continues its history with the default
+ * predictor (the order-6 extrapolation of a full history) and converges: each lane's history is
+ * held lane-minor (hx[p][i][l] is w->history[(head0_l + p) mod 6][i], so that all lanes share one
+ * head), the prediction, the Newton iterations and the commit run on all lanes at once, and the
+ * workspaces are written back when the stretch ends. Any other step (a lane that does not
+ * continue, a history too short, another predictor, a step that fails or has to retry) is
+ * sok3_lewis_simo_batch_step itself, from the workspaces as the stretch left them. Same bits as the
+ * steps one by one: the same expressions in the same order (tests/test_batch.c). */
+typedef struct {
+    SOK3_R hx[6][3][LANES];
+    int head0[LANES], run[LANES];
+    unsigned long steps[LANES], iters[LANES];
+    int last[LANES];
+} SOK3_F(batch_walk_);
+
+/* Whether lane l's next step may go on the vectors: it steps, its settings are valid, and it
+ * continues a full history with the paired order-6 extrapolation (predict_) */
+static int SOK3_F(walk_lane_ok_)(const SOK3_F(sok3_lewis_simo_batch) * b, int l, SOK3_R dt, const SOK3_R (*pi)[LANES])
+{
+    const SOK3_SYSTEM *sys = b->sys[l];
+    const SOK3_WS *w = &b->w[l];
+    const SOK3_R pl[3] = {pi[0][l], pi[1][l], pi[2][l]};
+    return SOK3_F(check_setup_)(sys, w, pl, NULL) == SOK3_OK && w->extrapolation == 6 && w->history_len == 6 &&
+           SOK3_F(continues_)(sys, w, dt, pl);
+}
+
+/* The prediction (predict_'s paired extrapolation: 6 (x0 + x4) - 15 (x1 + x3) + 20 x2 - x5, x_j
+ * the j-th last accepted x) of every lane from the lane-minor history at head h, into x. */
+SOK3_BATCH_CLONES
+static void SOK3_F(walk_predict_)(const SOK3_R (*restrict hx)[3][LANES], int h, SOK3_R (*restrict x)[LANES])
+{
+    const SOK3_R(*x0)[LANES] = hx[h], (*x1)[LANES] = hx[(h + 5) % 6], (*x2)[LANES] = hx[(h + 4) % 6];
+    const SOK3_R(*x3)[LANES] = hx[(h + 3) % 6], (*x4)[LANES] = hx[(h + 2) % 6], (*x5)[LANES] = hx[(h + 1) % 6];
+    for (int i = 0; i < 3; ++i)
+        for (int l = 0; l < LANES; ++l)
+            x[i][l] = 6 * (x0[i][l] + x4[i][l]) - 15 * (x1[i][l] + x3[i][l]) + 20 * x2[i][l] - x5[i][l];
+}
+
+/* The commit of a step on the vectors: 0 if a lane that steps did not converge to a finite next
+ * (then nothing is written), else its x into the history's slot h, Pi = next and the counts. */
+SOK3_BATCH_CLONES
+static int SOK3_F(walk_commit_)(const SOK3_F(batch_lanes_) * restrict s, SOK3_F(batch_walk_) * restrict v, int h,
+                                SOK3_R (*restrict pi)[LANES])
+{
+    int all = 1;
+    for (int l = 0; l < LANES; ++l) all &= (!v->run[l]) | ((s->rc[l] == SOK3_OK) & (s->next_rc[l] == SOK3_OK));
+    if (!all) return 0;
+    for (int i = 0; i < 3; ++i)
+        for (int l = 0; l < LANES; ++l) {
+            v->hx[h][i][l] = v->run[l] ? s->x[i][l] : v->hx[h][i][l];
+            pi[i][l] = v->run[l] ? s->next[i][l] : pi[i][l];
+        }
+    for (int l = 0; l < LANES; ++l) {
+        v->steps[l] += (unsigned long)v->run[l];
+        v->iters[l] += v->run[l] ? (unsigned long)s->iters[l] : 0;
+        v->last[l] = v->run[l] ? s->iters[l] : v->last[l];
+    }
+    return 1;
+}
+
+/* The workspaces from the stretch's m steps (commit_state_'s fields, as m steps left them) */
+static void SOK3_F(walk_write_back_)(SOK3_F(sok3_lewis_simo_batch) * b, const SOK3_F(batch_walk_) * v, int h, long m,
+                                     SOK3_R dt, const SOK3_R (*pi)[LANES])
+{
+    for (int l = 0; l < LANES && m > 0; ++l) {
+        if (!v->run[l]) continue;
+        SOK3_WS *w = &b->w[l];
+        for (int p = 0; p < 6; ++p)
+            for (int i = 0; i < 3; ++i) w->history[(v->head0[l] + p) % 6][i] = v->hx[p][i][l];
+        w->history_head = (v->head0[l] + h) % 6;
+        for (int i = 0; i < 3; ++i) w->history_pi[i] = pi[i][l];
+        w->history_dt = dt;
+        w->steps += v->steps[l];
+        w->iterations += v->iters[l];
+        w->last_iterations = v->last[l];
+    }
+}
+
+int SOK3_F(sok3_lewis_simo_batch_walk)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R dt, long nsteps, SOK3_R (*pi)[LANES],
+                                       SOK3_R (*rows)[3][LANES])
+{
+    if (!b || !pi || !b->model || nsteps < 0) return SOK3_EINVAL;
+    SOK3_F(batch_walk_) v;
+    long k = 0;
+    while (k < nsteps) {
+        /* a stretch when every lane that steps may go on the vectors */
+        int fast = 1, any = 0, kmax = 0;
+        for (int l = 0; l < LANES; ++l) {
+            v.run[l] = b->sys[l] && b->status[l] == SOK3_OK;
+            if (v.run[l]) fast &= SOK3_F(walk_lane_ok_)(b, l, dt, (const SOK3_R(*)[LANES])pi);
+            any |= v.run[l];
+        }
+        if (!any) { /* nothing steps: the rows are Pi as it is */
+            for (; rows && k < nsteps; ++k) memcpy(rows[k], pi, sizeof rows[k]);
+            break;
+        }
+        if (!fast) {
+            SOK3_F(sok3_lewis_simo_batch_step)(b, dt, pi);
+            if (rows) memcpy(rows[k], pi, sizeof rows[k]);
+            ++k;
+            continue;
+        }
+        SOK3_F(batch_lanes_) s;
+        for (int l = 0; l < LANES; ++l) {
+            const SOK3_WS *w = &b->w[l];
+            v.head0[l] = v.run[l] ? w->history_head : 0;
+            v.steps[l] = v.iters[l] = 0;
+            v.last[l] = 0;
+            for (int p = 0; p < 6; ++p)
+                for (int i = 0; i < 3; ++i) v.hx[p][i][l] = v.run[l] ? w->history[(v.head0[l] + p) % 6][i] : 0;
+            s.run[l] = v.run[l];
+            s.maxit[l] = v.run[l] ? w->max_iter : 0;
+            s.tol[l] = v.run[l] ? w->tol : 1;
+            kmax = s.maxit[l] > kmax ? s.maxit[l] : kmax;
+        }
+        int h = 0;
+        long m = 0; /* the stretch's steps */
+        for (; k < nsteps; ++k, ++m) {
+            SOK3_F(batch_numbers_)(dt, (const SOK3_R(*)[LANES])pi, &s);
+            SOK3_F(walk_predict_)((const SOK3_R(*)[3][LANES])v.hx, h, s.x);
+            for (int i = 0; i < 3; ++i) /* a lane not stepped computes from x = 0 (unused) */
+                for (int l = 0; l < LANES; ++l) s.x[i][l] = v.run[l] ? s.x[i][l] : 0;
+            SOK3_F(batch_newton_)(b, dt, kmax, &s);
+            if (!SOK3_F(walk_commit_)(&s, &v, h == 5 ? 0 : h + 1, pi)) break; /* this step lane by lane */
+            h = h == 5 ? 0 : h + 1;
+            if (rows) memcpy(rows[k], pi, sizeof rows[k]);
+        }
+        SOK3_F(walk_write_back_)(b, &v, h, m, dt, (const SOK3_R(*)[LANES])pi);
+        if (k < nsteps) { /* the step that ended the stretch, lane by lane */
+            SOK3_F(sok3_lewis_simo_batch_step)(b, dt, pi);
+            if (rows) memcpy(rows[k], pi, sizeof rows[k]);
+            ++k;
+        }
+    }
+    return SOK3_OK;
+}
+
 #undef LANES
 #undef BFINITE_

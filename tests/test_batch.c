@@ -379,6 +379,90 @@ Test(batch_lewis_simo, a_failing_lane_is_reported_and_poisons_nothing)
     cr_expect_eq(b.status[5], SOK3_OK, "lane 5 again: %s", sok3_strerror(b.status[5]));
 }
 
+/* ---- the walk (sok3_lewis_simo_batch_walk) ---- */
+
+/* From one batch and Pi (copied), the walk of nsteps against nsteps calls of
+ * sok3_lewis_simo_batch_step: its rows, Pi, statuses and workspaces bit for bit. */
+#define DEFINE_WALK(R, S)                                                                                        \
+    static void walk_agrees##S(const sok3_lewis_simo_batch##S *b0, R (*pi0)[L], R dt, long nsteps)               \
+    {                                                                                                            \
+        static sok3_lewis_simo_batch##S a, w;                                                                    \
+        static R rows[64][3][L];                                                                                 \
+        R pa[3][L], pw[3][L];                                                                                    \
+        cr_assert(nsteps <= 64);                                                                                 \
+        a = *b0, w = *b0;                                                                                        \
+        memcpy(pa, pi0, sizeof pa);                                                                              \
+        memcpy(pw, pi0, sizeof pw);                                                                              \
+        cr_assert_eq(sok3_lewis_simo_batch_walk##S(&w, dt, nsteps, pw, rows), SOK3_OK);                          \
+        for (long k = 0; k < nsteps; ++k) {                                                                      \
+            cr_assert_eq(sok3_lewis_simo_batch_step##S(&a, dt, pa), SOK3_OK);                                    \
+            cr_assert(memcmp(rows[k], pa, sizeof pa) == 0, "(" #R ") step %ld of %ld: the walk's row differs", k, \
+                      nsteps);                                                                                   \
+        }                                                                                                        \
+        cr_assert(memcmp(pa, pw, sizeof pa) == 0 && memcmp(a.status, w.status, sizeof a.status) == 0,            \
+                  "(" #R ") %ld steps: Pi or a status differs", nsteps);                                         \
+        for (int l = 0; l < L; ++l)                                                                              \
+            cr_assert(same_ws##S(&a.w[l], &w.w[l]), "(" #R ") %ld steps, lane %d: the workspace differs", nsteps, \
+                      l);                                                                                        \
+    }                                                                                                            \
+    /* what a caller may do to a lane between walks: a new Pi (the history not continued), another   */          \
+    /* predictor, too few iterations, the pole, NaN; a stopped lane restarted */                              \
+    static void walk_perturb##S(sok3_lewis_simo_batch##S *b, R (*pi)[L], uint64_t *g)                           \
+    {                                                                                                            \
+        for (int l = 0; l < L; ++l) {                                                                            \
+            sok3_workspace##S *w = &b->w[l];                                                                     \
+            if (b->status[l] != SOK3_OK && b->sys[l]) {                                                          \
+                w->max_iter = 50, w->extrapolation = 6;                                                          \
+                for (int i = 0; i < 3; ++i) pi[i][l] = (R)sok3_rng_uniform(g, -1, 1);                            \
+                b->status[l] = SOK3_OK;                                                                          \
+                continue;                                                                                        \
+            }                                                                                                    \
+            switch (sok3_rng_next(g) % 16) {                                                                     \
+            case 0: pi[sok3_rng_next(g) % 3][l] *= (R)(1 + 1e-9); break;                                         \
+            case 1: w->extrapolation = (int)(sok3_rng_next(g) % 7); break;                                       \
+            case 2: w->max_iter = 1 + (int)(sok3_rng_next(g) % 3); break;                                        \
+            case 3: pi[sok3_rng_next(g) % 3][l] *= 40; break;                                                    \
+            case 4: pi[1][l] = (R)NAN; break;                                                                    \
+            case 5: w->extrapolation = 6, w->max_iter = 50; break;                                               \
+            default: break;                                                                                      \
+            }                                                                                                    \
+        }                                                                                                        \
+    }
+
+DEFINE_WALK(double, )
+DEFINE_WALK(long double, _l)
+
+/* The walk equals the steps one by one from every state the perturbations reach (fresh and full
+ * histories, other predictors, failures in the middle of a walk, stopped and restarted lanes, an
+ * inactive lane), walks of 1, 7 and 40 steps; and it goes on the vectors (the counts of a long walk
+ * of default lanes match). */
+Test(batch_lewis_simo, the_walk_equals_the_steps_bitwise)
+{
+    uint64_t g = 0x3a1c;
+    static sok3_lewis_simo_batch b;
+    static sok3_lewis_simo_batch_l bl;
+    const int indefinite[L] = {0, 1, 0, 1, 1, 0, 1, 0};
+    double pi[3][L];
+    long double pil[3][L];
+    start_lanes(&b, pi, &g, indefinite, 1);
+    start_lanes_l(&bl, pil, &g, indefinite, 0);
+    b.sys[4] = NULL, b.status[4] = SOK3_EINVAL; /* inactive */
+    static const long lens[3] = {1, 7, 40};
+    for (int round = 0; round < 120; ++round) {
+        const double dt = round % 5 == 4 ? 0.25 : 1.0 / 16;
+        walk_agrees(&b, pi, dt, lens[round % 3]);
+        for (long k = 0; k < lens[round % 3]; ++k) sok3_lewis_simo_batch_step(&b, dt, pi);
+        if (round % 4 == 3) walk_perturb(&b, pi, &g);
+        if (round < 30) {
+            walk_agrees_l(&bl, pil, 1.0L / 16, lens[round % 3]);
+            for (long k = 0; k < lens[round % 3]; ++k) sok3_lewis_simo_batch_step_l(&bl, 1.0L / 16, pil);
+            if (round % 4 == 3) walk_perturb_l(&bl, pil, &g);
+        }
+    }
+    cr_assert_eq(sok3_lewis_simo_batch_walk(NULL, 0.1, 1, pi, NULL), SOK3_EINVAL);
+    cr_assert_eq(sok3_lewis_simo_batch_walk(&b, 0.1, -1, pi, NULL), SOK3_EINVAL);
+}
+
 /* ---- the attitude batch (sok3/attitude.h) ---- */
 
 TestSuite(batch_attitude, .timeout = 120);

@@ -34,8 +34,16 @@
  *   allocation, no printing; a lane whose start from the history fails is stepped by
  *   sok3_lewis_simo itself (which retries from the sweeps), which gives the same bits.
  *
- * Speed: bench_steppers, the row "batch: 8 trajectories (per lane)" under "lewis_simo parametric"
- * (ns per trajectory-step, beside the single step's). */
+ * sok3_lewis_simo_batch_walk(b, dt, nsteps, pi, rows): nsteps calls of sok3_lewis_simo_batch_step(b,
+ *   dt, pi), rows[k][i][l] = pi[i][l] after the k-th (unless rows is NULL): the same bits, statuses
+ *   and workspaces. Faster: while every lane that steps continues a full history with the
+ *   default predictor (extrapolation 6) and converges, the walk keeps the histories side by side
+ *   and predicts, iterates and commits all lanes at once, writing the workspaces back at the end
+ *   of such a stretch; every other step is sok3_lewis_simo_batch_step's. SOK3_EINVAL for NULL
+ *   arguments or nsteps < 0, else SOK3_OK (each lane's outcome in its status).
+ *
+ * Speed: bench_steppers, the rows "batch: 8 trajectories (per lane)" and "batch walk (per lane)"
+ * under "lewis_simo parametric" (ns per trajectory-step, beside the single step's). */
 #ifndef SOK3_BATCH_H
 #define SOK3_BATCH_H
 
@@ -60,7 +68,9 @@ extern "C" {
     } sok3_lewis_simo_batch##S;                                                                               \
     int sok3_lewis_simo_batch_init##S(sok3_lewis_simo_batch##S *b, const sok3_system##S *const sys[], int lanes); \
     int sok3_batch_par_set##S(const sok3_model##S *model, R *par, int lane, const R *lane_par);               \
-    int sok3_lewis_simo_batch_step##S(sok3_lewis_simo_batch##S *b, R dt, R (*pi)[SOK3_BATCH_LANES])
+    int sok3_lewis_simo_batch_step##S(sok3_lewis_simo_batch##S *b, R dt, R (*pi)[SOK3_BATCH_LANES]);          \
+    int sok3_lewis_simo_batch_walk##S(sok3_lewis_simo_batch##S *b, R dt, long nsteps, R (*pi)[SOK3_BATCH_LANES],  \
+                                      R (*rows)[3][SOK3_BATCH_LANES])
 
 SOK3_BATCH_API(double, );
 SOK3_BATCH_API(long double, _l);
