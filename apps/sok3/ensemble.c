@@ -234,8 +234,8 @@ static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals, si
     return rc ? WHY_STEP0 + rc : WHY_OK;
 }
 
-/* Lewis-Simo samples on the lanes of sok3_lewis_simo_batch_step (each lane the bits of sok3_lewis_simo
- * on its sample), the attitude step per lane after each step, and the outputs every `every` steps:
+/* Lewis-Simo samples on the lanes of sok3_lewis_simo_batch_walk (each lane the bits of sok3_lewis_simo
+ * on its sample), the attitude steps per lane after each block, and the outputs every `every` steps:
  * the rows of sok3_trajectory_attitude (sok3_trajectory without an attitude method) on each sample.
  * rc[l]: 0 or the code of lane l's first failure. */
 static void run_lewis_simo_lanes(const ensemble *e, const sok3_system *const *ptr, const double (*pi0)[3],
@@ -260,29 +260,42 @@ static void run_lewis_simo_lanes(const ensemble *e, const sok3_system *const *pt
         if (rc[l] && !brc) b.status[l] = rc[l]; /* not stepped */
     }
     if (brc) return;
-    for (long long n = 0; n <= e->steps; ++n) {
-        if (n) {
-            double before[3][L];
-            memcpy(before, pi, sizeof before);
-            sok3_lewis_simo_batch_step(&b, e->base.dt, pi);
+    /* blocks of steps by sok3_lewis_simo_batch_walk (its rows: Pi after each step), each ending at
+     * an output or the end; then each lane's attitude steps over the rows, up to the lane's first
+     * failure (its momentum's, when its workspace counted fewer steps than the block's, or its
+     * attitude's): the steps and codes of step after step, momentum before attitude */
+    enum { W = 64 };
+    double rows[W][3][L];
+    for (long long n = 0, m = 0;; n += m) {
+        if (n % e->every == 0)
             for (int l = 0; l < lanes; ++l) {
                 if (rc[l]) continue;
-                if ((rc[l] = b.status[l])) continue;
-                if (e->am) {
-                    const double p0[3] = {before[0][l], before[1][l], before[2][l]}, p1[3] = {pi[0][l], pi[1][l], pi[2][l]};
-                    if ((rc[l] = e->am->step(ptr[l], &aw[l], e->base.dt, p0, p1, &st[l]))) b.status[l] = rc[l];
-                }
+                row.t = (double)n * e->base.dt;
+                for (int i = 0; i < 3; ++i) row.pi[i] = pi[i][l];
+                row.energy = ptr[l]->model->energy(ptr[l]->par, row.pi);
+                row.casimir = ptr[l]->model->casimir(ptr[l]->par, row.pi);
+                if (e->am) memcpy(row.q, st[l].q, sizeof row.q);
+                qsink_write(&q[l], &row);
             }
-        }
-        if (n % e->every) continue;
+        if (n >= e->steps) break;
+        m = e->every - n % e->every;
+        if (m > W) m = W;
+        if (m > e->steps - n) m = e->steps - n;
+        double before[3][L];
+        unsigned long done0[L];
+        memcpy(before, pi, sizeof before);
+        for (int l = 0; l < L; ++l) done0[l] = b.w[l].steps;
+        sok3_lewis_simo_batch_walk(&b, e->base.dt, (long)m, pi, rows);
         for (int l = 0; l < lanes; ++l) {
             if (rc[l]) continue;
-            row.t = (double)n * e->base.dt;
-            for (int i = 0; i < 3; ++i) row.pi[i] = pi[i][l];
-            row.energy = ptr[l]->model->energy(ptr[l]->par, row.pi);
-            row.casimir = ptr[l]->model->casimir(ptr[l]->par, row.pi);
-            if (e->am) memcpy(row.q, st[l].q, sizeof row.q);
-            qsink_write(&q[l], &row);
+            const long ok = (long)(b.w[l].steps - done0[l]); /* its steps that succeeded */
+            for (long k = 0; e->am && k < ok && !rc[l]; ++k) {
+                const double *a = k ? &rows[k - 1][0][l] : &before[0][l], *c = &rows[k][0][l];
+                const double p0[3] = {a[0], a[L], a[2 * L]}, p1[3] = {c[0], c[L], c[2 * L]};
+                rc[l] = e->am->step(ptr[l], &aw[l], e->base.dt, p0, p1, &st[l]);
+            }
+            if (!rc[l] && ok < m) rc[l] = b.status[l];
+            if (rc[l]) b.status[l] = rc[l]; /* not stepped again */
         }
     }
 }
