@@ -575,15 +575,19 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     }
     for (int round = 0;; ++round) {
         /* the parts' least and largest keys (the first round's: the columns'), the parts resolved */
-        if (round) {
-            int m = 0;
+        if (round) { /* (a part may hold most of a column: values of one binade) */
+            int m = 0, at[SEL_MAXG];
+            for (int b = 0; b < ng; m += col[b++].nparts) at[b] = m;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1)
+#endif
             for (int b = 0; b < ng; ++b)
-                for (int q = 0; q < col[b].nparts; ++q, ++m) {
+                for (int q = 0; q < col[b].nparts; ++q) {
                     const sel_part *pt = &col[b].part[q];
                     const uint64_t *k = col[b].key[col[b].cur] + pt->off;
                     uint64_t l = UINT64_MAX, u = 0;
                     for (long j = 0; j < pt->cnt; ++j) l = k[j] < l ? k[j] : l, u = k[j] > u ? k[j] : u;
-                    lo[m] = l, hi[m] = u;
+                    lo[at[b] + q] = l, hi[at[b] + q] = u;
                 }
             par_minmax_u64(lo, hi, m);
             m = 0;
