@@ -177,15 +177,10 @@ static int angles_batch(void *ctx)
     return 1;
 }
 
-static int angles_scalar(void *ctx)
+/* attitude i of the run's lane-minor blocks */
+static void angle_q(const angle_run *r, int i, double q[4])
 {
-    angle_run *r = ctx;
-    for (int i = 0; i < ANGLES; ++i) {
-        const double *c = &r->q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
-        const double q[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
-        r->out[i] = sok3_quat_angle(r->p, q);
-    }
-    return 1;
+    for (int k = 0; k < 4; ++k) q[k] = r->q[i / SOK3_BATCH_LANES][k][i % SOK3_BATCH_LANES];
 }
 
 /* 2 atan2(|v|, |w|) of conj(p) (x) q by libm: the formula sok3_quat_angle replaces */
@@ -196,16 +191,20 @@ static double libm_angle(const double p[4], const double q[4])
     return 2 * atan2(sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), fabs(d[3]));
 }
 
-static int angles_libm(void *ctx)
+/* one angle at a time, by f */
+static int angles_by(angle_run *r, double (*f)(const double *, const double *))
 {
-    angle_run *r = ctx;
     for (int i = 0; i < ANGLES; ++i) {
-        const double *c = &r->q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
-        const double q[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
-        r->out[i] = libm_angle(r->p, q);
+        double q[4];
+        angle_q(r, i, q);
+        r->out[i] = f(r->p, q);
     }
     return 1;
 }
+
+static int angles_scalar(void *ctx) { return angles_by(ctx, sok3_quat_angle); }
+
+static int angles_libm(void *ctx) { return angles_by(ctx, libm_angle); }
 
 /* ns per angle of random unit attitudes to one target: the batch, the scalar function, libm's
  * atan2; and their largest difference from libm (correctly rounded atan2) in ulps */
@@ -229,8 +228,8 @@ static int angle_rows(int repeats)
         return 1;
     angles_batch(&r);
     for (int i = 0; i < ANGLES; ++i) {
-        const double *c = &q[i / SOK3_BATCH_LANES][0][i % SOK3_BATCH_LANES];
-        const double qi[4] = {c[0], c[SOK3_BATCH_LANES], c[2 * SOK3_BATCH_LANES], c[3 * SOK3_BATCH_LANES]};
+        double qi[4];
+        angle_q(&r, i, qi);
         const double ref = libm_angle(r.p, qi), e = fabs(out[i] - ref) / (nextafter(ref, INFINITY) - ref);
         worst = e > worst ? e : worst;
     }

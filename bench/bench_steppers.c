@@ -191,6 +191,17 @@ static void walk_errors(run *r, const double *q0, size_t stride, size_t comp)
     r->iterations_per_step = 0;
 }
 
+/* The batched Lewis-Simo kinds' lanes: 8 trajectories of sys from pi scaled by 1 + 1e-3 l */
+static int ls_lanes(sok3_lewis_simo_batch *b, const sok3_system *sys, const double pi[3], double (*p8)[SOK3_BATCH_LANES])
+{
+    const sok3_system *sys8[SOK3_BATCH_LANES];
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        sys8[l] = sys;
+        for (int i = 0; i < 3; ++i) p8[i][l] = pi[i] * (1 + 1e-3 * l);
+    }
+    return sok3_lewis_simo_batch_init(b, sys8, SOK3_BATCH_LANES) == SOK3_OK;
+}
+
 static int run_once(void *ctx)
 {
     run *r = ctx;
@@ -220,13 +231,8 @@ static int run_once(void *ctx)
     }
     if (r->kind == LS_BATCH) { /* 8 lanes of the parametric scene (lane 0 checked), per lane-step */
         static sok3_lewis_simo_batch b;
-        const sok3_system *sys8[SOK3_BATCH_LANES];
         double p8[3][SOK3_BATCH_LANES];
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            sys8[l] = sys;
-            for (int i = 0; i < 3; ++i) p8[i][l] = pi[i] * (1 + 1e-3 * l);
-        }
-        if (sok3_lewis_simo_batch_init(&b, sys8, SOK3_BATCH_LANES)) return 0;
+        if (!ls_lanes(&b, sys, pi, p8)) return 0;
         for (long s = 1; s <= r->n; ++s) {
             if (sok3_lewis_simo_batch_step(&b, r->dt, p8) || b.status[0]) return 0;
             if (s % r->every == 0) {
@@ -242,14 +248,8 @@ static int run_once(void *ctx)
     }
     if (r->kind == LS_BATCH_WALK) { /* the same lanes by sok3_lewis_simo_batch_walk: the run in one call */
         static sok3_lewis_simo_batch b;
-        const sok3_system *sys8[SOK3_BATCH_LANES];
         double p8[3][SOK3_BATCH_LANES];
-        for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            sys8[l] = sys;
-            for (int i = 0; i < 3; ++i) p8[i][l] = pi[i] * (1 + 1e-3 * l);
-        }
-        if (sok3_lewis_simo_batch_init(&b, sys8, SOK3_BATCH_LANES) ||
-            sok3_lewis_simo_batch_walk(&b, r->dt, r->n, p8, r->traj8) || b.status[0])
+        if (!ls_lanes(&b, sys, pi, p8) || sok3_lewis_simo_batch_walk(&b, r->dt, r->n, p8, r->traj8) || b.status[0])
             return 0;
         walk_errors(r, &r->traj8[0][0][0], 3 * SOK3_BATCH_LANES, SOK3_BATCH_LANES);
         r->iterations_per_step = (double)b.w[0].iterations / (double)r->n;
