@@ -100,7 +100,8 @@ extern "C" {
  *                                 attitude), by the kit's own arctangent: within 4 ulps of that of
  *                                 the computed product (docs/MATH.md 1e); NaN if it is not finite
  *   sok3_quat_angle_batch(p, q, out)  out[l] = sok3_quat_angle(p, q of lane l), q lane-minor
- *                                 (q[i][l]): the same bits, on the vector registers
+ *                                 (q[i][l]): the same bits, on the vector registers (out must not
+ *                                 overlap q: the one exception to the aliasing rule above)
  *   sok3_quat_from_rotvec(x, r)   r = the quaternion of exp(hat(x)): (sin(|x|/2) x/|x|,
  *                                 cos(|x|/2)), by a Taylor series for small |x| (its range chosen
  *                                 for the type's round-off) and sin/cos otherwise
