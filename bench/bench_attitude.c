@@ -207,7 +207,7 @@ static int angles_scalar(void *ctx) { return angles_by(ctx, sok3_quat_angle); }
 static int angles_libm(void *ctx) { return angles_by(ctx, libm_angle); }
 
 /* ns per angle of random unit attitudes to one target: the batch, the scalar function, libm's
- * atan2; and their largest difference from libm (correctly rounded atan2) in ulps */
+ * atan2; and their largest difference from libm's in ulps */
 static int angle_rows(int repeats)
 {
     static double q[ANGLES / SOK3_BATCH_LANES][4][SOK3_BATCH_LANES], out[ANGLES];

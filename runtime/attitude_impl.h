@@ -153,7 +153,7 @@ SOK3_R SOK3_F(sok3_mrp_angle)(const SOK3_R s[3]) { return 4 * SOK3_ATAN2(1, SOK3
 
 /* ---- the attitude error angle (docs/MATH.md 1e) ----
  * 2 atan2(|v|, |w|) of d = conj(p) (x) q = (v, w), by the kit's own arctangent rather than libm's
- * (glibc's atan2 took 30-60 ns a call here, and a call does not vectorise): the quotient t =
+ * (glibc's atan2 took 35-66 ns a call here, and a call does not vectorise): the quotient t =
  * min/max of |v|, |w| in [0, 1]; c = 0, 1/2 or 1 as t < 1/4, < 3/4 or not, u = (t - c)/(1 + t c)
  * (|u| <= 1/4); atan t = atan c + atan u (the addition formula, DLMF 4.24) with atan u by its
  * Maclaurin series (DLMF 4.24) through u^(2N+1); and pi/2 - atan t when |v| > |w|. The series is

@@ -1139,27 +1139,6 @@ Test(attitude_periodic, a_non_periodic_orbit_and_bad_arguments_are_refused_with_
 
 namespace {
 
-// x as an exact rational (any of the kit's real types: its significand taken 32 bits at a time)
-template <class R> cln::cl_RA exact_rational(R x)
-{
-    int e = 0;
-    R m;
-    if constexpr (std::is_same<R, long double>::value) m = std::frexp(x, &e);
-#ifdef SOK3_HAVE_FLOAT128
-    else if constexpr (std::is_same<R, sok3_float128>::value) m = frexpq(x, &e);
-#endif
-    else m = std::frexp(x, &e);
-    cln::cl_RA r = 0, scale = 1;
-    for (int i = 0; i < 5 && m != 0; ++i) { // |m| < 1: 32 bits an integer part, 4 rounds hold 113 bits
-        m *= (R)4294967296.0;
-        scale = scale / 4294967296;
-        const long long ip = (long long)m; // truncates toward zero, exactly (|ip| < 2^32)
-        r = r + cln::cl_RA(ip) * scale;
-        m -= (R)ip;
-    }
-    return r * cln::expt(cln::cl_RA(2), e);
-}
-
 template <class R> R next_up(R x)
 {
     if constexpr (std::is_same<R, long double>::value) return std::nextafter(x, (R)INFINITY);
