@@ -757,6 +757,31 @@ Test(ensemble, a_full_file_system_leaves_no_half_written_file, .init = workdir_m
     same_files(ref, dir, 0, "resumed after the file system had filled");
 }
 
+/* A file that cannot take its place in DIR (failures.csv is a folder there, which a rename cannot
+ * replace) fails the run after statistics.csv was renamed in: that one is removed again, so DIR has
+ * none of the run's files, and the checkpoint is kept (exit 1, the file named). */
+Test(ensemble, a_file_that_cannot_be_renamed_in_leaves_none, .init = workdir_make, .fini = workdir_remove)
+{
+    char text[4096], in[PROC_PATH_LEN], dir[PROC_PATH_LEN], sub[2 * PROC_PATH_LEN], names[4096];
+    snprintf(text, sizeof text, "%s", dispersion);
+    strcpy(strstr(text, "samples = true\n"), "samples = false\n"); /* (its last line) */
+    ensemble_file("r.toml", 300, text);
+    workdir_path(in, "r.toml");
+    workdir_path(dir, "out");
+    cr_assert_eq(mkdir(dir, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/failures.csv", dir);
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/failures.csv/x", dir);
+    write_text(sub, "x\n");
+    struct proc_output o = sok3("ensemble", in, "--out", dir, NULL);
+    cr_expect_eq(o.status, 1, "status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, "/failures.csv: cannot write: ") != NULL, "%s", o.err);
+    cr_expect(strstr(o.err, "out: no file written; the checkpoint is kept in ") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    names_but_checkpoint(dir, names, sizeof names);
+    cr_expect_str_eq(names, "failures.csv\n", "DIR holds more than the folder in the way");
+}
+
 /* ---- MPI: the same bits for any number of ranks ---- */
 
 #ifdef SOK3_MPIEXEC

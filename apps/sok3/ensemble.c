@@ -499,6 +499,14 @@ static long take_run(const double *src, const int *sc, size_t nc, double *to, ex
     return m;
 }
 
+/* The parts numbered one after another over the columns: first[b], column b's first; the count */
+static int part_offsets(const sel_col *col, int ng, int *first)
+{
+    int m = 0;
+    for (int b = 0; b < ng; m += col[b++].nparts) first[b] = m;
+    return m;
+}
+
 /* Statistics of the columns o0 .. o0 + ng - 1 over the samples that succeeded (n of them over all
  * ranks, nloc here): st's rows (mean, sd, min, percentiles, max), on every rank. x: ng nloc doubles,
  * buf ng nloc keys, hist 4 ng np SEL_N counts, tmp (values on disk) ng chunk doubles. Collective; 0
@@ -576,8 +584,8 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     for (int round = 0;; ++round) {
         /* the parts' least and largest keys (the first round's: the columns'), the parts resolved */
         if (round) { /* (a part may hold most of a column: values of one binade) */
-            int m = 0, at[SEL_MAXG];
-            for (int b = 0; b < ng; m += col[b++].nparts) at[b] = m;
+            int at[SEL_MAXG];
+            const int m = part_offsets(col, ng, at);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
@@ -590,9 +598,8 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
                     lo[at[b] + q] = l, hi[at[b] + q] = u;
                 }
             par_minmax_u64(lo, hi, m);
-            m = 0;
             for (int b = 0; b < ng; ++b)
-                for (int q = 0; q < col[b].nparts; ++q, ++m) col[b].part[q].lo = lo[m], col[b].part[q].hi = hi[m];
+                for (int q = 0; q < col[b].nparts; ++q) col[b].part[q].lo = lo[at[b] + q], col[b].part[q].hi = hi[at[b] + q];
         }
         int live = 0;
         for (int b = 0; b < ng; ++b) {
@@ -617,7 +624,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
          * counts here), the parts numbered one after another over the columns (first[b]: column b's first) */
         uint64_t *glob = hist, *mine = hist + (size_t)ng * (size_t)nw * SEL_N; /* (a part holds a wanted rank) */
         int first[SEL_MAXG];
-        for (int b = 0, m = 0; b < ng; m += col[b++].nparts) first[b] = m;
+        part_offsets(col, ng, first);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
@@ -2129,14 +2136,21 @@ static int ensemble_run(int argc, char **argv)
          (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
-    for (int i = 0; ok && i < nfiles; ++i) {
+    int renamed = 0;
+    for (; ok && renamed < nfiles; ++renamed) {
         char from[8192], to[8192];
-        snprintf(from, sizeof from, "%s/%s", tmp, names[i]);
-        snprintf(to, sizeof to, "%s/%s", dir, names[i]);
+        snprintf(from, sizeof from, "%s/%s", tmp, names[renamed]);
+        snprintf(to, sizeof to, "%s/%s", dir, names[renamed]);
         if (rename(from, to) != 0) {
             fprintf(stderr, "sok3 ensemble: %s: cannot write: %s\n", to, strerror(errno));
             ok = 0;
+            break;
         }
+    }
+    for (int i = 0; !ok && i < renamed; ++i) { /* none of the run's files, rather than some */
+        char p[8192];
+        snprintf(p, sizeof p, "%s/%s", dir, names[i]);
+        unlink(p);
     }
     for (int i = 0; i < nfiles; ++i) { /* what is left of a failed run */
         char p[8192];
