@@ -242,11 +242,11 @@ static int SOK3_F(walk_commit_)(const SOK3_F(batch_lanes_) * restrict s, SOK3_F(
     return 1;
 }
 
-/* The workspaces from the stretch's m steps (commit_state_'s fields, as m steps left them) */
-static void SOK3_F(walk_write_back_)(SOK3_F(sok3_lewis_simo_batch) * b, const SOK3_F(batch_walk_) * v, int h, long m,
-                                     SOK3_R dt, const SOK3_R (*pi)[LANES])
+/* The workspaces from a stretch's steps (commit_state_'s fields, as those steps left them) */
+static void SOK3_F(walk_write_back_)(SOK3_F(sok3_lewis_simo_batch) * b, const SOK3_F(batch_walk_) * v, int h, SOK3_R dt,
+                                     const SOK3_R (*pi)[LANES])
 {
-    for (int l = 0; l < LANES && m > 0; ++l) {
+    for (int l = 0; l < LANES; ++l) {
         if (!v->run[l]) continue;
         SOK3_WS *w = &b->w[l];
         for (int p = 0; p < 6; ++p)
@@ -309,7 +309,7 @@ int SOK3_F(sok3_lewis_simo_batch_walk)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
             h = h == 5 ? 0 : h + 1;
             if (rows) memcpy(rows[k], pi, sizeof rows[k]);
         }
-        SOK3_F(walk_write_back_)(b, &v, h, m, dt, (const SOK3_R(*)[LANES])pi);
+        if (m) SOK3_F(walk_write_back_)(b, &v, h, dt, (const SOK3_R(*)[LANES])pi);
         if (k < nsteps) { /* the step that ended the stretch, lane by lane */
             SOK3_F(sok3_lewis_simo_batch_step)(b, dt, pi);
             if (rows) memcpy(rows[k], pi, sizeof rows[k]);

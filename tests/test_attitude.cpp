@@ -1166,7 +1166,8 @@ template <class R> double angle_error(R (*angle)(const R *, const R *), void (*m
             const int swap = i / 2 % 2, axis = i % 3;
             // extra bits below the double's: the wider types get inputs of their own width
             const R lo = (R)sok3_rng_uniform(&g, -1, 1) * (R)0x1p-60;
-            const R y = (R)(swap ? big : small) * (1 + lo), x = (R)(swap ? small : big) * (i % 5 ? 1 : -1);
+            const R huge = i % 11 == 0 ? (R)0x1p700 : 1; /* |v|^2 beyond the double range: the scaled branch */
+            const R y = (R)(swap ? big : small) * (1 + lo) * huge, x = (R)(swap ? small : big) * (i % 5 ? 1 : -1) * huge;
             for (int k = 0; k < 3; ++k) q[k] = 0;
             q[axis] = y, q[3] = x;
             if (i % 7 == 0) q[(axis + 1) % 3] = y / 3; // two components: the norm rounds
