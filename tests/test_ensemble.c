@@ -709,6 +709,19 @@ static void names_but_checkpoint(const char *dir, char *out, size_t size)
     closedir(d);
 }
 
+/* A run that failed writing its files (o, freed here): exit 1, why in its message, the closing
+ * line, and nothing in DIR but the checkpoint and `left` */
+static void no_file_written(struct proc_output *o, const char *why, const char *dir, const char *left)
+{
+    char names[4096];
+    cr_expect_eq(o->status, 1, "status %d: %s", o->status, o->err);
+    cr_expect(strstr(o->err, why) != NULL, "%s", o->err);
+    cr_expect(strstr(o->err, "out: no file written; the checkpoint is kept in ") != NULL, "%s", o->err);
+    proc_output_free(o);
+    names_but_checkpoint(dir, names, sizeof names);
+    cr_expect_str_eq(names, left, "left in DIR by the run that could not write its files");
+}
+
 /* On a tmpfs of a set size (mounted here, so root only): a run whose checkpoint needs more room
  * than is free is refused up front (exit 2, DIR not made); one whose checkpoint fits with 64 kB to
  * spare, so that its files do not, fails when it writes them ("No space left on device", exit 1),
@@ -722,7 +735,7 @@ Test(ensemble, a_full_file_system_leaves_no_half_written_file, .init = workdir_m
     strcpy(strstr(text, "samples = true\n"), "samples = false\n"); /* (its last line) */
     ensemble_file("full.toml", 2000, text);
     run_ok("full.toml", "reference", "2");
-    char in[PROC_PATH_LEN], ref[PROC_PATH_LEN], dir[2 * PROC_PATH_LEN], names[4096], opt[64];
+    char in[PROC_PATH_LEN], ref[PROC_PATH_LEN], dir[2 * PROC_PATH_LEN], opt[64];
     workdir_path(in, "full.toml");
     workdir_path(ref, "reference");
     workdir_path(full_mnt, "mnt");
@@ -743,12 +756,7 @@ Test(ensemble, a_full_file_system_leaves_no_half_written_file, .init = workdir_m
     snprintf(opt, sizeof opt, "size=%ldk", (long)(need * 1e9 / 1024) + 8 * 4 + 64);
     cr_assert_eq(mount("tmpfs", full_mnt, "tmpfs", MS_REMOUNT, opt), 0, "remount %s: %s", opt, strerror(errno));
     o = sok3("ensemble", in, "--out", dir, "--chunk", "256", NULL);
-    cr_expect_eq(o.status, 1, "the files do not fit: status %d: %s", o.status, o.err);
-    cr_expect(strstr(o.err, "No space left on device") != NULL, "%s", o.err);
-    cr_expect(strstr(o.err, "out: no file written; the checkpoint is kept in ") != NULL, "%s", o.err);
-    proc_output_free(&o);
-    names_but_checkpoint(dir, names, sizeof names);
-    cr_expect_str_eq(names, "", "left in DIR by the run that could not write its files");
+    no_file_written(&o, "No space left on device", dir, "");
     cr_assert_eq(mount("tmpfs", full_mnt, "tmpfs", MS_REMOUNT, "size=64m"), 0, "remount: %s", strerror(errno));
     o = sok3("ensemble", in, "--out", dir, "--chunk", "256", NULL);
     cr_assert_eq(o.status, 0, "with room again: status %d: %s", o.status, o.err);
@@ -762,7 +770,7 @@ Test(ensemble, a_full_file_system_leaves_no_half_written_file, .init = workdir_m
  * none of the run's files, and the checkpoint is kept (exit 1, the file named). */
 Test(ensemble, a_file_that_cannot_be_renamed_in_leaves_none, .init = workdir_make, .fini = workdir_remove)
 {
-    char text[4096], in[PROC_PATH_LEN], dir[PROC_PATH_LEN], sub[2 * PROC_PATH_LEN], names[4096];
+    char text[4096], in[PROC_PATH_LEN], dir[PROC_PATH_LEN], sub[2 * PROC_PATH_LEN];
     snprintf(text, sizeof text, "%s", dispersion);
     strcpy(strstr(text, "samples = true\n"), "samples = false\n"); /* (its last line) */
     ensemble_file("r.toml", 300, text);
@@ -774,12 +782,7 @@ Test(ensemble, a_file_that_cannot_be_renamed_in_leaves_none, .init = workdir_mak
     snprintf(sub, sizeof sub, "%s/failures.csv/x", dir);
     write_text(sub, "x\n");
     struct proc_output o = sok3("ensemble", in, "--out", dir, NULL);
-    cr_expect_eq(o.status, 1, "status %d: %s", o.status, o.err);
-    cr_expect(strstr(o.err, "/failures.csv: cannot write: ") != NULL, "%s", o.err);
-    cr_expect(strstr(o.err, "out: no file written; the checkpoint is kept in ") != NULL, "%s", o.err);
-    proc_output_free(&o);
-    names_but_checkpoint(dir, names, sizeof names);
-    cr_expect_str_eq(names, "failures.csv\n", "DIR holds more than the folder in the way");
+    no_file_written(&o, "/failures.csv: cannot write: ", dir, "failures.csv\n");
 }
 
 /* ---- MPI: the same bits for any number of ranks ---- */
