@@ -845,11 +845,12 @@ static void SOK3_F(magnus_axes_)(SOK3_F(magnus_lanes_) * g, const int *cont)
 /* Pi at the nodes 0 .. nodes-1 of lane l (p[i][j][l]) from its sn, cn, dn at Pi_n (at[][l]). */
 SOK3_LANE_INLINE void SOK3_F(magnus_node_lane_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes, int l,
                                                 const SOK3_R (*restrict at)[BL_], SOK3_R (*restrict p)[3][BL_],
-                                                const int uniform)
+                                                const int uniform, const int series)
 {
     for (int i = 0; i < nodes; ++i) {
         SOK3_R s = at[0][l], c = at[1][l], d = at[2][l];
-        SOK3_F(exact_add_lane_)(g->m[l], g->mc[l], g->node[i][0][l], g->node[i][1][l], g->node[i][2][l], &s, &c, &d);
+        SOK3_F(exact_add_lane_)(g->m[l], g->mc[l], g->node[i][0][l], g->node[i][1][l], g->node[i][2][l], &s, &c, &d,
+                                series);
         const SOK3_R po = g->al[l] * s, pq = g->ga[l] * c, pp = g->de[l] * d;
         if (uniform) { /* in the orbit's order o, q, p (magnus_nodes_loop_ moves the rows) */
             p[i][0][l] = po;
@@ -865,7 +866,7 @@ SOK3_LANE_INLINE void SOK3_F(magnus_node_lane_)(const SOK3_F(magnus_lanes_) *res
  * way is its own loop) */
 SOK3_LANE_INLINE void SOK3_F(magnus_nodes_loop_)(const SOK3_F(magnus_lanes_) *restrict g, int nodes, int kb,
                                                  const SOK3_R (*restrict pi)[3][BL_], SOK3_R (*restrict p)[3][3][BL_],
-                                                 int (*restrict on)[BL_], const int uniform)
+                                                 int (*restrict on)[BL_], const int uniform, const int series)
 {
     for (int k = 0; k < kb; ++k) {
         SOK3_R at[3][BL_];
@@ -890,10 +891,10 @@ SOK3_LANE_INLINE void SOK3_F(magnus_nodes_loop_)(const SOK3_F(magnus_lanes_) *re
         SOK3_R(*to)[3][BL_] = uniform ? cn : p[k];
         if (nodes == 2)
             SOK3_LANES
-            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 2, l, (const SOK3_R(*)[BL_])at, to, uniform);
+            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 2, l, (const SOK3_R(*)[BL_])at, to, uniform, series);
         else
             SOK3_LANES
-            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 3, l, (const SOK3_R(*)[BL_])at, to, uniform);
+            for (int l = 0; l < BL_; ++l) SOK3_F(magnus_node_lane_)(g, 3, l, (const SOK3_R(*)[BL_])at, to, uniform, series);
         if (uniform)
             for (int i = 0; i < nodes; ++i) {
                 memcpy(p[k][i][g->uo], cn[i][0], sizeof cn[i][0]);
@@ -909,8 +910,16 @@ SOK3_BATCH_CLONES static void SOK3_F(magnus_nodes_)(const SOK3_F(magnus_lanes_) 
                                                     const SOK3_R (*restrict pi)[3][BL_], SOK3_R (*restrict p)[3][3][BL_],
                                                     int (*restrict on)[BL_])
 {
-    if (g->uniform) SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 1);
-    else SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 0);
+    int series = 1; /* every lane's nodes take exact_add_lane_'s series */
+    for (int l = 0; l < BL_; ++l)
+        for (int i = 0; i < nodes; ++i) series &= SOK3_F(exact_series_)(g->m[l], g->node[i][0][l]);
+    if (series) {
+        if (g->uniform) SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 1, 1);
+        else SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 0, 1);
+    } else {
+        if (g->uniform) SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 1, 0);
+        else SOK3_F(magnus_nodes_loop_)(g, nodes, kb, pi, p, on, 0, 0);
+    }
 }
 
 /* For steps k < kb: theta from Omega at the nodes, and the quaternion r of exp(hat(theta)) by the

@@ -321,14 +321,15 @@ typedef struct {
     SOK3_R k[8][SOK3_BATCH_LANES];
     SOK3_R ax[3][SOK3_BATCH_LANES];
     int uniform, o, q, p;
+    int series; /* every lane's stride takes exact_add_lane_'s series */
 } SOK3_F(batch_consts_);
 
-/* batch_blocks_'s loop, for one way of writing Pi (uniform: a constant, so that each way is its
- * own loop). */
+/* batch_blocks_'s loop, for one way of writing Pi (uniform) and of the denominator (series: see
+ * exact_add_lane_), constants, so that each way is its own loop. */
 SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
                                                  const SOK3_F(batch_consts_) *restrict kc,
                                                  SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
-                                                 int *restrict fine, const int uniform)
+                                                 int *restrict fine, const int uniform, const int series)
 {
     SOK3_R nx[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
     const int o = kc->o, q = kc->q, p = kc->p;
@@ -338,7 +339,8 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
             for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
                 SOK3_R s = sc[0][j][l], c = sc[1][j][l], d = sc[2][j][l];
-                SOK3_F(exact_add_lane_)(kc->k[0][l], kc->k[1][l], kc->k[2][l], kc->k[3][l], kc->k[4][l], &s, &c, &d);
+                SOK3_F(exact_add_lane_)(kc->k[0][l], kc->k[1][l], kc->k[2][l], kc->k[3][l], kc->k[4][l], &s, &c, &d,
+                                        series);
                 nx[0][j][l] = s;
                 nx[1][j][l] = c;
                 nx[2][j][l] = d;
@@ -367,6 +369,81 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
     return blocks;
 }
 
+#undef EXACT_VEC_ /* the vector path: double only, per instantiation */
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE && defined(__GNUC__) && SOK3_BATCH_LANES == 8
+#define EXACT_VEC_ 1
+typedef double exact_v8_ __attribute__((vector_size(64)));
+typedef uint64_t exact_u8_ __attribute__((vector_size(64)));
+#define EXACT_DENOM_V_(product, x) (product)
+#define EXACT_GUESS_V_(y, t) ((y) = (exact_v8_)(EXACT_GUESS_K_ - ((exact_u8_)(t) >> 1)))
+
+/* batch_blocks_loop_ for uniform axes and the series (an ensemble's usual case), on GCC's vector
+ * types: the chains stay in registers from block to block, where the lane loops keep them in
+ * memory, whose stores and loads lengthen every block's chain of dependences (bench_steppers' exact
+ * batch rows). The same operations on every lane in the same order (EXACT_ADD_STEP_, the sum, the
+ * products): the same bits. Vectors move to and from the arrays by memcpy (no alignment assumed). */
+SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT_CHAINS][8],
+                                                const SOK3_F(batch_consts_) *restrict kc, double (*restrict pi)[3][8], long blocks,
+                                                int *restrict fine)
+{
+    exact_v8_ k[8], s[SOK3_EXACT_CHAINS], c[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS];
+    for (int i = 0; i < 8; ++i) memcpy(&k[i], kc->k[i], sizeof k[i]);
+    const exact_v8_ m = k[0], mc = k[1], S = k[2], C = k[3], E = k[4];
+    const exact_v8_ mss = m * (S * S), ce = C * E, se = S * E, msc = m * (S * C);
+    SOK3_UNROLL_ALL
+    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+        memcpy(&s[j], sc[0][j], sizeof s[j]);
+        memcpy(&c[j], sc[1][j], sizeof c[j]);
+        memcpy(&d[j], sc[2][j], sizeof d[j]);
+    }
+    const int o = kc->o, q = kc->q, p = kc->p;
+    for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
+        exact_v8_ ns[SOK3_EXACT_CHAINS], nc[SOK3_EXACT_CHAINS], nd[SOK3_EXACT_CHAINS], sum = {0};
+        SOK3_UNROLL_ALL
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            ns[j] = s[j];
+            nc[j] = c[j];
+            nd[j] = d[j];
+        }
+        EXACT_ADD_STEP_(exact_v8_, SOK3_EXACT_CHAINS, m, mc, S, C, E, mss, ce, se, msc, ns, nc, nd, EXACT_DENOM_V_,
+                        EXACT_GUESS_V_);
+        SOK3_UNROLL_ALL
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            sum += ns[j] + nc[j] + nd[j];
+            const exact_v8_ po = k[5] * ns[j], pq = k[6] * nc[j], pp = k[7] * nd[j];
+            memcpy(pi[j][o], &po, sizeof po);
+            memcpy(pi[j][q], &pq, sizeof pq);
+            memcpy(pi[j][p], &pp, sizeof pp);
+        }
+        const exact_v8_ z = sum - sum;
+        int all = 1;
+        for (int l = 0; l < 8; ++l) all &= z[l] == 0;
+        if (!all) { /* the finite lanes move on; the others keep the block's start (in sc) */
+            for (int l = 0; l < 8; ++l) fine[l] = z[l] == 0;
+            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+                for (int l = 0; l < 8; ++l)
+                    if (fine[l]) {
+                        sc[0][j][l] = ns[j][l];
+                        sc[1][j][l] = nc[j][l];
+                        sc[2][j][l] = nd[j][l];
+                    }
+            return b;
+        }
+        /* sc follows (off the chain of dependences), so that only the new points stay live */
+        SOK3_UNROLL_ALL
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            s[j] = ns[j];
+            c[j] = nc[j];
+            d[j] = nd[j];
+            memcpy(sc[0][j], &s[j], sizeof s[j]);
+            memcpy(sc[1][j], &c[j], sizeof c[j]);
+            memcpy(sc[2][j], &d[j], sizeof d[j]);
+        }
+    }
+    return blocks;
+}
+#endif
+
 /* Up to `blocks` blocks of SOK3_EXACT_CHAINS points of every lane: chain j of lane l moved by
  * lane l's stride (exact_add_lane_, so the same bits as the lane's cursor) and Pi written
  * lane-minor, block after block while every lane's points are finite. sn, cn, dn stay within
@@ -378,10 +455,16 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
 SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
                                                     const SOK3_F(batch_consts_) *restrict kc,
                                                     SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
-                                                    int *restrict fine)
+                                                            int *restrict fine)
 {
-    return kc->uniform ? SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 1)
-                       : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0);
+#ifdef EXACT_VEC_
+    if (kc->series && kc->uniform) return SOK3_F(batch_blocks_vec_)(sc, kc, pi, blocks, fine);
+#endif
+    if (kc->series)
+        return kc->uniform ? SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 1, 1)
+                           : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0, 1);
+    return kc->uniform ? SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 1, 0)
+                       : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0, 0);
 }
 
 /* sn, cn, dn (before the signs of the reduction) of SOK3_EXACT_CHAINS points of every lane at
@@ -517,7 +600,7 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
         }
         /* the vectors: the lanes' constants and chains side by side (a left-out lane gets harmless
          * ones and its results are dropped) */
-        SOK3_F(batch_consts_) kc = {.uniform = -1, .o = 0, .q = 1, .p = 2};
+        SOK3_F(batch_consts_) kc = {.uniform = -1, .o = 0, .q = 1, .p = 2, .series = 1};
         SOK3_R sc[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
             const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
@@ -530,6 +613,7 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
             kc.k[5][l] = vec[l] ? o->alpha : 1;
             kc.k[6][l] = vec[l] ? o->gamma : 1;
             kc.k[7][l] = vec[l] ? o->delta : 1;
+            kc.series &= SOK3_F(exact_series_)(kc.k[0][l], kc.k[2][l]);
             for (int i = 0; i < 3; ++i) kc.ax[i][l] = !vec[l] || i == o->o ? 0 : i == o->q ? 1 : 2;
             if (vec[l] && kc.uniform < 0) { /* the first lane on the vectors sets the axes */
                 kc.uniform = 1;

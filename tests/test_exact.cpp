@@ -468,11 +468,24 @@ Test(exact, some_b_zero_is_the_degenerate_closed_form)
     }
 }
 
+// Lanes whose stride takes the denominator's product and lanes whose stride divides
+// (exact_add_impl.h: m S^2 <= 1/4 or not): counted from the cursors' public fields.
+static void count_series(const sok3_exact_batch &b, int lanes, int &series, int &divides)
+{
+    series = divides = 0;
+    for (int l = 0; l < lanes; ++l) {
+        const sok3_exact_cursor &c = b.lane[l];
+        if (b.status[l] != SOK3_OK || c.orbit.kind != SOK3_ORBIT_ELLIPTIC) continue;
+        (c.orbit.m * (c.stride[0] * c.stride[0]) <= 0.25 ? series : divides) += 1;
+    }
+}
+
 // The batch (sok3_exact_batch): eight trajectories stepped together give each lane's own cursor's
 // points bit for bit, from an unaligned start, across re-synchronisations, with a degenerate lane
 // (b_3 = 0: not on the vectors), a lane that blows up (refused at set-up: its status, rows of NaN)
-// and an unused lane; none of them changes the others.
-Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
+// and an unused lane; none of them changes the others. At dt = 1/8 every stride takes the
+// denominator's product; at dt = 2 one lane divides, and the batch selects lane by lane.
+static void batch_lanes_equal_their_cursors(double dt, int want_divides)
 {
     uint64_t g = 0x243f6a8885a308d3u;
     std::vector<sok3_system> sys(SOK3_BATCH_LANES);
@@ -499,8 +512,11 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
         ptr[l] = l == 6 ? &deg : &sys[l];
     }
     sok3_exact_batch b;
-    cr_assert_eq(sok3_exact_batch_init(&b, ptr, pi0, 7, 0.125, 64), SOK3_OK);
-    int blowups = 0;
+    cr_assert_eq(sok3_exact_batch_init(&b, ptr, pi0, 7, dt, 64), SOK3_OK);
+    int blowups = 0, series, divides;
+    count_series(b, 7, series, divides);
+    cr_assert(series >= 1 && (want_divides ? divides >= 1 : divides == 0), "dt %g: %d lanes of the product, %d dividing",
+              dt, series, divides);
     for (int l = 0; l < 7; ++l) {
         elliptic += b.status[l] == SOK3_OK && b.lane[l].orbit.kind == SOK3_ORBIT_ELLIPTIC;
         blowups += b.status[l] == SOK3_EBLOWUP;
@@ -519,7 +535,7 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
         }
         cr_assert_eq(b.status[l], SOK3_OK, "lane %d: %s", l, sok3_strerror(b.status[l]));
         sok3_exact_cursor c;
-        cr_assert_eq(sok3_exact_cursor_init(&c, ptr[l], pi0[l], 0.125, 64), SOK3_OK);
+        cr_assert_eq(sok3_exact_cursor_init(&c, ptr[l], pi0[l], dt, 64), SOK3_OK);
         for (long k = 0; k < n; ++k) {
             double p[3];
             cr_assert_eq(sok3_exact_cursor_next(&c, p), SOK3_OK);
@@ -528,8 +544,10 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
                       l, k + 1, got[0], got[1], got[2], p[0], p[1], p[2]);
         }
     }
-    std::fprintf(stderr, "[exact] batch: %d elliptic lanes, %d refused (blow-up), 1 degenerate: every lane equals its cursor\n",
-                 elliptic, blowups);
+    std::fprintf(stderr,
+                 "[exact] batch, dt %g: %d elliptic lanes (%d dividing), %d refused (blow-up), 1 degenerate: every lane "
+                 "equals its cursor\n",
+                 dt, elliptic, divides, blowups);
     cr_expect(elliptic >= 3 && blowups >= 1, "the draws covered %d elliptic lanes and %d blow-ups", elliptic, blowups);
     // lanes with different axes: the batch's select of Pi's components, not only its uniform path
     int axes = 0;
@@ -539,23 +557,32 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
     cr_expect(__builtin_popcount(static_cast<unsigned>(axes)) >= 2, "the elliptic lanes share one set of axes");
 }
 
+Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
+{
+    batch_lanes_equal_their_cursors(0.125, 0);
+    batch_lanes_equal_their_cursors(2.0, 1);
+}
+
 // A lane that fails on the vectors (white box: one of its chains is made NaN, as an overflow
 // would make it; elliptic orbits are bounded, so no drawn orbit does) keeps the points its own
 // cursor gives before the failing one, stops there with SOK3_ENONFINITE, and changes nothing in
 // the other lanes.
-Test(exact, a_lane_that_fails_on_the_vectors_keeps_its_good_points)
+static void a_failing_lane_keeps_its_good_points(const sok3_system *sys, const double base[3], double dt)
 {
-    const sok3_scene *sc = sok3_scene_find("paper_s4");
     const sok3_system *ptr[SOK3_BATCH_LANES];
     double pi0[SOK3_BATCH_LANES][3];
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-        ptr[l] = sc->system;
-        for (int i = 0; i < 3; ++i) pi0[l][i] = sc->pi0[i] * (1 + 1e-3 * l);
+        ptr[l] = sys;
+        for (int i = 0; i < 3; ++i) pi0[l][i] = base[i] * (1 + 1e-3 * l);
     }
     const long n = 300, head = 40; // a block of the vectors from point 41: chain 2 carries point 43
     const int bad = 5;
     sok3_exact_batch b;
-    cr_assert_eq(sok3_exact_batch_init(&b, ptr, pi0, SOK3_BATCH_LANES, 0.125, 64), SOK3_OK);
+    cr_assert_eq(sok3_exact_batch_init(&b, ptr, pi0, SOK3_BATCH_LANES, dt, 64), SOK3_OK);
+    int series, divides;
+    count_series(b, SOK3_BATCH_LANES, series, divides);
+    cr_assert(dt < 1 ? divides == 0 : series == 0, "dt %g: %d lanes of the product, %d dividing", dt, series, divides);
+    if (dt < 1) cr_assert(series == SOK3_BATCH_LANES);
     std::vector<double> rows(static_cast<size_t>(n) * SOK3_BATCH_LANES * 3);
     auto row = reinterpret_cast<double (*)[3][SOK3_BATCH_LANES]>(rows.data());
     cr_assert_eq(sok3_exact_batch_walk(&b, head, row), SOK3_OK);
@@ -584,4 +611,17 @@ Test(exact, a_lane_that_fails_on_the_vectors_keeps_its_good_points)
         cr_assert_eq(stop, head + 2, "the lane fails at point 43 (its chain 2), not at %ld", stop + 1);
         for (k = stop; k < n; ++k) cr_assert(std::isnan(row[k][0][l]), "row %ld after the failure", k + 1);
     }
+}
+
+// paper_s4 at dt = 1/8: the vector path (uniform axes, the product); a body near its separatrix
+// (m ~ 1) at dt = 1: the lanes' loop, every lane dividing
+Test(exact, a_lane_that_fails_on_the_vectors_keeps_its_good_points)
+{
+    const sok3_scene *sc = sok3_scene_find("paper_s4");
+    a_failing_lane_keeps_its_good_points(sc->system, sc->pi0, 0.125);
+    sok3_system near;
+    double par[SOK3_PARAMETRIC_NPAR];
+    const double I[3] = {2, 1.5, 1}, eps[3] = {0, 0, -0.2}, pi0[3] = {0.01, 1, 0.01};
+    cr_assert_eq(sok3_system_bind(&near, &sok3_parametric, I, eps, par, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+    a_failing_lane_keeps_its_good_points(&near, pi0, 1.0);
 }

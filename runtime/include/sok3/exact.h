@@ -30,15 +30,17 @@
  * sok3_exact_orbit_at(o, t, pi): pi = Pi(t), by one evaluation of sn, cn, dn (any t).
  *
  * sok3_exact_cursor: a point n dt of an orbit and what steps it by dt: elliptic and separatrix
- * orbits step u with the addition theorems (DLMF 22.8.1-3), about 20 operations, one division and
- * one square root per point. Point n comes from point n - SOK3_EXACT_CHAINS by sn, cn,
- * dn(SOK3_EXACT_CHAINS lambda dt), computed once: SOK3_EXACT_CHAINS independent chains, whose
- * steps overlap in the processor (one chain is bound by the latency of its division and square
- * root, about twice as slow). The raw
- * recurrence is unstable transverse to sn^2 + cn^2 = 1 and dn^2 + m sn^2 = 1, so every step
- * renormalises: sn, cn <- (sn, cn) (3 - (sn^2 + cn^2))/2 (a Newton step to the circle) and
- * dn <- sqrt(mc + m cn^2) (dn > 0 for real u; mc + m cn^2 = 1 - m sn^2 without cancellation; a
- * Newton step on dn would fail near the separatrix, where dn ~ sqrt(mc) is small). Every chain is
+ * orbits step u with the addition theorems (DLMF 22.8.1-3), about 45 multiplications and
+ * additions per point and, for strides with m sn^2 <= 1/4 (double; 1/8 long double, 1/16
+ * binary128), neither a division nor a square root (one division beyond). Point n comes from point
+ * n - SOK3_EXACT_CHAINS by sn, cn, dn(SOK3_EXACT_CHAINS lambda dt), computed once:
+ * SOK3_EXACT_CHAINS independent chains, whose steps overlap in the processor. The raw recurrence
+ * is unstable transverse to sn^2 + cn^2 = 1 and dn^2 + m sn^2 = 1, so every step renormalises:
+ * sn, cn <- (sn, cn) (3 - (sn^2 + cn^2))/2 (a Newton step to the circle, which also removes the
+ * common factor by which the denominator's product differs from 1 / (1 - m S^2 sn^2)), and dn, from
+ * its own addition theorem, moves one fixed-slope step towards sqrt(mc + m cn^2) (dn > 0 for real
+ * u; mc + m cn^2 = 1 - m sn^2 without cancellation; the slope 1 / (2 sqrt) to 3.5 % from the
+ * exponent's bits): docs/MATH.md 2c. Every chain is
  * evaluated directly at u0 + n lambda dt once every `resync` of its own steps (one direct
  * evaluation per resync points on average, on the orbit's sok3_jacobi_par), which keeps the
  * stepped phase equal to the evaluated one (docs/MATH.md 2c). The other kinds are evaluated at
