@@ -10,6 +10,24 @@
 #define LANES SOK3_BATCH_LANES
 #define BFINITE_(x) ((x) - (x) == 0) /* FINITE of steppers_impl.h */
 
+/* c ? a : b for c 0 or 1, as a select GCC cannot turn into conditional stores or loads (it does
+ * so with ?: in the lane loops, and the next loads of the stored arrays then wait until the masked
+ * stores retire): for double by the bits (exact), else ?: (no vectors there). */
+SOK3_LANE_INLINE SOK3_R SOK3_F(pick_)(int c, SOK3_R a, SOK3_R b)
+{
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+    uint64_t ia, ib;
+    memcpy(&ia, &a, sizeof ia);
+    memcpy(&ib, &b, sizeof ib);
+    const uint64_t m = (uint64_t)0 - (uint64_t)c, r = (ia & m) | (ib & ~m);
+    SOK3_R y;
+    memcpy(&y, &r, sizeof y);
+    return y;
+#else
+    return c ? a : b;
+#endif
+}
+
 int SOK3_F(sok3_batch_par_set)(const SOK3_MODEL *model, SOK3_R *par, int lane, const SOK3_R *lane_par)
 {
     if (!model || !par || !lane_par || lane < 0 || lane >= LANES) return SOK3_EINVAL;
@@ -60,6 +78,7 @@ int SOK3_F(sok3_lewis_simo_batch_init)(SOK3_F(sok3_lewis_simo_batch) * b, const 
  * then). */
 typedef struct {
     SOK3_R x[3][LANES], p[3][LANES], y[4][LANES], nx[4][LANES], det[LANES], next[4][LANES];
+    SOK3_R xb[3][LANES], xacc[3][LANES]; /* batch_newton_'s next input and accepted x */
     SOK3_R tol[LANES], xtol[LANES], target[LANES], k1[LANES], k2[LANES];
     int run[LANES], live[LANES], rc[LANES], iters[LANES], maxit[LANES];
     int next_rc[LANES]; /* commit_'s test of the accepted next (next_ok_) */
@@ -96,6 +115,11 @@ static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * restrict
         s->rc[l] = SOK3_ENOCONV;
         s->iters[l] = 0;
     }
+    /* The selects are pick_'s, and none reads the array it writes. So a lane that has
+     * converged keeps its last iterate x_k as the kernel's input: every later iteration computes
+     * its y, next and accepted x again from the same numbers, with the same bits, and after the
+     * last iteration next is the kernel's output of every lane and the accepted x the outcome's
+     * (xacc). The integers are selected by bit masks. */
     for (int k = 1; k <= kmax; ++k) {
         b->model->ls_newton_batch(&b->par[0][0], &s->x[0][0], &s->p[0][0], dt, &s->y[0][0], &s->nx[0][0], s->det);
         int any = 0;
@@ -105,21 +129,25 @@ static void SOK3_F(batch_newton_)(const SOK3_F(sok3_lewis_simo_batch) * restrict
             const SOK3_R yl[4] = {s->y[0][l], s->y[1][l], s->y[2][l], s->y[3][l]};
             SOK3_R xnew[3];
             const int r = SOK3_F(ls_fused_outcome_)(&c, s->det[l], yl, xl, xnew);
-            const int on = s->live[l], done = on & (r == SOK3_OK), iterate = on & (r == SOK3_LS_ITERATE);
-            /* conditional stores, which GCC vectorises as masked stores (no copy of x and next) */
-            if (done | iterate)
-                for (int i = 0; i < 3; ++i) s->x[i][l] = xnew[i];
-            if (done) {
-                const SOK3_R nl[4] = {s->nx[0][l], s->nx[1][l], s->nx[2][l], s->nx[3][l]};
-                for (int i = 0; i < 4; ++i) s->next[i][l] = nl[i];
-                s->next_rc[l] = SOK3_F(next_ok_)(nl);
+            const int on = s->live[l], iterate = on & (r == SOK3_LS_ITERATE), stop = -(on & !iterate);
+            for (int i = 0; i < 3; ++i) {
+                s->xb[i][l] = SOK3_F(pick_)(iterate, xnew[i], xl[i]);
+                s->xacc[i][l] = SOK3_F(pick_)(r == SOK3_OK, xnew[i], xl[i]);
             }
-            s->rc[l] = (on & !iterate) ? r : s->rc[l];
-            s->iters[l] = on ? k : s->iters[l];
+            s->rc[l] = (r & stop) | (s->rc[l] & ~stop);
+            s->iters[l] += on; /* on from iteration 1 up to the lane's last: that one's k */
             s->live[l] = iterate & (k < s->maxit[l]);
             any |= s->live[l];
         }
+        memcpy(s->x, s->xb, sizeof s->x);
         if (!any) break;
+    }
+    /* the accepted x, next and its test (used where rc is SOK3_OK) */
+    memcpy(s->x, s->xacc, sizeof s->x);
+    memcpy(s->next, s->nx, sizeof s->next);
+    for (int l = 0; l < LANES; ++l) {
+        const SOK3_R nl[4] = {s->next[0][l], s->next[1][l], s->next[2][l], s->next[3][l]};
+        s->next_rc[l] = SOK3_F(next_ok_)(nl);
     }
 }
 
@@ -192,6 +220,7 @@ int SOK3_F(sok3_lewis_simo_batch_step)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
  * steps one by one: the same expressions in the same order (tests/test_batch.c). */
 typedef struct {
     SOK3_R hx[6][3][LANES];
+    SOK3_R keep[3][LANES]; /* Pi at the stretch's start: that of the lanes not stepped throughout */
     int head0[LANES], run[LANES];
     unsigned long steps[LANES], iters[LANES];
     int last[LANES];
@@ -209,15 +238,20 @@ static int SOK3_F(walk_lane_ok_)(const SOK3_F(sok3_lewis_simo_batch) * b, int l,
 }
 
 /* The prediction (predict_'s paired extrapolation: 6 (x0 + x4) - 15 (x1 + x3) + 20 x2 - x5, x_j
- * the j-th last accepted x) of every lane from the lane-minor history at head h, into x. */
+ * the j-th last accepted x) of every lane from the lane-minor history at head h, into x; a lane
+ * not stepped (run 0) computes from x = 0 (unused). */
 SOK3_BATCH_CLONES
-static void SOK3_F(walk_predict_)(const SOK3_R (*restrict hx)[3][LANES], int h, SOK3_R (*restrict x)[LANES])
+static void SOK3_F(walk_predict_)(const SOK3_R (*restrict hx)[3][LANES], int h, const int *restrict run,
+                                  SOK3_R (*restrict x)[LANES])
 {
     const SOK3_R(*x0)[LANES] = hx[h], (*x1)[LANES] = hx[(h + 5) % 6], (*x2)[LANES] = hx[(h + 4) % 6];
     const SOK3_R(*x3)[LANES] = hx[(h + 3) % 6], (*x4)[LANES] = hx[(h + 2) % 6], (*x5)[LANES] = hx[(h + 1) % 6];
     for (int i = 0; i < 3; ++i)
-        for (int l = 0; l < LANES; ++l)
-            x[i][l] = 6 * (x0[i][l] + x4[i][l]) - 15 * (x1[i][l] + x3[i][l]) + 20 * x2[i][l] - x5[i][l];
+        SOK3_LANES
+        for (int l = 0; l < LANES; ++l) {
+            const SOK3_R e = 6 * (x0[i][l] + x4[i][l]) - 15 * (x1[i][l] + x3[i][l]) + 20 * x2[i][l] - x5[i][l];
+            x[i][l] = run[l] ? e : 0;
+        }
 }
 
 /* The commit of a step on the vectors: 0 if a lane that steps did not converge to a finite next
@@ -230,9 +264,10 @@ static int SOK3_F(walk_commit_)(const SOK3_F(batch_lanes_) * restrict s, SOK3_F(
     for (int l = 0; l < LANES; ++l) all &= (!v->run[l]) | ((s->rc[l] == SOK3_OK) & (s->next_rc[l] == SOK3_OK));
     if (!all) return 0;
     for (int i = 0; i < 3; ++i)
+        SOK3_LANES
         for (int l = 0; l < LANES; ++l) {
-            v->hx[h][i][l] = v->run[l] ? s->x[i][l] : v->hx[h][i][l];
-            pi[i][l] = v->run[l] ? s->next[i][l] : pi[i][l];
+            v->hx[h][i][l] = s->x[i][l]; /* a lane not stepped: never read (walk_write_back_) */
+            pi[i][l] = SOK3_F(pick_)(v->run[l], s->next[i][l], v->keep[i][l]);
         }
     for (int l = 0; l < LANES; ++l) {
         v->steps[l] += (unsigned long)v->run[l];
@@ -288,6 +323,7 @@ int SOK3_F(sok3_lewis_simo_batch_walk)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         for (int l = 0; l < LANES; ++l) {
             const SOK3_WS *w = &b->w[l];
             v.head0[l] = v.run[l] ? w->history_head : 0;
+            for (int i = 0; i < 3; ++i) v.keep[i][l] = pi[i][l];
             v.steps[l] = v.iters[l] = 0;
             v.last[l] = 0;
             for (int p = 0; p < 6; ++p)
@@ -301,9 +337,7 @@ int SOK3_F(sok3_lewis_simo_batch_walk)(SOK3_F(sok3_lewis_simo_batch) * b, SOK3_R
         long m = 0; /* the stretch's steps */
         for (; k < nsteps; ++k, ++m) {
             SOK3_F(batch_numbers_)(dt, (const SOK3_R(*)[LANES])pi, &s);
-            SOK3_F(walk_predict_)((const SOK3_R(*)[3][LANES])v.hx, h, s.x);
-            for (int i = 0; i < 3; ++i) /* a lane not stepped computes from x = 0 (unused) */
-                for (int l = 0; l < LANES; ++l) s.x[i][l] = v.run[l] ? s.x[i][l] : 0;
+            SOK3_F(walk_predict_)((const SOK3_R(*)[3][LANES])v.hx, h, v.run, s.x);
             SOK3_F(batch_newton_)(b, dt, kmax, &s);
             if (!SOK3_F(walk_commit_)(&s, &v, h == 5 ? 0 : h + 1, pi)) break; /* this step lane by lane */
             h = h == 5 ? 0 : h + 1;
