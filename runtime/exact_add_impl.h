@@ -104,7 +104,10 @@ static inline void SOK3_F(exact_add_)(const SOK3_F(sok3_exact_orbit) *orb, const
                                       SOK3_R out[3])
 {
     SOK3_R s = at[0], c = at[1], d = at[2];
-    SOK3_F(exact_add_lane_)(orb->m, orb->mc, by[0], by[1], by[2], &s, &c, &d, 0);
+    if (SOK3_F(exact_series_)(orb->m, by[0])) /* the product alone, or (dead below) the division */
+        SOK3_F(exact_add_lane_)(orb->m, orb->mc, by[0], by[1], by[2], &s, &c, &d, 1);
+    else
+        SOK3_F(exact_add_lane_)(orb->m, orb->mc, by[0], by[1], by[2], &s, &c, &d, 0);
     out[0] = s;
     out[1] = c;
     out[2] = d;

@@ -227,6 +227,38 @@ int SOK3_F(sok3_exact_cursor_next)(SOK3_F(sok3_exact_cursor) * c, SOK3_R pi[3])
     return SOK3_F(cursor_take_)(c, state, out, n, pi);
 }
 
+/* sok3_exact_cursor_walk's blocks: up to `blocks` blocks of the chains s, cc, d moved by the stride
+ * (exact_add_chains_) with Pi into rows pi, while every point is finite (sn, cn, dn stay within
+ * [-1.5, 1.5] after the renormalisation, so Pi is finite when they are: one test per block); the
+ * chains after the last block done. Returns the blocks done (less: the next was not finite, and
+ * is not taken). One clone per vector width, chosen at run time: the step is some 45 operations
+ * on the four chains side by side. */
+SOK3_BATCH_CLONES static long SOK3_F(cursor_blocks_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R stride[3],
+                                                     SOK3_R s[SOK3_EXACT_CHAINS], SOK3_R cc[SOK3_EXACT_CHAINS],
+                                                     SOK3_R d[SOK3_EXACT_CHAINS], SOK3_R (*pi)[3], long blocks)
+{
+    const int o = orb->o, p = orb->p, q = orb->q;
+    const SOK3_R alpha = orb->alpha, gamma = orb->gamma, delta = orb->delta;
+    for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
+        SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
+        memcpy(s1, s, sizeof s1);
+        memcpy(c1, cc, sizeof c1);
+        memcpy(d1, d, sizeof d1);
+        SOK3_F(exact_add_chains_)(orb, s1, c1, d1, stride);
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
+        if (!(sum - sum == 0)) return b;
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+            pi[j][o] = alpha * s1[j];
+            pi[j][q] = gamma * c1[j];
+            pi[j][p] = delta * d1[j];
+        }
+        memcpy(s, s1, sizeof s1);
+        memcpy(cc, c1, sizeof c1);
+        memcpy(d, d1, sizeof d1);
+    }
+    return blocks;
+}
+
 /* sok3_exact_cursor_next over the points, a whole block of SOK3_EXACT_CHAINS points (one per
  * lane) at a time where the points are aligned: the lanes step together (exact_add_chains_,
  * vectorised) and Pi goes straight into the caller's rows. The same points, bit for bit, as
@@ -251,40 +283,22 @@ int SOK3_F(sok3_exact_cursor_walk)(SOK3_F(sok3_exact_cursor) * c, long nsteps, S
             }
             continue;
         }
-        const int o = orb->o, p = orb->p, q = orb->q;
-        const SOK3_R alpha = orb->alpha, gamma = orb->gamma, delta = orb->delta;
         SOK3_R s[SOK3_EXACT_CHAINS], cc[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS];
         memcpy(s, c->chain[0], sizeof s);
         memcpy(cc, c->chain[1], sizeof cc);
         memcpy(d, c->chain[2], sizeof d);
         long n = c->n;
         int left = c->left;
-        int rc = SOK3_OK;
-        while (nsteps - k >= SOK3_EXACT_CHAINS && !(left > 0 && left <= SOK3_EXACT_CHAINS)) {
-            SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
-            memcpy(s1, s, sizeof s);
-            memcpy(c1, cc, sizeof cc);
-            memcpy(d1, d, sizeof d);
-            SOK3_F(exact_add_chains_)(orb, s1, c1, d1, c->stride);
-            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
-            if (!(sum - sum == 0)) {
-                rc = SOK3_ENONFINITE;
-                break;
-            }
-            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-                pi[k + j][o] = alpha * s1[j];
-                pi[k + j][q] = gamma * c1[j];
-                pi[k + j][p] = delta * d1[j];
-            }
-            memcpy(s, s1, sizeof s);
-            memcpy(cc, c1, sizeof cc);
-            memcpy(d, d1, sizeof d);
-            k += SOK3_EXACT_CHAINS;
-            n += SOK3_EXACT_CHAINS;
-            /* the countdown over the block: from left > SOK3_EXACT_CHAINS it cannot pass 1 (the
-             * re-synchronising points are whole blocks); 0 (never) stays 0 */
-            if (left > SOK3_EXACT_CHAINS) left -= SOK3_EXACT_CHAINS;
-        }
+        /* the blocks before the next re-synchronising one (or the end) */
+        long run = (nsteps - k) / SOK3_EXACT_CHAINS;
+        if (left > 0 && (left - 1) / SOK3_EXACT_CHAINS < run) run = (left - 1) / SOK3_EXACT_CHAINS;
+        const long done = SOK3_F(cursor_blocks_)(orb, c->stride, s, cc, d, pi + k, run);
+        const int rc = done < run ? SOK3_ENONFINITE : SOK3_OK;
+        k += done * SOK3_EXACT_CHAINS;
+        n += done * SOK3_EXACT_CHAINS;
+        /* the countdown: from left > SOK3_EXACT_CHAINS it cannot pass 1 (the re-synchronising
+         * points are whole blocks); 0 (never) stays 0 */
+        if (left > 0) left -= (int)done * SOK3_EXACT_CHAINS;
         if (n > c->n) {
             memcpy(c->chain[0], s, sizeof s);
             memcpy(c->chain[1], cc, sizeof cc);

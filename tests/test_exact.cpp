@@ -364,6 +364,25 @@ Test(exact, cursor_walk_equals_next_bit_for_bit)
             }
         }
     }
+    // a chain made NaN (white box, as an overflow would): the walk stops with SOK3_ENONFINITE at
+    // the block holding its point
+    for (int resync : {0, 64}) {
+        sok3_exact_cursor a, b;
+        cr_assert_eq(sok3_exact_cursor_init(&a, sc->system, sc->pi0, 0.125, resync), SOK3_OK);
+        std::vector<std::array<double, 3>> pa(200), pb(200);
+        cr_assert_eq(sok3_exact_cursor_walk(&a, 40, reinterpret_cast<double (*)[3]>(pa.data())), SOK3_OK);
+        a.chain[1][2] = NAN; // chain 2 carries point 43
+        b = a;
+        cr_assert_eq(sok3_exact_cursor_walk(&a, 160, reinterpret_cast<double (*)[3]>(pa[40].data())), SOK3_ENONFINITE);
+        long k = 40;
+        for (; k < 200 && sok3_exact_cursor_next(&b, pb[static_cast<size_t>(k)].data()) == SOK3_OK; ++k) {
+        }
+        cr_assert_eq(k, 42, "next stops before point 43, not %ld", k + 1);
+        // the walk takes whole blocks: it stops at the failing block's start, at the last point
+        // it wrote (sok3/exact.h), where next wrote two more of the block
+        cr_assert_eq(a.n, 40, "the walk stops at point %ld, not 40", a.n);
+        cr_assert(std::memcmp(a.pi, pa[39].data(), sizeof a.pi) == 0, "the cursor is at the last point written");
+    }
 }
 
 // Every compiled-in scene whose Pi0 has the form (0, d, g) of sok3ref's Jacobi-elliptic closed form
