@@ -884,7 +884,7 @@ SOK3_LANE_INLINE void SOK3_F(magnus_nodes_loop_)(const SOK3_F(magnus_lanes_) *re
             at[1][l] = v[1];
             at[2][l] = v[2];
         }
-        /* the nodes in one loop (their chains of division and square root overlap): 2 or 3. With
+        /* the nodes in one loop (their chains of operations overlap): 2 or 3. With
          * uniform axes, Pi's rows in the orbit's order, then moved whole to theirs: stores to rows
          * chosen at run time inside the lane loop keep GCC from vectorising it */
         SOK3_R cn[3][3][BL_];
