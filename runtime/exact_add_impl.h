@@ -35,15 +35,15 @@ SOK3_LANE_INLINE int SOK3_F(exact_series_)(SOK3_R m, SOK3_R S)
  * exponent halved and negated by one integer subtraction on the bits of t as a double (Lomont,
  * "Fast inverse square root", 2003: 0x5FE6EB50C7B537A9, here less 2^52 for the factor 1/2). Exact
  * integer arithmetic: the same bits in every lane and at every optimisation level. */
-#ifndef EXACT_GUESS_K_
-#define EXACT_GUESS_K_ (UINT64_C(0x5FE6EB50C7B537A9) - (UINT64_C(1) << 52))
+#ifndef EXACT_GUESS_BITS_ /* the bits of the slope from the bits i of t: also the batch's vectors */
+#define EXACT_GUESS_BITS_(i) ((UINT64_C(0x5FE6EB50C7B537A9) - (UINT64_C(1) << 52)) - ((i) >> 1))
 #endif
 SOK3_LANE_INLINE SOK3_R SOK3_F(half_rsqrt_guess_)(SOK3_R t)
 {
     const double x = (double)t;
     uint64_t i;
     memcpy(&i, &x, sizeof i);
-    i = EXACT_GUESS_K_ - (i >> 1);
+    i = EXACT_GUESS_BITS_(i);
     double y;
     memcpy(&y, &i, sizeof y);
     return (SOK3_R)y;
@@ -104,7 +104,7 @@ static inline void SOK3_F(exact_add_)(const SOK3_F(sok3_exact_orbit) *orb, const
                                       SOK3_R out[3])
 {
     SOK3_R s = at[0], c = at[1], d = at[2];
-    if (SOK3_F(exact_series_)(orb->m, by[0])) /* the product alone, or (dead below) the division */
+    if (SOK3_F(exact_series_)(orb->m, by[0])) /* the product alone; else the division */
         SOK3_F(exact_add_lane_)(orb->m, orb->mc, by[0], by[1], by[2], &s, &c, &d, 1);
     else
         SOK3_F(exact_add_lane_)(orb->m, orb->mc, by[0], by[1], by[2], &s, &c, &d, 0);

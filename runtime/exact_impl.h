@@ -389,7 +389,7 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
 typedef double exact_v8_ __attribute__((vector_size(64)));
 typedef uint64_t exact_u8_ __attribute__((vector_size(64)));
 #define EXACT_DENOM_V_(product, x) (product)
-#define EXACT_GUESS_V_(y, t) ((y) = (exact_v8_)(EXACT_GUESS_K_ - ((exact_u8_)(t) >> 1)))
+#define EXACT_GUESS_V_(y, t) ((y) = (exact_v8_)EXACT_GUESS_BITS_((exact_u8_)(t)))
 
 /* batch_blocks_loop_ for uniform axes and the series (an ensemble's usual case), on GCC's vector
  * types: the chains stay in registers from block to block, where the lane loops keep them in
@@ -469,7 +469,7 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT
 SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
                                                     const SOK3_F(batch_consts_) *restrict kc,
                                                     SOK3_R (*restrict pi)[3][SOK3_BATCH_LANES], long blocks,
-                                                            int *restrict fine)
+                                                    int *restrict fine)
 {
 #ifdef EXACT_VEC_
     if (kc->series && kc->uniform) return SOK3_F(batch_blocks_vec_)(sc, kc, pi, blocks, fine);

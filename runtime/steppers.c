@@ -3,6 +3,7 @@
  * step's static rules), instantiated for each real type from steppers_impl.h by real_math.h (the
  * same code for double, long double and binary128). */
 #include <limits.h>
+#include <stdint.h> /* batch_impl.h's pick_, exact_add_impl.h */
 #include <string.h>
 
 #include "sok3/batch.h"

@@ -3,6 +3,7 @@
  * failure. Orders against the high-precision reference are in test_order.cpp. */
 #include <criterion/criterion.h>
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -841,4 +842,29 @@ Test(status, recoverable_is_the_cayley_pole_and_non_convergence)
     const int rc = sok3_lewis_simo.step(sc->system, &w, 4.0, pi, NULL);
     cr_expect(rc != SOK3_OK && sok3_status_recoverable(rc), "dt = 4: %d (%s)", rc, sok3_strerror(rc));
     cr_expect_eq(sok3_lewis_simo.step(sc->system, &w, 1.0 / 64, pi, NULL), SOK3_OK);
+}
+
+/* White box (runtime/exact_add_impl.h, docs/MATH.md 2c): the slope of the exact flow's dn step,
+ * 1 / (2 sqrt t) read off t's bits, is within 3.5 % on every binade of double's normal range and
+ * never too large below it (down to 0), which is what makes that step contract dn's error. */
+#define SOK3_REAL SOK3_REAL_DOUBLE
+#include "../runtime/real_math.h"
+#include "../runtime/exact_add_impl.h"
+
+Test(exact_step, the_slope_is_within_3_5_percent_and_never_too_large)
+{
+    double lo = 1, hi = -1;
+    for (int e = -1022; e <= 1; ++e)
+        for (int k = 0; k < 4096; ++k) {
+            const double t = ldexp(1 + k / 4096.0, e), rel = half_rsqrt_guess_(t) * 2 * sqrt(t) - 1;
+            lo = rel < lo ? rel : lo;
+            hi = rel > hi ? rel : hi;
+        }
+    cr_log_info("[exact_step] slope on the normal range: relative error in [%.5f, %.5f]", lo, hi);
+    cr_assert(lo >= -0.035 && hi <= 0.035, "relative error in [%g, %g]", lo, hi);
+    for (double t = 0x1p-1074; t < DBL_MIN; t *= 3) {
+        const double ratio = half_rsqrt_guess_(t) * 2 * sqrt(t);
+        cr_assert(ratio > 0 && ratio <= 1, "t = %g: slope %g times the true one", t, ratio);
+    }
+    cr_assert(isfinite(half_rsqrt_guess_(0)) && half_rsqrt_guess_(0) > 0);
 }
