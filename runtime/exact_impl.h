@@ -395,12 +395,18 @@ typedef uint64_t exact_u8_ __attribute__((vector_size(64)));
  * types: the chains stay in registers from block to block, where the lane loops keep them in
  * memory, whose stores and loads lengthen every block's chain of dependences (bench_steppers' exact
  * batch rows). The same operations on every lane in the same order (EXACT_ADD_STEP_, the sum, the
- * products): the same bits. Vectors move to and from the arrays by memcpy (no alignment assumed). */
-SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT_CHAINS][8],
-                                                const SOK3_F(batch_consts_) *restrict kc, double (*restrict pi)[3][8], long blocks,
-                                                int *restrict fine)
+ * products): the same bits. Vectors move to and from the arrays by memcpy (no alignment assumed).
+ * checked = 0: no test per block: the sums are added up over the blocks (a NaN or an infinity
+ * stays one; the sums are at most 18 a block) and tested once at the end; if all are finite the
+ * chains go into sc, else nothing does and -1 is returned, for the checked pass (checked = 1,
+ * batch_blocks_loop_'s test per block) to redo the blocks from sc. A per-block test is eight
+ * scalar comparisons, and the per-block stores of sc its failure needs: a fifth of the
+ * instructions of a block. */
+SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXACT_CHAINS][8],
+                                                 const SOK3_F(batch_consts_) *restrict kc, double (*restrict pi)[3][8],
+                                                 long blocks, int *restrict fine, const int checked)
 {
-    exact_v8_ k[8], s[SOK3_EXACT_CHAINS], c[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS];
+    exact_v8_ k[8], s[SOK3_EXACT_CHAINS], c[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS], acc = {0};
     for (int i = 0; i < 8; ++i) memcpy(&k[i], kc->k[i], sizeof k[i]);
     const exact_v8_ m = k[0], mc = k[1], S = k[2], C = k[3], E = k[4];
     const exact_v8_ mss = m * (S * S), ce = C * E, se = S * E, msc = m * (S * C);
@@ -412,22 +418,20 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT
     }
     const int o = kc->o, q = kc->q, p = kc->p;
     for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
-        exact_v8_ ns[SOK3_EXACT_CHAINS], nc[SOK3_EXACT_CHAINS], nd[SOK3_EXACT_CHAINS], sum = {0};
-        SOK3_UNROLL_ALL
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            ns[j] = s[j];
-            nc[j] = c[j];
-            nd[j] = d[j];
-        }
-        EXACT_ADD_STEP_(exact_v8_, SOK3_EXACT_CHAINS, m, mc, S, C, E, mss, ce, se, msc, ns, nc, nd, EXACT_DENOM_V_,
+        exact_v8_ sum = {0};
+        EXACT_ADD_STEP_(exact_v8_, SOK3_EXACT_CHAINS, m, mc, S, C, E, mss, ce, se, msc, s, c, d, EXACT_DENOM_V_,
                         EXACT_GUESS_V_);
         SOK3_UNROLL_ALL
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            sum += ns[j] + nc[j] + nd[j];
-            const exact_v8_ po = k[5] * ns[j], pq = k[6] * nc[j], pp = k[7] * nd[j];
+            sum += s[j] + c[j] + d[j];
+            const exact_v8_ po = k[5] * s[j], pq = k[6] * c[j], pp = k[7] * d[j];
             memcpy(pi[j][o], &po, sizeof po);
             memcpy(pi[j][q], &pq, sizeof pq);
             memcpy(pi[j][p], &pp, sizeof pp);
+        }
+        if (!checked) {
+            acc += sum;
+            continue;
         }
         const exact_v8_ z = sum - sum;
         int all = 1;
@@ -437,24 +441,41 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT
             for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
                 for (int l = 0; l < 8; ++l)
                     if (fine[l]) {
-                        sc[0][j][l] = ns[j][l];
-                        sc[1][j][l] = nc[j][l];
-                        sc[2][j][l] = nd[j][l];
+                        sc[0][j][l] = s[j][l];
+                        sc[1][j][l] = c[j][l];
+                        sc[2][j][l] = d[j][l];
                     }
             return b;
         }
-        /* sc follows (off the chain of dependences), so that only the new points stay live */
+        /* sc follows, so that a failure finds the block's start there */
         SOK3_UNROLL_ALL
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            s[j] = ns[j];
-            c[j] = nc[j];
-            d[j] = nd[j];
+            memcpy(sc[0][j], &s[j], sizeof s[j]);
+            memcpy(sc[1][j], &c[j], sizeof c[j]);
+            memcpy(sc[2][j], &d[j], sizeof d[j]);
+        }
+    }
+    if (!checked) {
+        const exact_v8_ z = acc - acc;
+        int all = 1;
+        for (int l = 0; l < 8; ++l) all &= z[l] == 0;
+        if (!all) return -1;
+        SOK3_UNROLL_ALL
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             memcpy(sc[0][j], &s[j], sizeof s[j]);
             memcpy(sc[1][j], &c[j], sizeof c[j]);
             memcpy(sc[2][j], &d[j], sizeof d[j]);
         }
     }
     return blocks;
+}
+
+SOK3_LANE_INLINE long SOK3_F(batch_blocks_vec_)(double (*restrict sc)[SOK3_EXACT_CHAINS][8],
+                                                const SOK3_F(batch_consts_) *restrict kc, double (*restrict pi)[3][8],
+                                                long blocks, int *restrict fine)
+{
+    const long done = SOK3_F(batch_blocks_pass_)(sc, kc, pi, blocks, fine, 0);
+    return done >= 0 ? done : SOK3_F(batch_blocks_pass_)(sc, kc, pi, blocks, fine, 1);
 }
 #endif
 
@@ -481,23 +502,38 @@ SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_E
                        : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0, 0);
 }
 
-/* sn, cn, dn (before the signs of the reduction) of SOK3_EXACT_CHAINS points of every lane at
- * once: x, n from sc_halve_ of jacobi_reduce_'s z, far from jacobi_reduce_ (0 or 1), the lane's mc,
- * k' and P_j(mc) (poly[j][l]); sok3_jacobi_at's pieces in its order, a lane's duplications
- * counted lane by lane and the branch selected, so every point has its scalar bits. Every array
- * is of reals, one vector wide (n, far: small integers, exact). */
+/* sn, cn, dn of SOK3_EXACT_CHAINS points of every lane at once, from their arguments u:
+ * sok3_jacobi_at's pieces in its order (jacobi_reduce_, sc_halve_'s rounds, the series, the
+ * duplications, near or far, the signs), a lane's halvings and duplications counted lane by lane
+ * and the branches selected, so that every point has its scalar bits. bad[i] != 0: point i's
+ * quotient is beyond the type's integers or its u is not finite (jacobi_reduce_), and its numbers
+ * are not sok3_jacobi_at's (the caller takes it by its cursor). Every array is of reals, one vector
+ * wide (the lane's K, mc, k' and P_j(mc), poly[j][i], repeated per chain; n, far, neg, flip: small
+ * integers, exact). */
 #define JL_ (SOK3_EXACT_CHAINS * SOK3_BATCH_LANES)
-SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict xh, const SOK3_R *restrict n,
-                                                    const SOK3_R *restrict far, const SOK3_R *restrict mc,
-                                                    const SOK3_R *restrict kc, const SOK3_R (*restrict poly)[JL_],
-                                                    SOK3_R (*restrict out)[JL_])
+SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict u, const SOK3_R *restrict K,
+                                                    const SOK3_R *restrict mc, const SOK3_R *restrict kc,
+                                                    const SOK3_R (*restrict poly)[JL_], SOK3_R (*restrict out)[JL_],
+                                                    SOK3_R *restrict bad)
 {
     /* point i = j SOK3_BATCH_LANES + l flat, the lane's numbers repeated per chain: loops GCC
      * vectorises as loops (nested lane loops it unrolls first, and then does not) */
-    SOK3_R x[JL_], x2[JL_], sum[JL_], nmax = 0;
+    SOK3_R x[JL_], x2[JL_], sum[JL_], n[JL_], far[JL_], neg[JL_], flip[JL_], nmax = 0;
+    for (int i = 0; i < JL_; ++i) {
+        int f, g, h;
+        bad[i] = (SOK3_R)SOK3_F(jacobi_reduce_)(u[i], K[i], &x[i], &f, &g, &h, 1);
+        far[i] = (SOK3_R)f;
+        neg[i] = (SOK3_R)g;
+        flip[i] = (SOK3_R)h;
+        n[i] = 0;
+    }
+    for (int h = 0; h < HALVINGS_MAX; ++h) { /* sc_halve_ */
+        int more = 0;
+        for (int i = 0; i < JL_; ++i) more |= SOK3_F(sc_halve_round_)(&x[i], &n[i]);
+        if (!more) break;
+    }
     for (int i = 0; i < JL_; ++i) {
         nmax = n[i] > nmax ? n[i] : nmax;
-        x[i] = xh[i];
         x2[i] = x[i] * x[i];
         sum[i] = poly[SC_TERMS][i];
     }
@@ -510,8 +546,9 @@ SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict xh, c
         SOK3_R s0, c0, d0, s1, c1, d1;
         SOK3_F(jacobi_near_)(x[i], mc[i], &s0, &c0, &d0);
         SOK3_F(jacobi_far_)(x[i], mc[i], kc[i], &s1, &c1, &d1);
-        out[0][i] = far[i] != 0 ? s1 : s0;
-        out[1][i] = far[i] != 0 ? c1 : c0;
+        const SOK3_R s = far[i] != 0 ? s1 : s0, c = far[i] != 0 ? c1 : c0;
+        out[0][i] = neg[i] != 0 ? -s : s;
+        out[1][i] = flip[i] != 0 ? -c : c;
         out[2][i] = far[i] != 0 ? d1 : d0;
     }
 }
@@ -519,50 +556,44 @@ SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict xh, c
 /* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS, evaluated directly) of every
  * lane, into rows: the elliptic lanes on the vectors (vec, at the lead's point and countdown)
  * evaluated together by jacobi_lanes_, each point then taken by its cursor as
- * sok3_exact_cursor_next takes it; every other lane point by point by its cursor (or NaN). */
+ * sok3_exact_cursor_next takes it; every other lane (and one with a point jacobi_lanes_ leaves)
+ * point by point by its cursor (or NaN). */
 static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES], int left,
                                   SOK3_R (*rows)[3][SOK3_BATCH_LANES])
 {
     const SOK3_R nan = (SOK3_R)NAN;
-    SOK3_R xh[JL_], nh[JL_], farr[JL_], mc[JL_], kc[JL_], poly[SC_TERMS + 1][JL_], out[3][JL_];
-    int far, neg[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES];
-    int flip[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], lane[SOK3_BATCH_LANES];
+    SOK3_R u[JL_], K[JL_], mc[JL_], kc[JL_], poly[SC_TERMS + 1][JL_], out[3][JL_], bad[JL_];
+    int lane[SOK3_BATCH_LANES];
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
         lane[l] = vec[l] && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1 && cu->n == b->n && cu->left == left;
-        for (int j = 0; j < SOK3_EXACT_CHAINS && lane[l]; ++j) {
-            const SOK3_R u = o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt);
-            lane[l] = u - u == 0; /* finite */
-        }
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            const int f = j * SOK3_BATCH_LANES + l; /* the flat point of jacobi_lanes_ */
-            mc[f] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2; /* a left-out lane: harmless numbers, dropped */
-            kc[f] = lane[l] ? o->jp.kc : 1;
-            for (int i = 0; i <= SC_TERMS; ++i) poly[i][f] = lane[l] ? o->jp.poly[i] : 1;
-            SOK3_R z = 0;
-            int n = 0;
-            far = neg[j][l] = flip[j][l] = 0;
-            if (lane[l]) {
-                SOK3_F(jacobi_reduce_)(o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt), &o->jp, &z, &far,
-                                       &neg[j][l], &flip[j][l]);
-                z = SOK3_F(sc_halve_)(z, &n);
-            }
-            xh[f] = z;
-            nh[f] = (SOK3_R)n;
-            farr[f] = (SOK3_R)far;
-        }
+        /* the lane's numbers at its chain-0 point, repeated below; a left-out lane: harmless
+         * numbers, dropped */
+        K[l] = lane[l] ? o->jp.k : 1;
+        mc[l] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2;
+        kc[l] = lane[l] ? o->jp.kc : 1;
+        for (int i = 0; i <= SC_TERMS; ++i) poly[i][l] = lane[l] ? o->jp.poly[i] : 1;
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) /* exact_advance_'s argument */
+            u[j * SOK3_BATCH_LANES + l] = lane[l] ? o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt) : 0;
     }
-    SOK3_F(jacobi_lanes_)(xh, nh, farr, mc, kc, (const SOK3_R(*)[JL_])poly, out);
+    for (int j = 1; j < SOK3_EXACT_CHAINS; ++j) { /* the flat points of jacobi_lanes_ */
+        const size_t row = SOK3_BATCH_LANES * sizeof(SOK3_R);
+        memcpy(K + j * SOK3_BATCH_LANES, K, row);
+        memcpy(mc + j * SOK3_BATCH_LANES, mc, row);
+        memcpy(kc + j * SOK3_BATCH_LANES, kc, row);
+        for (int i = 0; i <= SC_TERMS; ++i) memcpy(poly[i] + j * SOK3_BATCH_LANES, poly[i], row);
+    }
+    SOK3_F(jacobi_lanes_)(u, K, mc, kc, (const SOK3_R(*)[JL_])poly, out, bad);
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) lane[l] = lane[l] && bad[j * SOK3_BATCH_LANES + l] == 0;
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             SOK3_R p[3] = {nan, nan, nan};
             if (b->status[l] == SOK3_OK) {
                 if (lane[l]) {
                     const int f = j * SOK3_BATCH_LANES + l;
-                    const SOK3_R state[3] = {neg[j][l] ? -out[0][f] : out[0][f], flip[j][l] ? -out[1][f] : out[1][f],
-                                             out[2][f]};
+                    const SOK3_R state[3] = {out[0][f], out[1][f], out[2][f]};
                     SOK3_R o3[3];
                     SOK3_F(orbit_pi_)(&cu->orbit, state, o3);
                     b->status[l] = SOK3_F(cursor_take_)(cu, state, o3, cu->n + 1, p);

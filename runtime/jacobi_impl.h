@@ -54,6 +54,16 @@ static inline SOK3_R SOK3_F(sc_halve_)(SOK3_R x, int *n)
     return x;
 }
 
+/* One round of sc_halve_ for a lane loop: x halved and *n counted where x > SC_RANGE; returns
+ * whether it was (round h < HALVINGS_MAX then halves exactly where sc_halve_'s loop would). */
+SOK3_LANE_INLINE int SOK3_F(sc_halve_round_)(SOK3_R *x, SOK3_R *n)
+{
+    const int more = *x > SC_RANGE;
+    *x = more ? *x / 2 : *x;
+    *n += more;
+    return more;
+}
+
 /* sc(2z) from T = sc(z): 2 T sqrt((1 + T^2)(1 + mc T^2)) / (1 - mc T^4) (DLMF 22.6.4-5 divided):
  * sums of positive terms but 1 - mc T^4, and mc T^4 <= 0.03 for z <= K/4 (MATH 2a). */
 SOK3_LANE_INLINE SOK3_R SOK3_F(sc_double_)(SOK3_R t, SOK3_R mc)
@@ -65,12 +75,14 @@ SOK3_LANE_INLINE SOK3_R SOK3_F(sc_double_)(SOK3_R t, SOK3_R mc)
 /* x mod y for finite x >= 0 and y > 0: the exact remainder, so fmod's bits. With q =
  * floor(x / y) the rounded quotient is the true integer part n or n + 1 (rounding is monotone), and
  * x - q y, a multiple of y's last place below 2y in magnitude, is exact in one fma; for n + 1 it
- * is in [-y, 0), and adding y is exact too. Quotients beyond the type's integers go to fmod, which
- * is slow there (glibc's takes ~50 ns at x / y ~ 1e4). */
-static inline SOK3_R SOK3_F(reduce_mod_)(SOK3_R x, SOK3_R y)
+ * is in [-y, 0), and adding y is exact too. Quotients beyond the type's integers (*huge = 1) go to
+ * fmod, which is slow there (glibc's takes ~50 ns at x / y ~ 1e4); lanes = 1 (a lane loop, which
+ * vectorises only without the call) leaves that to the caller. */
+SOK3_LANE_INLINE SOK3_R SOK3_F(reduce_mod_)(SOK3_R x, SOK3_R y, int *huge, const int lanes)
 {
     const SOK3_R q = SOK3_FLOOR(x / y);
-    if (!(q < 1 / SOK3_EPS)) return SOK3_FMOD(x, y);
+    *huge = !(q < 1 / SOK3_EPS);
+    if (!lanes && *huge) return SOK3_FMOD(x, y);
     const SOK3_R r = SOK3_FMA(-q, y, x);
     return r < 0 ? r + y : r;
 }
@@ -78,27 +90,27 @@ static inline SOK3_R SOK3_F(reduce_mod_)(SOK3_R x, SOK3_R y)
 /* u to the argument z of sc: x = |u| reduced to [0, K] by exact operations for the computed K
  * (reduce_mod_, Sterbenz; MATH 2a), below pi/4 <= K/2 not at all (and K unused, k = 0); then z = x
  * (far = 0) or K - x (far = 1, x > K/2). neg, flip: sn and cn change sign. For 0 < mc < 1 and
- * finite u. */
-static inline void SOK3_F(jacobi_reduce_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) * jp, SOK3_R *z, int *far, int *neg,
-                                          int *flip)
+ * finite u. Branch-free, selects only, so that a lane loop runs it (lanes = 1: the exact_flow
+ * batch's re-synchronisation, which returns a point whose quotient is huge, or whose u is not
+ * finite, to its cursor: the return value); the scalar evaluation (lanes = 0) takes fmod there. */
+SOK3_LANE_INLINE int SOK3_F(jacobi_reduce_)(SOK3_R u, SOK3_R K, SOK3_R *z, int *far, int *neg, int *flip,
+                                            const int lanes)
 {
-    SOK3_R x = SOK3_FABS(u), k = 0;
-    *neg = u < 0;
-    *flip = 0;
-    if (!(x <= JACOBI_PI / 4)) {
-        k = jp->k;
-        x = SOK3_F(reduce_mod_)(x, 4 * k);
-        if (x > 2 * k) { /* sn(4K - x) = -sn x */
-            x = 4 * k - x;
-            *neg = !*neg;
-        }
-        if (x > k) { /* cn(2K - x) = -cn x */
-            x = 2 * k - x;
-            *flip = 1;
-        }
-    }
+    SOK3_R x = SOK3_FABS(u);
+    const int big = !(x <= JACOBI_PI / 4);
+    const SOK3_R k = big ? K : 0;
+    int huge = 0;
+    SOK3_R r = x;
+    if (lanes || big) r = SOK3_F(reduce_mod_)(x, 4 * K, &huge, lanes); /* a lane loop: every lane */
+    x = big ? r : x;
+    const int wrap = big && x > 2 * k; /* sn(4K - x) = -sn x */
+    x = wrap ? 4 * k - x : x;
+    *neg = (u < 0) != wrap;
+    *flip = big && x > k; /* cn(2K - x) = -cn x */
+    x = *flip ? 2 * k - x : x;
     *far = !(k == 0 || x <= k / 2);
     *z = *far ? k - x : x;
+    return big && huge;
 }
 
 /* sn, cn, dn from t = sc(z): z = x (near) or z = K - x (far: sn(K - v) = cd v, cn(K - v) = k' sd v,

@@ -69,7 +69,7 @@
 #if defined(SOK3_THIS_REAL)
 #if SOK3_THIS_REAL == SOK3_REAL_DOUBLE && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
     defined(__OPTIMIZE__)
-#define SOK3_BATCH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define SOK3_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define SOK3_BATCH_CLONES
 #endif
