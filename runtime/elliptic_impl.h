@@ -94,10 +94,7 @@ static void SOK3_F(jacobi_)(SOK3_R u, const SOK3_F(sok3_jacobi_par) *jp, SOK3_R 
     int far, neg, flip;
     SOK3_F(jacobi_reduce_)(u, jp->k, &z, &far, &neg, &flip, 0);
     const SOK3_R t = SOK3_F(sc_)(z, mc, jp->poly);
-    if (far)
-        SOK3_F(jacobi_far_)(t, mc, jp->kc, &s, &c, &d);
-    else
-        SOK3_F(jacobi_near_)(t, mc, &s, &c, &d);
+    SOK3_F(jacobi_from_sc_)(t, mc, jp->kc, far, &s, &c, &d);
     *sn = neg ? -s : s;
     *cn = flip ? -c : c;
     *dn = d;

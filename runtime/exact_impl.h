@@ -198,6 +198,12 @@ static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SO
     SOK3_F(orbit_pi_)(orb, state, out);
 }
 
+/* The re-synchronisation's countdown after a point is taken (sok3_exact_cursor_next). */
+static inline int SOK3_F(countdown_)(int left, int resync)
+{
+    return left > 1 ? left - 1 : SOK3_EXACT_CHAINS * resync;
+}
+
 /* Point n (state, out) taken by the cursor, and Pi into pi; SOK3_ENONFINITE, nothing taken, if
  * Pi is not finite (one test for the three: a NaN or an infinity in any makes the sum's
  * difference NaN). */
@@ -211,7 +217,7 @@ static inline int SOK3_F(cursor_take_)(SOK3_F(sok3_exact_cursor) * c, const SOK3
     memcpy(c->pi, out, 3 * sizeof *out);
     memcpy(pi, out, 3 * sizeof *out);
     c->n = n;
-    c->left = c->left > 1 ? c->left - 1 : SOK3_EXACT_CHAINS * c->resync;
+    c->left = SOK3_F(countdown_)(c->left, c->resync);
     return SOK3_OK;
 }
 
@@ -543,31 +549,23 @@ SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict u, co
     for (int h = 0; h < nmax; ++h) /* its duplications */
         for (int i = 0; i < JL_; ++i) x[i] = h < n[i] ? SOK3_F(sc_double_)(x[i], mc[i]) : x[i];
     for (int i = 0; i < JL_; ++i) {
-        SOK3_R s0, c0, d0, s1, c1, d1;
-        SOK3_F(jacobi_near_)(x[i], mc[i], &s0, &c0, &d0);
-        SOK3_F(jacobi_far_)(x[i], mc[i], kc[i], &s1, &c1, &d1);
-        const SOK3_R s = far[i] != 0 ? s1 : s0, c = far[i] != 0 ? c1 : c0;
+        SOK3_R s, c;
+        SOK3_F(jacobi_from_sc_)(x[i], mc[i], kc[i], far[i] != 0, &s, &c, &out[2][i]);
         out[0][i] = neg[i] != 0 ? -s : s;
         out[1][i] = flip[i] != 0 ? -c : c;
-        out[2][i] = far[i] != 0 ? d1 : d0;
     }
 }
 
-/* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS, evaluated directly) of every
- * lane, into rows: the elliptic lanes on the vectors (vec, at the lead's point and countdown)
- * evaluated together by jacobi_lanes_, each point then taken by its cursor as
- * sok3_exact_cursor_next takes it; every other lane (and one with a point jacobi_lanes_ leaves)
- * point by point by its cursor (or NaN). */
-static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES], int left,
-                                  SOK3_R (*rows)[3][SOK3_BATCH_LANES])
+/* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS) of the lanes lane[l] != 0
+ * (elliptic, 0 < mc < 1) evaluated directly, all at once by jacobi_lanes_: sn, cn, dn of point j
+ * of lane l in out[.][j SOK3_BATCH_LANES + l], and bad (jacobi_lanes_'s). */
+static void SOK3_F(resync_eval_)(const SOK3_F(sok3_exact_batch) * b, const int lane[SOK3_BATCH_LANES],
+                                 SOK3_R (*out)[JL_], SOK3_R bad[JL_])
 {
-    const SOK3_R nan = (SOK3_R)NAN;
-    SOK3_R u[JL_], K[JL_], mc[JL_], kc[JL_], poly[SC_TERMS + 1][JL_], out[3][JL_], bad[JL_];
-    int lane[SOK3_BATCH_LANES];
+    SOK3_R u[JL_], K[JL_], mc[JL_], kc[JL_], poly[SC_TERMS + 1][JL_];
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
-        lane[l] = vec[l] && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1 && cu->n == b->n && cu->left == left;
         /* the lane's numbers at its chain-0 point, repeated below; a left-out lane: harmless
          * numbers, dropped */
         K[l] = lane[l] ? o->jp.k : 1;
@@ -585,6 +583,31 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
         for (int i = 0; i <= SC_TERMS; ++i) memcpy(poly[i] + j * SOK3_BATCH_LANES, poly[i], row);
     }
     SOK3_F(jacobi_lanes_)(u, K, mc, kc, (const SOK3_R(*)[JL_])poly, out, bad);
+}
+
+/* Whether the lanes on the vectors (vec) evaluate the re-synchronising block together
+ * (resync_eval_): an elliptic orbit, 0 < mc < 1 (a separatrix's closed form is its cursor's). */
+static inline int SOK3_F(resync_lane_)(const SOK3_F(sok3_exact_cursor) * cu, int vec)
+{
+    const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
+    return vec && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1;
+}
+
+/* The re-synchronising block of every lane, into rows, taken by the cursors: the lanes of
+ * resync_lane_ (at the lead's point and countdown) evaluated together, each point then taken by its
+ * cursor as sok3_exact_cursor_next takes it; every other lane (and one with a point jacobi_lanes_
+ * leaves) point by point by its cursor (or NaN). */
+static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES], int left,
+                                  SOK3_R (*rows)[3][SOK3_BATCH_LANES])
+{
+    const SOK3_R nan = (SOK3_R)NAN;
+    SOK3_R out[3][JL_], bad[JL_];
+    int lane[SOK3_BATCH_LANES];
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
+        lane[l] = SOK3_F(resync_lane_)(cu, vec[l]) && cu->n == b->n && cu->left == left;
+    }
+    SOK3_F(resync_eval_)(b, lane, out, bad);
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) lane[l] = lane[l] && bad[j * SOK3_BATCH_LANES + l] == 0;
@@ -607,6 +630,40 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
     }
 }
 
+/* The re-synchronising block on the vectors, within the walk's run: when every lane on them (vec)
+ * is a resync_lane_ and its points are all good and finite, their sn, cn, dn go into the chains sc
+ * and their Pi into rows (kc's constants; the points, as the cursor takes them), and it returns 1;
+ * otherwise nothing is written and it returns 0 (the cursors then take the block: batch_resync_).
+ * The lanes off the vectors are the walk's. */
+static int SOK3_F(resync_vec_)(const SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES],
+                               const SOK3_F(batch_consts_) * kc, SOK3_R (*sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
+                               SOK3_R (*rows)[3][SOK3_BATCH_LANES])
+{
+    SOK3_R out[3][JL_], bad[JL_], p[SOK3_EXACT_CHAINS][3][SOK3_BATCH_LANES];
+    int lane[SOK3_BATCH_LANES], any = 0;
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        lane[l] = SOK3_F(resync_lane_)(&b->lane[l], vec[l]);
+        if (vec[l] && !lane[l]) return 0;
+        any |= lane[l];
+    }
+    if (!any) return 0;
+    SOK3_F(resync_eval_)(b, lane, out, bad);
+    int fail = 0;
+    for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
+        SOK3_LANES for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            const int f = j * SOK3_BATCH_LANES + l;
+            const SOK3_R po = kc->k[5][l] * out[0][f], pq = kc->k[6][l] * out[1][f], pp = kc->k[7][l] * out[2][f];
+            for (int i = 0; i < 3; ++i) p[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+            const SOK3_R sum = p[j][0][l] + p[j][1][l] + p[j][2][l]; /* cursor_take_'s test */
+            fail |= lane[l] & ((bad[f] != 0) | !(sum - sum == 0));
+        }
+    if (fail) return 0;
+    /* every lane: the others' chains are harmless numbers, and their rows the walk's */
+    memcpy(sc, out, sizeof out);
+    memcpy(rows, p, sizeof p);
+    return 1;
+}
+
 #undef JL_
 
 int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK3_R (*pi)[3][SOK3_BATCH_LANES])
@@ -615,7 +672,7 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
     const SOK3_R nan = (SOK3_R)NAN;
     long k = 0;
     /* the lanes the vectors step (an elliptic or separatrix orbit, still going) and the others */
-    int vec[SOK3_BATCH_LANES], lead = -1;
+    int vec[SOK3_BATCH_LANES], lead = -1, by_cursors = 0;
     while (k < nsteps) {
         for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
             const SOK3_F(sok3_exact_orbit) *o = &b->lane[l].orbit;
@@ -624,11 +681,13 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
         }
         const SOK3_F(sok3_exact_cursor) *L = lead >= 0 ? &b->lane[lead] : NULL;
         const int whole = L && LANE_(b->n + 1) == 0 && nsteps - k >= SOK3_EXACT_CHAINS;
-        if (whole && L->left > 0 && L->left <= SOK3_EXACT_CHAINS) { /* a re-synchronising block */
+        if (whole && L->left > 0 && L->left <= SOK3_EXACT_CHAINS && by_cursors) {
+            /* a re-synchronising block that resync_vec_ leaves to the cursors */
             SOK3_F(batch_resync_)(b, vec, L->left, pi + k);
             k += SOK3_EXACT_CHAINS;
             b->n += SOK3_EXACT_CHAINS;
             lead = -1;
+            by_cursors = 0;
             continue;
         }
         const int aligned = whole;
@@ -676,17 +735,26 @@ int SOK3_F(sok3_exact_batch_walk)(SOK3_F(sok3_exact_batch) * b, long nsteps, SOK
         }
         int left = L->left;
         long blocks = 0;
-        while (nsteps - k >= SOK3_EXACT_CHAINS && !(left > 0 && left <= SOK3_EXACT_CHAINS)) {
-            /* the blocks before the next re-synchronising one (or the end) */
-            long run = (nsteps - k) / SOK3_EXACT_CHAINS;
-            if (left > 0 && (left - 1) / SOK3_EXACT_CHAINS < run) run = (left - 1) / SOK3_EXACT_CHAINS;
-            int fine[SOK3_BATCH_LANES], from[SOK3_BATCH_LANES];
-            const long k0 = k, done = SOK3_F(batch_blocks_)(sc, &kc, pi + k, run, fine);
-            const int failed = done < run; /* then block `done` had a lane with a non-finite point */
+        while (nsteps - k >= SOK3_EXACT_CHAINS) {
+            int fine[SOK3_BATCH_LANES], from[SOK3_BATCH_LANES], failed = 0;
+            const long k0 = k;
+            long done = 1;
+            if (left > 0 && left <= SOK3_EXACT_CHAINS) { /* a re-synchronising block */
+                if (!SOK3_F(resync_vec_)(b, vec, &kc, sc, pi + k)) {
+                    by_cursors = 1;
+                    break;
+                }
+                for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) left = SOK3_F(countdown_)(left, L->resync);
+            } else { /* the blocks before the next re-synchronising one (or the end) */
+                long run = (nsteps - k) / SOK3_EXACT_CHAINS;
+                if (left > 0 && (left - 1) / SOK3_EXACT_CHAINS < run) run = (left - 1) / SOK3_EXACT_CHAINS;
+                done = SOK3_F(batch_blocks_)(sc, &kc, pi + k, run, fine);
+                failed = done < run; /* then block `done` had a lane with a non-finite point */
+                if (left > 0) left -= (int)done * SOK3_EXACT_CHAINS;
+            }
             k += done * SOK3_EXACT_CHAINS;
             b->n += done * SOK3_EXACT_CHAINS;
             blocks += done;
-            if (left > 0) left -= (int)done * SOK3_EXACT_CHAINS;
             for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
                 from[l] = vec[l] ? (int)(k - k0) : 0; /* where its rows are not the vectors' */
                 if (!failed || !vec[l] || fine[l]) continue;

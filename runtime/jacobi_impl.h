@@ -113,20 +113,16 @@ SOK3_LANE_INLINE int SOK3_F(jacobi_reduce_)(SOK3_R u, SOK3_R K, SOK3_R *z, int *
     return big && huge;
 }
 
-/* sn, cn, dn from t = sc(z): z = x (near) or z = K - x (far: sn(K - v) = cd v, cn(K - v) = k' sd v,
- * dn(K - v) = k' nd v, DLMF Table 22.4.3); kc = k'. */
-SOK3_LANE_INLINE void SOK3_F(jacobi_near_)(SOK3_R t, SOK3_R mc, SOK3_R *s, SOK3_R *c, SOK3_R *d)
+/* sn, cn, dn from t = sc(z): z = x (near, far = 0) or z = K - x (far = 1: sn(K - v) = cd v,
+ * cn(K - v) = k' sd v, dn(K - v) = k' nd v, DLMF Table 22.4.3); kc = k'. With A = 1 + t^2, B = 1 +
+ * mc t^2: near, cn = 1 / sqrt(A), sn = t cn, dn = sqrt(B / A); far, sn = 1 / sqrt(B), cn = k' t sn,
+ * dn = k' sqrt(A / B). The operands are selected before the square roots and divisions, so that a
+ * lane loop does two of each, not four (the re-synchronisation's cost is theirs). */
+SOK3_LANE_INLINE void SOK3_F(jacobi_from_sc_)(SOK3_R t, SOK3_R mc, SOK3_R kc, int far, SOK3_R *s, SOK3_R *c, SOK3_R *d)
 {
-    const SOK3_R t2 = t * t;
-    *c = 1 / SOK3_SQRT(1 + t2);
-    *s = t * *c;
-    *d = SOK3_SQRT((1 + mc * t2) / (1 + t2));
-}
-
-SOK3_LANE_INLINE void SOK3_F(jacobi_far_)(SOK3_R t, SOK3_R mc, SOK3_R kc, SOK3_R *s, SOK3_R *c, SOK3_R *d)
-{
-    const SOK3_R t2 = t * t, r = 1 / SOK3_SQRT(1 + mc * t2);
-    *s = r;
-    *c = kc * t * r;
-    *d = kc * SOK3_SQRT((1 + t2) / (1 + mc * t2));
+    const SOK3_R t2 = t * t, A = 1 + t2, B = 1 + mc * t2;
+    const SOK3_R w = 1 / SOK3_SQRT(far ? B : A), r = SOK3_SQRT((far ? A : B) / (far ? B : A));
+    *s = far ? w : t * w;
+    *c = far ? kc * t * w : w;
+    *d = far ? kc * r : r;
 }

@@ -582,6 +582,64 @@ Test(exact, batch_lanes_equal_their_own_cursors_bit_for_bit)
     batch_lanes_equal_their_cursors(2.0, 1);
 }
 
+// A lane exactly on its separatrix (D = 0: the closed form of sok3_jacobi_at at mc = 0, its
+// cursor's, not the lanes' evaluation) among elliptic ones: the batch's re-synchronising blocks
+// then go to the cursors (batch_resync_, where otherwise the vectors take them), and every lane
+// still equals its own cursor bit for bit, across several re-synchronisations.
+Test(exact, a_separatrix_lane_resynchronises_by_its_cursor)
+{
+    const sok3_scene *sc = sok3_scene_find("paper_s4");
+    sok3_exact_orbit o;
+    cr_assert_eq(sok3_exact_orbit_init(&o, sc->system, sc->pi0), SOK3_OK);
+    // Pi0 with w_j = w_k exactly (w_i = Pi_i^2 / |b_i|, sok3_exact_orbit_init's), j, k the axes
+    // other than o: Pi_k within a few ulps of the real solution, for Pi_j = 0.7, 0.701, ... until
+    // the rounded w agree (w_k moves by about two ulps an ulp of Pi_k: about every other Pi_j)
+    const int j = (o.o + 1) % 3, k = (o.o + 2) % 3;
+    double sep[3] = {0, 0, 0};
+    sep[o.o] = 0.3;
+    int found = 0;
+    for (int a = 0; a < 100 && !found; ++a) {
+        sep[j] = 0.7 + 1e-3 * a;
+        const double wj = sep[j] * sep[j] / std::fabs(o.b[j]);
+        double x = sep[j] * std::sqrt(std::fabs(o.b[k]) / std::fabs(o.b[j]));
+        for (int t = 0; t < 8; ++t) x = std::nextafter(x, 0.0);
+        for (int t = 0; t < 16 && !found; ++t, x = std::nextafter(x, 2 * x)) {
+            found = x * x / std::fabs(o.b[k]) == wj;
+            sep[k] = x;
+        }
+    }
+    sok3_exact_orbit so;
+    cr_assert_eq(sok3_exact_orbit_init(&so, sc->system, sep), SOK3_OK);
+    cr_assert_eq(so.kind, SOK3_ORBIT_SEPARATRIX, "Pi0 (%.17g %.17g %.17g) is not on the separatrix", sep[0], sep[1],
+                 sep[2]);
+    const sok3_system *ptr[SOK3_BATCH_LANES];
+    double pi0[SOK3_BATCH_LANES][3];
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        ptr[l] = sc->system;
+        for (int i = 0; i < 3; ++i) pi0[l][i] = l == 3 ? sep[i] : sc->pi0[i] * (1 + 1e-3 * l);
+    }
+    const long n = 1100;
+    const int resync = 16; // a re-synchronising block every 64 points
+    sok3_exact_batch b;
+    cr_assert_eq(sok3_exact_batch_init(&b, ptr, pi0, SOK3_BATCH_LANES, 0.125, resync), SOK3_OK);
+    std::vector<double> rows(static_cast<size_t>(n) * SOK3_BATCH_LANES * 3);
+    auto row = reinterpret_cast<double (*)[3][SOK3_BATCH_LANES]>(rows.data());
+    cr_assert_eq(sok3_exact_batch_walk(&b, 5, row), SOK3_OK);
+    cr_assert_eq(sok3_exact_batch_walk(&b, n - 5, row + 5), SOK3_OK);
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        cr_assert_eq(b.status[l], SOK3_OK, "lane %d: %s", l, sok3_strerror(b.status[l]));
+        cr_assert_eq(b.lane[l].orbit.kind, l == 3 ? SOK3_ORBIT_SEPARATRIX : SOK3_ORBIT_ELLIPTIC, "lane %d", l);
+        sok3_exact_cursor c;
+        cr_assert_eq(sok3_exact_cursor_init(&c, ptr[l], pi0[l], 0.125, resync), SOK3_OK);
+        for (long t = 0; t < n; ++t) {
+            double p[3];
+            cr_assert_eq(sok3_exact_cursor_next(&c, p), SOK3_OK);
+            const double got[3] = {row[t][0][l], row[t][1][l], row[t][2][l]};
+            cr_assert(std::memcmp(p, got, sizeof p) == 0, "lane %d, point %ld", l, t + 1);
+        }
+    }
+}
+
 // A lane that fails on the vectors (white box: one of its chains is made NaN, as an overflow
 // would make it; elliptic orbits are bounded, so no drawn orbit does) keeps the points its own
 // cursor gives before the failing one, stops there with SOK3_ENONFINITE, and changes nothing in
