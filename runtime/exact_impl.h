@@ -402,17 +402,19 @@ typedef uint64_t exact_u8_ __attribute__((vector_size(64)));
  * memory, whose stores and loads lengthen every block's chain of dependences (bench_steppers' exact
  * batch rows). The same operations on every lane in the same order (EXACT_ADD_STEP_, the sum, the
  * products): the same bits. Vectors move to and from the arrays by memcpy (no alignment assumed).
- * checked = 0: no test per block: the sums are added up over the blocks (a NaN or an infinity
- * stays one; the sums are at most 18 a block) and tested once at the end; if all are finite the
- * chains go into sc, else nothing does and -1 is returned, for the checked pass (checked = 1,
- * batch_blocks_loop_'s test per block) to redo the blocks from sc. A per-block test is eight
- * scalar comparisons, and the per-block stores of sc its failure needs: a fifth of the
- * instructions of a block. */
+ * checked = 0: no test per block, only of the chains after the last: a NaN or an infinity in a
+ * point stays in its chain to the end (every component of the next point is a product with all
+ * three of the last, and the step has only additions, subtractions and multiplications, in which
+ * a non-finite operand gives a non-finite result, and the slope's bits: d's step multiplies it by
+ * t - d^2, t from the same chain). If they are finite the chains go into sc, else nothing does and
+ * -1 is returned, for the checked pass (checked = 1, batch_blocks_loop_'s test per block) to redo
+ * the blocks from sc. A per-block test is a sum, eight scalar comparisons and the per-block stores
+ * of sc its failure needs: a fifth of the instructions of a block. */
 SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXACT_CHAINS][8],
                                                  const SOK3_F(batch_consts_) *restrict kc, double (*restrict pi)[3][8],
                                                  long blocks, int *restrict fine, const int checked)
 {
-    exact_v8_ k[8], s[SOK3_EXACT_CHAINS], c[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS], acc = {0};
+    exact_v8_ k[8], s[SOK3_EXACT_CHAINS], c[SOK3_EXACT_CHAINS], d[SOK3_EXACT_CHAINS];
     for (int i = 0; i < 8; ++i) memcpy(&k[i], kc->k[i], sizeof k[i]);
     const exact_v8_ m = k[0], mc = k[1], S = k[2], C = k[3], E = k[4];
     const exact_v8_ mss = m * (S * S), ce = C * E, se = S * E, msc = m * (S * C);
@@ -429,16 +431,13 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXAC
                         EXACT_GUESS_V_);
         SOK3_UNROLL_ALL
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-            sum += s[j] + c[j] + d[j];
+            if (checked) sum += s[j] + c[j] + d[j];
             const exact_v8_ po = k[5] * s[j], pq = k[6] * c[j], pp = k[7] * d[j];
             memcpy(pi[j][o], &po, sizeof po);
             memcpy(pi[j][q], &pq, sizeof pq);
             memcpy(pi[j][p], &pp, sizeof pp);
         }
-        if (!checked) {
-            acc += sum;
-            continue;
-        }
+        if (!checked) continue;
         const exact_v8_ z = sum - sum;
         int all = 1;
         for (int l = 0; l < 8; ++l) all &= z[l] == 0;
@@ -462,7 +461,10 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXAC
         }
     }
     if (!checked) {
-        const exact_v8_ z = acc - acc;
+        exact_v8_ sum = {0};
+        SOK3_UNROLL_ALL
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s[j] + c[j] + d[j];
+        const exact_v8_ z = sum - sum;
         int all = 1;
         for (int l = 0; l < 8; ++l) all &= z[l] == 0;
         if (!all) return -1;
