@@ -238,13 +238,37 @@ int SOK3_F(sok3_exact_cursor_next)(SOK3_F(sok3_exact_cursor) * c, SOK3_R pi[3])
  * [-1.5, 1.5] after the renormalisation, so Pi is finite when they are: one test per block); the
  * chains after the last block done. Returns the blocks done (less: the next was not finite, and
  * is not taken). One clone per vector width, chosen at run time: the step is some 45 operations
- * on the four chains side by side. */
+ * on the four chains side by side. A stride of the product (exact_series_) first runs all blocks
+ * untested and tests the chains after them (a non-finite point stays in its chain to the end:
+ * batch_blocks_pass_), then, only if that fails, again from the start with the test per block. */
 SOK3_BATCH_CLONES static long SOK3_F(cursor_blocks_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R stride[3],
                                                      SOK3_R s[SOK3_EXACT_CHAINS], SOK3_R cc[SOK3_EXACT_CHAINS],
                                                      SOK3_R d[SOK3_EXACT_CHAINS], SOK3_R (*pi)[3], long blocks)
 {
     const int o = orb->o, p = orb->p, q = orb->q;
     const SOK3_R alpha = orb->alpha, gamma = orb->gamma, delta = orb->delta;
+    if (SOK3_F(exact_series_)(orb->m, stride[0])) {
+        SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
+        memcpy(s1, s, sizeof s1);
+        memcpy(c1, cc, sizeof c1);
+        memcpy(d1, d, sizeof d1);
+        SOK3_R(*row)[3] = pi;
+        for (long b = 0; b < blocks; ++b, row += SOK3_EXACT_CHAINS) {
+            SOK3_F(exact_add_chains_)(orb, s1, c1, d1, stride);
+            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
+                row[j][o] = alpha * s1[j];
+                row[j][q] = gamma * c1[j];
+                row[j][p] = delta * d1[j];
+            }
+        }
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
+        if (sum - sum == 0) {
+            memcpy(s, s1, sizeof s1);
+            memcpy(cc, c1, sizeof c1);
+            memcpy(d, d1, sizeof d1);
+            return blocks;
+        }
+    }
     for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
         SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
         memcpy(s1, s, sizeof s1);
