@@ -85,7 +85,8 @@ endif()
 # slow: 2^30 values go through the carries
 sok3_add_test(test_ensemble_sums LABEL slow SOURCES test_ensemble_sums.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_sums.c
   LIBS ${GMP_LIBRARY})
-target_include_directories(test_ensemble_sums PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR})
+target_include_directories(test_ensemble_sums PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${PROJECT_SOURCE_DIR}/runtime/include
+  ${GMP_INCLUDE_DIR}) # sok3/real.h: SOK3_CLONES
 sok3_add_test(test_cli        LABEL fast LIBS sok3 DEFS ${cli_path} ${sok3gen_path} ${ref_path} SOK3_DEMO_SCENES="${demo_scenes}"
   DEPENDS sok3_cli sok3gen sok3ref)
 # 40-digit kernel checks, references, whole programs (slow)

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sok3/real.h" /* SOK3_CLONES */
+
 #define M32 UINT64_C(0xffffffff)
 
 /* Values are added a block of at most BLOCK at a time: those within NEAR binades of the block's
@@ -63,13 +65,8 @@ exact_sums_scratch *exact_sums_scratch_new(void) { return calloc(1, sizeof(exact
  * 512 values). No branch: GCC vectorises it (AVX2: 64-bit shifts by lane). The others (ex < base)
  * are counted, for the scalar pass. */
 enum { NEAR = 10 };
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
-#define SUMS_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define SUMS_CLONES
-#endif
 /* The largest exponent field of the finite values (*top) and the count of the others. */
-SUMS_CLONES
+SOK3_CLONES
 static size_t scan_pass(const uint64_t *u, size_t n, uint64_t *top)
 {
     uint64_t t = 0, nf = 0;
@@ -83,7 +80,7 @@ static size_t scan_pass(const uint64_t *u, size_t n, uint64_t *top)
     return (size_t)nf;
 }
 
-SUMS_CLONES
+SOK3_CLONES
 static size_t near_pass(const uint64_t *u, size_t n, uint64_t base, int64_t acc[8])
 {
     int64_t s1l = 0, s1h = 0;

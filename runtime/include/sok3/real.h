@@ -15,11 +15,15 @@
  *                    generator prints constants with 40 significant digits, beyond binary128)
  *   SOK3_EPS         the type's machine epsilon (DBL_EPSILON, LDBL_EPSILON, 2^-112)
  *   SOK3_DIGITS      significant decimal digits that round-trip the type (17, 21, 36)
- *   SOK3_BATCH_CLONES  before a function over the lanes of a batch (sok3/batch.h): for double
- *                    under optimising GCC on x86_64, one clone per vector width (AVX-512, AVX2,
- *                    the baseline), chosen at run time (GCC's target_clones); nothing otherwise.
- *                    The loop vectoriser runs the lanes side by side, each with its own
- *                    operations, so every clone gives the same bits.
+ *   SOK3_BATCH_CLONES  before a function over the lanes of a batch (sok3/batch.h): for double,
+ *                    SOK3_CLONES; nothing otherwise.
+ * Defined once, whatever SOK3_REAL:
+ *   SOK3_CLONES      under optimising GCC on x86_64, one clone per vector width, chosen at run
+ *                    time (GCC's target_clones): x86-64-v4 (AVX-512) and x86-64-v3 (AVX2), both
+ *                    with FMA, so that fma() and floor() are instructions and not calls, and the
+ *                    baseline; nothing otherwise. The loop vectoriser runs the lanes side by side,
+ *                    each with its own operations (the build does not contract: fma() only where
+ *                    written), so every clone gives the same bits.
  * and undefines SOK3_REAL. Included with SOK3_REAL undefined, it only undefines (the end of a
  * header's instantiations). Integers and integer ratios ((SOK3_R)1 / 24) need no macro: they are
  * exact or correctly rounded in every type. binary128 exists only under SOK3_HAVE_FLOAT128
@@ -66,10 +70,17 @@
 #error "sok3/real.h: SOK3_REAL is not a real type of this build"
 #endif
 
+#ifndef SOK3_CLONES
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+#define SOK3_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SOK3_CLONES
+#endif
+#endif
+
 #if defined(SOK3_THIS_REAL)
-#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    defined(__OPTIMIZE__)
-#define SOK3_BATCH_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#if SOK3_THIS_REAL == SOK3_REAL_DOUBLE
+#define SOK3_BATCH_CLONES SOK3_CLONES
 #else
 #define SOK3_BATCH_CLONES
 #endif
