@@ -178,9 +178,25 @@ static inline void SOK3_F(orbit_pi_)(const SOK3_F(sok3_exact_orbit) * orb, const
     out[orb->p] = orb->delta * state[2];
 }
 
-/* Point n into state and out: from point n - SOK3_EXACT_CHAINS by the stride (exact_add_), or
- * evaluated directly at u0 + n lambda dt; the other kinds are evaluated at n dt. */
-static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SOK3_R state[3], long n, int direct,
+/* How the cursor makes its next point, from the countdown left (sok3_exact_cursor_next): from the
+ * point SOK3_EXACT_CHAINS before by the stride (ADVANCE_STRIDE_); evaluated directly, the first
+ * point of a re-synchronising block (ADVANCE_DIRECT_, left = SOK3_EXACT_CHAINS: the block starts at
+ * a block boundary, where the countdown is a multiple of SOK3_EXACT_CHAINS); or from the point
+ * before by the step, the block's other points (ADVANCE_STEP_), as the chains' starts are made by
+ * sok3_exact_cursor_init. */
+#ifndef EXACT_ADVANCE_ENUM_ /* once, for every type */
+#define EXACT_ADVANCE_ENUM_
+enum { ADVANCE_STRIDE_, ADVANCE_DIRECT_, ADVANCE_STEP_ };
+#endif
+static inline int SOK3_F(advance_how_)(int left)
+{
+    return left == SOK3_EXACT_CHAINS ? ADVANCE_DIRECT_ : left > 0 && left < SOK3_EXACT_CHAINS ? ADVANCE_STEP_ : ADVANCE_STRIDE_;
+}
+
+/* Point n into state and out, made as `how` (advance_how_): by the stride (exact_add_) from point
+ * n - SOK3_EXACT_CHAINS, evaluated directly at u0 + n lambda dt, or by the step from point n - 1;
+ * the other kinds are evaluated at n dt. */
+static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SOK3_R state[3], long n, int how,
                                           SOK3_R out[3])
 {
     const SOK3_F(sok3_exact_orbit) *orb = &c->orbit;
@@ -188,12 +204,12 @@ static inline void SOK3_F(exact_advance_)(const SOK3_F(sok3_exact_cursor) *c, SO
         SOK3_F(sok3_exact_orbit_at)(orb, (SOK3_R)n * c->dt, out);
         return;
     }
-    if (direct) {
+    if (how == ADVANCE_DIRECT_) {
         SOK3_F(sok3_jacobi_at)(orb->u0 + (SOK3_R)n * (orb->lambda * c->dt), &orb->jp, &state[0], &state[1], &state[2]);
     } else {
-        const int l = LANE_(n);
+        const int l = how == ADVANCE_STEP_ ? LANE_(n - 1) : LANE_(n);
         const SOK3_R at[3] = {c->chain[0][l], c->chain[1][l], c->chain[2][l]};
-        SOK3_F(exact_add_)(orb, at, c->stride, state);
+        SOK3_F(exact_add_)(orb, at, how == ADVANCE_STEP_ ? c->step : c->stride, state);
     }
     SOK3_F(orbit_pi_)(orb, state, out);
 }
@@ -222,14 +238,16 @@ static inline int SOK3_F(cursor_take_)(SOK3_F(sok3_exact_cursor) * c, const SOK3
 }
 
 /* Re-synchronisation: the countdown runs over SOK3_EXACT_CHAINS resync points; its last
- * SOK3_EXACT_CHAINS points (one of each chain) are evaluated directly, so every chain is evaluated
- * once every resync of its own steps: one direct evaluation per resync points on average. Since
- * the countdown starts at point 1, those points are 4i+1 .. 4i+4: whole blocks of lanes. */
+ * SOK3_EXACT_CHAINS points (one of each chain) are the re-synchronising block: the first evaluated
+ * directly, the others from it by the step (advance_how_), so every chain starts again from a
+ * direct evaluation, within SOK3_EXACT_CHAINS - 1 steps, once every resync of its own steps: one
+ * direct evaluation per SOK3_EXACT_CHAINS resync points. Since the countdown starts at point 1,
+ * the blocks are points 4i+1 .. 4i+4: whole blocks of lanes. */
 int SOK3_F(sok3_exact_cursor_next)(SOK3_F(sok3_exact_cursor) * c, SOK3_R pi[3])
 {
     SOK3_R state[3], out[3];
     const long n = c->n + 1;
-    SOK3_F(exact_advance_)(c, state, n, c->left > 0 && c->left <= SOK3_EXACT_CHAINS, out);
+    SOK3_F(exact_advance_)(c, state, n, SOK3_F(advance_how_)(c->left), out);
     return SOK3_F(cursor_take_)(c, state, out, n, pi);
 }
 
@@ -534,22 +552,19 @@ SOK3_BATCH_CLONES static long SOK3_F(batch_blocks_)(SOK3_R (*restrict sc)[SOK3_E
                        : SOK3_F(batch_blocks_loop_)(sc, kc, pi, blocks, fine, 0, 0);
 }
 
-/* sn, cn, dn of SOK3_EXACT_CHAINS points of every lane at once, from their arguments u:
- * sok3_jacobi_at's pieces in its order (jacobi_reduce_, sc_halve_'s rounds, the series, the
- * duplications, near or far, the signs), a lane's halvings and duplications counted lane by lane
- * and the branches selected, so that every point has its scalar bits. bad[i] != 0: point i's
- * quotient is beyond the type's integers or its u is not finite (jacobi_reduce_), and its numbers
- * are not sok3_jacobi_at's (the caller takes it by its cursor). Every array is of reals, one vector
- * wide (the lane's K, mc, k' and P_j(mc), poly[j][i], repeated per chain; n, far, neg, flip: small
- * integers, exact). */
-#define JL_ (SOK3_EXACT_CHAINS * SOK3_BATCH_LANES)
+/* sn, cn, dn of a point of every lane at once, from their arguments u: sok3_jacobi_at's pieces
+ * in its order (jacobi_reduce_, sc_halve_'s rounds, the series, the duplications, near or far, the
+ * signs), a lane's halvings and duplications counted lane by lane and the branches selected, so
+ * that every point has its scalar bits. bad[l] != 0: lane l's quotient is beyond the type's
+ * integers or its u is not finite (jacobi_reduce_), and its numbers are not sok3_jacobi_at's (the
+ * caller takes it by its cursor). Every array is of reals, one vector wide (the lane's K, mc, k'
+ * and P_j(mc), poly[j][l]; n, far, neg, flip: small integers, exact). */
+#define JL_ SOK3_BATCH_LANES
 SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict u, const SOK3_R *restrict K,
                                                     const SOK3_R *restrict mc, const SOK3_R *restrict kc,
                                                     const SOK3_R (*restrict poly)[JL_], SOK3_R (*restrict out)[JL_],
                                                     SOK3_R *restrict bad)
 {
-    /* point i = j SOK3_BATCH_LANES + l flat, the lane's numbers repeated per chain: loops GCC
-     * vectorises as loops (nested lane loops it unrolls first, and then does not) */
     SOK3_R x[JL_], x2[JL_], sum[JL_], n[JL_], far[JL_], neg[JL_], flip[JL_], nmax = 0;
     for (int i = 0; i < JL_; ++i) {
         int f, g, h;
@@ -582,9 +597,9 @@ SOK3_BATCH_CLONES static void SOK3_F(jacobi_lanes_)(const SOK3_R *restrict u, co
     }
 }
 
-/* The re-synchronising block (points b->n + 1 .. + SOK3_EXACT_CHAINS) of the lanes lane[l] != 0
- * (elliptic, 0 < mc < 1) evaluated directly, all at once by jacobi_lanes_: sn, cn, dn of point j
- * of lane l in out[.][j SOK3_BATCH_LANES + l], and bad (jacobi_lanes_'s). */
+/* The first point (b->n + 1) of the re-synchronising block of the lanes lane[l] != 0 (elliptic,
+ * 0 < mc < 1) evaluated directly, all at once by jacobi_lanes_: sn, cn, dn of lane l in
+ * out[.][l], and bad (jacobi_lanes_'s). */
 static void SOK3_F(resync_eval_)(const SOK3_F(sok3_exact_batch) * b, const int lane[SOK3_BATCH_LANES],
                                  SOK3_R (*out)[JL_], SOK3_R bad[JL_])
 {
@@ -592,21 +607,13 @@ static void SOK3_F(resync_eval_)(const SOK3_F(sok3_exact_batch) * b, const int l
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         const SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
         const SOK3_F(sok3_exact_orbit) *o = &cu->orbit;
-        /* the lane's numbers at its chain-0 point, repeated below; a left-out lane: harmless
-         * numbers, dropped */
+        /* exact_advance_'s argument and the lane's numbers; a left-out lane: harmless numbers,
+         * dropped */
+        u[l] = lane[l] ? o->u0 + (SOK3_R)(b->n + 1) * (o->lambda * cu->dt) : 0;
         K[l] = lane[l] ? o->jp.k : 1;
         mc[l] = lane[l] ? o->jp.mc : (SOK3_R)1 / 2;
         kc[l] = lane[l] ? o->jp.kc : 1;
         for (int i = 0; i <= SC_TERMS; ++i) poly[i][l] = lane[l] ? o->jp.poly[i] : 1;
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) /* exact_advance_'s argument */
-            u[j * SOK3_BATCH_LANES + l] = lane[l] ? o->u0 + (SOK3_R)(b->n + 1 + j) * (o->lambda * cu->dt) : 0;
-    }
-    for (int j = 1; j < SOK3_EXACT_CHAINS; ++j) { /* the flat points of jacobi_lanes_ */
-        const size_t row = SOK3_BATCH_LANES * sizeof(SOK3_R);
-        memcpy(K + j * SOK3_BATCH_LANES, K, row);
-        memcpy(mc + j * SOK3_BATCH_LANES, mc, row);
-        memcpy(kc + j * SOK3_BATCH_LANES, kc, row);
-        for (int i = 0; i <= SC_TERMS; ++i) memcpy(poly[i] + j * SOK3_BATCH_LANES, poly[i], row);
     }
     SOK3_F(jacobi_lanes_)(u, K, mc, kc, (const SOK3_R(*)[JL_])poly, out, bad);
 }
@@ -619,10 +626,10 @@ static inline int SOK3_F(resync_lane_)(const SOK3_F(sok3_exact_cursor) * cu, int
     return vec && o->kind == SOK3_ORBIT_ELLIPTIC && o->mc > 0 && o->mc < 1;
 }
 
-/* The re-synchronising block of every lane, into rows, taken by the cursors: the lanes of
- * resync_lane_ (at the lead's point and countdown) evaluated together, each point then taken by its
- * cursor as sok3_exact_cursor_next takes it; every other lane (and one with a point jacobi_lanes_
- * leaves) point by point by its cursor (or NaN). */
+/* The re-synchronising block of every lane, into rows, taken by the cursors: the first point of
+ * the lanes of resync_lane_ (at the lead's point and countdown) evaluated together and taken by
+ * its cursor as sok3_exact_cursor_next takes it, the others by the cursor itself; every other lane
+ * (and one whose point jacobi_lanes_ leaves) point by point by its cursor (or NaN). */
 static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES], int left,
                                   SOK3_R (*rows)[3][SOK3_BATCH_LANES])
 {
@@ -636,13 +643,11 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
     SOK3_F(resync_eval_)(b, lane, out, bad);
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         SOK3_F(sok3_exact_cursor) *cu = &b->lane[l];
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) lane[l] = lane[l] && bad[j * SOK3_BATCH_LANES + l] == 0;
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             SOK3_R p[3] = {nan, nan, nan};
             if (b->status[l] == SOK3_OK) {
-                if (lane[l]) {
-                    const int f = j * SOK3_BATCH_LANES + l;
-                    const SOK3_R state[3] = {out[0][f], out[1][f], out[2][f]};
+                if (j == 0 && lane[l] && bad[l] == 0) {
+                    const SOK3_R state[3] = {out[0][l], out[1][l], out[2][l]};
                     SOK3_R o3[3];
                     SOK3_F(orbit_pi_)(&cu->orbit, state, o3);
                     b->status[l] = SOK3_F(cursor_take_)(cu, state, o3, cu->n + 1, p);
@@ -658,34 +663,51 @@ static void SOK3_F(batch_resync_)(SOK3_F(sok3_exact_batch) * b, const int vec[SO
 
 /* The re-synchronising block on the vectors, within the walk's run: when every lane on them (vec)
  * is a resync_lane_ and its points are all good and finite, their sn, cn, dn go into the chains sc
- * and their Pi into rows (kc's constants; the points, as the cursor takes them), and it returns 1;
- * otherwise nothing is written and it returns 0 (the cursors then take the block: batch_resync_).
- * The lanes off the vectors are the walk's. */
+ * and their Pi into rows (kc's constants; the points, as the cursor makes and takes them: the
+ * first evaluated directly, the others by the step, exact_add_lane_ selecting the product or the
+ * division as exact_add_ does), and it returns 1; otherwise nothing is written and it returns 0
+ * (the cursors then take the block: batch_resync_). The lanes off the vectors are the walk's. */
 static int SOK3_F(resync_vec_)(const SOK3_F(sok3_exact_batch) * b, const int vec[SOK3_BATCH_LANES],
                                const SOK3_F(batch_consts_) * kc, SOK3_R (*sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
                                SOK3_R (*rows)[3][SOK3_BATCH_LANES])
 {
-    SOK3_R out[3][JL_], bad[JL_], p[SOK3_EXACT_CHAINS][3][SOK3_BATCH_LANES];
+    SOK3_R out[3][JL_], bad[JL_], step[3][SOK3_BATCH_LANES];
+    SOK3_R st[3][SOK3_EXACT_CHAINS][SOK3_BATCH_LANES], p[SOK3_EXACT_CHAINS][3][SOK3_BATCH_LANES];
     int lane[SOK3_BATCH_LANES], any = 0;
     for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
         lane[l] = SOK3_F(resync_lane_)(&b->lane[l], vec[l]);
         if (vec[l] && !lane[l]) return 0;
         any |= lane[l];
+        step[0][l] = lane[l] ? b->lane[l].step[0] : 0; /* a left-out lane: harmless */
+        step[1][l] = lane[l] ? b->lane[l].step[1] : 1;
+        step[2][l] = lane[l] ? b->lane[l].step[2] : 1;
     }
     if (!any) return 0;
     SOK3_F(resync_eval_)(b, lane, out, bad);
     int fail = 0;
+    for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+        for (int i = 0; i < 3; ++i) st[i][0][l] = out[i][l];
+        fail |= lane[l] & (bad[l] != 0);
+    }
+    if (fail) return 0;
+    for (int j = 1; j < SOK3_EXACT_CHAINS; ++j)
+        SOK3_LANES for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
+            SOK3_R s = st[0][j - 1][l], c = st[1][j - 1][l], d = st[2][j - 1][l];
+            SOK3_F(exact_add_lane_)(kc->k[0][l], kc->k[1][l], step[0][l], step[1][l], step[2][l], &s, &c, &d, 0);
+            st[0][j][l] = s;
+            st[1][j][l] = c;
+            st[2][j][l] = d;
+        }
     for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
         SOK3_LANES for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
-            const int f = j * SOK3_BATCH_LANES + l;
-            const SOK3_R po = kc->k[5][l] * out[0][f], pq = kc->k[6][l] * out[1][f], pp = kc->k[7][l] * out[2][f];
+            const SOK3_R po = kc->k[5][l] * st[0][j][l], pq = kc->k[6][l] * st[1][j][l], pp = kc->k[7][l] * st[2][j][l];
             for (int i = 0; i < 3; ++i) p[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
             const SOK3_R sum = p[j][0][l] + p[j][1][l] + p[j][2][l]; /* cursor_take_'s test */
-            fail |= lane[l] & ((bad[f] != 0) | !(sum - sum == 0));
+            fail |= lane[l] & !(sum - sum == 0);
         }
     if (fail) return 0;
     /* every lane: the others' chains are harmless numbers, and their rows the walk's */
-    memcpy(sc, out, sizeof out);
+    memcpy(sc, st, sizeof st);
     memcpy(rows, p, sizeof p);
     return 1;
 }

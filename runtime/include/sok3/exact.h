@@ -40,15 +40,16 @@
  * common factor by which the denominator's product differs from 1 / (1 - m S^2 sn^2)), and dn, from
  * its own addition theorem, moves one fixed-slope step towards sqrt(mc + m cn^2) (dn > 0 for real
  * u; mc + m cn^2 = 1 - m sn^2 without cancellation; the slope 1 / (2 sqrt) to 3.5 % from the
- * exponent's bits): docs/MATH.md 2c. Every chain is
- * evaluated directly at u0 + n lambda dt once every `resync` of its own steps (one direct
- * evaluation per resync points on average, on the orbit's sok3_jacobi_par), which keeps the
- * stepped phase equal to the evaluated one (docs/MATH.md 2c). The other kinds are evaluated at
- * n dt. Fields read-only.
+ * exponent's bits): docs/MATH.md 2c. Every chain starts again from a direct evaluation once every
+ * `resync` of its own steps: the block of points 4i+1 .. 4i+4 that ends every 4 resync points is
+ * re-synchronised, its first point evaluated at u0 + n lambda dt (on the orbit's sok3_jacobi_par)
+ * and the other three from it by the step, sn, cn, dn(lambda dt), as the chains' starts are made
+ * (one direct evaluation per 4 resync points), which keeps the stepped phase the evaluated one
+ * (docs/MATH.md 2c). The other kinds are evaluated at n dt. Fields read-only.
  * The stepper sok3_exact_flow (sok3/stepper.h) and the Magnus attitude methods step one; a
  * caller that steps a whole trajectory steps its own, without the per-call checks of a step.
  * sok3_exact_cursor_init(c, sys, pi0, dt, resync): the orbit of sys through pi0 at n = 0, stepped
- *   by dt, evaluated directly every resync steps (0: never). Errors: those of
+ *   by dt, re-synchronised every resync steps of a chain (0: never). Errors: those of
  *   sok3_exact_orbit_init, SOK3_ENONFINITE (dt not finite), SOK3_EINVAL (resync < 0); *c is set
  *   on SOK3_OK only.
  * sok3_exact_cursor_next(c, pi): n += 1 and pi = c->pi = Pi(n dt). SOK3_OK, or SOK3_ENONFINITE
@@ -128,7 +129,7 @@ enum sok3_orbit_kind {
                                 /* (k - 1) mod SOK3_EXACT_CHAINS                                   */  \
         R pi[3];                /* Pi(n dt) */                                                        \
         long n;                 /* steps since set-up */                                              \
-        int resync;             /* each chain evaluated directly every resync of its steps (0: never) */ \
+        int resync;             /* each chain re-synchronised every resync of its steps (0: never) */   \
         int left;               /* the re-synchronisation countdown */                                \
     } sok3_exact_cursor##S;                                                                           \
     int sok3_exact_cursor_init##S(sok3_exact_cursor##S *c, const sok3_system##S *sys, const R pi0[3], \
