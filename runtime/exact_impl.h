@@ -259,47 +259,40 @@ int SOK3_F(sok3_exact_cursor_next)(SOK3_F(sok3_exact_cursor) * c, SOK3_R pi[3])
  * on the four chains side by side. A stride of the product (exact_series_) first runs all blocks
  * untested and tests the chains after them (a non-finite point stays in its chain to the end:
  * batch_blocks_pass_), then, only if that fails, again from the start with the test per block. */
-SOK3_BATCH_CLONES static long SOK3_F(cursor_blocks_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R stride[3],
-                                                     SOK3_R s[SOK3_EXACT_CHAINS], SOK3_R cc[SOK3_EXACT_CHAINS],
-                                                     SOK3_R d[SOK3_EXACT_CHAINS], SOK3_R (*pi)[3], long blocks)
+/* cursor_blocks_'s pass, as batch_blocks_pass_'s: checked = 1 tests every block; checked = 0
+ * only the chains after the last, and returns -1 if they are not finite (s, cc, d then as they
+ * were). */
+SOK3_LANE_INLINE long SOK3_F(cursor_pass_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R stride[3],
+                                           SOK3_R s[SOK3_EXACT_CHAINS], SOK3_R cc[SOK3_EXACT_CHAINS],
+                                           SOK3_R d[SOK3_EXACT_CHAINS], SOK3_R (*pi)[3], long blocks, const int checked)
 {
     const int o = orb->o, p = orb->p, q = orb->q;
     const SOK3_R alpha = orb->alpha, gamma = orb->gamma, delta = orb->delta;
-    if (SOK3_F(exact_series_)(orb->m, stride[0])) {
-        SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
-        memcpy(s1, s, sizeof s1);
-        memcpy(c1, cc, sizeof c1);
-        memcpy(d1, d, sizeof d1);
-        SOK3_R(*row)[3] = pi;
-        for (long b = 0; b < blocks; ++b, row += SOK3_EXACT_CHAINS) {
-            SOK3_F(exact_add_chains_)(orb, s1, c1, d1, stride);
-            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
-                row[j][o] = alpha * s1[j];
-                row[j][q] = gamma * c1[j];
-                row[j][p] = delta * d1[j];
-            }
-        }
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
-        if (sum - sum == 0) {
-            memcpy(s, s1, sizeof s1);
-            memcpy(cc, c1, sizeof c1);
-            memcpy(d, d1, sizeof d1);
-            return blocks;
-        }
-    }
+    SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
+    memcpy(s1, s, sizeof s1);
+    memcpy(c1, cc, sizeof c1);
+    memcpy(d1, d, sizeof d1);
     for (long b = 0; b < blocks; ++b, pi += SOK3_EXACT_CHAINS) {
-        SOK3_R s1[SOK3_EXACT_CHAINS], c1[SOK3_EXACT_CHAINS], d1[SOK3_EXACT_CHAINS], sum = 0;
-        memcpy(s1, s, sizeof s1);
-        memcpy(c1, cc, sizeof c1);
-        memcpy(d1, d, sizeof d1);
         SOK3_F(exact_add_chains_)(orb, s1, c1, d1, stride);
-        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
-        if (!(sum - sum == 0)) return b;
+        if (checked) {
+            sum = 0;
+            for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
+            if (!(sum - sum == 0)) return b;
+        }
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             pi[j][o] = alpha * s1[j];
             pi[j][q] = gamma * c1[j];
             pi[j][p] = delta * d1[j];
         }
+        if (checked) { /* the chains follow, so that a failure leaves them at its block's start */
+            memcpy(s, s1, sizeof s1);
+            memcpy(cc, c1, sizeof c1);
+            memcpy(d, d1, sizeof d1);
+        }
+    }
+    if (!checked) {
+        for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s1[j] + c1[j] + d1[j];
+        if (!(sum - sum == 0)) return -1;
         memcpy(s, s1, sizeof s1);
         memcpy(cc, c1, sizeof c1);
         memcpy(d, d1, sizeof d1);
@@ -307,11 +300,22 @@ SOK3_BATCH_CLONES static long SOK3_F(cursor_blocks_)(const SOK3_F(sok3_exact_orb
     return blocks;
 }
 
+SOK3_BATCH_CLONES static long SOK3_F(cursor_blocks_)(const SOK3_F(sok3_exact_orbit) * orb, const SOK3_R stride[3],
+                                                     SOK3_R s[SOK3_EXACT_CHAINS], SOK3_R cc[SOK3_EXACT_CHAINS],
+                                                     SOK3_R d[SOK3_EXACT_CHAINS], SOK3_R (*pi)[3], long blocks)
+{
+    if (SOK3_F(exact_series_)(orb->m, stride[0])) {
+        const long done = SOK3_F(cursor_pass_)(orb, stride, s, cc, d, pi, blocks, 0);
+        if (done >= 0) return done;
+    }
+    return SOK3_F(cursor_pass_)(orb, stride, s, cc, d, pi, blocks, 1);
+}
+
 /* sok3_exact_cursor_next over the points, a whole block of SOK3_EXACT_CHAINS points (one per
  * lane) at a time where the points are aligned: the lanes step together (exact_add_chains_,
  * vectorised) and Pi goes straight into the caller's rows. The same points, bit for bit, as
  * calling sok3_exact_cursor_next. sn, cn, dn stay within [-1.5, 1.5] after the renormalisation, so
- * Pi is finite when they are: one test per block. */
+ * Pi is finite when they are: one test per block, or per run of blocks (cursor_blocks_). */
 int SOK3_F(sok3_exact_cursor_walk)(SOK3_F(sok3_exact_cursor) * c, long nsteps, SOK3_R (*pi)[3])
 {
     const SOK3_F(sok3_exact_orbit) *orb = &c->orbit;
@@ -386,6 +390,13 @@ typedef struct {
     int series; /* every lane's stride takes exact_add_lane_'s series */
 } SOK3_F(batch_consts_);
 
+/* Component i of Pi of lane l from its alpha sn, gamma cn, delta dn (kc->ax's select). */
+SOK3_LANE_INLINE SOK3_R SOK3_F(pi_component_)(const SOK3_F(batch_consts_) * kc, int i, int l, SOK3_R po, SOK3_R pq,
+                                           SOK3_R pp)
+{
+    return kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+}
+
 /* batch_blocks_'s loop, for one way of writing Pi (uniform) and of the denominator (series: see
  * exact_add_lane_), constants, so that each way is its own loop. */
 SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXACT_CHAINS][SOK3_BATCH_LANES],
@@ -413,7 +424,7 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
                     pi[j][q][l] = pq;
                     pi[j][p][l] = pp;
                 } else {
-                    for (int i = 0; i < 3; ++i) pi[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+                    for (int i = 0; i < 3; ++i) pi[j][i][l] = SOK3_F(pi_component_)(kc, i, l, po, pq, pp);
                 }
             }
         int all = 1;
@@ -437,6 +448,9 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_loop_)(SOK3_R (*restrict sc)[SOK3_EXAC
 typedef double exact_v8_ __attribute__((vector_size(64)));
 typedef uint64_t exact_u8_ __attribute__((vector_size(64)));
 #define EXACT_DENOM_V_(product, x) (product)
+/* every lane of z is 0 (z = sum - sum: every lane's sum finite) */
+#define EXACT_ALL_ZERO_(z) ((z)[0] == 0 && (z)[1] == 0 && (z)[2] == 0 && (z)[3] == 0 && (z)[4] == 0 && (z)[5] == 0 && \
+                            (z)[6] == 0 && (z)[7] == 0)
 #define EXACT_GUESS_V_(y, t) ((y) = (exact_v8_)EXACT_GUESS_BITS_((exact_u8_)(t)))
 
 /* batch_blocks_loop_ for uniform axes and the series (an ensemble's usual case), on GCC's vector
@@ -481,9 +495,7 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXAC
         }
         if (!checked) continue;
         const exact_v8_ z = sum - sum;
-        int all = 1;
-        for (int l = 0; l < 8; ++l) all &= z[l] == 0;
-        if (!all) { /* the finite lanes move on; the others keep the block's start (in sc) */
+        if (!EXACT_ALL_ZERO_(z)) { /* the finite lanes move on; the others keep the block's start (in sc) */
             for (int l = 0; l < 8; ++l) fine[l] = z[l] == 0;
             for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
                 for (int l = 0; l < 8; ++l)
@@ -507,9 +519,7 @@ SOK3_LANE_INLINE long SOK3_F(batch_blocks_pass_)(double (*restrict sc)[SOK3_EXAC
         SOK3_UNROLL_ALL
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) sum += s[j] + c[j] + d[j];
         const exact_v8_ z = sum - sum;
-        int all = 1;
-        for (int l = 0; l < 8; ++l) all &= z[l] == 0;
-        if (!all) return -1;
+        if (!EXACT_ALL_ZERO_(z)) return -1;
         SOK3_UNROLL_ALL
         for (int j = 0; j < SOK3_EXACT_CHAINS; ++j) {
             memcpy(sc[0][j], &s[j], sizeof s[j]);
@@ -701,7 +711,7 @@ static int SOK3_F(resync_vec_)(const SOK3_F(sok3_exact_batch) * b, const int vec
     for (int j = 0; j < SOK3_EXACT_CHAINS; ++j)
         SOK3_LANES for (int l = 0; l < SOK3_BATCH_LANES; ++l) {
             const SOK3_R po = kc->k[5][l] * st[0][j][l], pq = kc->k[6][l] * st[1][j][l], pp = kc->k[7][l] * st[2][j][l];
-            for (int i = 0; i < 3; ++i) p[j][i][l] = kc->ax[i][l] == 0 ? po : kc->ax[i][l] == 1 ? pq : pp;
+            for (int i = 0; i < 3; ++i) p[j][i][l] = SOK3_F(pi_component_)(kc, i, l, po, pq, pp);
             const SOK3_R sum = p[j][0][l] + p[j][1][l] + p[j][2][l]; /* cursor_take_'s test */
             fail |= lane[l] & !(sum - sum == 0);
         }
