@@ -13,6 +13,10 @@ target_link_libraries(bench_attitude PRIVATE sok3_paper sok3_bench_harness sok3_
 add_executable(bench_floor bench_floor.c)
 target_compile_options(bench_floor PRIVATE -Wall -Wextra -Wpedantic ${SOK3_WERROR} ${SOK3_RUNTIME_FP_FLAGS})
 target_include_directories(bench_floor PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
+find_package(Threads)  # the floor on every CPU at once (bench_floor.c); without it, on one
+if(Threads_FOUND)
+  target_link_libraries(bench_floor PRIVATE Threads::Threads)
+endif()
 target_link_libraries(bench_floor PRIVATE m)
 if(TARGET sok3ref)
   # `cmake --build build --target bench`: the 40-digit reference, then the figures.

@@ -62,10 +62,11 @@ for c in $configs; do
   awk -v c="$c" -v m="$m" -v t1="$t1" -v w="$w" -v w1="$w1" -v all="${times[$c]}" 'BEGIN {
     printf "  %-4s integration %8.3f s, speed-up %.2fx;  wall %8.3f s, speed-up %.2fx   (integration runs: %s)\n", c, m, t1 / m, w, w1 / w, all }'
 done
-awk -v t1="$t1" -v n="$samples" -v s="$steps" 'BEGIN {
+t2=$(tr ' ' '\n' <<<"${times[t2]}" | grep . | median)
+awk -v t1="$t1" -v t2="$t2" -v n="$samples" -v s="$steps" 'BEGIN {
   ns = t1 / (n * s) * 1e9; per = t1 / n
   printf "  one core: %.1f ns per sample-step, %.2f us per sample (240 steps)\n", ns, per * 1e6
-  printf "  projected: 10^6 samples %.1f s on 2 cores at 1.8x; 10^9 samples on 1000 nodes x 64 cores %.1f s (integration only, linear scaling)\n", per * 1e6 / 1.8, per * 1e9 / 64000 }'
+  printf "  projected: 10^6 samples %.1f s on 2 threads at the measured %.2fx; 10^9 samples on 1000 nodes x 64 cores %.1f s (integration only, linear scaling)\n", per * 1e6 * t2 / t1, t1 / t2, per * 1e9 / 64000 }'
 awk -v t1="$t1" -v w1="$w1" -v n="$samples" 'BEGIN {
   rest = (w1 - t1) / n
   printf "  the rest of a run on one core: %.2f us per sample (statistics, which every rank does for its own samples, and rank 0'"'"'s per-sample files: final.csv, hist.csv)\n", rest * 1e6 }'

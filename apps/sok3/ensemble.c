@@ -44,6 +44,7 @@
 #include "cnumber.h"
 #include "ensemble_file.h"
 #include "ensemble_g17.h"
+#include "ensemble_mem.h"
 #include "ensemble_sums.h"
 #include "paper_impl.h" /* paper_run_program (apps/paper/main.c) */
 #include "resolved.h"
@@ -757,8 +758,8 @@ static int compute_statistics(const ensemble *e, const par_geom *g, const held *
     *nok = n;
     const size_t stride = (size_t)nout * (size_t)e->nq;
     const int gsz = stat_group_size(nloc, stride, threads, e->np, limit);
-    double *x = malloc((size_t)gsz * (size_t)nloc * sizeof *x + 1);
-    uint64_t *buf = malloc((size_t)gsz * (size_t)nloc * sizeof *buf + 1);
+    double *x = ensemble_alloc((size_t)gsz * (size_t)nloc * sizeof *x + 1);
+    uint64_t *buf = ensemble_alloc((size_t)gsz * (size_t)nloc * sizeof *buf + 1);
     uint64_t *hist = e->np ? malloc(2 * (size_t)gsz * 2 * (size_t)e->np * SEL_N * sizeof *hist) : NULL;
     exact_sums *sums = malloc((size_t)gsz * sizeof *sums);
     exact_sums_scratch **scratch = calloc((size_t)threads, sizeof *scratch);
@@ -952,7 +953,7 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
     }
     const size_t ns = (size_t)e->samples;
     double *par = malloc(ns * 13 * sizeof *par), *t = malloc((size_t)nout * sizeof *t);
-    double *v = malloc(ns * (size_t)nout * (size_t)e->nq * sizeof *v);
+    double *v = ensemble_alloc(ns * (size_t)nout * (size_t)e->nq * sizeof *v);
     int ok = par && t && v;
     for (size_t k = 0; ok && k < ns; ++k) {
         sample smp;
@@ -1901,8 +1902,8 @@ static int ensemble_run(int argc, char **argv)
         status = rank == 0 && per_sample ? malloc((size_t)e.samples * sizeof *status) : NULL;
         mystatus = status ? status : malloc((size_t)own * sizeof *mystatus + 1);
         const long long one = chunk < e.samples ? chunk : e.samples;
-        vals = malloc((size_t)(disk ? DISK_RING * one : global ? e.samples : own) * stride * sizeof *vals + 1);
-        fin = rank == 0 && e.write_final ? malloc((size_t)e.samples * nq * sizeof *fin) : NULL;
+        vals = ensemble_alloc((size_t)(disk ? DISK_RING * one : global ? e.samples : own) * stride * sizeof *vals + 1);
+        fin = rank == 0 && e.write_final ? ensemble_alloc((size_t)e.samples * nq * sizeof *fin) : NULL;
         cs = calloc((size_t)nchunks, sizeof *cs);
         cv = calloc((size_t)nchunks, sizeof *cv);
         if (!mystatus || !vals || (rank == 0 && per_sample && (!status || (e.write_final && !fin))) || !cs || !cv) {
