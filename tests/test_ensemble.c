@@ -782,7 +782,188 @@ Test(ensemble, a_file_that_cannot_be_renamed_in_leaves_none, .init = workdir_mak
     snprintf(sub, sizeof sub, "%s/failures.csv/x", dir);
     write_text(sub, "x\n");
     struct proc_output o = sok3("ensemble", in, "--out", dir, NULL);
-    no_file_written(&o, "/failures.csv: cannot write: ", dir, "failures.csv\n");
+    no_file_written(&o, "/failures.csv: exists and is not a regular file; nothing was replaced", dir, "failures.csv\n");
+}
+
+/* DIR's names and files, but the checkpoint (which a run keeps until its files are in), each name
+ * and its bytes: the state of DIR a run leaves when it fails or is stopped */
+static char *dir_state(const char *dir)
+{
+    char names[4096];
+    names_but_checkpoint(dir, names, sizeof names);
+    size_t size = strlen(names) + 1;
+    char *all = malloc(size);
+    cr_assert_not_null(all);
+    strcpy(all, names);
+    for (char *n = names, *nl; (nl = strchr(n, '\n')); n = nl + 1) {
+        *nl = '\0';
+        char path[2 * PROC_PATH_LEN];
+        snprintf(path, sizeof path, "%s/%s", dir, n);
+        struct stat st;
+        if (stat(path, &st) != 0 || !S_ISREG(st.st_mode)) continue;
+        char *text = read_text(path);
+        all = realloc(all, size += strlen(n) + strlen(text) + 2);
+        cr_assert_not_null(all);
+        strcat(strcat(strcat(all, n), "\n"), text);
+        free(text);
+    }
+    return all;
+}
+
+/* 1 if DIR has an entry whose name begins with prefix */
+static int has_entry(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    int found = 0;
+    for (struct dirent *en; d && !found && (en = readdir(d));) found = strncmp(en->d_name, prefix, strlen(prefix)) == 0;
+    if (d) closedir(d);
+    return found;
+}
+
+/* sok3 ensemble FILE --out DIR, sent sig as soon as its output phase has begun (DIR/.tmp-* is
+ * there: the integration and statistics are done, the figures and files being written); its exit
+ * status (-signal when it was killed) */
+static int stopped_in_output(const char *file, const char *dir, int sig)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    cr_assert_neq(pid, -1);
+    if (pid == 0) {
+        int null = open("/dev/null", O_RDWR);
+        dup2(null, 0), dup2(null, 1), dup2(null, 2);
+        execl(SOK3_CLI_PATH, SOK3_CLI_PATH, "ensemble", file, "--out", dir, "--threads", "2", (char *)NULL);
+        _exit(127);
+    }
+    const struct timespec us = {0, 100000};
+    int status = 0;
+    for (int waited = 0; !has_entry(dir, ".tmp-"); ++waited) {
+        cr_assert_lt(waited, 600000, "no output phase in 60 s");
+        if (waitpid(pid, &status, WNOHANG) == pid) cr_assert_fail("the run ended before its output phase was seen (status %d)", status);
+        nanosleep(&us, NULL);
+    }
+    kill(pid, sig);
+    cr_assert_eq(waitpid(pid, &status, 0), pid);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+/* The output phase is a transaction over DIR (apps/sok3/ensemble.c, output_transaction; the figures
+ * take long enough that the signal lands inside it). In a DIR that holds an earlier run's output
+ * (of another ensemble, one quantity and no attitude):
+ *   - SIGINT once the output phase has begun: exit 130, DIR exactly as it was (no temporary
+ *     folder, no lock), the checkpoint complete;
+ *   - SIGKILL there: DIR's files as they were (the temporary folder is left);
+ *   - the same command then cleans that folder up and writes the uninterrupted run's files byte for
+ *     byte, and nothing else is left;
+ *   - the first ensemble run into DIR again leaves only its own files (the other run's figures and
+ *     samples are removed), equal to a run into an empty DIR;
+ *   - a run whose file cannot be renamed in (a folder in its way) changes no file of DIR. */
+Test(ensemble, the_output_replaces_an_earlier_runs_as_a_whole, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 2000, dispersion);
+    ensemble_file("one.toml", 300,
+                  "[vary]\npi = [{ dist = \"uniform\", lo = \"-0.05\", hi = \"0.05\" }, {}, {}]\n[run]\n"
+                  "dynamics = \"exact_flow\"\nattitude = \"none\"\n[statistics]\nquantities = [\"pi1\"]\n");
+    run_ok("e.toml", "whole", "2");
+    run_ok("one.toml", "alone", "2");
+    run_ok("one.toml", "d", "2");
+    char in[PROC_PATH_LEN], dir[PROC_PATH_LEN], whole[PROC_PATH_LEN], alone[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(dir, "d");
+    workdir_path(whole, "whole");
+    workdir_path(alone, "alone");
+    char *earlier = dir_state(dir), *ref = dir_state(whole), *ref_one = dir_state(alone);
+    cr_expect_str_eq(earlier, ref_one, "a run into a new DIR");
+
+    int rc = stopped_in_output(in, dir, SIGINT);
+    cr_expect_eq(rc, 128 + SIGINT, "SIGINT in the output phase: status %d", rc);
+    char *now = dir_state(dir);
+    cr_expect_str_eq(now, earlier, "DIR after SIGINT in the output phase");
+    free(now);
+
+    rc = stopped_in_output(in, dir, SIGKILL);
+    cr_expect_eq(rc, -SIGKILL, "status %d", rc);
+    cr_expect(has_entry(dir, ".tmp-"), "a run killed in its output phase leaves its temporary folder");
+    struct proc_output o = sok3("ensemble", in, "--out", dir, "--threads", "1", NULL);
+    cr_assert_eq(o.status, 0, "after SIGKILL: %s", o.err);
+    proc_output_free(&o);
+    now = dir_state(dir);
+    cr_expect_str_eq(now, ref, "DIR after the run that followed the killed one");
+    free(now);
+    cr_expect(!has_entry(dir, ".tmp-") && !has_entry(dir, ".lock") && !has_entry(dir, ".checkpoint"),
+              "a temporary folder, the lock or the checkpoint left");
+
+    run_ok("one.toml", "d", "1");
+    now = dir_state(dir);
+    cr_expect_str_eq(now, ref_one, "DIR after the other ensemble ran into it again: only its files");
+    free(now);
+
+    char sub[2 * PROC_PATH_LEN];
+    snprintf(sub, sizeof sub, "%s/fig_angle.png", dir); /* one of e.toml's files, not one.toml's */
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    snprintf(sub, sizeof sub, "%s/fig_angle.png/x", dir);
+    write_text(sub, "x\n");
+    char *before = dir_state(dir);
+    o = sok3("ensemble", in, "--out", dir, NULL);
+    cr_expect_eq(o.status, 1, "status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, "fig_angle.png: exists and is not a regular file; nothing was replaced") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    now = dir_state(dir);
+    cr_expect_str_eq(now, before, "DIR after a run whose figure could not be renamed in");
+    free(now), free(before), free(earlier), free(ref), free(ref_one);
+}
+
+/* A run into a DIR another run holds (its DIR/.lock locked: here by this process) is refused, exit 1,
+ * the lock named, nothing written (no checkpoint). */
+Test(ensemble, a_second_run_into_a_locked_folder_is_refused, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 100, dispersion);
+    char in[PROC_PATH_LEN], dir[PROC_PATH_LEN], lock[2 * PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(dir, "d");
+    cr_assert_eq(mkdir(dir, 0700), 0);
+    snprintf(lock, sizeof lock, "%s/.lock", dir);
+    const int fd = open(lock, O_RDWR | O_CREAT, 0600);
+    cr_assert_geq(fd, 0);
+    struct flock l;
+    memset(&l, 0, sizeof l);
+    l.l_type = F_WRLCK;
+    l.l_whence = SEEK_SET;
+    cr_assert_eq(fcntl(fd, F_SETLK, &l), 0, "%s", strerror(errno));
+    struct proc_output o = sok3("ensemble", in, "--out", dir, NULL);
+    cr_expect_eq(o.status, 1, "status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, "another sok3 ensemble is writing into this folder") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    close(fd);
+    char names[4096];
+    names_but_checkpoint(dir, names, sizeof names);
+    cr_expect_str_eq(names, ".lock\n", "DIR of a refused run");
+    char cp[2 * PROC_PATH_LEN];
+    snprintf(cp, sizeof cp, "%s/.checkpoint", dir);
+    cr_expect_neq(access(cp, F_OK), 0, "a refused run made a checkpoint");
+}
+
+/* Every sample outside the domain: the run succeeds (exit 0) with every file, failures.csv
+ * counting them all, statistics.csv with n = 0 and empty cells, and a figure per quantity (PNG)
+ * that says so. */
+Test(ensemble, an_ensemble_whose_samples_all_fail_writes_its_files, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("f.toml", 100, "[vary]\ninertia = [{ dist = \"uniform\", lo = \"-10\", hi = \"-5\" }, {}, {}]\n");
+    run_ok("f.toml", "d", "2");
+    char dir[PROC_PATH_LEN];
+    workdir_path(dir, "d");
+    char *failures = out_file(dir, "failures.csv"), *stats = out_file(dir, "statistics.csv");
+    cr_expect_str_eq(failures, "reason,count\n\"body: not I1 > I2 > I3 > 0\",100\n");
+    cr_expect(strstr(stats, "\n0,pi1,0,,,,,,,\n") != NULL, "%.200s", stats);
+    free(failures), free(stats);
+    static const char *const q[] = {"pi1", "pi2", "pi3", "angle", "dH", "dK"};
+    for (int i = 0; i < 6; ++i) {
+        char path[2 * PROC_PATH_LEN];
+        snprintf(path, sizeof path, "%s/fig_%s.png", dir, q[i]);
+        FILE *f = fopen(path, "rb");
+        unsigned char head[8] = {0};
+        cr_expect(f && fread(head, 1, 8, f) == 8 && memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0, "%s: not a PNG", path);
+        if (f) fclose(f);
+    }
 }
 
 /* ---- MPI: the same bits for any number of ranks ---- */

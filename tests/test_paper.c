@@ -772,7 +772,7 @@ Test(paper, a_rename_that_fails_midway_puts_back_what_it_replaced, .init = workd
         }
         char *before = tree_text(out);
         renames_left = attempt == 0 ? 3 : 0;
-        const int rc = paper_commit(tmp, out, names, 5, rename_failing);
+        const int rc = paper_commit("sok3 paper", tmp, out, names, 5, rename_failing);
         char *after = tree_text(out);
         if (attempt == 0) {
             cr_expect_eq(rc, PAPER_COMMIT_UNDONE);

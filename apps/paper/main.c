@@ -270,8 +270,8 @@ static void old_path(char *dst, size_t len, const char *tmpdir, const char *name
 
 /* Puts back names[0..done-1], renamed into outdir (had[i]: replacing a file, kept at .old-NAME);
  * drops the other links. Returns 0 if anything could not be put back. */
-static int commit_undo(const char *tmpdir, const char *outdir, const char (*names)[64], int n, int done,
-                       const unsigned char *had)
+static int commit_undo(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
+                       int done, const unsigned char *had)
 {
     char to[PATHMAX], old[PATHMAX];
     int ok = 1;
@@ -280,12 +280,12 @@ static int commit_undo(const char *tmpdir, const char *outdir, const char (*name
         old_path(old, sizeof old, tmpdir, names[i]);
         if (i < done && had[i]) {
             if (rename(old, to) != 0) {
-                fprintf(stderr, "sok3 paper: cannot put back %s: %s\n", to, strerror(errno));
+                fprintf(stderr, "%s: cannot put back %s: %s\n", program, to, strerror(errno));
                 ok = 0;
             }
         } else if (i < done) {
             if (unlink(to) != 0) {
-                fprintf(stderr, "sok3 paper: cannot remove %s: %s\n", to, strerror(errno));
+                fprintf(stderr, "%s: cannot remove %s: %s\n", program, to, strerror(errno));
                 ok = 0;
             }
         } else if (had[i]) {
@@ -295,7 +295,7 @@ static int commit_undo(const char *tmpdir, const char *outdir, const char (*name
     return ok;
 }
 
-int paper_commit(const char *tmpdir, const char *outdir, const char (*names)[64], int n,
+int paper_commit(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
                  int (*ren)(const char *from, const char *to))
 {
     char from[PATHMAX], to[PATHMAX], old[PATHMAX];
@@ -319,8 +319,8 @@ int paper_commit(const char *tmpdir, const char *outdir, const char (*names)[64]
             why = strerror(errno);
         }
         if (why) {
-            fprintf(stderr, "sok3 paper: %s: %s; nothing was replaced\n", to, why);
-            commit_undo(tmpdir, outdir, names, n, 0, had);
+            fprintf(stderr, "%s: %s: %s; nothing was replaced\n", program, to, why);
+            commit_undo(program, tmpdir, outdir, names, n, 0, had);
             return PAPER_COMMIT_UNDONE;
         }
     }
@@ -328,8 +328,8 @@ int paper_commit(const char *tmpdir, const char *outdir, const char (*names)[64]
         paper_join(from, sizeof from, tmpdir, names[i]);
         paper_join(to, sizeof to, outdir, names[i]);
         if (ren(from, to) != 0) {
-            fprintf(stderr, "sok3 paper: rename %s -> %s: %s\n", from, to, strerror(errno));
-            return commit_undo(tmpdir, outdir, names, n, i, had) ? PAPER_COMMIT_UNDONE : PAPER_COMMIT_BROKEN;
+            fprintf(stderr, "%s: rename %s -> %s: %s\n", program, from, to, strerror(errno));
+            return commit_undo(program, tmpdir, outdir, names, n, i, had) ? PAPER_COMMIT_UNDONE : PAPER_COMMIT_BROKEN;
         }
     }
     for (int i = 0; i < n; ++i)
@@ -355,7 +355,7 @@ static int finish(paper_ctx *c)
             strcpy(names[n++] + len - 4, ".png");
         }
     }
-    const int rc = paper_commit(c->tmpdir, c->outdir, (const char (*)[64])names, n, rename);
+    const int rc = paper_commit("sok3 paper", c->tmpdir, c->outdir, (const char (*)[64])names, n, rename);
     c->commit = rc;
     if (rc != PAPER_COMMIT_OK) return 0;
     rmdir(c->tmpdir);

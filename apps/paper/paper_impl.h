@@ -184,14 +184,15 @@ void paper_join(char *dst, size_t n, const char *a, const char *b);
 FILE *paper_open_out(paper_ctx *c, const char *name);
 int paper_close_out(const paper_ctx *c, FILE *f, const char *name);
 int paper_run_program(const char *dir, char *const argv[], int quiet);
-/* The commit of the transaction: names[0..n-1] (n <= 2 MAXOUT + 1) moved from tmpdir into outdir
- * by ren (rename; a test passes one that fails), all or none. Every destination is checked first
+/* The commit of a transaction (`sok3 paper`'s, `sok3 ensemble`'s): names[0..n-1] (n <= 2 MAXOUT + 1)
+ * moved from tmpdir into outdir by ren (rename; a test passes one that fails), all or none. Every destination is checked first
  * (absent, or a regular file, which is kept as a hard link in tmpdir for the undo); a rename that
  * still fails puts back every file replaced so far. Returns PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE
- * (failed, outdir as it was) or PAPER_COMMIT_BROKEN (failed, and the undo failed too), with one
- * line on stderr for each failure. */
+ * (failed, outdir as it was) or PAPER_COMMIT_BROKEN (failed, and the undo failed too: the files
+ * not put back stay in tmpdir as .old-NAME), with one line on stderr for each failure, which begins
+ * with program. */
 enum { PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE, PAPER_COMMIT_BROKEN };
-int paper_commit(const char *tmpdir, const char *outdir, const char (*names)[64], int n,
+int paper_commit(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
                  int (*ren)(const char *from, const char *to));
 
 /* the steps, in the order main.c runs them */

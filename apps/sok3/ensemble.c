@@ -24,6 +24,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "ensemble.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -61,6 +62,12 @@ static const char *const why_text[WHY_STEP0] = {
 
 
 /* ---- the samples ---- */
+
+/* SIGINT or SIGTERM, once received (on_signal): the integration stops after its chunk, the output
+ * phase before its next block of rows, figure or file, and nothing of the output is left. */
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig) { stop_signal = sig; }
 
 static uint64_t mix64(uint64_t z)
 {
@@ -830,7 +837,8 @@ static int write_failures(const long long *count, const char *dir)
 /* A per-sample table's rows 0 .. n-1, formatted by the threads a block each and written in row
  * order: the bytes of printing them one by one (%.17g is most of the output phase's time for 10^6
  * samples). row(ctx, k, buf) writes row k into buf (at most maxrow bytes, NUL included) and returns
- * its length; 0 for no row. 1, or 0 on a write error (the caller's close_out reports it). */
+ * its length; 0 for no row. 1, or 0 on a write error (the caller's close_out reports it) or a stop
+ * signal (the caller's transaction reports it). */
 typedef size_t (*row_fn)(const void *ctx, long long k, char *buf);
 static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const void *ctx)
 {
@@ -841,13 +849,13 @@ static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const voi
     if (!buf) { /* no memory for the blocks: one row at a time */
         char one[256];
         if (maxrow > sizeof one) return 0;
-        for (long long k = 0; k < n && ok; ++k) {
+        for (long long k = 0; k < n && ok && !stop_signal; ++k) {
             const size_t m = row(ctx, k, one);
             ok = fwrite(one, 1, m, f) == m;
         }
-        return ok;
+        return ok && !stop_signal;
     }
-    for (long long r0 = 0; r0 < n && ok; r0 += (long long)TASKS * ROWS) {
+    for (long long r0 = 0; r0 < n && ok && !stop_signal; r0 += (long long)TASKS * ROWS) {
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1)
 #endif
@@ -861,7 +869,7 @@ static int write_rows(FILE *f, long long n, size_t maxrow, row_fn row, const voi
         for (int t = 0; t < TASKS && ok; ++t) ok = fwrite(buf + (size_t)t * ROWS * maxrow, 1, len[t], f) == len[t];
     }
     free(buf);
-    return ok;
+    return ok && !stop_signal;
 }
 
 /* final.csv's row of sample k: its index and its values at the last output (none if it failed);
@@ -903,7 +911,7 @@ static int write_samples(const ensemble *e, const par_geom *g, const int *status
     FILE *f = open_out(dir, "samples.csv", path, sizeof path);
     if (!f) return 0;
     fprintf(f, "sample,status,I1,I2,I3,eps1,eps2,eps3,pi1,pi2,pi3,q1,q2,q3,q4\n");
-    for (long long k = 0; k < e->samples; ++k) {
+    for (long long k = 0; k < e->samples && !stop_signal; ++k) {
         sample s;
         draw_sample(e, (uint64_t)k, &s);
         fprintf(f, "%lld,%d", k, status[k]);
@@ -918,7 +926,7 @@ static int write_samples(const ensemble *e, const par_geom *g, const int *status
     fprintf(f, "sample,t");
     for (int i = 0; i < e->nq; ++i) fprintf(f, ",%s", quantity_names[e->q[i]]);
     fputc('\n', f);
-    for (long long k = 0; k < e->samples; ++k)
+    for (long long k = 0; k < e->samples && !stop_signal; ++k)
         if (status[k] == WHY_OK)
             for (long j = 0; j < nout; ++j) {
                 fprintf(f, "%lld,%.17g", k, (double)(j * e->every) * e->base.dt);
@@ -956,6 +964,7 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
     double *v = ensemble_alloc(ns * (size_t)nout * (size_t)e->nq * sizeof *v);
     int ok = par && t && v;
     for (size_t k = 0; ok && k < ns; ++k) {
+        if (!(k & 4095) && stop_signal) ok = 0;
         sample smp;
         draw_sample(e, k, &smp);
         const double *src[4] = {smp.inertia, smp.gains, smp.pi0, smp.q0};
@@ -976,7 +985,7 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
                 {"status", 1, {ns, 0, 0}, H5T_NATIVE_INT, status},
                 {"t", 1, {(hsize_t)nout, 0, 0}, H5T_NATIVE_DOUBLE, t},
                 {"values", 3, {ns, (hsize_t)nout, (hsize_t)e->nq}, H5T_NATIVE_DOUBLE, v}};
-    for (size_t i = 0; ok && i < sizeof sets / sizeof sets[0]; ++i) {
+    for (size_t i = 0; ok && !stop_signal && i < sizeof sets / sizeof sets[0]; ++i) {
         const hid_t sp = H5Screate_simple(sets[i].rank, sets[i].dims, NULL);
         const hid_t ds = sp < 0 ? -1 : H5Dcreate2(f, sets[i].name, sets[i].type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
         ok = ds >= 0 && H5Dwrite(ds, sets[i].type, H5S_ALL, H5S_ALL, H5P_DEFAULT, sets[i].data) >= 0;
@@ -1000,8 +1009,8 @@ static int write_hdf5(const ensemble *e, const par_geom *g, const int *status, c
     if (H5Fclose(f) < 0) ok = 0;
     H5Pclose(dcpl);
     free(par), free(t), free(v);
-    if (!ok) fprintf(stderr, "sok3 ensemble: %s: cannot write output (HDF5)\n", path);
-    return ok;
+    if (!ok && !stop_signal) fprintf(stderr, "sok3 ensemble: %s: cannot write output (HDF5)\n", path);
+    return ok && !stop_signal;
 }
 #else
 /* Not reached: the file was refused when it was read (ensemble.samples_format). */
@@ -1106,8 +1115,21 @@ typedef struct plot_run {
     char script[PLOT_MAXP][4096 + 64]; /* DIR/.tmp-XXXXXX (4096 + 16) and a name */
 } plot_run;
 
-static void plot_figure(FILE *f, const ensemble *e, int i)
+/* Quantity i's figure: its band, median and mean over time, and its histogram at the final time;
+ * with no sample that succeeded (nok = 0: statistics.csv's cells and hist.csv's rows are empty,
+ * which gnuplot refuses to plot), the two panels framed and saying so. */
+static void plot_figure(FILE *f, const ensemble *e, int i, long long nok)
 {
+    if (!nok) {
+        const char *q = quantity_names[e->q[i]];
+        fprintf(f, "set output 'fig_%s.png'\nset multiplot layout 1,2 title '%s: %s (%lld samples, none succeeded: "
+                   "failures.csv)' noenhanced\nset xrange [0:%.17g]\nset yrange [0:1]\nset xlabel 't'\nset ylabel '%s'\n"
+                   "set label 1 'no sample succeeded' at graph 0.5, 0.5 center\nplot 2 notitle\n"
+                   "set xrange [*:*]\nset xlabel '%s at t = %g'\nset ylabel 'samples'\nplot [0:1] 2 notitle\n"
+                   "unset label 1\nset yrange [*:*]\nunset multiplot\n",
+                q, e->name, q, e->samples, (double)e->steps * e->base.dt, q, q, (double)e->steps * e->base.dt);
+        return;
+    }
     int med = -1;
     for (int p = 0; p < e->np; ++p)
         if (e->pct[p] == 50) med = p;
@@ -1154,14 +1176,14 @@ static pid_t spawn_gnuplot(const char *dir, const char *script)
 }
 
 /* Write plot.gp and start the figures; 0 after a message (then nothing runs). */
-static int plot_start(const ensemble *e, const char *dir, int procs, plot_run *run)
+static int plot_start(const ensemble *e, long long nok, const char *dir, int procs, plot_run *run)
 {
     char path[4096];
     run->n = 0;
     FILE *f = open_out(dir, "plot.gp", path, sizeof path);
     if (!f) return 0;
     plot_preamble(f);
-    for (int i = 0; i < e->nq; ++i) plot_figure(f, e, i);
+    for (int i = 0; i < e->nq; ++i) plot_figure(f, e, i, nok);
     if (!close_out(f, path)) return 0;
     const int np = procs < 1 ? 1 : procs > e->nq ? e->nq : procs > PLOT_MAXP ? PLOT_MAXP : procs;
     for (int p = 0; p < np; ++p) {
@@ -1173,7 +1195,7 @@ static int plot_start(const ensemble *e, const char *dir, int procs, plot_run *r
             int ok = g != NULL;
             if (g) {
                 plot_preamble(g);
-                for (int i = p; i < e->nq; i += np) plot_figure(g, e, i);
+                for (int i = p; i < e->nq; i += np) plot_figure(g, e, i, nok);
                 ok = close_out(g, path);
             }
             if (!ok) {
@@ -1188,18 +1210,22 @@ static int plot_start(const ensemble *e, const char *dir, int procs, plot_run *r
     return 1;
 }
 
-/* Wait for the figures: 0 after a message when one failed (or ok is 0). */
+/* Wait for the figures: 0 after a message when one failed, or without one when ok is 0 or a stop
+ * signal came (the figures then killed). */
 static int plot_wait(plot_run *run, int ok)
 {
     for (int p = 0; p < run->n; ++p) {
         int st = 0;
         if (run->pid[p] < 0) st = -1;
         else
-            while (waitpid(run->pid[p], &st, 0) < 0)
+            while (waitpid(run->pid[p], &st, 0) < 0) {
                 if (errno != EINTR) {
                     st = -1;
                     break;
                 }
+                if (stop_signal) kill(run->pid[p], SIGTERM); /* the figures are not wanted now */
+            }
+        if (stop_signal) ok = 0; /* (the transaction says why) */
         if (ok && (st != 0)) {
             fprintf(stderr, "sok3 ensemble: gnuplot failed on %s\n", run->script[p]);
             ok = 0;
@@ -1496,9 +1522,143 @@ static void par_worker_end(par_worker *p, int sig, int fail) { (void)p, (void)si
 
 /* ---- the folder, the checkpoint and the signals ---- */
 
-static volatile sig_atomic_t stop_signal = 0;
+/* ---- the output folder: one run at a time, and its files replaced as a whole ---- */
 
-static void on_signal(int sig) { stop_signal = sig; }
+/* Rank 0 holds DIR/.lock (a POSIX record lock: fcntl, also across machines on NFS with its lock
+ * manager) from before the checkpoint is opened to the run's end (dir_unlock, from
+ * sok3_ensemble_main), so a second run into DIR is refused instead of racing the first for the
+ * checkpoint and the files, and what a killed run left in DIR (its .tmp- and .old- folders) is
+ * known to be nobody's (dir_clean). The lock goes with the process, however it ends; the file is
+ * removed by a run that ends. */
+static int lock_fd = -1;
+static char lock_path[4096 + 16];
+
+/* 0 after a message. */
+static int dir_lock(const char *dir)
+{
+    snprintf(lock_path, sizeof lock_path, "%s/.lock", dir);
+    for (int tries = 0; tries < 16; ++tries) {
+        const int fd = open(lock_path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+        if (fd < 0) {
+            fprintf(stderr, "sok3 ensemble: %s: cannot create: %s\n", lock_path, strerror(errno));
+            return 0;
+        }
+        struct flock l;
+        memset(&l, 0, sizeof l);
+        l.l_type = F_WRLCK;
+        l.l_whence = SEEK_SET;
+        if (fcntl(fd, F_SETLK, &l) != 0) {
+            const int err = errno;
+            close(fd);
+            if (err == EACCES || err == EAGAIN)
+                fprintf(stderr, "sok3 ensemble: %s: another sok3 ensemble is writing into this folder (it holds %s): "
+                                "let it end, or write into another --out DIR\n", dir, lock_path);
+            else
+                fprintf(stderr, "sok3 ensemble: %s: cannot lock: %s\n", lock_path, strerror(err));
+            return 0;
+        }
+        /* the file locked must still be the folder's: a run that ends removes its own */
+        struct stat a, b;
+        if (fstat(fd, &a) == 0 && stat(lock_path, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+            lock_fd = fd;
+            return 1;
+        }
+        close(fd);
+    }
+    fprintf(stderr, "sok3 ensemble: %s: cannot lock: other runs keep replacing it\n", lock_path);
+    return 0;
+}
+
+static void dir_unlock(void)
+{
+    if (lock_fd < 0) return;
+    unlink(lock_path); /* before the lock is let go: a run waiting on this file then takes a new one */
+    close(lock_fd);
+    lock_fd = -1;
+}
+
+/* Every name a run may write into DIR (output_transaction removes an earlier run's that this run
+ * does not write, whatever its quantities and options were); into names (NOUTPUTS of them). */
+enum { NFIXED = 5, NOUTPUTS = NFIXED + NQ + 3 };
+static const char *const fixed_outputs[NFIXED] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "plot.gp"};
+static int every_output(char (*names)[64])
+{
+    int n = 0;
+    for (int i = 0; i < NFIXED; ++i) snprintf(names[n++], 64, "%s", fixed_outputs[i]);
+    for (int i = 0; i < NQ; ++i) snprintf(names[n++], 64, "fig_%s.png", quantity_names[i]);
+    static const char *const samples[3] = {"samples.h5", "samples.csv", "states.csv"};
+    for (int i = 0; i < 3; ++i) snprintf(names[n++], 64, "%s", samples[i]);
+    return n;
+}
+
+/* Remove tmp, a transaction's folder, and what the run wrote there (names, and plot-N.gp); 0 if it
+ * stays (paper_commit left the earlier files it could not put back there). */
+static int remove_tmp(const char *tmp, char (*names)[64], int nfiles)
+{
+    char p[8192];
+    for (int i = 0; i < nfiles; ++i) {
+        snprintf(p, sizeof p, "%s/%s", tmp, names[i]);
+        unlink(p);
+    }
+    for (int i = 0; i < PLOT_MAXP; ++i) {
+        snprintf(p, sizeof p, "%s/plot-%d.gp", tmp, i);
+        unlink(p);
+    }
+    return rmdir(tmp) == 0;
+}
+
+/* Under the lock: what a run killed in its output phase left in dir, its temporary folder .tmp-*
+ * (remove_tmp's files, and the earlier files paper_commit keeps there as .old-NAME, which are put
+ * back: the run was killed before its last rename or in its undo). Its checkpoint was still
+ * complete (it is removed after the commit), so this run writes the whole output again. */
+static void dir_clean(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) return;
+    char left[16][64];
+    int n = 0;
+    for (struct dirent *en; n < 16 && (en = readdir(d));)
+        if (strncmp(en->d_name, ".tmp-", 5) == 0 && strlen(en->d_name) < sizeof left[0])
+            memcpy(left[n++], en->d_name, strlen(en->d_name) + 1);
+    closedir(d);
+    char names[NOUTPUTS][64];
+    const int nall = every_output(names);
+    for (int i = 0; i < n; ++i) {
+        char tmp[4096 + 72], from[4096 + 160], to[4096 + 72];
+        snprintf(tmp, sizeof tmp, "%s/%s", dir, left[i]);
+        for (int j = 0; j < nall; ++j) {
+            if (snprintf(from, sizeof from, "%s/.old-%s", tmp, names[j]) >= (int)sizeof from ||
+                snprintf(to, sizeof to, "%s/%s", dir, names[j]) >= (int)sizeof to)
+                continue; /* (not a name of ours) */
+            if (access(from, F_OK) == 0 && rename(from, to) != 0)
+                fprintf(stderr, "sok3 ensemble: %s: cannot put it back: %s\n", to, strerror(errno));
+        }
+        if (!remove_tmp(tmp, names, nall)) fprintf(stderr, "sok3 ensemble: %s: a killed run's folder, left as it was\n", tmp);
+    }
+}
+
+/* The run's files, written into tmp (a folder in dir), replace the output of an earlier run in dir:
+ * paper_commit's all or none, then the earlier run's files that this run does not write (other
+ * quantities or options) removed, so dir never mixes two runs. tmp is removed (unless the commit
+ * could not put the earlier files back: they are there). 1, or 0 after a message. */
+static int output_transaction(const char *dir, const char *tmp, char (*names)[64], int nfiles)
+{
+    const int rc = paper_commit("sok3 ensemble", tmp, dir, (const char(*)[64])names, nfiles, rename);
+    if (rc == PAPER_COMMIT_OK) {
+        char all[NOUTPUTS][64], p[8192];
+        const int nall = every_output(all);
+        for (int i = 0; i < nall; ++i) {
+            int mine = 0;
+            for (int j = 0; j < nfiles; ++j) mine |= strcmp(names[j], all[i]) == 0;
+            struct stat st;
+            snprintf(p, sizeof p, "%s/%s", dir, all[i]);
+            if (!mine && lstat(p, &st) == 0 && !S_ISDIR(st.st_mode)) unlink(p);
+        }
+    }
+    if (!remove_tmp(tmp, names, nfiles) && rc == PAPER_COMMIT_BROKEN)
+        fprintf(stderr, "sok3 ensemble: %s: the earlier files not put back are in %s (as .old-NAME)\n", dir, tmp);
+    return rc == PAPER_COMMIT_OK;
+}
 
 /* mkdir -p dir; *made if dir itself was created. 0 after a message. */
 static int make_dirs(const char *dir, int *made)
@@ -1760,9 +1920,11 @@ static const char ensemble_usage[] =
     "  fig_Q.png       per quantity: the percentile band, median and mean over time, and the histogram\n"
     "                  at the final time (gnuplot's pngcairo terminal; plot.gp is its script)\n"
     "  samples.csv, states.csv   every sample's parameters and states (output.samples = true)\n"
-    "The files are written into DIR/.tmp-XXXXXX and renamed into DIR at the end. The samples run in\n"
-    "chunks; each chunk done is kept in DIR/.checkpoint, so that the same command after an interruption\n"
-    "(SIGINT, SIGTERM: it stops after the chunk it is in; or a kill) resumes the run with the same result.\n"
+    "The files are written into DIR/.tmp-XXXXXX and moved into DIR together at the end, replacing an\n"
+    "earlier run's (all or none; one run into DIR at a time: DIR/.lock). The samples run in chunks;\n"
+    "each chunk done is kept in DIR/.checkpoint, so that the same command after an interruption (SIGINT,\n"
+    "SIGTERM: it stops after the chunk it is in, or before the next file it writes; or a kill) resumes\n"
+    "the run with the same result.\n"
     "A progress line goes to stderr when it is a terminal.\n"
     "  --out DIR     output directory (created if missing)\n"
     "  --chunk N     samples per checkpoint chunk (default 4096; the results do not depend on it)\n"
@@ -1932,7 +2094,9 @@ static int ensemble_run(int argc, char **argv)
                             "found on PATH, or it lacks pngcairo); nothing was written\n");
             setup = 1;
         } else {
-            setup = make_dirs(dir, &made) ? checkpoint_open(cp, resolved) : 1;
+            setup = !make_dirs(dir, &made) ? 1 : !dir_lock(dir) ? 1 : checkpoint_open(cp, resolved);
+            if (!setup) dir_clean(dir);
+            if (setup) dir_unlock();
             if (setup && made) rmdir(dir);
         }
     }
@@ -1996,6 +2160,7 @@ static int ensemble_run(int argc, char **argv)
             bad = 2;
             if (!resumed) { /* nothing written: the checkpoint just opened (and DIR if made) removed again */
                 checkpoint_remove(cp, 0);
+                dir_unlock();
                 if (made) rmdir(dir);
             }
         }
@@ -2111,17 +2276,16 @@ static int ensemble_run(int argc, char **argv)
     }
     long long failed = 0;
     for (int w = 1; w <= NWHY; ++w) failed += why[w];
-    /* the output transaction: a temporary folder in DIR, its files renamed into DIR */
+    /* the output transaction: a temporary folder in DIR, its files renamed into DIR
+     * (output_transaction) */
     snprintf(tmp, sizeof tmp, "%s/.tmp-XXXXXX", dir);
     ok = mkdtemp(tmp) != NULL;
     if (!ok) fprintf(stderr, "sok3 ensemble: %s: cannot create a temporary folder: %s\n", dir, strerror(errno));
     /* the files renamed into DIR: the fixed ones, the figures, and with output.samples the samples */
-    enum { NFIXED = 5, MAXF = NFIXED + NQ + 2 };
-    char names[MAXF][64];
+    char names[NOUTPUTS][64];
     int nfiles = 0;
-    static const char *const fixed[NFIXED] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "plot.gp"};
     for (int i = 0; i < NFIXED; ++i)
-        if (i != 2 || e.write_final) snprintf(names[nfiles++], 64, "%s", fixed[i]);
+        if (i != 2 || e.write_final) snprintf(names[nfiles++], 64, "%s", fixed_outputs[i]);
     for (int i = 0; i < e.nq; ++i) snprintf(names[nfiles++], 64, "fig_%s.png", quantity_names[e.q[i]]);
     if (e.write_samples && e.hdf5) {
         snprintf(names[nfiles++], 64, "samples.h5");
@@ -2132,34 +2296,21 @@ static int ensemble_run(int argc, char **argv)
     /* the figures draw (gnuplot, as many at once as threads) while final.csv and the samples are written */
     plot_run figs = {0};
     ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, st, nok, nout, hist, tmp) &&
-         plot_start(&e, tmp, nthreads, &figs);
+         plot_start(&e, nok, tmp, nthreads, &figs);
     ok = ok && write_failures(why, tmp) && (!e.write_final || write_final(&e, &gf, status, fin, 1, tmp)) &&
          (!e.write_samples || (e.hdf5 ? write_hdf5(&e, &g, status, vals, nout, tmp)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
-    int renamed = 0;
-    for (; ok && renamed < nfiles; ++renamed) {
-        char from[8192], to[8192];
-        snprintf(from, sizeof from, "%s/%s", tmp, names[renamed]);
-        snprintf(to, sizeof to, "%s/%s", dir, names[renamed]);
-        if (rename(from, to) != 0) {
-            fprintf(stderr, "sok3 ensemble: %s: cannot write: %s\n", to, strerror(errno));
-            ok = 0;
-            break;
-        }
-    }
-    for (int i = 0; !ok && i < renamed; ++i) { /* none of the run's files, rather than some */
-        char p[8192];
-        snprintf(p, sizeof p, "%s/%s", dir, names[i]);
-        unlink(p);
-    }
-    for (int i = 0; i < nfiles; ++i) { /* what is left of a failed run */
-        char p[8192];
-        snprintf(p, sizeof p, "%s/%s", tmp, names[i]);
-        unlink(p);
-    }
-    rmdir(tmp);
+    const int sig = stop_signal; /* a signal in the output phase: none of its files */
+    if (ok && !sig) ok = output_transaction(dir, tmp, names, nfiles);
+    else remove_tmp(tmp, names, nfiles);
     free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
+    if (sig) {
+        fprintf(stderr, "sok3 ensemble: interrupted (%s) while writing the output: no file written; the checkpoint is "
+                        "complete in %s, and the same command writes the files from it\n",
+                sig == SIGINT ? "SIGINT" : "SIGTERM", cp);
+        return 128 + sig;
+    }
     if (!ok) { /* the checkpoint stays: the same command writes the files again */
         fprintf(stderr, "sok3 ensemble: %s: no file written; the checkpoint is kept in %s, and the same command writes the "
                         "files from it\n", dir, cp);
@@ -2179,6 +2330,7 @@ int sok3_ensemble_main(int argc, char **argv)
 {
     par_init(&argc, &argv);
     const int rc = ensemble_run(argc, argv);
+    dir_unlock();
     par_finish();
     return rc;
 }
