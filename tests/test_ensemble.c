@@ -942,6 +942,22 @@ Test(ensemble, a_second_run_into_a_locked_folder_is_refused, .init = workdir_mak
     cr_expect_neq(access(cp, F_OK), 0, "a refused run made a checkpoint");
 }
 
+/* A DIR that cannot be made (a name longer than the file system takes, below two new folders):
+ * exit 1, the reason named, and none of the folders the run made is left. */
+Test(ensemble, a_folder_that_cannot_be_made_leaves_none_of_its_parents, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 100, dispersion);
+    char in[PROC_PATH_LEN], top[PROC_PATH_LEN], dir[PROC_PATH_LEN + 400];
+    workdir_path(in, "e.toml");
+    workdir_path(top, "p");
+    snprintf(dir, sizeof dir, "%s/q/%0300d/r", top, 0);
+    struct proc_output o = sok3("ensemble", in, "--out", dir, NULL);
+    cr_expect_eq(o.status, 1, "status %d: %s", o.status, o.err);
+    cr_expect(strstr(o.err, ": cannot create: File name too long") != NULL, "%s", o.err);
+    proc_output_free(&o);
+    cr_expect_neq(access(top, F_OK), 0, "%s: made by the run, and left", top);
+}
+
 /* Every sample outside the domain: the run succeeds (exit 0) with every file, failures.csv
  * counting them all, statistics.csv with n = 0 and empty cells, and a figure per quantity (PNG)
  * that says so. */

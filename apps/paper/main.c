@@ -133,21 +133,21 @@ static void remove_tmpdir(paper_ctx *c)
     c->tmpdir[0] = '\0';
 }
 
-enum { MAXDEPTH = PATHMAX / 2 }; /* directories make_dirs can create: one per "x/" */
-
-/* mkdir -p; made[0..*nmade-1]: the lengths of the prefixes of dir it created, outermost first */
-static int make_dirs(const char *dir, size_t made[], int *nmade)
+int paper_make_dirs(const char *dir, size_t made[], int *nmade)
 {
     char p[PATHMAX];
     *nmade = 0;
-    if (strlen(dir) >= sizeof p) return 0;
+    if (strlen(dir) >= sizeof p) {
+        errno = ENAMETOOLONG;
+        return 0;
+    }
     strcpy(p, dir);
     for (char *s = p + 1;; ++s) {
         if (*s != '/' && *s != '\0') continue;
         const char end = *s;
         *s = '\0';
         if (mkdir(p, 0777) == 0) {
-            if (*nmade < MAXDEPTH) made[(*nmade)++] = (size_t)(s - p);
+            if (*nmade < PAPER_MAXDEPTH) made[(*nmade)++] = (size_t)(s - p);
         } else if (errno != EEXIST) {
             return 0;
         }
@@ -156,9 +156,7 @@ static int make_dirs(const char *dir, size_t made[], int *nmade)
     }
 }
 
-/* Removes the directories make_dirs created (if empty), innermost first: a failed run leaves no
- * DIR it made. */
-static void remove_made_dirs(const char *dir, const size_t made[], int nmade)
+void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade)
 {
     char p[PATHMAX];
     for (int k = nmade - 1; k >= 0; --k) {
@@ -422,18 +420,18 @@ int sok3_paper_main(int argc, char **argv)
         free(c);
         return 1;
     }
-    size_t made[MAXDEPTH];
+    size_t made[PAPER_MAXDEPTH];
     int nmade;
-    if (!make_dirs(c->outdir, made, &nmade)) {
+    if (!paper_make_dirs(c->outdir, made, &nmade)) {
         fprintf(stderr, "sok3 paper: --out %s: cannot create the directory: %s\n", c->outdir, strerror(errno));
-        remove_made_dirs(c->outdir, made, nmade);
+        paper_remove_made_dirs(c->outdir, made, nmade);
         free(c);
         return 1;
     }
     paper_join(c->tmpdir, sizeof c->tmpdir, c->outdir, ".tmp-XXXXXX");
     if (!mkdtemp(c->tmpdir)) {
         fprintf(stderr, "sok3 paper: --out %s: not writable: %s\n", c->outdir, strerror(errno));
-        remove_made_dirs(c->outdir, made, nmade);
+        paper_remove_made_dirs(c->outdir, made, nmade);
         free(c);
         return 1;
     }
@@ -445,7 +443,7 @@ int sok3_paper_main(int argc, char **argv)
         if (c->commit == PAPER_COMMIT_BROKEN) {
             fprintf(stderr, "sok3 paper: failed; %s could not be put back as it was (see above)\n", c->outdir);
         } else {
-            remove_made_dirs(c->outdir, made, nmade);
+            paper_remove_made_dirs(c->outdir, made, nmade);
             fprintf(stderr, "sok3 paper: failed; %s is as it was\n", c->outdir);
         }
     } else {

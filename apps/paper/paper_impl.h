@@ -184,6 +184,13 @@ void paper_join(char *dst, size_t n, const char *a, const char *b);
 FILE *paper_open_out(paper_ctx *c, const char *name);
 int paper_close_out(const paper_ctx *c, FILE *f, const char *name);
 int paper_run_program(const char *dir, char *const argv[], int quiet);
+/* mkdir -p dir (`sok3 paper`'s DIR, `sok3 ensemble`'s): made[0..*nmade-1] the lengths of the
+ * prefixes of dir it created, outermost first (at most PAPER_MAXDEPTH, one per "x/"); 0 with errno
+ * set when a directory could not be created. paper_remove_made_dirs removes those (if empty),
+ * innermost first: a failed run leaves no folder it made. */
+enum { PAPER_MAXDEPTH = PATHMAX / 2 };
+int paper_make_dirs(const char *dir, size_t made[], int *nmade);
+void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade);
 /* The commit of a transaction (`sok3 paper`'s, `sok3 ensemble`'s): names[0..n-1] (n <= 2 MAXOUT + 1)
  * moved from tmpdir into outdir by ren (rename; a test passes one that fails), all or none. Every destination is checked first
  * (absent, or a regular file, which is kept as a hard link in tmpdir for the undo); a rename that

@@ -1660,23 +1660,15 @@ static int output_transaction(const char *dir, const char *tmp, char (*names)[64
     return rc == PAPER_COMMIT_OK;
 }
 
-/* mkdir -p dir; *made if dir itself was created. 0 after a message. */
-static int make_dirs(const char *dir, int *made)
+/* mkdir -p dir (paper_make_dirs, the folders it made into made[0 .. *nmade - 1]). 0 after a
+ * message, the folders it made removed again. */
+static int make_dirs(const char *dir, size_t *made, int *nmade)
 {
-    char p[4096];
-    snprintf(p, sizeof p, "%s", dir);
-    for (char *c = p + 1; *c; ++c)
-        if (*c == '/') {
-            *c = '\0';
-            mkdir(p, 0777);
-            *c = '/';
-        }
-    *made = mkdir(dir, 0777) == 0;
-    if (!*made && errno != EEXIST) {
-        fprintf(stderr, "sok3 ensemble: %s: cannot create: %s\n", dir, strerror(errno));
-        return 0;
-    }
-    return 1;
+    if (paper_make_dirs(dir, made, nmade)) return 1;
+    fprintf(stderr, "sok3 ensemble: %s: cannot create: %s\n", dir, strerror(errno));
+    paper_remove_made_dirs(dir, made, *nmade);
+    *nmade = 0;
+    return 0;
 }
 
 /* Write size bytes to path through path.tmp and a rename, so that a kill leaves the old file or
@@ -1915,7 +1907,8 @@ static const char ensemble_usage[] =
     "the ensemble's stepper and attitude method, and writes into DIR (default out/ensemble/NAME/):\n"
     "  statistics.csv  per output time and quantity: n, mean, sd, min, the percentiles, max\n"
     "  failures.csv    the samples left out, counted by reason\n"
-    "  final.csv       every sample's quantities at the final time (not with output.final = false);\n"
+    "  final.csv       the quantities at the final time of every sample that succeeded (not with\n"
+    "                  output.final = false);\n"
     "  hist.csv        their histograms\n"
     "  fig_Q.png       per quantity: the percentile band, median and mean over time, and the histogram\n"
     "                  at the final time (gnuplot's pngcairo terminal; plot.gp is its script)\n"
@@ -2083,7 +2076,8 @@ static int ensemble_run(int argc, char **argv)
     }
     /* rank 0 owns the folder, the checkpoint (every rank writes its own chunks there: on a shared file
      * system for more than one machine) and the output */
-    int made = 0;
+    static size_t made[PAPER_MAXDEPTH]; /* the folders of DIR this run made (removed if it writes nothing) */
+    int nmade = 0;
     char cp[4096 + 32];
     snprintf(cp, sizeof cp, "%s/.checkpoint", dir);
     par_max(&setup, 1); /* a rank without its memory: none starts */
@@ -2094,10 +2088,10 @@ static int ensemble_run(int argc, char **argv)
                             "found on PATH, or it lacks pngcairo); nothing was written\n");
             setup = 1;
         } else {
-            setup = !make_dirs(dir, &made) ? 1 : !dir_lock(dir) ? 1 : checkpoint_open(cp, resolved);
+            setup = !make_dirs(dir, made, &nmade) ? 1 : !dir_lock(dir) ? 1 : checkpoint_open(cp, resolved);
             if (!setup) dir_clean(dir);
             if (setup) dir_unlock();
-            if (setup && made) rmdir(dir);
+            if (setup) paper_remove_made_dirs(dir, made, nmade);
         }
     }
     par_bcast(&setup, 1);
@@ -2161,7 +2155,7 @@ static int ensemble_run(int argc, char **argv)
             if (!resumed) { /* nothing written: the checkpoint just opened (and DIR if made) removed again */
                 checkpoint_remove(cp, 0);
                 dir_unlock();
-                if (made) rmdir(dir);
+                paper_remove_made_dirs(dir, made, nmade);
             }
         }
     }
