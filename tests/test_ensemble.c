@@ -193,6 +193,24 @@ static int cmp(const void *a, const void *b)
     return c ? c : (!signbit(x) && signbit(y)) - (signbit(x) && !signbit(y));
 }
 
+/* statistics.csv's row (from its n, its newline included) of the values x[0 .. n-1] (sorted here)
+ * for the percentiles pct[0 .. np), as docs/scene-format.md ("Statistics") defines them: the mean
+ * and sd exactly rounded (exact_moments.h), min, percentile p linear between the order statistics
+ * at h = (n - 1) p / 100 in IEEE 754's total order, max. Its length. */
+static int stats_row(double *x, int n, const double *pct, int np, char *want, size_t size)
+{
+    double mean, sd;
+    exact_moments(x, (size_t)n, &mean, &sd);
+    qsort(x, (size_t)n, sizeof x[0], cmp);
+    int len = snprintf(want, size, "%d,%.17g,%.17g,%.17g", n, mean, sd, x[0]);
+    for (int p = 0; p < np; ++p) {
+        const double h = (n - 1) * pct[p] / 100;
+        const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;
+        len += snprintf(want + len, size - (size_t)len, ",%.17g", x[lo] + (h - lo) * (x[hi] - x[lo]));
+    }
+    return len + snprintf(want + len, size - (size_t)len, ",%.17g\n", x[n - 1]);
+}
+
 /* The dispersion with another [run] dynamics and attitude, and another gains line unless NULL. */
 static const char *dispersion_with(const char *dynamics, const char *attitude, const char *gains)
 {
@@ -271,19 +289,11 @@ static int statistics_equal_those_computed_sample_by_sample(const sok3_stepper *
     int rows = 0;
     for (int i = 0; i < NQ; ++i)
         for (int j = 0; j < NOUT; ++j) {
-            double x[MAXS], mean, sd;
+            double x[MAXS];
             for (int k = 0; k < n; ++k) x[k] = runs[k].v[j][i];
-            exact_moments(x, (size_t)n, &mean, &sd);
-            qsort(x, (size_t)n, sizeof x[0], cmp);
             char want[1024];
-            int len = snprintf(want, sizeof want, "%.17g,%s,%d,%.17g,%.17g,%.17g", (double)(j * 16) * 0.125, names[i], n, mean,
-                               sd, x[0]);
-            for (int p = 0; p < 5; ++p) {
-                const double h = (n - 1) * pct[p] / 100;
-                const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;
-                len += snprintf(want + len, sizeof want - (size_t)len, ",%.17g", x[lo] + (h - lo) * (x[hi] - x[lo]));
-            }
-            snprintf(want + len, sizeof want - (size_t)len, ",%.17g\n", x[n - 1]);
+            const int len = snprintf(want, sizeof want, "%.17g,%s,", (double)(j * 16) * 0.125, names[i]);
+            stats_row(x, n, pct, 5, want + len, sizeof want - (size_t)len);
             cr_assert(strncmp(row, want, strlen(want)) == 0, "t = %g, %s:\n  command %.200s\n  here    %s", j * 2.0, names[i],
                       row, want);
             row += strlen(want);
@@ -329,6 +339,98 @@ Test(ensemble, failed_lanes_are_counted_and_leave_the_others_as_run_alone, .init
     const int ls_failed = statistics_equal_those_computed_sample_by_sample(&sok3_lewis_simo, &sok3_attitude_akw_exp,
                                                                            blowup_gains);
     fprintf(stderr, "[ensemble] failed lanes: exact flow %d of %d (blow-up), Lewis-Simo %d\n", failed, MAXS, ls_failed);
+}
+
+/* ---- the statistics of the final time against final.csv ---- */
+
+enum { MAXF = 400 };
+
+/* The rows of statistics.csv at the final time (t = 30: with every = 240 the outputs are t = 0 and
+ * 30) against those computed here (stats_row) from the per-sample values of final.csv (%.17g: the
+ * doubles themselves), byte for byte: every quantity of final.csv, the percentiles pct[0 .. np).
+ * Returns the number of samples that succeeded. */
+static int final_statistics_are_those_of_final_csv(const char *dir, const double *pct, int np)
+{
+    char *fin = out_file(dir, "final.csv"), *stats = out_file(dir, "statistics.csv");
+    char names[NQ][16];
+    int nq = 0, n = 0;
+    const char *c = strchr(fin, ',');
+    for (const char *eol = strchr(fin, '\n'); c && c < eol; c = strchr(c + 1, ','), ++nq) {
+        cr_assert_lt(nq, NQ);
+        const size_t len = strcspn(c + 1, ",\n");
+        snprintf(names[nq], sizeof names[nq], "%.*s", (int)len, c + 1);
+    }
+    static double x[NQ][MAXF];
+    for (const char *line = strchr(fin, '\n') + 1; *line; line = strchr(line, '\n') + 1, ++n) {
+        cr_assert_lt(n, MAXF);
+        char *end;
+        strtol(line, &end, 10);
+        for (int i = 0; i < nq; ++i) {
+            cr_assert_eq(*end, ',', "%.80s", line);
+            x[i][n] = strtod(end + 1, &end);
+        }
+        cr_assert_eq(*end, '\n', "%.80s", line);
+    }
+    for (int i = 0; i < nq; ++i) {
+        char key[128], want[1024];
+        snprintf(key, sizeof key, "\n30,%s,", names[i]);
+        const char *row = strstr(stats, key);
+        cr_assert_not_null(row, "%s: no row at t = 30", names[i]);
+        row += strlen(key);
+        const int len = stats_row(x[i], n, pct, np, want, sizeof want);
+        cr_expect(strncmp(row, want, (size_t)len) == 0, "%s, t = 30, %d samples:\n  command %.*s\n  here    %s", names[i], n,
+                  (int)strcspn(row, "\n") + 1, row, want);
+    }
+    free(fin);
+    free(stats);
+    return n;
+}
+
+/* The percentiles of small ensembles and of percentiles that share order statistics (n = 2: every
+ * percentile lies between ranks 0 and 1; 50 and 50.01 of 200 between 99 and 100; 0, 0.1 and 0.2 of
+ * 300) and of values with ties (a list of three), on one thread with chunks of 7 samples and on two
+ * with one chunk: those of a sort of the values. */
+Test(ensemble, percentiles_are_those_of_the_sorted_values, .init = workdir_make, .fini = workdir_remove)
+{
+    static const char *const pi_uniform = "pi = [{ dist = \"uniform\", lo = \"-0.05\", hi = \"0.05\" }, {}, {}]\n",
+                             *const pi_list = "pi = [{ dist = \"list\", values = [\"-0.05\", \"0\", \"0.05\"] }, {}, {}]\n";
+    static const struct {
+        long samples;
+        const char *pi;
+        int np;
+        double pct[16]; /* (statistics.percentiles: at most 16) */
+    } cases[] = {
+        {1, NULL, 3, {5, 50, 95}},
+        {2, NULL, 3, {5, 50, 95}},
+        {3, NULL, 3, {5, 50, 95}},
+        {200, NULL, 2, {50, 50.01}},
+        {300, NULL, 10, {0, 0.1, 0.2, 25, 33.3, 33.4, 50, 66.7, 99.9, 100}},
+        {257, pi_list, 5, {10, 10.1, 50, 90, 100}},
+    };
+    for (size_t t = 0; t < sizeof cases / sizeof cases[0]; ++t) {
+        char extra[2048];
+        int len = snprintf(extra, sizeof extra,
+                           "[vary]\n%sinertia = [{ dist = \"normal\", relative = true, sd = \"0.01\", lo = \"-0.03\", hi = "
+                           "\"0.03\" }, {}, {}]\n[run]\nevery = 240\n[statistics]\npercentiles = [",
+                           cases[t].pi ? cases[t].pi : pi_uniform);
+        for (int p = 0; p < cases[t].np; ++p)
+            len += snprintf(extra + len, sizeof extra - (size_t)len, "%s%.17g", p ? ", " : "", cases[t].pct[p]);
+        snprintf(extra + len, sizeof extra - (size_t)len, "]\n");
+        ensemble_file("p.toml", cases[t].samples, extra);
+        char in[PROC_PATH_LEN];
+        workdir_path(in, "p.toml");
+        static const char *const threads[] = {"1", "2"}, *const chunks[] = {"7", "4096"};
+        for (int r = 0; r < 2; ++r) {
+            char dir[PROC_PATH_LEN], name[32];
+            snprintf(name, sizeof name, "p%zu-%d", t, r);
+            workdir_path(dir, name);
+            struct proc_output o = sok3("ensemble", in, "--out", dir, "--threads", threads[r], "--chunk", chunks[r], NULL);
+            cr_assert_eq(o.status, 0, "case %zu: %s", t, o.err);
+            proc_output_free(&o);
+            cr_expect_eq(final_statistics_are_those_of_final_csv(dir, cases[t].pct, cases[t].np), cases[t].samples,
+                         "case %zu: samples failed", t);
+        }
+    }
 }
 
 /* Bodies outside the domain are counted by reason, not dropped: a 40 % spread of I2 breaks the

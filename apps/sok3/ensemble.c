@@ -451,7 +451,7 @@ typedef struct held {
 static int chunk_values(const char *cp, long long c, long long n, size_t o0, size_t ncols, double *to);
 
 /* A part of a column's keys: its local keys at key[off .. off + cnt), `below` keys (over all
- * ranks) less than its keys, the wanted ranks i0 .. i1 - 1 among the column's; lo, hi its least and
+ * ranks) less than its keys, the wanted ranks rank[i0 .. i1) (wanted_ranks); lo, hi its least and
  * largest (reduced), shift the lowest bit its histogram counts. */
 typedef struct sel_part {
     long long below;
@@ -464,9 +464,33 @@ typedef struct sel_col {
     uint64_t *key[2]; /* the parts' keys, this round's in key[cur] */
     int cur, nparts;
     sel_part part[SEL_PARTS];
-    long long rank[SEL_PARTS];
-    uint64_t got[SEL_PARTS];
+    uint64_t got[SEL_PARTS]; /* the keys of the wanted ranks (wanted_ranks) */
 } sel_col;
+
+/* The order statistics the percentiles need among n values: percentile p lies between ranks
+ * floor((n - 1) p / 100) and the next (the same at n - 1). Two percentiles may share ranks, and one's
+ * upper rank be the next one's lower (n = 2: every percentile wants ranks 0 and 1), while the bucket
+ * walk of stats_group takes the ranks of a part in increasing order: so each rank once, increasing,
+ * in rank[0 .. count) (returned), and percentile p's two at rank[at[2 p]] and rank[at[2 p + 1]]. */
+static int wanted_ranks(const ensemble *e, long long n, long long *rank, int *at)
+{
+    long long want[2 * MAXPCT];
+    for (int p = 0; p < e->np; ++p) {
+        const long long k = (long long)floor((double)(n - 1) * e->pct[p] / 100);
+        want[2 * p] = k, want[2 * p + 1] = k + 1 < n ? k + 1 : k;
+    }
+    int m = 0;
+    for (int j = 0; j < 2 * e->np; ++j) { /* by insertion (at most 2 MAXPCT ranks) */
+        int i = 0;
+        while (i < m && rank[i] < want[j]) ++i;
+        if (i < m && rank[i] == want[j]) continue;
+        memmove(rank + i + 1, rank + i, (size_t)(m - i) * sizeof *rank);
+        rank[i] = want[j], ++m;
+    }
+    for (int j = 0; j < 2 * e->np; ++j)
+        for (at[j] = 0; rank[at[j]] != want[j];) ++at[j];
+    return m;
+}
 
 /* Where the row of statistics of offset o (output j, quantity i at o = j nq + i) starts: row
  * i nout + j, quantity by quantity as statistics.csv has them. */
@@ -519,6 +543,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     const int nw = 2 * e->np;
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     sel_col col[SEL_MAXG];
+    long long rank[SEL_PARTS]; /* the ranks wanted, in every column */
+    int at[SEL_PARTS];
+    const int nr = wanted_ranks(e, n, rank, at);
     uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
     /* the held chunks' values of each column, in chunk order, into x (one stream read and one
      * written a column: the columns of a chunk are a power of two of bytes apart, side by side they
@@ -567,12 +594,8 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         uint64_t *key = (uint64_t *)(void *)(x + (size_t)b * (size_t)nloc); /* (the doubles' memory, now keys) */
         sel_col *sc = &col[b];
         sc->key[0] = key, sc->key[1] = buf + (size_t)b * (size_t)nloc, sc->cur = 0;
-        for (int p = 0; p < e->np; ++p) {
-            const long long k = (long long)floor((double)(n - 1) * e->pct[p] / 100);
-            sc->rank[2 * p] = k, sc->rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
-        }
-        sc->nparts = nw ? 1 : 0;
-        sc->part[0] = (sel_part){0, 0, nloc, 0, nw, 0, 0, 0};
+        sc->nparts = nr ? 1 : 0;
+        sc->part[0] = (sel_part){0, 0, nloc, 0, nr, 0, 0, 0};
     }
     par_sum_sums(sums, ng);
     par_minmax_u64(lo, hi, ng);
@@ -662,9 +685,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
                 const int base = nn;
                 long long below = pt->below;
                 for (int bkt = 0, i = pt->i0; bkt < SEL_N && i < pt->i1; below += (long long)gh[bkt++]) {
-                    if (sc->rank[i] >= below + (long long)gh[bkt]) continue;
+                    if (rank[i] >= below + (long long)gh[bkt]) continue;
                     sel_part np = {below, off, 0, i, i, 0, 0, 0};
-                    while (i < pt->i1 && sc->rank[i] < below + (long long)gh[bkt]) ++i;
+                    while (i < pt->i1 && rank[i] < below + (long long)gh[bkt]) ++i;
                     np.i1 = i;
                     off += (long)mh[bkt];
                     next[nn] = np;
@@ -692,7 +715,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         double *row = st + stat_row(e, nout, o0 + (size_t)b);
         for (int p = 0; p < e->np; ++p) {
             const double hh = (double)(n - 1) * e->pct[p] / 100;
-            const double a = dval(col[b].got[2 * p]), c = dval(col[b].got[2 * p + 1]);
+            const double a = dval(col[b].got[at[2 * p]]), c = dval(col[b].got[at[2 * p + 1]]);
             row[3 + p] = a + (hh - floor(hh)) * (c - a);
         }
     }
