@@ -433,6 +433,115 @@ Test(ensemble, percentiles_are_those_of_the_sorted_values, .init = workdir_make,
     }
 }
 
+/* ---- drifts without a reference ---- */
+
+/* A sample whose dH (dK) is asked for while its H(0) (K(0)) is 0 fails, counted by the first of the
+ * two in statistics.quantities (docs/scene-format.md, "Samples": statuses 6 and 7), and the
+ * statistics are those of the other samples (states.csv here), with no NaN; one whose drifts are not
+ * asked for runs. paper_s4 with Pi0 = 0 (base.toml here) and Pi0, eps3 from lists: among the
+ * samples Pi0 = 0 (H(0) = K(0) = 0), (0, 1, 2) (K(0) = 0: k2 = -4, k3 = 1) and (1, 0, 1) with
+ * eps3 = 7/2 (H(0) = 0: 1/s1 = 1, 1/s3 = -1, whatever I2); I2 and q0 spread. */
+Test(ensemble, a_drift_without_its_reference_fails_the_sample_by_its_reason, .init = workdir_make, .fini = workdir_remove)
+{
+    char path[PROC_PATH_LEN], base[PROC_PATH_LEN], text[8192];
+    snprintf(path, sizeof path, "%s/scenes/paper_s4.toml", SOK3_SOURCE_DIR);
+    char *scene = read_text(path), *pi = strstr(scene, "pi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]");
+    cr_assert_not_null(pi);
+    workdir_path(base, "base.toml");
+    snprintf(text, sizeof text, "%.*spi = [\"0\", \"0\", \"0\"]%s", (int)(pi - scene), scene, strchr(pi, '\n'));
+    write_text(base, text);
+    free(scene);
+    static const struct {
+        const char *quantities, *run;
+        int dh, dk; /* the quantities' order of dH and dK (-1: not asked for) */
+    } cases[] = {{NULL, "", 4, 5}, /* Lewis-Simo's lanes, the exact flow's, Munthe-Kaas's samples one by one */
+                 {"[\"dK\", \"pi2\", \"dH\"]", "dynamics = \"exact_flow\"\nattitude = \"magnus4\"\n", 2, 0},
+                 {NULL, "dynamics = \"munthe_kaas\"\nattitude = \"hairer\"\n", 4, 5},
+                 {"[\"pi1\", \"pi2\", \"pi3\", \"angle\"]", "", -1, -1}};
+    for (int v = 0; v < 4; ++v) {
+        char file[16], in[PROC_PATH_LEN], name[16], dir[PROC_PATH_LEN];
+        snprintf(text, sizeof text,
+                 "name = \"drifts\"\nbase = \"%s\"\nsamples = 300\nseed = 3\n[vary]\n"
+                 "pi = [{ dist = \"list\", values = [\"0\", \"1\"] }, { dist = \"list\", values = [\"0\", \"1\"] },\n"
+                 "      { dist = \"list\", values = [\"0\", \"1\", \"2\"] }]\n"
+                 "gains = [{}, {}, { dist = \"list\", values = [\"0\", \"-3/2\"] }]\n"
+                 "inertia = [{}, { dist = \"normal\", relative = true, sd = \"0.01\", lo = \"-0.03\", hi = \"0.03\" }, {}]\n"
+                 "attitude = [{ dist = \"uniform\", lo = \"-0.1\", hi = \"0.1\" }, {}, {}, {}]\n"
+                 "[run]\n%severy = 240\n[statistics]\n%s%s%s[output]\nsamples = true\n",
+                 base, cases[v].run, cases[v].quantities ? "quantities = " : "", cases[v].quantities ? cases[v].quantities : "",
+                 cases[v].quantities ? "\n" : "");
+        snprintf(file, sizeof file, "z%d.toml", v);
+        snprintf(name, sizeof name, "z%d", v);
+        workdir_path(in, file);
+        write_text(in, text);
+        run_ok(file, name, "2");
+        workdir_path(dir, name);
+        /* each sample's status from its H(0) and K(0), computed here */
+        char *samples = out_file(dir, "samples.csv"), *stats = out_file(dir, "statistics.csv");
+        int ok[300], count[8] = {0};
+        const char *line = strchr(samples, '\n') + 1;
+        for (int k = 0; k < 300; ++k, line = strchr(line, '\n') + 1) {
+            long idx;
+            int status;
+            double p[13];
+            cr_assert_eq(sscanf(line, "%ld,%d,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la", &idx, &status, p, p + 1,
+                                p + 2, p + 3, p + 4, p + 5, p + 6, p + 7, p + 8, p + 9, p + 10, p + 11, p + 12),
+                         15, "%.80s", line);
+            double par[SOK3_PARAMETRIC_NPAR];
+            sok3_system sys;
+            cr_assert_eq(sok3_system_bind(&sys, &sok3_parametric, p, p + 3, par, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+            const int h0 = cases[v].dh >= 0 && sys.model->energy(sys.par, p + 6) == 0,
+                      k0 = cases[v].dk >= 0 && sys.model->casimir(sys.par, p + 6) == 0;
+            const int want = h0 && (!k0 || cases[v].dh < cases[v].dk) ? 6 : k0 ? 7 : 0;
+            cr_assert_eq(status, want, "case %d, sample %d: status %d, H(0) = 0: %d, K(0) = 0: %d", v, k, status, h0, k0);
+            ok[k] = status == 0;
+            ++count[want];
+        }
+        char want[1024] = "reason,count\n", *fails = out_file(dir, "failures.csv");
+        static const char *const reason[2] = {"quantity: dH undefined, H(0) = 0", "quantity: dK undefined, K(0) = 0"};
+        for (int w = 6; w < 8; ++w)
+            if (count[w]) snprintf(want + strlen(want), sizeof want - strlen(want), "\"%s\",%d\n", reason[w - 6], count[w]);
+        cr_expect_str_eq(fails, want, "case %d", v);
+        if (cases[v].dh >= 0)
+            cr_expect(count[6] > 0 && count[7] > 0 && count[0] > 0, "case %d: %d, %d, %d", v, count[0], count[6], count[7]);
+        cr_log_info("case %d: %d succeeded, %d dH, %d dK", v, count[0], count[6], count[7]);
+        free(fails);
+        /* the statistics: those of the samples that succeeded, from their values in states.csv */
+        char *states = out_file(dir, "states.csv"), names[NQ][16];
+        int nq = 0;
+        for (const char *c = strchr(strchr(states, ',') + 1, ','); c && c < strchr(states, '\n'); c = strchr(c + 1, ','), ++nq)
+            snprintf(names[nq], sizeof names[nq], "%.*s", (int)strcspn(c + 1, ",\n"), c + 1);
+        static double x[2][NQ][300];
+        int n = 0;
+        for (const char *r = strchr(states, '\n') + 1; *r; r = strchr(r, '\n') + 1) {
+            char *end;
+            const long k = strtol(r, &end, 10);
+            cr_assert(k >= 0 && k < 300 && ok[k], "states.csv: sample %ld", k);
+            const double t = strtod(end + 1, &end);
+            cr_assert(t == 0 || t == 30);
+            for (int i = 0; i < nq; ++i) x[t == 30][i][n] = strtod(end + 1, &end);
+            n += t == 30;
+        }
+        cr_expect_eq(n, count[0]);
+        static const double pct[] = {5, 50, 95};
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < nq; ++i) {
+                char key[128], row[1024];
+                snprintf(key, sizeof key, "\n%s,%s,", j ? "30" : "0", names[i]);
+                const char *at = strstr(stats, key);
+                cr_assert_not_null(at, "%s", key + 1);
+                at += strlen(key);
+                const int len = stats_row(x[j][i], n, pct, 3, row, sizeof row);
+                cr_expect(strncmp(at, row, (size_t)len) == 0, "case %d, %s:\n  command %.*s\n  here    %s", v, key + 1,
+                          (int)strcspn(at, "\n") + 1, at, row);
+            }
+        cr_expect_null(strstr(stats, "nan"), "case %d: %s", v, stats);
+        free(states);
+        free(samples);
+        free(stats);
+    }
+}
+
 /* Bodies outside the domain are counted by reason, not dropped: a 40 % spread of I2 breaks the
  * ordering I1 > I2 > I3 in some samples. */
 Test(ensemble, samples_outside_the_domain_are_counted_by_reason, .init = workdir_make, .fini = workdir_remove)
@@ -647,7 +756,7 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
             FILE *f = fopen(chunk, "r+b");
             cr_assert_not_null(f);
             cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
-            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 2" -> "sok3 chunk 1" */
+            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 3" -> "sok3 chunk 1" */
             cr_assert_eq(fclose(f), 0);
         }
         struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", kind == 2 ? "40" : "50", NULL);
@@ -663,7 +772,7 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
         else
             snprintf(want, sizeof want,
                      "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk 1\", this one writes "
-                     "\"sok3 chunk 2\"): remove the checkpoint folder to start again\n",
+                     "\"sok3 chunk 3\"): remove the checkpoint folder to start again\n",
                      chunk);
         cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
         snprintf(stats, sizeof stats, "%s/statistics.csv", dir);

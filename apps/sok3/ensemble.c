@@ -12,7 +12,8 @@
  * ensemble's stepper and attitude method, eight samples a group on the vector lanes (run_group:
  * the exact flow's and Lewis-Simo's batches; each lane the bits of sok3_trajectory_attitude, or
  * sok3_trajectory, on its sample), the quantities at t = 0 and every `every` steps. A sample whose body lies outside the domain, or
- * whose step fails, is counted by its reason and left out of the statistics.
+ * whose dH or dK asked for is undefined (H(0) = 0, K(0) = 0: qsink_defined), or whose step fails, is
+ * counted by its reason and left out of the statistics.
  *
  * Statistics, per output time and quantity, over the samples that succeeded (the same bits for any
  * number of threads, ranks or chunks): n, the mean and the standard deviation (from exact sums,
@@ -53,11 +54,11 @@
 #include "sok3_parametric.h"
 
 /* The reasons a sample fails before it is integrated (the steps' own codes follow: sok3_strerror). */
-enum { WHY_OK, WHY_ORDER, WHY_TRIANGLE, WHY_UNIT_GAIN, WHY_DRAW, WHY_QUATERNION, WHY_STEP0 };
+enum { WHY_OK, WHY_ORDER, WHY_TRIANGLE, WHY_UNIT_GAIN, WHY_DRAW, WHY_QUATERNION, WHY_DH0, WHY_DK0, WHY_STEP0 };
 static const char *const why_text[WHY_STEP0] = {
     "", "body: not I1 > I2 > I3 > 0", "body: triangle inequality I2 + I3 >= I1 violated",
     "gains: some eps_i = 1 (H undefined)", "draw: no truncated normal in [lo, hi] after 128 pairs",
-    "attitude: the quaternion drawn is zero"};
+    "attitude: the quaternion drawn is zero", "quantity: dH undefined, H(0) = 0", "quantity: dK undefined, K(0) = 0"};
 
 
 /* ---- the samples ---- */
@@ -170,6 +171,18 @@ static qsink qsink_make(const ensemble *e, double *vals, size_t ld, double h0, d
     return q;
 }
 
+/* WHY_OK, or why a drift asked for has no value: with H(0) = 0 (K(0) = 0) dH = H/H(0) - 1 (dK) is
+ * 0/0 at t = 0 and +-inf or NaN after, which would make the statistics NaN; such a sample is
+ * counted by the first of them asked for, not integrated. */
+static int qsink_defined(const qsink *s)
+{
+    for (int i = 0; i < s->e->nq; ++i) {
+        if (s->e->q[i] == Q_DH && s->h0 == 0) return WHY_DH0;
+        if (s->e->q[i] == Q_DK && s->k0 == 0) return WHY_DK0;
+    }
+    return WHY_OK;
+}
+
 /* The quantities of one row into v (e->nq of them): Pi, the attitude error angle to the target
  * (given: sok3_quat_angle, or its batch over the lanes), and the drifts of H and K. */
 static void qsink_values(const qsink *s, const double pi[3], double angle, double energy, double casimir, double *v)
@@ -218,6 +231,7 @@ static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals, si
     if (sok3_system_bind(&sys, &sok3_parametric, s->inertia, s->gains, par, SOK3_PARAMETRIC_NPAR) != SOK3_OK)
         return WHY_ORDER; /* not reached: draw_sample checked the domain */
     qsink q = qsink_make(e, vals, ld, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0));
+    if ((why = qsink_defined(&q))) return why;
     const sok3_sink sink = {qsink_write, &q};
     sok3_workspace w;
     sok3_workspace_init(&w);
@@ -337,6 +351,10 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
         memcpy(q0[l], s[l].q0, sizeof q0[l]);
         q[l] = qsink_make(e, vals + (size_t)j * sj, ld, sys[l].model->energy(sys[l].par, s[l].pi0),
                           sys[l].model->casimir(sys[l].par, s[l].pi0));
+        if ((st[j] = qsink_defined(&q[l]))) {
+            --lanes;
+            continue;
+        }
         lane[l] = j;
     }
     if (!lanes) return;
@@ -1590,9 +1608,10 @@ static int checkpoint_open(const char *cp, const char *text)
 
 /* A chunk file: CHUNK_MAGIC, its index, samples, outputs, quantities, then the statuses and the
  * values in the machine's binary form and their order in memory (geom_at; "sok3 chunk 1" had them
- * sample by sample), so a checkpoint resumes on the machine (and the version of sok3) that wrote
- * it. */
-#define CHUNK_MAGIC "sok3 chunk 2"
+ * sample by sample; "sok3 chunk 2" had no WHY_DH0 and WHY_DK0: its step failures' codes were 2
+ * less, and its samples of H(0) = 0 or K(0) = 0 succeeded, with NaN drifts), so a checkpoint resumes
+ * on the machine (and the version of sok3) that wrote it. */
+#define CHUNK_MAGIC "sok3 chunk 3"
 
 typedef struct chunk_head {
     char magic[16];
