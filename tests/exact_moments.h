@@ -4,6 +4,7 @@
 #ifndef SOK3_TESTS_EXACT_MOMENTS_H
 #define SOK3_TESTS_EXACT_MOMENTS_H
 
+#include <float.h>
 #include <gmp.h>
 #include <math.h>
 #include <stddef.h>
@@ -36,8 +37,54 @@ static double exact_nearest(const mpq_t q)
     return exact_bits_of(t) & 1 ? u : t;
 }
 
+/* (a + b)^2 / 4 into m: the square of the midpoint of the doubles a and b (b = inf: 2^1024, where
+ * the doubles would go on) */
+static void exact_midpoint_squared(mpq_t m, double a, double b)
+{
+    mpq_t t;
+    mpq_init(t);
+    mpq_set_d(m, a);
+    if (isinf(b)) mpq_set_ui(t, 1, 1), mpq_mul_2exp(t, t, 1024);
+    else mpq_set_d(t, b);
+    mpq_add(m, m, t);
+    mpq_div_2exp(m, m, 1);
+    mpq_mul(m, m, m);
+    mpq_clear(t);
+}
+
+/* sqrt(q) rounded to the nearest double, ties to even (q > 0; subnormal, or beyond DBL_MAX: inf, as
+ * IEEE 754 rounds): the root of q scaled by an even power of two into [1, 8) is within an ulp or
+ * two, and is stepped to the double whose midpoints with its neighbours, squared, enclose q. */
+static double exact_sqrt_nearest(const mpq_t q)
+{
+    mpq_t w, m;
+    mpq_inits(w, m, NULL);
+    long e = (long)mpz_sizeinbase(mpq_numref(q), 2) - (long)mpz_sizeinbase(mpq_denref(q), 2) - 1;
+    e -= e & 1;
+    if (e > 0) mpq_div_2exp(w, q, (unsigned long)e);
+    else mpq_mul_2exp(w, q, (unsigned long)-e);
+    double r = ldexp(sqrt(exact_nearest(w)), (int)(e / 2));
+    if (r > DBL_MAX) r = DBL_MAX;
+    for (int moved = 1; moved && r <= DBL_MAX;) {
+        const double up = nextafter(r, INFINITY), down = nextafter(r, 0);
+        const int odd = (int)(exact_bits_of(r) & 1);
+        exact_midpoint_squared(m, r, up);
+        int c = mpq_cmp(q, m);
+        if ((moved = c > 0 || (c == 0 && odd))) {
+            r = up;
+            continue;
+        }
+        if (r == 0) break;
+        exact_midpoint_squared(m, down, r);
+        c = mpq_cmp(q, m);
+        if ((moved = c < 0 || (c == 0 && odd))) r = down;
+    }
+    mpq_clears(w, m, NULL);
+    return r;
+}
+
 /* The mean and sd of x[0 .. n-1] as sok3 ensemble defines them (apps/sok3/ensemble_sums.h): the exact
- * mean rounded once; the square root of the exact variance rounded once to 53 bits. */
+ * mean and the exact root of the exact variance, each rounded once. */
 static void exact_moments(const double *x, size_t n, double *mean, double *sd)
 {
     mpq_t s1, s2, v, t;
@@ -57,15 +104,7 @@ static void exact_moments(const double *x, size_t n, double *mean, double *sd)
     mpq_sub(s2, s2, v);
     mpq_set_ui(t, (unsigned long)(n > 1 ? n * (n - 1) : 1), 1);
     mpq_div(v, s2, t);
-    /* rounded to 53 bits at any exponent: scaled by an even power of two into [1, 8) first */
-    *sd = 0.0;
-    if (n > 1 && mpq_sgn(v) > 0) {
-        long e = (long)mpz_sizeinbase(mpq_numref(v), 2) - (long)mpz_sizeinbase(mpq_denref(v), 2) - 1;
-        e -= e & 1;
-        if (e > 0) mpq_div_2exp(v, v, (unsigned long)e);
-        else mpq_mul_2exp(v, v, (unsigned long)-e);
-        *sd = ldexp(sqrt(exact_nearest(v)), (int)(e / 2));
-    }
+    *sd = n > 1 && mpq_sgn(v) > 0 ? exact_sqrt_nearest(v) : 0.0;
     mpq_clears(s1, s2, v, t, NULL);
 }
 

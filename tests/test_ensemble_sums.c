@@ -31,7 +31,7 @@ static void check(const double *x, size_t n, const char *what)
     exact_sums_result(&s, &m, &sd);
     exact_moments(x, n, &want_m, &want_sd);
     cr_assert_eq(exact_bits_of(m), exact_bits_of(want_m), "%s: mean %a, exactly rounded %a", what, m, want_m);
-    cr_assert_eq(exact_bits_of(sd), exact_bits_of(want_sd), "%s: sd %a, from the exactly rounded variance %a", what, sd, want_sd);
+    cr_assert_eq(exact_bits_of(sd), exact_bits_of(want_sd), "%s: sd %a, the exact root rounded %a", what, sd, want_sd);
 }
 
 static uint64_t state = 0x9e3779b97f4a7c15u;
@@ -70,6 +70,33 @@ Test(exact_sums, mean_and_sd_are_the_exact_values_rounded_once)
     check(two, 2, "1 and its neighbour");
     const double cancel[5] = {1.0, -1.0, 0.0, -0.0, 2.0}; /* mantissas that cancel, squares that do not */
     check(cancel, 5, "1, -1, 0, -0, 2");
+}
+
+/* The root of the variance rounded to 53 bits and then rounded again, as sd was, is an ulp off the
+ * exact root rounded once in about one set in eight of these small sets of a random number of bits;
+ * and at the ends of the range: subnormal sd, and sd about DBL_MAX (a pair +-a: sqrt(2) a), where
+ * the root rounds to DBL_MAX or overflows. */
+Test(exact_sums, sd_is_the_exact_root_rounded_once)
+{
+    double x[8];
+    for (int round = 0; round < 20000; ++round) {
+        const size_t n = 2 + next() % 7;
+        const int bits = 1 + (int)(next() % 53);
+        for (size_t k = 0; k < n; ++k) x[k] = ldexp((double)(next() >> (64 - bits)), (int)(next() % 64) - 32 - bits);
+        check(x, n, "small sets");
+    }
+    for (int round = 0; round < 2000; ++round) {
+        const size_t n = 2 + next() % 7;
+        for (size_t k = 0; k < n; ++k) x[k] = ldexp((double)(next() >> 52), -1074);
+        check(x, n, "subnormal sd");
+    }
+    double a = nextafter(DBL_MAX / sqrt(2), 0);
+    for (int i = 0; i < 8; ++i, a = nextafter(a, INFINITY)) {
+        const double pair[2] = {a, -a};
+        check(pair, 2, "sd about DBL_MAX");
+    }
+    const double most[2] = {DBL_MAX, -DBL_MAX};
+    check(most, 2, "sd beyond DBL_MAX");
 }
 
 Test(exact_sums, beyond_the_range_of_the_sums_in_floating_point)

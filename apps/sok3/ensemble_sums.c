@@ -1,6 +1,7 @@
 /* Exact sums of doubles and their squares (ensemble_sums.h). */
 #include "ensemble_sums.h"
 
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -220,6 +221,51 @@ static uint64_t round_big(const uint32_t *a, int nd, long x, int sticky, long lo
     return m;
 }
 
+/* Whether sqrt(V), V = D 2^(-2148 - 32 GUARD) / (n (n - 1)) (D: nd digits), rounds up from a >= 0
+ * to its successor a + 2^q, a = A 2^q (a's last bit; a may be DBL_MAX, the successor then the
+ * overflow): whether V > m^2 for their midpoint m = (2 A + 1) 2^(q - 1), or V = m^2 and A is odd
+ * (ties to even). That is D against P 2^sh, P = (2 A + 1)^2 n (n - 1) (below 2^170), sh = 2 q + 2274
+ * (from 126 at q = -1074 to 4216 at DBL_MAX's 971: P 2^sh within BIG digits), compared exactly. */
+static int sqrt_rounds_up(const uint32_t *d, int nd, double a, uint64_t n)
+{
+    uint64_t u;
+    memcpy(&u, &a, sizeof u);
+    const unsigned ex = (unsigned)(u >> 52); /* (a >= 0: no sign bit) */
+    const uint64_t A = (u & ((UINT64_C(1) << 52) - 1)) | (uint64_t)(ex != 0) << 52;
+    const long q = ex ? (long)ex - 1075 : -1074;
+    /* P's digits: (2 A + 1), squared, times n and n - 1 (each below 2^32: at most 10^9 samples) */
+    uint32_t p[8] = {0}, t[8];
+    const uint64_t m = 2 * A + 1;
+    const uint32_t md[2] = {(uint32_t)m, (uint32_t)(m >> 32)};
+    for (int i = 0; i < 2; ++i) {
+        uint64_t c = 0;
+        for (int j = 0; j < 2; ++j) {
+            const uint64_t cur = (uint64_t)p[i + j] + (uint64_t)md[i] * md[j] + c;
+            p[i + j] = (uint32_t)cur, c = cur >> 32;
+        }
+        p[i + 2] = (uint32_t)c;
+    }
+    const uint64_t f[2] = {n, n - 1};
+    for (int k = 0; k < 2; ++k) {
+        uint64_t c = 0;
+        for (int i = 0; i < 8; ++i) {
+            const uint64_t cur = (uint64_t)p[i] * f[k] + c;
+            t[i] = (uint32_t)cur, c = cur >> 32;
+        }
+        memcpy(p, t, sizeof p);
+    }
+    /* P 2^sh digit by digit from the top (its digits w .. w + 8 < nd), against D's */
+    const long sh = 2 * q + 2274, w = sh / 32, r = sh % 32;
+    for (long i = nd - 1; i >= 0; --i) {
+        const long j = i - w; /* P's digit j shifted by r, and the top of its digit j - 1 */
+        const uint64_t hi = j >= 0 && j < 8 ? (uint64_t)p[j] << r : 0;
+        const uint64_t lo = j >= 1 && j <= 8 && r ? (uint64_t)p[j - 1] >> (32 - r) : 0;
+        const uint32_t pd = (uint32_t)(hi | lo);
+        if (d[i] != pd) return d[i] > pd;
+    }
+    return (int)(A & 1); /* V = m^2 */
+}
+
 void exact_sums_result(const exact_sums *s, double *mean, double *sd)
 {
     const long long n = s->n;
@@ -269,11 +315,20 @@ void exact_sums_result(const exact_sums *s, double *mean, double *sd)
         d[i + GUARD] = (uint32_t)(lo - sub);
         borrow = lo < sub;
     }
+    uint32_t dn[BIG]; /* D, kept for the rounding of the root */
+    memcpy(dn, d, sizeof dn);
     const int r1 = divide(d, BIG, (uint64_t)n) != 0;
     const int r2 = divide(d, BIG, (uint64_t)(n - 1)) != 0;
     /* the variance v = m 2^e to 53 bits whatever its size (in doubles it could overflow, or lose bits
-     * as a subnormal, where sd is a normal number); sd = sqrt(v), with e made even */
+     * as a subnormal, where sd is a normal number); sqrt(v), with e made even, is within an ulp of
+     * the exact root (rounded twice, and once more as a subnormal), and the exact comparisons with
+     * the midpoints between neighbours step it to the exact root rounded once */
     uint64_t mv = round_big(d, BIG, -2148 - 32 * GUARD, r1 || r2, LONG_MIN / 2, &e);
     if (e & 1) mv <<= 1, --e;
-    *sd = ldexp(sqrt((double)mv), (int)(e / 2));
+    double root = ldexp(sqrt((double)mv), (int)(e / 2));
+    if (root > DBL_MAX) root = DBL_MAX; /* (the exact root may still round to it) */
+    while (root > 0 && !sqrt_rounds_up(dn, BIG, nextafter(root, 0), (uint64_t)n)) root = nextafter(root, 0);
+    while (root < DBL_MAX && sqrt_rounds_up(dn, BIG, root, (uint64_t)n)) root = nextafter(root, INFINITY);
+    if (root == DBL_MAX && sqrt_rounds_up(dn, BIG, root, (uint64_t)n)) root = INFINITY;
+    *sd = root;
 }

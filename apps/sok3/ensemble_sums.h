@@ -8,9 +8,10 @@
  * the sums of any grouping of the values (chunks, threads, MPI ranks, a resumed run) merge into the
  * same integers, and
  *   mean = S1 / n, rounded once (to nearest, ties to even),
- *   sd   = the square root of (n S2 - S1^2) / (n (n - 1)), that quotient rounded once to 53
- *          significant bits (whatever its exponent: it may lie beyond a double's range where sd
- *          does not), the root rounded again,
+ *   sd   = the square root of (n S2 - S1^2) / (n (n - 1)), rounded once (the same): the root of
+ *          that quotient rounded to 53 significant bits (whatever its exponent: it may lie beyond
+ *          a double's range where sd does not) is within an ulp, and exact comparisons of the
+ *          quotient with the squares of the midpoints between neighbouring doubles settle it,
  * S1 = sum x, S2 = sum x^2, both exact, so no cancellation can lose the deviation of values with a
  * large common part. */
 #ifndef SOK3_APPS_ENSEMBLE_SUMS_H
