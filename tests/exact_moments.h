@@ -84,7 +84,7 @@ static double exact_sqrt_nearest(const mpq_t q)
 }
 
 /* The mean and sd of x[0 .. n-1] as sok3 ensemble defines them (apps/sok3/ensemble_sums.h): the exact
- * mean and the exact root of the exact variance, each rounded once. */
+ * mean and the exact root of the exact variance, each rounded once; sd NaN for n = 1. */
 static void exact_moments(const double *x, size_t n, double *mean, double *sd)
 {
     mpq_t s1, s2, v, t;
@@ -104,7 +104,7 @@ static void exact_moments(const double *x, size_t n, double *mean, double *sd)
     mpq_sub(s2, s2, v);
     mpq_set_ui(t, (unsigned long)(n > 1 ? n * (n - 1) : 1), 1);
     mpq_div(v, s2, t);
-    *sd = n > 1 && mpq_sgn(v) > 0 ? exact_sqrt_nearest(v) : 0.0;
+    *sd = n < 2 ? (double)NAN : mpq_sgn(v) > 0 ? exact_sqrt_nearest(v) : 0.0;
     mpq_clears(s1, s2, v, t, NULL);
 }
 

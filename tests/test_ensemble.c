@@ -195,14 +195,16 @@ static int cmp(const void *a, const void *b)
 
 /* statistics.csv's row (from its n, its newline included) of the values x[0 .. n-1] (sorted here)
  * for the percentiles pct[0 .. np), as docs/scene-format.md ("Statistics") defines them: the mean
- * and sd exactly rounded (exact_moments.h), min, percentile p linear between the order statistics
- * at h = (n - 1) p / 100 in IEEE 754's total order, max. Its length. */
+ * and sd exactly rounded (exact_moments.h; no sd for n = 1), min, percentile p linear between the
+ * order statistics at h = (n - 1) p / 100 in IEEE 754's total order, max. Its length. */
 static int stats_row(double *x, int n, const double *pct, int np, char *want, size_t size)
 {
     double mean, sd;
     exact_moments(x, (size_t)n, &mean, &sd);
     qsort(x, (size_t)n, sizeof x[0], cmp);
-    int len = snprintf(want, size, "%d,%.17g,%.17g,%.17g", n, mean, sd, x[0]);
+    int len = snprintf(want, size, "%d,%.17g,", n, mean); /* (no sd of one value: 0/0) */
+    if (n > 1) len += snprintf(want + len, size - (size_t)len, "%.17g", sd);
+    len += snprintf(want + len, size - (size_t)len, ",%.17g", x[0]);
     for (int p = 0; p < np; ++p) {
         const double h = (n - 1) * pct[p] / 100;
         const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;

@@ -31,7 +31,8 @@ static void check(const double *x, size_t n, const char *what)
     exact_sums_result(&s, &m, &sd);
     exact_moments(x, n, &want_m, &want_sd);
     cr_assert_eq(exact_bits_of(m), exact_bits_of(want_m), "%s: mean %a, exactly rounded %a", what, m, want_m);
-    cr_assert_eq(exact_bits_of(sd), exact_bits_of(want_sd), "%s: sd %a, the exact root rounded %a", what, sd, want_sd);
+    if (isnan(want_sd)) cr_assert(isnan(sd), "%s: sd %a of one value, not NaN", what, sd);
+    else cr_assert_eq(exact_bits_of(sd), exact_bits_of(want_sd), "%s: sd %a, the exact root rounded %a", what, sd, want_sd);
 }
 
 static uint64_t state = 0x9e3779b97f4a7c15u;

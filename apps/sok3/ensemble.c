@@ -834,8 +834,8 @@ static int write_statistics(const ensemble *e, const double *st, long long nok, 
         const int i = (int)(r / nout);
         const long j = r % nout;
         fprintf(f, "%.17g,%s,%lld", (double)(j * e->every) * e->base.dt, quantity_names[e->q[i]], nok);
-        for (int c = 0; c < ncol; ++c)
-            if (nok) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
+        for (int c = 0; c < ncol; ++c) /* none of a statistic of no sample, nor the sd of one (0/0) */
+            if (nok > (c == 1)) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
             else fputc(',', f);
         fputc('\n', f);
     }

@@ -286,8 +286,8 @@ void exact_sums_result(const exact_sums *s, double *mean, double *sd)
     const uint64_t mq = round_big(q, EXACT_SUMS_D1 + GUARD, -1074 - 32 * GUARD, r, -1074, &e);
     const double m = ldexp((double)mq, (int)e); /* (exact: at most 53 bits, none below 2^-1074) */
     *mean = neg ? -m : m;
-    if (n < 2) {
-        *sd = 0.0;
+    if (n < 2) { /* the sample formula's 0/0 */
+        *sd = NAN;
         return;
     }
     /* D = n S2 - S1^2 >= 0 (both exact; weights of 2^-2148), then D 2^(32 GUARD) / n / (n - 1) */

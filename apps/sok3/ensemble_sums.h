@@ -51,7 +51,7 @@ void exact_sums_add(exact_sums *s, const double *x, size_t n, exact_sums_scratch
 /* The carries propagated: every digit but the last in [0, 2^32), pending 0. */
 void exact_sums_settle(exact_sums *s);
 
-/* The mean and standard deviation of the values added (n >= 1; sd 0 for n = 1). A NaN among them,
+/* The mean and standard deviation of the values added (n >= 1; sd NaN for n = 1: 0/0). A NaN among them,
  * or both infinities, makes the mean NaN; one infinity makes it that infinity; any non-finite value
  * makes sd NaN (what the sums in floating point would give). */
 void exact_sums_result(const exact_sums *s, double *mean, double *sd);
