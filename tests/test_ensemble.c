@@ -193,6 +193,26 @@ static int cmp(const void *a, const void *b)
     return c ? c : (!signbit(x) && signbit(y)) - (signbit(x) && !signbit(y));
 }
 
+/* statistics.csv's row (from its n, its newline included) of the values x[0 .. n-1] (sorted here)
+ * for the percentiles pct[0 .. np), as docs/scene-format.md ("Statistics") defines them: the mean
+ * and sd exactly rounded (exact_moments.h; no sd for n = 1), min, percentile p linear between the
+ * order statistics at h = (n - 1) p / 100 in IEEE 754's total order, max. Its length. */
+static int stats_row(double *x, int n, const double *pct, int np, char *want, size_t size)
+{
+    double mean, sd;
+    exact_moments(x, (size_t)n, &mean, &sd);
+    qsort(x, (size_t)n, sizeof x[0], cmp);
+    int len = snprintf(want, size, "%d,%.17g,", n, mean); /* (no sd of one value: 0/0) */
+    if (n > 1) len += snprintf(want + len, size - (size_t)len, "%.17g", sd);
+    len += snprintf(want + len, size - (size_t)len, ",%.17g", x[0]);
+    for (int p = 0; p < np; ++p) {
+        const double h = (n - 1) * pct[p] / 100;
+        const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;
+        len += snprintf(want + len, size - (size_t)len, ",%.17g", x[lo] + (h - lo) * (x[hi] - x[lo]));
+    }
+    return len + snprintf(want + len, size - (size_t)len, ",%.17g\n", x[n - 1]);
+}
+
 /* The dispersion with another [run] dynamics and attitude, and another gains line unless NULL. */
 static const char *dispersion_with(const char *dynamics, const char *attitude, const char *gains)
 {
@@ -271,19 +291,11 @@ static int statistics_equal_those_computed_sample_by_sample(const sok3_stepper *
     int rows = 0;
     for (int i = 0; i < NQ; ++i)
         for (int j = 0; j < NOUT; ++j) {
-            double x[MAXS], mean, sd;
+            double x[MAXS];
             for (int k = 0; k < n; ++k) x[k] = runs[k].v[j][i];
-            exact_moments(x, (size_t)n, &mean, &sd);
-            qsort(x, (size_t)n, sizeof x[0], cmp);
             char want[1024];
-            int len = snprintf(want, sizeof want, "%.17g,%s,%d,%.17g,%.17g,%.17g", (double)(j * 16) * 0.125, names[i], n, mean,
-                               sd, x[0]);
-            for (int p = 0; p < 5; ++p) {
-                const double h = (n - 1) * pct[p] / 100;
-                const int lo = (int)floor(h), hi = lo + 1 < n ? lo + 1 : lo;
-                len += snprintf(want + len, sizeof want - (size_t)len, ",%.17g", x[lo] + (h - lo) * (x[hi] - x[lo]));
-            }
-            snprintf(want + len, sizeof want - (size_t)len, ",%.17g\n", x[n - 1]);
+            const int len = snprintf(want, sizeof want, "%.17g,%s,", (double)(j * 16) * 0.125, names[i]);
+            stats_row(x, n, pct, 5, want + len, sizeof want - (size_t)len);
             cr_assert(strncmp(row, want, strlen(want)) == 0, "t = %g, %s:\n  command %.200s\n  here    %s", j * 2.0, names[i],
                       row, want);
             row += strlen(want);
@@ -329,6 +341,207 @@ Test(ensemble, failed_lanes_are_counted_and_leave_the_others_as_run_alone, .init
     const int ls_failed = statistics_equal_those_computed_sample_by_sample(&sok3_lewis_simo, &sok3_attitude_akw_exp,
                                                                            blowup_gains);
     fprintf(stderr, "[ensemble] failed lanes: exact flow %d of %d (blow-up), Lewis-Simo %d\n", failed, MAXS, ls_failed);
+}
+
+/* ---- the statistics of the final time against final.csv ---- */
+
+enum { MAXF = 400 };
+
+/* The rows of statistics.csv at the final time (t = 30: with every = 240 the outputs are t = 0 and
+ * 30) against those computed here (stats_row) from the per-sample values of final.csv (%.17g: the
+ * doubles themselves), byte for byte: every quantity of final.csv, the percentiles pct[0 .. np).
+ * Returns the number of samples that succeeded. */
+static int final_statistics_are_those_of_final_csv(const char *dir, const double *pct, int np)
+{
+    char *fin = out_file(dir, "final.csv"), *stats = out_file(dir, "statistics.csv");
+    char names[NQ][16];
+    int nq = 0, n = 0;
+    const char *c = strchr(fin, ',');
+    for (const char *eol = strchr(fin, '\n'); c && c < eol; c = strchr(c + 1, ','), ++nq) {
+        cr_assert_lt(nq, NQ);
+        const size_t len = strcspn(c + 1, ",\n");
+        snprintf(names[nq], sizeof names[nq], "%.*s", (int)len, c + 1);
+    }
+    static double x[NQ][MAXF];
+    for (const char *line = strchr(fin, '\n') + 1; *line; line = strchr(line, '\n') + 1, ++n) {
+        cr_assert_lt(n, MAXF);
+        char *end;
+        strtol(line, &end, 10);
+        for (int i = 0; i < nq; ++i) {
+            cr_assert_eq(*end, ',', "%.80s", line);
+            x[i][n] = strtod(end + 1, &end);
+        }
+        cr_assert_eq(*end, '\n', "%.80s", line);
+    }
+    for (int i = 0; i < nq; ++i) {
+        char key[128], want[1024];
+        snprintf(key, sizeof key, "\n30,%s,", names[i]);
+        const char *row = strstr(stats, key);
+        cr_assert_not_null(row, "%s: no row at t = 30", names[i]);
+        row += strlen(key);
+        const int len = stats_row(x[i], n, pct, np, want, sizeof want);
+        cr_expect(strncmp(row, want, (size_t)len) == 0, "%s, t = 30, %d samples:\n  command %.*s\n  here    %s", names[i], n,
+                  (int)strcspn(row, "\n") + 1, row, want);
+    }
+    free(fin);
+    free(stats);
+    return n;
+}
+
+/* The percentiles of small ensembles and of percentiles that share order statistics (n = 2: every
+ * percentile lies between ranks 0 and 1; 50 and 50.01 of 200 between 99 and 100; 0, 0.1 and 0.2 of
+ * 300) and of values with ties (a list of three), on one thread with chunks of 7 samples and on two
+ * with one chunk: those of a sort of the values. */
+Test(ensemble, percentiles_are_those_of_the_sorted_values, .init = workdir_make, .fini = workdir_remove)
+{
+    static const char *const pi_uniform = "pi = [{ dist = \"uniform\", lo = \"-0.05\", hi = \"0.05\" }, {}, {}]\n",
+                             *const pi_list = "pi = [{ dist = \"list\", values = [\"-0.05\", \"0\", \"0.05\"] }, {}, {}]\n";
+    static const struct {
+        long samples;
+        const char *pi;
+        int np;
+        double pct[16]; /* (statistics.percentiles: at most 16) */
+    } cases[] = {
+        {1, NULL, 3, {5, 50, 95}},
+        {2, NULL, 3, {5, 50, 95}},
+        {3, NULL, 3, {5, 50, 95}},
+        {200, NULL, 2, {50, 50.01}},
+        {300, NULL, 10, {0, 0.1, 0.2, 25, 33.3, 33.4, 50, 66.7, 99.9, 100}},
+        {257, pi_list, 5, {10, 10.1, 50, 90, 100}},
+    };
+    for (size_t t = 0; t < sizeof cases / sizeof cases[0]; ++t) {
+        char extra[2048];
+        int len = snprintf(extra, sizeof extra,
+                           "[vary]\n%sinertia = [{ dist = \"normal\", relative = true, sd = \"0.01\", lo = \"-0.03\", hi = "
+                           "\"0.03\" }, {}, {}]\n[run]\nevery = 240\n[statistics]\npercentiles = [",
+                           cases[t].pi ? cases[t].pi : pi_uniform);
+        for (int p = 0; p < cases[t].np; ++p)
+            len += snprintf(extra + len, sizeof extra - (size_t)len, "%s%.17g", p ? ", " : "", cases[t].pct[p]);
+        snprintf(extra + len, sizeof extra - (size_t)len, "]\n");
+        ensemble_file("p.toml", cases[t].samples, extra);
+        char in[PROC_PATH_LEN];
+        workdir_path(in, "p.toml");
+        static const char *const threads[] = {"1", "2"}, *const chunks[] = {"7", "4096"};
+        for (int r = 0; r < 2; ++r) {
+            char dir[PROC_PATH_LEN], name[32];
+            snprintf(name, sizeof name, "p%zu-%d", t, r);
+            workdir_path(dir, name);
+            struct proc_output o = sok3("ensemble", in, "--out", dir, "--threads", threads[r], "--chunk", chunks[r], NULL);
+            cr_assert_eq(o.status, 0, "case %zu: %s", t, o.err);
+            proc_output_free(&o);
+            cr_expect_eq(final_statistics_are_those_of_final_csv(dir, cases[t].pct, cases[t].np), cases[t].samples,
+                         "case %zu: samples failed", t);
+        }
+    }
+}
+
+/* ---- drifts without a reference ---- */
+
+/* A sample whose dH (dK) is asked for while its H(0) (K(0)) is 0 fails, counted by the first of the
+ * two in statistics.quantities (docs/scene-format.md, "Samples": statuses 6 and 7), and the
+ * statistics are those of the other samples (states.csv here), with no NaN; one whose drifts are not
+ * asked for runs. paper_s4 with Pi0 = 0 (base.toml here) and Pi0, eps3 from lists: among the
+ * samples Pi0 = 0 (H(0) = K(0) = 0), (0, 1, 2) (K(0) = 0: k2 = -4, k3 = 1) and (1, 0, 1) with
+ * eps3 = 7/2 (H(0) = 0: 1/s1 = 1, 1/s3 = -1, whatever I2); I2 and q0 spread. */
+Test(ensemble, a_drift_without_its_reference_fails_the_sample_by_its_reason, .init = workdir_make, .fini = workdir_remove)
+{
+    char path[PROC_PATH_LEN], base[PROC_PATH_LEN], text[8192];
+    snprintf(path, sizeof path, "%s/scenes/paper_s4.toml", SOK3_SOURCE_DIR);
+    char *scene = read_text(path), *pi = strstr(scene, "pi = [\"0\", \"2*cos(3/10)\", \"2*sin(3/10)\"]");
+    cr_assert_not_null(pi);
+    workdir_path(base, "base.toml");
+    snprintf(text, sizeof text, "%.*spi = [\"0\", \"0\", \"0\"]%s", (int)(pi - scene), scene, strchr(pi, '\n'));
+    write_text(base, text);
+    free(scene);
+    static const struct {
+        const char *quantities, *run;
+        int dh, dk; /* the quantities' order of dH and dK (-1: not asked for) */
+    } cases[] = {{NULL, "", 4, 5}, /* Lewis-Simo's lanes, the exact flow's, Munthe-Kaas's samples one by one */
+                 {"[\"dK\", \"pi2\", \"dH\"]", "dynamics = \"exact_flow\"\nattitude = \"magnus4\"\n", 2, 0},
+                 {NULL, "dynamics = \"munthe_kaas\"\nattitude = \"hairer\"\n", 4, 5},
+                 {"[\"pi1\", \"pi2\", \"pi3\", \"angle\"]", "", -1, -1}};
+    for (int v = 0; v < 4; ++v) {
+        char file[16], in[PROC_PATH_LEN], name[16], dir[PROC_PATH_LEN];
+        snprintf(text, sizeof text,
+                 "name = \"drifts\"\nbase = \"%s\"\nsamples = 300\nseed = 3\n[vary]\n"
+                 "pi = [{ dist = \"list\", values = [\"0\", \"1\"] }, { dist = \"list\", values = [\"0\", \"1\"] },\n"
+                 "      { dist = \"list\", values = [\"0\", \"1\", \"2\"] }]\n"
+                 "gains = [{}, {}, { dist = \"list\", values = [\"0\", \"-3/2\"] }]\n"
+                 "inertia = [{}, { dist = \"normal\", relative = true, sd = \"0.01\", lo = \"-0.03\", hi = \"0.03\" }, {}]\n"
+                 "attitude = [{ dist = \"uniform\", lo = \"-0.1\", hi = \"0.1\" }, {}, {}, {}]\n"
+                 "[run]\n%severy = 240\n[statistics]\n%s%s%s[output]\nsamples = true\n",
+                 base, cases[v].run, cases[v].quantities ? "quantities = " : "", cases[v].quantities ? cases[v].quantities : "",
+                 cases[v].quantities ? "\n" : "");
+        snprintf(file, sizeof file, "z%d.toml", v);
+        snprintf(name, sizeof name, "z%d", v);
+        workdir_path(in, file);
+        write_text(in, text);
+        run_ok(file, name, "2");
+        workdir_path(dir, name);
+        /* each sample's status from its H(0) and K(0), computed here */
+        char *samples = out_file(dir, "samples.csv"), *stats = out_file(dir, "statistics.csv");
+        int ok[300], count[8] = {0};
+        const char *line = strchr(samples, '\n') + 1;
+        for (int k = 0; k < 300; ++k, line = strchr(line, '\n') + 1) {
+            long idx;
+            int status;
+            double p[13];
+            cr_assert_eq(sscanf(line, "%ld,%d,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la,%la", &idx, &status, p, p + 1,
+                                p + 2, p + 3, p + 4, p + 5, p + 6, p + 7, p + 8, p + 9, p + 10, p + 11, p + 12),
+                         15, "%.80s", line);
+            double par[SOK3_PARAMETRIC_NPAR];
+            sok3_system sys;
+            cr_assert_eq(sok3_system_bind(&sys, &sok3_parametric, p, p + 3, par, SOK3_PARAMETRIC_NPAR), SOK3_OK);
+            const int h0 = cases[v].dh >= 0 && sys.model->energy(sys.par, p + 6) == 0,
+                      k0 = cases[v].dk >= 0 && sys.model->casimir(sys.par, p + 6) == 0;
+            const int want = h0 && (!k0 || cases[v].dh < cases[v].dk) ? 6 : k0 ? 7 : 0;
+            cr_assert_eq(status, want, "case %d, sample %d: status %d, H(0) = 0: %d, K(0) = 0: %d", v, k, status, h0, k0);
+            ok[k] = status == 0;
+            ++count[want];
+        }
+        char want[1024] = "reason,count\n", *fails = out_file(dir, "failures.csv");
+        static const char *const reason[2] = {"quantity: dH undefined, H(0) = 0", "quantity: dK undefined, K(0) = 0"};
+        for (int w = 6; w < 8; ++w)
+            if (count[w]) snprintf(want + strlen(want), sizeof want - strlen(want), "\"%s\",%d\n", reason[w - 6], count[w]);
+        cr_expect_str_eq(fails, want, "case %d", v);
+        if (cases[v].dh >= 0)
+            cr_expect(count[6] > 0 && count[7] > 0 && count[0] > 0, "case %d: %d, %d, %d", v, count[0], count[6], count[7]);
+        cr_log_info("case %d: %d succeeded, %d dH, %d dK", v, count[0], count[6], count[7]);
+        free(fails);
+        /* the statistics: those of the samples that succeeded, from their values in states.csv */
+        char *states = out_file(dir, "states.csv"), names[NQ][16];
+        int nq = 0;
+        for (const char *c = strchr(strchr(states, ',') + 1, ','); c && c < strchr(states, '\n'); c = strchr(c + 1, ','), ++nq)
+            snprintf(names[nq], sizeof names[nq], "%.*s", (int)strcspn(c + 1, ",\n"), c + 1);
+        static double x[2][NQ][300];
+        int n = 0;
+        for (const char *r = strchr(states, '\n') + 1; *r; r = strchr(r, '\n') + 1) {
+            char *end;
+            const long k = strtol(r, &end, 10);
+            cr_assert(k >= 0 && k < 300 && ok[k], "states.csv: sample %ld", k);
+            const double t = strtod(end + 1, &end);
+            cr_assert(t == 0 || t == 30);
+            for (int i = 0; i < nq; ++i) x[t == 30][i][n] = strtod(end + 1, &end);
+            n += t == 30;
+        }
+        cr_expect_eq(n, count[0]);
+        static const double pct[] = {5, 50, 95};
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < nq; ++i) {
+                char key[128], row[1024];
+                snprintf(key, sizeof key, "\n%s,%s,", j ? "30" : "0", names[i]);
+                const char *at = strstr(stats, key);
+                cr_assert_not_null(at, "%s", key + 1);
+                at += strlen(key);
+                const int len = stats_row(x[j][i], n, pct, 3, row, sizeof row);
+                cr_expect(strncmp(at, row, (size_t)len) == 0, "case %d, %s:\n  command %.*s\n  here    %s", v, key + 1,
+                          (int)strcspn(at, "\n") + 1, at, row);
+            }
+        cr_expect_null(strstr(stats, "nan"), "case %d: %s", v, stats);
+        free(states);
+        free(samples);
+        free(stats);
+    }
 }
 
 /* Bodies outside the domain are counted by reason, not dropped: a 40 % spread of I2 breaks the
@@ -545,7 +758,7 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
             FILE *f = fopen(chunk, "r+b");
             cr_assert_not_null(f);
             cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
-            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 2" -> "sok3 chunk 1" */
+            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 3" -> "sok3 chunk 1" */
             cr_assert_eq(fclose(f), 0);
         }
         struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", kind == 2 ? "40" : "50", NULL);
@@ -561,7 +774,7 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
         else
             snprintf(want, sizeof want,
                      "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk 1\", this one writes "
-                     "\"sok3 chunk 2\"): remove the checkpoint folder to start again\n",
+                     "\"sok3 chunk 3\"): remove the checkpoint folder to start again\n",
                      chunk);
         cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
         snprintf(stats, sizeof stats, "%s/statistics.csv", dir);

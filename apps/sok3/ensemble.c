@@ -12,7 +12,8 @@
  * ensemble's stepper and attitude method, eight samples a group on the vector lanes (run_group:
  * the exact flow's and Lewis-Simo's batches; each lane the bits of sok3_trajectory_attitude, or
  * sok3_trajectory, on its sample), the quantities at t = 0 and every `every` steps. A sample whose body lies outside the domain, or
- * whose step fails, is counted by its reason and left out of the statistics.
+ * whose dH or dK asked for is undefined (H(0) = 0, K(0) = 0: qsink_defined), or whose step fails, is
+ * counted by its reason and left out of the statistics.
  *
  * Statistics, per output time and quantity, over the samples that succeeded (the same bits for any
  * number of threads, ranks or chunks): n, the mean and the standard deviation (from exact sums,
@@ -54,11 +55,11 @@
 #include "sok3_parametric.h"
 
 /* The reasons a sample fails before it is integrated (the steps' own codes follow: sok3_strerror). */
-enum { WHY_OK, WHY_ORDER, WHY_TRIANGLE, WHY_UNIT_GAIN, WHY_DRAW, WHY_QUATERNION, WHY_STEP0 };
+enum { WHY_OK, WHY_ORDER, WHY_TRIANGLE, WHY_UNIT_GAIN, WHY_DRAW, WHY_QUATERNION, WHY_DH0, WHY_DK0, WHY_STEP0 };
 static const char *const why_text[WHY_STEP0] = {
     "", "body: not I1 > I2 > I3 > 0", "body: triangle inequality I2 + I3 >= I1 violated",
     "gains: some eps_i = 1 (H undefined)", "draw: no truncated normal in [lo, hi] after 128 pairs",
-    "attitude: the quaternion drawn is zero"};
+    "attitude: the quaternion drawn is zero", "quantity: dH undefined, H(0) = 0", "quantity: dK undefined, K(0) = 0"};
 
 
 /* ---- the samples ---- */
@@ -177,6 +178,18 @@ static qsink qsink_make(const ensemble *e, double *vals, size_t ld, double h0, d
     return q;
 }
 
+/* WHY_OK, or why a drift asked for has no value: with H(0) = 0 (K(0) = 0) dH = H/H(0) - 1 (dK) is
+ * 0/0 at t = 0 and +-inf or NaN after, which would make the statistics NaN; such a sample is
+ * counted by the first of them asked for, not integrated. */
+static int qsink_defined(const qsink *s)
+{
+    for (int i = 0; i < s->e->nq; ++i) {
+        if (s->e->q[i] == Q_DH && s->h0 == 0) return WHY_DH0;
+        if (s->e->q[i] == Q_DK && s->k0 == 0) return WHY_DK0;
+    }
+    return WHY_OK;
+}
+
 /* The quantities of one row into v (e->nq of them): Pi, the attitude error angle to the target
  * (given: sok3_quat_angle, or its batch over the lanes), and the drifts of H and K. */
 static void qsink_values(const qsink *s, const double pi[3], double angle, double energy, double casimir, double *v)
@@ -225,6 +238,7 @@ static int run_sample(const ensemble *e, uint64_t k, sample *s, double *vals, si
     if (sok3_system_bind(&sys, &sok3_parametric, s->inertia, s->gains, par, SOK3_PARAMETRIC_NPAR) != SOK3_OK)
         return WHY_ORDER; /* not reached: draw_sample checked the domain */
     qsink q = qsink_make(e, vals, ld, sys.model->energy(sys.par, s->pi0), sys.model->casimir(sys.par, s->pi0));
+    if ((why = qsink_defined(&q))) return why;
     const sok3_sink sink = {qsink_write, &q};
     sok3_workspace w;
     sok3_workspace_init(&w);
@@ -344,6 +358,10 @@ static void run_group(const ensemble *e, uint64_t k0, int n, int *st, double *va
         memcpy(q0[l], s[l].q0, sizeof q0[l]);
         q[l] = qsink_make(e, vals + (size_t)j * sj, ld, sys[l].model->energy(sys[l].par, s[l].pi0),
                           sys[l].model->casimir(sys[l].par, s[l].pi0));
+        if ((st[j] = qsink_defined(&q[l]))) {
+            --lanes;
+            continue;
+        }
         lane[l] = j;
     }
     if (!lanes) return;
@@ -458,7 +476,7 @@ typedef struct held {
 static int chunk_values(const char *cp, long long c, long long n, size_t o0, size_t ncols, double *to);
 
 /* A part of a column's keys: its local keys at key[off .. off + cnt), `below` keys (over all
- * ranks) less than its keys, the wanted ranks i0 .. i1 - 1 among the column's; lo, hi its least and
+ * ranks) less than its keys, the wanted ranks rank[i0 .. i1) (wanted_ranks); lo, hi its least and
  * largest (reduced), shift the lowest bit its histogram counts. */
 typedef struct sel_part {
     long long below;
@@ -471,9 +489,33 @@ typedef struct sel_col {
     uint64_t *key[2]; /* the parts' keys, this round's in key[cur] */
     int cur, nparts;
     sel_part part[SEL_PARTS];
-    long long rank[SEL_PARTS];
-    uint64_t got[SEL_PARTS];
+    uint64_t got[SEL_PARTS]; /* the keys of the wanted ranks (wanted_ranks) */
 } sel_col;
+
+/* The order statistics the percentiles need among n values: percentile p lies between ranks
+ * floor((n - 1) p / 100) and the next (the same at n - 1). Two percentiles may share ranks, and one's
+ * upper rank be the next one's lower (n = 2: every percentile wants ranks 0 and 1), while the bucket
+ * walk of stats_group takes the ranks of a part in increasing order: so each rank once, increasing,
+ * in rank[0 .. count) (returned), and percentile p's two at rank[at[2 p]] and rank[at[2 p + 1]]. */
+static int wanted_ranks(const ensemble *e, long long n, long long *rank, int *at)
+{
+    long long want[2 * MAXPCT];
+    for (int p = 0; p < e->np; ++p) {
+        const long long k = (long long)floor((double)(n - 1) * e->pct[p] / 100);
+        want[2 * p] = k, want[2 * p + 1] = k + 1 < n ? k + 1 : k;
+    }
+    int m = 0;
+    for (int j = 0; j < 2 * e->np; ++j) { /* by insertion (at most 2 MAXPCT ranks) */
+        int i = 0;
+        while (i < m && rank[i] < want[j]) ++i;
+        if (i < m && rank[i] == want[j]) continue;
+        memmove(rank + i + 1, rank + i, (size_t)(m - i) * sizeof *rank);
+        rank[i] = want[j], ++m;
+    }
+    for (int j = 0; j < 2 * e->np; ++j)
+        for (at[j] = 0; rank[at[j]] != want[j];) ++at[j];
+    return m;
+}
 
 /* Where the row of statistics of offset o (output j, quantity i at o = j nq + i) starts: row
  * i nout + j, quantity by quantity as statistics.csv has them. */
@@ -526,6 +568,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
     const int nw = 2 * e->np;
     const long long nchunks = (e->samples + g->chunk - 1) / g->chunk;
     sel_col col[SEL_MAXG];
+    long long rank[SEL_PARTS]; /* the ranks wanted, in every column */
+    int at[SEL_PARTS];
+    const int nr = wanted_ranks(e, n, rank, at);
     uint64_t lo[SEL_MAXG * SEL_PARTS], hi[SEL_MAXG * SEL_PARTS];
     /* the held chunks' values of each column, in chunk order, into x (one stream read and one
      * written a column: the columns of a chunk are a power of two of bytes apart, side by side they
@@ -574,12 +619,8 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         uint64_t *key = (uint64_t *)(void *)(x + (size_t)b * (size_t)nloc); /* (the doubles' memory, now keys) */
         sel_col *sc = &col[b];
         sc->key[0] = key, sc->key[1] = buf + (size_t)b * (size_t)nloc, sc->cur = 0;
-        for (int p = 0; p < e->np; ++p) {
-            const long long k = (long long)floor((double)(n - 1) * e->pct[p] / 100);
-            sc->rank[2 * p] = k, sc->rank[2 * p + 1] = k + 1 < n ? k + 1 : k;
-        }
-        sc->nparts = nw ? 1 : 0;
-        sc->part[0] = (sel_part){0, 0, nloc, 0, nw, 0, 0, 0};
+        sc->nparts = nr ? 1 : 0;
+        sc->part[0] = (sel_part){0, 0, nloc, 0, nr, 0, 0, 0};
     }
     par_sum_sums(sums, ng);
     par_minmax_u64(lo, hi, ng);
@@ -669,9 +710,9 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
                 const int base = nn;
                 long long below = pt->below;
                 for (int bkt = 0, i = pt->i0; bkt < SEL_N && i < pt->i1; below += (long long)gh[bkt++]) {
-                    if (sc->rank[i] >= below + (long long)gh[bkt]) continue;
+                    if (rank[i] >= below + (long long)gh[bkt]) continue;
                     sel_part np = {below, off, 0, i, i, 0, 0, 0};
-                    while (i < pt->i1 && sc->rank[i] < below + (long long)gh[bkt]) ++i;
+                    while (i < pt->i1 && rank[i] < below + (long long)gh[bkt]) ++i;
                     np.i1 = i;
                     off += (long)mh[bkt];
                     next[nn] = np;
@@ -699,7 +740,7 @@ static int stats_group(const ensemble *e, const par_geom *g, const held *h, size
         double *row = st + stat_row(e, nout, o0 + (size_t)b);
         for (int p = 0; p < e->np; ++p) {
             const double hh = (double)(n - 1) * e->pct[p] / 100;
-            const double a = dval(col[b].got[2 * p]), c = dval(col[b].got[2 * p + 1]);
+            const double a = dval(col[b].got[at[2 * p]]), c = dval(col[b].got[at[2 * p + 1]]);
             row[3 + p] = a + (hh - floor(hh)) * (c - a);
         }
     }
@@ -800,8 +841,8 @@ static int write_statistics(const ensemble *e, const double *st, long long nok, 
         const int i = (int)(r / nout);
         const long j = r % nout;
         fprintf(f, "%.17g,%s,%lld", (double)(j * e->every) * e->base.dt, quantity_names[e->q[i]], nok);
-        for (int c = 0; c < ncol; ++c)
-            if (nok) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
+        for (int c = 0; c < ncol; ++c) /* none of a statistic of no sample, nor the sd of one (0/0) */
+            if (nok > (c == 1)) fprintf(f, ",%.17g", st[(size_t)r * (size_t)ncol + (size_t)c]);
             else fputc(',', f);
         fputc('\n', f);
     }
@@ -1719,9 +1760,10 @@ static int checkpoint_open(const char *cp, const char *text)
 
 /* A chunk file: CHUNK_MAGIC, its index, samples, outputs, quantities, then the statuses and the
  * values in the machine's binary form and their order in memory (geom_at; "sok3 chunk 1" had them
- * sample by sample), so a checkpoint resumes on the machine (and the version of sok3) that wrote
- * it. */
-#define CHUNK_MAGIC "sok3 chunk 2"
+ * sample by sample; "sok3 chunk 2" had no WHY_DH0 and WHY_DK0: its step failures' codes were 2
+ * less, and its samples of H(0) = 0 or K(0) = 0 succeeded, with NaN drifts), so a checkpoint resumes
+ * on the machine (and the version of sok3) that wrote it. */
+#define CHUNK_MAGIC "sok3 chunk 3"
 
 typedef struct chunk_head {
     char magic[16];
