@@ -29,7 +29,7 @@ target_compile_options(sok3_fuzz_ensemble PRIVATE ${SOK3_C_FLAGS})
 # built without coverage), so that libFuzzer sees the TOML parser's branches too.
 set(gen ${PROJECT_SOURCE_DIR}/generator)
 add_library(sok3_fuzz_scene STATIC ${gen}/scene.cpp ${gen}/escape.cpp ${gen}/resolve.cpp)
-target_include_directories(sok3_fuzz_scene PUBLIC ${gen} ${FUZZ_TOML_INCLUDE_DIRS})
+target_include_directories(sok3_fuzz_scene PUBLIC ${gen} ${FUZZ_TOML_INCLUDE_DIRS} PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3)  # scene_limits.h
 target_compile_definitions(sok3_fuzz_scene PRIVATE TOML_HEADER_ONLY=1)
 target_link_libraries(sok3_fuzz_scene PUBLIC PkgConfig::FUZZ_GINAC sok3_fuzz_runtime)  # sok3/methods.def
 target_compile_options(sok3_fuzz_scene PRIVATE ${SOK3_CXX_FLAGS})

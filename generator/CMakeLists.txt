@@ -4,6 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln tomlplusplus)
 add_library(sok3gen_lib STATIC escape.cpp scene.cpp resolve.cpp derive.cpp exact.cpp certify.cpp canon.cpp cprint.cpp audit.cpp emit.cpp)
 target_include_directories(sok3gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/runtime/include)  # sok3/methods.def
+target_include_directories(sok3gen_lib PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3)  # scene_limits.h
 target_link_libraries(sok3gen_lib PUBLIC PkgConfig::GINAC)
 target_compile_options(sok3gen_lib PRIVATE ${SOK3_CXX_FLAGS})
 add_executable(sok3gen main.cpp)

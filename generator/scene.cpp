@@ -7,6 +7,7 @@
 #include "digits.hpp"
 #include "escape.hpp"
 #include "scene.hpp"
+#include "scene_limits.h" /* apps/sok3: the bounds the resolved texts' reader applies too */
 
 #include <cln/integer.h>
 #include <toml++/toml.h>
@@ -40,7 +41,9 @@ const std::vector<std::string> attitude_names = {
 #include "sok3/methods.def"
 #undef SOK3_ATTITUDE_METHOD
 };
-const std::vector<std::string> precision_names = {"double", "long_double", "float128"};
+#define SOK3_NAME_(name) #name,
+const std::vector<std::string> precision_names = {SOK3_PRECISIONS(SOK3_NAME_)};
+#undef SOK3_NAME_
 
 namespace {
 
@@ -84,8 +87,8 @@ bool is_ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 // The longest description, in bytes, and the longest name and model (docs/scene-format.md).
-constexpr std::size_t k_max_description = 511;
-constexpr std::size_t k_max_identifier = 127;
+constexpr std::size_t k_max_description = SOK3_MAX_DESCRIPTION;
+constexpr std::size_t k_max_identifier = SOK3_MAX_IDENTIFIER;
 
 // Bounds on one value (docs/scene-format.md, "Limits"), so that no scene can make the reader
 // recurse without bound (GiNaC's parser recurses once per parenthesis and per sign after an
@@ -905,6 +908,31 @@ toml::table parse_toml(const std::string &path, const std::string &text)
     }
 }
 
+// A name (a scene's name and model, an ensemble's name): a string, a C identifier of at most
+// SOK3_MAX_IDENTIFIER characters (the resolved texts' reader holds that many: apps/sok3/resolved.h;
+// found by fuzz_scene's round trip), and, for a scene's, not the parametric model's.
+std::string identifier(const reader &r, const toml::node &n, const char *key, bool scene)
+{
+    if (!n.is_string()) r.fail(key, "expected a string");
+    const std::string v = n.as_string()->get();
+    if (!is_c_identifier(v)) r.fail(key, quote(v) + " is not a C identifier");
+    if (v.size() > k_max_identifier) r.fail(key, "longer than " + std::to_string(k_max_identifier) + " characters");
+    if (scene && v == SOK3_RESERVED_MODEL) r.fail(key, quote(v) + " is reserved for the parametric model");
+    return v;
+}
+
+// A description: a string without NUL (a C string literal ends there, so the descriptor could not
+// carry the text) of at most SOK3_MAX_DESCRIPTION bytes (the resolved scene holds that many).
+std::string description(const reader &r, const toml::node &n)
+{
+    if (!n.is_string()) r.fail("description", "expected a string");
+    const std::string v = n.as_string()->get();
+    if (v.find('\0') != std::string::npos)
+        r.fail("description", "contains a NUL character (\\u0000), which a C string cannot hold");
+    if (v.size() > k_max_description) r.fail("description", "longer than " + std::to_string(k_max_description) + " bytes");
+    return v;
+}
+
 }  // namespace
 
 scene parse_scene(const std::string &path, std::string text)
@@ -921,34 +949,10 @@ scene parse_scene(const std::string &path, std::string text)
     {
         const toml::node *n = root.get("name");
         if (n == nullptr) r.fail("name", "missing required key");
-        if (!n->is_string()) r.fail("name", "expected a string");
-        s.name = n->as_string()->get();
-        if (!is_c_identifier(s.name)) r.fail("name", quote(s.name) + " is not a C identifier");
-        // the resolved scene's reader holds 127 (apps/sok3/resolved.h; found by fuzz_scene's round trip)
-        if (s.name.size() > k_max_identifier) r.fail("name", "longer than " + std::to_string(k_max_identifier) + " characters");
-        if (s.name == "parametric")
-            r.fail("name", quote(s.name) + " is reserved for the parametric model");
+        s.name = identifier(r, *n, "name", true);
         s.model = s.name;
-        if (const toml::node *m = root.get("model")) {
-            if (!m->is_string()) r.fail("model", "expected a string");
-            s.model = m->as_string()->get();
-            if (!is_c_identifier(s.model)) r.fail("model", quote(s.model) + " is not a C identifier");
-            if (s.model.size() > k_max_identifier)
-                r.fail("model", "longer than " + std::to_string(k_max_identifier) + " characters");
-            if (s.model == "parametric")
-                r.fail("model", quote(s.model) + " is reserved for the parametric model");
-        }
-        const toml::node *d = root.get("description");
-        if (d != nullptr) {
-            if (!d->is_string()) r.fail("description", "expected a string");
-            s.description = d->as_string()->get();
-            // A C string literal ends at NUL, so the descriptor could not carry the text; the
-            // resolved scene holds 511 bytes (apps/sok3/resolved.h).
-            if (s.description.find('\0') != std::string::npos)
-                r.fail("description", "contains a NUL character (\\u0000), which a C string cannot hold");
-            if (s.description.size() > k_max_description)
-                r.fail("description", "longer than " + std::to_string(k_max_description) + " bytes");
-        }
+        if (const toml::node *m = root.get("model")) s.model = identifier(r, *m, "model", true);
+        if (const toml::node *d = root.get("description")) s.description = description(r, *d);
     }
 
     // body
@@ -1008,7 +1012,7 @@ scene parse_scene(const std::string &path, std::string text)
                 norm = GiNaC::sqrt(GiNaC::abs(v)).to_double();
             }
             // A quaternion typed with ~16 digits is accepted and made exactly unit below.
-            if (!(std::fabs(norm - 1) <= 1e-12)) {
+            if (!(std::fabs(norm - 1) <= SOK3_UNIT_TOLERANCE)) {
                 char buf[64];
                 std::snprintf(buf, sizeof buf, "%.17g", norm);
                 r.fail("initial.attitude", std::string("require a unit quaternion, got norm ") + buf);
@@ -1041,7 +1045,9 @@ scene parse_scene(const std::string &path, std::string text)
 
 // ---- the ensemble file ----
 
-const std::vector<std::string> ensemble_quantities = {"pi1", "pi2", "pi3", "angle", "dH", "dK"};
+#define SOK3_NAME_(name, NAME) #name,
+const std::vector<std::string> ensemble_quantities = {SOK3_QUANTITIES(SOK3_NAME_)};
+#undef SOK3_NAME_
 
 namespace {
 
@@ -1130,7 +1136,8 @@ distribution component(const reader &r, const toml::node &n, const std::string &
         refuse("values");
     } else if (d.kind == "list") {
         const toml::array *a = need("values").as_array();
-        if (a == nullptr || a->empty() || a->size() > 1000) r.fail(key + ".values", "expected an array of 1 to 1000 values");
+        if (a == nullptr || a->empty() || a->size() > SOK3_MAX_LIST)
+            r.fail(key + ".values", "expected an array of 1 to " + std::to_string(SOK3_MAX_LIST) + " values");
         for (std::size_t i = 0; i < a->size(); ++i) d.values.push_back(r.value(*a->get(i), key + ".values[" + std::to_string(i) + "]"));
         refuse("lo"), refuse("hi"), refuse("sd");
     } else {
@@ -1174,16 +1181,8 @@ ensemble load_ensemble(const std::string &path)
     {
         const toml::node *n = root.get("name");
         if (n == nullptr) r.fail("name", "missing required key");
-        if (!n->is_string() || !is_c_identifier(n->as_string()->get())) r.fail("name", "expected a C identifier");
-        e.name = n->as_string()->get();
-        if (const toml::node *d = root.get("description")) {
-            if (!d->is_string()) r.fail("description", "expected a string");
-            e.description = d->as_string()->get();
-            if (e.description.find('\0') != std::string::npos)
-                r.fail("description", "contains a NUL character (\\u0000), which a C string cannot hold");
-            if (e.description.size() > k_max_description)
-                r.fail("description", "longer than " + std::to_string(k_max_description) + " bytes");
-        }
+        e.name = identifier(r, *n, "name", false);  // (the output folder's: not reserved)
+        if (const toml::node *d = root.get("description")) e.description = description(r, *d);
     }
     {
         const toml::node *b = root.get("base");
@@ -1197,7 +1196,7 @@ ensemble load_ensemble(const std::string &path)
     {
         const toml::node *n = root.get("samples");
         if (n == nullptr) r.fail("samples", "missing required key");
-        e.samples = integer(r, *n, "samples", 1, k_max_samples);
+        e.samples = integer(r, *n, "samples", 1, SOK3_MAX_SAMPLES);
     }
     if (const toml::node *s = root.get("seed")) e.seed = integer(r, *s, "seed", 0, LLONG_MAX);
     const toml::table *vary = r.section(root, "vary");
@@ -1253,7 +1252,8 @@ ensemble load_ensemble(const std::string &path)
     }
     if (const toml::node *p = st ? st->get("percentiles") : nullptr) {
         const toml::array *a = p->as_array();
-        if (a == nullptr || a->size() > 16) r.fail("statistics.percentiles", "expected an array of at most 16 values");
+        if (a == nullptr || a->size() > SOK3_MAX_PERCENTILES)
+            r.fail("statistics.percentiles", "expected an array of at most " + std::to_string(SOK3_MAX_PERCENTILES) + " values");
         for (std::size_t i = 0; i < a->size(); ++i) {
             const std::string k = "statistics.percentiles[" + std::to_string(i) + "]";
             const ex v = r.value(*a->get(i), k);

@@ -63,7 +63,7 @@ struct distribution {
 struct ensemble {
     std::string path, text, name, description;
     scene base;                     // read from `base`, a path relative to the ensemble file
-    long long samples = 0;          // 1 .. k_max_samples
+    long long samples = 0;          // 1 .. SOK3_MAX_SAMPLES (apps/sok3/scene_limits.h)
     long long seed = 0;             // >= 0
     distribution inertia[3], gains[3], pi0[3], attitude0[4];
     std::string dynamics;           // one of dynamics_names (default: the base scene's first)
@@ -80,7 +80,6 @@ struct ensemble {
 // The quantities an ensemble may ask statistics of: pi1, pi2, pi3, angle (to the target, needs an
 // attitude method), dH, dK (H/H0 - 1, K/K0 - 1 of each sample).
 extern const std::vector<std::string> ensemble_quantities;
-constexpr long long k_max_samples = 1000000000LL;
 
 // Whether the file at path is an ensemble file (a TOML table with a top-level `base` key); false
 // for anything else (load_scene then reports what is wrong with it).
