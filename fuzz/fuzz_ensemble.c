@@ -32,12 +32,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     if (e.samples < 1 || e.every < 1 || e.steps < 1 || e.steps % e.every || e.seed < 0 || !e.dyn) abort();
     if (e.nq < 1 || e.nq > NQ || e.np < 0 || e.np > MAXPCT) abort();
-    for (int i = 0; i < e.nq; ++i)
-        if (e.q[i] < 0 || e.q[i] >= NQ) abort();
+    /* the output folder's name (out/ensemble/NAME: no '/', no "..") and a figure per quantity */
+    char name[sizeof e.name];
+    if (resolved_identifier(e.name, 0, name)) abort();
+    for (int i = 0; i < e.nq; ++i) {
+        if (e.q[i] < 0 || e.q[i] >= NQ || (e.q[i] == Q_ANGLE && !e.am)) abort();
+        for (int j = 0; j < i; ++j)
+            if (e.q[j] == e.q[i]) abort();
+    }
     for (int i = 0; i < e.np; ++i)
-        if (!(e.pct[i] >= 0 && e.pct[i] <= 100)) abort();
-    for (int i = 0; i < 4; ++i)
+        if (!(e.pct[i] >= 0 && e.pct[i] <= 100) || (i && !(e.pct[i] > e.pct[i - 1]))) abort();
+    int zero = 1;
+    for (int i = 0; i < 4; ++i) {
         if (!isfinite(e.target[i])) abort();
+        zero = zero && e.target[i] == 0;
+    }
+    if (zero || e.samples > SOK3_MAX_SAMPLES) abort();
+    if (resolved_body(e.base.inertia) || resolved_unit_gain(e.base.gains)) abort();
     for (int c = 0; c < NCOMP; ++c) {
         const dist *d = &e.comp[c];
         if (d->kind < 0 || d->kind > 3) abort();

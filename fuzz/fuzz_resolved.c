@@ -39,6 +39,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         for (int i = 0; i < 4; ++i)
             for (int j = 0; j < n[i]; ++j)
                 if (!isfinite(v[i][j])) abort();
+        /* a name that is a path component, a body and gains the parametric model binds, a unit q */
+        char name[sizeof rs.name];
+        if (resolved_identifier(rs.name, 1, name) || resolved_identifier(rs.model, 1, name)) abort();
+        if (resolved_body(rs.inertia) || resolved_unit_gain(rs.gains)) abort();
+        const double *q = rs.attitude0;
+        if (!(fabs(sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1) <= SOK3_UNIT_TOLERANCE)) abort();
     }
     free(text);
     return 0;

@@ -46,9 +46,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check_refusal(e);
         return 0;
     }
-    // Every scene sok3gen resolves, `sok3 run` reads.
+    // Every scene sok3gen resolves, `sok3 run` reads, unless a rule its exact values met fails once
+    // they are rounded to double (I1 = I2 + 1e-20: the reader says "(in double)").
     resolved_scene rs;
     char message[1024];
-    if (resolved_scene_parse(text.c_str(), "fuzz.resolved", &rs, message, sizeof message) != 0) std::abort();
+    if (resolved_scene_parse(text.c_str(), "fuzz.resolved", &rs, message, sizeof message) != 0 &&
+        std::strstr(message, "(in double)") == nullptr)
+        std::abort();
     return 0;
 }

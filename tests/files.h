@@ -1,5 +1,5 @@
 /* Whole-file reading and writing for the tests that run the kit's programs (test_cli,
- * test_paper, test_scene_errors). Failures are test failures. */
+ * test_paper, test_scene_errors, test_ensemble), and a text edited. Failures are test failures. */
 #ifndef SOK3_TESTS_FILES_H
 #define SOK3_TESTS_FILES_H
 
@@ -44,5 +44,29 @@ static inline char *read_bytes(const char *path, size_t *n)
 }
 
 static inline char *read_text(const char *path) { return read_bytes(path, NULL); }
+
+/* src with every occurrence of `from` replaced by `to` (which must occur). */
+static inline char *replace(const char *src, const char *from, const char *to)
+{
+    cr_assert_not_null(strstr(src, from), "\"%s\" not in the text", from);
+    size_t cap = strlen(src) * 2 + strlen(to) * 8 + 1, len = 0;
+    char *out = malloc(cap);
+    cr_assert_not_null(out);
+    for (const char *p = src; *p;) {
+        const char *hit = strstr(p, from);
+        size_t keep = hit ? (size_t)(hit - p) : strlen(p);
+        cr_assert_lt(len + keep + strlen(to) + 1, cap);
+        memcpy(out + len, p, keep);
+        len += keep;
+        p += keep;
+        if (hit) {
+            memcpy(out + len, to, strlen(to));
+            len += strlen(to);
+            p += strlen(from);
+        }
+    }
+    out[len] = '\0';
+    return out;
+}
 
 #endif /* SOK3_TESTS_FILES_H */

@@ -109,30 +109,6 @@ static void csv_free(struct csv *c)
     free(c->t);
 }
 
-/* src with every occurrence of `from` replaced by `to` (which must occur). */
-static char *replace(const char *src, const char *from, const char *to)
-{
-    cr_assert_not_null(strstr(src, from), "\"%s\" not in the scene", from);
-    size_t cap = strlen(src) * 2 + strlen(to) * 8 + 1, len = 0;
-    char *out = malloc(cap);
-    cr_assert_not_null(out);
-    for (const char *p = src; *p;) {
-        const char *hit = strstr(p, from);
-        size_t keep = hit ? (size_t)(hit - p) : strlen(p);
-        cr_assert_lt(len + keep + strlen(to) + 1, cap);
-        memcpy(out + len, p, keep);
-        len += keep;
-        p += keep;
-        if (hit) {
-            memcpy(out + len, to, strlen(to));
-            len += strlen(to);
-            p += strlen(from);
-        }
-    }
-    out[len] = '\0';
-    return out;
-}
-
 #define PAPER_S4_TOML SOK3_SOURCE_DIR "/scenes/paper_s4.toml"
 
 /* The attitude methods (all of which paper_s4 lists), whether each integrates the MRP s and the
@@ -735,6 +711,27 @@ Test(cli, a_damaged_resolved_scene_is_refused, .init = workdir_make, .fini = wor
     expect_resolved_error("dynamics = lewis_simo", "dynamics = lewis", ":14: dynamics: unknown method name");
     expect_resolved_error("name = paper_s4", "name = paper s4", ":4: name: expected a C identifier of at most 127 characters");
     expect_resolved_error("model = paper_s4", "model = paper s4", ":5: model: expected a C identifier of at most 127 characters");
+}
+
+/* A resolved scene edited by hand is held to the scene's rules (docs/scene-format.md, "Validation,
+ * in order"), on its doubles: what sok3gen checked on the exact values, checked again on the text
+ * the command reads. */
+Test(cli, a_resolved_scene_is_held_to_the_scenes_rules, .init = workdir_make, .fini = workdir_remove)
+{
+    expect_resolved_error("name = paper_s4", "name = 4paper", ":4: name: expected a C identifier of at most 127 characters");
+    expect_resolved_error("model = paper_s4", "model = parametric", ":5: model: \"parametric\" is reserved for the parametric model");
+    expect_resolved_error("inertia = 0x1p+0 ", "inertia = 0x1.6p-1 ", ":7: inertia: require I1 > I2 > I3 > 0 (in double)");
+    expect_resolved_error("inertia = 0x1p+0 ", "inertia = 0x1p+1 ", ":7: inertia: triangle inequality I2 + I3 >= I1 violated (in double)");
+    expect_resolved_error("gains = 0x0p+0 0x0p+0 0x1.4p+2", "gains = 0x0p+0 0x1p+0 0x1.4p+2",
+                          ":8: gains: eps2 = 1 (in double) makes I2 (1 - eps2) = 0, so H (eq. 8) is undefined");
+    expect_resolved_error("attitude0 = 0x0p+0 0x0p+0 0x0p+0 0x1p+0", "attitude0 = 0x0p+0 0x0p+0 0x0p+0 0x0p+0",
+                          ":10: attitude0: require a unit quaternion, got norm 0");
+    expect_resolved_error("steps = 240", "steps = 241", ":13: steps: not t_end / dt = 240 (in double)");
+    expect_resolved_error("dynamics = lewis_simo munthe_kaas", "dynamics = lewis_simo lewis_simo", ":14: dynamics: a method named twice");
+    expect_resolved_error("attitude = mrp_heun", "attitude = rk4 mrp_heun", ":15: attitude: a method named twice");
+    expect_resolved_error("precision = double", "precision = double quad", ":16: precision: unknown real type");
+    expect_resolved_error("precision = double", "precision = long_double double", ":16: precision: expected double first");
+    expect_resolved_error("precision = double", "precision = double float128 float128", ":16: precision: a real type named twice");
 }
 
 Test(cli, without_the_generator_a_scene_file_gets_a_clear_message, .init = workdir_make, .fini = workdir_remove)

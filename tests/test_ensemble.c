@@ -398,6 +398,98 @@ Test(ensemble, bad_files_are_refused_with_one_line_and_nothing_written, .init = 
     }
 }
 
+/* A resolved ensemble (sok3gen --resolve, given to sok3 ensemble as FILE) edited by hand: every key,
+ * of the base scene and of the ensemble, is held to the ensemble file's rules (docs/scene-format.md)
+ * on its doubles: exit 2, one line FILE:LINE: KEY: REASON (FILE: KEY: ... for a missing one), nothing
+ * written. (The base scene's own rules: tests/test_cli.c, a_resolved_scene_is_held_to_the_scenes_rules.) */
+Test(ensemble, a_hand_edited_resolved_ensemble_is_held_to_the_files_rules, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 10, dispersion);
+    char in[PROC_PATH_LEN], resolved[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(resolved, "e.resolved");
+    struct proc_output gen = proc_runl(SOK3GEN_PATH, "--resolve", in, NULL);
+    cr_assert_eq(gen.status, 0, "%s", gen.err);
+    static const struct {
+        const char *from, *to, *message;
+    } cases[] = {
+        /* the base scene: the classes whose every sample would fail */
+        {"inertia = 0x1p+0 ", "inertia = 0x1.6p-1 ", ":7: inertia: require I1 > I2 > I3 > 0 (in double)"},
+        {"gains = 0x0p+0 ", "gains = 0x1p+0 ", ":8: gains: eps1 = 1 (in double) makes I1 (1 - eps1) = 0, so H (eq. 8) is undefined"},
+        {"attitude0 = 0x0p+0 0x0p+0 0x0p+0 0x1p+0", "attitude0 = 0 0 0 0", ":10: attitude0: require a unit quaternion, got norm 0"},
+        {"steps = 240\n", "", ": steps: missing: the base scene's t_end / dt is not a whole number of steps"},
+        /* the ensemble's keys */
+        {"ensemble.name = test_ensemble", "ensemble.name = ../../../escaped", ":19: ensemble.name: expected a C identifier of at most 127 characters"},
+        {"ensemble.name = test_ensemble", "ensemble.name = a b", ":19: ensemble.name: expected a C identifier of at most 127 characters"},
+        {"ensemble.description = ", "ensemble.description = \\x00", ":20: ensemble.description: bad escape or longer than 511 bytes"},
+        {"ensemble.samples = 10", "ensemble.samples = 1000000001", ":21: ensemble.samples: expected an integer in 1 .. 1000000000"},
+        {"ensemble.seed = 7", "ensemble.seed = -7", ":22: ensemble.seed: expected an integer in 0 .. 9223372036854775807"},
+        {"ensemble.vary.inertia.1 = normal relative -0x1.eb851eb851eb8p-6", "ensemble.vary.inertia.1 = normal relative 0x1p-9",
+         ":23: ensemble.vary.inertia.1: require lo <= 0 <= hi (the normal has mean 0: an offset from the base value)"},
+        {"0x1.47ae147ae147bp-7\n", "-0x1.47ae147ae147bp-7\n", ":23: ensemble.vary.inertia.1: require sd > 0"},
+        {"ensemble.vary.inertia.2 = fixed absolute", "ensemble.vary.inertia.2 = fixed absolute 1", ":24: ensemble.vary.inertia.2: fixed takes no parameters"},
+        {"ensemble.vary.pi.1 = uniform absolute -0x1.999999999999ap-5 0x1.999999999999ap-5",
+         "ensemble.vary.pi.1 = uniform absolute 0x1.999999999999ap-5 -0x1.999999999999ap-5", ":29: ensemble.vary.pi.1: require lo < hi"},
+        {"list absolute 3 ", "list absolute 4 ", ":28: ensemble.vary.gains.3: expected a count of 1 to 1000 and that many finite numbers"},
+        {"ensemble.vary.pi.2 = fixed absolute", "ensemble.vary.pi.2 = gamma absolute", ":30: ensemble.vary.pi.2: unknown distribution, expected fixed, uniform, normal or list"},
+        {"ensemble.dynamics = exact_flow", "ensemble.dynamics = rk45", ":36: ensemble.dynamics: unknown stepper"},
+        {"ensemble.every = 16", "ensemble.every = 7", ":38: ensemble.every: t_end / dt = 240 steps is not a multiple of every = 7"},
+        {"ensemble.quantities = pi1 pi2 pi3 angle dH dK", "ensemble.quantities = pi1 pi1", ":39: ensemble.quantities: a quantity named twice"},
+        {"ensemble.attitude = magnus4", "ensemble.attitude = none",
+         ":39: ensemble.quantities: \"angle\" needs an attitude method (ensemble.attitude)"},
+        {"ensemble.target = 0x0p+0 0x0p+0 0x0p+0 0x1p+0", "ensemble.target = 0 0 0 0", ":40: ensemble.target: require a nonzero quaternion"},
+        {"ensemble.percentiles = 0x0p+0 0x1.4p+3", "ensemble.percentiles = 0x1.4p+3 0x0p+0", ":41: ensemble.percentiles: require increasing percentiles"},
+        {"ensemble.percentiles = 0x0p+0", "ensemble.percentiles = 101", ":41: ensemble.percentiles: expected percentiles in [0, 100]"},
+        {"ensemble.write_final = 1", "ensemble.write_final = yes", ":44: ensemble.write_final: expected 0 or 1"},
+        {"ensemble.write_final = 1", "ensemble.write_final = 1\nensemble.write_final = 1", ":45: ensemble.write_final: given twice"},
+        {"ensemble.write_final = 1", "ensemble.colour = 1", ":44: ensemble.colour: unknown key"},
+        {"ensemble.write_final = 1\n", "", ": ensemble.write_final: missing (the file is not complete: write it again with sok3gen --resolve)"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char *bad = replace(gen.out, cases[i].from, cases[i].to), want[PROC_PATH_LEN + 1024];
+        write_text(resolved, bad);
+        free(bad);
+        snprintf(want, sizeof want, "%s%s\n", resolved, cases[i].message);
+        char out[PROC_PATH_LEN], name[32];
+        snprintf(name, sizeof name, "never-%zu", i);
+        workdir_path(out, name);
+        struct proc_output o = sok3("ensemble", resolved, "--out", out, NULL);
+        cr_expect_eq(o.status, 2, "case %zu: status %d", i, o.status);
+        cr_expect_str_eq(o.err, want, "case %zu", i);
+        struct stat st;
+        cr_expect_neq(stat(out, &st), 0, "case %zu: %s was created", i, out);
+        proc_output_free(&o);
+    }
+    /* the name was a path out of DIR's parent: refused before anything is made, without --out too */
+    char *bad = replace(gen.out, "ensemble.name = test_ensemble", "ensemble.name = ../../escaped"), sub[PROC_PATH_LEN];
+    write_text(resolved, bad);
+    free(bad);
+    workdir_path(sub, "a");
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    const char *const argv[] = {SOK3_CLI_PATH, "ensemble", resolved, NULL};
+    struct proc_output o = proc_run_in(sub, argv);
+    cr_expect_eq(o.status, 2, "%s", o.err);
+    char made[2 * PROC_PATH_LEN];
+    snprintf(made, sizeof made, "%s/out", sub);
+    cr_expect_neq(access(made, F_OK), 0, "%s was made", made);
+    workdir_path(made, "escaped");
+    cr_expect_neq(access(made, F_OK), 0, "%s was made", made);
+    proc_output_free(&o);
+    proc_output_free(&gen);
+}
+
+/* Every ensemble sok3gen resolves, sok3 ensemble reads: a description of 511 control bytes is 2044
+ * bytes of escapes in the resolved text (the reader once took it for "too long"). */
+Test(ensemble, the_longest_description_runs, .init = workdir_make, .fini = workdir_remove)
+{
+    static char extra[8192];
+    char *p = extra + sprintf(extra, "description = \"");
+    for (int i = 0; i < 511; ++i) p += sprintf(p, "\\u0001");
+    sprintf(p, "\"\n");
+    ensemble_file("e.toml", 10, extra);
+    run_ok("e.toml", "out", "1");
+}
+
 /* ---- checkpoint and resume ---- */
 
 #include <signal.h>

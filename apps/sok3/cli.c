@@ -76,6 +76,8 @@ static const char *shown(const char *s)
     return b;
 }
 
+const char *sok3_cli_shown(const char *s) { return shown(s); }
+
 static int usage(FILE *to)
 {
     fputs("usage: sok3 list\n"

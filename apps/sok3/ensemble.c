@@ -124,12 +124,10 @@ static int draw_sample(const ensemble *e, uint64_t k, sample *s)
     const double n = sqrt(s->q0[0] * s->q0[0] + s->q0[1] * s->q0[1] + s->q0[2] * s->q0[2] + s->q0[3] * s->q0[3]);
     if (!(n > 0)) return WHY_QUATERNION;
     for (int i = 0; i < 4; ++i) s->q0[i] /= n;
-    const double *I = s->inertia;
-    if (!(I[2] > 0 && I[1] > I[2] && I[0] > I[1])) return WHY_ORDER;
-    if (!(I[1] + I[2] >= I[0])) return WHY_TRIANGLE;
-    for (int i = 0; i < 3; ++i)
-        if (s->gains[i] == 1) return WHY_UNIT_GAIN;
-    return WHY_OK;
+    /* the domain the base scene was read with (resolved.c) */
+    const int body = resolved_body(s->inertia);
+    if (body) return body == RESOLVED_ORDER ? WHY_ORDER : WHY_TRIANGLE;
+    return resolved_unit_gain(s->gains) ? WHY_UNIT_GAIN : WHY_OK;
 }
 
 /* The chunks: samples, per chunk, values per sample. */
@@ -1833,7 +1831,7 @@ static int ensemble_run(int argc, char **argv)
     static ensemble e;
     char message[1024];
     if (ensemble_parse(text, file, &e, message, sizeof message)) {
-        fprintf(stderr, "%s\n", message);
+        fprintf(stderr, "%s\n", sok3_cli_shown(message)); /* (a key or path of the user's) */
         return 2;
     }
     const long nout = (long)(e.steps / e.every) + 1;

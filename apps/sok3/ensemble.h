@@ -16,4 +16,8 @@ int sok3_ensemble_main(int argc, char **argv);
  * message is printed, prefixed by who). */
 int sok3_cli_resolved_text(const char *who, const char *path, char *text, size_t size);
 
+/* From cli.c: s made safe for a terminal and one line (control bytes and backslash escaped as in
+ * C); static storage, four at a time. */
+const char *sok3_cli_shown(const char *s);
+
 #endif /* SOK3_APPS_ENSEMBLE_H */

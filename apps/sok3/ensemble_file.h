@@ -11,10 +11,13 @@
 #include "sok3/sok3.h"
 
 #define ENSEMBLE_MAGIC "# sok3 resolved ensemble"
-enum { NCOMP = 13, MAXLIST = 1000, MAXPCT = 16, NQ = 6, MAXDRAW = 128 };
-/* The quantities' names (statistics.quantities), in Q_* order. */
+/* The quantities (statistics.quantities: scene_limits.h), Q_PI1 .. Q_DK, NQ of them. */
+#define SOK3_Q_(name, NAME) Q_##NAME,
+enum { SOK3_QUANTITIES(SOK3_Q_) NQ };
+#undef SOK3_Q_
+enum { NCOMP = 13, MAXLIST = SOK3_MAX_LIST, MAXPCT = SOK3_MAX_PERCENTILES, MAXDRAW = 128 };
+/* The quantities' names, in Q_* order. */
 extern const char *const quantity_names[NQ];
-enum { Q_PI1, Q_PI2, Q_PI3, Q_ANGLE, Q_DH, Q_DK };
 /* The varied components (ensemble.vary.KEY), in the order of the draws (256 c + t). */
 extern const char *const comp_keys[NCOMP];
 
@@ -28,7 +31,7 @@ typedef struct dist {
 
 typedef struct ensemble {
     resolved_scene base;
-    char name[128], description[512];
+    char name[SOK3_MAX_IDENTIFIER + 1], description[SOK3_MAX_DESCRIPTION + 1];
     long long samples, seed, every, steps;
     dist comp[NCOMP];
     const sok3_stepper *dyn;
@@ -42,8 +45,10 @@ typedef struct ensemble {
 } ensemble;
 
 /* Reads the whole resolved text (cut up in place) into *e: the base scene (resolved_scene_parse),
- * then the ensemble part, then what needs both (every divides the base scene's steps; e->steps).
- * Returns 0, or 1 with one line in message ("PATH: ..."), as the scene contract asks. */
+ * then the ensemble part, then what needs both (the base scene's steps, which every divides;
+ * e->steps), with the rules the ensemble file's reader (generator/scene.cpp, load_ensemble)
+ * applies, on the doubles. Returns 0, or 1 with one line in message ("PATH:LINE: KEY: REASON",
+ * or "PATH: KEY: REASON" for a key that is missing), as the scene contract asks. */
 int ensemble_parse(char *text, const char *path, ensemble *e, char *message, size_t size);
 
 #endif /* SOK3_APPS_ENSEMBLE_FILE_H */
