@@ -492,6 +492,18 @@ Test(ensemble, the_longest_description_runs, .init = workdir_make, .fini = workd
 
 /* ---- checkpoint and resume ---- */
 
+/* The files of two runs are the same bytes (with the samples' files when `samples`). */
+static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
+{
+    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
+    for (int f = 0; f < (samples ? 6 : 4); ++f) {
+        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
+        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
+        free(a);
+        free(b);
+    }
+}
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -619,6 +631,41 @@ Test(ensemble, a_checkpoint_of_another_ensemble_is_refused, .init = workdir_make
     proc_output_free(&o);
 }
 
+/* The checkpoint is of the ensemble, not of the file's name: a byte-identical copy under another
+ * name and folder resumes it, and so does the resolved text of that copy (whose first line names
+ * the copy); the files equal those of an uninterrupted run. */
+Test(ensemble, a_copy_of_the_file_resumes_its_checkpoint, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 1000, dispersion);
+    run_ok("e.toml", "whole", "2");
+    char in[PROC_PATH_LEN], sub[PROC_PATH_LEN], copy[PROC_PATH_LEN], resolved[PROC_PATH_LEN], whole[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(whole, "whole");
+    workdir_path(sub, "elsewhere");
+    workdir_path(copy, "elsewhere/copy.toml");
+    workdir_path(resolved, "elsewhere/copy.resolved");
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    char *text = read_text(in);
+    write_text(copy, text);
+    free(text);
+    struct proc_output gen = proc_runl(SOK3GEN_PATH, "--resolve", copy, NULL);
+    cr_assert_eq(gen.status, 0, "%s", gen.err);
+    cr_assert(strstr(gen.out, "--resolve copy.toml\n") != NULL, "%s", gen.out);
+    write_text(resolved, gen.out);
+    proc_output_free(&gen);
+    const char *const by[] = {copy, resolved}, *const dirs[] = {"by-copy", "by-resolved"};
+    for (int i = 0; i < 2; ++i) {
+        char dir[PROC_PATH_LEN];
+        workdir_path(dir, dirs[i]);
+        cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
+        struct proc_output o = sok3("ensemble", by[i], "--out", dir, "--chunk", "50", NULL);
+        cr_assert_eq(o.status, 0, "resumed by %s: %s", by[i], o.err);
+        cr_expect(strstr(o.err, "some chunks resumed") != NULL, "%s", o.err);
+        proc_output_free(&o);
+        same_files(whole, dir, 1, dirs[i]);
+    }
+}
+
 /* A checkpoint chunk of an older layout ("sok3 chunk 1") is named as another version's, and a
  * truncated one as damaged: each a one-line refusal, no output written. */
 Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
@@ -659,17 +706,6 @@ Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_m
         snprintf(stats, sizeof stats, "%s/statistics.csv", dir);
         cr_expect_neq(access(stats, F_OK), 0, "statistics.csv written after a refused chunk");
         proc_output_free(&o);
-    }
-}
-
-static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
-{
-    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
-    for (int f = 0; f < (samples ? 6 : 4); ++f) {
-        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
-        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
-        free(a);
-        free(b);
     }
 }
 

@@ -1533,8 +1533,35 @@ static int write_atomic(const char *path, const void *data, size_t size)
     return 1;
 }
 
+/* The next line of *p that is not a comment or blank (the resolved format's: '#' lines and blank
+ * lines say nothing of the ensemble), its length in *n; NULL after the last. */
+static const char *content_line(const char **p, size_t *n)
+{
+    while (**p) {
+        const char *line = *p;
+        *n = strcspn(line, "\n");
+        *p = line + *n + (line[*n] == '\n');
+        if (*n && line[0] != '#') return line;
+    }
+    return NULL;
+}
+
+/* Whether two resolved texts are of one ensemble: the same KEY = VALUE lines in the same order.
+ * Not their comments: the first line names the file sok3gen read ("written by sok3gen --resolve
+ * slow.toml"), and a copy of the file under another name, or the resolved text itself, is the
+ * same ensemble. */
+static int same_ensemble(const char *a, const char *b)
+{
+    for (;;) {
+        size_t na = 0, nb = 0;
+        const char *la = content_line(&a, &na), *lb = content_line(&b, &nb);
+        if (!la || !lb) return !la && !lb;
+        if (na != nb || memcmp(la, lb, na) != 0) return 0;
+    }
+}
+
 /* The checkpoint folder cp for the resolved ensemble text: created with it, or, when it exists,
- * checked to be for the same text. 0, or the exit status after a message. */
+ * checked to be of the same ensemble (same_ensemble). 0, or the exit status after a message. */
 static int checkpoint_open(const char *cp, const char *text)
 {
     char path[8192];
@@ -1549,7 +1576,7 @@ static int checkpoint_open(const char *cp, const char *text)
         size_t n = f ? fread(old, 1, sizeof old - 1, f) : 0;
         if (f) fclose(f);
         old[n] = '\0';
-        if (f && strcmp(old, text) == 0) return 0; /* resume */
+        if (f && same_ensemble(old, text)) return 0; /* resume */
         if (f || n) {
             fprintf(stderr, "sok3 ensemble: %s: a checkpoint of another ensemble (or of another version of this one): "
                             "remove it, or write into another --out DIR\n", cp);
