@@ -666,46 +666,85 @@ Test(ensemble, a_copy_of_the_file_resumes_its_checkpoint, .init = workdir_make, 
     }
 }
 
-/* A checkpoint chunk of an older layout ("sok3 chunk 1") is named as another version's, and a
- * truncated one as damaged: each a one-line refusal, no output written. */
-Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
+/* Chunk 0 of DIR's checkpoint with byte `at` (from the end when negative) set to c. */
+static void chunk_poke(const char *dir, long at, int c)
+{
+    char chunk[2 * PROC_PATH_LEN];
+    snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
+    FILE *f = fopen(chunk, "r+b");
+    cr_assert_not_null(f);
+    cr_assert_eq(fseek(f, at, at < 0 ? SEEK_END : SEEK_SET), 0);
+    cr_assert_eq(fputc(c, f), c);
+    cr_assert_eq(fclose(f), 0);
+}
+
+/* A checkpoint chunk of an older layout ("sok3 chunk 1"; "sok3 chunk 2", without the hash) is named
+ * as another version's, and one of another --chunk says so: each a one-line refusal, exit 2 (the
+ * user's to settle), no output written. */
+Test(ensemble, an_old_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
 {
     ensemble_file("e.toml", 1000, dispersion);
     char in[PROC_PATH_LEN], dir[PROC_PATH_LEN];
     workdir_path(in, "e.toml");
     for (int kind = 0; kind < 3; ++kind) {
-        workdir_path(dir, kind == 2 ? "resized" : kind ? "damaged" : "old");
+        workdir_path(dir, kind == 2 ? "resized" : kind ? "version2" : "version1");
         cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
-        char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN];
+        char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN], want[4 * PROC_PATH_LEN];
         snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
-        if (kind == 1) {
-            cr_assert_eq(truncate(chunk, 40), 0);
-        } else if (kind == 0) {
-            FILE *f = fopen(chunk, "r+b");
-            cr_assert_not_null(f);
-            cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
-            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 2" -> "sok3 chunk 1" */
-            cr_assert_eq(fclose(f), 0);
-        }
+        if (kind < 2) chunk_poke(dir, 11, kind ? '2' : '1'); /* "sok3 chunk 3" -> "sok3 chunk 1", "sok3 chunk 2" */
         struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", kind == 2 ? "40" : "50", NULL);
-        cr_expect_neq(o.status, 0);
-        char want[4 * PROC_PATH_LEN];
+        cr_expect_eq(o.status, 2, "%s", o.err);
         if (kind == 2)
             snprintf(want, sizeof want,
                      "sok3 ensemble: %s: a checkpoint chunk of 50 samples, where this run's chunks have 40: the --chunk of "
                      "the interrupted run resumes it\n",
                      chunk);
-        else if (kind)
-            snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", chunk);
         else
             snprintf(want, sizeof want,
-                     "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk 1\", this one writes "
-                     "\"sok3 chunk 2\"): remove the checkpoint folder to start again\n",
-                     chunk);
-        cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
+                     "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk %d\", this one writes "
+                     "\"sok3 chunk 3\"): remove the checkpoint folder to start again\n",
+                     chunk, kind + 1);
+        cr_expect_str_eq(o.err, want);
         snprintf(stats, sizeof stats, "%s/statistics.csv", dir);
         cr_expect_neq(access(stats, F_OK), 0, "statistics.csv written after a refused chunk");
         proc_output_free(&o);
+    }
+}
+
+/* A damaged checkpoint chunk (one byte of its values changed, its header's index changed, cut short)
+ * is found by its hash, header or size and computed again (the samples are drawn from their index:
+ * the same values), with one line naming it: the files equal an uninterrupted run's byte for byte. */
+Test(ensemble, a_damaged_checkpoint_chunk_is_computed_again, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 1000, dispersion);
+    run_ok("e.toml", "whole", "2");
+    char in[PROC_PATH_LEN], whole[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(whole, "whole");
+    static const char *const dirs[] = {"value", "header", "short"};
+    static const char *const why[] = {"its statuses and values do not match their hash", "its header is not this chunk's",
+                                      "its size is not this chunk's"};
+    for (int kind = 0; kind < 3; ++kind) {
+        char dir[PROC_PATH_LEN], chunk[2 * PROC_PATH_LEN], want[4 * PROC_PATH_LEN];
+        workdir_path(dir, dirs[kind]);
+        cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
+        snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
+        if (kind == 0) {
+            size_t n;
+            char *bytes = read_bytes(chunk, &n);
+            chunk_poke(dir, -1000, (unsigned char)bytes[n - 1000] ^ 0x10); /* a bit of a value */
+            free(bytes);
+        } else if (kind == 1) {
+            chunk_poke(dir, 16, 7); /* the index: 7, not 0 */
+        } else {
+            cr_assert_eq(truncate(chunk, 40), 0);
+        }
+        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "50", NULL);
+        cr_expect_eq(o.status, 0, "%s: %s", dirs[kind], o.err);
+        snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk (%s): it is computed again\n", chunk, why[kind]);
+        cr_expect(strncmp(o.err, want, strlen(want)) == 0, "%s", o.err);
+        proc_output_free(&o);
+        same_files(whole, dir, 1, dirs[kind]);
     }
 }
 

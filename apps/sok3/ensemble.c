@@ -1590,25 +1590,79 @@ static int checkpoint_open(const char *cp, const char *text)
     return 0;
 }
 
-/* A chunk file: CHUNK_MAGIC, its index, samples, outputs, quantities, then the statuses and the
- * values in the machine's binary form and their order in memory (geom_at; "sok3 chunk 1" had them
- * sample by sample), so a checkpoint resumes on the machine (and the version of sok3) that wrote
- * it. */
-#define CHUNK_MAGIC "sok3 chunk 2"
+/* A chunk file: CHUNK_MAGIC, its index, samples, outputs, quantities and the hash of the rest, then
+ * the statuses and the values in the machine's binary form and their order in memory (geom_at;
+ * "sok3 chunk 1" had them sample by sample, "sok3 chunk 2" had no hash), so a checkpoint resumes on
+ * the machine (and the version of sok3) that wrote it. */
+#define CHUNK_MAGIC "sok3 chunk 3"
 
 typedef struct chunk_head {
     char magic[16];
     long long index, n, nout, nq;
+    uint64_t hash; /* chunk_hash of the statuses and values: what the header's checks cannot see */
 } chunk_head;
+
+/* XXH64 (Collet, xxHash 0.8; its reference's values on a little-endian machine: the words are read
+ * in the machine's order, as the chunk is): a 64-bit hash at memory speed, so that the values of a
+ * chunk changed on disk are found before they are used. */
+static const uint64_t XXH_P1 = UINT64_C(0x9E3779B185EBCA87), XXH_P2 = UINT64_C(0xC2B2AE3D27D4EB4F),
+                      XXH_P3 = UINT64_C(0x165667B19E3779F9), XXH_P4 = UINT64_C(0x85EBCA77C2B2AE63),
+                      XXH_P5 = UINT64_C(0x27D4EB2F165667C5);
+static uint64_t xxh_rotl(uint64_t x, int r) { return x << r | x >> (64 - r); }
+static uint64_t xxh_round(uint64_t acc, uint64_t w) { return xxh_rotl(acc + w * XXH_P2, 31) * XXH_P1; }
+static uint64_t xxh_word(const unsigned char *p)
+{
+    uint64_t w;
+    memcpy(&w, p, sizeof w);
+    return w;
+}
+static uint64_t xxh64(const void *data, size_t len, uint64_t seed)
+{
+    const unsigned char *p = data, *end = p + len;
+    uint64_t h;
+    if (len >= 32) {
+        uint64_t v[4] = {seed + XXH_P1 + XXH_P2, seed + XXH_P2, seed, seed - XXH_P1};
+        for (; end - p >= 32; p += 32)
+            for (int i = 0; i < 4; ++i) v[i] = xxh_round(v[i], xxh_word(p + 8 * i));
+        h = xxh_rotl(v[0], 1) + xxh_rotl(v[1], 7) + xxh_rotl(v[2], 12) + xxh_rotl(v[3], 18);
+        for (int i = 0; i < 4; ++i) h = (h ^ xxh_round(0, v[i])) * XXH_P1 + XXH_P4;
+    } else {
+        h = seed + XXH_P5;
+    }
+    h += (uint64_t)len;
+    for (; end - p >= 8; p += 8) h = xxh_rotl(h ^ xxh_round(0, xxh_word(p)), 27) * XXH_P1 + XXH_P4;
+    if (end - p >= 4) {
+        uint32_t w;
+        memcpy(&w, p, sizeof w);
+        h = xxh_rotl(h ^ (uint64_t)w * XXH_P1, 23) * XXH_P2 + XXH_P3;
+        p += 4;
+    }
+    for (; p < end; ++p) h = xxh_rotl(h ^ *p * XXH_P5, 11) * XXH_P1;
+    h ^= h >> 33;
+    h *= XXH_P2;
+    h ^= h >> 29;
+    h *= XXH_P3;
+    return h ^ h >> 32;
+}
+
+/* A chunk's hash: its n statuses, then its nv values (the statuses' hash the values' seed). */
+static uint64_t chunk_hash(const int *st, long long n, const double *v, size_t nv)
+{
+    return xxh64(v, nv * sizeof *v, xxh64(st, (size_t)n * sizeof *st, 0));
+}
 
 static void chunk_path(char *path, size_t size, const char *cp, long long c)
 {
     snprintf(path, size, "%s/chunk-%08lld.bin", cp, c);
 }
 
-/* 1 read, 0 absent, -1 damaged (after a message). */
-/* Chunk c's statuses into st and its values into v (NULL: left on disk, the file's size checked):
- * 1; 0 no such chunk; -1 a chunk that cannot be used (after a message). */
+/* Chunk c's statuses into st and its values into v (NULL: left on disk, the file's size checked;
+ * the hash was checked by rank 0, which reads every chunk whole). 1 read; 0 no such chunk;
+ * CHUNK_AGAIN a damaged chunk (its hash, size or header not this run's chunk c's: a disk's fault
+ * or an edit), to be computed again, the run being deterministic (after a message); -2 a chunk of
+ * another version of sok3 or another --chunk, which the user must settle (after a message: exit
+ * status 2); -1 a chunk that changed since rank 0 read it (after a message). */
+enum { CHUNK_AGAIN = 2 };
 static int chunk_read(const char *cp, long long c, long long n, long nout, int nq, int *st, double *v)
 {
     char path[8192];
@@ -1619,30 +1673,41 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
     memset(&want, 0, sizeof want);
     snprintf(want.magic, sizeof want.magic, CHUNK_MAGIC);
     want.index = c, want.n = n, want.nout = nout, want.nq = nq;
-    const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
+    const size_t nv = (size_t)n * (size_t)nout * (size_t)nq, bytes = sizeof h + (size_t)n * sizeof *st + nv * sizeof *v;
     struct stat sb;
-    const int head = fread(&h, sizeof h, 1, f) == 1;
-    const int ok = head && memcmp(&h, &want, sizeof h) == 0 && fread(st, sizeof *st, (size_t)n, f) == (size_t)n &&
-                   (v ? fread(v, sizeof *v, nv, f) == nv && fgetc(f) == EOF
-                      : fstat(fileno(f), &sb) == 0 && (size_t)sb.st_size == sizeof h + (size_t)n * sizeof *st + nv * sizeof(double));
+    memset(&h, 0, sizeof h);
+    const int head = fread(&h, sizeof h, 1, f) == 1, sized = fstat(fileno(f), &sb) == 0 && (size_t)sb.st_size == bytes;
+    want.hash = h.hash;
+    const int same = head && memcmp(&h, &want, sizeof h) == 0;
+    const int got = same && sized && fread(st, sizeof *st, (size_t)n, f) == (size_t)n && (!v || fread(v, sizeof *v, nv, f) == nv);
     fclose(f);
+    if (got && (!v || chunk_hash(st, n, v, nv) == h.hash)) return 1;
     /* another version's chunk (an older layout of the values) is not damaged: say which */
-    const int other = head && !ok && memcmp(h.magic, want.magic, sizeof h.magic) != 0 &&
-                      memcmp(h.magic, "sok3 chunk ", 11) == 0 && memchr(h.magic, 0, sizeof h.magic);
+    const int other = head && memcmp(h.magic, want.magic, sizeof h.magic) != 0 && memcmp(h.magic, "sok3 chunk ", 11) == 0 &&
+                      memchr(h.magic, 0, sizeof h.magic);
     /* a chunk of another --chunk: say which */
-    const int size = head && !ok && !other && memcmp(h.magic, want.magic, sizeof h.magic) == 0 && h.index == c &&
-                     h.nout == nout && h.nq == nq && h.n != n;
-    if (other)
+    const int resized = head && !other && memcmp(h.magic, want.magic, sizeof h.magic) == 0 && h.index == c &&
+                        h.nout == nout && h.nq == nq && h.n != n;
+    if (other) {
         fprintf(stderr,
                 "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"%s\", this one writes \"%s\"): "
                 "remove the checkpoint folder to start again\n",
                 path, h.magic, CHUNK_MAGIC);
-    else if (size)
+        return -2;
+    }
+    if (resized) {
         fprintf(stderr, "sok3 ensemble: %s: a checkpoint chunk of %lld samples, where this run's chunks have %lld: "
                         "the --chunk of the interrupted run resumes it\n", path, (long long)h.n, n);
-    else if (!ok)
-        fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", path);
-    return ok ? 1 : -1;
+        return -2;
+    }
+    if (!v) {
+        fprintf(stderr, "sok3 ensemble: %s: the checkpoint chunk is not as rank 0 read it\n", path);
+        return -1;
+    }
+    fprintf(stderr, "sok3 ensemble: %s: a damaged checkpoint chunk (%s): it is computed again\n", path,
+            !sized ? "its size is not this chunk's" : !same ? "its header is not this chunk's"
+            : !got ? "it cannot be read whole" : "its statuses and values do not match their hash");
+    return CHUNK_AGAIN;
 }
 
 /* Columns o0 .. o0 + ncols - 1 of chunk c (n samples) from its checkpoint file into to, in one read
@@ -1675,6 +1740,7 @@ static int chunk_write(const char *cp, long long c, long long n, long nout, int 
     snprintf(h.magic, sizeof h.magic, CHUNK_MAGIC);
     h.index = c, h.n = n, h.nout = nout, h.nq = nq;
     const size_t nv = (size_t)n * (size_t)nout * (size_t)nq;
+    h.hash = chunk_hash(st, n, v, nv);
     /* the parts straight from the arrays (no copy), through path.tmp and a rename (write_atomic) */
     FILE *f = fopen(tmp, "wb");
     int ok = f && fwrite(&h, sizeof h, 1, f) == 1 && fwrite(st, sizeof *st, (size_t)n, f) == (size_t)n &&
@@ -1986,8 +2052,8 @@ static int ensemble_run(int argc, char **argv)
         const long long k0 = c * chunk, n = geom_n(&g, c);
         double *to = global ? vals + (size_t)k0 * stride : cv[c] ? cv[c] : one;
         const int got = chunk_read(cp, c, n, nout, e.nq, status ? status + k0 : cs[c] ? cs[c] : onest, to);
-        if (got < 0) bad = 1;
-        else if ((done[c] = got) && fin)
+        if (got < 0) bad = -got; /* (2: a chunk of another version or --chunk) */
+        else if ((done[c] = got == 1) && fin) /* (CHUNK_AGAIN: computed below, as a chunk not done) */
             memcpy(fin + (size_t)k0 * nq, to + (stride - nq) * (size_t)n, (size_t)n * nq * sizeof *fin);
     }
     free(one), free(onest);
@@ -2002,9 +2068,9 @@ static int ensemble_run(int argc, char **argv)
     par_max(&bad, 1);
     if (bad && !bad0 && rank == 0)
         fprintf(stderr, "sok3 ensemble: %s: another MPI rank could not read its checkpoint chunks there\n", cp);
-    if (bad) {
+    if (bad) { /* 2: the checkpoint is another run's to settle (as bad input); 1: it failed */
         free(done), store_free(&(store){status, mystatus, vals, fin, cs, cv});
-        return 1;
+        return bad;
     }
     long long resumed = 0, computed = 0;
     for (long long c = 0; c < nchunks; ++c) resumed += done[c];
