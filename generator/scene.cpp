@@ -1164,7 +1164,14 @@ bool is_ensemble_file(const std::string &path)
     try {
         const std::string text = read_file(path);
         const toml::table root = parse_toml(path, text);
-        return root.get("base") != nullptr;
+        if (root.get("base") != nullptr) return true;
+        // without base, the keys only an ensemble has and none only a scene has: an ensemble file
+        // that lacks its base (load_ensemble says so, not "samples: unknown key")
+        bool ensemble_key = false;
+        for (const char *k : {"samples", "seed", "vary", "statistics", "output"}) ensemble_key = ensemble_key || root.get(k) != nullptr;
+        for (const char *k : {"model", "body", "control", "initial"})
+            if (root.get(k)) return false;
+        return ensemble_key;
     } catch (...) {
         return false;  // not readable or not TOML: load_scene says what is wrong
     }
@@ -1186,6 +1193,7 @@ ensemble load_ensemble(const std::string &path)
     }
     {
         const toml::node *b = root.get("base");
+        if (b == nullptr) r.fail("base", "missing required key (the scene file the samples vary)");
         if (!b->is_string() || b->as_string()->get().empty()) r.fail("base", "expected the path of a scene file");
         std::string bp = b->as_string()->get();
         const std::size_t slash = path.rfind('/');

@@ -81,8 +81,10 @@ struct ensemble {
 // attitude method), dH, dK (H/H0 - 1, K/K0 - 1 of each sample).
 extern const std::vector<std::string> ensemble_quantities;
 
-// Whether the file at path is an ensemble file (a TOML table with a top-level `base` key); false
-// for anything else (load_scene then reports what is wrong with it).
+// Whether the file at path is an ensemble file: a TOML table with a top-level `base` key, or
+// without one a table with keys only an ensemble has (samples, seed, vary, statistics, output) and
+// none only a scene has (model, body, control, initial), so that load_ensemble reports the missing
+// base; false for anything else (load_scene then reports what is wrong with it).
 bool is_ensemble_file(const std::string &path);
 
 // Parse and validate an ensemble file and its base scene; throws scene_error on any problem.

@@ -608,6 +608,14 @@ Test(cli, a_missing_scene_file, .init = workdir_make, .fini = workdir_remove)
     cr_expect_str_eq(o.err, expected);
     cr_expect_str_empty(o.out);
     proc_output_free(&o);
+    /* a directory is said to be one (it opens, and reads as EISDIR) */
+    workdir_path(path, "folder.toml");
+    cr_assert_eq(mkdir(path, 0700), 0);
+    o = sok3("run", path, NULL);
+    snprintf(expected, sizeof expected, "%s: a directory, not a scene file\n", path);
+    cr_expect_eq(o.status, 2);
+    cr_expect_str_eq(o.err, expected);
+    proc_output_free(&o);
 }
 
 /* `sok3gen --resolve FILE > R`: R runs as FILE does, without the generator. */

@@ -396,6 +396,30 @@ Test(ensemble, bad_files_are_refused_with_one_line_and_nothing_written, .init = 
         cr_expect_neq(stat(out, &st), 0, "case %zu: %s was created", i, out);
         proc_output_free(&o);
     }
+    /* the name is checked as a scene's; a file without base, with keys only an ensemble has, is an
+     * ensemble file without its base (not a scene with unknown keys); a directory is said to be one */
+    char name[200];
+    memset(name, 'n', 128);
+    name[128] = '\0';
+    static char text[3][1024];
+    snprintf(text[0], sizeof text[0], "name = \"a b\"\nbase = \"%s/scenes/paper_s4.toml\"\nsamples = 10\n", SOK3_SOURCE_DIR);
+    snprintf(text[1], sizeof text[1], "name = \"%s\"\nbase = \"%s/scenes/paper_s4.toml\"\nsamples = 10\n", name, SOK3_SOURCE_DIR);
+    snprintf(text[2], sizeof text[2], "name = \"e\"\nsamples = 10\n[run]\nevery = 8\n");
+    const char *const message[] = {"name: \"a b\" is not a C identifier", "name: longer than 127 characters",
+                                   "base: missing required key (the scene file the samples vary)", "a directory, not an ensemble file"};
+    for (int i = 0; i < 4; ++i) {
+        char in[PROC_PATH_LEN], out[PROC_PATH_LEN], want[PROC_PATH_LEN + 1024];
+        workdir_path(in, i < 3 ? "bad.toml" : "folder.toml");
+        workdir_path(out, "never");
+        if (i < 3) write_text(in, text[i]);
+        else cr_assert_eq(mkdir(in, 0700), 0);
+        snprintf(want, sizeof want, "%s: %s\n", in, message[i]);
+        struct proc_output o = sok3("ensemble", in, "--out", out, NULL);
+        cr_expect_eq(o.status, 2, "%s: status %d", message[i], o.status);
+        cr_expect_str_eq(o.err, want);
+        cr_expect_neq(access(out, F_OK), 0, "%s: %s was created", message[i], out);
+        proc_output_free(&o);
+    }
 }
 
 /* A resolved ensemble (sok3gen --resolve, given to sok3 ensemble as FILE) edited by hand: every key,
@@ -829,12 +853,14 @@ Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .f
     cr_expect(strstr(o.err, "more than --memory (0.00105 GB) (with the values on disk still") != NULL, "%s", o.err);
     cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
     proc_output_free(&o);
-    static const char *const bad[] = {"5X", "0.5M", "nanG", "-1G", ""};
-    for (int i = 0; i < 5; ++i) {
+    static const char *const bad[] = {"5X", "0.5M", "nanG", "-1G", "", "1e6T"};
+    static const char *const why[] = {"expected a number of bytes, with an optional suffix K, M, G or T (powers of 1024)",
+                                      "less than 1M, the least a run is given", "more than 10^18 bytes"};
+    static const int which[] = {0, 1, 0, 1, 0, 2};
+    for (int i = 0; i < 6; ++i) {
         o = sok3("ensemble", in, "--out", dir, "--memory", bad[i], NULL);
-        char want[128];
-        snprintf(want, sizeof want, "sok3 ensemble: --memory %s: expected a size of at least 1M (bytes, or with K, M or G)\n",
-                 bad[i]);
+        char want[256];
+        snprintf(want, sizeof want, "sok3 ensemble: --memory %s: %s\n", bad[i], why[which[i]]);
         cr_expect_eq(o.status, 2, "--memory %s: %s", bad[i], o.err);
         cr_expect_str_eq(o.err, want);
         cr_expect_neq(access(dir, F_OK), 0, "--memory %s made %s", bad[i], dir);

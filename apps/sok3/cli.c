@@ -24,6 +24,7 @@
 #include <limits.h>
 #include <math.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <stdio.h>
@@ -307,10 +308,16 @@ static int run_sok3gen(const char *who, const char *path, char *text, size_t siz
     return 0;
 }
 
-int sok3_cli_resolved_text(const char *who, const char *path, char *text, size_t size)
+int sok3_cli_resolved_text(const char *who, const char *path, const char *what, char *text, size_t size)
 {
     FILE *f = fopen(path, "rb");
     size_t n = 0;
+    struct stat sb;
+    if (f && fstat(fileno(f), &sb) == 0 && S_ISDIR(sb.st_mode)) { /* (it opens, and reads as EISDIR) */
+        fclose(f);
+        fprintf(stderr, "%s: a directory, not %s\n", shown(path), what);
+        return 2;
+    }
     if (f) {
         n = fread(text, 1, size - 1, f);
         int bad = ferror(f) || !feof(f);
@@ -328,7 +335,7 @@ int sok3_cli_resolved_text(const char *who, const char *path, char *text, size_t
 static int read_scene_file(const char *who, const char *path, resolved_scene *rs)
 {
     static char text[1 << 16];
-    int rc = sok3_cli_resolved_text(who, path, text, sizeof text);
+    int rc = sok3_cli_resolved_text(who, path, "a scene file", text, sizeof text);
     if (rc) return rc;
     char message[1024];
     if (resolved_scene_parse(text, path, rs, message, sizeof message) != 0) {

@@ -1859,7 +1859,7 @@ static const char ensemble_usage[] =
     "  --chunk N     samples per checkpoint chunk (default 4096; the results do not depend on it)\n"
     "  --threads N   at most N threads (OpenMP; default: as many as OpenMP gives). The results do not\n"
     "                depend on N.\n"
-    "  --memory SIZE the memory a process may use (bytes, or with K, M or G; default 3/4 of the\n"
+    "  --memory SIZE the memory a process may use (bytes, or with K, M, G or T; default 3/4 of the\n"
     "                machine's). A run whose values do not fit keeps them in DIR/.checkpoint on disk\n"
     "                and reads them back for the statistics (the same results; not with output.samples).\n"
     "Exit status: 0 success (failed samples are counted, not an error), 2 bad input, 1 a failure\n"
@@ -1891,12 +1891,15 @@ static int ensemble_run(int argc, char **argv)
         } else if (strcmp(argv[i], "--memory") == 0 && i + 1 < argc) {
             char *end;
             memory = strtod(argv[++i], &end);
-            const double unit = *end == 'K' ? 1024.0 : *end == 'M' ? 1048576.0 : *end == 'G' ? 1073741824.0 : 1.0;
-            if (unit > 1) ++end;
-            memory *= unit;
-            if (*end || end == argv[i] || !(memory >= 1048576.0) || !(memory < 1e18)) {
-                fprintf(stderr, "sok3 ensemble: --memory %s: expected a size of at least 1M (bytes, or with K, M or G)\n",
-                        argv[i]);
+            const char *const units = "KMGT", *u = *end && end != argv[i] ? strchr(units, *end) : NULL;
+            if (u) memory = ldexp(memory, 10 * (int)(u - units + 1)), ++end; /* K = 2^10 .. T = 2^40 */
+            const char *why = *end || end == argv[i] || !isfinite(memory)
+                                  ? "expected a number of bytes, with an optional suffix K, M, G or T (powers of 1024)"
+                              : !(memory >= 1048576.0) ? "less than 1M, the least a run is given"
+                              : !(memory < 1e18)       ? "more than 10^18 bytes"
+                                                       : NULL;
+            if (why) {
+                fprintf(stderr, "sok3 ensemble: --memory %s: %s\n", sok3_cli_shown(argv[i]), why);
                 return 2;
             }
         } else if (strcmp(argv[i], "--chunk") == 0 && i + 1 < argc) {
@@ -1918,7 +1921,7 @@ static int ensemble_run(int argc, char **argv)
         return 2;
     }
     static char text[1 << 20], resolved[1 << 20];
-    int rc = sok3_cli_resolved_text("sok3 ensemble", file, text, sizeof text);
+    int rc = sok3_cli_resolved_text("sok3 ensemble", file, "an ensemble file", text, sizeof text);
     if (rc) return rc;
     memcpy(resolved, text, strlen(text) + 1); /* the checkpoint's identity (parsing cuts text up) */
     static ensemble e;

@@ -13,8 +13,8 @@ int sok3_ensemble_main(int argc, char **argv);
 
 /* From cli.c: the resolved text of the file at path (read as it is when it is resolved already,
  * else through sok3gen --resolve) into text[size]. Returns 0, or the exit status to give (the
- * message is printed, prefixed by who). */
-int sok3_cli_resolved_text(const char *who, const char *path, char *text, size_t size);
+ * message is printed, prefixed by who; a directory is "PATH: a directory, not WHAT"). */
+int sok3_cli_resolved_text(const char *who, const char *path, const char *what, char *text, size_t size);
 
 /* From cli.c: s made safe for a terminal and one line (control bytes and backslash escaped as in
  * C); static storage, four at a time. */
