@@ -609,9 +609,137 @@ Test(ensemble, bad_files_are_refused_with_one_line_and_nothing_written, .init = 
         cr_expect_neq(stat(out, &st), 0, "case %zu: %s was created", i, out);
         proc_output_free(&o);
     }
+    /* the name is checked as a scene's; a file without base, with keys only an ensemble has, is an
+     * ensemble file without its base (not a scene with unknown keys); a directory is said to be one */
+    char name[200];
+    memset(name, 'n', 128);
+    name[128] = '\0';
+    static char text[3][1024];
+    snprintf(text[0], sizeof text[0], "name = \"a b\"\nbase = \"%s/scenes/paper_s4.toml\"\nsamples = 10\n", SOK3_SOURCE_DIR);
+    snprintf(text[1], sizeof text[1], "name = \"%s\"\nbase = \"%s/scenes/paper_s4.toml\"\nsamples = 10\n", name, SOK3_SOURCE_DIR);
+    snprintf(text[2], sizeof text[2], "name = \"e\"\nsamples = 10\n[run]\nevery = 8\n");
+    const char *const message[] = {"name: \"a b\" is not a C identifier", "name: longer than 127 characters",
+                                   "base: missing required key (the scene file the samples vary)", "a directory, not an ensemble file"};
+    for (int i = 0; i < 4; ++i) {
+        char in[PROC_PATH_LEN], out[PROC_PATH_LEN], want[PROC_PATH_LEN + 1024];
+        workdir_path(in, i < 3 ? "bad.toml" : "folder.toml");
+        workdir_path(out, "never");
+        if (i < 3) write_text(in, text[i]);
+        else cr_assert_eq(mkdir(in, 0700), 0);
+        snprintf(want, sizeof want, "%s: %s\n", in, message[i]);
+        struct proc_output o = sok3("ensemble", in, "--out", out, NULL);
+        cr_expect_eq(o.status, 2, "%s: status %d", message[i], o.status);
+        cr_expect_str_eq(o.err, want);
+        cr_expect_neq(access(out, F_OK), 0, "%s: %s was created", message[i], out);
+        proc_output_free(&o);
+    }
+}
+
+/* A resolved ensemble (sok3gen --resolve, given to sok3 ensemble as FILE) edited by hand: every key,
+ * of the base scene and of the ensemble, is held to the ensemble file's rules (docs/scene-format.md)
+ * on its doubles: exit 2, one line FILE:LINE: KEY: REASON (FILE: KEY: ... for a missing one), nothing
+ * written. (The base scene's own rules: tests/test_cli.c, a_resolved_scene_is_held_to_the_scenes_rules.) */
+Test(ensemble, a_hand_edited_resolved_ensemble_is_held_to_the_files_rules, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 10, dispersion);
+    char in[PROC_PATH_LEN], resolved[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(resolved, "e.resolved");
+    struct proc_output gen = proc_runl(SOK3GEN_PATH, "--resolve", in, NULL);
+    cr_assert_eq(gen.status, 0, "%s", gen.err);
+    static const struct {
+        const char *from, *to, *message;
+    } cases[] = {
+        /* the base scene: the classes whose every sample would fail */
+        {"inertia = 0x1p+0 ", "inertia = 0x1.6p-1 ", ":7: inertia: require I1 > I2 > I3 > 0 (in double)"},
+        {"gains = 0x0p+0 ", "gains = 0x1p+0 ", ":8: gains: eps1 = 1 (in double) makes I1 (1 - eps1) = 0, so H (eq. 8) is undefined"},
+        {"attitude0 = 0x0p+0 0x0p+0 0x0p+0 0x1p+0", "attitude0 = 0 0 0 0", ":10: attitude0: require a unit quaternion, got norm 0"},
+        {"steps = 240\n", "", ": steps: missing: the base scene's t_end / dt is not a whole number of steps"},
+        /* the ensemble's keys */
+        {"ensemble.name = test_ensemble", "ensemble.name = ../../../escaped", ":19: ensemble.name: expected a C identifier of at most 127 characters"},
+        {"ensemble.name = test_ensemble", "ensemble.name = a b", ":19: ensemble.name: expected a C identifier of at most 127 characters"},
+        {"ensemble.description = ", "ensemble.description = \\x00", ":20: ensemble.description: bad escape or longer than 511 bytes"},
+        {"ensemble.samples = 10", "ensemble.samples = 1000000001", ":21: ensemble.samples: expected an integer in 1 .. 1000000000"},
+        {"ensemble.seed = 7", "ensemble.seed = -7", ":22: ensemble.seed: expected an integer in 0 .. 9223372036854775807"},
+        {"ensemble.vary.inertia.1 = normal relative -0x1.eb851eb851eb8p-6", "ensemble.vary.inertia.1 = normal relative 0x1p-9",
+         ":23: ensemble.vary.inertia.1: require lo <= 0 <= hi (the normal has mean 0: an offset from the base value)"},
+        {"0x1.47ae147ae147bp-7\n", "-0x1.47ae147ae147bp-7\n", ":23: ensemble.vary.inertia.1: require sd > 0"},
+        {"ensemble.vary.inertia.2 = fixed absolute", "ensemble.vary.inertia.2 = fixed absolute 1", ":24: ensemble.vary.inertia.2: fixed takes no parameters"},
+        {"ensemble.vary.pi.1 = uniform absolute -0x1.999999999999ap-5 0x1.999999999999ap-5",
+         "ensemble.vary.pi.1 = uniform absolute 0x1.999999999999ap-5 -0x1.999999999999ap-5", ":29: ensemble.vary.pi.1: require lo < hi"},
+        {"list absolute 3 ", "list absolute 4 ", ":28: ensemble.vary.gains.3: expected a count of 1 to 1000 and that many finite numbers"},
+        {"ensemble.vary.pi.2 = fixed absolute", "ensemble.vary.pi.2 = gamma absolute", ":30: ensemble.vary.pi.2: unknown distribution, expected fixed, uniform, normal or list"},
+        {"ensemble.dynamics = exact_flow", "ensemble.dynamics = rk45", ":36: ensemble.dynamics: unknown stepper"},
+        {"ensemble.every = 16", "ensemble.every = 7", ":38: ensemble.every: t_end / dt = 240 steps is not a multiple of every = 7"},
+        {"ensemble.quantities = pi1 pi2 pi3 angle dH dK", "ensemble.quantities = pi1 pi1", ":39: ensemble.quantities: a quantity named twice"},
+        {"ensemble.attitude = magnus4", "ensemble.attitude = none",
+         ":39: ensemble.quantities: \"angle\" needs an attitude method (ensemble.attitude)"},
+        {"ensemble.target = 0x0p+0 0x0p+0 0x0p+0 0x1p+0", "ensemble.target = 0 0 0 0", ":40: ensemble.target: require a nonzero quaternion"},
+        {"ensemble.percentiles = 0x0p+0 0x1.4p+3", "ensemble.percentiles = 0x1.4p+3 0x0p+0", ":41: ensemble.percentiles: require increasing percentiles"},
+        {"ensemble.percentiles = 0x0p+0", "ensemble.percentiles = 101", ":41: ensemble.percentiles: expected percentiles in [0, 100]"},
+        {"ensemble.write_final = 1", "ensemble.write_final = yes", ":44: ensemble.write_final: expected 0 or 1"},
+        {"ensemble.write_final = 1", "ensemble.write_final = 1\nensemble.write_final = 1", ":45: ensemble.write_final: given twice"},
+        {"ensemble.write_final = 1", "ensemble.colour = 1", ":44: ensemble.colour: unknown key"},
+        {"ensemble.write_final = 1\n", "", ": ensemble.write_final: missing (the file is not complete: write it again with sok3gen --resolve)"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char *bad = replace(gen.out, cases[i].from, cases[i].to), want[PROC_PATH_LEN + 1024];
+        write_text(resolved, bad);
+        free(bad);
+        snprintf(want, sizeof want, "%s%s\n", resolved, cases[i].message);
+        char out[PROC_PATH_LEN], name[32];
+        snprintf(name, sizeof name, "never-%zu", i);
+        workdir_path(out, name);
+        struct proc_output o = sok3("ensemble", resolved, "--out", out, NULL);
+        cr_expect_eq(o.status, 2, "case %zu: status %d", i, o.status);
+        cr_expect_str_eq(o.err, want, "case %zu", i);
+        struct stat st;
+        cr_expect_neq(stat(out, &st), 0, "case %zu: %s was created", i, out);
+        proc_output_free(&o);
+    }
+    /* the name was a path out of DIR's parent: refused before anything is made, without --out too */
+    char *bad = replace(gen.out, "ensemble.name = test_ensemble", "ensemble.name = ../../escaped"), sub[PROC_PATH_LEN];
+    write_text(resolved, bad);
+    free(bad);
+    workdir_path(sub, "a");
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    const char *const argv[] = {SOK3_CLI_PATH, "ensemble", resolved, NULL};
+    struct proc_output o = proc_run_in(sub, argv);
+    cr_expect_eq(o.status, 2, "%s", o.err);
+    char made[2 * PROC_PATH_LEN];
+    snprintf(made, sizeof made, "%s/out", sub);
+    cr_expect_neq(access(made, F_OK), 0, "%s was made", made);
+    workdir_path(made, "escaped");
+    cr_expect_neq(access(made, F_OK), 0, "%s was made", made);
+    proc_output_free(&o);
+    proc_output_free(&gen);
+}
+
+/* Every ensemble sok3gen resolves, sok3 ensemble reads: a description of 511 control bytes is 2044
+ * bytes of escapes in the resolved text (the reader once took it for "too long"). */
+Test(ensemble, the_longest_description_runs, .init = workdir_make, .fini = workdir_remove)
+{
+    static char extra[8192];
+    char *p = extra + sprintf(extra, "description = \"");
+    for (int i = 0; i < 511; ++i) p += sprintf(p, "\\u0001");
+    sprintf(p, "\"\n");
+    ensemble_file("e.toml", 10, extra);
+    run_ok("e.toml", "out", "1");
 }
 
 /* ---- checkpoint and resume ---- */
+
+/* The files of two runs are the same bytes (with the samples' files when `samples`). */
+static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
+{
+    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
+    for (int f = 0; f < (samples ? 6 : 4); ++f) {
+        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
+        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
+        free(a);
+        free(b);
+    }
+}
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -740,57 +868,120 @@ Test(ensemble, a_checkpoint_of_another_ensemble_is_refused, .init = workdir_make
     proc_output_free(&o);
 }
 
-/* A checkpoint chunk of an older layout ("sok3 chunk 1") is named as another version's, and a
- * truncated one as damaged: each a one-line refusal, no output written. */
-Test(ensemble, an_old_or_damaged_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
+/* The checkpoint is of the ensemble, not of the file's name: a byte-identical copy under another
+ * name and folder resumes it, and so does the resolved text of that copy (whose first line names
+ * the copy); the files equal those of an uninterrupted run. */
+Test(ensemble, a_copy_of_the_file_resumes_its_checkpoint, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 1000, dispersion);
+    run_ok("e.toml", "whole", "2");
+    char in[PROC_PATH_LEN], sub[PROC_PATH_LEN], copy[PROC_PATH_LEN], resolved[PROC_PATH_LEN], whole[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(whole, "whole");
+    workdir_path(sub, "elsewhere");
+    workdir_path(copy, "elsewhere/copy.toml");
+    workdir_path(resolved, "elsewhere/copy.resolved");
+    cr_assert_eq(mkdir(sub, 0700), 0);
+    char *text = read_text(in);
+    write_text(copy, text);
+    free(text);
+    struct proc_output gen = proc_runl(SOK3GEN_PATH, "--resolve", copy, NULL);
+    cr_assert_eq(gen.status, 0, "%s", gen.err);
+    cr_assert(strstr(gen.out, "--resolve copy.toml\n") != NULL, "%s", gen.out);
+    write_text(resolved, gen.out);
+    proc_output_free(&gen);
+    const char *const by[] = {copy, resolved}, *const dirs[] = {"by-copy", "by-resolved"};
+    for (int i = 0; i < 2; ++i) {
+        char dir[PROC_PATH_LEN];
+        workdir_path(dir, dirs[i]);
+        cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
+        struct proc_output o = sok3("ensemble", by[i], "--out", dir, "--chunk", "50", NULL);
+        cr_assert_eq(o.status, 0, "resumed by %s: %s", by[i], o.err);
+        cr_expect(strstr(o.err, "some chunks resumed") != NULL, "%s", o.err);
+        proc_output_free(&o);
+        same_files(whole, dir, 1, dirs[i]);
+    }
+}
+
+/* Chunk 0 of DIR's checkpoint with byte `at` (from the end when negative) set to c. */
+static void chunk_poke(const char *dir, long at, int c)
+{
+    char chunk[2 * PROC_PATH_LEN];
+    snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
+    FILE *f = fopen(chunk, "r+b");
+    cr_assert_not_null(f);
+    cr_assert_eq(fseek(f, at, at < 0 ? SEEK_END : SEEK_SET), 0);
+    cr_assert_eq(fputc(c, f), c);
+    cr_assert_eq(fclose(f), 0);
+}
+
+/* A checkpoint chunk of an older layout ("sok3 chunk 1"; "sok3 chunk 2", without the hash) is named
+ * as another version's, and one of another --chunk says so: each a one-line refusal, exit 2 (the
+ * user's to settle), no output written. */
+Test(ensemble, an_old_checkpoint_chunk_is_named_so, .init = workdir_make, .fini = workdir_remove)
 {
     ensemble_file("e.toml", 1000, dispersion);
     char in[PROC_PATH_LEN], dir[PROC_PATH_LEN];
     workdir_path(in, "e.toml");
     for (int kind = 0; kind < 3; ++kind) {
-        workdir_path(dir, kind == 2 ? "resized" : kind ? "damaged" : "old");
+        workdir_path(dir, kind == 2 ? "resized" : kind ? "version2" : "version1");
         cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
-        char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN];
+        char chunk[2 * PROC_PATH_LEN], stats[2 * PROC_PATH_LEN], want[4 * PROC_PATH_LEN];
         snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
-        if (kind == 1) {
-            cr_assert_eq(truncate(chunk, 40), 0);
-        } else if (kind == 0) {
-            FILE *f = fopen(chunk, "r+b");
-            cr_assert_not_null(f);
-            cr_assert_eq(fseek(f, 11, SEEK_SET), 0);
-            cr_assert_eq(fputc('1', f), '1'); /* "sok3 chunk 3" -> "sok3 chunk 1" */
-            cr_assert_eq(fclose(f), 0);
-        }
+        if (kind < 2) chunk_poke(dir, 11, kind ? '2' : '1'); /* "sok3 chunk 3" -> "sok3 chunk 1", "sok3 chunk 2" */
         struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", kind == 2 ? "40" : "50", NULL);
-        cr_expect_neq(o.status, 0);
-        char want[4 * PROC_PATH_LEN];
+        cr_expect_eq(o.status, 2, "%s", o.err);
         if (kind == 2)
             snprintf(want, sizeof want,
                      "sok3 ensemble: %s: a checkpoint chunk of 50 samples, where this run's chunks have 40: the --chunk of "
                      "the interrupted run resumes it\n",
                      chunk);
-        else if (kind)
-            snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk: remove the checkpoint folder\n", chunk);
         else
             snprintf(want, sizeof want,
-                     "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk 1\", this one writes "
+                     "sok3 ensemble: %s: a checkpoint chunk of another version of sok3 (\"sok3 chunk %d\", this one writes "
                      "\"sok3 chunk 3\"): remove the checkpoint folder to start again\n",
-                     chunk);
-        cr_expect(strstr(o.err, want) != NULL, "%s", o.err);
+                     chunk, kind + 1);
+        cr_expect_str_eq(o.err, want);
         snprintf(stats, sizeof stats, "%s/statistics.csv", dir);
         cr_expect_neq(access(stats, F_OK), 0, "statistics.csv written after a refused chunk");
         proc_output_free(&o);
     }
 }
 
-static void same_files(const char *a_dir, const char *b_dir, int samples, const char *what)
+/* A damaged checkpoint chunk (one byte of its values changed, its header's index changed, cut short)
+ * is found by its hash, header or size and computed again (the samples are drawn from their index:
+ * the same values), with one line naming it: the files equal an uninterrupted run's byte for byte. */
+Test(ensemble, a_damaged_checkpoint_chunk_is_computed_again, .init = workdir_make, .fini = workdir_remove)
 {
-    static const char *const files[] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "samples.csv", "states.csv"};
-    for (int f = 0; f < (samples ? 6 : 4); ++f) {
-        char *a = out_file(a_dir, files[f]), *b = out_file(b_dir, files[f]);
-        cr_expect_str_eq(b, a, "%s %s differs", files[f], what);
-        free(a);
-        free(b);
+    ensemble_file("e.toml", 1000, dispersion);
+    run_ok("e.toml", "whole", "2");
+    char in[PROC_PATH_LEN], whole[PROC_PATH_LEN];
+    workdir_path(in, "e.toml");
+    workdir_path(whole, "whole");
+    static const char *const dirs[] = {"value", "header", "short"};
+    static const char *const why[] = {"its statuses and values do not match their hash", "its header is not this chunk's",
+                                      "its size is not this chunk's"};
+    for (int kind = 0; kind < 3; ++kind) {
+        char dir[PROC_PATH_LEN], chunk[2 * PROC_PATH_LEN], want[4 * PROC_PATH_LEN];
+        workdir_path(dir, dirs[kind]);
+        cr_assert_eq(interrupted_run(in, dir, 2, SIGTERM), 128 + SIGTERM);
+        snprintf(chunk, sizeof chunk, "%s/.checkpoint/chunk-%08d.bin", dir, 0);
+        if (kind == 0) {
+            size_t n;
+            char *bytes = read_bytes(chunk, &n);
+            chunk_poke(dir, -1000, (unsigned char)bytes[n - 1000] ^ 0x10); /* a bit of a value */
+            free(bytes);
+        } else if (kind == 1) {
+            chunk_poke(dir, 16, 7); /* the index: 7, not 0 */
+        } else {
+            cr_assert_eq(truncate(chunk, 40), 0);
+        }
+        struct proc_output o = sok3("ensemble", in, "--out", dir, "--chunk", "50", NULL);
+        cr_expect_eq(o.status, 0, "%s: %s", dirs[kind], o.err);
+        snprintf(want, sizeof want, "sok3 ensemble: %s: a damaged checkpoint chunk (%s): it is computed again\n", chunk, why[kind]);
+        cr_expect(strncmp(o.err, want, strlen(want)) == 0, "%s", o.err);
+        proc_output_free(&o);
+        same_files(whole, dir, 1, dirs[kind]);
     }
 }
 
@@ -875,12 +1066,14 @@ Test(ensemble, values_kept_on_disk_give_the_same_bytes, .init = workdir_make, .f
     cr_expect(strstr(o.err, "more than --memory (0.00105 GB) (with the values on disk still") != NULL, "%s", o.err);
     cr_expect_neq(access(dir, F_OK), 0, "a refused run made %s", dir);
     proc_output_free(&o);
-    static const char *const bad[] = {"5X", "0.5M", "nanG", "-1G", ""};
-    for (int i = 0; i < 5; ++i) {
+    static const char *const bad[] = {"5X", "0.5M", "nanG", "-1G", "", "1e6T"};
+    static const char *const why[] = {"expected a number of bytes, with an optional suffix K, M, G or T (powers of 1024)",
+                                      "less than 1M, the least a run is given", "more than 10^18 bytes"};
+    static const int which[] = {0, 1, 0, 1, 0, 2};
+    for (int i = 0; i < 6; ++i) {
         o = sok3("ensemble", in, "--out", dir, "--memory", bad[i], NULL);
-        char want[128];
-        snprintf(want, sizeof want, "sok3 ensemble: --memory %s: expected a size of at least 1M (bytes, or with K, M or G)\n",
-                 bad[i]);
+        char want[256];
+        snprintf(want, sizeof want, "sok3 ensemble: --memory %s: %s\n", bad[i], why[which[i]]);
         cr_expect_eq(o.status, 2, "--memory %s: %s", bad[i], o.err);
         cr_expect_str_eq(o.err, want);
         cr_expect_neq(access(dir, F_OK), 0, "--memory %s made %s", bad[i], dir);
