@@ -3,6 +3,7 @@
 #   C compiler + CMake           build the kit from generated/ (the default build)
 #   GiNaC, CLN, toml++, g++      the generator sok3gen and the 40-digit kernel tests
 #   Criterion                    the tests
+#   libxxhash-dev                the tests' reference of the ensemble checkpoint's hash (XXH64)
 #   gnuplot-nox, GSL             the paper reproduction (figures; GSL's odeiv2 peers)
 #   SUNDIALS                     the paper reproduction's CVODE peers (Adams and BDF)
 #   OpenMPI                      sok3 ensemble across machines (mpirun -np N sok3 ensemble FILE)
@@ -11,7 +12,7 @@
 #   clang, libclang-rt-14-dev    the libFuzzer targets of fuzz/ (tests/test_fuzz.sh); bookworm's
 #                                clang is 14, and its libFuzzer is in the compiler-rt package
 set -euo pipefail
-packages=(build-essential cmake pkg-config libginac-dev libcln-dev libtomlplusplus-dev libcriterion-dev
+packages=(build-essential cmake pkg-config libginac-dev libcln-dev libtomlplusplus-dev libcriterion-dev libxxhash-dev
           gnuplot-nox libgsl-dev libsundials-dev libopenmpi-dev openmpi-bin libhdf5-dev locales clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do

@@ -72,9 +72,13 @@ endif()
 # CLN, which the tests need)
 find_path(GMP_INCLUDE_DIR gmp.h REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
-sok3_add_test(test_ensemble   LABEL slow SOURCES test_ensemble.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_g17.c LIBS sok3 ${GMP_LIBRARY}
+# Debian's libxxhash is the reference of the checkpoint chunks' hash (apps/sok3/ensemble_hash.c)
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
+sok3_add_test(test_ensemble   LABEL slow SOURCES test_ensemble.c ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_g17.c
+  ${PROJECT_SOURCE_DIR}/apps/sok3/ensemble_hash.c LIBS sok3 ${GMP_LIBRARY} ${XXHASH_LIBRARY}
   DEFS ${cli_path} ${sok3gen_path} ${mpiexec_def} DEPENDS sok3_cli sok3gen)
-target_include_directories(test_ensemble PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR})
+target_include_directories(test_ensemble PRIVATE ${PROJECT_SOURCE_DIR}/apps/sok3 ${GMP_INCLUDE_DIR} ${XXHASH_INCLUDE_DIR})
 get_property(have_hdf5 GLOBAL PROPERTY SOK3_HAVE_HDF5)
 if(have_hdf5)
   find_package(HDF5 COMPONENTS C QUIET)  # its variables, here too (apps/sok3 found it)

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "ensemble_g17.h"
+#include "ensemble_hash.h"
 #include "exact_moments.h"
 #include "files.h"
 #include "proc.h"
@@ -24,6 +25,7 @@
 #include "sok3/sok3.h"
 #include "sok3/trajectory.h"
 #include "sok3_parametric.h"
+#include <xxhash.h>
 
 #define sok3(...) proc_runl(SOK3_CLI_PATH, __VA_ARGS__)
 
@@ -807,6 +809,24 @@ Test(ensemble, a_resumed_run_equals_an_uninterrupted_one, .init = workdir_make, 
         snprintf(cp, sizeof cp, "%s/.checkpoint", dir);
         cr_expect_neq(access(cp, F_OK), 0, "%s: the checkpoint is still there", dirs[i]);
     }
+}
+
+/* The checkpoint chunks' hash (apps/sok3/ensemble_hash.c, written from the specification) is
+ * libxxhash's XXH64: every length 0 .. 1100 (every tail and stripe count) at every alignment 0 .. 7,
+ * with random bytes and seeds, and the empty input. */
+Test(ensemble, the_chunk_hash_is_libxxhash_s_xxh64)
+{
+    static unsigned char buf[1100 + 8];
+    uint64_t g = 0x5eed;
+    for (size_t i = 0; i < sizeof buf; ++i) buf[i] = (unsigned char)(sok3_rng_next(&g) >> 56);
+    long differ = 0;
+    for (size_t len = 0; len <= 1100; ++len)
+        for (size_t at = 0; at < 8; ++at) {
+            const uint64_t seed = at ? sok3_rng_next(&g) : 0;
+            differ += ensemble_xxh64(buf + at, len, seed) != (uint64_t)XXH64(buf + at, len, (XXH64_hash_t)seed);
+        }
+    cr_expect_eq(differ, 0, "%ld of %d hashes differ from libxxhash's", differ, 1101 * 8);
+    cr_expect_eq(ensemble_xxh64(NULL, 0, 0), (uint64_t)XXH64(NULL, 0, 0));
 }
 
 /* The values are kept chunk by chunk, column by column in a chunk (apps/sok3/ensemble.c, geom_at):

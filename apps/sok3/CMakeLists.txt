@@ -24,7 +24,7 @@ target_include_directories(sok3_scenes PUBLIC ${scene_includes})
 target_link_libraries(sok3_scenes PUBLIC sok3)
 target_compile_options(sok3_scenes PRIVATE ${SOK3_C_FLAGS})
 
-set(cli_sources cli.c resolved.c ensemble.c ensemble_file.c ensemble_g17.c ensemble_mem.c ensemble_sums.c)
+set(cli_sources cli.c resolved.c ensemble.c ensemble_file.c ensemble_g17.c ensemble_hash.c ensemble_mem.c ensemble_sums.c)
 add_executable(sok3_cli ${cli_sources})
 if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")  # LeakSanitizer's defaults (tests/CMakeLists.txt)
   target_sources(sok3_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan_defaults.c)

@@ -46,6 +46,7 @@
 #include "cnumber.h"
 #include "ensemble_file.h"
 #include "ensemble_g17.h"
+#include "ensemble_hash.h"
 #include "ensemble_mem.h"
 #include "ensemble_sums.h"
 #include "paper_impl.h" /* paper_run_program (apps/paper/main.c) */
@@ -1796,53 +1797,10 @@ typedef struct chunk_head {
     uint64_t hash; /* chunk_hash of the statuses and values: what the header's checks cannot see */
 } chunk_head;
 
-/* XXH64 (Collet, xxHash 0.8; its reference's values on a little-endian machine: the words are read
- * in the machine's order, as the chunk is): a 64-bit hash at memory speed, so that the values of a
- * chunk changed on disk are found before they are used. */
-static const uint64_t XXH_P1 = UINT64_C(0x9E3779B185EBCA87), XXH_P2 = UINT64_C(0xC2B2AE3D27D4EB4F),
-                      XXH_P3 = UINT64_C(0x165667B19E3779F9), XXH_P4 = UINT64_C(0x85EBCA77C2B2AE63),
-                      XXH_P5 = UINT64_C(0x27D4EB2F165667C5);
-static uint64_t xxh_rotl(uint64_t x, int r) { return x << r | x >> (64 - r); }
-static uint64_t xxh_round(uint64_t acc, uint64_t w) { return xxh_rotl(acc + w * XXH_P2, 31) * XXH_P1; }
-static uint64_t xxh_word(const unsigned char *p)
-{
-    uint64_t w;
-    memcpy(&w, p, sizeof w);
-    return w;
-}
-static uint64_t xxh64(const void *data, size_t len, uint64_t seed)
-{
-    const unsigned char *p = data, *end = p + len;
-    uint64_t h;
-    if (len >= 32) {
-        uint64_t v[4] = {seed + XXH_P1 + XXH_P2, seed + XXH_P2, seed, seed - XXH_P1};
-        for (; end - p >= 32; p += 32)
-            for (int i = 0; i < 4; ++i) v[i] = xxh_round(v[i], xxh_word(p + 8 * i));
-        h = xxh_rotl(v[0], 1) + xxh_rotl(v[1], 7) + xxh_rotl(v[2], 12) + xxh_rotl(v[3], 18);
-        for (int i = 0; i < 4; ++i) h = (h ^ xxh_round(0, v[i])) * XXH_P1 + XXH_P4;
-    } else {
-        h = seed + XXH_P5;
-    }
-    h += (uint64_t)len;
-    for (; end - p >= 8; p += 8) h = xxh_rotl(h ^ xxh_round(0, xxh_word(p)), 27) * XXH_P1 + XXH_P4;
-    if (end - p >= 4) {
-        uint32_t w;
-        memcpy(&w, p, sizeof w);
-        h = xxh_rotl(h ^ (uint64_t)w * XXH_P1, 23) * XXH_P2 + XXH_P3;
-        p += 4;
-    }
-    for (; p < end; ++p) h = xxh_rotl(h ^ *p * XXH_P5, 11) * XXH_P1;
-    h ^= h >> 33;
-    h *= XXH_P2;
-    h ^= h >> 29;
-    h *= XXH_P3;
-    return h ^ h >> 32;
-}
-
 /* A chunk's hash: its n statuses, then its nv values (the statuses' hash the values' seed). */
 static uint64_t chunk_hash(const int *st, long long n, const double *v, size_t nv)
 {
-    return xxh64(v, nv * sizeof *v, xxh64(st, (size_t)n * sizeof *st, 0));
+    return ensemble_xxh64(v, nv * sizeof *v, ensemble_xxh64(st, (size_t)n * sizeof *st, 0));
 }
 
 static void chunk_path(char *path, size_t size, const char *cp, long long c)
