@@ -748,9 +748,21 @@ static void same_files(const char *a_dir, const char *b_dir, int samples, const 
 #include <time.h>
 #include <unistd.h>
 
-/* Starts sok3 ensemble FILE --out DIR --chunk 50 --threads 2, waits until `chunks` chunk files are in
- * DIR/.checkpoint, sends sig, and returns the exit status (-signal when it was killed). */
-static int interrupted_run(const char *file, const char *dir, int chunks, int sig)
+/* 1 if DIR has an entry whose name begins with prefix */
+static int has_entry(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    int found = 0;
+    for (struct dirent *en; d && !found && (en = readdir(d));) found = strncmp(en->d_name, prefix, strlen(prefix)) == 0;
+    if (d) closedir(d);
+    return found;
+}
+
+/* Starts sok3 ensemble FILE --out DIR --chunk CHUNK --threads 2, waits until `path` (under DIR)
+ * exists, or with prefix set an entry of DIR begins with it, sends sig, and returns the exit status
+ * (-signal when it was killed); what: the moment waited for, for the messages. */
+static int signalled_run(const char *file, const char *dir, const char *chunk, const char *path, int prefix, int sig,
+                         const char *what)
 {
     fflush(NULL);
     pid_t pid = fork();
@@ -758,21 +770,31 @@ static int interrupted_run(const char *file, const char *dir, int chunks, int si
     if (pid == 0) {
         int null = open("/dev/null", O_RDWR);
         dup2(null, 0), dup2(null, 1), dup2(null, 2);
-        execl(SOK3_CLI_PATH, SOK3_CLI_PATH, "ensemble", file, "--out", dir, "--chunk", "50", "--threads", "2", (char *)NULL);
+        execl(SOK3_CLI_PATH, SOK3_CLI_PATH, "ensemble", file, "--out", dir, "--chunk", chunk, "--threads", "2", (char *)NULL);
         _exit(127);
     }
-    char last[2 * PROC_PATH_LEN];
-    snprintf(last, sizeof last, "%s/.checkpoint/chunk-%08d.bin", dir, chunks - 1);
-    const struct timespec ms = {0, 1000000};
+    char full[2 * PROC_PATH_LEN];
+    snprintf(full, sizeof full, "%s/%s", dir, path);
+    const struct timespec us = {0, 100000};
     int status = 0;
-    for (int waited = 0; waited < 60000; ++waited) {
-        if (access(last, F_OK) == 0) break;
-        if (waitpid(pid, &status, WNOHANG) == pid) cr_assert_fail("the run ended before %d chunks (status %d)", chunks, status);
-        nanosleep(&ms, NULL);
+    for (int waited = 0; prefix ? !has_entry(dir, path) : access(full, F_OK) != 0; ++waited) {
+        cr_assert_lt(waited, 600000, "%s: not in 60 s", what);
+        if (waitpid(pid, &status, WNOHANG) == pid) cr_assert_fail("the run ended before %s (status %d)", what, status);
+        nanosleep(&us, NULL);
     }
     kill(pid, sig);
     cr_assert_eq(waitpid(pid, &status, 0), pid);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+/* sok3 ensemble FILE --out DIR --chunk 50 --threads 2 sent sig once `chunks` chunk files are in
+ * DIR/.checkpoint */
+static int interrupted_run(const char *file, const char *dir, int chunks, int sig)
+{
+    char last[64], what[64];
+    snprintf(last, sizeof last, ".checkpoint/chunk-%08d.bin", chunks - 1);
+    snprintf(what, sizeof what, "%d chunks", chunks);
+    return signalled_run(file, dir, "50", last, 0, sig, what);
 }
 
 /* A run stopped by SIGTERM (it finishes its chunk, says how to resume, writes no output) or killed
@@ -1236,40 +1258,11 @@ static char *dir_state(const char *dir)
     return all;
 }
 
-/* 1 if DIR has an entry whose name begins with prefix */
-static int has_entry(const char *dir, const char *prefix)
-{
-    DIR *d = opendir(dir);
-    int found = 0;
-    for (struct dirent *en; d && !found && (en = readdir(d));) found = strncmp(en->d_name, prefix, strlen(prefix)) == 0;
-    if (d) closedir(d);
-    return found;
-}
-
-/* sok3 ensemble FILE --out DIR, sent sig as soon as its output phase has begun (DIR/.tmp-* is
- * there: the integration and statistics are done, the figures and files being written); its exit
- * status (-signal when it was killed) */
+/* sok3 ensemble FILE --out DIR sent sig as soon as its output phase has begun (DIR/.tmp-* is there:
+ * the integration and statistics are done, the figures and files being written) */
 static int stopped_in_output(const char *file, const char *dir, int sig)
 {
-    fflush(NULL);
-    pid_t pid = fork();
-    cr_assert_neq(pid, -1);
-    if (pid == 0) {
-        int null = open("/dev/null", O_RDWR);
-        dup2(null, 0), dup2(null, 1), dup2(null, 2);
-        execl(SOK3_CLI_PATH, SOK3_CLI_PATH, "ensemble", file, "--out", dir, "--threads", "2", (char *)NULL);
-        _exit(127);
-    }
-    const struct timespec us = {0, 100000};
-    int status = 0;
-    for (int waited = 0; !has_entry(dir, ".tmp-"); ++waited) {
-        cr_assert_lt(waited, 600000, "no output phase in 60 s");
-        if (waitpid(pid, &status, WNOHANG) == pid) cr_assert_fail("the run ended before its output phase was seen (status %d)", status);
-        nanosleep(&us, NULL);
-    }
-    kill(pid, sig);
-    cr_assert_eq(waitpid(pid, &status, 0), pid);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    return signalled_run(file, dir, "4096", ".tmp-", 1, sig, "its output phase");
 }
 
 /* The output phase is a transaction over DIR (apps/sok3/ensemble.c, output_transaction; the figures
