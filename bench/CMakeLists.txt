@@ -16,6 +16,7 @@ target_include_directories(bench_floor PRIVATE ${PROJECT_SOURCE_DIR}/runtime/inc
 find_package(Threads)  # the floor on every CPU at once (bench_floor.c); without it, on one
 if(Threads_FOUND)
   target_link_libraries(bench_floor PRIVATE Threads::Threads)
+  target_compile_definitions(bench_floor PRIVATE SOK3_BENCH_THREADS)
 endif()
 target_link_libraries(bench_floor PRIVATE m)
 if(TARGET sok3ref)

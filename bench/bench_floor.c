@@ -19,7 +19,7 @@
 #include <stdio.h>
 #include <time.h>
 #include <unistd.h>
-#if defined(__GNUC__) && defined(_POSIX_THREADS)
+#if defined(__GNUC__) && defined(SOK3_BENCH_THREADS) /* bench/CMakeLists.txt: Threads found */
 #include <pthread.h>
 #define FLOOR_THREADS 1
 #endif

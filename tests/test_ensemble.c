@@ -1331,6 +1331,34 @@ Test(ensemble, the_output_replaces_an_earlier_runs_as_a_whole, .init = workdir_m
     free(now), free(before), free(earlier), free(ref), free(ref_one);
 }
 
+/* What a run killed inside paper_commit leaves (its temporary folder, with a new file not yet
+ * renamed in and .old-NAME hard links to DIR's earlier files): the next run removes the folder and
+ * writes the uninterrupted run's files. */
+Test(ensemble, a_commit_killed_midway_is_cleaned_up_by_the_next_run, .init = workdir_make, .fini = workdir_remove)
+{
+    ensemble_file("e.toml", 200, dispersion);
+    run_ok("e.toml", "whole", "2");
+    run_ok("e.toml", "d", "2");
+    char dir[PROC_PATH_LEN], whole[PROC_PATH_LEN], tmp[2 * PROC_PATH_LEN], a[3 * PROC_PATH_LEN], b[3 * PROC_PATH_LEN];
+    workdir_path(dir, "d");
+    workdir_path(whole, "whole");
+    snprintf(tmp, sizeof tmp, "%s/.tmp-Killed", dir);
+    cr_assert_eq(mkdir(tmp, 0700), 0);
+    static const char *const linked[] = {"statistics.csv", "hist.csv"};
+    for (int i = 0; i < 2; ++i) {
+        snprintf(a, sizeof a, "%s/%s", dir, linked[i]);
+        snprintf(b, sizeof b, "%s/.old-%s", tmp, linked[i]);
+        cr_assert_eq(link(a, b), 0, "%s", strerror(errno));
+    }
+    snprintf(b, sizeof b, "%s/failures.csv", tmp);
+    write_text(b, "reason,count\n");
+    run_ok("e.toml", "d", "1");
+    cr_expect(!has_entry(dir, ".tmp-"), "the killed commit's folder is left");
+    char *now = dir_state(dir), *ref = dir_state(whole);
+    cr_expect_str_eq(now, ref, "DIR after the run that followed the killed commit");
+    free(now), free(ref);
+}
+
 /* A run into a DIR another run holds (its DIR/.lock locked: here by this process) is refused, exit 1,
  * the lock named, nothing written (no checkpoint). */
 Test(ensemble, a_second_run_into_a_locked_folder_is_refused, .init = workdir_make, .fini = workdir_remove)

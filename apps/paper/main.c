@@ -266,8 +266,10 @@ static void old_path(char *dst, size_t len, const char *tmpdir, const char *name
     paper_join(dst, len, tmpdir, n);
 }
 
-/* Puts back names[0..done-1], renamed into outdir (had[i]: replacing a file, kept at .old-NAME);
- * drops the other links. Returns 0 if anything could not be put back. */
+/* Puts back names[0..done-1], renamed into outdir (had[i]: replacing a file, kept at .old-NAME:
+ * HAD_LINK a second link, HAD_MOVED the file itself), drops the other links and moves the other
+ * files back. Returns 0 if anything could not be put back. */
+enum { HAD_NONE, HAD_LINK, HAD_MOVED };
 static int commit_undo(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
                        int done, const unsigned char *had)
 {
@@ -284,6 +286,11 @@ static int commit_undo(const char *program, const char *tmpdir, const char *outd
         } else if (i < done) {
             if (unlink(to) != 0) {
                 fprintf(stderr, "%s: cannot remove %s: %s\n", program, to, strerror(errno));
+                ok = 0;
+            }
+        } else if (had[i] == HAD_MOVED) {
+            if (rename(old, to) != 0) {
+                fprintf(stderr, "%s: cannot put back %s: %s\n", program, to, strerror(errno));
                 ok = 0;
             }
         } else if (had[i]) {
@@ -309,10 +316,12 @@ int paper_commit(const char *program, const char *tmpdir, const char *outdir, co
             old_path(old, sizeof old, tmpdir, names[i]);
             if (!S_ISREG(st.st_mode))
                 why = "exists and is not a regular file";
-            else if (link(to, old) != 0)
-                why = strerror(errno);
+            else if (link(to, old) == 0)
+                had[i] = HAD_LINK;
+            else if ((errno == EPERM || errno == ENOTSUP || errno == EOPNOTSUPP || errno == EMLINK) && rename(to, old) == 0)
+                had[i] = HAD_MOVED; /* a file system without hard links (vfat, some CIFS): the file itself aside */
             else
-                had[i] = 1;
+                why = strerror(errno);
         } else if (errno != ENOENT) {
             why = strerror(errno);
         }

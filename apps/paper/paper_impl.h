@@ -193,7 +193,8 @@ int paper_make_dirs(const char *dir, size_t made[], int *nmade);
 void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade);
 /* The commit of a transaction (`sok3 paper`'s, `sok3 ensemble`'s): names[0..n-1] (n <= 2 MAXOUT + 1)
  * moved from tmpdir into outdir by ren (rename; a test passes one that fails), all or none. Every destination is checked first
- * (absent, or a regular file, which is kept as a hard link in tmpdir for the undo); a rename that
+ * (absent, or a regular file, which is kept as a hard link in tmpdir for the undo, or moved there
+ * where the file system has no hard links); a rename that
  * still fails puts back every file replaced so far. Returns PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE
  * (failed, outdir as it was) or PAPER_COMMIT_BROKEN (failed, and the undo failed too: the files
  * not put back stay in tmpdir as .old-NAME), with one line on stderr for each failure, which begins

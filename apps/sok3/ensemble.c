@@ -1256,6 +1256,9 @@ static int plot_wait(plot_run *run, int ok)
 {
     for (int p = 0; p < run->n; ++p) {
         int st = 0;
+        if (stop_signal) /* the figures are not wanted now: every one still running */
+            for (int r = p; r < run->n; ++r)
+                if (run->pid[r] > 0) kill(run->pid[r], SIGTERM);
         if (run->pid[p] < 0) st = -1;
         else
             while (waitpid(run->pid[p], &st, 0) < 0) {
@@ -1263,7 +1266,9 @@ static int plot_wait(plot_run *run, int ok)
                     st = -1;
                     break;
                 }
-                if (stop_signal) kill(run->pid[p], SIGTERM); /* the figures are not wanted now */
+                if (stop_signal)
+                    for (int r = p; r < run->n; ++r)
+                        if (run->pid[r] > 0) kill(run->pid[r], SIGTERM);
             }
         if (stop_signal) ok = 0; /* (the transaction says why) */
         if (ok && (st != 0)) {
@@ -1617,17 +1622,22 @@ static void dir_unlock(void)
     lock_fd = -1;
 }
 
-/* Every name a run may write into DIR (output_transaction removes an earlier run's that this run
- * does not write, whatever its quantities and options were); into names (NOUTPUTS of them). */
-enum { NFIXED = 5, NOUTPUTS = NFIXED + NQ + 3 };
-static const char *const fixed_outputs[NFIXED] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "plot.gp"};
-static int every_output(char (*names)[64])
+/* The files a run of e writes into DIR, or with e NULL every name a run may write there
+ * (output_transaction removes an earlier run's that this run does not write, whatever its
+ * quantities and options were); into names (at most NOUTPUTS), their count. */
+enum { NOUTPUTS = 5 + NQ + 3 };
+static int every_output(const ensemble *e, char (*names)[64])
 {
-    int n = 0;
-    for (int i = 0; i < NFIXED; ++i) snprintf(names[n++], 64, "%s", fixed_outputs[i]);
-    for (int i = 0; i < NQ; ++i) snprintf(names[n++], 64, "fig_%s.png", quantity_names[i]);
+    static const char *const fixed[5] = {"statistics.csv", "failures.csv", "final.csv", "hist.csv", "plot.gp"};
     static const char *const samples[3] = {"samples.h5", "samples.csv", "states.csv"};
-    for (int i = 0; i < 3; ++i) snprintf(names[n++], 64, "%s", samples[i]);
+    int n = 0, fig[NQ] = {0};
+    for (int i = 0; i < 5; ++i)
+        if (!e || i != 2 || e->write_final) snprintf(names[n++], 64, "%s", fixed[i]);
+    for (int i = 0; e && i < e->nq; ++i) fig[e->q[i]] = 1;
+    for (int i = 0; i < NQ; ++i)
+        if (!e || fig[i]) snprintf(names[n++], 64, "fig_%s.png", quantity_names[i]);
+    for (int i = 0; i < 3; ++i)
+        if (!e || (e->write_samples && (i == 0) == (e->hdf5 != 0))) snprintf(names[n++], 64, "%s", samples[i]);
     return n;
 }
 
@@ -1662,7 +1672,7 @@ static void dir_clean(const char *dir)
             memcpy(left[n++], en->d_name, strlen(en->d_name) + 1);
     closedir(d);
     char names[NOUTPUTS][64];
-    const int nall = every_output(names);
+    const int nall = every_output(NULL, names);
     for (int i = 0; i < n; ++i) {
         char tmp[4096 + 72], from[4096 + 160], to[4096 + 72];
         snprintf(tmp, sizeof tmp, "%s/%s", dir, left[i]);
@@ -1670,8 +1680,10 @@ static void dir_clean(const char *dir)
             if (snprintf(from, sizeof from, "%s/.old-%s", tmp, names[j]) >= (int)sizeof from ||
                 snprintf(to, sizeof to, "%s/%s", dir, names[j]) >= (int)sizeof to)
                 continue; /* (not a name of ours) */
-            if (access(from, F_OK) == 0 && rename(from, to) != 0)
-                fprintf(stderr, "sok3 ensemble: %s: cannot put it back: %s\n", to, strerror(errno));
+            struct stat a, b; /* a second link of DIR's file (the commit was killed before its rename) */
+            if (lstat(from, &a) != 0) continue;
+            if (lstat(to, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) unlink(from);
+            else if (rename(from, to) != 0) fprintf(stderr, "sok3 ensemble: %s: cannot put it back: %s\n", to, strerror(errno));
         }
         if (!remove_tmp(tmp, names, nall)) fprintf(stderr, "sok3 ensemble: %s: a killed run's folder, left as it was\n", tmp);
     }
@@ -1680,13 +1692,14 @@ static void dir_clean(const char *dir)
 /* The run's files, written into tmp (a folder in dir), replace the output of an earlier run in dir:
  * paper_commit's all or none, then the earlier run's files that this run does not write (other
  * quantities or options) removed, so dir never mixes two runs. tmp is removed (unless the commit
- * could not put the earlier files back: they are there). 1, or 0 after a message. */
+ * could not put the earlier files back: they are there). paper_commit's PAPER_COMMIT_*, after a
+ * message when it failed. */
 static int output_transaction(const char *dir, const char *tmp, char (*names)[64], int nfiles)
 {
     const int rc = paper_commit("sok3 ensemble", tmp, dir, (const char(*)[64])names, nfiles, rename);
     if (rc == PAPER_COMMIT_OK) {
         char all[NOUTPUTS][64], p[8192];
-        const int nall = every_output(all);
+        const int nall = every_output(NULL, all);
         for (int i = 0; i < nall; ++i) {
             int mine = 0;
             for (int j = 0; j < nfiles; ++j) mine |= strcmp(names[j], all[i]) == 0;
@@ -1697,7 +1710,7 @@ static int output_transaction(const char *dir, const char *tmp, char (*names)[64
     }
     if (!remove_tmp(tmp, names, nfiles) && rc == PAPER_COMMIT_BROKEN)
         fprintf(stderr, "sok3 ensemble: %s: the earlier files not put back are in %s (as .old-NAME)\n", dir, tmp);
-    return rc == PAPER_COMMIT_OK;
+    return rc;
 }
 
 /* mkdir -p dir (paper_make_dirs, the folders it made into made[0 .. *nmade - 1]). 0 after a
@@ -1754,13 +1767,15 @@ static int same_ensemble(const char *a, const char *b)
     }
 }
 
-/* The checkpoint folder cp for the resolved ensemble text: created with it, or, when it exists,
- * checked to be of the same ensemble (same_ensemble). 0, or the exit status after a message. */
-static int checkpoint_open(const char *cp, const char *text)
+/* The checkpoint folder cp for the resolved ensemble text: created with it (*created), or, when it
+ * exists, checked to be of the same ensemble (same_ensemble). 0, or the exit status after a message
+ * (then nothing is left of what it made). */
+static int checkpoint_open(const char *cp, const char *text, int *created)
 {
     char path[8192];
     snprintf(path, sizeof path, "%s/ensemble.resolved", cp);
-    if (mkdir(cp, 0777) != 0) {
+    *created = mkdir(cp, 0777) == 0;
+    if (!*created) {
         if (errno != EEXIST) {
             fprintf(stderr, "sok3 ensemble: %s: cannot create: %s\n", cp, strerror(errno));
             return 1;
@@ -1779,6 +1794,7 @@ static int checkpoint_open(const char *cp, const char *text)
     }
     if (!write_atomic(path, text, strlen(text))) {
         fprintf(stderr, "sok3 ensemble: %s: cannot write: %s\n", path, strerror(errno));
+        if (*created) rmdir(cp), *created = 0;
         return 1;
     }
     return 0;
@@ -1813,7 +1829,8 @@ static void chunk_path(char *path, size_t size, const char *cp, long long c)
  * CHUNK_AGAIN a damaged chunk (its hash, size or header not this run's chunk c's: a disk's fault
  * or an edit), to be computed again, the run being deterministic (after a message); -2 a chunk of
  * another version of sok3 or another --chunk, which the user must settle (after a message: exit
- * status 2); -1 a chunk that changed since rank 0 read it (after a message). */
+ * status 2); -1 a chunk that changed since rank 0 read it (v NULL, or a worker's read; after a
+ * message). */
 enum { CHUNK_AGAIN = 2 };
 static int chunk_read(const char *cp, long long c, long long n, long nout, int nq, int *st, double *v)
 {
@@ -1852,7 +1869,7 @@ static int chunk_read(const char *cp, long long c, long long n, long nout, int n
                         "the --chunk of the interrupted run resumes it\n", path, (long long)h.n, n);
         return -2;
     }
-    if (!v) {
+    if (!v || par_rank() != 0) { /* (a worker reads only chunks rank 0 found whole) */
         fprintf(stderr, "sok3 ensemble: %s: the checkpoint chunk is not as rank 0 read it\n", path);
         return -1;
     }
@@ -2087,6 +2104,10 @@ static int ensemble_run(int argc, char **argv)
     }
     const long nout = (long)(e.steps / e.every) + 1;
     char dir[4096], tmp[4096 + 16];
+    if (out && strlen(out) > sizeof dir - 64) { /* room for its .checkpoint's and .tmp-'s names */
+        fprintf(stderr, "sok3 ensemble: --out: a path of %zu bytes, longer than %zu\n", strlen(out), sizeof dir - 64);
+        return 2;
+    }
     snprintf(dir, sizeof dir, "%s", out ? out : "out/ensemble");
     if (!out) snprintf(dir + strlen(dir), sizeof dir - strlen(dir), "/%s", e.name);
     /* each rank keeps the values of its own chunks (c mod size == rank); rank 0 also every sample's
@@ -2171,7 +2192,7 @@ static int ensemble_run(int argc, char **argv)
     /* rank 0 owns the folder, the checkpoint (every rank writes its own chunks there: on a shared file
      * system for more than one machine) and the output */
     static size_t made[PAPER_MAXDEPTH]; /* the folders of DIR this run made (removed if it writes nothing) */
-    int nmade = 0;
+    int nmade = 0, cp_made = 0; /* cp_made: the checkpoint folder made by this run */
     char cp[4096 + 32];
     snprintf(cp, sizeof cp, "%s/.checkpoint", dir);
     par_max(&setup, 1); /* a rank without its memory: none starts */
@@ -2182,7 +2203,7 @@ static int ensemble_run(int argc, char **argv)
                             "found on PATH, or it lacks pngcairo); nothing was written\n");
             setup = 1;
         } else {
-            setup = !make_dirs(dir, made, &nmade) ? 1 : !dir_lock(dir) ? 1 : checkpoint_open(cp, resolved);
+            setup = !make_dirs(dir, made, &nmade) ? 1 : !dir_lock(dir) ? 1 : checkpoint_open(cp, resolved, &cp_made);
             if (!setup) dir_clean(dir);
             if (setup) dir_unlock();
             if (setup) paper_remove_made_dirs(dir, made, nmade);
@@ -2246,7 +2267,7 @@ static int ensemble_run(int argc, char **argv)
                             "free there: fewer samples, outputs (run.every) or quantities, or another --out\n",
                     cp, left / 1e9, disk ? " (the values are kept there)" : "", (double)fs.f_bavail * (double)fs.f_frsize / 1e9);
             bad = 2;
-            if (!resumed) { /* nothing written: the checkpoint just opened (and DIR if made) removed again */
+            if (cp_made) { /* nothing written: the checkpoint just made (and DIR if made) removed again */
                 checkpoint_remove(cp, 0);
                 dir_unlock();
                 paper_remove_made_dirs(dir, made, nmade);
@@ -2371,16 +2392,7 @@ static int ensemble_run(int argc, char **argv)
     if (!ok) fprintf(stderr, "sok3 ensemble: %s: cannot create a temporary folder: %s\n", dir, strerror(errno));
     /* the files renamed into DIR: the fixed ones, the figures, and with output.samples the samples */
     char names[NOUTPUTS][64];
-    int nfiles = 0;
-    for (int i = 0; i < NFIXED; ++i)
-        if (i != 2 || e.write_final) snprintf(names[nfiles++], 64, "%s", fixed_outputs[i]);
-    for (int i = 0; i < e.nq; ++i) snprintf(names[nfiles++], 64, "fig_%s.png", quantity_names[e.q[i]]);
-    if (e.write_samples && e.hdf5) {
-        snprintf(names[nfiles++], 64, "samples.h5");
-    } else if (e.write_samples) {
-        snprintf(names[nfiles++], 64, "samples.csv");
-        snprintf(names[nfiles++], 64, "states.csv");
-    }
+    const int nfiles = every_output(&e, names);
     /* the figures draw (gnuplot, as many at once as threads) while final.csv and the samples are written */
     plot_run figs = {0};
     ok = ok && write_statistics(&e, st, nok, nout, tmp) && write_hist(&e, st, nok, nout, hist, tmp) &&
@@ -2390,7 +2402,8 @@ static int ensemble_run(int argc, char **argv)
                                       : write_samples(&e, &g, status, vals, nout, tmp)));
     ok = plot_wait(&figs, ok);
     const int sig = stop_signal; /* a signal in the output phase: none of its files */
-    if (ok && !sig) ok = output_transaction(dir, tmp, names, nfiles);
+    int commit = PAPER_COMMIT_UNDONE;
+    if (ok && !sig) ok = (commit = output_transaction(dir, tmp, names, nfiles)) == PAPER_COMMIT_OK;
     else remove_tmp(tmp, names, nfiles);
     free(st), store_free(&(store){status, mystatus, vals, fin, cs, cv});
     if (sig) {
@@ -2400,8 +2413,9 @@ static int ensemble_run(int argc, char **argv)
         return 128 + sig;
     }
     if (!ok) { /* the checkpoint stays: the same command writes the files again */
-        fprintf(stderr, "sok3 ensemble: %s: no file written; the checkpoint is kept in %s, and the same command writes the "
-                        "files from it\n", dir, cp);
+        fprintf(stderr, "sok3 ensemble: %s: %s; the checkpoint is kept in %s, and the same command writes the files from it\n",
+                dir, commit == PAPER_COMMIT_BROKEN ? "failed, and it could not be put back as it was (see above)" : "no file written",
+                cp);
         return 1;
     }
     checkpoint_remove(cp, nchunks);

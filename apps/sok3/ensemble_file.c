@@ -200,6 +200,12 @@ static int parse_ensemble(char *text, const char *path, int first, ensemble *e, 
         why = "missing: the base scene's t_end / dt is not a whole number of steps";
         line = 0;
     }
+    if (!why && e->base.steps / e->every >= 1000000000) { /* outputs (of every sample, in memory) an index fits */
+        snprintf(made, sizeof made, "t_end / dt / every = %lld outputs, more than 10^9", e->base.steps / e->every);
+        key = "ensemble.every";
+        why = made;
+        line = seen[K_EVERY];
+    }
     if (!why && e->base.steps % e->every) {
         snprintf(made, sizeof made, "t_end / dt = %lld steps is not a multiple of every = %lld", e->base.steps, e->every);
         key = "ensemble.every";
