@@ -744,8 +744,15 @@ Test(paper, a_destination_that_is_not_a_file_replaces_nothing, .init = workdir_m
 
 /* A rename that fails midway (injected: the 3rd) puts back every file replaced so far and removes
  * every file added: outdir byte for byte as before, no hard link left in tmpdir. Without the
- * failure all files move. */
+ * failure all files move. The same where the file system has no hard links (link fails with
+ * EPERM, as on vfat: the earlier files are moved aside instead, and back). */
 static int renames_left;
+static int link_refused(const char *from, const char *to)
+{
+    (void)from, (void)to;
+    errno = EPERM;
+    return -1;
+}
 static int rename_failing(const char *from, const char *to)
 {
     if (--renames_left == 0) {
@@ -761,7 +768,9 @@ Test(paper, a_rename_that_fails_midway_puts_back_what_it_replaced, .init = workd
     workdir_path(tmp, "tmp");
     workdir_path(out, "out");
     static const char names[5][64] = {"fig1.csv", "fig1.png", "fig2.csv", "fig2.png", "REPORT.md"};
-    for (int attempt = 0; attempt < 2; ++attempt) {
+    for (int run = 0; run < 4; ++run) {
+        const int attempt = run % 2, nolink = run / 2;
+        if (run == 2) workdir_path(out, "out_nolink");
         cr_assert_eq(mkdir(tmp, 0777), 0);
         if (attempt == 0) cr_assert_eq(mkdir(out, 0777), 0);
         for (int i = 0; i < 5; ++i) write_in(tmp, names[i], names[i]); /* the new files */
@@ -772,7 +781,7 @@ Test(paper, a_rename_that_fails_midway_puts_back_what_it_replaced, .init = workd
         }
         char *before = tree_text(out);
         renames_left = attempt == 0 ? 3 : 0;
-        const int rc = paper_commit("sok3 paper", tmp, out, names, 5, rename_failing);
+        const int rc = paper_commit("sok3 paper", tmp, out, names, 5, rename_failing, nolink ? link_refused : link);
         char *after = tree_text(out);
         if (attempt == 0) {
             cr_expect_eq(rc, PAPER_COMMIT_UNDONE);

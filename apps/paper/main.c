@@ -301,7 +301,7 @@ static int commit_undo(const char *program, const char *tmpdir, const char *outd
 }
 
 int paper_commit(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
-                 int (*ren)(const char *from, const char *to))
+                 int (*ren)(const char *from, const char *to), int (*lnk)(const char *from, const char *to))
 {
     char from[PATHMAX], to[PATHMAX], old[PATHMAX];
     unsigned char had[2 * MAXOUT + 1];
@@ -316,7 +316,7 @@ int paper_commit(const char *program, const char *tmpdir, const char *outdir, co
             old_path(old, sizeof old, tmpdir, names[i]);
             if (!S_ISREG(st.st_mode))
                 why = "exists and is not a regular file";
-            else if (link(to, old) == 0)
+            else if (lnk(to, old) == 0)
                 had[i] = HAD_LINK;
             else if ((errno == EPERM || errno == ENOTSUP || errno == EOPNOTSUPP || errno == EMLINK) && rename(to, old) == 0)
                 had[i] = HAD_MOVED; /* a file system without hard links (vfat, some CIFS): the file itself aside */
@@ -362,7 +362,7 @@ static int finish(paper_ctx *c)
             strcpy(names[n++] + len - 4, ".png");
         }
     }
-    const int rc = paper_commit("sok3 paper", c->tmpdir, c->outdir, (const char (*)[64])names, n, rename);
+    const int rc = paper_commit("sok3 paper", c->tmpdir, c->outdir, (const char (*)[64])names, n, rename, link);
     c->commit = rc;
     if (rc != PAPER_COMMIT_OK) return 0;
     rmdir(c->tmpdir);

@@ -192,7 +192,8 @@ enum { PAPER_MAXDEPTH = PATHMAX / 2 };
 int paper_make_dirs(const char *dir, size_t made[], int *nmade);
 void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade);
 /* The commit of a transaction (`sok3 paper`'s, `sok3 ensemble`'s): names[0..n-1] (n <= 2 MAXOUT + 1)
- * moved from tmpdir into outdir by ren (rename; a test passes one that fails), all or none. Every destination is checked first
+ * moved from tmpdir into outdir by ren (rename; a test passes one that fails), all or none; lnk is
+ * link (a test passes one that fails as on a file system without hard links). Every destination is checked first
  * (absent, or a regular file, which is kept as a hard link in tmpdir for the undo, or moved there
  * where the file system has no hard links); a rename that
  * still fails puts back every file replaced so far. Returns PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE
@@ -201,7 +202,7 @@ void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade);
  * with program. */
 enum { PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE, PAPER_COMMIT_BROKEN };
 int paper_commit(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
-                 int (*ren)(const char *from, const char *to));
+                 int (*ren)(const char *from, const char *to), int (*lnk)(const char *from, const char *to));
 
 /* the steps, in the order main.c runs them */
 /* Timings (bench/harness.h): repeats batches, each of as many runs as last 2 ms, the median. */

@@ -1696,7 +1696,7 @@ static void dir_clean(const char *dir)
  * message when it failed. */
 static int output_transaction(const char *dir, const char *tmp, char (*names)[64], int nfiles)
 {
-    const int rc = paper_commit("sok3 ensemble", tmp, dir, (const char(*)[64])names, nfiles, rename);
+    const int rc = paper_commit("sok3 ensemble", tmp, dir, (const char(*)[64])names, nfiles, rename, link);
     if (rc == PAPER_COMMIT_OK) {
         char all[NOUTPUTS][64], p[8192];
         const int nall = every_output(NULL, all);
