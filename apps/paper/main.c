@@ -257,9 +257,7 @@ static int setup(paper_ctx *c)
     return 1;
 }
 
-/* The hard link tmpdir/.old-NAME that keeps the file a rename replaces (the new files' names do
- * not start with a dot). */
-static void old_path(char *dst, size_t len, const char *tmpdir, const char *name)
+void paper_old_path(char *dst, size_t len, const char *tmpdir, const char *name)
 {
     char n[72];
     snprintf(n, sizeof n, ".old-%s", name);
@@ -277,7 +275,7 @@ static int commit_undo(const char *program, const char *tmpdir, const char *outd
     int ok = 1;
     for (int i = 0; i < n; ++i) {
         paper_join(to, sizeof to, outdir, names[i]);
-        old_path(old, sizeof old, tmpdir, names[i]);
+        paper_old_path(old, sizeof old, tmpdir, names[i]);
         if (i < done && had[i]) {
             if (rename(old, to) != 0) {
                 fprintf(stderr, "%s: cannot put back %s: %s\n", program, to, strerror(errno));
@@ -313,7 +311,7 @@ int paper_commit(const char *program, const char *tmpdir, const char *outdir, co
         had[i] = 0;
         const char *why = NULL;
         if (lstat(to, &st) == 0) {
-            old_path(old, sizeof old, tmpdir, names[i]);
+            paper_old_path(old, sizeof old, tmpdir, names[i]);
             if (!S_ISREG(st.st_mode))
                 why = "exists and is not a regular file";
             else if (lnk(to, old) == 0)
@@ -341,7 +339,7 @@ int paper_commit(const char *program, const char *tmpdir, const char *outdir, co
     }
     for (int i = 0; i < n; ++i)
         if (had[i]) {
-            old_path(old, sizeof old, tmpdir, names[i]);
+            paper_old_path(old, sizeof old, tmpdir, names[i]);
             unlink(old);
         }
     return PAPER_COMMIT_OK;

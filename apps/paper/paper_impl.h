@@ -201,6 +201,9 @@ void paper_remove_made_dirs(const char *dir, const size_t made[], int nmade);
  * not put back stay in tmpdir as .old-NAME), with one line on stderr for each failure, which begins
  * with program. */
 enum { PAPER_COMMIT_OK, PAPER_COMMIT_UNDONE, PAPER_COMMIT_BROKEN };
+/* tmpdir/.old-NAME, where paper_commit keeps the file a rename of NAME replaces (the new files'
+ * names do not start with a dot): sok3 ensemble puts back what a killed commit left there. */
+void paper_old_path(char *dst, size_t len, const char *tmpdir, const char *name);
 int paper_commit(const char *program, const char *tmpdir, const char *outdir, const char (*names)[64], int n,
                  int (*ren)(const char *from, const char *to), int (*lnk)(const char *from, const char *to));
 

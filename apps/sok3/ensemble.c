@@ -1572,8 +1572,8 @@ static void par_worker_end(par_worker *p, int sig, int fail) { (void)p, (void)si
 /* Rank 0 holds DIR/.lock (a POSIX record lock: fcntl, also across machines on NFS with its lock
  * manager) from before the checkpoint is opened to the run's end (dir_unlock, from
  * sok3_ensemble_main), so a second run into DIR is refused instead of racing the first for the
- * checkpoint and the files, and what a killed run left in DIR (its .tmp- and .old- folders) is
- * known to be nobody's (dir_clean). The lock goes with the process, however it ends; the file is
+ * checkpoint and the files, and what a killed run left in DIR (its .tmp- folder) is known to
+ * be nobody's (dir_clean). The lock goes with the process, however it ends; the file is
  * removed by a run that ends. */
 static int lock_fd = -1;
 static char lock_path[4096 + 16];
@@ -1677,9 +1677,8 @@ static void dir_clean(const char *dir)
         char tmp[4096 + 72], from[4096 + 160], to[4096 + 72];
         snprintf(tmp, sizeof tmp, "%s/%s", dir, left[i]);
         for (int j = 0; j < nall; ++j) {
-            if (snprintf(from, sizeof from, "%s/.old-%s", tmp, names[j]) >= (int)sizeof from ||
-                snprintf(to, sizeof to, "%s/%s", dir, names[j]) >= (int)sizeof to)
-                continue; /* (not a name of ours) */
+            paper_old_path(from, sizeof from, tmp, names[j]);
+            if (snprintf(to, sizeof to, "%s/%s", dir, names[j]) >= (int)sizeof to) continue;
             struct stat a, b; /* a second link of DIR's file (the commit was killed before its rename) */
             if (lstat(from, &a) != 0) continue;
             if (lstat(to, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) unlink(from);
